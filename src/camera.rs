@@ -1,0 +1,383 @@
+//! The pinhole camera of the lecture, exactly as in `DESIGN.md` §1.
+//!
+//! A camera is `from`, `to`, `up` and a film (`width`, `height`, `distance`, in world
+//! units). The film sits *behind* the pinhole, so the image on it is flipped; the pixel
+//! mapping below flips it back, which is why `x` runs from `+width/2` on the left to
+//! `-width/2` on the right. The basis is built once, on the CPU, in f64
+//! ([`Camera::basis`]); the GPU receives it rounded to f32.
+//!
+//! Degenerate cameras are refused with a [`CameraError`] rather than patched up: a
+//! `from == to` camera has no view direction at all, and for an `up` parallel to the view
+//! direction no choice of roll is right, so any silent fallback would hand the user an
+//! image rotated by an angle they did not ask for. An `up` that is merely *close* to the
+//! view direction (say 1e-7 rad) is not degenerate: the cross product is evaluated in f64,
+//! where it still has about nine correct digits, and gives the exact basis.
+
+use glam::DVec3;
+
+/// Below this `|up × w| / |up|` (the sine of the angle between `up` and the view
+/// direction) the cross product is dominated by f64 rounding of the inputs, so the roll
+/// it would give is noise. 1e-12 rad is far below any angle a user sets on purpose and
+/// far above f64's relative precision (1.1e-16).
+pub const MIN_UP_SINE: f64 = 1e-12;
+
+/// The film of the pinhole camera, in world units: independent of the image resolution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Film {
+    /// Width of the film.
+    pub width: f64,
+    /// Height of the film.
+    pub height: f64,
+    /// Distance from the pinhole to the film, behind the pinhole.
+    pub distance: f64,
+}
+
+impl Default for Film {
+    /// A 16:9 film one unit behind the pinhole: 53° horizontal field of view.
+    fn default() -> Self {
+        Self { width: 1.0, height: 0.5625, distance: 1.0 }
+    }
+}
+
+/// A look-at pinhole camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    /// The eye: the pinhole, origin of every camera ray.
+    pub from: DVec3,
+    /// The point looked at; only the direction `to - from` matters.
+    pub to: DVec3,
+    /// Which way is up in the image; need not be perpendicular to the view direction.
+    pub up: DVec3,
+    /// The film behind the pinhole.
+    pub film: Film,
+}
+
+/// The camera's orthonormal, right-handed frame (lecture slide 20).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Basis {
+    /// Right.
+    pub u: DVec3,
+    /// Up in the image (`w × u`).
+    pub v: DVec3,
+    /// Backwards, from `to` towards `from`.
+    pub w: DVec3,
+    /// The eye.
+    pub e: DVec3,
+}
+
+/// A ray `p(t) = origin + t * direction`, `direction` of unit length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Where the ray starts.
+    pub origin: DVec3,
+    /// Unit direction.
+    pub direction: DVec3,
+}
+
+/// Why a camera cannot be used.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CameraError {
+    /// `from` and `to` coincide (to f64 precision), so there is no view direction.
+    #[error("camera `from` and `to` are the same point {0:?}: there is no view direction")]
+    FromEqualsTo(DVec3),
+    /// `up` has zero length.
+    #[error("camera `up` has zero length: give the direction that should point up in the image")]
+    ZeroUp,
+    /// `up` is parallel to the view direction, so the image's roll is undefined.
+    #[error(
+        "camera `up` {up:?} is parallel to the view direction {view:?}: the roll is undefined; \
+         pick an `up` that is not along `to - from`"
+    )]
+    UpParallelToView {
+        /// The `up` given.
+        up: DVec3,
+        /// The unit view direction `to - from`.
+        view: DVec3,
+    },
+    /// A coordinate is NaN or infinite.
+    #[error("camera has a non-finite coordinate")]
+    NonFinite,
+    /// A film dimension is zero, negative or not finite.
+    #[error("film {name} must be positive and finite, got {value}")]
+    BadFilm {
+        /// `width`, `height` or `distance`.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+}
+
+impl Camera {
+    /// Builds the basis `u, v, w, e` of `DESIGN.md` §1, or says why the camera is
+    /// degenerate. This is the only place the basis is computed.
+    pub fn basis(&self) -> Result<Basis, CameraError> {
+        self.film.validate()?;
+        if !(self.from.is_finite() && self.to.is_finite() && self.up.is_finite()) {
+            return Err(CameraError::NonFinite);
+        }
+        let back = self.from - self.to;
+        let scale = self.from.abs().max(self.to.abs()).max_element();
+        // `from - to` within a few ulps of zero has a direction made of rounding error.
+        if back.length() <= 4.0 * f64::EPSILON * scale || back == DVec3::ZERO {
+            return Err(CameraError::FromEqualsTo(self.from));
+        }
+        let w = back.normalize();
+        let up_length = self.up.length();
+        if up_length == 0.0 {
+            return Err(CameraError::ZeroUp);
+        }
+        let up = self.up / up_length;
+        let right = up.cross(w);
+        if right.length() < MIN_UP_SINE {
+            return Err(CameraError::UpParallelToView { up: self.up, view: -w });
+        }
+        let u = right.normalize();
+        let v = w.cross(u);
+        Ok(Basis { u, v, w, e: self.from })
+    }
+
+    /// Horizontal field of view in radians: `2 atan(width / (2 distance))`.
+    pub fn horizontal_fov(&self) -> f64 {
+        2.0 * (self.film.width / (2.0 * self.film.distance)).atan()
+    }
+
+    /// Vertical field of view in radians: `2 atan(height / (2 distance))`.
+    pub fn vertical_fov(&self) -> f64 {
+        2.0 * (self.film.height / (2.0 * self.film.distance)).atan()
+    }
+}
+
+impl Film {
+    /// Checks that every dimension is positive and finite.
+    pub fn validate(&self) -> Result<(), CameraError> {
+        for (name, value) in [("width", self.width), ("height", self.height), ("distance", self.distance)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(CameraError::BadFilm { name, value });
+            }
+        }
+        Ok(())
+    }
+
+    /// The film point `(x, y)` in camera coordinates for a position on the image given in
+    /// pixels (`(i + 0.5, j + 0.5)` is the centre of pixel `(i, j)`, `j` downwards).
+    /// The signs undo the pinhole's flip, so the stored image is upright and unmirrored.
+    pub fn point(&self, pixel_x: f64, pixel_y: f64, resolution: [u32; 2]) -> (f64, f64) {
+        let x = self.width * (0.5 - pixel_x / f64::from(resolution[0]));
+        let y = self.height * (pixel_y / f64::from(resolution[1]) - 0.5);
+        (x, y)
+    }
+}
+
+impl Basis {
+    /// The camera ray through a position on the image given in pixels (see
+    /// [`Film::point`]). Mirrored by `camera_ray` in `shaders/raytrace.wgsl`.
+    ///
+    /// `direction = (e - pixel) / |e - pixel|` with `pixel = x u + y v + z w + e`, which
+    /// is `-(x u + y v + z w)` normalised: computing it without adding and subtracting
+    /// `e` keeps full precision for a camera far from the origin.
+    pub fn ray_through(&self, film: &Film, pixel_x: f64, pixel_y: f64, resolution: [u32; 2]) -> Ray {
+        let (x, y) = film.point(pixel_x, pixel_y, resolution);
+        let toward_pixel = x * self.u + y * self.v + film.distance * self.w;
+        Ray { origin: self.e, direction: -toward_pixel.normalize() }
+    }
+
+    /// The camera ray through the centre of pixel `(i, j)`.
+    pub fn ray_for_pixel(&self, film: &Film, i: u32, j: u32, resolution: [u32; 2]) -> Ray {
+        self.ray_through(film, f64::from(i) + 0.5, f64::from(j) + 0.5, resolution)
+    }
+
+    /// Projects a world point to continuous pixel coordinates (the inverse of
+    /// [`Basis::ray_through`]), or `None` for a point at or behind the eye.
+    pub fn project(&self, film: &Film, point: DVec3, resolution: [u32; 2]) -> Option<(f64, f64)> {
+        let rel = point - self.e;
+        let depth = -rel.dot(self.w);
+        if depth <= 0.0 {
+            return None;
+        }
+        // The film point lies on the line through the eye, mirrored: film = -rel * distance / depth.
+        let x = -rel.dot(self.u) * film.distance / depth;
+        let y = -rel.dot(self.v) * film.distance / depth;
+        let pixel_x = (0.5 - x / film.width) * f64::from(resolution[0]);
+        let pixel_y = (y / film.height + 0.5) * f64::from(resolution[1]);
+        Some((pixel_x, pixel_y))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera(from: DVec3, to: DVec3, up: DVec3) -> Camera {
+        Camera { from, to, up, film: Film::default() }
+    }
+
+    fn assert_orthonormal_right_handed(b: &Basis) {
+        for (name, axis) in [("u", b.u), ("v", b.v), ("w", b.w)] {
+            assert!((axis.length() - 1.0).abs() < 1e-12, "{name} not unit: {axis:?}");
+        }
+        assert!(b.u.dot(b.v).abs() < 1e-12);
+        assert!(b.v.dot(b.w).abs() < 1e-12);
+        assert!(b.w.dot(b.u).abs() < 1e-12);
+        let det = b.u.cross(b.v).dot(b.w);
+        assert!((det - 1.0).abs() < 1e-12, "det = {det}, expected +1");
+    }
+
+    #[test]
+    fn basis_is_orthonormal_and_right_handed() {
+        let cameras = [
+            camera(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y),
+            camera(DVec3::new(3.0, -2.0, 7.0), DVec3::new(0.5, 1.0, -1.0), DVec3::new(0.2, 1.0, 0.1)),
+            // `up` far from perpendicular to the view direction.
+            camera(DVec3::new(0.0, 5.0, 1.0), DVec3::ZERO, DVec3::Y),
+        ];
+        for cam in cameras {
+            let b = cam.basis().unwrap();
+            assert_orthonormal_right_handed(&b);
+            assert!(b.w.dot(cam.from - cam.to) > 0.0, "w must point back towards `from`");
+            assert!(b.v.dot(cam.up) > 0.0, "v must lean towards `up`");
+            assert_eq!(b.e, cam.from);
+        }
+    }
+
+    #[test]
+    fn lecture_camera_has_the_expected_axes() {
+        let b = camera(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y).basis().unwrap();
+        assert!((b.u - DVec3::X).length() < 1e-15);
+        assert!((b.v - DVec3::Y).length() < 1e-15);
+        assert!((b.w - DVec3::Z).length() < 1e-15);
+    }
+
+    #[test]
+    fn pixel_centres_map_to_the_film_symmetrically() {
+        let film = Film { width: 2.0, height: 1.0, distance: 1.0 };
+        let res = [4, 2];
+        // Pixel (0, 0) is the top-left of the image; on the (flipped) film it is at +x, -y.
+        let (x, y) = film.point(0.5, 0.5, res);
+        assert!((x - 0.75).abs() < 1e-15 && (y + 0.25).abs() < 1e-15, "({x}, {y})");
+        let (x, y) = film.point(3.5, 1.5, res);
+        assert!((x + 0.75).abs() < 1e-15 && (y - 0.25).abs() < 1e-15, "({x}, {y})");
+        // The image centre is the film centre.
+        assert_eq!(film.point(2.0, 1.0, res), (0.0, 0.0));
+    }
+
+    #[test]
+    fn ray_through_the_upper_right_pixel_points_up_and_right() {
+        let cam = camera(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y);
+        let b = cam.basis().unwrap();
+        let res = [64, 36];
+        let ray = b.ray_for_pixel(&cam.film, 63, 0, res);
+        assert!(ray.direction.x > 0.0, "right of the image is +u: {:?}", ray.direction);
+        assert!(ray.direction.y > 0.0, "top of the image is +v: {:?}", ray.direction);
+        assert!(ray.direction.z < 0.0, "rays go forward, along -w");
+        assert!((ray.direction.length() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn project_inverts_ray_through() {
+        let cam = camera(DVec3::new(1.0, 2.0, 9.0), DVec3::new(0.0, 0.5, 0.0), DVec3::Y);
+        let b = cam.basis().unwrap();
+        let res = [320, 180];
+        for (px, py) in [(0.5, 0.5), (100.25, 33.0), (319.5, 179.5)] {
+            let ray = b.ray_through(&cam.film, px, py, res);
+            let point = ray.origin + 7.0 * ray.direction;
+            let (qx, qy) = b.project(&cam.film, point, res).unwrap();
+            assert!((qx - px).abs() < 1e-9 && (qy - py).abs() < 1e-9, "({qx}, {qy}) vs ({px}, {py})");
+        }
+    }
+
+    #[test]
+    fn horizontal_fov_follows_the_film() {
+        let mut cam = camera(DVec3::Z, DVec3::ZERO, DVec3::Y);
+        cam.film.width = 2.0;
+        cam.film.distance = 1.0;
+        assert!((cam.horizontal_fov() - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        cam.film.distance = 2.0;
+        assert!((cam.horizontal_fov() - 2.0 * 0.5f64.atan()).abs() < 1e-15);
+        // The edge pixels' rays span that angle (up to half a pixel at each side).
+        let b = cam.basis().unwrap();
+        let res = [1000, 10];
+        let left = b.ray_through(&cam.film, 0.0, 5.0, res).direction;
+        let right = b.ray_through(&cam.film, 1000.0, 5.0, res).direction;
+        assert!((left.angle_between(right) - cam.horizontal_fov()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn from_equal_to_to_is_an_error() {
+        let p = DVec3::new(1.0, 2.0, 3.0);
+        assert_eq!(camera(p, p, DVec3::Y).basis(), Err(CameraError::FromEqualsTo(p)));
+        // Also far from the origin, where `from - to` is a few ulps.
+        let far = DVec3::splat(1e6);
+        let nudged = far + DVec3::new(1e-10, 0.0, 0.0);
+        assert!(matches!(camera(far, nudged, DVec3::Y).basis(), Err(CameraError::FromEqualsTo(_))));
+    }
+
+    #[test]
+    fn zero_up_is_an_error() {
+        assert_eq!(camera(DVec3::Z, DVec3::ZERO, DVec3::ZERO).basis(), Err(CameraError::ZeroUp));
+    }
+
+    #[test]
+    fn up_parallel_to_view_is_an_error() {
+        for up in [DVec3::Z, -DVec3::Z, DVec3::new(0.0, 0.0, 5.0)] {
+            let result = camera(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, up).basis();
+            assert!(matches!(result, Err(CameraError::UpParallelToView { .. })), "{up:?}: {result:?}");
+        }
+    }
+
+    #[test]
+    fn up_within_1e_7_rad_of_view_gives_the_exact_basis() {
+        // Looking straight down -y with `up` tilted 1e-7 rad towards -z: the f64 cross
+        // product resolves it, and `v` is the projection of `up` (here -z), exactly as for
+        // any other `up`.
+        let angle = 1e-7f64;
+        let up = DVec3::new(0.0, angle.cos(), -angle.sin());
+        let b = camera(DVec3::new(0.0, 10.0, 0.0), DVec3::ZERO, up).basis().unwrap();
+        assert_orthonormal_right_handed(&b);
+        assert!((b.v - DVec3::new(0.0, 0.0, -1.0)).length() < 1e-8, "{:?}", b.v);
+        assert!((b.u - DVec3::new(1.0, 0.0, 0.0)).length() < 1e-8, "{:?}", b.u);
+    }
+
+    #[test]
+    fn basis_changes_continuously_with_up_away_from_the_degenerate_point() {
+        // Sweeping `up` through the view direction flips the roll by 180° (inherent in the
+        // look-at model); on each side of it the basis varies smoothly.
+        let from = DVec3::new(0.0, 10.0, 0.0);
+        let basis_at = |angle: f64| {
+            camera(from, DVec3::ZERO, DVec3::new(angle.sin(), angle.cos(), 0.0)).basis().unwrap()
+        };
+        let mut previous = basis_at(1e-6);
+        for k in 2..100 {
+            let b = basis_at(k as f64 * 1e-6);
+            assert!((b.u - previous.u).length() < 1e-9, "u jumped at step {k}");
+            previous = b;
+        }
+    }
+
+    #[test]
+    fn non_finite_and_bad_film_are_errors() {
+        let mut cam = camera(DVec3::new(f64::NAN, 0.0, 1.0), DVec3::ZERO, DVec3::Y);
+        assert_eq!(cam.basis(), Err(CameraError::NonFinite));
+        cam.from = DVec3::Z;
+        cam.film.distance = 0.0;
+        assert!(matches!(cam.basis(), Err(CameraError::BadFilm { name: "distance", .. })));
+        cam.film.distance = 1.0;
+        cam.film.width = -1.0;
+        assert!(matches!(cam.basis(), Err(CameraError::BadFilm { name: "width", .. })));
+    }
+
+    #[test]
+    fn far_camera_rays_keep_full_precision() {
+        // A camera 1e6 from the origin: the ray direction must not depend on where the
+        // eye is, which it would if `pixel` were formed and `e` subtracted again.
+        let offset = DVec3::splat(1e6);
+        let near = camera(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y);
+        let far = camera(near.from + offset, near.to + offset, DVec3::Y);
+        let res = [16, 9];
+        let (bn, bf) = (near.basis().unwrap(), far.basis().unwrap());
+        for (i, j) in [(0, 0), (15, 8), (7, 4)] {
+            let dn = bn.ray_for_pixel(&near.film, i, j, res).direction;
+            let df = bf.ray_for_pixel(&far.film, i, j, res).direction;
+            assert!((dn - df).length() < 1e-15, "{dn:?} vs {df:?}");
+        }
+    }
+}

@@ -1,0 +1,119 @@
+//! The command line: `raysandbox render` and `raysandbox bench`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+
+use raysandbox::bench;
+use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
+use raysandbox::renderer::{FrameParams, Output, Renderer};
+use raysandbox::scene::Scene;
+
+/// A shader sandbox for ray tracing in WGSL.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene to a PNG file on the GPU.
+    Render {
+        /// Scene file (TOML); the built-in scene when omitted.
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Where to write the PNG.
+        #[arg(long)]
+        out: PathBuf,
+        /// Image width in pixels [default: 640, or derived from --height and the film's aspect].
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        width: Option<u32>,
+        /// Image height in pixels [default: derived from the width and the film's aspect].
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        height: Option<u32>,
+        /// Render with the f64 CPU reference renderer instead of the GPU.
+        #[arg(long)]
+        reference: bool,
+    },
+    /// Measure ms/frame and rays/s of the GPU renderer and the CPU reference.
+    Bench {
+        /// Scene file (TOML); the built-in scene when omitted.
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Image width in pixels.
+        #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..))]
+        width: u32,
+        /// Image height in pixels.
+        #[arg(long, default_value_t = 360, value_parser = clap::value_parser!(u32).range(1..))]
+        height: u32,
+        /// GPU frames to time.
+        #[arg(long, default_value_t = 50)]
+        frames: usize,
+        /// CPU reference frames to time.
+        #[arg(long, default_value_t = 5)]
+        cpu_frames: usize,
+    },
+}
+
+/// Runs the command line.
+pub fn run() -> Result<()> {
+    match Cli::parse().command {
+        Command::Render { scene, out, width, height, reference } => {
+            let scene = load_scene(scene.as_deref())?;
+            let resolution = resolution(&scene, width, height);
+            let frame =
+                FrameParams::new(&scene.camera, resolution).context("the scene's camera cannot be used")?;
+            let image = if reference {
+                raysandbox::reference::render(&scene, &frame).to_rgba8()
+            } else {
+                let gpu = Gpu::headless()?;
+                log::info!("rendering on {}", gpu.adapter_summary());
+                let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
+                render_image(&gpu, &renderer, &frame)?
+            };
+            if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
+                bail!("--out {}: the output must be a .png file", out.display());
+            }
+            image
+                .save_with_format(&out, image::ImageFormat::Png)
+                .with_context(|| format!("cannot write {}", out.display()))?;
+            eprintln!("wrote {} ({}x{})", out.display(), resolution[0], resolution[1]);
+            Ok(())
+        }
+        Command::Bench { scene, width, height, frames, cpu_frames } => {
+            let scene = load_scene(scene.as_deref())?;
+            let gpu = Gpu::headless()?;
+            let report = bench::frame_bench(&gpu, &scene, [width, height], frames, cpu_frames)?;
+            println!("{report}");
+            Ok(())
+        }
+    }
+}
+
+fn load_scene(path: Option<&Path>) -> Result<Scene> {
+    Ok(match path {
+        Some(path) => Scene::load(path)?,
+        None => Scene::builtin(),
+    })
+}
+
+/// The image size: what was asked for, with a missing side derived from the film's
+/// aspect ratio so that pixels are square.
+fn resolution(scene: &Scene, width: Option<u32>, height: Option<u32>) -> [u32; 2] {
+    let aspect = scene.camera.film.width / scene.camera.film.height;
+    let derive = |side: u32, ratio: f64| ((f64::from(side) * ratio).round() as u32).max(1);
+    let [w, h] = match (width, height) {
+        (Some(w), Some(h)) => [w, h],
+        (Some(w), None) => [w, derive(w, 1.0 / aspect)],
+        (None, Some(h)) => [derive(h, aspect), h],
+        (None, None) => [640, derive(640, 1.0 / aspect)],
+    };
+    let pixel_aspect = (f64::from(w) / f64::from(h)) / aspect;
+    if (pixel_aspect - 1.0).abs() > 0.01 {
+        log::warn!("{w}x{h} does not match the film's aspect ratio {aspect:.4}: pixels will not be square");
+    }
+    [w, h]
+}

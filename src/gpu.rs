@@ -1,0 +1,221 @@
+//! Getting a GPU, and drawing to an offscreen texture that is read back as an image.
+//!
+//! [`Gpu::headless`] picks an adapter without a window (lavapipe on a machine without a
+//! GPU; `WGPU_ADAPTER_NAME` and `WGPU_BACKEND` choose another). [`Offscreen`] is the
+//! texture the CLI, the benchmarks and the tests render into through
+//! [`Renderer::render`], and the readback that turns it into an [`image::RgbaImage`].
+
+use crate::renderer::{FrameParams, RenderError, Renderer};
+
+/// The texture format of offscreen renders: 8-bit sRGB, so the shader writes linear
+/// colour and the hardware encodes it, as it does for a window's sRGB surface.
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// Why no GPU could be used.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    /// No adapter at all.
+    #[error(
+        "no GPU adapter found ({0}); for headless rendering install a software Vulkan driver, \
+         e.g. `apt-get install mesa-vulkan-drivers` (lavapipe)"
+    )]
+    NoAdapter(String),
+    /// `WGPU_ADAPTER_NAME` names no adapter.
+    #[error("WGPU_ADAPTER_NAME={wanted:?} matches no adapter; available: {available}")]
+    NoMatchingAdapter {
+        /// The name asked for.
+        wanted: String,
+        /// The adapters found.
+        available: String,
+    },
+    /// The adapter refused to give a device.
+    #[error("the GPU adapter refused to create a device: {0}")]
+    Device(#[from] wgpu::RequestDeviceError),
+}
+
+/// An adapter, its device and queue.
+pub struct Gpu {
+    /// The wgpu instance the adapter came from.
+    pub instance: wgpu::Instance,
+    /// The adapter in use.
+    pub adapter: wgpu::Adapter,
+    /// The logical device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+}
+
+impl Gpu {
+    /// Opens a device on the default adapter, or the one `WGPU_ADAPTER_NAME` names
+    /// (a case-insensitive substring of the adapter's name).
+    pub fn headless() -> Result<Gpu, GpuError> {
+        // Vulkan, Metal or DX12 unless WGPU_BACKEND says otherwise: probing GL on a
+        // headless machine only prints EGL errors.
+        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+        descriptor.backends = wgpu::Backends::PRIMARY;
+        let instance = wgpu::Instance::new(descriptor.with_env());
+        let adapter = pollster::block_on(pick_adapter(&instance))?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("raysandbox device"),
+            required_features: wgpu::Features::empty(),
+            // Ask for what the adapter has: large scenes need large storage buffers.
+            required_limits: adapter.limits(),
+            ..Default::default()
+        }))?;
+        Ok(Gpu { instance, adapter, device, queue })
+    }
+
+    /// "name (backend, device type)" of the adapter, for reports.
+    pub fn adapter_summary(&self) -> String {
+        let info = self.adapter.get_info();
+        format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+    }
+
+    /// Blocks until the GPU has finished all submitted work.
+    pub fn wait_idle(&self) {
+        // An error here means the device was lost; the next call that uses it says so.
+        let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+}
+
+async fn pick_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter, GpuError> {
+    if let Ok(wanted) = std::env::var("WGPU_ADAPTER_NAME") {
+        let adapters = instance.enumerate_adapters(wgpu::Backends::all()).await;
+        let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+        return adapters
+            .into_iter()
+            .find(|a| a.get_info().name.to_lowercase().contains(&wanted.to_lowercase()))
+            .ok_or(GpuError::NoMatchingAdapter { wanted, available: names.join(", ") });
+    }
+    instance
+        .request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::from_env().unwrap_or_default(),
+            ..Default::default()
+        })
+        .await
+        .map_err(|e| GpuError::NoAdapter(e.to_string()))
+}
+
+/// An offscreen colour target and the buffer its pixels are read back through.
+pub struct Offscreen {
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    size: [u32; 2],
+    padded_row_bytes: u32,
+}
+
+impl Offscreen {
+    /// A `width` x `height` target in [`OFFSCREEN_FORMAT`].
+    pub fn new(device: &wgpu::Device, size: [u32; 2]) -> Result<Offscreen, RenderError> {
+        let max = device.limits().max_texture_dimension_2d;
+        let [width, height] = size;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::BadSize { width, height, max });
+        }
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("offscreen target"),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: OFFSCREEN_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        // Rows of a texture-to-buffer copy must start at multiples of 256 bytes.
+        let padded_row_bytes = (width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("offscreen readback"),
+            size: u64::from(padded_row_bytes) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Ok(Offscreen { texture, view, readback, size, padded_row_bytes })
+    }
+
+    /// The target's size in pixels.
+    pub fn size(&self) -> [u32; 2] {
+        self.size
+    }
+
+    /// The view to render into.
+    pub fn view(&self) -> &wgpu::TextureView {
+        &self.view
+    }
+
+    /// Renders one frame into the target and waits for the GPU, without reading back.
+    /// The frame's resolution is this target's size.
+    pub fn render(&self, gpu: &Gpu, renderer: &Renderer, frame: &FrameParams) {
+        let frame = FrameParams { resolution: self.size, ..*frame };
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen frame") });
+        renderer.render(&gpu.queue, &mut encoder, &self.view, &frame);
+        gpu.queue.submit([encoder.finish()]);
+        gpu.wait_idle();
+    }
+
+    /// Renders one frame and reads it back as an RGBA image (sRGB-encoded bytes).
+    pub fn render_to_image(
+        &self,
+        gpu: &Gpu,
+        renderer: &Renderer,
+        frame: &FrameParams,
+    ) -> Result<image::RgbaImage, RenderError> {
+        let frame = FrameParams { resolution: self.size, ..*frame };
+        let [width, height] = self.size;
+        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("offscreen frame and readback"),
+        });
+        renderer.render(&gpu.queue, &mut encoder, &self.view, &frame);
+        encoder.copy_texture_to_buffer(
+            self.texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row_bytes),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        );
+        gpu.queue.submit([encoder.finish()]);
+
+        let slice = self.readback.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            let _ = sender.send(result);
+        });
+        gpu.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        receiver
+            .recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+
+        let row_bytes = (width * 4) as usize;
+        let mut pixels = Vec::with_capacity(row_bytes * height as usize);
+        {
+            let mapped = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+            for row in mapped.chunks_exact(self.padded_row_bytes as usize) {
+                pixels.extend_from_slice(&row[..row_bytes]);
+            }
+        }
+        self.readback.unmap();
+        Ok(image::RgbaImage::from_raw(width, height, pixels).expect("buffer holds width * height pixels"))
+    }
+}
+
+/// Renders `frame` of the renderer's scene offscreen at `frame.resolution` and reads it
+/// back: the one-shot path of the CLI and the tests.
+pub fn render_image(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    frame: &FrameParams,
+) -> Result<image::RgbaImage, RenderError> {
+    Offscreen::new(&gpu.device, frame.resolution)?.render_to_image(gpu, renderer, frame)
+}

@@ -1,0 +1,21 @@
+//! raysandbox: a desktop shader sandbox for ray tracing in WGSL.
+//!
+//! Where things are:
+//! - [`camera`]: the lecture's pinhole camera and its basis (DESIGN.md §1);
+//! - [`scene`]: the scene model and the TOML scene format, with located errors;
+//! - `shaders/raytrace.wgsl`: the ray tracer that runs on the GPU (intersections,
+//!   shading);
+//! - [`renderer`]: the one render path, [`renderer::Renderer::render`], and the GPU
+//!   twins of the scene structs;
+//! - [`gpu`]: adapter selection and offscreen rendering with readback;
+//! - [`reference`]: the f64 CPU copy of the shader, the yardstick for accuracy;
+//! - [`compare`]: image differences for tests and reports;
+//! - [`bench`]: the frame-time benchmark behind `raysandbox bench`.
+
+pub mod bench;
+pub mod camera;
+pub mod compare;
+pub mod gpu;
+pub mod reference;
+pub mod renderer;
+pub mod scene;

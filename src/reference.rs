@@ -1,0 +1,378 @@
+//! The CPU reference renderer: `shaders/raytrace.wgsl` copied into Rust, in f64.
+//!
+//! Every function here has a twin of the same name in the shader, with the same loops in
+//! the same order, so that a GPU-vs-CPU difference can be traced by reading the two side
+//! by side. Only the arithmetic differs: f64 here, f32 there. This is the yardstick for
+//! every accuracy claim the project makes; do not "improve" it without changing the
+//! shader the same way.
+
+use glam::DVec3;
+use image::RgbaImage;
+
+use crate::camera::{Basis, Film, Ray};
+use crate::renderer::FrameParams;
+use crate::scene::{LightKind, Scene, Sphere, Triangle};
+
+/// "No hit", as in the shader (there it must be finite; here it matches for symmetry).
+pub const NO_HIT: f64 = 3.0e38;
+
+/// The shader's `SHADOW_EPSILON`.
+pub const SHADOW_EPSILON: f64 = 1.0e-4;
+
+/// Which kind of object a [`Hit`] is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HitKind {
+    /// Nothing was hit.
+    None,
+    /// `Scene::spheres[index]`.
+    Sphere,
+    /// `Scene::triangles[index]`.
+    Triangle,
+}
+
+/// The shader's `Hit`: the closest hit so far.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Distance along the ray.
+    pub t: f64,
+    /// What was hit.
+    pub kind: HitKind,
+    /// Index of the object within its kind.
+    pub index: usize,
+    /// Barycentric coordinate of `b` (triangles).
+    pub beta: f64,
+    /// Barycentric coordinate of `c` (triangles).
+    pub gamma: f64,
+}
+
+/// The shader's `Surface`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Surface {
+    /// Hit point.
+    pub position: DVec3,
+    /// Geometric normal facing the incoming ray.
+    pub geometric_normal: DVec3,
+    /// Shading normal facing the incoming ray.
+    pub shading_normal: DVec3,
+    /// Diffuse colour.
+    pub albedo: DVec3,
+}
+
+/// What the reference renders: linear colour, hit mask and hit distance per pixel.
+#[derive(Clone, Debug)]
+pub struct ReferenceImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Linear RGB, row-major from the top-left.
+    pub color: Vec<DVec3>,
+    /// Whether the camera ray hit anything.
+    pub hit: Vec<bool>,
+    /// Distance to the closest hit ([`NO_HIT`] for a miss).
+    pub t: Vec<f64>,
+    /// Rays traced: camera rays plus shadow rays.
+    pub rays: u64,
+}
+
+impl ReferenceImage {
+    /// The image as the GPU would store it in an sRGB texture: clamped, sRGB-encoded,
+    /// rounded to 8 bits.
+    pub fn to_rgba8(&self) -> RgbaImage {
+        let mut pixels = Vec::with_capacity(self.color.len() * 4);
+        for c in &self.color {
+            pixels.extend_from_slice(&[
+                linear_to_srgb8(c.x),
+                linear_to_srgb8(c.y),
+                linear_to_srgb8(c.z),
+                255,
+            ]);
+        }
+        RgbaImage::from_raw(self.width, self.height, pixels).expect("width * height pixels")
+    }
+
+    /// The hit mask as a black-and-white image, like the GPU's `Output::HitMask`.
+    pub fn mask_to_rgba8(&self) -> RgbaImage {
+        let mut pixels = Vec::with_capacity(self.hit.len() * 4);
+        for &h in &self.hit {
+            let v = if h { 255 } else { 0 };
+            pixels.extend_from_slice(&[v, v, v, 255]);
+        }
+        RgbaImage::from_raw(self.width, self.height, pixels).expect("width * height pixels")
+    }
+}
+
+/// The sRGB transfer function, then 8-bit quantisation, as the GPU's `*UnormSrgb` store.
+pub fn linear_to_srgb8(linear: f64) -> u8 {
+    let c = if linear.is_nan() { 0.0 } else { linear.clamp(0.0, 1.0) };
+    let encoded = if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
+    (encoded * 255.0 + 0.5).floor() as u8
+}
+
+/// The scene as the shader sees it, in f64: counts, arrays and per-frame values.
+struct Frame<'a> {
+    basis: Basis,
+    film: Film,
+    resolution: [u32; 2],
+    scene: &'a Scene,
+}
+
+/// Renders `scene` from `frame`'s camera at `frame.resolution`, on all CPU cores.
+pub fn render(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
+    let [width, height] = frame.resolution;
+    let f = Frame { basis: frame.basis, film: frame.film, resolution: frame.resolution, scene };
+    let pixel_count = width as usize * height as usize;
+    let mut color = vec![DVec3::ZERO; pixel_count];
+    let mut hit = vec![false; pixel_count];
+    let mut t = vec![NO_HIT; pixel_count];
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let rows_per_chunk = (height as usize).div_ceil(threads).max(1);
+    let chunk = rows_per_chunk * width as usize;
+    let rays: u64 = std::thread::scope(|s| {
+        let workers: Vec<_> = color
+            .chunks_mut(chunk)
+            .zip(hit.chunks_mut(chunk))
+            .zip(t.chunks_mut(chunk))
+            .enumerate()
+            .map(|(c, ((color, hit), t))| {
+                let f = &f;
+                s.spawn(move || {
+                    let mut rays = 0u64;
+                    for (k, ((color, hit), t)) in color.iter_mut().zip(hit).zip(t).enumerate() {
+                        let index = c * chunk + k;
+                        let (i, j) = ((index % width as usize) as f64, (index / width as usize) as f64);
+                        let result = fs_main(f, i + 0.5, j + 0.5, &mut rays);
+                        *color = result.color;
+                        *hit = result.hit.kind != HitKind::None;
+                        *t = result.hit.t;
+                    }
+                    rays
+                })
+            })
+            .collect();
+        workers.into_iter().map(|w| w.join().expect("reference worker panicked")).sum()
+    });
+    ReferenceImage { width, height, color, hit, t, rays }
+}
+
+fn camera_ray(frame: &Frame, pixel_x: f64, pixel_y: f64) -> Ray {
+    frame.basis.ray_through(&frame.film, pixel_x, pixel_y, frame.resolution)
+}
+
+/// The lecture's quadratic; twin of `intersect_sphere` in the shader.
+pub fn intersect_sphere(ray: &Ray, sphere: &Sphere, t_min: f64, t_max: f64) -> f64 {
+    let f = ray.origin - sphere.center;
+    let a = ray.direction.dot(ray.direction);
+    let b = 2.0 * ray.direction.dot(f);
+    let c = f.dot(f) - sphere.radius * sphere.radius;
+    let discriminant = b * b - 4.0 * a * c;
+    if !(discriminant > 0.0) {
+        return NO_HIT;
+    }
+    let root = discriminant.sqrt();
+    let t0 = (-b - root) / (2.0 * a);
+    if t0 > t_min && t0 < t_max {
+        return t0;
+    }
+    let t1 = (-b + root) / (2.0 * a);
+    if t1 > t_min && t1 < t_max {
+        return t1;
+    }
+    NO_HIT
+}
+
+fn determinant(c0: DVec3, c1: DVec3, c2: DVec3) -> f64 {
+    c0.dot(c1.cross(c2))
+}
+
+/// Cramer's rule; twin of `intersect_triangle` in the shader. Returns `(t, beta, gamma)`.
+pub fn intersect_triangle(ray: &Ray, triangle: &Triangle, t_min: f64, t_max: f64) -> DVec3 {
+    let [a, b, c] = triangle.vertices;
+    let a_b = a - b;
+    let a_c = a - c;
+    let a_o = a - ray.origin;
+    let det = determinant(a_b, a_c, ray.direction);
+    if det == 0.0 {
+        return DVec3::new(NO_HIT, 0.0, 0.0);
+    }
+    let beta = determinant(a_o, a_c, ray.direction) / det;
+    let gamma = determinant(a_b, a_o, ray.direction) / det;
+    let t = determinant(a_b, a_c, a_o) / det;
+    if t > t_min && t < t_max && beta > 0.0 && gamma > 0.0 && beta + gamma < 1.0 {
+        return DVec3::new(t, beta, gamma);
+    }
+    DVec3::new(NO_HIT, 0.0, 0.0)
+}
+
+fn closest_hit(frame: &Frame, ray: &Ray, t_min: f64, t_max: f64) -> Hit {
+    let mut hit = Hit { t: t_max, kind: HitKind::None, index: 0, beta: 0.0, gamma: 0.0 };
+    for (i, sphere) in frame.scene.spheres.iter().enumerate() {
+        let t = intersect_sphere(ray, sphere, t_min, hit.t);
+        if t < hit.t {
+            hit = Hit { t, kind: HitKind::Sphere, index: i, beta: 0.0, gamma: 0.0 };
+        }
+    }
+    for (i, triangle) in frame.scene.triangles.iter().enumerate() {
+        let tbg = intersect_triangle(ray, triangle, t_min, hit.t);
+        if tbg.x < hit.t {
+            hit = Hit { t: tbg.x, kind: HitKind::Triangle, index: i, beta: tbg.y, gamma: tbg.z };
+        }
+    }
+    hit
+}
+
+fn occluded(frame: &Frame, ray: &Ray, t_max: f64) -> bool {
+    for sphere in &frame.scene.spheres {
+        if intersect_sphere(ray, sphere, 0.0, t_max) < t_max {
+            return true;
+        }
+    }
+    for triangle in &frame.scene.triangles {
+        if intersect_triangle(ray, triangle, 0.0, t_max).x < t_max {
+            return true;
+        }
+    }
+    false
+}
+
+fn face_forward(n: DVec3, direction: DVec3) -> DVec3 {
+    if n.dot(direction) > 0.0 { -n } else { n }
+}
+
+fn surface_at(frame: &Frame, ray: &Ray, hit: &Hit) -> Surface {
+    let scene = frame.scene;
+    let position = ray.origin + hit.t * ray.direction;
+    if hit.kind == HitKind::Sphere {
+        let sphere = &scene.spheres[hit.index];
+        let n = face_forward((position - sphere.center) / sphere.radius, ray.direction);
+        return Surface {
+            position,
+            geometric_normal: n,
+            shading_normal: n,
+            albedo: scene.materials[sphere.material as usize].color,
+        };
+    }
+    let triangle = &scene.triangles[hit.index];
+    let [a, b, c] = triangle.vertices;
+    let geometric = face_forward((b - a).cross(c - a).normalize(), ray.direction);
+    let alpha = 1.0 - hit.beta - hit.gamma;
+    let [normal_a, normal_b, normal_c] = triangle.normals.unwrap_or([DVec3::ZERO; 3]);
+    let interpolated = alpha * normal_a + hit.beta * normal_b + hit.gamma * normal_c;
+    let length_squared = interpolated.dot(interpolated);
+    let mut shading = geometric;
+    if length_squared > 0.0 {
+        shading = face_forward(interpolated / length_squared.sqrt(), ray.direction);
+    }
+    Surface {
+        position,
+        geometric_normal: geometric,
+        shading_normal: shading,
+        albedo: scene.materials[triangle.material as usize].color,
+    }
+}
+
+fn shade(frame: &Frame, ray: &Ray, hit: &Hit, rays: &mut u64) -> DVec3 {
+    let surface = surface_at(frame, ray, hit);
+    let mut light_sum = frame.scene.ambient;
+    for light in &frame.scene.lights {
+        let (to_light, distance, radiance);
+        match light.kind {
+            LightKind::Point { position } => {
+                let offset = position - surface.position;
+                distance = offset.length();
+                if !(distance > 0.0) {
+                    continue;
+                }
+                to_light = offset / distance;
+                radiance = light.color * light.intensity / (distance * distance);
+            }
+            LightKind::Directional { direction } => {
+                to_light = -direction;
+                distance = NO_HIT;
+                radiance = light.color * light.intensity;
+            }
+        }
+        let cosine = surface.shading_normal.dot(to_light);
+        if !(cosine > 0.0 && surface.geometric_normal.dot(to_light) > 0.0) {
+            continue;
+        }
+        let shadow =
+            Ray { origin: surface.position + SHADOW_EPSILON * surface.geometric_normal, direction: to_light };
+        *rays += 1;
+        if !occluded(frame, &shadow, distance) {
+            light_sum += radiance * cosine;
+        }
+    }
+    surface.albedo * light_sum
+}
+
+/// The colour of a camera ray and the hit it found.
+struct Traced {
+    color: DVec3,
+    hit: Hit,
+}
+
+fn trace(frame: &Frame, ray: &Ray, rays: &mut u64) -> Traced {
+    *rays += 1;
+    let hit = closest_hit(frame, ray, 0.0, NO_HIT);
+    if hit.kind == HitKind::None {
+        return Traced { color: frame.scene.background, hit };
+    }
+    Traced { color: shade(frame, ray, &hit, rays), hit }
+}
+
+fn fs_main(frame: &Frame, pixel_x: f64, pixel_y: f64, rays: &mut u64) -> Traced {
+    let ray = camera_ray(frame, pixel_x, pixel_y);
+    trace(frame, &ray, rays)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ray(origin: [f64; 3], direction: [f64; 3]) -> Ray {
+        Ray { origin: DVec3::from_array(origin), direction: DVec3::from_array(direction).normalize() }
+    }
+
+    #[test]
+    fn srgb_encoding_matches_known_values() {
+        assert_eq!(linear_to_srgb8(0.0), 0);
+        assert_eq!(linear_to_srgb8(1.0), 255);
+        assert_eq!(linear_to_srgb8(0.5), 188);
+        assert_eq!(linear_to_srgb8(0.214_041), 128);
+        assert_eq!(linear_to_srgb8(2.0), 255);
+        assert_eq!(linear_to_srgb8(-1.0), 0);
+    }
+
+    #[test]
+    fn sphere_hit_from_outside_and_inside() {
+        let sphere = Sphere { center: DVec3::ZERO, radius: 1.0, material: 0 };
+        let t = intersect_sphere(&ray([0.0, 0.0, 5.0], [0.0, 0.0, -1.0]), &sphere, 0.0, NO_HIT);
+        assert!((t - 4.0).abs() < 1e-12);
+        let t = intersect_sphere(&ray([0.0, 0.0, 0.5], [0.0, 0.0, -1.0]), &sphere, 0.0, NO_HIT);
+        assert!((t - 1.5).abs() < 1e-12, "inside: far root, got {t}");
+        let t = intersect_sphere(&ray([0.0, 2.0, 5.0], [0.0, 0.0, -1.0]), &sphere, 0.0, NO_HIT);
+        assert_eq!(t, NO_HIT);
+        // Behind the ray.
+        let t = intersect_sphere(&ray([0.0, 0.0, 5.0], [0.0, 0.0, 1.0]), &sphere, 0.0, NO_HIT);
+        assert_eq!(t, NO_HIT);
+    }
+
+    #[test]
+    fn triangle_hit_gives_barycentrics() {
+        let triangle = Triangle { vertices: [DVec3::ZERO, DVec3::X, DVec3::Y], normals: None, material: 0 };
+        let tbg = intersect_triangle(&ray([0.25, 0.5, 2.0], [0.0, 0.0, -1.0]), &triangle, 0.0, NO_HIT);
+        assert!((tbg - DVec3::new(2.0, 0.25, 0.5)).length() < 1e-12, "{tbg:?}");
+        let miss = intersect_triangle(&ray([0.75, 0.5, 2.0], [0.0, 0.0, -1.0]), &triangle, 0.0, NO_HIT);
+        assert_eq!(miss.x, NO_HIT);
+    }
+
+    #[test]
+    fn degenerate_triangle_never_hits() {
+        let triangle =
+            Triangle { vertices: [DVec3::ZERO, DVec3::ONE, DVec3::splat(2.0)], normals: None, material: 0 };
+        let tbg = intersect_triangle(&ray([1.0, 1.0, 5.0], [0.0, 0.0, -1.0]), &triangle, 0.0, NO_HIT);
+        assert_eq!(tbg.x, NO_HIT);
+        assert!(tbg.is_finite());
+    }
+}

@@ -1,0 +1,506 @@
+//! The one render path: [`Renderer::render`] draws the traced image into any
+//! `&wgpu::TextureView`: the offscreen texture of the CLI and the tests, and (later) the
+//! window. Nothing is drawn any other way.
+//!
+//! This module owns the GPU twins of the scene (`#[repr(C)]` `Pod` structs mirroring the
+//! structs in `shaders/raytrace.wgsl`), their storage buffers, the per-frame uniform
+//! buffer and the pipeline. A pipeline is built inside a validation error scope, so a bad
+//! shader is an error value, never a panic or a lost device.
+
+use std::borrow::Cow;
+
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+use crate::camera::{Basis, Camera, CameraError, Film};
+use crate::scene::{LightKind, Scene};
+
+/// The ray tracer's WGSL source, `shaders/raytrace.wgsl`.
+pub const RAYTRACE_WGSL: &str = include_str!("../shaders/raytrace.wgsl");
+
+/// What the fragment stage writes; a pipeline-overridable constant, so the choice costs
+/// nothing at run time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Output {
+    /// The shaded image.
+    #[default]
+    Shaded,
+    /// White where the camera ray hits any object, black where it misses.
+    HitMask,
+}
+
+/// Why the renderer could not do what was asked.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// The shader failed validation or the pipeline could not be built.
+    #[error("shader or pipeline error:\n{0}")]
+    Pipeline(String),
+    /// The camera is degenerate.
+    #[error(transparent)]
+    Camera(#[from] CameraError),
+    /// An image size of zero or one beyond what the device supports.
+    #[error("image size {width}x{height} is not supported: each side must be 1..={max}")]
+    BadSize {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// The device's largest 2D texture side.
+        max: u32,
+    },
+    /// A scene array does not fit in one storage buffer binding.
+    #[error(
+        "the scene's {what} take {bytes} bytes, more than this device's storage buffer limit of {limit} bytes"
+    )]
+    SceneTooLarge {
+        /// Which array.
+        what: &'static str,
+        /// Its size.
+        bytes: u64,
+        /// The device's limit.
+        limit: u64,
+    },
+    /// Reading the image back from the GPU failed.
+    #[error("reading the image back from the GPU failed: {0}")]
+    Readback(String),
+}
+
+/// Everything that may change from one frame to the next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameParams {
+    /// The camera's basis, built on the CPU in f64.
+    pub basis: Basis,
+    /// The camera's film.
+    pub film: Film,
+    /// Size of the target in pixels; must equal the size of the view rendered into.
+    pub resolution: [u32; 2],
+}
+
+impl FrameParams {
+    /// Frame parameters for `camera` at `resolution`, or why that camera cannot be used.
+    pub fn new(camera: &Camera, resolution: [u32; 2]) -> Result<FrameParams, CameraError> {
+        Ok(FrameParams { basis: camera.basis()?, film: camera.film, resolution })
+    }
+}
+
+/// Per-frame uniforms. Mirrors `struct Frame` in shaders/raytrace.wgsl: keep in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct FrameUniforms {
+    /// The eye `e`.
+    pub eye: [f32; 3],
+    /// Number of valid entries in the sphere buffer.
+    pub sphere_count: u32,
+    /// Camera right.
+    pub u: [f32; 3],
+    /// Number of valid entries in the triangle buffer.
+    pub triangle_count: u32,
+    /// Camera up.
+    pub v: [f32; 3],
+    /// Number of valid entries in the light buffer.
+    pub light_count: u32,
+    /// Camera backwards.
+    pub w: [f32; 3],
+    /// Pinhole-to-film distance.
+    pub film_distance: f32,
+    /// Linear RGB of rays that miss.
+    pub background: [f32; 3],
+    /// Film width.
+    pub film_width: f32,
+    /// Linear RGB ambient light.
+    pub ambient: [f32; 3],
+    /// Film height.
+    pub film_height: f32,
+    /// Target size in pixels, as floats (the shader divides by it).
+    pub resolution: [f32; 2],
+    /// Pads the struct to a multiple of 16 bytes, as WGSL's uniform layout requires.
+    pub _padding: [u32; 2],
+}
+const _: () = assert!(size_of::<FrameUniforms>() == 112);
+
+/// Mirrors `struct Sphere` in shaders/raytrace.wgsl: keep in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuSphere {
+    /// Centre.
+    pub center: [f32; 3],
+    /// Radius.
+    pub radius: f32,
+    /// Index into the material buffer.
+    pub material: u32,
+    /// Pads to the struct's 16-byte alignment.
+    pub _padding: [u32; 3],
+}
+const _: () = assert!(size_of::<GpuSphere>() == 32);
+
+/// Mirrors `struct Triangle` in shaders/raytrace.wgsl: keep in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuTriangle {
+    /// Corner `a`.
+    pub a: [f32; 3],
+    /// Index into the material buffer.
+    pub material: u32,
+    /// Corner `b`.
+    pub b: [f32; 3],
+    /// Fills `b`'s vec3 to 16 bytes.
+    pub _padding0: u32,
+    /// Corner `c`.
+    pub c: [f32; 3],
+    /// Fills `c`'s vec3 to 16 bytes.
+    pub _padding1: u32,
+    /// Unit shading normal at `a`, or zero for "use the geometric normal".
+    pub normal_a: [f32; 3],
+    /// Fills the vec3 to 16 bytes.
+    pub _padding2: u32,
+    /// Unit shading normal at `b`, or zero.
+    pub normal_b: [f32; 3],
+    /// Fills the vec3 to 16 bytes.
+    pub _padding3: u32,
+    /// Unit shading normal at `c`, or zero.
+    pub normal_c: [f32; 3],
+    /// Fills the vec3 to 16 bytes.
+    pub _padding4: u32,
+}
+const _: () = assert!(size_of::<GpuTriangle>() == 96);
+
+/// Mirrors `struct Material` in shaders/raytrace.wgsl: keep in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuMaterial {
+    /// Linear RGB albedo.
+    pub color: [f32; 3],
+    /// Fills the vec3 to 16 bytes.
+    pub _padding: u32,
+}
+const _: () = assert!(size_of::<GpuMaterial>() == 16);
+
+/// Mirrors `struct Light` in shaders/raytrace.wgsl: keep in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuLight {
+    /// Position (point light) or unit travel direction (directional light).
+    pub vector: [f32; 3],
+    /// `LIGHT_POINT` (0) or `LIGHT_DIRECTIONAL` (1).
+    pub kind: u32,
+    /// Colour times intensity.
+    pub radiance: [f32; 3],
+    /// Fills the vec3 to 16 bytes.
+    pub _padding: u32,
+}
+const _: () = assert!(size_of::<GpuLight>() == 32);
+
+fn f32x3(v: glam::DVec3) -> [f32; 3] {
+    v.as_vec3().to_array()
+}
+
+/// The scene in GPU layout, before upload.
+#[derive(Clone, Debug, Default)]
+pub struct GpuSceneData {
+    /// One entry per sphere.
+    pub spheres: Vec<GpuSphere>,
+    /// One entry per triangle.
+    pub triangles: Vec<GpuTriangle>,
+    /// One entry per material.
+    pub materials: Vec<GpuMaterial>,
+    /// One entry per light.
+    pub lights: Vec<GpuLight>,
+    /// Background, linear RGB.
+    pub background: [f32; 3],
+    /// Ambient light, linear RGB.
+    pub ambient: [f32; 3],
+}
+
+impl GpuSceneData {
+    /// Rounds the scene to f32 in the shader's layout.
+    pub fn from_scene(scene: &Scene) -> GpuSceneData {
+        GpuSceneData {
+            spheres: scene
+                .spheres
+                .iter()
+                .map(|s| GpuSphere {
+                    center: f32x3(s.center),
+                    radius: s.radius as f32,
+                    material: s.material,
+                    _padding: [0; 3],
+                })
+                .collect(),
+            triangles: scene
+                .triangles
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = t.vertices.map(f32x3);
+                    let [normal_a, normal_b, normal_c] = t.normals.map_or([[0.0; 3]; 3], |ns| ns.map(f32x3));
+                    GpuTriangle {
+                        a,
+                        material: t.material,
+                        b,
+                        _padding0: 0,
+                        c,
+                        _padding1: 0,
+                        normal_a,
+                        _padding2: 0,
+                        normal_b,
+                        _padding3: 0,
+                        normal_c,
+                        _padding4: 0,
+                    }
+                })
+                .collect(),
+            materials: scene
+                .materials
+                .iter()
+                .map(|m| GpuMaterial { color: f32x3(m.color), _padding: 0 })
+                .collect(),
+            lights: scene
+                .lights
+                .iter()
+                .map(|l| {
+                    let (vector, kind) = match l.kind {
+                        LightKind::Point { position } => (position, 0),
+                        LightKind::Directional { direction } => (direction, 1),
+                    };
+                    GpuLight {
+                        vector: f32x3(vector),
+                        kind,
+                        radiance: f32x3(l.color * l.intensity),
+                        _padding: 0,
+                    }
+                })
+                .collect(),
+            background: f32x3(scene.background),
+            ambient: f32x3(scene.ambient),
+        }
+    }
+
+    /// The uniforms for one frame of this scene.
+    pub fn frame_uniforms(&self, frame: &FrameParams) -> FrameUniforms {
+        let b = &frame.basis;
+        FrameUniforms {
+            eye: f32x3(b.e),
+            sphere_count: self.spheres.len() as u32,
+            u: f32x3(b.u),
+            triangle_count: self.triangles.len() as u32,
+            v: f32x3(b.v),
+            light_count: self.lights.len() as u32,
+            w: f32x3(b.w),
+            film_distance: frame.film.distance as f32,
+            background: self.background,
+            film_width: frame.film.width as f32,
+            ambient: self.ambient,
+            film_height: frame.film.height as f32,
+            resolution: [frame.resolution[0] as f32, frame.resolution[1] as f32],
+            _padding: [0; 2],
+        }
+    }
+}
+
+/// The scene's GPU buffers and the bind group that ties them to the pipeline.
+struct SceneBuffers {
+    data: GpuSceneData,
+    bind_group: wgpu::BindGroup,
+    // The buffers are owned by the bind group too; kept here so their sizes are visible
+    // in a debugger and they are dropped with the scene.
+    _buffers: [wgpu::Buffer; 4],
+}
+
+/// Draws a scene with the ray-tracing shader into a texture view.
+pub struct Renderer {
+    pipeline: wgpu::RenderPipeline,
+    bind_group_layout: wgpu::BindGroupLayout,
+    frame_buffer: wgpu::Buffer,
+    scene: SceneBuffers,
+    target_format: wgpu::TextureFormat,
+}
+
+impl Renderer {
+    /// Builds the pipeline for `target_format` and uploads `scene`.
+    pub fn new(
+        device: &wgpu::Device,
+        target_format: wgpu::TextureFormat,
+        scene: &Scene,
+        output: Output,
+    ) -> Result<Renderer, RenderError> {
+        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("raytrace scene layout"),
+            entries: &[
+                layout_entry(0, wgpu::BufferBindingType::Uniform),
+                layout_entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
+            ],
+        });
+        let pipeline = build_pipeline(device, &bind_group_layout, target_format, RAYTRACE_WGSL, output)?;
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame uniforms"),
+            size: size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let scene = upload_scene(device, &bind_group_layout, &frame_buffer, GpuSceneData::from_scene(scene))?;
+        Ok(Renderer { pipeline, bind_group_layout, frame_buffer, scene, target_format })
+    }
+
+    /// Replaces the scene. On error the previous scene stays in place.
+    pub fn set_scene(&mut self, device: &wgpu::Device, scene: &Scene) -> Result<(), RenderError> {
+        self.scene = upload_scene(
+            device,
+            &self.bind_group_layout,
+            &self.frame_buffer,
+            GpuSceneData::from_scene(scene),
+        )?;
+        Ok(())
+    }
+
+    /// The format of the views this renderer draws into.
+    pub fn target_format(&self) -> wgpu::TextureFormat {
+        self.target_format
+    }
+
+    /// The scene as uploaded.
+    pub fn scene_data(&self) -> &GpuSceneData {
+        &self.scene.data
+    }
+
+    /// Records the drawing of one frame into `target` (whose size must be
+    /// `frame.resolution`). The frame's uniforms are written through `queue`, so they
+    /// take effect at the next submit: submit once per `render`.
+    pub fn render(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        frame: &FrameParams,
+    ) {
+        let uniforms = self.scene.data.frame_uniforms(frame);
+        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("raytrace pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    // Every pixel is overwritten by the fullscreen triangle.
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.scene.bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
+
+fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: None },
+        count: None,
+    }
+}
+
+/// Builds the ray-tracing pipeline from WGSL source inside a validation error scope.
+fn build_pipeline(
+    device: &wgpu::Device,
+    bind_group_layout: &wgpu::BindGroupLayout,
+    target_format: wgpu::TextureFormat,
+    source: &str,
+    output: Output,
+) -> Result<wgpu::RenderPipeline, RenderError> {
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("raytrace.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(source)),
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("raytrace pipeline layout"),
+        bind_group_layouts: &[Some(bind_group_layout)],
+        immediate_size: 0,
+    });
+    let constants = [(
+        "OUTPUT",
+        match output {
+            Output::Shaded => 0.0,
+            Output::HitMask => 1.0,
+        },
+    )];
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("raytrace pipeline"),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                ..Default::default()
+            },
+            targets: &[Some(wgpu::ColorTargetState {
+                format: target_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    match pollster::block_on(scope.pop()) {
+        None => Ok(pipeline),
+        Some(error) => Err(RenderError::Pipeline(error.to_string())),
+    }
+}
+
+/// Uploads the scene arrays, each padded to at least one element (a binding may not be
+/// empty; the shader reads only `*_count` entries).
+fn upload_scene(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    frame_buffer: &wgpu::Buffer,
+    data: GpuSceneData,
+) -> Result<SceneBuffers, RenderError> {
+    let limit = u64::from(device.limits().max_storage_buffer_binding_size);
+    let storage = |label: &'static str, bytes: &[u8], element: usize| -> Result<wgpu::Buffer, RenderError> {
+        let padding = vec![0u8; element];
+        let contents = if bytes.is_empty() { &padding[..] } else { bytes };
+        if contents.len() as u64 > limit {
+            return Err(RenderError::SceneTooLarge { what: label, bytes: contents.len() as u64, limit });
+        }
+        Ok(device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        }))
+    };
+    let spheres = storage("spheres", bytemuck::cast_slice(&data.spheres), size_of::<GpuSphere>())?;
+    let triangles = storage("triangles", bytemuck::cast_slice(&data.triangles), size_of::<GpuTriangle>())?;
+    let materials = storage("materials", bytemuck::cast_slice(&data.materials), size_of::<GpuMaterial>())?;
+    let lights = storage("lights", bytemuck::cast_slice(&data.lights), size_of::<GpuLight>())?;
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("raytrace scene bind group"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: spheres.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: triangles.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 3, resource: materials.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 4, resource: lights.as_entire_binding() },
+        ],
+    });
+    Ok(SceneBuffers { data, bind_group, _buffers: [spheres, triangles, materials, lights] })
+}

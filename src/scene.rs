@@ -1,0 +1,723 @@
+//! The scene model and its TOML file format.
+//!
+//! [`Scene`] is what the renderers consume: a camera, a background, materials, spheres,
+//! triangles (meshes are flattened into triangles on load) and lights, all in f64 so the
+//! reference renderer sees exactly what the file says; the GPU gets an f32 copy.
+//!
+//! The file format is parsed with `serde` into private `*File` structs that keep the
+//! byte span of every value ([`toml::Spanned`]), then validated into the model. Every
+//! error, from TOML syntax to an out-of-range mesh index, becomes a [`SceneError`] that
+//! names the file, line and column and shows the offending line, like a compiler would.
+//! No input makes this module panic.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use glam::DVec3;
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::camera::{Camera, CameraError, Film};
+
+/// The built-in scene: `examples/scenes/default.toml`, embedded so the binary needs no
+/// files next to it.
+pub const DEFAULT_SCENE_SOURCE: &str = include_str!("../examples/scenes/default.toml");
+
+/// The name the built-in scene has in messages.
+pub const DEFAULT_SCENE_NAME: &str = "<built-in default.toml>";
+
+/// Colour of an object that gives neither `color` nor `material`.
+pub const DEFAULT_COLOR: DVec3 = DVec3::new(0.8, 0.8, 0.8);
+
+/// Everything the renderers need to draw an image, apart from its resolution.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The camera and its film.
+    pub camera: Camera,
+    /// Linear RGB of rays that hit nothing.
+    pub background: DVec3,
+    /// Linear RGB light that reaches every surface unshadowed, multiplied by its colour.
+    pub ambient: DVec3,
+    /// Materials, referenced by index from spheres and triangles.
+    pub materials: Vec<Material>,
+    /// Analytic spheres.
+    pub spheres: Vec<Sphere>,
+    /// Triangles, including those of every mesh in the file.
+    pub triangles: Vec<Triangle>,
+    /// Light sources.
+    pub lights: Vec<Light>,
+}
+
+/// A surface material. Only diffuse (Lambert) for now.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    /// Linear RGB albedo.
+    pub color: DVec3,
+}
+
+/// A sphere.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    /// Centre.
+    pub center: DVec3,
+    /// Radius, positive.
+    pub radius: f64,
+    /// Index into [`Scene::materials`].
+    pub material: u32,
+}
+
+/// A triangle with optional per-vertex shading normals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Triangle {
+    /// Corners `a`, `b`, `c`; the geometric normal is `(b - a) × (c - a)`.
+    pub vertices: [DVec3; 3],
+    /// Unit shading normals at `a`, `b`, `c`, interpolated barycentrically; `None` shades
+    /// with the geometric normal.
+    pub normals: Option<[DVec3; 3]>,
+    /// Index into [`Scene::materials`].
+    pub material: u32,
+}
+
+/// A light source.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    /// Where the light is.
+    pub kind: LightKind,
+    /// Linear RGB colour.
+    pub color: DVec3,
+    /// Scale of `color`. A point light's contribution falls off as `intensity / d²`.
+    pub intensity: f64,
+}
+
+/// The geometry of a light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    /// A point light at a position.
+    Point {
+        /// Where the light is.
+        position: DVec3,
+    },
+    /// A light infinitely far away, like the sun.
+    Directional {
+        /// Unit direction the light travels in (e.g. `[0, -1, 0]` shines straight down).
+        direction: DVec3,
+    },
+}
+
+/// Where in a file something is, 1-based, columns counted in characters.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Location {
+    /// The file's name as the user gave it.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column, in characters.
+    pub column: usize,
+    /// The whole source line, for the caret display.
+    pub source_line: String,
+    /// How many characters the caret underlines (at least 1).
+    pub width: usize,
+}
+
+/// What is wrong with a scene file.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SceneErrorKind {
+    /// TOML syntax error, unknown key, missing field or wrong type: the parser's words.
+    #[error("{0}")]
+    Parse(String),
+    /// A sphere radius that is zero or negative.
+    #[error("sphere radius must be positive, got {0}")]
+    NonPositiveRadius(f64),
+    /// A NaN or infinite number.
+    #[error("{what} must be finite, got {value}")]
+    NonFinite {
+        /// What the number is.
+        what: &'static str,
+        /// The number.
+        value: f64,
+    },
+    /// A finite number too large for the GPU's f32.
+    #[error("{what} {value} is beyond the f32 range the GPU computes in (|x| < 3.4e38)")]
+    OutOfRange {
+        /// What the number is.
+        what: &'static str,
+        /// The number.
+        value: f64,
+    },
+    /// A negative colour component.
+    #[error("{what} components must be zero or positive, got {value}")]
+    NegativeColor {
+        /// Which colour.
+        what: &'static str,
+        /// The component.
+        value: f64,
+    },
+    /// A value that must be positive is not.
+    #[error("{what} must be positive, got {value}")]
+    NotPositive {
+        /// What the number is.
+        what: &'static str,
+        /// The number.
+        value: f64,
+    },
+    /// A mesh index that names no vertex.
+    #[error("mesh index {index} is out of range: the mesh has {vertex_count} vertices (indices 0..={last})", last = *vertex_count as i64 - 1)]
+    IndexOutOfRange {
+        /// The index given.
+        index: i64,
+        /// How many vertices the mesh has.
+        vertex_count: usize,
+    },
+    /// A mesh's `normals` list does not have one normal per vertex.
+    #[error("mesh has {vertex_count} vertices but {normal_count} normals; give one normal per vertex")]
+    NormalCountMismatch {
+        /// Vertices in the mesh.
+        vertex_count: usize,
+        /// Normals given.
+        normal_count: usize,
+    },
+    /// `material = "name"` names no `[materials.name]` table.
+    #[error("unknown material `{name}`; defined materials: {defined}")]
+    UnknownMaterial {
+        /// The name used.
+        name: String,
+        /// The names defined, comma-separated.
+        defined: String,
+    },
+    /// Both `color` and `material` given on one object.
+    #[error("give either `color` or `material`, not both")]
+    ColorAndMaterial,
+    /// A point light without `position`, a directional light without `direction`, or a
+    /// light with the other kind's field.
+    #[error("{0}")]
+    LightFields(&'static str),
+    /// The camera cannot form an image.
+    #[error(transparent)]
+    Camera(#[from] CameraError),
+}
+
+/// A scene file that cannot be used, and why.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// The file could not be read.
+    #[error("{}: cannot read scene file: {source}", path.display())]
+    Read {
+        /// The path given.
+        path: PathBuf,
+        /// What the OS said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file was read but is not a valid scene.
+    #[error("{}", Diagnostic(location, kind))]
+    Invalid {
+        /// Where the problem is.
+        location: Box<Location>,
+        /// What the problem is.
+        kind: SceneErrorKind,
+    },
+}
+
+impl SceneError {
+    /// Where the problem is, for errors inside the file.
+    pub fn location(&self) -> Option<&Location> {
+        match self {
+            SceneError::Read { .. } => None,
+            SceneError::Invalid { location, .. } => Some(location),
+        }
+    }
+
+    /// What the problem is, for errors inside the file.
+    pub fn kind(&self) -> Option<&SceneErrorKind> {
+        match self {
+            SceneError::Read { .. } => None,
+            SceneError::Invalid { kind, .. } => Some(kind),
+        }
+    }
+}
+
+/// Formats `file:line:column: message` and the source line with a caret under the span.
+struct Diagnostic<'a>(&'a Location, &'a SceneErrorKind);
+
+impl fmt::Display for Diagnostic<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Diagnostic(at, kind) = self;
+        writeln!(f, "{}:{}:{}: {kind}", at.file, at.line, at.column)?;
+        let gutter = at.line.to_string().len();
+        writeln!(f, "{:gutter$} |", "")?;
+        writeln!(f, "{} | {}", at.line, at.source_line)?;
+        write!(f, "{:gutter$} | {:pad$}{}", "", "", "^".repeat(at.width), pad = at.column - 1)
+    }
+}
+
+impl Location {
+    /// Turns a byte span of `source` into a line, column and caret width.
+    fn from_span(file: &str, source: &str, span: Range<usize>) -> Location {
+        let start = floor_char_boundary(source, span.start.min(source.len()));
+        let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
+        let line_end = source[start..].find('\n').map_or(source.len(), |i| start + i);
+        let line = source[..start].matches('\n').count() + 1;
+        let column = source[line_start..start].chars().count() + 1;
+        let end = floor_char_boundary(source, span.end.clamp(start, line_end));
+        let source_line = source[line_start..line_end].trim_end_matches('\r').to_string();
+        Location {
+            file: file.to_string(),
+            line,
+            column,
+            source_line,
+            width: source[start..end].chars().count().max(1),
+        }
+    }
+}
+
+fn floor_char_boundary(s: &str, mut index: usize) -> usize {
+    while !s.is_char_boundary(index) {
+        index -= 1;
+    }
+    index
+}
+
+impl Scene {
+    /// The built-in default scene.
+    pub fn builtin() -> Scene {
+        Scene::from_toml(DEFAULT_SCENE_SOURCE, DEFAULT_SCENE_NAME)
+            .expect("the built-in scene is valid (tested by `builtin_scene_parses`)")
+    }
+
+    /// Reads and validates a scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let source = std::fs::read_to_string(path)
+            .map_err(|source| SceneError::Read { path: path.to_path_buf(), source })?;
+        Scene::from_toml(&source, &path.display().to_string())
+    }
+
+    /// Parses and validates a scene from TOML text; `file` names it in error messages.
+    pub fn from_toml(source: &str, file: &str) -> Result<Scene, SceneError> {
+        let parsed: SceneFile = toml::from_str(source).map_err(|error| {
+            let span = error.span().unwrap_or(0..0);
+            SceneError::Invalid {
+                location: Box::new(Location::from_span(file, source, span)),
+                kind: SceneErrorKind::Parse(error.message().trim_end().to_string()),
+            }
+        })?;
+        let mut checker = Checker { file, source };
+        checker.scene(parsed)
+    }
+
+    /// `true` when the scene has no objects at all (it renders as its background).
+    pub fn is_empty(&self) -> bool {
+        self.spheres.is_empty() && self.triangles.is_empty()
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The file format, as serde sees it. Every number the validator may complain about is
+// `Spanned`, so its error can point at it.
+
+type Vec3File = Spanned<[f64; 3]>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    background: Option<Vec3File>,
+    ambient: Option<Vec3File>,
+    camera: Spanned<CameraFile>,
+    film: Option<FilmFile>,
+    #[serde(default)]
+    materials: BTreeMap<String, MaterialFile>,
+    #[serde(default)]
+    spheres: Vec<Spanned<SphereFile>>,
+    #[serde(default)]
+    triangles: Vec<Spanned<TriangleFile>>,
+    #[serde(default)]
+    meshes: Vec<Spanned<MeshFile>>,
+    #[serde(default)]
+    lights: Vec<Spanned<LightFile>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraFile {
+    from: Vec3File,
+    to: Vec3File,
+    up: Option<Vec3File>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FilmFile {
+    width: Spanned<f64>,
+    height: Spanned<f64>,
+    distance: Spanned<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaterialFile {
+    color: Vec3File,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SphereFile {
+    center: Vec3File,
+    radius: Spanned<f64>,
+    color: Option<Vec3File>,
+    material: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TriangleFile {
+    vertices: [Vec3File; 3],
+    normals: Option<[Vec3File; 3]>,
+    color: Option<Vec3File>,
+    material: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeshFile {
+    vertices: Vec<Vec3File>,
+    indices: Vec<[Spanned<i64>; 3]>,
+    normals: Option<Spanned<Vec<Vec3File>>>,
+    color: Option<Vec3File>,
+    material: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum LightType {
+    Point,
+    Directional,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightFile {
+    #[serde(rename = "type")]
+    kind: LightType,
+    position: Option<Vec3File>,
+    direction: Option<Vec3File>,
+    color: Option<Vec3File>,
+    intensity: Option<Spanned<f64>>,
+}
+
+// ---------------------------------------------------------------------------------------
+// Validation: from the file structs to the model.
+
+struct Checker<'a> {
+    file: &'a str,
+    source: &'a str,
+}
+
+/// Materials as they are resolved: named ones first, then one per plain `color`.
+struct MaterialTable {
+    materials: Vec<Material>,
+    names: BTreeMap<String, u32>,
+    default: Option<u32>,
+}
+
+impl Checker<'_> {
+    fn error(&self, span: Range<usize>, kind: SceneErrorKind) -> SceneError {
+        SceneError::Invalid { location: Box::new(Location::from_span(self.file, self.source, span)), kind }
+    }
+
+    fn scene(&mut self, file: SceneFile) -> Result<Scene, SceneError> {
+        let camera = self.camera(&file.camera, file.film.as_ref())?;
+        let background = match &file.background {
+            Some(c) => self.color(c, "background")?,
+            None => DVec3::ZERO,
+        };
+        let ambient = match &file.ambient {
+            Some(c) => self.color(c, "ambient")?,
+            None => DVec3::ZERO,
+        };
+
+        let mut table = MaterialTable { materials: Vec::new(), names: BTreeMap::new(), default: None };
+        for (name, material) in &file.materials {
+            let color = self.color(&material.color, "material color")?;
+            table.names.insert(name.clone(), table.materials.len() as u32);
+            table.materials.push(Material { color });
+        }
+
+        let mut spheres = Vec::with_capacity(file.spheres.len());
+        for sphere in &file.spheres {
+            let s = sphere.get_ref();
+            let center = self.point(&s.center, "sphere center")?;
+            let radius = *s.radius.get_ref();
+            if !radius.is_finite() {
+                return Err(self.error(
+                    s.radius.span(),
+                    SceneErrorKind::NonFinite { what: "sphere radius", value: radius },
+                ));
+            }
+            if radius <= 0.0 {
+                return Err(self.error(s.radius.span(), SceneErrorKind::NonPositiveRadius(radius)));
+            }
+            self.f32_range(radius, s.radius.span(), "sphere radius")?;
+            let material = self.material(&s.color, &s.material, &mut table)?;
+            spheres.push(Sphere { center, radius, material });
+        }
+
+        let mut triangles = Vec::new();
+        for triangle in &file.triangles {
+            let t = triangle.get_ref();
+            let mut vertices = [DVec3::ZERO; 3];
+            for (slot, v) in vertices.iter_mut().zip(&t.vertices) {
+                *slot = self.point(v, "triangle vertex")?;
+            }
+            let normals = match &t.normals {
+                Some(ns) => {
+                    let mut normals = [DVec3::ZERO; 3];
+                    for (slot, n) in normals.iter_mut().zip(ns) {
+                        *slot = self.normal(n)?;
+                    }
+                    Some(normals)
+                }
+                None => None,
+            };
+            let material = self.material(&t.color, &t.material, &mut table)?;
+            triangles.push(Triangle { vertices, normals, material });
+        }
+
+        for mesh in &file.meshes {
+            let m = mesh.get_ref();
+            let vertices =
+                m.vertices.iter().map(|v| self.point(v, "mesh vertex")).collect::<Result<Vec<_>, _>>()?;
+            let normals = match &m.normals {
+                Some(ns) => {
+                    if ns.get_ref().len() != vertices.len() {
+                        return Err(self.error(
+                            ns.span(),
+                            SceneErrorKind::NormalCountMismatch {
+                                vertex_count: vertices.len(),
+                                normal_count: ns.get_ref().len(),
+                            },
+                        ));
+                    }
+                    Some(ns.get_ref().iter().map(|n| self.normal(n)).collect::<Result<Vec<_>, _>>()?)
+                }
+                None => None,
+            };
+            let material = self.material(&m.color, &m.material, &mut table)?;
+            for corner_indices in &m.indices {
+                let mut corners = [0usize; 3];
+                for (slot, index) in corners.iter_mut().zip(corner_indices) {
+                    let i = *index.get_ref();
+                    if i < 0 || i as u64 >= vertices.len() as u64 {
+                        return Err(self.error(
+                            index.span(),
+                            SceneErrorKind::IndexOutOfRange { index: i, vertex_count: vertices.len() },
+                        ));
+                    }
+                    *slot = i as usize;
+                }
+                triangles.push(Triangle {
+                    vertices: corners.map(|i| vertices[i]),
+                    normals: normals.as_ref().map(|ns| corners.map(|i| ns[i])),
+                    material,
+                });
+            }
+        }
+
+        let lights = file.lights.iter().map(|l| self.light(l)).collect::<Result<Vec<_>, _>>()?;
+
+        Ok(Scene { camera, background, ambient, materials: table.materials, spheres, triangles, lights })
+    }
+
+    fn camera(&self, camera: &Spanned<CameraFile>, film: Option<&FilmFile>) -> Result<Camera, SceneError> {
+        let c = camera.get_ref();
+        let film = match film {
+            Some(f) => Film {
+                width: self.positive(&f.width, "film width")?,
+                height: self.positive(&f.height, "film height")?,
+                distance: self.positive(&f.distance, "film distance")?,
+            },
+            None => Film::default(),
+        };
+        let up = match &c.up {
+            Some(up) => self.point(up, "camera up")?,
+            None => DVec3::Y,
+        };
+        let camera_model = Camera {
+            from: self.point(&c.from, "camera from")?,
+            to: self.point(&c.to, "camera to")?,
+            up,
+            film,
+        };
+        // A degenerate camera is a load-time error (see `camera.rs` for why), reported at
+        // the field that makes it degenerate.
+        match camera_model.basis() {
+            Ok(_) => Ok(camera_model),
+            Err(e) => {
+                let span = match (&e, &c.up) {
+                    (CameraError::ZeroUp | CameraError::UpParallelToView { .. }, Some(up)) => up.span(),
+                    (CameraError::FromEqualsTo(_), _) => c.to.span(),
+                    _ => camera.span(),
+                };
+                Err(self.error(span, SceneErrorKind::Camera(e)))
+            }
+        }
+    }
+
+    fn finite(&self, value: f64, span: Range<usize>, what: &'static str) -> Result<f64, SceneError> {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.error(span, SceneErrorKind::NonFinite { what, value }))
+        }
+    }
+
+    fn f32_range(&self, value: f64, span: Range<usize>, what: &'static str) -> Result<f64, SceneError> {
+        if value.abs() < f64::from(f32::MAX) {
+            Ok(value)
+        } else {
+            Err(self.error(span, SceneErrorKind::OutOfRange { what, value }))
+        }
+    }
+
+    /// A finite point or vector that fits the GPU's f32.
+    fn point(&self, v: &Vec3File, what: &'static str) -> Result<DVec3, SceneError> {
+        for &x in v.get_ref() {
+            self.finite(x, v.span(), what)?;
+            self.f32_range(x, v.span(), what)?;
+        }
+        Ok(DVec3::from_array(*v.get_ref()))
+    }
+
+    /// A shading normal: normalised here; zero stays zero, which the shaders read as
+    /// "use the geometric normal".
+    fn normal(&self, v: &Vec3File) -> Result<DVec3, SceneError> {
+        Ok(self.point(v, "normal")?.normalize_or_zero())
+    }
+
+    fn color(&self, v: &Vec3File, what: &'static str) -> Result<DVec3, SceneError> {
+        let c = self.point(v, what)?;
+        if let Some(&value) = v.get_ref().iter().find(|x| **x < 0.0) {
+            return Err(self.error(v.span(), SceneErrorKind::NegativeColor { what, value }));
+        }
+        Ok(c)
+    }
+
+    fn positive(&self, v: &Spanned<f64>, what: &'static str) -> Result<f64, SceneError> {
+        let value = self.finite(*v.get_ref(), v.span(), what)?;
+        if value <= 0.0 {
+            return Err(self.error(v.span(), SceneErrorKind::NotPositive { what, value }));
+        }
+        self.f32_range(value, v.span(), what)
+    }
+
+    /// Resolves how an object names its material: a plain `color` (an anonymous diffuse
+    /// material), a named `material`, or neither (the default grey).
+    fn material(
+        &self,
+        color: &Option<Vec3File>,
+        material: &Option<Spanned<String>>,
+        table: &mut MaterialTable,
+    ) -> Result<u32, SceneError> {
+        match (color, material) {
+            (Some(_), Some(name)) => Err(self.error(name.span(), SceneErrorKind::ColorAndMaterial)),
+            (Some(color), None) => {
+                let color = self.color(color, "color")?;
+                table.materials.push(Material { color });
+                Ok(table.materials.len() as u32 - 1)
+            }
+            (None, Some(name)) => table.names.get(name.get_ref()).copied().ok_or_else(|| {
+                let defined: Vec<&str> = table.names.keys().map(String::as_str).collect();
+                self.error(
+                    name.span(),
+                    SceneErrorKind::UnknownMaterial {
+                        name: name.get_ref().clone(),
+                        defined: if defined.is_empty() { "none".to_string() } else { defined.join(", ") },
+                    },
+                )
+            }),
+            (None, None) => Ok(*table.default.get_or_insert_with(|| {
+                table.materials.push(Material { color: DEFAULT_COLOR });
+                table.materials.len() as u32 - 1
+            })),
+        }
+    }
+
+    fn light(&self, light: &Spanned<LightFile>) -> Result<Light, SceneError> {
+        let l = light.get_ref();
+        let kind = match (l.kind, &l.position, &l.direction) {
+            (LightType::Point, Some(p), None) => {
+                LightKind::Point { position: self.point(p, "light position")? }
+            }
+            (LightType::Directional, None, Some(d)) => {
+                let direction = self.point(d, "light direction")?;
+                if direction == DVec3::ZERO {
+                    return Err(
+                        self.error(d.span(), SceneErrorKind::LightFields("light direction must not be zero"))
+                    );
+                }
+                LightKind::Directional { direction: direction.normalize() }
+            }
+            (LightType::Point, _, Some(d)) => {
+                return Err(self.error(
+                    d.span(),
+                    SceneErrorKind::LightFields("a point light has a `position`, not a `direction`"),
+                ));
+            }
+            (LightType::Point, None, None) => {
+                return Err(
+                    self.error(light.span(), SceneErrorKind::LightFields("a point light needs a `position`"))
+                );
+            }
+            (LightType::Directional, Some(p), _) => {
+                return Err(self.error(
+                    p.span(),
+                    SceneErrorKind::LightFields("a directional light has a `direction`, not a `position`"),
+                ));
+            }
+            (LightType::Directional, None, None) => {
+                return Err(self.error(
+                    light.span(),
+                    SceneErrorKind::LightFields("a directional light needs a `direction`"),
+                ));
+            }
+        };
+        let color = match &l.color {
+            Some(c) => self.color(c, "light color")?,
+            None => DVec3::ONE,
+        };
+        let intensity = match &l.intensity {
+            Some(i) => {
+                let value = self.finite(*i.get_ref(), i.span(), "light intensity")?;
+                if value < 0.0 {
+                    return Err(self
+                        .error(i.span(), SceneErrorKind::NegativeColor { what: "light intensity", value }));
+                }
+                self.f32_range(value, i.span(), "light intensity")?
+            }
+            None => 1.0,
+        };
+        Ok(Light { kind, color, intensity })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_scene_parses() {
+        let scene = Scene::builtin();
+        assert!(scene.spheres.len() >= 3);
+        assert!(!scene.triangles.is_empty());
+        assert_eq!(scene.lights.len(), 1);
+    }
+
+    #[test]
+    fn location_counts_lines_and_characters() {
+        let source = "a = 1\nbé = [1, 2]\n";
+        let at = Location::from_span("f.toml", source, 12..18);
+        assert_eq!((at.line, at.column), (2, 6));
+        assert_eq!(at.source_line, "bé = [1, 2]");
+        assert_eq!(at.width, 6);
+    }
+}
