@@ -62,6 +62,9 @@ enum Command {
 pub fn run() -> Result<()> {
     match Cli::parse().command {
         Command::Render { scene, out, width, height, reference } => {
+            if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
+                bail!("--out {}: the output must be a .png file", out.display());
+            }
             let scene = load_scene(scene.as_deref())?;
             let resolution = resolution(&scene, width, height);
             let frame =
@@ -74,9 +77,6 @@ pub fn run() -> Result<()> {
                 let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
                 render_image(&gpu, &renderer, &frame)?
             };
-            if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
-                bail!("--out {}: the output must be a .png file", out.display());
-            }
             image
                 .save_with_format(&out, image::ImageFormat::Png)
                 .with_context(|| format!("cannot write {}", out.display()))?;

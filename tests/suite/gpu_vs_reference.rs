@@ -1,0 +1,152 @@
+use glam::DVec3;
+use raysandbox::camera::{Camera, Film};
+use raysandbox::compare::{compare, downsample, mask_agreement, mask_from_image};
+use raysandbox::reference;
+use raysandbox::renderer::{FrameParams, Output};
+use raysandbox::scene::{Light, LightKind, Material, Scene, Sphere};
+
+use crate::common::{EXAMPLE_SCENES, example_scene, gpu_render, require_gpu, resolution_for};
+
+/// Every example scene: the GPU image is close to the f64 reference's, and the two agree
+/// on which pixels hit something.
+///
+/// Mean error limit 0.01 (2.5/255 on average): f32 and f64 differ visibly only where a
+/// shadow or silhouette edge moves by a pixel, and on a few pixels of the Cramer's-rule
+/// cracks (box.toml's back wall), which f32 and f64 open in different places; a sign or
+/// formula error in either renderer gives errors of 0.05 and more. The mask limit of
+/// 99.9% is the project's stated bar.
+#[test]
+fn gpu_matches_reference_on_every_example_scene() {
+    let gpu = require_gpu!();
+    let mut misses = 0;
+    for name in EXAMPLE_SCENES {
+        let scene = example_scene(name);
+        let resolution = resolution_for(&scene, 320);
+        let frame = FrameParams::new(&scene.camera, resolution).unwrap();
+        let cpu = reference::render(&scene, &frame);
+
+        let shaded = gpu_render(gpu, &scene, resolution, Output::Shaded);
+        let diff = compare(&cpu.to_rgba8(), &shaded);
+        let mask = mask_from_image(&gpu_render(gpu, &scene, resolution, Output::HitMask));
+        let agreement = mask_agreement(&cpu.hit, &mask);
+        eprintln!(
+            "{name}: mean error {:.5}, max {}, {:.3}% noticeable; hit mask agreement {:.4}%",
+            diff.mean,
+            diff.max,
+            100.0 * diff.noticeable_fraction(),
+            100.0 * agreement
+        );
+        assert!(diff.mean < 0.01, "{name}: mean image error {} against the f64 reference", diff.mean);
+        assert!(agreement >= 0.999, "{name}: hit masks agree on only {:.4}% of pixels", 100.0 * agreement);
+        assert!(cpu.hit.iter().any(|h| *h), "{name}: the mask comparison needs hits");
+        misses += cpu.hit.iter().filter(|h| !**h).count();
+    }
+    assert!(misses > 1000, "the mask comparison needs silhouettes against the background");
+}
+
+/// A one-sphere scene: the camera on +z looking at the origin, the sphere up and to the
+/// right of the view direction (+x, +y).
+fn sphere_up_and_right() -> Scene {
+    Scene {
+        camera: Camera {
+            from: DVec3::new(0.0, 0.0, 10.0),
+            to: DVec3::ZERO,
+            up: DVec3::Y,
+            film: Film { width: 1.0, height: 0.75, distance: 1.0 },
+        },
+        background: DVec3::ZERO,
+        ambient: DVec3::splat(0.2),
+        materials: vec![Material { color: DVec3::ONE }],
+        spheres: vec![Sphere { center: DVec3::new(2.0, 1.5, 0.0), radius: 0.8, material: 0 }],
+        triangles: vec![],
+        lights: vec![Light {
+            kind: LightKind::Directional { direction: DVec3::new(0.0, 0.0, -1.0) },
+            color: DVec3::ONE,
+            intensity: 1.0,
+        }],
+    }
+}
+
+/// Centroid of the `true` pixels of a mask, in pixels from the top-left.
+fn centroid(mask: &[bool], width: u32) -> (f64, f64) {
+    let (mut sx, mut sy, mut n) = (0.0, 0.0, 0.0);
+    for (k, _) in mask.iter().enumerate().filter(|(_, h)| **h) {
+        sx += (k as u32 % width) as f64 + 0.5;
+        sy += (k as u32 / width) as f64 + 0.5;
+        n += 1.0;
+    }
+    assert!(n > 0.0, "nothing was hit");
+    (sx / n, sy / n)
+}
+
+/// DESIGN.md §1: the image is upright and not mirrored. The sphere up and to the right
+/// of the view shows in the upper-right quadrant, at the pixel the camera projects its
+/// centre to, on the CPU and on the GPU.
+#[test]
+fn sphere_up_and_right_appears_in_the_upper_right() {
+    let scene = sphere_up_and_right();
+    let resolution = [160, 120];
+    let frame = FrameParams::new(&scene.camera, resolution).unwrap();
+    let (px, py) = frame.basis.project(&frame.film, scene.spheres[0].center, resolution).unwrap();
+    assert!(px > 80.0 && py < 60.0, "projection itself must be upper-right: ({px}, {py})");
+
+    let cpu = reference::render(&scene, &frame);
+    let (cx, cy) = centroid(&cpu.hit, resolution[0]);
+    assert!(cx > 80.0 && cy < 60.0, "CPU: sphere centroid at ({cx}, {cy}), expected upper-right");
+    // A sphere's silhouette under perspective is an ellipse centred slightly outward of
+    // the projected centre; 2 px covers that here.
+    assert!(
+        (cx - px).abs() < 2.0 && (cy - py).abs() < 2.0,
+        "CPU centroid ({cx}, {cy}) vs projection ({px}, {py})"
+    );
+
+    let gpu = require_gpu!();
+    let mask = mask_from_image(&gpu_render(gpu, &scene, resolution, Output::HitMask));
+    let (gx, gy) = centroid(&mask, resolution[0]);
+    assert!((gx - cx).abs() < 0.5 && (gy - cy).abs() < 0.5, "GPU centroid ({gx}, {gy}) vs CPU ({cx}, {cy})");
+}
+
+/// Lecture slide 23: the resolution changes how finely the scene is seen, never what is
+/// seen. The default scene at 320x180, averaged down 2x2, matches it rendered at 160x90.
+///
+/// Limits: mean 0.01, since the 2x2 average blurs every edge by half a pixel while the
+/// 160x90 image samples it sharply, and hit coverage within 0.5 percentage points.
+#[test]
+fn resolution_changes_detail_not_content() {
+    let gpu = require_gpu!();
+    let scene = example_scene("default");
+    let fine = gpu_render(gpu, &scene, [320, 180], Output::Shaded);
+    let coarse = gpu_render(gpu, &scene, [160, 90], Output::Shaded);
+    let diff = compare(&downsample(&fine, 2), &coarse);
+    assert!(diff.mean < 0.01, "mean difference {} between resolutions", diff.mean);
+
+    let coverage = |image| {
+        let mask = mask_from_image(&image);
+        mask.iter().filter(|h| **h).count() as f64 / mask.len() as f64
+    };
+    let fine_coverage = coverage(gpu_render(gpu, &scene, [320, 180], Output::HitMask));
+    let coarse_coverage = coverage(gpu_render(gpu, &scene, [160, 90], Output::HitMask));
+    assert!(
+        (fine_coverage - coarse_coverage).abs() < 0.005,
+        "hit coverage {fine_coverage} at 320x180 vs {coarse_coverage} at 160x90"
+    );
+}
+
+/// Changing the film's distance changes the field of view as `2 atan(w / 2d)` says: a
+/// sphere's apparent width scales with 1/tan(fov/2).
+#[test]
+fn narrower_field_of_view_magnifies() {
+    let mut scene = sphere_up_and_right();
+    scene.spheres[0].center = DVec3::ZERO;
+    let resolution = [200, 150];
+    let width_at = |distance: f64| {
+        let mut s = scene.clone();
+        s.camera.film.distance = distance;
+        let frame = FrameParams::new(&s.camera, resolution).unwrap();
+        let cpu = reference::render(&s, &frame);
+        let row = resolution[1] as usize / 2;
+        cpu.hit[row * 200..(row + 1) * 200].iter().filter(|h| **h).count() as f64
+    };
+    let (w1, w2) = (width_at(1.0), width_at(2.0));
+    assert!((w2 / w1 - 2.0).abs() < 0.1, "doubling the film distance should double the width: {w1} -> {w2}");
+}

@@ -1,0 +1,17 @@
+//! raysandbox's integration tests, one binary with a module per area.
+//!
+//! GPU tests run on whatever adapter `Gpu::headless` finds (lavapipe in CI). Without an
+//! adapter they are skipped locally, but fail when `CI` is set.
+
+mod common;
+
+/// The CLI binary, run as a user would.
+mod cli;
+/// Renders of every example scene against checked-in golden PNGs.
+mod golden;
+/// The GPU renderer against the f64 CPU reference.
+mod gpu_vs_reference;
+/// Scene-file errors: each class names file, line and column.
+mod scene_files;
+/// The Rust twins of the WGSL structs against the shader, reflected with naga.
+mod shader_layout;

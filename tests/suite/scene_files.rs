@@ -1,0 +1,274 @@
+use raysandbox::camera::CameraError;
+use raysandbox::scene::{DEFAULT_SCENE_SOURCE, Scene, SceneError, SceneErrorKind};
+
+use crate::common::{EXAMPLE_SCENES, example_scene, root};
+
+const HEADER: &str = "[camera]\nfrom = [0.0, 0.0, 10.0]\nto = [0.0, 0.0, 0.0]\n";
+
+/// Parses `HEADER` + `body` and returns the error, which must exist.
+fn error_of(body: &str) -> SceneError {
+    let source = format!("{HEADER}{body}");
+    match Scene::from_toml(&source, "test.toml") {
+        Ok(_) => panic!("expected an error for:\n{source}"),
+        Err(e) => e,
+    }
+}
+
+/// The error's line and column, and a check that its message shows them and the line.
+fn located(error: &SceneError) -> (usize, usize) {
+    let at = error.location().expect("an error inside the file has a location");
+    let message = error.to_string();
+    assert!(message.starts_with(&format!("test.toml:{}:{}: ", at.line, at.column)), "{message}");
+    assert!(message.contains(&at.source_line), "message shows the source line: {message}");
+    assert!(message.contains('^'), "message has a caret: {message}");
+    (at.line, at.column)
+}
+
+#[test]
+fn every_example_scene_parses() {
+    for name in EXAMPLE_SCENES {
+        let scene = example_scene(name);
+        assert!(!scene.is_empty(), "{name} has objects");
+    }
+}
+
+#[test]
+fn builtin_scene_is_the_shipped_default_toml() {
+    let shipped = std::fs::read_to_string(root().join("examples/scenes/default.toml")).unwrap();
+    assert_eq!(shipped, DEFAULT_SCENE_SOURCE);
+    assert_eq!(Scene::builtin(), example_scene("default"));
+}
+
+#[test]
+fn the_issue_example_is_accepted_with_its_meanings() {
+    let source = r#"
+background = [0.0, 1.0, 0.0]
+
+[camera]
+from = [0.0, 0.0, 10.0]
+to   = [0.0, 0.0, 0.0]
+up   = [0.0, 1.0, 0.0]
+
+[film]
+width = 1.0
+height = 0.5625
+distance = 1.0
+
+[[spheres]]
+center = [0.0, 0.0, 0.0]
+radius = 1.0
+color = [1.0, 1.0, 1.0]
+
+[[triangles]]
+vertices = [[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]]
+normals  = [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]
+color = [1.0, 0.5, 0.2]
+"#;
+    let scene = Scene::from_toml(source, "issue.toml").unwrap();
+    assert_eq!(scene.background.to_array(), [0.0, 1.0, 0.0]);
+    assert_eq!(scene.camera.film.height, 0.5625);
+    assert_eq!(scene.spheres[0].radius, 1.0);
+    assert_eq!(scene.materials[scene.spheres[0].material as usize].color.to_array(), [1.0, 1.0, 1.0]);
+    let triangle = &scene.triangles[0];
+    assert_eq!(triangle.vertices[2].to_array(), [0.0, 1.0, 0.0]);
+    assert_eq!(triangle.normals.unwrap()[0].to_array(), [0.0, 0.0, 1.0]);
+    assert_eq!(scene.materials[triangle.material as usize].color.to_array(), [1.0, 0.5, 0.2]);
+}
+
+#[test]
+fn mesh_indices_become_triangles() {
+    let scene = Scene::from_toml(
+        &format!(
+            "{HEADER}[[meshes]]\nvertices = [[0,0,0],[1,0,0],[1,1,0],[0,1,0]]\nindices = [[0,1,2],[0,2,3]]\n\
+             normals = [[0,0,2],[0,0,1],[0,0,1],[0,0,1]]\ncolor = [0.5, 0.5, 0.5]\n"
+        ),
+        "mesh.toml",
+    )
+    .unwrap();
+    assert_eq!(scene.triangles.len(), 2);
+    assert_eq!(scene.triangles[1].vertices[2].to_array(), [0.0, 1.0, 0.0]);
+    assert_eq!(scene.triangles[0].normals.unwrap()[0].to_array(), [0.0, 0.0, 1.0], "normals are normalised");
+    assert_eq!(scene.triangles[0].material, scene.triangles[1].material);
+}
+
+#[test]
+fn toml_syntax_error_is_located() {
+    // TOML arrays may span lines, so the parser notices the missing `]` at `radius`.
+    let e = error_of("[[spheres]]\ncenter = [0, 0, 0\nradius = 1\n");
+    assert!(matches!(e.kind(), Some(SceneErrorKind::Parse(_))), "{e}");
+    assert_eq!(located(&e), (6, 1));
+    let e = error_of("[[spheres]]\ncenter = [0, 0, 0]\nradius = = 1\n");
+    assert_eq!(located(&e), (6, 10));
+}
+
+#[test]
+fn unknown_key_is_located_at_the_key() {
+    let e = error_of("[[spheres]]\ncenter = [0, 0, 0]\nradiuss = 1.0\n");
+    assert_eq!(located(&e), (6, 1));
+    assert!(e.to_string().contains("radiuss"), "{e}");
+}
+
+#[test]
+fn unknown_top_level_table_is_located() {
+    let e = error_of("[[sphere]]\ncenter = [0, 0, 0]\nradius = 1.0\n");
+    assert_eq!(located(&e).0, 4);
+    assert!(e.to_string().contains("sphere"), "{e}");
+}
+
+#[test]
+fn missing_field_is_located_at_its_table() {
+    let e = error_of("\n[[spheres]]\ncenter = [0, 0, 0]\ncolor = [1, 1, 1]\n");
+    let (line, _) = located(&e);
+    assert!((5..=7).contains(&line), "points into the sphere's table, got line {line}: {e}");
+    assert!(e.to_string().contains("radius"), "{e}");
+}
+
+#[test]
+fn missing_camera_is_an_error() {
+    let e = Scene::from_toml("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\n", "test.toml").unwrap_err();
+    assert!(e.to_string().contains("camera"), "{e}");
+    located(&e);
+}
+
+#[test]
+fn wrong_type_is_located() {
+    let e = error_of("[[spheres]]\ncenter = [0, 0, 0]\nradius = \"big\"\n");
+    assert_eq!(located(&e), (6, 10));
+}
+
+#[test]
+fn negative_and_zero_radius_are_rejected_at_the_value() {
+    for (radius, value) in [("-2.5", -2.5), ("0", 0.0), ("0.0", 0.0)] {
+        let e = error_of(&format!("[[spheres]]\ncenter = [0, 0, 0]\nradius = {radius}\n"));
+        assert_eq!(e.kind(), Some(&SceneErrorKind::NonPositiveRadius(value)), "{e}");
+        assert_eq!(located(&e), (6, 10));
+    }
+}
+
+#[test]
+fn nan_and_infinite_coordinates_are_rejected_at_the_value() {
+    for bad in ["nan", "inf", "-inf"] {
+        let e = error_of(&format!("[[spheres]]\ncenter = [0.0, {bad}, 0.0]\nradius = 1\n"));
+        assert!(matches!(e.kind(), Some(SceneErrorKind::NonFinite { .. })), "{e}");
+        assert_eq!(located(&e), (5, 10));
+    }
+    let e = error_of("[[triangles]]\nvertices = [[0, 0, 0], [1, 0, 0], [0, nan, 0]]\n");
+    assert_eq!(located(&e), (5, 35));
+    let e = error_of("[[spheres]]\ncenter = [0, 0, 0]\nradius = nan\n");
+    assert!(matches!(e.kind(), Some(SceneErrorKind::NonFinite { .. })), "{e}");
+}
+
+#[test]
+fn coordinates_beyond_f32_are_rejected() {
+    let e = error_of("[[spheres]]\ncenter = [1e39, 0, 0]\nradius = 1\n");
+    assert!(matches!(e.kind(), Some(SceneErrorKind::OutOfRange { .. })), "{e}");
+    assert_eq!(located(&e), (5, 10));
+}
+
+#[test]
+fn mesh_index_out_of_range_is_located_at_the_index() {
+    let e = error_of(
+        "[[meshes]]\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\nindices = [[0, 1, 2], [0, 3, 1]]\n",
+    );
+    assert_eq!(e.kind(), Some(&SceneErrorKind::IndexOutOfRange { index: 3, vertex_count: 3 }), "{e}");
+    assert_eq!(located(&e), (6, 27));
+    let e = error_of("[[meshes]]\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\nindices = [[0, -1, 2]]\n");
+    assert!(matches!(e.kind(), Some(SceneErrorKind::IndexOutOfRange { index: -1, .. })), "{e}");
+}
+
+#[test]
+fn mesh_normal_count_must_match() {
+    let e = error_of(
+        "[[meshes]]\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\nindices = [[0, 1, 2]]\nnormals = [[0, 0, 1]]\n",
+    );
+    assert!(matches!(e.kind(), Some(SceneErrorKind::NormalCountMismatch { .. })), "{e}");
+    assert_eq!(located(&e).0, 7);
+}
+
+#[test]
+fn unknown_material_and_color_with_material_are_errors() {
+    let e = error_of("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"gold\"\n");
+    assert!(matches!(e.kind(), Some(SceneErrorKind::UnknownMaterial { .. })), "{e}");
+    assert_eq!(located(&e), (7, 12));
+    let e = error_of(
+        "[materials.gold]\ncolor = [1, 0.8, 0]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"gold\"\ncolor = [1, 1, 1]\n",
+    );
+    assert_eq!(e.kind(), Some(&SceneErrorKind::ColorAndMaterial), "{e}");
+}
+
+#[test]
+fn negative_color_is_an_error() {
+    let e = error_of("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\ncolor = [1, -0.5, 0]\n");
+    assert!(matches!(e.kind(), Some(SceneErrorKind::NegativeColor { .. })), "{e}");
+    assert_eq!(located(&e), (7, 9));
+}
+
+#[test]
+fn light_fields_must_fit_the_light_type() {
+    let e = error_of("[[lights]]\ntype = \"point\"\ndirection = [0, -1, 0]\n");
+    assert!(matches!(e.kind(), Some(SceneErrorKind::LightFields(_))), "{e}");
+    assert_eq!(located(&e).0, 6);
+    let e = error_of("[[lights]]\ntype = \"directional\"\n");
+    assert!(matches!(e.kind(), Some(SceneErrorKind::LightFields(_))), "{e}");
+    let e = error_of("[[lights]]\ntype = \"spot\"\nposition = [0, 1, 0]\n");
+    assert!(e.to_string().contains("spot"), "{e}");
+    assert_eq!(located(&e).0, 5);
+}
+
+#[test]
+fn degenerate_cameras_are_load_time_errors() {
+    let camera = |from: &str, up: &str| format!("[camera]\nfrom = {from}\nto = [0, 0, 0]\nup = {up}\n");
+    let cases = [
+        (camera("[0, 0, 0]", "[0, 1, 0]"), 3, "from"),
+        (camera("[0, 0, 5]", "[0, 0, 0]"), 4, "zero"),
+        (camera("[0, 5, 0]", "[0, 1, 0]"), 4, "parallel"),
+        (camera("[0, 5, 0]", "[0, -3, 0]"), 4, "parallel"),
+    ];
+    for (source, line, word) in cases {
+        let e = Scene::from_toml(&source, "test.toml").unwrap_err();
+        assert!(matches!(e.kind(), Some(SceneErrorKind::Camera(_))), "{e}");
+        assert_eq!(located(&e).0, line, "{e}");
+        assert!(e.to_string().contains(word), "{e}");
+    }
+    let e = Scene::from_toml(&format!("{HEADER}[film]\nwidth = 0\nheight = 1\ndistance = 1\n"), "test.toml")
+        .unwrap_err();
+    assert!(matches!(e.kind(), Some(SceneErrorKind::NotPositive { .. })), "{e}");
+    assert_eq!(located(&e), (5, 9));
+    assert!(matches!(
+        Scene::from_toml(&camera("[0, 0, 0]", "[0, 1, 0]"), "t").unwrap_err().kind(),
+        Some(SceneErrorKind::Camera(CameraError::FromEqualsTo(_)))
+    ));
+}
+
+#[test]
+fn unreadable_file_names_the_path() {
+    let path = root().join("examples/scenes/does-not-exist.toml");
+    let e = Scene::load(&path).unwrap_err();
+    assert!(matches!(e, SceneError::Read { .. }));
+    assert!(e.to_string().contains("does-not-exist.toml"), "{e}");
+}
+
+/// No input makes the parser panic: every prefix of the default scene, and copies with
+/// single characters replaced by troublesome ones, parse or fail cleanly, and every
+/// failure inside the file has a location within it.
+#[test]
+fn truncated_and_mangled_scenes_never_panic() {
+    let source = DEFAULT_SCENE_SOURCE;
+    let lines = source.lines().count() + 1;
+    let check = |text: &str| {
+        if let Err(e) = Scene::from_toml(text, "fuzz.toml") {
+            let at = e.location().expect("located");
+            assert!(at.line >= 1 && at.line <= lines && at.column >= 1, "{e}");
+        }
+    };
+    for end in (0..=source.len()).filter(|i| source.is_char_boundary(*i)) {
+        check(&source[..end]);
+    }
+    let replacements = ['"', '[', ']', '=', '\n', '#', '-', 'é', '\0'];
+    for (k, (i, _)) in source.char_indices().enumerate().step_by(7) {
+        let r = replacements[k % replacements.len()];
+        let mut mangled = source.to_string();
+        mangled.replace_range(i..i + source[i..].chars().next().unwrap().len_utf8(), &r.to_string());
+        check(&mangled);
+    }
+}
