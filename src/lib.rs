@@ -12,6 +12,20 @@
 //! - [`compare`]: image differences for tests and reports;
 //! - [`bench`]: the frame-time benchmark behind `raysandbox bench`.
 
+//! # Example
+//!
+//! Render the built-in scene with the CPU reference (the GPU path is the same call
+//! shape: [`renderer::Renderer::new`], then [`gpu::render_image`]):
+//!
+//! ```
+//! use raysandbox::{reference, renderer::FrameParams, scene::Scene};
+//!
+//! let scene = Scene::builtin();
+//! let frame = FrameParams::new(&scene.camera, [64, 36]).expect("the built-in camera is valid");
+//! let image = reference::render(&scene, &frame).to_rgba8();
+//! assert_eq!(image.dimensions(), (64, 36));
+//! ```
+
 pub mod bench;
 pub mod camera;
 pub mod compare;
