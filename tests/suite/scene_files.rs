@@ -272,3 +272,14 @@ fn truncated_and_mangled_scenes_never_panic() {
         check(&mangled);
     }
 }
+
+/// The complete example in the README's "Scene files" section is a valid scene.
+#[test]
+fn readme_scene_example_parses() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let section = &readme[readme.find("## Scene files").expect("README has a Scene files section")..];
+    let start = section.find("```toml\n").expect("with a toml block") + "```toml\n".len();
+    let block = &section[start..start + section[start..].find("```").unwrap()];
+    let scene = Scene::from_toml(block, "README.md").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((scene.spheres.len(), scene.triangles.len(), scene.lights.len()), (1, 3, 2));
+}
