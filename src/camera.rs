@@ -203,6 +203,73 @@ impl Basis {
     }
 }
 
+/// How close to the poles (in radians from `up` or `-up`) an orbit may take the view
+/// direction. Stopping short keeps `up` from becoming parallel to the view, where the
+/// basis is undefined and the image would flip over.
+pub const POLE_MARGIN: f64 = 0.01;
+
+/// The closest a dolly may bring `from` to `to`, relative to the scene's scale: keeps
+/// `from - to` far above f64 rounding, so the camera never becomes `from == to`.
+pub const MIN_DOLLY_DISTANCE: f64 = 1e-6;
+
+/// Interactive camera moves, as the viewer's mouse drives them. Each keeps the camera
+/// valid when it starts valid, and leaves it unchanged when it cannot.
+impl Camera {
+    /// Turntable orbit of `from` around `to`: `yaw` radians about `up` (positive moves the
+    /// eye to the right), then `pitch` radians towards `up` (positive moves the eye up),
+    /// clamped [`POLE_MARGIN`] short of the poles. The distance to `to` is kept.
+    pub fn orbit(&mut self, yaw: f64, pitch: f64) {
+        let up = self.up.normalize_or_zero();
+        let offset = self.from - self.to;
+        let distance = offset.length();
+        if up == DVec3::ZERO || distance == 0.0 || !yaw.is_finite() || !pitch.is_finite() {
+            return;
+        }
+        let direction = glam::DQuat::from_axis_angle(up, yaw) * (offset / distance);
+        let Some(horizontal) = (direction - direction.dot(up) * up).try_normalize() else {
+            return;
+        };
+        let polar = direction.dot(up).clamp(-1.0, 1.0).acos();
+        let polar = (polar - pitch).clamp(POLE_MARGIN, std::f64::consts::PI - POLE_MARGIN);
+        self.from = self.to + distance * (polar.cos() * up + polar.sin() * horizontal);
+    }
+
+    /// Moves `from` along the view line so that its distance to `to` is multiplied by
+    /// `factor` (below 1 moves closer). The factor is positive, so `from` never reaches or
+    /// passes `to`; the distance stops at [`MIN_DOLLY_DISTANCE`] times the scene scale.
+    pub fn dolly(&mut self, factor: f64) {
+        let offset = self.from - self.to;
+        let distance = offset.length();
+        if !(factor.is_finite() && factor > 0.0) || distance == 0.0 {
+            return;
+        }
+        let scale = self.to.abs().max_element().max(1.0);
+        let wanted = (distance * factor).max(MIN_DOLLY_DISTANCE * scale);
+        // Never move away when asked to come closer (already below the minimum).
+        let new_distance = if factor < 1.0 { wanted.min(distance) } else { wanted };
+        self.from = self.to + offset * (new_distance / distance);
+    }
+
+    /// Moves `from` and `to` together by `right` units along the camera's right axis and
+    /// `up` units along its up axis: the view slides in the image plane.
+    pub fn pan(&mut self, right: f64, up: f64) {
+        let Ok(basis) = self.basis() else {
+            return;
+        };
+        let delta = right * basis.u + up * basis.v;
+        if delta.is_finite() {
+            self.from += delta;
+            self.to += delta;
+        }
+    }
+
+    /// World units per pixel in the plane through `to`, for a view `viewport_width`
+    /// pixels wide: what makes a pan follow the cursor.
+    pub fn units_per_pixel_at_target(&self, viewport_width: f64) -> f64 {
+        (self.from - self.to).length() * self.film.width / self.film.distance / viewport_width.max(1.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -379,5 +446,92 @@ mod tests {
             let df = bf.ray_for_pixel(&far.film, i, j, res).direction;
             assert!((dn - df).length() < 1e-15, "{dn:?} vs {df:?}");
         }
+    }
+
+    fn view_camera() -> Camera {
+        camera(DVec3::new(1.0, 2.0, 8.0), DVec3::new(0.5, 0.5, -1.0), DVec3::Y)
+    }
+
+    #[test]
+    fn orbit_keeps_the_distance_to_the_target() {
+        let mut cam = view_camera();
+        let distance = (cam.from - cam.to).length();
+        for k in 0..500 {
+            cam.orbit(0.037 * k as f64, 0.013 * ((k % 7) as f64 - 3.0));
+            assert!(((cam.from - cam.to).length() - distance).abs() < 1e-9 * distance, "step {k}");
+            assert!(cam.basis().is_ok(), "step {k}: {:?}", cam.basis());
+        }
+    }
+
+    #[test]
+    fn orbit_yaw_moves_the_eye_right() {
+        let mut cam = camera(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y);
+        let right = cam.basis().unwrap().u;
+        cam.orbit(0.1, 0.0);
+        assert!(cam.from.dot(right) > 0.9, "{:?}", cam.from);
+        assert!(cam.from.y.abs() < 1e-12);
+    }
+
+    #[test]
+    fn orbit_stops_short_of_the_poles_without_flipping() {
+        for pitch in [10.0, -10.0, std::f64::consts::PI, 1e6] {
+            let mut cam = view_camera();
+            let v_before = cam.basis().unwrap().v;
+            for _ in 0..50 {
+                cam.orbit(0.0, pitch / 50.0);
+            }
+            let basis = cam.basis().expect("still a valid camera at the pole");
+            assert!(cam.from.is_finite() && basis.u.is_finite());
+            let polar = (cam.from - cam.to).normalize().dot(DVec3::Y).clamp(-1.0, 1.0).acos();
+            assert!(
+                (POLE_MARGIN - 1e-9..=std::f64::consts::PI - POLE_MARGIN + 1e-9).contains(&polar),
+                "{polar}"
+            );
+            // No flip-over: the image's up still leans the same way as `up`.
+            assert!(basis.v.dot(DVec3::Y) > 0.0 && v_before.dot(DVec3::Y) > 0.0);
+        }
+    }
+
+    #[test]
+    fn orbit_ignores_non_finite_input() {
+        let mut cam = view_camera();
+        let before = cam;
+        cam.orbit(f64::NAN, 0.1);
+        cam.orbit(0.1, f64::INFINITY);
+        assert_eq!(cam, before);
+    }
+
+    #[test]
+    fn dolly_never_crosses_the_target() {
+        let mut cam = view_camera();
+        let forward = (cam.to - cam.from).normalize();
+        for _ in 0..10_000 {
+            cam.dolly(0.5);
+            let offset = cam.to - cam.from;
+            assert!(offset.dot(forward) > 0.0, "from passed to");
+            assert!(cam.basis().is_ok());
+        }
+        let near = (cam.to - cam.from).length();
+        assert!(near >= MIN_DOLLY_DISTANCE && near < 1e-5, "{near}");
+        cam.dolly(4.0);
+        assert!(((cam.to - cam.from).length() - 4.0 * near).abs() < 1e-12);
+        let before = cam;
+        cam.dolly(0.0);
+        cam.dolly(-1.0);
+        cam.dolly(f64::NAN);
+        assert_eq!(cam, before);
+    }
+
+    #[test]
+    fn pan_moves_from_and_to_by_the_same_vector() {
+        let mut cam = view_camera();
+        let before = cam;
+        let basis = cam.basis().unwrap();
+        cam.pan(0.7, -0.3);
+        let moved_from = cam.from - before.from;
+        let moved_to = cam.to - before.to;
+        assert!((moved_from - moved_to).length() < 1e-12);
+        assert!((moved_from - (0.7 * basis.u - 0.3 * basis.v)).length() < 1e-12);
+        assert_eq!(cam.basis().unwrap().w, basis.w, "the view direction is unchanged");
     }
 }

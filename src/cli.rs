@@ -1,4 +1,5 @@
-//! The command line: `raysandbox render` and `raysandbox bench`.
+//! The command line: the viewer (no subcommand), `raysandbox render` and
+//! `raysandbox bench`.
 
 use std::path::{Path, PathBuf};
 
@@ -10,12 +11,38 @@ use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
 use raysandbox::renderer::{FrameParams, Output, Renderer};
 use raysandbox::scene::Scene;
 
-/// A shader sandbox for ray tracing in WGSL.
+/// A shader sandbox for ray tracing in WGSL. Without a subcommand, opens the viewer.
 #[derive(Parser)]
-#[command(version, about)]
+#[command(version, about, args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
+    #[command(flatten)]
+    view: ViewArgs,
+}
+
+/// Options of the viewer window.
+#[derive(clap::Args)]
+struct ViewArgs {
+    /// Scene file (TOML) to open; the built-in scene when omitted.
+    scene: Option<PathBuf>,
+    /// Present without waiting for vertical sync (for measuring frame times).
+    #[arg(long)]
+    no_vsync: bool,
+    /// Initial window size in logical pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "960x540", value_parser = parse_size)]
+    size: [u32; 2],
+}
+
+fn parse_size(text: &str) -> Result<[u32; 2], String> {
+    let parse = |s: &str| s.trim().parse::<u32>().ok().filter(|v| *v > 0);
+    match text.split_once(['x', 'X']) {
+        Some((w, h)) => match (parse(w), parse(h)) {
+            (Some(w), Some(h)) => Ok([w, h]),
+            _ => Err(format!("`{text}`: width and height must be positive integers")),
+        },
+        None => Err(format!("`{text}`: expected WIDTHxHEIGHT, e.g. 960x540")),
+    }
 }
 
 #[derive(Subcommand)]
@@ -40,6 +67,10 @@ enum Command {
     },
     /// Measure ms/frame and rays/s of the GPU renderer and the CPU reference.
     Bench {
+        /// `viewer` measures the window instead: frame times with the panel hidden and
+        /// shown against a bare offscreen render, and frames where only the panel changes.
+        #[arg(value_parser = ["viewer"])]
+        what: Option<String>,
         /// Scene file (TOML); the built-in scene when omitted.
         #[arg(long)]
         scene: Option<PathBuf>,
@@ -60,7 +91,17 @@ enum Command {
 
 /// Runs the command line.
 pub fn run() -> Result<()> {
-    match Cli::parse().command {
+    let cli = Cli::parse();
+    let Some(command) = cli.command else {
+        let ViewArgs { scene, no_vsync, size } = cli.view;
+        return crate::viewer::run(crate::viewer::ViewerOptions {
+            scene_path: scene,
+            vsync: !no_vsync,
+            size,
+            bench: None,
+        });
+    };
+    match command {
         Command::Render { scene, out, width, height, reference } => {
             if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
                 bail!("--out {}: the output must be a .png file", out.display());
@@ -83,7 +124,15 @@ pub fn run() -> Result<()> {
             eprintln!("wrote {} ({}x{})", out.display(), resolution[0], resolution[1]);
             Ok(())
         }
-        Command::Bench { scene, width, height, frames, cpu_frames } => {
+        Command::Bench { what: Some(_), scene, width, height, frames, .. } => {
+            crate::viewer::run(crate::viewer::ViewerOptions {
+                scene_path: scene,
+                vsync: false,
+                size: [width, height],
+                bench: Some(frames),
+            })
+        }
+        Command::Bench { what: None, scene, width, height, frames, cpu_frames } => {
             let scene = load_scene(scene.as_deref())?;
             let gpu = Gpu::headless()?;
             let report = bench::frame_bench(&gpu, &scene, [width, height], frames, cpu_frames)?;

@@ -46,18 +46,27 @@ pub struct Gpu {
 }
 
 impl Gpu {
+    /// The wgpu instance raysandbox uses: Vulkan, Metal or DX12 unless `WGPU_BACKEND`
+    /// says otherwise (probing GL on a headless machine only prints EGL errors).
+    pub fn instance() -> wgpu::Instance {
+        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+        descriptor.backends = wgpu::Backends::PRIMARY;
+        wgpu::Instance::new(descriptor.with_env())
+    }
+
     /// Opens a device on the default adapter, or the one `WGPU_ADAPTER_NAME` names
     /// (a case-insensitive substring of the adapter's name).
     pub fn headless() -> Result<Gpu, GpuError> {
-        // Vulkan, Metal or DX12 unless WGPU_BACKEND says otherwise: probing GL on a
-        // headless machine only prints EGL errors.
-        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
-        descriptor.backends = wgpu::Backends::PRIMARY;
-        let instance = wgpu::Instance::new(descriptor.with_env());
-        let adapter = pollster::block_on(pick_adapter(&instance))?;
+        Gpu::new(Gpu::instance(), None)
+    }
+
+    /// Opens a device on an adapter of `instance` that can present to `surface` (when
+    /// given). Timestamp queries are enabled where the adapter has them.
+    pub fn new(instance: wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Result<Gpu, GpuError> {
+        let adapter = pollster::block_on(pick_adapter(&instance, surface))?;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("raysandbox device"),
-            required_features: wgpu::Features::empty(),
+            required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
             // Ask for what the adapter has: large scenes need large storage buffers.
             required_limits: adapter.limits(),
             ..Default::default()
@@ -78,9 +87,15 @@ impl Gpu {
     }
 }
 
-async fn pick_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter, GpuError> {
+async fn pick_adapter(
+    instance: &wgpu::Instance,
+    surface: Option<&wgpu::Surface<'_>>,
+) -> Result<wgpu::Adapter, GpuError> {
     if let Ok(wanted) = std::env::var("WGPU_ADAPTER_NAME") {
-        let adapters = instance.enumerate_adapters(wgpu::Backends::all()).await;
+        let mut adapters = instance.enumerate_adapters(wgpu::Backends::all()).await;
+        if let Some(surface) = surface {
+            adapters.retain(|a| a.is_surface_supported(surface));
+        }
         let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
         return adapters
             .into_iter()
@@ -90,6 +105,7 @@ async fn pick_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter, GpuErr
     instance
         .request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::from_env().unwrap_or_default(),
+            compatible_surface: surface,
             ..Default::default()
         })
         .await

@@ -373,6 +373,18 @@ impl Renderer {
         target: &wgpu::TextureView,
         frame: &FrameParams,
     ) {
+        self.render_timed(queue, encoder, target, frame, None);
+    }
+
+    /// [`Renderer::render`], writing GPU timestamps at the start and end of the pass.
+    pub fn render_timed(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        frame: &FrameParams,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let uniforms = self.scene.data.frame_uniforms(frame);
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -388,7 +400,7 @@ impl Renderer {
                 },
             })],
             depth_stencil_attachment: None,
-            timestamp_writes: None,
+            timestamp_writes,
             occlusion_query_set: None,
             multiview_mask: None,
         });

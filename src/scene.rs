@@ -312,6 +312,57 @@ impl Scene {
     }
 }
 
+/// Writes `camera` (`from`, `to`, `up` and the film) into the scene file text `source`,
+/// keeping everything else in it (other keys, comments, layout) as it is. `file` names
+/// the source in errors. Fails, writing nothing, when `source` is not valid TOML: the
+/// user may be in the middle of editing it.
+pub fn write_view(source: &str, file: &str, camera: &Camera) -> Result<String, SceneError> {
+    let mut doc: toml_edit::DocumentMut =
+        source.parse().map_err(|error: toml_edit::TomlError| SceneError::Invalid {
+            location: Box::new(Location::from_span(file, source, error.span().unwrap_or(0..0))),
+            kind: SceneErrorKind::Parse(error.message().trim_end().to_string()),
+        })?;
+    let vec3 = |v: DVec3| toml_edit::Value::Array(v.to_array().into_iter().collect());
+    let film = camera.film;
+    for (table, entries) in [
+        ("camera", vec![("from", vec3(camera.from)), ("to", vec3(camera.to)), ("up", vec3(camera.up))]),
+        (
+            "film",
+            vec![
+                ("width", film.width.into()),
+                ("height", film.height.into()),
+                ("distance", film.distance.into()),
+            ],
+        ),
+    ] {
+        let item = doc.entry(table).or_insert_with(toml_edit::table);
+        let Some(table_like) = item.as_table_like_mut() else {
+            return Err(SceneError::Invalid {
+                location: Box::new(Location::from_span(file, source, 0..0)),
+                kind: SceneErrorKind::Parse(format!("`{table}` is not a table")),
+            });
+        };
+        for (key, value) in entries {
+            set_keeping_decor(table_like, key, value);
+        }
+    }
+    Ok(doc.to_string())
+}
+
+/// Replaces `table[key]` with `value`, keeping the old value's surrounding whitespace
+/// and trailing comment.
+fn set_keeping_decor(table: &mut dyn toml_edit::TableLike, key: &str, mut value: toml_edit::Value) {
+    match table.get_mut(key).and_then(toml_edit::Item::as_value_mut) {
+        Some(old) => {
+            *value.decor_mut() = old.decor().clone();
+            *old = value;
+        }
+        None => {
+            table.insert(key, toml_edit::Item::Value(value));
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------
 // The file format, as serde sees it. Every number the validator may complain about is
 // `Spanned`, so its error can point at it.
@@ -719,5 +770,28 @@ mod tests {
         assert_eq!((at.line, at.column), (2, 6));
         assert_eq!(at.source_line, "bé = [1, 2]");
         assert_eq!(at.width, 6);
+    }
+
+    #[test]
+    fn write_view_changes_only_the_view() {
+        let source = "# my scene\nbackground = [0, 0, 0] # black\n\n[camera]\nfrom = [0, 0, 10]   # eye\nto = [0, 0, 0]\n\n[[spheres]]\ncenter = [1, 2, 3] # keep me\nradius = 1\n";
+        let mut scene = Scene::from_toml(source, "s.toml").unwrap();
+        scene.camera.from = DVec3::new(1.5, -2.0, 7.25);
+        scene.camera.film.width = 2.0;
+        let written = write_view(source, "s.toml", &scene.camera).unwrap();
+        assert!(written.starts_with("# my scene\nbackground = [0, 0, 0] # black\n"), "{written}");
+        assert!(written.contains("from = [1.5, -2.0, 7.25]   # eye"), "{written}");
+        assert!(written.contains("center = [1, 2, 3] # keep me"), "{written}");
+        assert!(written.contains("[film]"), "{written}");
+        let reread = Scene::from_toml(&written, "s.toml").unwrap();
+        assert_eq!(reread.camera, scene.camera);
+        assert_eq!(reread.spheres, scene.spheres);
+    }
+
+    #[test]
+    fn write_view_refuses_broken_toml() {
+        let camera = Scene::builtin().camera;
+        let e = write_view("[camera\nfrom = [", "bad.toml", &camera).unwrap_err();
+        assert_eq!(e.location().unwrap().line, 1, "{e}");
     }
 }

@@ -15,3 +15,5 @@ mod gpu_vs_reference;
 mod scene_files;
 /// The Rust twins of the WGSL structs against the shader, reflected with naga.
 mod shader_layout;
+/// The interactive viewer under Xvfb: orbit, screenshot key, clean exit.
+mod viewer;

@@ -1,0 +1,1131 @@
+//! The interactive viewer: a winit window, the traced image, and an egui panel.
+//!
+//! Each frame the scene is traced by [`Renderer::render`] into an offscreen texture at
+//! the render scale — only when something that affects the image changed — and that
+//! texture is drawn over the window by a small blit pass, with the egui overlay on top.
+//! Hovering the panel, or any change that only affects the panel, therefore costs a
+//! blit and egui, never a trace; a still camera traces nothing at all.
+//!
+//! The app owns the frame: raw winit + egui-winit + egui-wgpu, one encoder per frame.
+
+use std::borrow::Cow;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context as _, Result, anyhow};
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, StartCause, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{Key, NamedKey};
+use winit::window::{Window, WindowId};
+
+use raysandbox::camera::Camera;
+use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
+use raysandbox::renderer::{FrameParams, Output, Renderer};
+use raysandbox::scene::{self, DEFAULT_SCENE_SOURCE, Scene};
+
+/// What the command line asks of the viewer.
+pub struct ViewerOptions {
+    /// The scene file; the built-in scene when `None`.
+    pub scene_path: Option<PathBuf>,
+    /// Wait for vertical sync when presenting.
+    pub vsync: bool,
+    /// Initial inner size of the window in logical pixels.
+    pub size: [u32; 2],
+    /// Run the scripted viewer benchmark instead of waiting for input.
+    pub bench: Option<usize>,
+}
+
+/// The render scale's range: a quarter of the window's pixels up to twice as many per side.
+const RENDER_SCALE_RANGE: std::ops::RangeInclusive<f32> = 0.25..=2.0;
+
+/// Radians of orbit per pixel of drag, relative to the window height: dragging the
+/// whole height turns the view half way around.
+const ORBIT_PER_HEIGHT: f64 = std::f64::consts::PI;
+
+/// Distance factor per scroll line.
+const DOLLY_PER_LINE: f64 = 0.9;
+
+/// Opens the window and runs until it is closed.
+pub fn run(options: ViewerOptions) -> Result<()> {
+    let (scene, source) = match &options.scene_path {
+        Some(path) => (Scene::load(path)?, SceneSource::File(path.clone())),
+        None => (Scene::builtin(), SceneSource::Builtin),
+    };
+    let event_loop = EventLoop::new().context("cannot open a window: no display connection")?;
+    let mut app = App { options, scene, source, running: None, error: None };
+    event_loop.run_app(&mut app).context("the event loop failed")?;
+    match app.error {
+        Some(error) => Err(error),
+        None => Ok(()),
+    }
+}
+
+/// Where the scene came from, which decides where "save view" writes.
+#[derive(Clone, Debug)]
+enum SceneSource {
+    Builtin,
+    File(PathBuf),
+}
+
+struct App {
+    options: ViewerOptions,
+    scene: Scene,
+    source: SceneSource,
+    running: Option<Running>,
+    error: Option<anyhow::Error>,
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.running.is_some() {
+            return;
+        }
+        match Running::new(event_loop, &self.options, self.scene.clone(), self.source.clone()) {
+            Ok(running) => self.running = Some(running),
+            Err(error) => {
+                self.error = Some(error);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn new_events(&mut self, _event_loop: &ActiveEventLoop, cause: StartCause) {
+        if let (StartCause::ResumeTimeReached { .. }, Some(running)) = (cause, &self.running) {
+            running.window.request_redraw();
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(running) = &mut self.running else {
+            return;
+        };
+        if let Err(error) = running.window_event(event_loop, event) {
+            self.error = Some(error);
+            event_loop.exit();
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(running) = &self.running else {
+            return;
+        };
+        event_loop.set_control_flow(match running.next_repaint {
+            Some(at) => ControlFlow::WaitUntil(at),
+            None => ControlFlow::Wait,
+        });
+    }
+}
+
+/// The camera as the panel and the mouse edit it.
+struct ViewState {
+    /// The camera being drawn: always valid.
+    camera: Camera,
+    /// What the panel shows and edits; becomes `camera` when it is valid.
+    draft: Camera,
+    /// Why `draft` is not drawn, if it is not.
+    draft_error: Option<String>,
+    /// The camera of the scene file, for "reset".
+    home: Camera,
+    /// Keep the film's aspect equal to the window's, so pixels stay square.
+    lock_aspect: bool,
+    /// Trace resolution relative to the window's.
+    render_scale: f32,
+    /// Whether the panel is drawn.
+    panel_visible: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Drag {
+    Orbit,
+    Pan,
+}
+
+/// Frame statistics for the status section.
+#[derive(Default)]
+struct Stats {
+    frame_starts: std::collections::VecDeque<Instant>,
+    cpu_ms: f64,
+    traces: u64,
+    frames: u64,
+    trace_size: [u32; 2],
+}
+
+impl Stats {
+    fn fps(&self) -> f64 {
+        let (Some(first), Some(last)) = (self.frame_starts.front(), self.frame_starts.back()) else {
+            return 0.0;
+        };
+        let span = last.duration_since(*first).as_secs_f64();
+        if span > 0.0 { (self.frame_starts.len() - 1) as f64 / span } else { 0.0 }
+    }
+}
+
+/// GPU time of the trace pass, read back from timestamp queries a frame or more later.
+struct GpuTimer {
+    queries: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    readback: wgpu::Buffer,
+    period_ns: f32,
+    /// Nanoseconds of the last trace, as f64 bits; 0 until one was read.
+    last_ns: Arc<AtomicU64>,
+    /// Set while `readback` is mapped or being mapped.
+    busy: Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl GpuTimer {
+    fn new(gpu: &Gpu) -> Option<GpuTimer> {
+        if !gpu.device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
+            return None;
+        }
+        let queries = gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("trace timestamps"),
+            ty: wgpu::QueryType::Timestamp,
+            count: 2,
+        });
+        let buffer = |label, usage| {
+            gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: 16,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        Some(GpuTimer {
+            queries,
+            resolve: buffer(
+                "trace timestamps resolve",
+                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            ),
+            readback: buffer(
+                "trace timestamps readback",
+                wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            ),
+            period_ns: gpu.queue.get_timestamp_period(),
+            last_ns: Arc::new(AtomicU64::new(0)),
+            busy: Arc::new(std::sync::atomic::AtomicBool::new(false)),
+        })
+    }
+
+    fn ms(&self) -> Option<f64> {
+        let ns = f64::from_bits(self.last_ns.load(Ordering::Relaxed));
+        (ns > 0.0).then_some(ns / 1e6)
+    }
+
+    /// Whether this frame can take a measurement (the previous one has been read).
+    fn available(&self) -> bool {
+        !self.busy.load(Ordering::Acquire)
+    }
+
+    fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.resolve_query_set(&self.queries, 0..2, &self.resolve, 0);
+        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, 16);
+    }
+
+    /// After the submit that resolved the queries: map and read them when ready.
+    fn read_after_submit(&self) {
+        self.busy.store(true, Ordering::Release);
+        let readback = self.readback.clone();
+        let (last_ns, busy, period) = (self.last_ns.clone(), self.busy.clone(), self.period_ns);
+        self.readback.slice(..).map_async(wgpu::MapMode::Read, move |result| {
+            if result.is_ok() {
+                if let Ok(view) = readback.slice(..).get_mapped_range() {
+                    let ticks: [u64; 2] = bytemuck::pod_read_unaligned(&view[..16]);
+                    let ns = ticks[1].saturating_sub(ticks[0]) as f64 * f64::from(period);
+                    last_ns.store(ns.to_bits(), Ordering::Relaxed);
+                }
+                readback.unmap();
+            }
+            busy.store(false, Ordering::Release);
+        });
+    }
+}
+
+/// The traced image's texture and the bind group the blit reads it through.
+struct TraceTarget {
+    view: wgpu::TextureView,
+    bind_group: wgpu::BindGroup,
+    size: [u32; 2],
+}
+
+/// Everything that exists once the window is open.
+struct Running {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    gpu: Gpu,
+    renderer: Renderer,
+    blit_pipeline: wgpu::RenderPipeline,
+    blit_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    trace: Option<TraceTarget>,
+    egui_ctx: egui::Context,
+    egui_state: egui_winit::State,
+    egui_renderer: egui_wgpu::Renderer,
+    view: ViewState,
+    source: SceneSource,
+    drag: Option<(Drag, winit::dpi::PhysicalPosition<f64>)>,
+    cursor: winit::dpi::PhysicalPosition<f64>,
+    needs_trace: bool,
+    next_repaint: Option<Instant>,
+    stats: Stats,
+    timer: Option<GpuTimer>,
+    /// The last thing the user should know about (saved files, errors), with its time.
+    message: Option<(String, Instant)>,
+    first_frame_logged: bool,
+    bench: Option<ViewerBench>,
+    /// egui textures to free after the next submitted frame.
+    textures_to_free: Vec<egui::TextureId>,
+}
+
+impl Running {
+    fn new(
+        event_loop: &ActiveEventLoop,
+        options: &ViewerOptions,
+        scene: Scene,
+        source: SceneSource,
+    ) -> Result<Running> {
+        let title = match &source {
+            SceneSource::Builtin => "raysandbox — built-in scene".to_string(),
+            SceneSource::File(path) => format!("raysandbox — {}", path.display()),
+        };
+        let attributes = Window::default_attributes()
+            .with_title(title)
+            .with_inner_size(winit::dpi::LogicalSize::new(options.size[0], options.size[1]));
+        let window = Arc::new(event_loop.create_window(attributes).context("cannot create the window")?);
+
+        let instance = Gpu::instance();
+        let surface = instance
+            .create_surface(window.clone())
+            .context("cannot create a drawing surface for the window")?;
+        let gpu = Gpu::new(instance, Some(&surface))?;
+        let size = window.inner_size();
+        let caps = surface.get_capabilities(&gpu.adapter);
+        // An sRGB surface, so that linear colour is encoded as in the offscreen PNGs.
+        let format = caps.formats.iter().copied().find(|f| f.is_srgb()).unwrap_or(caps.formats[0]);
+        let present_mode =
+            if options.vsync { wgpu::PresentMode::AutoVsync } else { wgpu::PresentMode::AutoNoVsync };
+        let mut config = surface
+            .get_default_config(&gpu.adapter, size.width.max(1), size.height.max(1))
+            .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?;
+        config.format = format;
+        config.present_mode = present_mode;
+        config.desired_maximum_frame_latency = 2;
+        if size.width > 0 && size.height > 0 {
+            surface.configure(&gpu.device, &config);
+        }
+
+        let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
+        let (blit_pipeline, blit_layout) = blit_pipeline(&gpu.device, format);
+        let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("trace sampler"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+
+        let egui_ctx = egui::Context::default();
+        lean_style(&egui_ctx);
+        let max_texture_side = gpu.device.limits().max_texture_dimension_2d as usize;
+        let egui_state = egui_winit::State::new(
+            egui_ctx.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(max_texture_side),
+        );
+        let egui_renderer =
+            egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
+        let timer = GpuTimer::new(&gpu);
+        log::info!("viewer on {}, surface {format:?}, {present_mode:?}", gpu.adapter_summary());
+
+        let camera = scene.camera;
+        let mut running = Running {
+            window,
+            surface,
+            config,
+            gpu,
+            renderer,
+            blit_pipeline,
+            blit_layout,
+            sampler,
+            trace: None,
+            egui_ctx,
+            egui_state,
+            egui_renderer,
+            view: ViewState {
+                camera,
+                draft: camera,
+                draft_error: None,
+                home: camera,
+                lock_aspect: true,
+                render_scale: 1.0,
+                panel_visible: options.bench.is_none(),
+            },
+            source,
+            drag: None,
+            cursor: Default::default(),
+            needs_trace: true,
+            next_repaint: None,
+            stats: Stats::default(),
+            timer,
+            message: None,
+            first_frame_logged: false,
+            bench: options.bench.map(ViewerBench::new),
+            textures_to_free: Vec::new(),
+        };
+        running.apply_aspect_lock();
+        running.window.request_redraw();
+        Ok(running)
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, event: WindowEvent) -> Result<()> {
+        let response = self.egui_state.on_window_event(&self.window, &event);
+        // egui-winit asks for a repaint on every RedrawRequested too; honouring that
+        // would redraw forever.
+        if response.repaint && !matches!(event, WindowEvent::RedrawRequested) {
+            self.window.request_redraw();
+        }
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                if size.width > 0 && size.height > 0 {
+                    self.config.width = size.width;
+                    self.config.height = size.height;
+                    self.surface.configure(&self.gpu.device, &self.config);
+                    self.apply_aspect_lock();
+                    self.needs_trace = true;
+                }
+                self.window.request_redraw();
+            }
+            WindowEvent::ScaleFactorChanged { .. } => self.window.request_redraw(),
+            WindowEvent::RedrawRequested => self.redraw(event_loop)?,
+            WindowEvent::CursorMoved { position, .. } => {
+                self.cursor = position;
+                if let Some((kind, last)) = self.drag {
+                    self.drag_by(kind, position.x - last.x, position.y - last.y);
+                    self.drag = Some((kind, position));
+                }
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                let kind = match button {
+                    MouseButton::Left => Some(Drag::Orbit),
+                    MouseButton::Right | MouseButton::Middle => Some(Drag::Pan),
+                    _ => None,
+                };
+                match (state, kind) {
+                    // A press on the panel belongs to egui, and so does the drag it starts.
+                    (ElementState::Pressed, Some(kind))
+                        if !response.consumed && !self.egui_ctx.is_pointer_over_egui() =>
+                    {
+                        self.drag = Some((kind, self.cursor));
+                    }
+                    (ElementState::Released, Some(kind)) if self.drag.is_some_and(|(k, _)| k == kind) => {
+                        self.drag = None
+                    }
+                    _ => {}
+                }
+            }
+            WindowEvent::MouseWheel { delta, .. }
+                if !response.consumed && !self.egui_ctx.is_pointer_over_egui() =>
+            {
+                let lines = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => f64::from(y),
+                    MouseScrollDelta::PixelDelta(p) => p.y / 40.0,
+                };
+                self.change_camera(|camera| camera.dolly(DOLLY_PER_LINE.powf(lines)));
+            }
+            WindowEvent::KeyboardInput { event, .. }
+                if event.state == ElementState::Pressed
+                    && !response.consumed
+                    && !self.egui_ctx.egui_wants_keyboard_input() =>
+            {
+                match event.logical_key.as_ref() {
+                    Key::Named(NamedKey::Escape) => event_loop.exit(),
+                    Key::Character(c) if c.eq_ignore_ascii_case("q") => event_loop.exit(),
+                    Key::Character(c) if c.eq_ignore_ascii_case("r") => self.reset_camera(),
+                    Key::Character(c) if c.eq_ignore_ascii_case("h") => {
+                        self.view.panel_visible = !self.view.panel_visible;
+                        self.window.request_redraw();
+                    }
+                    Key::Named(NamedKey::F12) => self.save_png(),
+                    Key::Character(c) if c.eq_ignore_ascii_case("p") => self.save_png(),
+                    _ => {}
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn drag_by(&mut self, kind: Drag, dx: f64, dy: f64) {
+        let size = self.window.inner_size();
+        match kind {
+            Drag::Orbit => {
+                let per_pixel = ORBIT_PER_HEIGHT / f64::from(size.height.max(1));
+                // Drag right: the eye moves left, so the scene turns with the cursor.
+                self.change_camera(|camera| camera.orbit(-dx * per_pixel, dy * per_pixel));
+            }
+            Drag::Pan => {
+                self.change_camera(|camera| {
+                    let units = camera.units_per_pixel_at_target(f64::from(size.width));
+                    // The scene follows the cursor: the camera moves the other way.
+                    camera.pan(-dx * units, dy * units);
+                });
+            }
+        }
+    }
+
+    /// Applies a mouse move to the drawn camera; the panel follows.
+    fn change_camera(&mut self, change: impl FnOnce(&mut Camera)) {
+        let mut camera = self.view.camera;
+        change(&mut camera);
+        if camera != self.view.camera && camera.basis().is_ok() {
+            self.view.camera = camera;
+            self.view.draft = camera;
+            self.view.draft_error = None;
+            self.needs_trace = true;
+            self.window.request_redraw();
+        }
+    }
+
+    fn reset_camera(&mut self) {
+        self.view.camera = self.view.home;
+        self.view.draft = self.view.home;
+        self.view.draft_error = None;
+        self.apply_aspect_lock();
+        self.needs_trace = true;
+        self.window.request_redraw();
+    }
+
+    /// With the aspect lock on, the film's height follows the window's aspect.
+    fn apply_aspect_lock(&mut self) {
+        let size = self.window.inner_size();
+        if self.view.lock_aspect && size.width > 0 && size.height > 0 {
+            let aspect = f64::from(size.height) / f64::from(size.width);
+            for camera in [&mut self.view.camera, &mut self.view.draft] {
+                camera.film.height = camera.film.width * aspect;
+            }
+        }
+    }
+
+    fn tell(&mut self, message: String) {
+        log::info!("{message}");
+        self.message = Some((message, Instant::now()));
+        self.window.request_redraw();
+    }
+
+    /// Writes the current view at the window's full resolution through the headless
+    /// path to the first free `raysandbox-N.png` in the working directory.
+    fn save_png(&mut self) {
+        let size = self.window.inner_size();
+        let result = (|| -> Result<PathBuf> {
+            let frame = FrameParams::new(&self.view.camera, [size.width, size.height])?;
+            let image = render_image(&self.gpu, &self.renderer, &frame)?;
+            let path = free_path("raysandbox", "png");
+            image.save(&path).with_context(|| format!("cannot write {}", path.display()))?;
+            Ok(path)
+        })();
+        // The shared uniform buffer now holds the PNG's frame: trace again.
+        self.needs_trace = true;
+        match result {
+            Ok(path) => self.tell(format!("saved {} ({}x{})", path.display(), size.width, size.height)),
+            Err(error) => self.tell(format!("could not save the PNG: {error:#}")),
+        }
+    }
+
+    /// Writes the camera and film into the scene file, keeping everything else in it.
+    fn save_view(&mut self) {
+        let camera = self.view.camera;
+        let result = (|| -> Result<PathBuf> {
+            let (path, source) = match &self.source {
+                SceneSource::File(path) => {
+                    // Re-read: the file may have been edited since it was loaded.
+                    let text = std::fs::read_to_string(path)
+                        .with_context(|| format!("cannot read {}", path.display()))?;
+                    (path.clone(), text)
+                }
+                SceneSource::Builtin => (free_path("scene", "toml"), DEFAULT_SCENE_SOURCE.to_string()),
+            };
+            let updated = scene::write_view(&source, &path.display().to_string(), &camera)?;
+            write_atomically(&path, &updated)?;
+            Ok(path)
+        })();
+        match result {
+            Ok(path) => {
+                self.source = SceneSource::File(path.clone());
+                self.view.home = camera;
+                self.window.set_title(&format!("raysandbox — {}", path.display()));
+                self.tell(format!("saved the view to {}", path.display()));
+            }
+            Err(error) => self.tell(format!("could not save the view: {error:#}")),
+        }
+    }
+
+    fn trace_size(&self) -> [u32; 2] {
+        let size = self.window.inner_size();
+        let scale = f64::from(self.view.render_scale);
+        let side = |s: u32| {
+            ((f64::from(s) * scale).round() as u32)
+                .clamp(1, self.gpu.device.limits().max_texture_dimension_2d)
+        };
+        [side(size.width), side(size.height)]
+    }
+
+    fn ensure_trace_target(&mut self) {
+        let size = self.trace_size();
+        if self.trace.as_ref().is_some_and(|t| t.size == size) {
+            return;
+        }
+        let texture = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("trace target"),
+            size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: OFFSCREEN_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        let bind_group = self.gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("blit bind group"),
+            layout: &self.blit_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+            ],
+        });
+        self.trace = Some(TraceTarget { view, bind_group, size });
+        self.needs_trace = true;
+    }
+
+    fn redraw(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        let size = self.window.inner_size();
+        if size.width == 0 || size.height == 0 {
+            return Ok(()); // Minimised: nothing to draw until it is restored.
+        }
+        let start = Instant::now();
+        if let Some(bench) = &mut self.bench {
+            bench.before_frame(&mut self.view, &mut self.needs_trace, &self.egui_ctx);
+        }
+
+        // The panel first: what it changes is drawn in this same frame.
+        let raw_input = self.egui_state.take_egui_input(&self.window);
+        let mut actions = PanelActions::default();
+        let mut full_output = self.egui_ctx.run_ui(raw_input, |ui| {
+            if self.view.panel_visible {
+                actions =
+                    panel(ui, &mut self.view, &self.stats, self.timer.as_ref(), &self.gpu, &self.message);
+            }
+        });
+        self.egui_state
+            .handle_platform_output(&self.window, std::mem::take(&mut full_output.platform_output));
+        self.apply_panel(actions);
+        // Texture uploads go first, so that a frame skipped below loses none of them;
+        // frees wait until a frame that no longer uses the textures has been submitted.
+        let mut textures = std::mem::take(&mut full_output.textures_delta);
+        for (id, deltas) in textures.set.drain() {
+            for delta in deltas {
+                self.egui_renderer.update_texture(&self.gpu.device, &self.gpu.queue, id, &delta);
+            }
+        }
+        self.textures_to_free.extend(textures.free.drain());
+
+        let surface_texture = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t) => t,
+            wgpu::CurrentSurfaceTexture::Suboptimal(t) => {
+                self.surface.configure(&self.gpu.device, &self.config);
+                t
+            }
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                log::info!("surface outdated or lost: reconfiguring");
+                self.surface.configure(&self.gpu.device, &self.config);
+                self.window.request_redraw();
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                self.window.request_redraw();
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                return Err(anyhow!("the window surface failed validation"));
+            }
+        };
+        let surface_view = surface_texture.texture.create_view(&Default::default());
+        let mut encoder = self
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("viewer frame") });
+
+        self.ensure_trace_target();
+        let trace = self.trace.as_ref().expect("ensured above");
+        let traced = self.needs_trace;
+        let timed = traced && self.timer.as_ref().is_some_and(GpuTimer::available);
+        if traced {
+            let frame = FrameParams::new(&self.view.camera, trace.size)?;
+            let timestamps = self.timer.as_ref().filter(|_| timed).map(|t| wgpu::RenderPassTimestampWrites {
+                query_set: &t.queries,
+                beginning_of_pass_write_index: Some(0),
+                end_of_pass_write_index: Some(1),
+            });
+            self.renderer.render_timed(&self.gpu.queue, &mut encoder, &trace.view, &frame, timestamps);
+            if let (Some(timer), true) = (&self.timer, timed) {
+                timer.resolve(&mut encoder);
+            }
+            self.needs_trace = false;
+            self.stats.traces += 1;
+            self.stats.trace_size = trace.size;
+        }
+
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("blit pass"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &surface_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.blit_pipeline);
+            pass.set_bind_group(0, &trace.bind_group, &[]);
+            pass.draw(0..3, 0..1);
+        }
+
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [self.config.width, self.config.height],
+            pixels_per_point: full_output.pixels_per_point,
+        };
+        let paint_jobs = self.egui_ctx.tessellate(full_output.shapes, full_output.pixels_per_point);
+        let mut command_buffers = self.egui_renderer.update_buffers(
+            &self.gpu.device,
+            &self.gpu.queue,
+            &mut encoder,
+            &paint_jobs,
+            &screen,
+        );
+        if !paint_jobs.is_empty() {
+            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("egui pass"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &surface_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            self.egui_renderer.render(&mut pass.forget_lifetime(), &paint_jobs, &screen);
+        }
+        command_buffers.push(encoder.finish());
+        self.gpu.queue.submit(command_buffers);
+        if let (Some(timer), true) = (&self.timer, timed) {
+            timer.read_after_submit();
+        }
+        self.window.pre_present_notify();
+        self.gpu.queue.present(surface_texture);
+        for id in self.textures_to_free.drain(..) {
+            self.egui_renderer.free_texture(&id);
+        }
+        // Collect finished timestamp readbacks without blocking.
+        let _ = self.gpu.device.poll(wgpu::PollType::Poll);
+
+        self.stats.frames += 1;
+        self.stats.frame_starts.push_back(start);
+        while self.stats.frame_starts.len() > 60 {
+            self.stats.frame_starts.pop_front();
+        }
+        self.stats.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
+        if !self.first_frame_logged {
+            self.first_frame_logged = true;
+            log::info!(
+                "first frame presented: {}x{} window, {}x{} trace",
+                size.width,
+                size.height,
+                trace.size[0],
+                trace.size[1]
+            );
+        }
+
+        // Redraw again only when egui or the benchmark asks.
+        let repaint_delay = full_output.viewport_output.get(&egui::ViewportId::ROOT).map(|v| v.repaint_delay);
+        log::trace!("repaint delay {repaint_delay:?}, causes {:?}", self.egui_ctx.repaint_causes());
+        self.next_repaint = None;
+        match repaint_delay {
+            Some(delay) if delay.is_zero() => self.window.request_redraw(),
+            Some(delay) if delay < Duration::from_secs(3600) => {
+                self.next_repaint = Some(Instant::now() + delay)
+            }
+            _ => {}
+        }
+        if let Some(bench) = &mut self.bench {
+            self.gpu.wait_idle();
+            let camera = self.view.camera;
+            if bench.after_frame(start.elapsed(), traced, &self.gpu, &self.renderer, &camera, trace.size) {
+                event_loop.exit();
+            } else {
+                self.window.request_redraw();
+            }
+        }
+        Ok(())
+    }
+
+    fn apply_panel(&mut self, actions: PanelActions) {
+        if actions.lock_changed || actions.draft_changed {
+            self.apply_aspect_lock();
+        }
+        if actions.draft_changed || actions.lock_changed {
+            match self.view.draft.basis() {
+                Ok(_) => {
+                    if self.view.draft != self.view.camera {
+                        self.view.camera = self.view.draft;
+                        self.needs_trace = true;
+                    }
+                    self.view.draft_error = None;
+                }
+                // The last good camera keeps drawing; the panel says why the edit is not used.
+                Err(error) => self.view.draft_error = Some(error.to_string()),
+            }
+        }
+        if actions.scale_changed {
+            self.needs_trace = true;
+        }
+        if actions.reset {
+            self.reset_camera();
+        }
+        if actions.save_png {
+            self.save_png();
+        }
+        if actions.save_view {
+            self.save_view();
+        }
+        if self.needs_trace {
+            self.window.request_redraw();
+        }
+    }
+}
+
+/// What the panel asked for this frame.
+#[derive(Default)]
+struct PanelActions {
+    draft_changed: bool,
+    lock_changed: bool,
+    scale_changed: bool,
+    reset: bool,
+    save_png: bool,
+    save_view: bool,
+}
+
+/// Sliders for three coordinates; true when one changed.
+fn vec3_row(ui: &mut egui::Ui, label: &str, v: &mut glam::DVec3, speed: f64) -> bool {
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label(label);
+        for (axis, value) in ["x", "y", "z"].iter().zip([&mut v.x, &mut v.y, &mut v.z]) {
+            changed |= ui
+                .add(egui::DragValue::new(value).speed(speed).prefix(format!("{axis} ")).max_decimals(4))
+                .changed();
+        }
+    });
+    changed
+}
+
+/// The camera and film panel, with status. Returns what the user asked for.
+fn panel(
+    ui: &mut egui::Ui,
+    view: &mut ViewState,
+    stats: &Stats,
+    timer: Option<&GpuTimer>,
+    gpu: &Gpu,
+    message: &Option<(String, Instant)>,
+) -> PanelActions {
+    let mut actions = PanelActions::default();
+    egui::Window::new("raysandbox").default_pos([8.0, 8.0]).default_width(260.0).resizable(false).show(
+        ui.ctx(),
+        |ui| {
+            let draft = &mut view.draft;
+            let scale = (draft.from - draft.to).length().max(1e-3) * 0.005;
+            egui::Grid::new("camera").num_columns(1).show(ui, |ui| {
+                actions.draft_changed |= vec3_row(ui, "from", &mut draft.from, scale);
+                ui.end_row();
+                actions.draft_changed |= vec3_row(ui, "to  ", &mut draft.to, scale);
+                ui.end_row();
+                actions.draft_changed |= vec3_row(ui, "up  ", &mut draft.up, 0.01);
+                ui.end_row();
+            });
+            ui.separator();
+            let film = &mut draft.film;
+            fn film_slider<'a>(value: &'a mut f64, label: &str) -> egui::Slider<'a> {
+                egui::Slider::new(value, 1e-3..=1e3).logarithmic(true).text(label).max_decimals(4)
+            }
+            actions.draft_changed |= ui.add(film_slider(&mut film.width, "film width")).changed();
+            actions.draft_changed |=
+                ui.add_enabled(!view.lock_aspect, film_slider(&mut film.height, "film height")).changed();
+            actions.draft_changed |= ui.add(film_slider(&mut film.distance, "film distance")).changed();
+            actions.lock_changed |=
+                ui.checkbox(&mut view.lock_aspect, "lock film aspect to window").changed();
+            ui.label(format!("horizontal FOV {:.2}°", draft.horizontal_fov().to_degrees()));
+            actions.scale_changed |= ui
+                .add(
+                    egui::Slider::new(&mut view.render_scale, RENDER_SCALE_RANGE)
+                        .text("render scale")
+                        .step_by(0.05),
+                )
+                .changed();
+            if let Some(error) = &view.draft_error {
+                ui.colored_label(egui::Color32::from_rgb(255, 110, 90), format!("not applied: {error}"));
+            }
+            ui.horizontal(|ui| {
+                actions.reset = ui.button("reset (R)").clicked();
+                actions.save_png = ui.button("save PNG (P)").clicked();
+                actions.save_view = ui.button("save view to scene").clicked();
+            });
+            ui.separator();
+            let info = gpu.adapter.get_info();
+            let gpu_ms = timer.and_then(GpuTimer::ms).map_or("n/a".to_string(), |ms| format!("{ms:.2} ms"));
+            ui.label(format!(
+                "{:.1} fps, frame {:.2} ms CPU, last trace {gpu_ms} GPU",
+                stats.fps(),
+                stats.cpu_ms
+            ));
+            ui.label(format!(
+                "trace {}x{}, {} traces in {} frames",
+                stats.trace_size[0], stats.trace_size[1], stats.traces, stats.frames
+            ));
+            ui.label(format!("{} ({:?})", info.name, info.backend));
+            if let Some((text, at)) = message {
+                if at.elapsed() < Duration::from_secs(8) {
+                    ui.label(text);
+                }
+            }
+            ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · H hides");
+        },
+    );
+    actions
+}
+
+/// egui styled for a software rasteriser: no shadows, which are most of egui's cost on
+/// lavapipe (measured by `raysandbox bench viewer`).
+fn lean_style(ctx: &egui::Context) {
+    ctx.all_styles_mut(|style| {
+        style.visuals.window_shadow = egui::epaint::Shadow::NONE;
+        style.visuals.popup_shadow = egui::epaint::Shadow::NONE;
+        style.animation_time = 0.0;
+    });
+}
+
+fn blit_pipeline(
+    device: &wgpu::Device,
+    format: wgpu::TextureFormat,
+) -> (wgpu::RenderPipeline, wgpu::BindGroupLayout) {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("blit.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(include_str!("../shaders/blit.wgsl"))),
+    });
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("blit layout"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+        ],
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("blit pipeline layout"),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("blit pipeline"),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    (pipeline, layout)
+}
+
+/// The first `stem-N.ext` (N = 1, 2, …) in the working directory that does not exist.
+fn free_path(stem: &str, ext: &str) -> PathBuf {
+    (1..)
+        .map(|n| PathBuf::from(format!("{stem}-{n}.{ext}")))
+        .find(|p| !p.exists())
+        .expect("some name is free")
+}
+
+/// Writes through a temporary file and a rename, so a crash never leaves half a file.
+fn write_atomically(path: &Path, contents: &str) -> Result<()> {
+    let tmp = path.with_extension("toml.raysandbox-tmp");
+    std::fs::write(&tmp, contents).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot replace {}", path.display()))
+}
+
+/// `raysandbox bench viewer`: drives the real window through a fixed script and times
+/// each phase, against bare offscreen renders of the same shader at the same size.
+struct ViewerBench {
+    frames_per_phase: usize,
+    phase: usize,
+    frame_in_phase: usize,
+    samples: Vec<Vec<Duration>>,
+    traces: Vec<u64>,
+    offscreen: Option<Duration>,
+    size: [u32; 2],
+}
+
+const BENCH_PHASES: [&str; 4] = [
+    "window, panel hidden, tracing every frame",
+    "window, panel shown (lean style), tracing every frame",
+    "window, panel shown (egui default style), tracing every frame",
+    "window, panel shown, only the panel changes",
+];
+
+impl ViewerBench {
+    fn new(frames_per_phase: usize) -> ViewerBench {
+        ViewerBench {
+            frames_per_phase: frames_per_phase.max(5),
+            phase: 0,
+            frame_in_phase: 0,
+            samples: vec![Vec::new(); BENCH_PHASES.len()],
+            traces: vec![0; BENCH_PHASES.len()],
+            offscreen: None,
+            size: [0, 0],
+        }
+    }
+
+    fn before_frame(&mut self, view: &mut ViewState, needs_trace: &mut bool, ctx: &egui::Context) {
+        if self.frame_in_phase == 0 {
+            view.panel_visible = self.phase > 0;
+            if self.phase == 2 {
+                ctx.all_styles_mut(|s| *s = egui::Style::default());
+            } else if self.phase == 3 {
+                lean_style(ctx);
+            }
+        }
+        if self.phase < 3 {
+            // A camera move too small to see: forces a full trace like a real drag.
+            view.camera.orbit(1e-6, 0.0);
+            view.draft = view.camera;
+            *needs_trace = true;
+        } else {
+            // Only the panel changes: egui repaints, the camera stays.
+            ctx.request_repaint();
+        }
+    }
+
+    /// Records a frame; true when the script is done.
+    fn after_frame(
+        &mut self,
+        elapsed: Duration,
+        traced: bool,
+        gpu: &Gpu,
+        renderer: &Renderer,
+        camera: &Camera,
+        size: [u32; 2],
+    ) -> bool {
+        self.size = size;
+        // The first frames of each phase pay for style changes and pipeline warm-up.
+        if self.frame_in_phase >= 3 {
+            self.samples[self.phase].push(elapsed);
+            self.traces[self.phase] += u64::from(traced);
+        }
+        self.frame_in_phase += 1;
+        if self.frame_in_phase < self.frames_per_phase + 3 {
+            return false;
+        }
+        if self.phase == 0 {
+            self.offscreen = Some(self.offscreen_median(gpu, renderer, camera));
+        }
+        self.phase += 1;
+        self.frame_in_phase = 0;
+        if self.phase < BENCH_PHASES.len() {
+            return false;
+        }
+        self.report(gpu);
+        true
+    }
+
+    fn offscreen_median(&self, gpu: &Gpu, renderer: &Renderer, camera: &Camera) -> Duration {
+        let target = raysandbox::gpu::Offscreen::new(&gpu.device, self.size).expect("window-sized target");
+        let frame = FrameParams::new(camera, self.size).expect("valid camera");
+        for _ in 0..3 {
+            target.render(gpu, renderer, &frame);
+        }
+        median((0..self.frames_per_phase).map(|_| {
+            let start = Instant::now();
+            target.render(gpu, renderer, &frame);
+            start.elapsed()
+        }))
+    }
+
+    fn report(&self, gpu: &Gpu) {
+        let offscreen = self.offscreen.unwrap_or_default().as_secs_f64() * 1e3;
+        let [w, h] = self.size;
+        println!(
+            "Viewer frame times at {w}x{h} on {}, vsync off, median of {} frames.",
+            gpu.adapter_summary(),
+            self.frames_per_phase
+        );
+        println!();
+        println!("| case | ms/frame | vs bare offscreen render | traces |");
+        println!("|---|---:|---:|---:|");
+        println!(
+            "| bare offscreen render of the same shader | {offscreen:.2} | 1.00 | {} |",
+            self.frames_per_phase
+        );
+        for (k, name) in BENCH_PHASES.iter().enumerate() {
+            let ms = median(self.samples[k].iter().copied()).as_secs_f64() * 1e3;
+            println!("| {name} | {ms:.2} | {:.2} | {} |", ms / offscreen, self.traces[k]);
+        }
+    }
+}
+
+fn median(samples: impl Iterator<Item = Duration>) -> Duration {
+    let mut v: Vec<Duration> = samples.collect();
+    v.sort();
+    v.get(v.len() / 2).copied().unwrap_or_default()
+}
