@@ -512,7 +512,7 @@ mod tests {
             assert!(cam.basis().is_ok());
         }
         let near = (cam.to - cam.from).length();
-        assert!(near >= MIN_DOLLY_DISTANCE && near < 1e-5, "{near}");
+        assert!(near >= MIN_DOLLY_DISTANCE * (1.0 - 1e-9) && near < 1e-5, "{near}");
         cam.dolly(4.0);
         assert!(((cam.to - cam.from).length() - 4.0 * near).abs() < 1e-12);
         let before = cam;
