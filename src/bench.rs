@@ -66,15 +66,15 @@ pub fn frame_bench(
     let target = Offscreen::new(&gpu.device, resolution)?;
     // Warm-up: the first frames pay for pipeline compilation and buffer residency.
     for _ in 0..3 {
-        target.render(gpu, &renderer, &frame);
+        target.render(gpu, &renderer, &frame)?;
     }
     let gpu_samples = (0..gpu_frames.max(1))
         .map(|_| {
             let start = Instant::now();
-            target.render(gpu, &renderer, &frame);
-            start.elapsed()
+            target.render(gpu, &renderer, &frame)?;
+            Ok(start.elapsed())
         })
-        .collect();
+        .collect::<Result<_, RenderError>>()?;
 
     let mut rays_per_frame = 0;
     let cpu_samples = (0..cpu_frames.max(1))

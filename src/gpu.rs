@@ -114,6 +114,7 @@ async fn pick_adapter(
 
 /// An offscreen colour target and the buffer its pixels are read back through.
 pub struct Offscreen {
+    format: wgpu::TextureFormat,
     texture: wgpu::Texture,
     view: wgpu::TextureView,
     readback: wgpu::Buffer,
@@ -124,6 +125,22 @@ pub struct Offscreen {
 impl Offscreen {
     /// A `width` x `height` target in [`OFFSCREEN_FORMAT`].
     pub fn new(device: &wgpu::Device, size: [u32; 2]) -> Result<Offscreen, RenderError> {
+        Offscreen::with_format(device, size, OFFSCREEN_FORMAT)
+    }
+
+    /// A target in `format`, which must be an 8-bit RGBA or BGRA format (read back as
+    /// RGBA either way): for renderers built for a window's surface format.
+    pub fn with_format(
+        device: &wgpu::Device,
+        size: [u32; 2],
+        format: wgpu::TextureFormat,
+    ) -> Result<Offscreen, RenderError> {
+        use wgpu::TextureFormat as F;
+        if !matches!(format, F::Rgba8UnormSrgb | F::Rgba8Unorm | F::Bgra8UnormSrgb | F::Bgra8Unorm) {
+            return Err(RenderError::Readback(format!(
+                "cannot read back {format:?}: not 8-bit RGBA or BGRA"
+            )));
+        }
         let max = device.limits().max_texture_dimension_2d;
         let [width, height] = size;
         if width == 0 || height == 0 || width > max || height > max {
@@ -135,7 +152,7 @@ impl Offscreen {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: OFFSCREEN_FORMAT,
+            format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
@@ -148,7 +165,7 @@ impl Offscreen {
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        Ok(Offscreen { texture, view, readback, size, padded_row_bytes })
+        Ok(Offscreen { format, texture, view, readback, size, padded_row_bytes })
     }
 
     /// The target's size in pixels.
@@ -161,9 +178,27 @@ impl Offscreen {
         &self.view
     }
 
+    /// The target's format.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    fn check_format(&self, renderer: &Renderer) -> Result<(), RenderError> {
+        if renderer.target_format() == self.format {
+            Ok(())
+        } else {
+            Err(RenderError::Pipeline(format!(
+                "the renderer draws {:?} but the offscreen target is {:?}",
+                renderer.target_format(),
+                self.format
+            )))
+        }
+    }
+
     /// Renders one frame into the target and waits for the GPU, without reading back.
     /// The frame's resolution is this target's size.
-    pub fn render(&self, gpu: &Gpu, renderer: &Renderer, frame: &FrameParams) {
+    pub fn render(&self, gpu: &Gpu, renderer: &Renderer, frame: &FrameParams) -> Result<(), RenderError> {
+        self.check_format(renderer)?;
         let frame = FrameParams { resolution: self.size, ..*frame };
         let mut encoder = gpu
             .device
@@ -171,6 +206,7 @@ impl Offscreen {
         renderer.render(&gpu.queue, &mut encoder, &self.view, &frame);
         gpu.queue.submit([encoder.finish()]);
         gpu.wait_idle();
+        Ok(())
     }
 
     /// Renders one frame and reads it back as an RGBA image (sRGB-encoded bytes).
@@ -180,6 +216,7 @@ impl Offscreen {
         renderer: &Renderer,
         frame: &FrameParams,
     ) -> Result<image::RgbaImage, RenderError> {
+        self.check_format(renderer)?;
         let frame = FrameParams { resolution: self.size, ..*frame };
         let [width, height] = self.size;
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -222,6 +259,11 @@ impl Offscreen {
             }
         }
         self.readback.unmap();
+        if matches!(self.format, wgpu::TextureFormat::Bgra8UnormSrgb | wgpu::TextureFormat::Bgra8Unorm) {
+            for pixel in pixels.chunks_exact_mut(4) {
+                pixel.swap(0, 2);
+            }
+        }
         Ok(image::RgbaImage::from_raw(width, height, pixels).expect("buffer holds width * height pixels"))
     }
 }

@@ -176,6 +176,7 @@ struct GpuTimer {
 }
 
 impl GpuTimer {
+    /// A timer, where the adapter has timestamp queries.
     fn new(gpu: &Gpu) -> Option<GpuTimer> {
         if !gpu.device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
             return None;
@@ -245,6 +246,7 @@ impl GpuTimer {
 
 /// The traced image's texture and the bind group the blit reads it through.
 struct TraceTarget {
+    texture: wgpu::Texture,
     view: wgpu::TextureView,
     bind_group: wgpu::BindGroup,
     size: [u32; 2],
@@ -255,6 +257,9 @@ struct Running {
     window: Arc<Window>,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
+    /// The surface has the trace target's format and takes copies: at render scale 1 the
+    /// traced image is copied, not blitted.
+    copy_to_surface: bool,
     gpu: Gpu,
     renderer: Renderer,
     blit_pipeline: wgpu::RenderPipeline,
@@ -272,6 +277,8 @@ struct Running {
     next_repaint: Option<Instant>,
     stats: Stats,
     timer: Option<GpuTimer>,
+    /// When the last timed trace was recorded.
+    last_timed: Option<Instant>,
     /// The last thing the user should know about (saved files, errors), with its time.
     message: Option<(String, Instant)>,
     first_frame_logged: bool,
@@ -303,8 +310,12 @@ impl Running {
         let gpu = Gpu::new(instance, Some(&surface))?;
         let size = window.inner_size();
         let caps = surface.get_capabilities(&gpu.adapter);
-        // An sRGB surface, so that linear colour is encoded as in the offscreen PNGs.
+        // An sRGB surface, so linear colour is encoded as in the offscreen PNGs. The scene
+        // is traced in the surface's format, so that at render scale 1 a frame is a
+        // texture copy, not a blit pass (1.2 ms of a 23 ms frame on lavapipe at 640x360).
         let format = caps.formats.iter().copied().find(|f| f.is_srgb()).unwrap_or(caps.formats[0]);
+        let trace_format = if format.is_srgb() { format } else { OFFSCREEN_FORMAT };
+        let copy_to_surface = trace_format == format && caps.usages.contains(wgpu::TextureUsages::COPY_DST);
         let present_mode =
             if options.vsync { wgpu::PresentMode::AutoVsync } else { wgpu::PresentMode::AutoNoVsync };
         let mut config = surface
@@ -312,12 +323,15 @@ impl Running {
             .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?;
         config.format = format;
         config.present_mode = present_mode;
+        if copy_to_surface {
+            config.usage |= wgpu::TextureUsages::COPY_DST;
+        }
         config.desired_maximum_frame_latency = 2;
         if size.width > 0 && size.height > 0 {
             surface.configure(&gpu.device, &config);
         }
 
-        let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
+        let renderer = Renderer::new(&gpu.device, trace_format, &scene, Output::Shaded)?;
         let (blit_pipeline, blit_layout) = blit_pipeline(&gpu.device, format);
         let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("trace sampler"),
@@ -347,6 +361,7 @@ impl Running {
             window,
             surface,
             config,
+            copy_to_surface,
             gpu,
             renderer,
             blit_pipeline,
@@ -372,6 +387,7 @@ impl Running {
             next_repaint: None,
             stats: Stats::default(),
             timer,
+            last_timed: None,
             message: None,
             first_frame_logged: false,
             bench: options.bench.map(ViewerBench::new),
@@ -586,8 +602,10 @@ impl Running {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: OFFSCREEN_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            format: self.renderer.target_format(),
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
         let view = texture.create_view(&Default::default());
@@ -599,7 +617,7 @@ impl Running {
                 wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
             ],
         });
-        self.trace = Some(TraceTarget { view, bind_group, size });
+        self.trace = Some(TraceTarget { texture, view, bind_group, size });
         self.needs_trace = true;
     }
 
@@ -664,7 +682,14 @@ impl Running {
         self.ensure_trace_target();
         let trace = self.trace.as_ref().expect("ensured above");
         let traced = self.needs_trace;
-        let timed = traced && self.timer.as_ref().is_some_and(GpuTimer::available);
+        // Timing every trace costs a few percent on lavapipe (resolve, copy, map); four
+        // samples a second are plenty for the status line.
+        let timed = traced
+            && self.timer.as_ref().is_some_and(GpuTimer::available)
+            && self.last_timed.is_none_or(|at| at.elapsed() > Duration::from_millis(250));
+        if timed {
+            self.last_timed = Some(Instant::now());
+        }
         if traced {
             let frame = FrameParams::new(&self.view.camera, trace.size)?;
             let timestamps = self.timer.as_ref().filter(|_| timed).map(|t| wgpu::RenderPassTimestampWrites {
@@ -681,7 +706,13 @@ impl Running {
             self.stats.trace_size = trace.size;
         }
 
-        {
+        if self.copy_to_surface && trace.size == [self.config.width, self.config.height] {
+            encoder.copy_texture_to_texture(
+                trace.texture.as_image_copy(),
+                surface_texture.texture.as_image_copy(),
+                wgpu::Extent3d { width: trace.size[0], height: trace.size[1], depth_or_array_layers: 1 },
+            );
+        } else {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("blit pass"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -896,7 +927,10 @@ fn panel(
             });
             ui.separator();
             let info = gpu.adapter.get_info();
-            let gpu_ms = timer.and_then(GpuTimer::ms).map_or("n/a".to_string(), |ms| format!("{ms:.2} ms"));
+            let gpu_ms = match timer {
+                Some(timer) => timer.ms().map_or("pending".to_string(), |ms| format!("{ms:.2} ms")),
+                None => "n/a (no timestamp queries)".to_string(),
+            };
             ui.label(format!(
                 "{:.1} fps, frame {:.2} ms CPU, last trace {gpu_ms} GPU",
                 stats.fps(),
@@ -1006,23 +1040,30 @@ fn write_atomically(path: &Path, contents: &str) -> Result<()> {
 }
 
 /// `raysandbox bench viewer`: drives the real window through a fixed script and times
-/// each phase, against bare offscreen renders of the same shader at the same size.
+/// each phase. Every window frame that traces is paired with a bare offscreen render of
+/// the same shader, camera and size, timed right after it, and the report gives the
+/// median of the per-pair ratios: on a shared, noisy machine the pairs drift together.
 struct ViewerBench {
     frames_per_phase: usize,
     phase: usize,
     frame_in_phase: usize,
-    samples: Vec<Vec<Duration>>,
+    /// Per phase: window frame time, and the paired offscreen render's.
+    samples: Vec<Vec<(Duration, Option<Duration>)>>,
     traces: Vec<u64>,
-    offscreen: Option<Duration>,
+    offscreen: Option<raysandbox::gpu::Offscreen>,
     size: [u32; 2],
 }
 
-const BENCH_PHASES: [&str; 4] = [
-    "window, panel hidden, tracing every frame",
-    "window, panel shown (lean style), tracing every frame",
-    "window, panel shown (egui default style), tracing every frame",
-    "window, panel shown, only the panel changes",
+const BENCH_PHASES: [&str; 5] = [
+    "panel hidden, tracing every frame",
+    "panel shown (lean style: no shadows), tracing every frame",
+    "panel shown (lean style, no anti-aliasing feathering), tracing every frame",
+    "panel shown (egui default style), tracing every frame",
+    "panel shown (lean style), only the panel changes",
 ];
+
+/// The phase in which only the panel changes (no camera change, no trace expected).
+const PANEL_ONLY_PHASE: usize = 4;
 
 impl ViewerBench {
     fn new(frames_per_phase: usize) -> ViewerBench {
@@ -1040,24 +1081,28 @@ impl ViewerBench {
     fn before_frame(&mut self, view: &mut ViewState, needs_trace: &mut bool, ctx: &egui::Context) {
         if self.frame_in_phase == 0 {
             view.panel_visible = self.phase > 0;
-            if self.phase == 2 {
-                ctx.all_styles_mut(|s| *s = egui::Style::default());
-            } else if self.phase == 3 {
-                lean_style(ctx);
+            match self.phase {
+                2 => ctx.tessellation_options_mut(|o| o.feathering = false),
+                3 => {
+                    ctx.tessellation_options_mut(|o| o.feathering = true);
+                    ctx.all_styles_mut(|s| *s = egui::Style::default());
+                }
+                PANEL_ONLY_PHASE => lean_style(ctx),
+                _ => {}
             }
         }
-        if self.phase < 3 {
+        if self.phase == PANEL_ONLY_PHASE {
+            // Only the panel changes: egui repaints, the camera stays.
+            ctx.request_repaint();
+        } else {
             // A camera move too small to see: forces a full trace like a real drag.
             view.camera.orbit(1e-6, 0.0);
             view.draft = view.camera;
             *needs_trace = true;
-        } else {
-            // Only the panel changes: egui repaints, the camera stays.
-            ctx.request_repaint();
         }
     }
 
-    /// Records a frame; true when the script is done.
+    /// Records a frame (and its paired offscreen render); true when the script is done.
     fn after_frame(
         &mut self,
         elapsed: Duration,
@@ -1067,18 +1112,28 @@ impl ViewerBench {
         camera: &Camera,
         size: [u32; 2],
     ) -> bool {
-        self.size = size;
-        // The first frames of each phase pay for style changes and pipeline warm-up.
+        if self.offscreen.as_ref().is_none_or(|o| o.size() != size) {
+            self.offscreen = Some(
+                raysandbox::gpu::Offscreen::with_format(&gpu.device, size, renderer.target_format())
+                    .expect("window-sized target"),
+            );
+            self.size = size;
+        }
+        let paired = (self.phase != PANEL_ONLY_PHASE).then(|| {
+            let target = self.offscreen.as_ref().expect("created above");
+            let frame = FrameParams::new(camera, size).expect("valid camera");
+            let start = Instant::now();
+            target.render(gpu, renderer, &frame).expect("offscreen render");
+            start.elapsed()
+        });
+        // The first frames of each phase pay for style changes and warm-up.
         if self.frame_in_phase >= 3 {
-            self.samples[self.phase].push(elapsed);
+            self.samples[self.phase].push((elapsed, paired));
             self.traces[self.phase] += u64::from(traced);
         }
         self.frame_in_phase += 1;
         if self.frame_in_phase < self.frames_per_phase + 3 {
             return false;
-        }
-        if self.phase == 0 {
-            self.offscreen = Some(self.offscreen_median(gpu, renderer, camera));
         }
         self.phase += 1;
         self.frame_in_phase = 0;
@@ -1089,39 +1144,40 @@ impl ViewerBench {
         true
     }
 
-    fn offscreen_median(&self, gpu: &Gpu, renderer: &Renderer, camera: &Camera) -> Duration {
-        let target = raysandbox::gpu::Offscreen::new(&gpu.device, self.size).expect("window-sized target");
-        let frame = FrameParams::new(camera, self.size).expect("valid camera");
-        for _ in 0..3 {
-            target.render(gpu, renderer, &frame);
-        }
-        median((0..self.frames_per_phase).map(|_| {
-            let start = Instant::now();
-            target.render(gpu, renderer, &frame);
-            start.elapsed()
-        }))
-    }
-
     fn report(&self, gpu: &Gpu) {
-        let offscreen = self.offscreen.unwrap_or_default().as_secs_f64() * 1e3;
         let [w, h] = self.size;
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
         println!(
-            "Viewer frame times at {w}x{h} on {}, vsync off, median of {} frames.",
+            "Viewer frame times at {w}x{h} on {}, vsync off, medians of {} frames.",
             gpu.adapter_summary(),
             self.frames_per_phase
         );
-        println!();
-        println!("| case | ms/frame | vs bare offscreen render | traces |");
-        println!("|---|---:|---:|---:|");
         println!(
-            "| bare offscreen render of the same shader | {offscreen:.2} | 1.00 | {} |",
-            self.frames_per_phase
+            "Each tracing frame is paired with a bare offscreen render of the same shader, timed right after it."
         );
+        println!();
+        println!("| window frame | ms/frame | paired offscreen ms | ratio (median of pairs) | traces |");
+        println!("|---|---:|---:|---:|---:|");
         for (k, name) in BENCH_PHASES.iter().enumerate() {
-            let ms = median(self.samples[k].iter().copied()).as_secs_f64() * 1e3;
-            println!("| {name} | {ms:.2} | {:.2} | {} |", ms / offscreen, self.traces[k]);
+            let window = ms(median(self.samples[k].iter().map(|s| s.0)));
+            let traces = self.traces[k];
+            if k == PANEL_ONLY_PHASE {
+                println!("| {name} | {window:.2} | – | – | {traces} |");
+                continue;
+            }
+            let offscreen = ms(median(self.samples[k].iter().filter_map(|s| s.1)));
+            let ratio = median_f64(
+                self.samples[k].iter().filter_map(|(w, o)| o.map(|o| w.as_secs_f64() / o.as_secs_f64())),
+            );
+            println!("| {name} | {window:.2} | {offscreen:.2} | {ratio:.2} | {traces} |");
         }
     }
+}
+
+fn median_f64(samples: impl Iterator<Item = f64>) -> f64 {
+    let mut v: Vec<f64> = samples.collect();
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
 fn median(samples: impl Iterator<Item = Duration>) -> Duration {
