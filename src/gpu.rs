@@ -268,12 +268,14 @@ impl Offscreen {
     }
 }
 
-/// Renders `frame` of the renderer's scene offscreen at `frame.resolution` and reads it
-/// back: the one-shot path of the CLI and the tests.
+/// Renders `frame` of the renderer's scene offscreen at `frame.resolution`, in the
+/// renderer's format, and reads it back: the one-shot path of the CLI, the tests and the
+/// viewer's PNG key.
 pub fn render_image(
     gpu: &Gpu,
     renderer: &Renderer,
     frame: &FrameParams,
 ) -> Result<image::RgbaImage, RenderError> {
-    Offscreen::new(&gpu.device, frame.resolution)?.render_to_image(gpu, renderer, frame)
+    Offscreen::with_format(&gpu.device, frame.resolution, renderer.target_format())?
+        .render_to_image(gpu, renderer, frame)
 }
