@@ -322,16 +322,19 @@ pub fn write_view(source: &str, file: &str, camera: &Camera) -> Result<String, S
             location: Box::new(Location::from_span(file, source, error.span().unwrap_or(0..0))),
             kind: SceneErrorKind::Parse(error.message().trim_end().to_string()),
         })?;
-    let vec3 = |v: DVec3| toml_edit::Value::Array(v.to_array().into_iter().collect());
+    // Seven significant digits (f32's precision, which the GPU renders with) keep the file
+    // readable after an orbit has made every coordinate irrational.
+    let round = |x: f64| format!("{x:.6e}").parse::<f64>().unwrap_or(x);
+    let vec3 = |v: DVec3| toml_edit::Value::Array(v.to_array().into_iter().map(round).collect());
     let film = camera.film;
     for (table, entries) in [
         ("camera", vec![("from", vec3(camera.from)), ("to", vec3(camera.to)), ("up", vec3(camera.up))]),
         (
             "film",
             vec![
-                ("width", film.width.into()),
-                ("height", film.height.into()),
-                ("distance", film.distance.into()),
+                ("width", round(film.width).into()),
+                ("height", round(film.height).into()),
+                ("distance", round(film.distance).into()),
             ],
         ),
     ] {
@@ -784,8 +787,16 @@ mod tests {
         assert!(written.contains("center = [1, 2, 3] # keep me"), "{written}");
         assert!(written.contains("[film]"), "{written}");
         let reread = Scene::from_toml(&written, "s.toml").unwrap();
-        assert_eq!(reread.camera, scene.camera);
+        assert_eq!(reread.camera, scene.camera, "these values need no rounding");
         assert_eq!(reread.spheres, scene.spheres);
+    }
+
+    #[test]
+    fn write_view_rounds_to_seven_significant_digits() {
+        let mut camera = Scene::builtin().camera;
+        camera.from = DVec3::new(2.4716561325101267, -0.000123456789, 5.551430566063615e6);
+        let written = write_view(DEFAULT_SCENE_SOURCE, "d.toml", &camera).unwrap();
+        assert!(written.contains("from = [2.471656, -0.0001234568, 5551431.0]"), "{written}");
     }
 
     #[test]

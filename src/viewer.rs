@@ -154,12 +154,14 @@ struct Stats {
 }
 
 impl Stats {
-    fn fps(&self) -> f64 {
-        let (Some(first), Some(last)) = (self.frame_starts.front(), self.frame_starts.back()) else {
-            return 0.0;
-        };
-        let span = last.duration_since(*first).as_secs_f64();
-        if span > 0.0 { (self.frame_starts.len() - 1) as f64 / span } else { 0.0 }
+    /// Frames per second over the second before the latest frame: the viewer draws only
+    /// on change, so an average over idle time would mean nothing.
+    fn fps(&self) -> Option<f64> {
+        let last = *self.frame_starts.back()?;
+        let recent = self.frame_starts.iter().filter(|t| last.duration_since(**t) < Duration::from_secs(1));
+        let (count, first) = recent.fold((0, last), |(n, first), t| (n + 1, first.min(*t)));
+        let span = last.duration_since(first).as_secs_f64();
+        (count > 1 && span > 0.0).then(|| (count - 1) as f64 / span)
     }
 }
 
@@ -931,11 +933,8 @@ fn panel(
                 Some(timer) => timer.ms().map_or("pending".to_string(), |ms| format!("{ms:.2} ms")),
                 None => "n/a (no timestamp queries)".to_string(),
             };
-            ui.label(format!(
-                "{:.1} fps, frame {:.2} ms CPU, last trace {gpu_ms} GPU",
-                stats.fps(),
-                stats.cpu_ms
-            ));
+            let fps = stats.fps().map_or("idle".to_string(), |fps| format!("{fps:.1} fps"));
+            ui.label(format!("{fps}, frame {:.2} ms CPU, last trace {gpu_ms} GPU", stats.cpu_ms));
             ui.label(format!(
                 "trace {}x{}, {} traces in {} frames",
                 stats.trace_size[0], stats.trace_size[1], stats.traces, stats.frames
