@@ -444,11 +444,30 @@ fn build_pipeline(
             Output::HitMask => 1.0,
         },
     )];
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("raytrace pipeline"),
-        layout: Some(&layout),
+    let pipeline =
+        fullscreen_pipeline(device, "raytrace pipeline", &module, &layout, target_format, &constants);
+    match pollster::block_on(scope.pop()) {
+        None => Ok(pipeline),
+        Some(error) => Err(RenderError::Pipeline(error.to_string())),
+    }
+}
+
+/// A pipeline that draws one fullscreen triangle (`vs_main`, no vertex buffers) and
+/// writes `fs_main` to a single unblended colour target: the ray tracer and the
+/// viewer's blit.
+pub fn fullscreen_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+    constants: &[(&str, f64)],
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
         vertex: wgpu::VertexState {
-            module: &module,
+            module,
             entry_point: Some("vs_main"),
             compilation_options: Default::default(),
             buffers: &[],
@@ -457,25 +476,18 @@ fn build_pipeline(
         depth_stencil: None,
         multisample: wgpu::MultisampleState::default(),
         fragment: Some(wgpu::FragmentState {
-            module: &module,
+            module,
             entry_point: Some("fs_main"),
-            compilation_options: wgpu::PipelineCompilationOptions {
-                constants: &constants,
-                ..Default::default()
-            },
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             targets: &[Some(wgpu::ColorTargetState {
-                format: target_format,
+                format,
                 blend: None,
                 write_mask: wgpu::ColorWrites::ALL,
             })],
         }),
         multiview_mask: None,
         cache: None,
-    });
-    match pollster::block_on(scope.pop()) {
-        None => Ok(pipeline),
-        Some(error) => Err(RenderError::Pipeline(error.to_string())),
-    }
+    })
 }
 
 /// Uploads the scene arrays, each padded to at least one element (a binding may not be
