@@ -1,78 +1,15 @@
-// raysandbox's ray tracer: one camera ray per pixel, the closest hit over every sphere
-// and triangle, Lambert shading with one shadow ray per light, the background on a miss.
+// raysandbox's built-in ray tracer, written against the shader contract of
+// shaders/prelude.wgsl (which defines the scene buffers, `frame`, `Ray` and
+// `camera_ray`): one camera ray per pixel, the closest hit over every sphere and
+// triangle, Lambert shading with one shadow ray per light, the background on a miss.
 //
-// `src/reference.rs` is a copy of this file in f64: the same functions under the same
-// names, with the same loops. Change the two together, so that a failing GPU-vs-CPU test
-// can be read side by side.
+// `src/reference.rs` is a copy of this file (and of `camera_ray`) in f64: the same
+// functions under the same names, with the same loops. Change the two together, so that
+// a failing GPU-vs-CPU test can be read side by side.
 //
 // WGSL float rules this file respects (DESIGN.md §3): no infinities or NaNs are relied
 // on ("no hit" is a large finite distance), every sqrt and division is guarded, and
 // every acceptance test is written so that a NaN operand rejects the hit.
-
-// Keep in sync with `FrameUniforms` in src/renderer.rs (the layout is checked by the
-// `gpu_structs_match_the_shader` test).
-struct Frame {
-    eye: vec3<f32>,
-    sphere_count: u32,
-    u: vec3<f32>,
-    triangle_count: u32,
-    v: vec3<f32>,
-    light_count: u32,
-    w: vec3<f32>,
-    film_distance: f32,
-    background: vec3<f32>,
-    film_width: f32,
-    ambient: vec3<f32>,
-    film_height: f32,
-    resolution: vec2<f32>,
-    _padding: vec2<u32>,
-}
-
-// Keep in sync with `GpuSphere` in src/renderer.rs.
-struct Sphere {
-    center: vec3<f32>,
-    radius: f32,
-    material: u32,
-    _padding0: u32,
-    _padding1: u32,
-    _padding2: u32,
-}
-
-// Keep in sync with `GpuTriangle` in src/renderer.rs. Normals of zero length mean "no
-// vertex normals: shade with the geometric normal".
-struct Triangle {
-    a: vec3<f32>,
-    material: u32,
-    b: vec3<f32>,
-    _padding0: u32,
-    c: vec3<f32>,
-    _padding1: u32,
-    normal_a: vec3<f32>,
-    _padding2: u32,
-    normal_b: vec3<f32>,
-    _padding3: u32,
-    normal_c: vec3<f32>,
-    _padding4: u32,
-}
-
-// Keep in sync with `GpuMaterial` in src/renderer.rs.
-struct Material {
-    color: vec3<f32>,
-    _padding: u32,
-}
-
-// Keep in sync with `GpuLight` in src/renderer.rs. `vector` is the position of a point
-// light or the (unit) travel direction of a directional one; `radiance` is colour times
-// intensity.
-struct Light {
-    vector: vec3<f32>,
-    kind: u32,
-    radiance: vec3<f32>,
-    _padding: u32,
-}
-
-const LIGHT_POINT: u32 = 0u;
-const LIGHT_DIRECTIONAL: u32 = 1u;
 
 // What the fragment stage writes, fixed when the pipeline is built (no runtime branch):
 // 0 = the shaded image, 1 = the hit mask (white where the camera ray hit something).
@@ -93,10 +30,6 @@ const HIT_NONE: u32 = 0u;
 const HIT_SPHERE: u32 = 1u;
 const HIT_TRIANGLE: u32 = 2u;
 
-struct Ray {
-    origin: vec3<f32>,
-    direction: vec3<f32>,
-}
 
 // The closest hit found so far: which object and where along the ray. The surface
 // normal and colour are worked out once, for the winner, in `surface_at`.
@@ -115,31 +48,6 @@ struct Surface {
     // Shading normal (interpolated for triangles), also facing the incoming ray.
     shading_normal: vec3<f32>,
     albedo: vec3<f32>,
-}
-
-@group(0) @binding(0) var<uniform> frame: Frame;
-@group(0) @binding(1) var<storage, read> spheres: array<Sphere>;
-@group(0) @binding(2) var<storage, read> triangles: array<Triangle>;
-@group(0) @binding(3) var<storage, read> materials: array<Material>;
-@group(0) @binding(4) var<storage, read> lights: array<Light>;
-
-// One triangle that covers the whole viewport: (-1, -1), (3, -1), (-1, 3).
-@vertex
-fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
-    let corner = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
-    return vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0);
-}
-
-// The camera ray through `pixel`, in pixels from the top-left corner of the image
-// (`(i + 0.5, j + 0.5)` is the centre of pixel (i, j)). DESIGN.md §1: the film is behind
-// the pinhole, so x runs from +width/2 on the left to -width/2 on the right, and
-// direction = (e - pixel) / |e - pixel| = -(x u + y v + z w) / |x u + y v + z w|,
-// formed without adding `e` so that a far-away camera keeps its precision.
-fn camera_ray(pixel: vec2<f32>) -> Ray {
-    let x = frame.film_width * (0.5 - pixel.x / frame.resolution.x);
-    let y = frame.film_height * (pixel.y / frame.resolution.y - 0.5);
-    let toward_pixel = x * frame.u + y * frame.v + frame.film_distance * frame.w;
-    return Ray(frame.eye, -normalize(toward_pixel));
 }
 
 // The lecture's ray-sphere intersection: (d.d) t^2 + 2 d.f t + (f.f - r^2) = 0 with
@@ -296,9 +204,8 @@ fn trace(ray: Ray) -> vec3<f32> {
     return shade(ray, hit);
 }
 
-@fragment
-fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
-    let ray = camera_ray(position.xy);
+fn main_image(pixel: vec2<f32>) -> vec4<f32> {
+    let ray = camera_ray(pixel);
     if OUTPUT == OUTPUT_HIT_MASK {
         let hit = closest_hit(ray, 0.0, NO_HIT);
         return vec4<f32>(vec3<f32>(select(0.0, 1.0, hit.kind != HIT_NONE)), 1.0);

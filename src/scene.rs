@@ -11,7 +11,6 @@
 //! No input makes this module panic.
 
 use std::collections::BTreeMap;
-use std::fmt;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -20,6 +19,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::camera::{Camera, CameraError, Film};
+pub use crate::location::Location;
 
 /// The built-in scene: `examples/scenes/default.toml`, embedded so the binary needs no
 /// files next to it.
@@ -104,21 +104,6 @@ pub enum LightKind {
         /// Unit direction the light travels in (e.g. `[0, -1, 0]` shines straight down).
         direction: DVec3,
     },
-}
-
-/// Where in a file something is, 1-based, columns counted in characters.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Location {
-    /// The file's name as the user gave it.
-    pub file: String,
-    /// 1-based line.
-    pub line: usize,
-    /// 1-based column, in characters.
-    pub column: usize,
-    /// The whole source line, for the caret display.
-    pub source_line: String,
-    /// How many characters the caret underlines (at least 1).
-    pub width: usize,
 }
 
 /// What is wrong with a scene file.
@@ -211,7 +196,7 @@ pub enum SceneError {
         source: std::io::Error,
     },
     /// The file was read but is not a valid scene.
-    #[error("{}", Diagnostic(location, kind))]
+    #[error("{}", location.render(kind))]
     Invalid {
         /// Where the problem is.
         location: Box<Location>,
@@ -236,47 +221,6 @@ impl SceneError {
             SceneError::Invalid { kind, .. } => Some(kind),
         }
     }
-}
-
-/// Formats `file:line:column: message` and the source line with a caret under the span.
-struct Diagnostic<'a>(&'a Location, &'a SceneErrorKind);
-
-impl fmt::Display for Diagnostic<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let Diagnostic(at, kind) = self;
-        writeln!(f, "{}:{}:{}: {kind}", at.file, at.line, at.column)?;
-        let gutter = at.line.to_string().len();
-        writeln!(f, "{:gutter$} |", "")?;
-        writeln!(f, "{} | {}", at.line, at.source_line)?;
-        write!(f, "{:gutter$} | {:pad$}{}", "", "", "^".repeat(at.width), pad = at.column - 1)
-    }
-}
-
-impl Location {
-    /// Turns a byte span of `source` into a line, column and caret width.
-    fn from_span(file: &str, source: &str, span: Range<usize>) -> Location {
-        let start = floor_char_boundary(source, span.start.min(source.len()));
-        let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
-        let line_end = source[start..].find('\n').map_or(source.len(), |i| start + i);
-        let line = source[..start].matches('\n').count() + 1;
-        let column = source[line_start..start].chars().count() + 1;
-        let end = floor_char_boundary(source, span.end.clamp(start, line_end));
-        let source_line = source[line_start..line_end].trim_end_matches('\r').to_string();
-        Location {
-            file: file.to_string(),
-            line,
-            column,
-            source_line,
-            width: source[start..end].chars().count().max(1),
-        }
-    }
-}
-
-fn floor_char_boundary(s: &str, mut index: usize) -> usize {
-    while !s.is_char_boundary(index) {
-        index -= 1;
-    }
-    index
 }
 
 impl Scene {
@@ -764,15 +708,6 @@ mod tests {
         assert!(scene.spheres.len() >= 3);
         assert!(!scene.triangles.is_empty());
         assert_eq!(scene.lights.len(), 1);
-    }
-
-    #[test]
-    fn location_counts_lines_and_characters() {
-        let source = "a = 1\nbé = [1, 2]\n";
-        let at = Location::from_span("f.toml", source, 12..18);
-        assert_eq!((at.line, at.column), (2, 6));
-        assert_eq!(at.source_line, "bé = [1, 2]");
-        assert_eq!(at.width, 6);
     }
 
     #[test]

@@ -1,0 +1,122 @@
+// raysandbox's prelude: the contract every fragment shader is written against. The
+// program puts this file before the user's shader; the user's shader defines
+//
+//     fn main_image(pixel: vec2<f32>) -> vec4<f32>
+//
+// which is called for every pixel with its centre in pixels from the top-left corner,
+// and returns the colour (linear RGB, alpha ignored). Everything below is in scope.
+// Line numbers in error messages refer to the user's own files, not to this prelude.
+
+// Per-frame values. Keep in sync with `FrameUniforms` in src/renderer.rs (the layout is
+// checked by the `gpu_structs_match_the_shader` test).
+//   eye, u, v, w            the camera basis (DESIGN.md §1): eye, right, up, backwards
+//   film_*                  the film, world units
+//   resolution              the target size in physical pixels
+//   time, frame_index       seconds and frames since the start (pausable)
+//   mouse                   (x, y) in pixels from the top-left, then (x, y) in 0..1
+//   mouse_buttons           bit 0 left, bit 1 right, bit 2 middle
+//   *_count                 valid entries of the scene arrays below
+struct Frame {
+    eye: vec3<f32>,
+    sphere_count: u32,
+    u: vec3<f32>,
+    triangle_count: u32,
+    v: vec3<f32>,
+    light_count: u32,
+    w: vec3<f32>,
+    film_distance: f32,
+    background: vec3<f32>,
+    film_width: f32,
+    ambient: vec3<f32>,
+    film_height: f32,
+    resolution: vec2<f32>,
+    time: f32,
+    frame_index: u32,
+    mouse: vec4<f32>,
+    mouse_buttons: u32,
+    _padding0: u32,
+    _padding1: u32,
+    _padding2: u32,
+}
+
+// Keep in sync with `GpuSphere` in src/renderer.rs.
+struct Sphere {
+    center: vec3<f32>,
+    radius: f32,
+    material: u32,
+    _padding0: u32,
+    _padding1: u32,
+    _padding2: u32,
+}
+
+// Keep in sync with `GpuTriangle` in src/renderer.rs. Normals of zero length mean "no
+// vertex normals: shade with the geometric normal".
+struct Triangle {
+    a: vec3<f32>,
+    material: u32,
+    b: vec3<f32>,
+    _padding0: u32,
+    c: vec3<f32>,
+    _padding1: u32,
+    normal_a: vec3<f32>,
+    _padding2: u32,
+    normal_b: vec3<f32>,
+    _padding3: u32,
+    normal_c: vec3<f32>,
+    _padding4: u32,
+}
+
+// Keep in sync with `GpuMaterial` in src/renderer.rs.
+struct Material {
+    color: vec3<f32>,
+    _padding: u32,
+}
+
+// Keep in sync with `GpuLight` in src/renderer.rs. `vector` is the position of a point
+// light or the (unit) travel direction of a directional one; `radiance` is colour times
+// intensity.
+struct Light {
+    vector: vec3<f32>,
+    kind: u32,
+    radiance: vec3<f32>,
+    _padding: u32,
+}
+
+const LIGHT_POINT: u32 = 0u;
+const LIGHT_DIRECTIONAL: u32 = 1u;
+
+struct Ray {
+    origin: vec3<f32>,
+    direction: vec3<f32>,
+}
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var<storage, read> spheres: array<Sphere>;
+@group(0) @binding(2) var<storage, read> triangles: array<Triangle>;
+@group(0) @binding(3) var<storage, read> materials: array<Material>;
+@group(0) @binding(4) var<storage, read> lights: array<Light>;
+
+// The previous frame, GLSL Sandbox's `backbuffer`: what this shader drew last frame, the
+// same size as the target (black in the first frame and in headless renders).
+@group(1) @binding(0) var previous_frame: texture_2d<f32>;
+@group(1) @binding(1) var previous_sampler: sampler;
+
+// One triangle that covers the whole viewport: (-1, -1), (3, -1), (-1, 3).
+@vertex
+fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    let corner = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    return vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+
+// The camera ray through `pixel`, in pixels from the top-left corner of the image
+// (`(i + 0.5, j + 0.5)` is the centre of pixel (i, j)). DESIGN.md §1: the film is behind
+// the pinhole, so x runs from +width/2 on the left to -width/2 on the right, and
+// direction = (e - pixel) / |e - pixel| = -(x u + y v + z w) / |x u + y v + z w|,
+// formed without adding `e` so that a far-away camera keeps its precision.
+fn camera_ray(pixel: vec2<f32>) -> Ray {
+    let x = frame.film_width * (0.5 - pixel.x / frame.resolution.x);
+    let y = frame.film_height * (pixel.y / frame.resolution.y - 0.5);
+    let toward_pixel = x * frame.u + y * frame.v + frame.film_distance * frame.w;
+    return Ray(frame.eye, -normalize(toward_pixel));
+}
+

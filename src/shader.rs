@@ -1,0 +1,494 @@
+//! Shader sources as the GPU sees them, and as the user wrote them.
+//!
+//! A fragment shader is the program's prelude (`shaders/prelude.wgsl`: the contract),
+//! then the user's file with every `#include "path.wgsl"` expanded in place, then a
+//! short epilogue that calls the user's `main_image`. [`ComposedShader`] keeps a line map
+//! from that composition back to each file, so that a naga error anywhere is reported at
+//! the file, line and column the user's editor shows. Validation happens here, with naga,
+//! before wgpu ever sees the source; the renderer swaps a pipeline in only when this
+//! succeeds.
+//!
+//! Includes resolve relative to the including file. Each file is included at most once
+//! (later includes of it are skipped, like `#pragma once`), a cycle is an error at the
+//! include that closes it, and so is a missing file.
+
+use std::hash::{Hash, Hasher};
+use std::path::{Path, PathBuf};
+
+use crate::location::Location;
+
+/// The contract every fragment shader is written against.
+pub const PRELUDE_WGSL: &str = include_str!("../shaders/prelude.wgsl");
+
+/// The built-in ray tracer, `shaders/raytrace.wgsl`.
+pub const RAYTRACE_WGSL: &str = include_str!("../shaders/raytrace.wgsl");
+
+/// Where the built-in shaders are in the source tree: the viewer loads and watches them
+/// from here when they exist, so that editing `shaders/raytrace.wgsl` reloads.
+pub const SHADER_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
+
+/// Appended after the user's shader: the fragment entry point calls `main_image`.
+const EPILOGUE_WGSL: &str = "
+@fragment
+fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    return main_image(position.xy);
+}
+";
+
+/// Where a line of the composed source came from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Origin {
+    /// A line of the prelude or the epilogue (1-based).
+    Program { name: &'static str, line: usize },
+    /// A line of `files[file]` (1-based).
+    File { file: usize, line: usize },
+}
+
+/// A shader ready for naga and wgpu, with the map back to its files.
+#[derive(Clone, Debug)]
+pub struct ComposedShader {
+    /// Prelude + expanded user source + epilogue.
+    pub source: String,
+    /// Every file read, the main one first: what a watcher must watch.
+    pub files: Vec<PathBuf>,
+    /// The name errors use for each file (as the user gave the main one, includes
+    /// relative to it).
+    names: Vec<String>,
+    /// One entry per line of `source`.
+    lines: Vec<Origin>,
+    /// The user's part alone (no prelude), for questions such as "does it use time".
+    user_source: String,
+}
+
+/// Why a shader cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum ShaderError {
+    /// The main shader file could not be read.
+    #[error("{}: cannot read shader: {source}", path.display())]
+    Read {
+        /// The path.
+        path: PathBuf,
+        /// What the OS said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// An include, parse or validation error at a place in one of the files.
+    #[error("{}", location.render(message))]
+    Invalid {
+        /// Where, in the user's file.
+        location: Box<Location>,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl ShaderError {
+    /// Where the error is, when it is inside a file.
+    pub fn location(&self) -> Option<&Location> {
+        match self {
+            ShaderError::Read { .. } => None,
+            ShaderError::Invalid { location, .. } => Some(location),
+        }
+    }
+
+    /// Whether the error is a missing main file (which may reappear: an editor saving).
+    pub fn is_missing_file(&self) -> bool {
+        matches!(self, ShaderError::Read { source, .. } if source.kind() == std::io::ErrorKind::NotFound)
+    }
+}
+
+/// Reads files for [`ComposedShader::compose`]: the disk, or a fixed set in tests.
+pub trait SourceFiles {
+    /// The text of `path`.
+    fn read(&self, path: &Path) -> std::io::Result<String>;
+}
+
+/// Reads from the file system.
+pub struct Disk;
+
+impl SourceFiles for Disk {
+    fn read(&self, path: &Path) -> std::io::Result<String> {
+        std::fs::read_to_string(path)
+    }
+}
+
+/// An `#include` line: `#include "path"`, optionally followed by a `//` comment.
+fn parse_include(line: &str) -> Option<Result<(usize, &str), usize>> {
+    let trimmed = line.trim_start();
+    let rest = trimmed.strip_prefix("#include")?;
+    let indent = line.len() - trimmed.len();
+    let after = rest.trim_start();
+    let quote_at = indent + "#include".len() + (rest.len() - after.len());
+    let Some(inner) = after.strip_prefix('"') else {
+        return Some(Err(quote_at));
+    };
+    let Some(end) = inner.find('"') else {
+        return Some(Err(quote_at));
+    };
+    let tail = inner[end + 1..].trim();
+    if !(tail.is_empty() || tail.starts_with("//")) {
+        return Some(Err(quote_at + end + 2));
+    }
+    Some(Ok((quote_at + 1, &inner[..end])))
+}
+
+impl ComposedShader {
+    /// The built-in ray tracer, from the copy compiled into the binary.
+    pub fn builtin() -> ComposedShader {
+        struct Embedded;
+        impl SourceFiles for Embedded {
+            fn read(&self, _: &Path) -> std::io::Result<String> {
+                Ok(RAYTRACE_WGSL.to_string())
+            }
+        }
+        ComposedShader::compose(Path::new("raytrace.wgsl"), &Embedded)
+            .expect("the built-in shader has no includes")
+    }
+
+    /// Reads `main` and its includes through `files` and composes them with the
+    /// prelude and epilogue.
+    pub fn compose(main: &Path, files: &dyn SourceFiles) -> Result<ComposedShader, ShaderError> {
+        let text =
+            files.read(main).map_err(|source| ShaderError::Read { path: main.to_path_buf(), source })?;
+        let mut composed = ComposedShader {
+            source: String::new(),
+            files: Vec::new(),
+            names: Vec::new(),
+            lines: Vec::new(),
+            user_source: String::new(),
+        };
+        for (k, line) in PRELUDE_WGSL.lines().enumerate() {
+            composed.push_line(line, Origin::Program { name: "prelude.wgsl", line: k + 1 });
+        }
+        let first_line = text.lines().next().unwrap_or("").to_string();
+        let mut stack = Vec::new();
+        composed.expand(main, &main.display().to_string(), text, files, &mut stack)?;
+        for (k, line) in EPILOGUE_WGSL.lines().enumerate() {
+            composed.push_line(line, Origin::Program { name: "epilogue", line: k + 1 });
+        }
+        if !composed.user_source.contains("fn main_image") {
+            return Err(ShaderError::Invalid {
+                location: Box::new(Location {
+                    file: composed.names[0].clone(),
+                    line: 1,
+                    column: 1,
+                    source_line: first_line,
+                    width: 1,
+                }),
+                message: "the shader must define `fn main_image(pixel: vec2<f32>) -> vec4<f32>` (see shaders/prelude.wgsl)"
+                    .to_string(),
+            });
+        }
+        Ok(composed)
+    }
+
+    fn push_line(&mut self, line: &str, origin: Origin) {
+        self.source.push_str(line);
+        self.source.push('\n');
+        if matches!(origin, Origin::File { .. }) {
+            self.user_source.push_str(line);
+            self.user_source.push('\n');
+        }
+        self.lines.push(origin);
+    }
+
+    fn expand(
+        &mut self,
+        path: &Path,
+        name: &str,
+        text: String,
+        files: &dyn SourceFiles,
+        stack: &mut Vec<PathBuf>,
+    ) -> Result<(), ShaderError> {
+        let key = normalize(path);
+        let index = self.files.len();
+        self.files.push(path.to_path_buf());
+        self.names.push(name.to_string());
+        stack.push(key);
+        for (k, line) in text.lines().enumerate() {
+            let include_error = |column: usize, width: usize, message: String| ShaderError::Invalid {
+                location: Box::new(Location {
+                    file: name.to_string(),
+                    line: k + 1,
+                    column: line[..column.min(line.len())].chars().count() + 1,
+                    source_line: line.to_string(),
+                    width: width.max(1),
+                }),
+                message,
+            };
+            match parse_include(line) {
+                None => self.push_line(line, Origin::File { file: index, line: k + 1 }),
+                Some(Err(column)) => {
+                    return Err(include_error(
+                        column,
+                        1,
+                        "malformed include: write `#include \"file.wgsl\"`".to_string(),
+                    ));
+                }
+                Some(Ok((column, relative))) => {
+                    let target = path.parent().unwrap_or(Path::new("")).join(relative);
+                    let target_key = normalize(&target);
+                    let width = relative.chars().count();
+                    if stack.contains(&target_key) {
+                        return Err(include_error(
+                            column,
+                            width,
+                            format!("`{relative}` is already being included: an include cycle"),
+                        ));
+                    }
+                    if self.files.iter().any(|f| normalize(f) == target_key) {
+                        // Included before: at most once, like `#pragma once`.
+                        self.push_line("", Origin::File { file: index, line: k + 1 });
+                        continue;
+                    }
+                    let included = files.read(&target).map_err(|e| {
+                        include_error(column, width, format!("cannot include `{}`: {e}", target.display()))
+                    })?;
+                    let child_name = Path::new(name)
+                        .parent()
+                        .unwrap_or(Path::new(""))
+                        .join(relative)
+                        .display()
+                        .to_string();
+                    self.expand(&target, &child_name, included, files, stack)?;
+                }
+            }
+        }
+        stack.pop();
+        Ok(())
+    }
+
+    /// A hash of the composed source: equal hashes mean there is nothing to rebuild.
+    pub fn content_hash(&self) -> u64 {
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        self.source.hash(&mut hasher);
+        hasher.finish()
+    }
+
+    /// The user's part of the source (all files, includes expanded, no prelude).
+    pub fn user_source(&self) -> &str {
+        &self.user_source
+    }
+
+    /// Whether the shader reads anything that changes with time (`frame.time`,
+    /// `frame.frame_index`, `frame.mouse` or the previous frame), so that the viewer
+    /// must keep drawing. A textual check of the user's part.
+    pub fn is_animated(&self) -> bool {
+        ["frame.time", "frame.frame_index", "previous_frame", "frame.mouse"]
+            .iter()
+            .any(|k| self.user_source.contains(k))
+    }
+
+    /// Maps a byte span of the composed source to the user's file, line and column.
+    pub fn locate(&self, span: std::ops::Range<usize>) -> Location {
+        let start = span.start.min(self.source.len());
+        let composed = Location::from_span("composed", &self.source, start..span.end.max(start));
+        let (file, line) = match self.lines.get(composed.line - 1) {
+            Some(Origin::File { file, line }) => (self.names[*file].clone(), *line),
+            Some(Origin::Program { name, line }) => (name.to_string(), *line),
+            None => (self.names[0].clone(), 1),
+        };
+        Location { file, line, ..composed }
+    }
+
+    /// Parses and validates the composed source with naga; errors are located in the
+    /// user's files.
+    pub fn validate(&self) -> Result<(naga::Module, naga::valid::ModuleInfo), ShaderError> {
+        let module = naga::front::wgsl::parse_str(&self.source).map_err(|error| {
+            let mut message = error.message().to_string();
+            let mut labels = error.labels();
+            let span = labels.next().and_then(|(span, label)| {
+                if !label.is_empty() && label != message {
+                    message = format!("{message} ({label})");
+                }
+                span.to_range()
+            });
+            self.error_at(span, message)
+        })?;
+        let info = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(&module)
+        .map_err(|error| {
+            let mut message = error.as_inner().to_string();
+            let mut source = std::error::Error::source(error.as_inner());
+            while let Some(cause) = source {
+                message = format!("{message}: {cause}");
+                source = cause.source();
+            }
+            let span = error.spans().next().and_then(|(span, _)| span.to_range());
+            self.error_at(span, message)
+        })?;
+        Ok((module, info))
+    }
+
+    fn error_at(&self, span: Option<std::ops::Range<usize>>, message: String) -> ShaderError {
+        let location = match span {
+            Some(span) => self.locate(span),
+            // No span: point at the start of the user's file.
+            None => {
+                let first = self.lines.iter().position(|o| matches!(o, Origin::File { .. })).unwrap_or(0);
+                let offset: usize = self.source.lines().take(first).map(|l| l.len() + 1).sum();
+                self.locate(offset..offset)
+            }
+        };
+        ShaderError::Invalid { location: Box::new(location), message }
+    }
+}
+
+/// A path made comparable: absolute and canonical where the file exists.
+fn normalize(path: &Path) -> PathBuf {
+    std::fs::canonicalize(path).unwrap_or_else(|_| {
+        let mut out = PathBuf::new();
+        for part in path.components() {
+            match part {
+                std::path::Component::ParentDir => {
+                    out.pop();
+                }
+                std::path::Component::CurDir => {}
+                other => out.push(other),
+            }
+        }
+        out
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashMap;
+
+    struct Memory(HashMap<PathBuf, String>);
+
+    impl SourceFiles for Memory {
+        fn read(&self, path: &Path) -> std::io::Result<String> {
+            self.0
+                .get(&normalize(path))
+                .cloned()
+                .ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
+        }
+    }
+
+    fn files(entries: &[(&str, &str)]) -> Memory {
+        Memory(entries.iter().map(|(p, t)| (normalize(Path::new(p)), t.to_string())).collect())
+    }
+
+    const MAIN: &str =
+        "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(tint(), 1.0);\n}\n";
+
+    #[test]
+    fn includes_resolve_relative_to_the_including_file() {
+        let fs = files(&[
+            (
+                "/s/main.wgsl",
+                "#include \"lib/colors.wgsl\"\n// after\nfn main_image(pixel: vec2<f32>) -> vec4<f32> { return vec4<f32>(tint(), 1.0); }\n",
+            ),
+            ("/s/lib/colors.wgsl", "#include \"base.wgsl\"\nfn tint() -> vec3<f32> { return base(); }\n"),
+            ("/s/lib/base.wgsl", "fn base() -> vec3<f32> { return vec3<f32>(1.0); }\n"),
+        ]);
+        let shader = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap();
+        assert_eq!(shader.files.len(), 3);
+        assert_eq!(shader.files[2], PathBuf::from("/s/lib/base.wgsl"));
+        let user = shader.user_source();
+        assert!(user.find("fn base").unwrap() < user.find("fn tint").unwrap());
+        assert!(user.find("fn tint").unwrap() < user.find("// after").unwrap());
+        shader.validate().unwrap();
+    }
+
+    #[test]
+    fn each_file_is_included_once() {
+        let fs = files(&[
+            ("/s/main.wgsl", &format!("#include \"a.wgsl\"\n#include \"a.wgsl\"\n{MAIN}")),
+            ("/s/a.wgsl", "fn tint() -> vec3<f32> { return vec3<f32>(0.5); }\n"),
+        ]);
+        let shader = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap();
+        assert_eq!(shader.user_source().matches("fn tint").count(), 1);
+        shader.validate().unwrap();
+    }
+
+    #[test]
+    fn include_cycle_names_the_including_file_and_line() {
+        let fs = files(&[
+            ("/s/main.wgsl", &format!("#include \"a.wgsl\"\n{MAIN}")),
+            ("/s/a.wgsl", "// a\n  #include \"b.wgsl\"\n"),
+            ("/s/b.wgsl", "#include \"a.wgsl\"\n"),
+        ]);
+        let e = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap_err();
+        let at = e.location().unwrap();
+        assert_eq!((at.file.as_str(), at.line, at.column), ("/s/b.wgsl", 1, 11), "{e}");
+        assert!(e.to_string().contains("cycle"), "{e}");
+    }
+
+    #[test]
+    fn missing_include_names_the_including_file_and_line() {
+        let fs = files(&[("/s/main.wgsl", &format!("// x\n#include \"nope.wgsl\"\n{MAIN}"))]);
+        let e = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap_err();
+        let at = e.location().unwrap();
+        assert_eq!((at.file.as_str(), at.line, at.column, at.width), ("/s/main.wgsl", 2, 11, 9), "{e}");
+        assert!(e.to_string().contains("nope.wgsl"), "{e}");
+    }
+
+    #[test]
+    fn malformed_include_is_an_error() {
+        let fs = files(&[("/s/main.wgsl", &format!("#include nope.wgsl\n{MAIN}"))]);
+        let e = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap_err();
+        assert_eq!(e.location().unwrap().line, 1, "{e}");
+    }
+
+    #[test]
+    fn missing_main_image_is_an_error_in_the_users_file() {
+        let fs = files(&[("/s/main.wgsl", "fn other() {}\n")]);
+        let e = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap_err();
+        assert_eq!(e.location().unwrap().file, "/s/main.wgsl");
+        assert!(e.to_string().contains("main_image"));
+    }
+
+    #[test]
+    fn parse_error_in_an_include_maps_to_that_file() {
+        let fs = files(&[
+            ("/s/main.wgsl", &format!("// one\n#include \"a.wgsl\"\n{MAIN}")),
+            ("/s/a.wgsl", "fn tint() -> vec3<f32> {\n    let x = 1.0 +;\n    return vec3<f32>(x);\n}\n"),
+        ]);
+        let shader = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap();
+        let e = shader.validate().unwrap_err();
+        let at = e.location().unwrap();
+        assert_eq!((at.file.as_str(), at.line), ("/s/a.wgsl", 2), "{e}");
+        assert_eq!(at.source_line, "    let x = 1.0 +;");
+        assert_eq!(at.column, 18, "{e}");
+    }
+
+    #[test]
+    fn validation_error_after_an_include_maps_to_the_main_file() {
+        let fs = files(&[
+            (
+                "/s/main.wgsl",
+                "#include \"a.wgsl\"\nfn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    let c: vec3<f32> = tint();\n    return vec4<f32>(c + undefined_thing, 1.0);\n}\n",
+            ),
+            ("/s/a.wgsl", "fn tint() -> vec3<f32> {\n    return vec3<f32>(1.0);\n}\n"),
+        ]);
+        let shader = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap();
+        let e = shader.validate().unwrap_err();
+        let at = e.location().unwrap();
+        assert_eq!((at.file.as_str(), at.line, at.column), ("/s/main.wgsl", 4, 26), "{e}");
+        assert!(e.to_string().contains("undefined_thing"), "{e}");
+    }
+
+    #[test]
+    fn type_error_is_located() {
+        let fs = files(&[(
+            "/s/main.wgsl",
+            "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    let n: u32 = 1.5;\n    return vec4<f32>(1.0);\n}\n",
+        )]);
+        let e = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap().validate().unwrap_err();
+        assert_eq!(e.location().unwrap().line, 2, "{e}");
+    }
+
+    #[test]
+    fn builtin_shader_validates_and_is_not_animated() {
+        let shader = ComposedShader::builtin();
+        shader.validate().unwrap();
+        assert!(!shader.is_animated());
+        assert_ne!(shader.content_hash(), 0);
+    }
+}
