@@ -10,6 +10,7 @@ use raysandbox::bench;
 use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
 use raysandbox::renderer::{FrameParams, Output, Renderer};
 use raysandbox::scene::Scene;
+use raysandbox::shader::{ComposedShader, Disk};
 
 /// A shader sandbox for ray tracing in WGSL. Without a subcommand, opens the viewer.
 #[derive(Parser)]
@@ -26,6 +27,10 @@ struct Cli {
 struct ViewArgs {
     /// Scene file (TOML) to open; the built-in scene when omitted.
     scene: Option<PathBuf>,
+    /// A WGSL fragment shader written against the contract in shaders/prelude.wgsl;
+    /// the built-in ray tracer when omitted. Hot-reloads when saved.
+    #[arg(long)]
+    shader: Option<PathBuf>,
     /// Present without waiting for vertical sync (for measuring frame times).
     #[arg(long)]
     no_vsync: bool,
@@ -55,6 +60,10 @@ enum Command {
         /// Where to write the PNG.
         #[arg(long)]
         out: PathBuf,
+        /// A WGSL fragment shader (see shaders/prelude.wgsl); the built-in ray tracer
+        /// when omitted.
+        #[arg(long)]
+        shader: Option<PathBuf>,
         /// Image width in pixels [default: 640, or derived from --height and the film's aspect].
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
         width: Option<u32>,
@@ -93,16 +102,17 @@ enum Command {
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
     let Some(command) = cli.command else {
-        let ViewArgs { scene, no_vsync, size } = cli.view;
+        let ViewArgs { scene, shader, no_vsync, size } = cli.view;
         return crate::viewer::run(crate::viewer::ViewerOptions {
             scene_path: scene,
+            shader_path: shader,
             vsync: !no_vsync,
             size,
             bench: None,
         });
     };
     match command {
-        Command::Render { scene, out, width, height, reference } => {
+        Command::Render { scene, shader, out, width, height, reference } => {
             if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
                 bail!("--out {}: the output must be a .png file", out.display());
             }
@@ -115,7 +125,12 @@ pub fn run() -> Result<()> {
             } else {
                 let gpu = Gpu::headless()?;
                 log::info!("rendering on {}", gpu.adapter_summary());
-                let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
+                let shader = match &shader {
+                    Some(path) => ComposedShader::compose(path, &Disk)?,
+                    None => ComposedShader::builtin(),
+                };
+                let renderer =
+                    Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader)?;
                 render_image(&gpu, &renderer, &frame)?
             };
             image
@@ -127,6 +142,7 @@ pub fn run() -> Result<()> {
         Command::Bench { what: Some(_), scene, width, height, frames, .. } => {
             crate::viewer::run(crate::viewer::ViewerOptions {
                 scene_path: scene,
+                shader_path: None,
                 vsync: false,
                 size: [width, height],
                 bench: Some(frames),

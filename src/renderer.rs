@@ -15,8 +15,9 @@ use wgpu::util::DeviceExt;
 use crate::camera::{Basis, Camera, CameraError, Film};
 use crate::scene::{LightKind, Scene};
 
-/// The ray tracer's WGSL source, `shaders/raytrace.wgsl`.
-pub const RAYTRACE_WGSL: &str = include_str!("../shaders/raytrace.wgsl");
+use crate::params::{PARAMS_GROUP, ParamsLayout};
+pub use crate::shader::RAYTRACE_WGSL;
+use crate::shader::{ComposedShader, ShaderError};
 
 /// What the fragment stage writes; a pipeline-overridable constant, so the choice costs
 /// nothing at run time.
@@ -32,7 +33,10 @@ pub enum Output {
 /// Why the renderer could not do what was asked.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
-    /// The shader failed validation or the pipeline could not be built.
+    /// The shader failed validation (naga), located in the user's files.
+    #[error(transparent)]
+    Shader(#[from] ShaderError),
+    /// wgpu refused the pipeline, or a renderer was used with the wrong target.
     #[error("shader or pipeline error:\n{0}")]
     Pipeline(String),
     /// The camera is degenerate.
@@ -74,16 +78,33 @@ pub struct FrameParams {
     pub film: Film,
     /// Size of the target in pixels; must equal the size of the view rendered into.
     pub resolution: [u32; 2],
+    /// Seconds since the start (the viewer's clock can be paused and reset).
+    pub time: f32,
+    /// Frames drawn since the start.
+    pub frame_index: u32,
+    /// Mouse position in pixels from the top-left, then normalised to 0..1.
+    pub mouse: [f32; 4],
+    /// Mouse buttons held: bit 0 left, bit 1 right, bit 2 middle.
+    pub mouse_buttons: u32,
 }
 
 impl FrameParams {
-    /// Frame parameters for `camera` at `resolution`, or why that camera cannot be used.
+    /// Frame parameters for `camera` at `resolution` at time zero, or why that camera
+    /// cannot be used.
     pub fn new(camera: &Camera, resolution: [u32; 2]) -> Result<FrameParams, CameraError> {
-        Ok(FrameParams { basis: camera.basis()?, film: camera.film, resolution })
+        Ok(FrameParams {
+            basis: camera.basis()?,
+            film: camera.film,
+            resolution,
+            time: 0.0,
+            frame_index: 0,
+            mouse: [0.0; 4],
+            mouse_buttons: 0,
+        })
     }
 }
 
-/// Per-frame uniforms. Mirrors `struct Frame` in shaders/raytrace.wgsl: keep in sync.
+/// Per-frame uniforms. Mirrors `struct Frame` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct FrameUniforms {
@@ -113,12 +134,20 @@ pub struct FrameUniforms {
     pub film_height: f32,
     /// Target size in pixels, as floats (the shader divides by it).
     pub resolution: [f32; 2],
+    /// Seconds since the start.
+    pub time: f32,
+    /// Frames since the start.
+    pub frame_index: u32,
+    /// Mouse in pixels, then normalised.
+    pub mouse: [f32; 4],
+    /// Mouse buttons held, as bits.
+    pub mouse_buttons: u32,
     /// Pads the struct to a multiple of 16 bytes, as WGSL's uniform layout requires.
-    pub _padding: [u32; 2],
+    pub _padding: [u32; 3],
 }
-const _: () = assert!(size_of::<FrameUniforms>() == 112);
+const _: () = assert!(size_of::<FrameUniforms>() == 144);
 
-/// Mirrors `struct Sphere` in shaders/raytrace.wgsl: keep in sync.
+/// Mirrors `struct Sphere` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct GpuSphere {
@@ -133,7 +162,7 @@ pub struct GpuSphere {
 }
 const _: () = assert!(size_of::<GpuSphere>() == 32);
 
-/// Mirrors `struct Triangle` in shaders/raytrace.wgsl: keep in sync.
+/// Mirrors `struct Triangle` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct GpuTriangle {
@@ -164,7 +193,7 @@ pub struct GpuTriangle {
 }
 const _: () = assert!(size_of::<GpuTriangle>() == 96);
 
-/// Mirrors `struct Material` in shaders/raytrace.wgsl: keep in sync.
+/// Mirrors `struct Material` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct GpuMaterial {
@@ -175,7 +204,7 @@ pub struct GpuMaterial {
 }
 const _: () = assert!(size_of::<GpuMaterial>() == 16);
 
-/// Mirrors `struct Light` in shaders/raytrace.wgsl: keep in sync.
+/// Mirrors `struct Light` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct GpuLight {
@@ -290,7 +319,11 @@ impl GpuSceneData {
             ambient: self.ambient,
             film_height: frame.film.height as f32,
             resolution: [frame.resolution[0] as f32, frame.resolution[1] as f32],
-            _padding: [0; 2],
+            time: frame.time,
+            frame_index: frame.frame_index,
+            mouse: frame.mouse,
+            mouse_buttons: frame.mouse_buttons,
+            _padding: [0; 3],
         }
     }
 }
@@ -304,24 +337,60 @@ struct SceneBuffers {
     _buffers: [wgpu::Buffer; 4],
 }
 
-/// Draws a scene with the ray-tracing shader into a texture view.
+/// The `params` uniform buffer of the current shader.
+struct ParamsBuffer {
+    layout: Option<ParamsLayout>,
+    buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+/// Extra inputs of one [`Renderer::render_with`] call.
+#[derive(Default)]
+pub struct RenderExtras<'a> {
+    /// GPU timestamps at the start and end of the pass.
+    pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
+    /// The previous frame (from [`Renderer::history_bind_group`]); black when `None`.
+    pub history: Option<&'a wgpu::BindGroup>,
+}
+
+/// Draws a scene with a fragment shader (the built-in ray tracer or a user's) into a
+/// texture view.
 pub struct Renderer {
     pipeline: wgpu::RenderPipeline,
-    bind_group_layout: wgpu::BindGroupLayout,
+    scene_layout: wgpu::BindGroupLayout,
+    history_layout: wgpu::BindGroupLayout,
+    params_layout: wgpu::BindGroupLayout,
     frame_buffer: wgpu::Buffer,
     scene: SceneBuffers,
+    /// A 1x1 black "previous frame" for renders that have none.
+    no_history: wgpu::BindGroup,
+    history_sampler: wgpu::Sampler,
+    params: ParamsBuffer,
     target_format: wgpu::TextureFormat,
+    output: Output,
+    shader: ComposedShader,
 }
 
 impl Renderer {
-    /// Builds the pipeline for `target_format` and uploads `scene`.
+    /// The built-in ray tracer for `target_format`, with `scene` uploaded.
     pub fn new(
         device: &wgpu::Device,
         target_format: wgpu::TextureFormat,
         scene: &Scene,
         output: Output,
     ) -> Result<Renderer, RenderError> {
-        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        Renderer::with_shader(device, target_format, scene, output, ComposedShader::builtin())
+    }
+
+    /// A renderer running `shader`.
+    pub fn with_shader(
+        device: &wgpu::Device,
+        target_format: wgpu::TextureFormat,
+        scene: &Scene,
+        output: Output,
+        shader: ComposedShader,
+    ) -> Result<Renderer, RenderError> {
+        let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("raytrace scene layout"),
             entries: &[
                 layout_entry(0, wgpu::BufferBindingType::Uniform),
@@ -331,25 +400,128 @@ impl Renderer {
                 layout_entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
-        let pipeline = build_pipeline(device, &bind_group_layout, target_format, RAYTRACE_WGSL, output)?;
+        let history_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("previous frame layout"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let params_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("params layout"),
+            entries: &[layout_entry(0, wgpu::BufferBindingType::Uniform)],
+        });
+        let (pipeline, params) = build_pipeline(
+            device,
+            [&scene_layout, &history_layout, &params_layout],
+            target_format,
+            &shader,
+            output,
+        )?;
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame uniforms"),
             size: size_of::<FrameUniforms>() as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let scene = upload_scene(device, &bind_group_layout, &frame_buffer, GpuSceneData::from_scene(scene))?;
-        Ok(Renderer { pipeline, bind_group_layout, frame_buffer, scene, target_format })
+        let scene = upload_scene(device, &scene_layout, &frame_buffer, GpuSceneData::from_scene(scene))?;
+        let history_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("previous frame sampler"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let black = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("no previous frame"),
+            size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let no_history = history_bind_group(
+            device,
+            &history_layout,
+            &black.create_view(&Default::default()),
+            &history_sampler,
+        );
+        let params = params_buffer(device, &params_layout, params);
+        Ok(Renderer {
+            pipeline,
+            scene_layout,
+            history_layout,
+            params_layout,
+            frame_buffer,
+            scene,
+            no_history,
+            history_sampler,
+            params,
+            target_format,
+            output,
+            shader,
+        })
+    }
+
+    /// Replaces the shader: validates it with naga, builds the pipeline inside a wgpu
+    /// error scope, and swaps it in only when both succeed. On error the previous shader
+    /// keeps drawing and the error says where, in the user's file.
+    pub fn set_shader(&mut self, device: &wgpu::Device, shader: ComposedShader) -> Result<(), RenderError> {
+        let (pipeline, params) = build_pipeline(
+            device,
+            [&self.scene_layout, &self.history_layout, &self.params_layout],
+            self.target_format,
+            &shader,
+            self.output,
+        )?;
+        self.pipeline = pipeline;
+        self.params = params_buffer(device, &self.params_layout, params);
+        self.shader = shader;
+        Ok(())
+    }
+
+    /// The shader being drawn.
+    pub fn shader(&self) -> &ComposedShader {
+        &self.shader
+    }
+
+    /// The current shader's declared parameters, if any.
+    pub fn params_layout(&self) -> Option<&ParamsLayout> {
+        self.params.layout.as_ref()
+    }
+
+    /// Writes the parameter block (from [`ParamsLayout::bytes`]); takes effect at the
+    /// next submit.
+    pub fn set_params(&self, queue: &wgpu::Queue, bytes: &[u8]) {
+        if bytes.len() as u64 <= self.params.buffer.size() {
+            queue.write_buffer(&self.params.buffer, 0, bytes);
+        }
+    }
+
+    /// A bind group that shows `view` to the shader as `previous_frame`.
+    pub fn history_bind_group(&self, device: &wgpu::Device, view: &wgpu::TextureView) -> wgpu::BindGroup {
+        history_bind_group(device, &self.history_layout, view, &self.history_sampler)
     }
 
     /// Replaces the scene. On error the previous scene stays in place.
     pub fn set_scene(&mut self, device: &wgpu::Device, scene: &Scene) -> Result<(), RenderError> {
-        self.scene = upload_scene(
-            device,
-            &self.bind_group_layout,
-            &self.frame_buffer,
-            GpuSceneData::from_scene(scene),
-        )?;
+        self.scene =
+            upload_scene(device, &self.scene_layout, &self.frame_buffer, GpuSceneData::from_scene(scene))?;
         Ok(())
     }
 
@@ -373,17 +545,17 @@ impl Renderer {
         target: &wgpu::TextureView,
         frame: &FrameParams,
     ) {
-        self.render_timed(queue, encoder, target, frame, None);
+        self.render_with(queue, encoder, target, frame, RenderExtras::default());
     }
 
-    /// [`Renderer::render`], writing GPU timestamps at the start and end of the pass.
-    pub fn render_timed(
+    /// [`Renderer::render`] with timestamps and a previous frame.
+    pub fn render_with(
         &self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
         frame: &FrameParams,
-        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        extras: RenderExtras<'_>,
     ) {
         let uniforms = self.scene.data.frame_uniforms(frame);
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
@@ -400,14 +572,53 @@ impl Renderer {
                 },
             })],
             depth_stencil_attachment: None,
-            timestamp_writes,
+            timestamp_writes: extras.timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
         });
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.scene.bind_group, &[]);
+        pass.set_bind_group(1, extras.history.unwrap_or(&self.no_history), &[]);
+        pass.set_bind_group(PARAMS_GROUP, &self.params.bind_group, &[]);
         pass.draw(0..3, 0..1);
     }
+}
+
+fn history_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    view: &wgpu::TextureView,
+    sampler: &wgpu::Sampler,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("previous frame bind group"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(view) },
+            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(sampler) },
+        ],
+    })
+}
+
+/// A uniform buffer big enough for `layout` (16 bytes when the shader has no params),
+/// holding its defaults.
+fn params_buffer(
+    device: &wgpu::Device,
+    bind_layout: &wgpu::BindGroupLayout,
+    layout: Option<ParamsLayout>,
+) -> ParamsBuffer {
+    let bytes = layout.as_ref().map_or(vec![0; 16], |l| l.bytes(&l.defaults()));
+    let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("params"),
+        contents: &bytes,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("params bind group"),
+        layout: bind_layout,
+        entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+    });
+    ParamsBuffer { layout, buffer, bind_group }
 }
 
 fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
@@ -419,35 +630,39 @@ fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLay
     }
 }
 
-/// Builds the ray-tracing pipeline from WGSL source inside a validation error scope.
+/// Builds the pipeline for `shader`: naga validation first (errors located in the user's
+/// files), then wgpu inside a validation error scope. Also reflects the shader's params.
 fn build_pipeline(
     device: &wgpu::Device,
-    bind_group_layout: &wgpu::BindGroupLayout,
+    layouts: [&wgpu::BindGroupLayout; 3],
     target_format: wgpu::TextureFormat,
-    source: &str,
+    shader: &ComposedShader,
     output: Output,
-) -> Result<wgpu::RenderPipeline, RenderError> {
+) -> Result<(wgpu::RenderPipeline, Option<ParamsLayout>), RenderError> {
+    let (module, _) = shader.validate()?;
+    let params = ParamsLayout::reflect(&module, shader.user_source()).map_err(RenderError::Pipeline)?;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("raytrace.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(source)),
+    let module_label = shader.files.first().map_or("shader".to_string(), |p| p.display().to_string());
+    let gpu_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(&module_label),
+        source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(&shader.source)),
     });
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("raytrace pipeline layout"),
-        bind_group_layouts: &[Some(bind_group_layout)],
+        bind_group_layouts: &[Some(layouts[0]), Some(layouts[1]), Some(layouts[2])],
         immediate_size: 0,
     });
-    let constants = [(
-        "OUTPUT",
-        match output {
-            Output::Shaded => 0.0,
-            Output::HitMask => 1.0,
-        },
-    )];
+    // `OUTPUT` is the built-in ray tracer's; a user's shader need not declare it.
+    let has_output = module.overrides.iter().any(|(_, o)| o.name.as_deref() == Some("OUTPUT"));
+    let output_value = match output {
+        Output::Shaded => 0.0,
+        Output::HitMask => 1.0,
+    };
+    let constants: Vec<(&str, f64)> = if has_output { vec![("OUTPUT", output_value)] } else { Vec::new() };
     let pipeline =
-        fullscreen_pipeline(device, "raytrace pipeline", &module, &layout, target_format, &constants);
+        fullscreen_pipeline(device, "raytrace pipeline", &gpu_module, &layout, target_format, &constants);
     match pollster::block_on(scope.pop()) {
-        None => Ok(pipeline),
+        None => Ok((pipeline, params)),
         Some(error) => Err(RenderError::Pipeline(error.to_string())),
     }
 }

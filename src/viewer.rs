@@ -23,8 +23,10 @@ use winit::window::{Window, WindowId};
 
 use raysandbox::camera::Camera;
 use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
-use raysandbox::renderer::{FrameParams, Output, Renderer};
+use raysandbox::params::{ParamKind, ParamValues, ParamsLayout};
+use raysandbox::renderer::{FrameParams, Output, RenderError, RenderExtras, Renderer};
 use raysandbox::scene::{self, DEFAULT_SCENE_SOURCE, Scene};
+use raysandbox::shader::{ComposedShader, Disk, ShaderError};
 
 /// What the command line asks of the viewer.
 pub struct ViewerOptions {
@@ -32,6 +34,8 @@ pub struct ViewerOptions {
     pub scene_path: Option<PathBuf>,
     /// Wait for vertical sync when presenting.
     pub vsync: bool,
+    /// The fragment shader; the built-in ray tracer when `None`.
+    pub shader_path: Option<PathBuf>,
     /// Initial inner size of the window in logical pixels.
     pub size: [u32; 2],
     /// Run the scripted viewer benchmark instead of waiting for input.
@@ -54,8 +58,11 @@ pub fn run(options: ViewerOptions) -> Result<()> {
         Some(path) => (Scene::load(path)?, SceneSource::File(path.clone())),
         None => (Scene::builtin(), SceneSource::Builtin),
     };
-    let event_loop = EventLoop::new().context("cannot open a window: no display connection")?;
-    let mut app = App { options, scene, source, running: None, error: None };
+    let event_loop = EventLoop::<UserEvent>::with_user_event()
+        .build()
+        .context("cannot open a window: no display connection")?;
+    let proxy = event_loop.create_proxy();
+    let mut app = App { options, scene, source, running: None, error: None, proxy };
     event_loop.run_app(&mut app).context("the event loop failed")?;
     match app.error {
         Some(error) => Err(error),
@@ -70,7 +77,15 @@ enum SceneSource {
     File(PathBuf),
 }
 
+/// Events from outside the event loop.
+#[derive(Debug)]
+enum UserEvent {
+    /// The watcher saw these paths change (debounced).
+    FilesChanged(Vec<PathBuf>),
+}
+
 struct App {
+    proxy: winit::event_loop::EventLoopProxy<UserEvent>,
     options: ViewerOptions,
     scene: Scene,
     source: SceneSource,
@@ -78,12 +93,18 @@ struct App {
     error: Option<anyhow::Error>,
 }
 
-impl ApplicationHandler for App {
+impl ApplicationHandler<UserEvent> for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.running.is_some() {
             return;
         }
-        match Running::new(event_loop, &self.options, self.scene.clone(), self.source.clone()) {
+        match Running::new(
+            event_loop,
+            &self.options,
+            self.scene.clone(),
+            self.source.clone(),
+            self.proxy.clone(),
+        ) {
             Ok(running) => self.running = Some(running),
             Err(error) => {
                 self.error = Some(error);
@@ -93,8 +114,21 @@ impl ApplicationHandler for App {
     }
 
     fn new_events(&mut self, _event_loop: &ActiveEventLoop, cause: StartCause) {
-        if let (StartCause::ResumeTimeReached { .. }, Some(running)) = (cause, &self.running) {
+        if let (StartCause::ResumeTimeReached { .. }, Some(running)) = (cause, &mut self.running) {
+            if running.reload.retry_at.is_some_and(|at| at <= Instant::now()) {
+                running.reload.retry_at = None;
+                running.reload_shader();
+            }
             running.window.request_redraw();
+        }
+    }
+
+    fn user_event(&mut self, _event_loop: &ActiveEventLoop, event: UserEvent) {
+        let Some(running) = &mut self.running else {
+            return;
+        };
+        match event {
+            UserEvent::FilesChanged(paths) => running.files_changed(&paths),
         }
     }
 
@@ -112,7 +146,11 @@ impl ApplicationHandler for App {
         let Some(running) = &self.running else {
             return;
         };
-        event_loop.set_control_flow(match running.next_repaint {
+        let wake = match (running.next_repaint, running.reload.retry_at) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        event_loop.set_control_flow(match wake {
             Some(at) => ControlFlow::WaitUntil(at),
             None => ControlFlow::Wait,
         });
@@ -250,7 +288,18 @@ impl GpuTimer {
 struct TraceTarget {
     texture: wgpu::Texture,
     view: wgpu::TextureView,
-    bind_group: wgpu::BindGroup,
+    /// Reads this texture in the blit.
+    blit: wgpu::BindGroup,
+    /// Shows this texture to the shader as `previous_frame`.
+    history: wgpu::BindGroup,
+}
+
+/// Two trace targets, drawn alternately: each trace reads the other as its previous
+/// frame (GLSL Sandbox's backbuffer).
+struct TracePair {
+    targets: [TraceTarget; 2],
+    /// The one holding the latest trace.
+    shown: usize,
     size: [u32; 2],
 }
 
@@ -267,7 +316,7 @@ struct Running {
     blit_pipeline: wgpu::RenderPipeline,
     blit_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
-    trace: Option<TraceTarget>,
+    trace: Option<TracePair>,
     egui_ctx: egui::Context,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
@@ -287,6 +336,164 @@ struct Running {
     bench: Option<ViewerBench>,
     /// egui textures to free after the next submitted frame.
     textures_to_free: Vec<egui::TextureId>,
+    /// The shader clock.
+    clock: Clock,
+    /// Mouse buttons held, as the shader sees them.
+    mouse_buttons: u32,
+    /// Hot reload: the watcher, where the shader comes from, and the errors shown.
+    reload: Reload,
+    /// The scene as last loaded from its file.
+    scene: Scene,
+    /// Values of the shader's declared parameters.
+    param_values: Option<ParamValues>,
+}
+
+/// Where the shader comes from.
+#[derive(Clone, Debug)]
+enum ShaderOrigin {
+    /// The copy compiled into the binary.
+    Embedded,
+    /// A file on disk (the built-in shader in the source tree, or the user's).
+    File(PathBuf),
+}
+
+impl ShaderOrigin {
+    fn compose(&self) -> Result<ComposedShader, ShaderError> {
+        match self {
+            ShaderOrigin::Embedded => Ok(ComposedShader::builtin()),
+            ShaderOrigin::File(path) => ComposedShader::compose(path, &Disk),
+        }
+    }
+}
+
+/// How long a file may stay missing during a save before that is an error.
+const MISSING_FILE_GRACE: Duration = Duration::from_millis(500);
+
+/// Debounce window of the file watcher: editors write a file in several steps.
+const WATCH_DEBOUNCE: Duration = Duration::from_millis(30);
+
+/// Hot-reload state.
+struct Reload {
+    watcher: Option<Watcher>,
+    origin: ShaderOrigin,
+    shader_error: Option<String>,
+    scene_error: Option<String>,
+    /// When a vanished file is looked for again.
+    retry_at: Option<Instant>,
+    /// Since when the shader file has been missing.
+    missing_since: Option<Instant>,
+    /// When the last change was seen, for the latency report.
+    changed_at: Option<Instant>,
+}
+
+/// Watches the directories of the files in use (not the files: editors replace them).
+struct Watcher {
+    debouncer:
+        notify_debouncer_full::Debouncer<notify::RecommendedWatcher, notify_debouncer_full::RecommendedCache>,
+    dirs: std::collections::BTreeSet<PathBuf>,
+    /// The files that matter, as canonical directory + file name.
+    files: Vec<PathBuf>,
+}
+
+/// A path as the watcher reports it: canonical directory, then the file name (the file
+/// itself may be missing for a moment).
+fn watch_key(path: &Path) -> Option<PathBuf> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    Some(std::fs::canonicalize(dir).ok()?.join(path.file_name()?))
+}
+
+impl Watcher {
+    fn new(proxy: winit::event_loop::EventLoopProxy<UserEvent>) -> notify::Result<Watcher> {
+        let debouncer = notify_debouncer_full::new_debouncer(
+            WATCH_DEBOUNCE,
+            None,
+            move |result: notify_debouncer_full::DebounceEventResult| match result {
+                Ok(events) => {
+                    let paths: Vec<PathBuf> = events.into_iter().flat_map(|e| e.event.paths).collect();
+                    if !paths.is_empty() {
+                        let _ = proxy.send_event(UserEvent::FilesChanged(paths));
+                    }
+                }
+                Err(errors) => log::warn!("file watcher: {errors:?}"),
+            },
+        )
+        .map_err(|e| notify::Error::generic(&e.to_string()))?;
+        Ok(Watcher { debouncer, dirs: Default::default(), files: Vec::new() })
+    }
+
+    /// Watches exactly the directories of `files`.
+    fn watch(&mut self, files: &[PathBuf]) {
+        self.files = files.iter().filter_map(|f| watch_key(f)).collect();
+        let dirs: std::collections::BTreeSet<PathBuf> =
+            self.files.iter().filter_map(|f| f.parent().map(Path::to_path_buf)).collect();
+        for gone in self.dirs.difference(&dirs) {
+            let _ = self.debouncer.unwatch(gone);
+        }
+        for new in dirs.difference(&self.dirs) {
+            if let Err(e) = self.debouncer.watch(new, notify::RecursiveMode::NonRecursive) {
+                log::warn!("cannot watch {}: {e}", new.display());
+            }
+        }
+        self.dirs = dirs;
+    }
+
+    fn is_watched(&self, path: &Path) -> bool {
+        watch_key(path).is_some_and(|k| self.files.contains(&k))
+    }
+}
+
+/// Seconds and frames since the start, for shaders that animate; pausable.
+struct Clock {
+    /// Seconds accumulated before the current run.
+    base: f64,
+    /// Since when the clock has been running; `None` while paused.
+    running_since: Option<Instant>,
+    /// Frames traced since the start.
+    frame: u32,
+}
+
+impl Clock {
+    /// One frame at 60 Hz: what a single step advances.
+    const STEP: f64 = 1.0 / 60.0;
+
+    fn new() -> Clock {
+        Clock { base: 0.0, running_since: Some(Instant::now()), frame: 0 }
+    }
+
+    fn seconds(&self) -> f64 {
+        self.base + self.running_since.map_or(0.0, |t| t.elapsed().as_secs_f64())
+    }
+
+    fn running(&self) -> bool {
+        self.running_since.is_some()
+    }
+
+    fn toggle_pause(&mut self) {
+        match self.running_since.take() {
+            Some(since) => self.base += since.elapsed().as_secs_f64(),
+            None => self.running_since = Some(Instant::now()),
+        }
+    }
+
+    /// Pauses, and moves one frame on.
+    fn step(&mut self) {
+        if let Some(since) = self.running_since.take() {
+            self.base += since.elapsed().as_secs_f64();
+        }
+        self.base += Clock::STEP;
+    }
+
+    fn reset(&mut self) {
+        self.base = 0.0;
+        self.frame = 0;
+        if self.running_since.is_some() {
+            self.running_since = Some(Instant::now());
+        }
+    }
+
+    fn frame_drawn(&mut self) {
+        self.frame = self.frame.wrapping_add(1);
+    }
 }
 
 impl Running {
@@ -295,6 +502,7 @@ impl Running {
         options: &ViewerOptions,
         scene: Scene,
         source: SceneSource,
+        proxy: winit::event_loop::EventLoopProxy<UserEvent>,
     ) -> Result<Running> {
         let title = match &source {
             SceneSource::Builtin => "raysandbox — built-in scene".to_string(),
@@ -333,7 +541,34 @@ impl Running {
             surface.configure(&gpu.device, &config);
         }
 
-        let renderer = Renderer::new(&gpu.device, trace_format, &scene, Output::Shaded)?;
+        // The shader: the user's, or the built-in one from the source tree (so editing
+        // shaders/raytrace.wgsl reloads), or the embedded copy. One that fails at start
+        // leaves the built-in ray tracer drawing under the error.
+        let origin = match &options.shader_path {
+            Some(path) => ShaderOrigin::File(path.clone()),
+            None => {
+                let in_tree = Path::new(raysandbox::shader::SHADER_DIR).join("raytrace.wgsl");
+                if in_tree.exists() { ShaderOrigin::File(in_tree) } else { ShaderOrigin::Embedded }
+            }
+        };
+        let mut shader_error = None;
+        let renderer = match origin.compose().map_err(RenderError::from).and_then(|shader| {
+            Renderer::with_shader(&gpu.device, trace_format, &scene, Output::Shaded, shader)
+        }) {
+            Ok(renderer) => renderer,
+            Err(error) => {
+                log::error!("{error}");
+                shader_error = Some(error.to_string());
+                Renderer::new(&gpu.device, trace_format, &scene, Output::Shaded)?
+            }
+        };
+        let watcher = match Watcher::new(proxy) {
+            Ok(watcher) => Some(watcher),
+            Err(error) => {
+                log::warn!("hot reload is off: {error}");
+                None
+            }
+        };
         let (blit_pipeline, blit_layout) = blit_pipeline(&gpu.device, format);
         let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("trace sampler"),
@@ -394,8 +629,23 @@ impl Running {
             first_frame_logged: false,
             bench: options.bench.map(ViewerBench::new),
             textures_to_free: Vec::new(),
+            clock: Clock::new(),
+            mouse_buttons: 0,
+            reload: Reload {
+                watcher,
+                origin,
+                shader_error,
+                scene_error: None,
+                retry_at: None,
+                missing_since: None,
+                changed_at: None,
+            },
+            scene,
+            param_values: None,
         };
         running.apply_aspect_lock();
+        running.param_values = running.renderer.params_layout().map(ParamsLayout::defaults);
+        running.watch_current_files();
         running.window.request_redraw();
         Ok(running)
     }
@@ -429,6 +679,16 @@ impl Running {
                 }
             }
             WindowEvent::MouseInput { state, button, .. } => {
+                let bit = match button {
+                    MouseButton::Left => 1,
+                    MouseButton::Right => 2,
+                    MouseButton::Middle => 4,
+                    _ => 0,
+                };
+                match state {
+                    ElementState::Pressed => self.mouse_buttons |= bit,
+                    ElementState::Released => self.mouse_buttons &= !bit,
+                }
                 let kind = match button {
                     MouseButton::Left => Some(Drag::Orbit),
                     MouseButton::Right | MouseButton::Middle => Some(Drag::Pan),
@@ -465,6 +725,9 @@ impl Running {
                     Key::Named(NamedKey::Escape) => event_loop.exit(),
                     Key::Character(c) if c.eq_ignore_ascii_case("q") => event_loop.exit(),
                     Key::Character(c) if c.eq_ignore_ascii_case("r") => self.reset_camera(),
+                    Key::Named(NamedKey::Space) => self.time_control(TimeControl::PauseResume),
+                    Key::Character(c) if c.eq_ignore_ascii_case("n") => self.time_control(TimeControl::Step),
+                    Key::Character(c) if c.eq_ignore_ascii_case("t") => self.time_control(TimeControl::Reset),
                     Key::Character(c) if c.eq_ignore_ascii_case("h") => {
                         self.view.panel_visible = !self.view.panel_visible;
                         self.window.request_redraw();
@@ -477,6 +740,139 @@ impl Running {
             _ => {}
         }
         Ok(())
+    }
+
+    /// Points the watcher at the shader's files and the scene file.
+    fn watch_current_files(&mut self) {
+        let mut files: Vec<PathBuf> = match &self.reload.origin {
+            ShaderOrigin::File(main) => {
+                let mut files = self.renderer.shader().files.clone();
+                if !files.contains(main) {
+                    files.push(main.clone());
+                }
+                files
+            }
+            ShaderOrigin::Embedded => Vec::new(),
+        };
+        if let SceneSource::File(path) = &self.source {
+            files.push(path.clone());
+        }
+        if let Some(watcher) = &mut self.reload.watcher {
+            watcher.watch(&files);
+        }
+    }
+
+    /// The watcher reports changed paths: reload what they belong to.
+    fn files_changed(&mut self, paths: &[PathBuf]) {
+        let Some(watcher) = &self.reload.watcher else {
+            return;
+        };
+        let relevant: Vec<&PathBuf> = paths.iter().filter(|p| watcher.is_watched(p)).collect();
+        if relevant.is_empty() {
+            return;
+        }
+        self.reload.changed_at = Some(Instant::now());
+        let scene_key = match &self.source {
+            SceneSource::File(path) => watch_key(path),
+            SceneSource::Builtin => None,
+        };
+        let scene_changed = relevant.iter().any(|p| watch_key(p).is_some() && watch_key(p) == scene_key);
+        let shader_changed = relevant.iter().any(|p| watch_key(p) != scene_key);
+        if shader_changed {
+            self.reload_shader();
+        }
+        if scene_changed {
+            self.reload_scene();
+        }
+    }
+
+    /// Recomposes the shader from disk and swaps it in if it changed and is valid; else
+    /// the running pipeline stays and the error is shown.
+    fn reload_shader(&mut self) {
+        let composed = match self.reload.origin.compose() {
+            Ok(composed) => composed,
+            // Editors that delete and recreate, or rename over, leave a moment without
+            // the file: look again shortly, and only complain if it stays gone.
+            Err(error) if error.is_missing_file() => {
+                let since = *self.reload.missing_since.get_or_insert_with(Instant::now);
+                if since.elapsed() < MISSING_FILE_GRACE {
+                    self.reload.retry_at = Some(Instant::now() + Duration::from_millis(50));
+                } else {
+                    self.show_shader_error(error.to_string());
+                }
+                return;
+            }
+            Err(error) => {
+                self.reload.missing_since = None;
+                self.show_shader_error(error.to_string());
+                return;
+            }
+        };
+        self.reload.missing_since = None;
+        if composed.content_hash() == self.renderer.shader().content_hash() {
+            // Same text as what is drawing (a save without changes, or an error undone).
+            if self.reload.shader_error.take().is_some() {
+                self.window.request_redraw();
+            }
+            log::debug!("shader unchanged: no rebuild");
+            return;
+        }
+        let old_params = self.renderer.params_layout().cloned().zip(self.param_values.clone());
+        let started = Instant::now();
+        match self.renderer.set_shader(&self.gpu.device, composed) {
+            Ok(()) => {
+                log::info!("shader reloaded in {:.1} ms", started.elapsed().as_secs_f64() * 1e3);
+                self.reload.shader_error = None;
+                self.param_values = self
+                    .renderer
+                    .params_layout()
+                    .map(|layout| layout.carry_over(old_params.as_ref().map(|(l, v)| (l, v))));
+                if let (Some(layout), Some(values)) = (self.renderer.params_layout(), &self.param_values) {
+                    self.renderer.set_params(&self.gpu.queue, &layout.bytes(values));
+                }
+                self.watch_current_files();
+                self.needs_trace = true;
+                self.window.request_redraw();
+            }
+            Err(error) => self.show_shader_error(error.to_string()),
+        }
+    }
+
+    fn show_shader_error(&mut self, message: String) {
+        log::error!("{message}");
+        self.reload.shader_error = Some(message);
+        self.window.request_redraw();
+    }
+
+    /// Reloads the scene file; on error the previous scene keeps drawing.
+    fn reload_scene(&mut self) {
+        let SceneSource::File(path) = &self.source else {
+            return;
+        };
+        match Scene::load(path) {
+            Ok(scene) => {
+                if let Err(error) = self.renderer.set_scene(&self.gpu.device, &scene) {
+                    self.reload.scene_error = Some(error.to_string());
+                    return;
+                }
+                // A camera edited in the file wins; otherwise the user's view stays.
+                if scene.camera != self.scene.camera {
+                    self.view.home = scene.camera;
+                    self.view.camera = scene.camera;
+                    self.view.draft = scene.camera;
+                    self.apply_aspect_lock();
+                }
+                self.scene = scene;
+                self.reload.scene_error = None;
+                log::info!("scene reloaded");
+                self.needs_trace = true;
+            }
+            Err(error) => {
+                log::error!("{error}");
+                self.reload.scene_error = Some(error.to_string());
+            }
+        }
+        self.window.request_redraw();
     }
 
     fn drag_by(&mut self, kind: Drag, dx: f64, dy: f64) {
@@ -598,28 +994,36 @@ impl Running {
         if self.trace.as_ref().is_some_and(|t| t.size == size) {
             return;
         }
-        let texture = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("trace target"),
-            size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: self.renderer.target_format(),
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
-        let view = texture.create_view(&Default::default());
-        let bind_group = self.gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("blit bind group"),
-            layout: &self.blit_layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
-            ],
-        });
-        self.trace = Some(TraceTarget { texture, view, bind_group, size });
+        let target = |label| {
+            let texture = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: self.renderer.target_format(),
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            });
+            let view = texture.create_view(&Default::default());
+            let blit = self.gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("blit bind group"),
+                layout: &self.blit_layout,
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    },
+                ],
+            });
+            let history = self.renderer.history_bind_group(&self.gpu.device, &view);
+            TraceTarget { texture, view, blit, history }
+        };
+        self.trace =
+            Some(TracePair { targets: [target("trace target A"), target("trace target B")], shown: 0, size });
         self.needs_trace = true;
     }
 
@@ -636,10 +1040,26 @@ impl Running {
         // The panel first: what it changes is drawn in this same frame.
         let raw_input = self.egui_state.take_egui_input(&self.window);
         let mut actions = PanelActions::default();
+        let errors: Vec<&str> = [&self.reload.shader_error, &self.reload.scene_error]
+            .into_iter()
+            .flatten()
+            .map(String::as_str)
+            .collect();
         let mut full_output = self.egui_ctx.run_ui(raw_input, |ui| {
             if self.view.panel_visible {
-                actions =
-                    panel(ui, &mut self.view, &self.stats, self.timer.as_ref(), &self.gpu, &self.message);
+                let status = Status {
+                    stats: &self.stats,
+                    timer: self.timer.as_ref(),
+                    gpu: &self.gpu,
+                    message: &self.message,
+                    clock: &self.clock,
+                };
+                let params = self.renderer.params_layout().zip(self.param_values.as_mut());
+                actions = panel(ui, &mut self.view, params, &status);
+            }
+            // Errors show even with the panel hidden: the old image keeps drawing under them.
+            if !errors.is_empty() {
+                error_overlay(ui, &errors);
             }
         });
         self.egui_state
@@ -682,7 +1102,7 @@ impl Running {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("viewer frame") });
 
         self.ensure_trace_target();
-        let trace = self.trace.as_ref().expect("ensured above");
+        let pair = self.trace.as_mut().expect("ensured above");
         let traced = self.needs_trace;
         // Timing every trace costs a few percent on lavapipe (resolve, copy, map); four
         // samples a second are plenty for the status line.
@@ -693,26 +1113,50 @@ impl Running {
             self.last_timed = Some(Instant::now());
         }
         if traced {
-            let frame = FrameParams::new(&self.view.camera, trace.size)?;
+            let mut frame = FrameParams::new(&self.view.camera, pair.size)?;
+            frame.time = self.clock.seconds() as f32;
+            frame.frame_index = self.clock.frame;
+            let [w, h] = [f64::from(pair.size[0]), f64::from(pair.size[1])];
+            let size = self.window.inner_size();
+            let scale = [w / f64::from(size.width.max(1)), h / f64::from(size.height.max(1))];
+            let (mx, my) = (self.cursor.x * scale[0], self.cursor.y * scale[1]);
+            frame.mouse = [mx as f32, my as f32, (mx / w) as f32, (my / h) as f32];
+            frame.mouse_buttons = self.mouse_buttons;
             let timestamps = self.timer.as_ref().filter(|_| timed).map(|t| wgpu::RenderPassTimestampWrites {
                 query_set: &t.queries,
                 beginning_of_pass_write_index: Some(0),
                 end_of_pass_write_index: Some(1),
             });
-            self.renderer.render_timed(&self.gpu.queue, &mut encoder, &trace.view, &frame, timestamps);
+            let next = 1 - pair.shown;
+            let extras = RenderExtras { timestamps, history: Some(&pair.targets[pair.shown].history) };
+            self.renderer.render_with(
+                &self.gpu.queue,
+                &mut encoder,
+                &pair.targets[next].view,
+                &frame,
+                extras,
+            );
+            pair.shown = next;
             if let (Some(timer), true) = (&self.timer, timed) {
                 timer.resolve(&mut encoder);
             }
             self.needs_trace = false;
             self.stats.traces += 1;
-            self.stats.trace_size = trace.size;
+            self.stats.trace_size = pair.size;
+            self.clock.frame_drawn();
         }
+        let size_of_trace = pair.size;
+        let trace = &pair.targets[pair.shown];
 
-        if self.copy_to_surface && trace.size == [self.config.width, self.config.height] {
+        if self.copy_to_surface && size_of_trace == [self.config.width, self.config.height] {
             encoder.copy_texture_to_texture(
                 trace.texture.as_image_copy(),
                 surface_texture.texture.as_image_copy(),
-                wgpu::Extent3d { width: trace.size[0], height: trace.size[1], depth_or_array_layers: 1 },
+                wgpu::Extent3d {
+                    width: size_of_trace[0],
+                    height: size_of_trace[1],
+                    depth_or_array_layers: 1,
+                },
             );
         } else {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -732,7 +1176,7 @@ impl Running {
                 multiview_mask: None,
             });
             pass.set_pipeline(&self.blit_pipeline);
-            pass.set_bind_group(0, &trace.bind_group, &[]);
+            pass.set_bind_group(0, &trace.blit, &[]);
             pass.draw(0..3, 0..1);
         }
 
@@ -789,8 +1233,8 @@ impl Running {
                 "first frame presented: {}x{} window, {}x{} trace",
                 size.width,
                 size.height,
-                trace.size[0],
-                trace.size[1]
+                size_of_trace[0],
+                size_of_trace[1]
             );
         }
 
@@ -805,10 +1249,16 @@ impl Running {
             }
             _ => {}
         }
+        // A shader that reads time, the mouse or its previous frame keeps drawing while
+        // the clock runs.
+        if self.renderer.shader().is_animated() && self.clock.running() && self.bench.is_none() {
+            self.needs_trace = true;
+            self.window.request_redraw();
+        }
         if let Some(bench) = &mut self.bench {
             self.gpu.wait_idle();
             let camera = self.view.camera;
-            if bench.after_frame(start.elapsed(), traced, &self.gpu, &self.renderer, &camera, trace.size) {
+            if bench.after_frame(start.elapsed(), traced, &self.gpu, &self.renderer, &camera, size_of_trace) {
                 event_loop.exit();
             } else {
                 self.window.request_redraw();
@@ -817,7 +1267,26 @@ impl Running {
         Ok(())
     }
 
+    fn time_control(&mut self, control: TimeControl) {
+        match control {
+            TimeControl::PauseResume => self.clock.toggle_pause(),
+            TimeControl::Step => self.clock.step(),
+            TimeControl::Reset => self.clock.reset(),
+        }
+        self.needs_trace = true;
+        self.window.request_redraw();
+    }
+
     fn apply_panel(&mut self, actions: PanelActions) {
+        if actions.params_changed {
+            if let (Some(layout), Some(values)) = (self.renderer.params_layout(), &self.param_values) {
+                self.renderer.set_params(&self.gpu.queue, &layout.bytes(values));
+                self.needs_trace = true;
+            }
+        }
+        if let Some(control) = actions.time {
+            self.time_control(control);
+        }
         if actions.lock_changed || actions.draft_changed {
             self.apply_aspect_lock();
         }
@@ -858,9 +1327,121 @@ struct PanelActions {
     draft_changed: bool,
     lock_changed: bool,
     scale_changed: bool,
+    params_changed: bool,
+    time: Option<TimeControl>,
     reset: bool,
     save_png: bool,
     save_view: bool,
+}
+
+/// The time controls, from keys or the panel.
+#[derive(Clone, Copy, Debug)]
+enum TimeControl {
+    PauseResume,
+    Step,
+    Reset,
+}
+
+/// What the status section shows.
+struct Status<'a> {
+    stats: &'a Stats,
+    timer: Option<&'a GpuTimer>,
+    gpu: &'a Gpu,
+    message: &'a Option<(String, Instant)>,
+    clock: &'a Clock,
+}
+
+/// Shader and scene errors, in red, at the bottom of the window.
+fn error_overlay(ui: &mut egui::Ui, errors: &[&str]) {
+    egui::Window::new("error")
+        .anchor(egui::Align2::LEFT_BOTTOM, [8.0, -8.0])
+        .title_bar(false)
+        .resizable(false)
+        .show(ui.ctx(), |ui| {
+            for error in errors {
+                ui.label(
+                    egui::RichText::new(*error).monospace().color(egui::Color32::from_rgb(255, 120, 100)),
+                );
+            }
+            ui.weak("the last good version keeps drawing; save the file again to retry");
+        });
+}
+
+/// Widgets for the shader's declared parameters; true when one changed.
+fn params_ui(ui: &mut egui::Ui, layout: &ParamsLayout, values: &mut ParamValues) -> bool {
+    let mut changed = false;
+    for (field, value) in layout.fields.iter().zip(values.0.iter_mut()) {
+        ui.horizontal(|ui| {
+            let range = field.range.map(|(lo, hi)| lo..=hi);
+            match field.kind {
+                ParamKind::Toggle => {
+                    let mut on = value[0] != 0.0;
+                    if ui.checkbox(&mut on, field.name.as_str()).changed() {
+                        value[0] = f64::from(u8::from(on));
+                        changed = true;
+                    }
+                }
+                ParamKind::Color(n) => {
+                    let mut rgba = [value[0] as f32, value[1] as f32, value[2] as f32, value[3] as f32];
+                    let response = if n == 4 {
+                        ui.color_edit_button_rgba_unmultiplied(&mut rgba)
+                    } else {
+                        let mut rgb = [rgba[0], rgba[1], rgba[2]];
+                        let r = ui.color_edit_button_rgb(&mut rgb);
+                        rgba[..3].copy_from_slice(&rgb);
+                        r
+                    };
+                    if response.changed() {
+                        for (v, c) in value.iter_mut().zip(rgba) {
+                            *v = f64::from(c);
+                        }
+                        changed = true;
+                    }
+                    ui.label(field.name.as_str());
+                }
+                ParamKind::Float | ParamKind::Int | ParamKind::Uint => {
+                    let integer = field.kind != ParamKind::Float;
+                    let response = match range {
+                        Some(range) => ui.add(
+                            egui::Slider::new(&mut value[0], range).integer_if(integer).text(&field.name),
+                        ),
+                        None => {
+                            ui.label(field.name.as_str());
+                            ui.add(egui::DragValue::new(&mut value[0]).speed(if integer {
+                                1.0
+                            } else {
+                                0.01
+                            }))
+                        }
+                    };
+                    changed |= response.changed();
+                }
+                ParamKind::Vector(n) => {
+                    ui.label(field.name.as_str());
+                    for v in value.iter_mut().take(n as usize) {
+                        let drag = egui::DragValue::new(v).speed(0.01);
+                        let drag = match &range {
+                            Some(range) => drag.range(range.clone()),
+                            None => drag,
+                        };
+                        changed |= ui.add(drag).changed();
+                    }
+                }
+            }
+        });
+    }
+    changed
+}
+
+/// `Slider::integer` when `integer`.
+trait IntegerIf {
+    fn integer_if(self, integer: bool) -> Self;
+}
+
+impl IntegerIf for egui::Slider<'_> {
+    fn integer_if(self, integer: bool) -> Self {
+        if integer { self.integer() } else { self }
+    }
 }
 
 /// Sliders for three coordinates; true when one changed.
@@ -881,11 +1462,10 @@ fn vec3_row(ui: &mut egui::Ui, label: &str, v: &mut glam::DVec3, speed: f64) -> 
 fn panel(
     ui: &mut egui::Ui,
     view: &mut ViewState,
-    stats: &Stats,
-    timer: Option<&GpuTimer>,
-    gpu: &Gpu,
-    message: &Option<(String, Instant)>,
+    params: Option<(&ParamsLayout, &mut ParamValues)>,
+    status: &Status<'_>,
 ) -> PanelActions {
+    let Status { stats, timer, gpu, message, clock } = *status;
     let mut actions = PanelActions::default();
     egui::Window::new("raysandbox").default_pos([8.0, 8.0]).default_width(260.0).resizable(false).show(
         ui.ctx(),
@@ -945,6 +1525,25 @@ fn panel(
                     ui.label(text);
                 }
             }
+            if let Some((layout, values)) = params {
+                ui.separator();
+                ui.label("shader parameters");
+                actions.params_changed = params_ui(ui, layout, values);
+            }
+            ui.separator();
+            ui.horizontal(|ui| {
+                ui.label(format!("time {:.2} s, frame {}", clock.seconds(), clock.frame));
+                let pause = if clock.running() { "pause (Space)" } else { "resume (Space)" };
+                if ui.button(pause).clicked() {
+                    actions.time = Some(TimeControl::PauseResume);
+                }
+                if ui.button("step (N)").clicked() {
+                    actions.time = Some(TimeControl::Step);
+                }
+                if ui.button("reset (T)").clicked() {
+                    actions.time = Some(TimeControl::Reset);
+                }
+            });
             ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · H hides");
         },
     );

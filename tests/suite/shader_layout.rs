@@ -1,15 +1,11 @@
 use std::mem::{offset_of, size_of};
 
-use raysandbox::renderer::{FrameUniforms, GpuLight, GpuMaterial, GpuSphere, GpuTriangle, RAYTRACE_WGSL};
+use raysandbox::renderer::{FrameUniforms, GpuLight, GpuMaterial, GpuSphere, GpuTriangle};
+use raysandbox::shader::ComposedShader;
 
-/// The shader parses and validates with naga, without a GPU.
+/// The built-in shader (prelude + raytrace.wgsl) parses and validates with naga.
 fn module() -> naga::Module {
-    let module = naga::front::wgsl::parse_str(RAYTRACE_WGSL)
-        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(RAYTRACE_WGSL)));
-    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(RAYTRACE_WGSL)));
-    module
+    ComposedShader::builtin().validate().unwrap_or_else(|e| panic!("{e}")).0
 }
 
 /// Asserts that the WGSL struct `name` has exactly these members at these offsets and
@@ -19,7 +15,7 @@ fn assert_layout(module: &naga::Module, name: &str, size: usize, members: &[(&st
         .types
         .iter()
         .find(|(_, ty)| ty.name.as_deref() == Some(name))
-        .unwrap_or_else(|| panic!("no struct {name} in raytrace.wgsl"))
+        .unwrap_or_else(|| panic!("no struct {name} in the built-in shader"))
         .1;
     let naga::TypeInner::Struct { members: wgsl_members, span } = &ty.inner else {
         panic!("{name} is not a struct");
@@ -52,7 +48,13 @@ fn gpu_structs_match_the_shader() {
             ("ambient", offset_of!(FrameUniforms, ambient)),
             ("film_height", offset_of!(FrameUniforms, film_height)),
             ("resolution", offset_of!(FrameUniforms, resolution)),
-            ("_padding", offset_of!(FrameUniforms, _padding)),
+            ("time", offset_of!(FrameUniforms, time)),
+            ("frame_index", offset_of!(FrameUniforms, frame_index)),
+            ("mouse", offset_of!(FrameUniforms, mouse)),
+            ("mouse_buttons", offset_of!(FrameUniforms, mouse_buttons)),
+            ("_padding0", offset_of!(FrameUniforms, _padding)),
+            ("_padding1", offset_of!(FrameUniforms, _padding) + 4),
+            ("_padding2", offset_of!(FrameUniforms, _padding) + 8),
         ],
     );
     assert_layout(
