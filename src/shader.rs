@@ -298,7 +298,7 @@ impl ComposedShader {
             let mut message = error.message().to_string();
             let mut labels = error.labels();
             let span = labels.next().and_then(|(span, label)| {
-                if !label.is_empty() && label != message {
+                if !label.is_empty() && !message.contains(label) {
                     message = format!("{message} ({label})");
                 }
                 span.to_range()

@@ -1351,6 +1351,9 @@ struct Status<'a> {
     clock: &'a Clock,
 }
 
+/// The colour of error text in the overlay.
+const ERROR_COLOR: egui::Color32 = egui::Color32::from_rgb(255, 120, 100);
+
 /// Shader and scene errors, in red, at the bottom of the window.
 fn error_overlay(ui: &mut egui::Ui, errors: &[&str]) {
     egui::Window::new("error")
@@ -1359,9 +1362,9 @@ fn error_overlay(ui: &mut egui::Ui, errors: &[&str]) {
         .resizable(false)
         .show(ui.ctx(), |ui| {
             for error in errors {
-                ui.label(
-                    egui::RichText::new(*error).monospace().color(egui::Color32::from_rgb(255, 120, 100)),
-                );
+                // No wrapping: the caret line must stay under the column it points at.
+                let text = egui::RichText::new(*error).monospace().color(ERROR_COLOR);
+                ui.add(egui::Label::new(text).wrap_mode(egui::TextWrapMode::Extend));
             }
             ui.weak("the last good version keeps drawing; save the file again to retry");
         });

@@ -15,5 +15,7 @@ mod gpu_vs_reference;
 mod scene_files;
 /// The Rust twins of the WGSL structs against the shader, reflected with naga.
 mod shader_layout;
+/// User shaders on the GPU: example shaders, broken shaders keep the old pipeline.
+mod shaders;
 /// The interactive viewer under Xvfb: orbit, screenshot key, clean exit.
 mod viewer;

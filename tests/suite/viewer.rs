@@ -27,13 +27,13 @@ fn have(tool: &str) -> bool {
 
 /// The tools, or skip (or fail under CI, which installs them).
 fn require_tools() -> bool {
-    let missing: Vec<&str> = ["Xvfb", "xdotool", "import"].into_iter().filter(|t| !have(t)).collect();
+    let missing: Vec<&str> = ["Xvfb", "xdotool", "import", "vim"].into_iter().filter(|t| !have(t)).collect();
     if missing.is_empty() {
         return true;
     }
     assert!(
         std::env::var_os("CI").is_none(),
-        "CI is set but {missing:?} are missing (apt-get install xvfb xdotool imagemagick)"
+        "CI is set but {missing:?} are missing (apt-get install xvfb xdotool imagemagick vim)"
     );
     eprintln!("skipping viewer test: {missing:?} not installed");
     false
@@ -244,4 +244,229 @@ fn viewer_orbits_saves_png_and_exits_cleanly() {
         std::thread::sleep(Duration::from_millis(50));
     };
     assert!(status.success(), "clean exit code, got {status}");
+}
+
+/// Starts the viewer with `args` in `cwd` on `display`, waits for its first frame and
+/// returns it with its window id and the log lines that follow.
+fn start_viewer(display: &str, cwd: &Path, args: &[&str]) -> (Killed, String, mpsc::Receiver<String>) {
+    let mut viewer = Command::new(env!("CARGO_BIN_EXE_raysandbox"))
+        .args(args)
+        .current_dir(cwd)
+        .env("DISPLAY", display)
+        .env("RUST_LOG", "raysandbox=info")
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("viewer starts");
+    let stderr = viewer.stderr.take().unwrap();
+    let viewer = Killed(viewer);
+    let (lines_tx, lines) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            eprintln!("viewer: {line}");
+            let _ = lines_tx.send(line);
+        }
+    });
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        let line = lines
+            .recv_timeout(deadline.saturating_duration_since(Instant::now()))
+            .expect("the viewer presents a first frame");
+        if line.contains("first frame presented") {
+            break;
+        }
+    }
+    let window = run(display, "xdotool", &["search", "--sync", "--name", "^raysandbox"]);
+    (viewer, window.lines().next().expect("the window exists").to_string(), lines)
+}
+
+/// Log lines received so far that contain `needle`.
+fn count_lines(lines: &mpsc::Receiver<String>, needle: &str) -> usize {
+    lines.try_iter().filter(|l| l.contains(needle)).count()
+}
+
+/// A shader that fills the image with one colour.
+fn solid(rgb: [f32; 3]) -> String {
+    format!(
+        "// one colour\nfn main_image(pixel: vec2<f32>) -> vec4<f32> {{\n    return vec4<f32>({:.1}, {:.1}, {:.1}, 1.0);\n}}\n",
+        rgb[0], rgb[1], rgb[2]
+    )
+}
+
+/// Pixels of the error overlay's text colour (255, 120, 100).
+fn error_pixels(img: &RgbaImage) -> usize {
+    img.pixels()
+        .filter(|p| p.0[0] > 200 && (90..150).contains(&p.0[1]) && (70..130).contains(&p.0[2]))
+        .count()
+}
+
+/// Edit the running shader the ways editors save: vim (`vim -es`), `sed -i` (a temp
+/// file renamed over the original), truncate-and-write, and delete-then-recreate. After
+/// each save the window shows the new colour within 1 s. A broken save leaves the old
+/// image with the error overlay; fixing it restores rendering and removes the overlay.
+#[test]
+fn viewer_reloads_the_shader_on_every_kind_of_save() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let (_xvfb, display) = start_xvfb();
+    let work = tempfile::tempdir().unwrap();
+    let shader = work.path().join("solid.wgsl");
+    std::fs::write(&shader, solid([1.0, 0.0, 0.0])).unwrap();
+    let (mut viewer, window, lines) =
+        start_viewer(&display, work.path(), &["--size", "480x270", "--shader", "solid.wgsl"]);
+    let shot = work.path().join("shot.png");
+    // The top-right corner is clear of the panel (top-left) and the error overlay
+    // (bottom-left).
+    let corner = |img: &RgbaImage| img.get_pixel(460, 20).0;
+    let is = |rgb: [u8; 3]| move |img: &RgbaImage| corner(img)[..3] == rgb;
+    wait_for_screen(&display, &window, &shot, Duration::from_secs(10), "red", is([255, 0, 0]));
+
+    let saves: [(&str, [u8; 3], Box<dyn Fn()>); 4] = [
+        (
+            "vim",
+            [0, 255, 0],
+            Box::new(|| {
+                let status = Command::new("vim")
+                    .args([
+                        "-es",
+                        "-u",
+                        "NONE",
+                        "-c",
+                        "%s/1.0, 0.0, 0.0/0.0, 1.0, 0.0/",
+                        "-c",
+                        "wq",
+                        "solid.wgsl",
+                    ])
+                    .current_dir(work.path())
+                    .status()
+                    .unwrap();
+                assert!(status.success(), "vim failed");
+            }),
+        ),
+        (
+            "sed -i",
+            [0, 0, 255],
+            Box::new(|| {
+                let status = Command::new("sed")
+                    .args(["-i", "s/0.0, 1.0, 0.0/0.0, 0.0, 1.0/", "solid.wgsl"])
+                    .current_dir(work.path())
+                    .status()
+                    .unwrap();
+                assert!(status.success(), "sed failed");
+            }),
+        ),
+        (
+            "truncate and write",
+            [255, 255, 0],
+            Box::new(|| std::fs::write(&shader, solid([1.0, 1.0, 0.0])).unwrap()),
+        ),
+        (
+            "delete and recreate",
+            [0, 255, 255],
+            Box::new(|| {
+                std::fs::remove_file(&shader).unwrap();
+                std::thread::sleep(Duration::from_millis(100));
+                std::fs::write(&shader, solid([0.0, 1.0, 1.0])).unwrap();
+            }),
+        ),
+    ];
+    for (how, rgb, save) in &saves {
+        let saved = Instant::now();
+        save();
+        let img = wait_for_screen(&display, &window, &shot, Duration::from_secs(5), how, is(*rgb));
+        let latency = saved.elapsed();
+        eprintln!("{how}: new pixels after {latency:?}");
+        assert!(latency < Duration::from_secs(1), "{how}: the change took {latency:?} to show");
+        assert_eq!(error_pixels(&img), 0, "{how}: no error overlay");
+        // Let late events of this save arrive before counting: exactly one reload each.
+        std::thread::sleep(Duration::from_millis(150));
+        assert_eq!(count_lines(&lines, "shader reloaded"), 1, "{how}: exactly one reload");
+    }
+
+    // A broken save: the old image stays, with the error overlay naming file and line.
+    std::fs::write(
+        &shader,
+        "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(1.0) +;\n}\n",
+    )
+    .unwrap();
+    let broken =
+        wait_for_screen(&display, &window, &shot, Duration::from_secs(5), "the error overlay", |img| {
+            error_pixels(img) > 50
+        });
+    assert_eq!(corner(&broken)[..3], [0, 255, 255], "the last good shader keeps drawing");
+
+    // Fixing it restores rendering and clears the overlay.
+    std::fs::write(&shader, solid([1.0, 0.0, 1.0])).unwrap();
+    let fixed =
+        wait_for_screen(&display, &window, &shot, Duration::from_secs(5), "magenta", is([255, 0, 255]));
+    let cleared = wait_for_screen(&display, &window, &shot, Duration::from_secs(5), "no overlay", |img| {
+        error_pixels(img) == 0
+    });
+    assert_eq!(corner(&fixed)[..3], [255, 0, 255]);
+    assert_eq!(corner(&cleared)[..3], [255, 0, 255]);
+
+    run(&display, "xdotool", &["windowfocus", "--sync", &window]);
+    run(&display, "xdotool", &["key", "Escape"]);
+    let start = Instant::now();
+    while viewer.0.try_wait().unwrap().is_none() {
+        assert!(start.elapsed() < Duration::from_secs(10), "Esc did not close the viewer");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// The scene file reloads too: a shader that shows the scene's background follows
+/// edits of `background`; a broken scene keeps the old one with the error overlay, and
+/// fixing it restores.
+#[test]
+fn viewer_reloads_the_scene() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let (_xvfb, display) = start_xvfb();
+    let work = tempfile::tempdir().unwrap();
+    std::fs::write(
+        work.path().join("background.wgsl"),
+        "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(frame.background, 1.0);\n}\n",
+    )
+    .unwrap();
+    let scene = work.path().join("scene.toml");
+    let write_scene = |background: &str, radius: &str| {
+        std::fs::write(
+            &scene,
+            format!("background = {background}\n[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = {radius}\n"),
+        )
+        .unwrap()
+    };
+    write_scene("[1.0, 0.0, 0.0]", "1.0");
+    let (_viewer, window, _lines) = start_viewer(
+        &display,
+        work.path(),
+        &["--size", "480x270", "--shader", "background.wgsl", "scene.toml"],
+    );
+    let shot = work.path().join("shot.png");
+    let corner = |img: &RgbaImage| img.get_pixel(460, 20).0;
+    let is = |rgb: [u8; 3]| move |img: &RgbaImage| corner(img)[..3] == rgb;
+    wait_for_screen(&display, &window, &shot, Duration::from_secs(10), "red", is([255, 0, 0]));
+
+    write_scene("[0.0, 1.0, 0.0]", "1.0");
+    wait_for_screen(
+        &display,
+        &window,
+        &shot,
+        Duration::from_secs(2),
+        "green after the edit",
+        is([0, 255, 0]),
+    );
+
+    write_scene("[0.0, 0.0, 1.0]", "-1.0");
+    let broken =
+        wait_for_screen(&display, &window, &shot, Duration::from_secs(5), "the error overlay", |img| {
+            error_pixels(img) > 50
+        });
+    assert_eq!(corner(&broken)[..3], [0, 255, 0], "the previous scene keeps drawing");
+
+    write_scene("[0.0, 0.0, 1.0]", "1.0");
+    wait_for_screen(&display, &window, &shot, Duration::from_secs(5), "blue, no overlay", |img| {
+        corner(img)[..3] == [0, 0, 255] && error_pixels(img) == 0
+    });
 }
