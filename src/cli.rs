@@ -78,7 +78,9 @@ enum Command {
     Bench {
         /// `viewer` measures the window instead: frame times with the panel hidden and
         /// shown against a bare offscreen render, and frames where only the panel changes.
-        #[arg(value_parser = ["viewer"])]
+        /// `reload` measures save-to-new-pixels latency of hot reload over --frames saves
+        /// (at least 20).
+        #[arg(value_parser = ["viewer", "reload"])]
         what: Option<String>,
         /// Scene file (TOML); the built-in scene when omitted.
         #[arg(long)]
@@ -139,13 +141,16 @@ pub fn run() -> Result<()> {
             eprintln!("wrote {} ({}x{})", out.display(), resolution[0], resolution[1]);
             Ok(())
         }
-        Command::Bench { what: Some(_), scene, width, height, frames, .. } => {
+        Command::Bench { what: what @ Some(_), scene, width, height, frames, .. } => {
             crate::viewer::run(crate::viewer::ViewerOptions {
                 scene_path: scene,
                 shader_path: None,
                 vsync: false,
                 size: [width, height],
-                bench: Some(frames),
+                bench: Some(match what.as_deref() {
+                    Some("reload") => crate::viewer::BenchKind::Reload(frames.clamp(20, 200)),
+                    _ => crate::viewer::BenchKind::Frames(frames),
+                }),
             })
         }
         Command::Bench { what: None, scene, width, height, frames, cpu_frames } => {

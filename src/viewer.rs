@@ -38,8 +38,17 @@ pub struct ViewerOptions {
     pub shader_path: Option<PathBuf>,
     /// Initial inner size of the window in logical pixels.
     pub size: [u32; 2],
-    /// Run the scripted viewer benchmark instead of waiting for input.
-    pub bench: Option<usize>,
+    /// Run a scripted benchmark instead of waiting for input.
+    pub bench: Option<BenchKind>,
+}
+
+/// The viewer's benchmarks.
+#[derive(Clone, Copy, Debug)]
+pub enum BenchKind {
+    /// Frame times of the window (`raysandbox bench viewer`), this many frames a phase.
+    Frames(usize),
+    /// Save-to-new-pixels latency over this many saves (`raysandbox bench reload`).
+    Reload(usize),
 }
 
 /// The render scale's range: a quarter of the window's pixels up to twice as many per side.
@@ -334,6 +343,7 @@ struct Running {
     message: Option<(String, Instant)>,
     first_frame_logged: bool,
     bench: Option<ViewerBench>,
+    reload_bench: Option<ReloadBench>,
     /// egui textures to free after the next submitted frame.
     textures_to_free: Vec<egui::TextureId>,
     /// The shader clock.
@@ -544,9 +554,14 @@ impl Running {
         // The shader: the user's, or the built-in one from the source tree (so editing
         // shaders/raytrace.wgsl reloads), or the embedded copy. One that fails at start
         // leaves the built-in ray tracer drawing under the error.
-        let origin = match &options.shader_path {
-            Some(path) => ShaderOrigin::File(path.clone()),
-            None => {
+        let reload_bench = match options.bench {
+            Some(BenchKind::Reload(saves)) => Some(ReloadBench::start(saves)?),
+            _ => None,
+        };
+        let origin = match (&reload_bench, &options.shader_path) {
+            (Some(bench), _) => ShaderOrigin::File(bench.path.clone()),
+            (None, Some(path)) => ShaderOrigin::File(path.clone()),
+            (None, None) => {
                 let in_tree = Path::new(raysandbox::shader::SHADER_DIR).join("raytrace.wgsl");
                 if in_tree.exists() { ShaderOrigin::File(in_tree) } else { ShaderOrigin::Embedded }
             }
@@ -627,7 +642,11 @@ impl Running {
             last_timed: None,
             message: None,
             first_frame_logged: false,
-            bench: options.bench.map(ViewerBench::new),
+            bench: match options.bench {
+                Some(BenchKind::Frames(frames)) => Some(ViewerBench::new(frames)),
+                _ => None,
+            },
+            reload_bench,
             textures_to_free: Vec::new(),
             clock: Clock::new(),
             mouse_buttons: 0,
@@ -822,6 +841,9 @@ impl Running {
         match self.renderer.set_shader(&self.gpu.device, composed) {
             Ok(()) => {
                 log::info!("shader reloaded in {:.1} ms", started.elapsed().as_secs_f64() * 1e3);
+                if let Some(bench) = &mut self.reload_bench {
+                    bench.compiled(self.reload.changed_at, started, Instant::now());
+                }
                 self.reload.shader_error = None;
                 self.param_values = self
                     .renderer
@@ -1254,6 +1276,14 @@ impl Running {
         if self.renderer.shader().is_animated() && self.clock.running() && self.bench.is_none() {
             self.needs_trace = true;
             self.window.request_redraw();
+        }
+        if let Some(bench) = &mut self.reload_bench {
+            if traced {
+                self.gpu.wait_idle();
+                if bench.presented(Instant::now()) {
+                    event_loop.exit();
+                }
+            }
         }
         if let Some(bench) = &mut self.bench {
             self.gpu.wait_idle();
@@ -1768,4 +1798,118 @@ fn median(samples: impl Iterator<Item = Duration>) -> Duration {
     let mut v: Vec<Duration> = samples.collect();
     v.sort();
     v.get(v.len() / 2).copied().unwrap_or_default()
+}
+
+/// `raysandbox bench reload`: a writer thread saves the running shader `saves` times,
+/// 300 ms apart (a new colour each time, by truncate-and-write), and each save is timed
+/// through the stages: the save until the debounced event arrives, the event until the
+/// new pipeline is built (naga + wgpu), and the build until the first frame with it has
+/// been presented and finished on the GPU.
+struct ReloadBench {
+    saves: usize,
+    /// When each save happened, written by the writer thread.
+    saved_at: Arc<std::sync::Mutex<Vec<Instant>>>,
+    /// Per reload: (event arrived, compile started, compile done).
+    compiled: Vec<(Instant, Instant, Instant)>,
+    /// Per reload: first frame presented.
+    presented: Vec<Instant>,
+    /// The shader file being edited.
+    path: PathBuf,
+    _dir: tempfile::TempDir,
+}
+
+impl ReloadBench {
+    /// Writes the shader into a temporary directory and starts the writer thread. The
+    /// viewer is started on that file (see `cli.rs`).
+    fn start(saves: usize) -> Result<ReloadBench> {
+        let dir = tempfile::tempdir()?;
+        let path = reload_bench_shader_path(dir.path());
+        std::fs::write(&path, reload_bench_shader(0))?;
+        let saved_at = Arc::new(std::sync::Mutex::new(Vec::new()));
+        let (times, target) = (saved_at.clone(), path.clone());
+        std::thread::spawn(move || {
+            // Give the window time to open and draw before the first save.
+            std::thread::sleep(Duration::from_millis(1500));
+            for k in 1..=saves {
+                times.lock().expect("not poisoned").push(Instant::now());
+                if std::fs::write(&target, reload_bench_shader(k)).is_err() {
+                    return;
+                }
+                std::thread::sleep(Duration::from_millis(300));
+            }
+        });
+        Ok(ReloadBench { saves, saved_at, compiled: Vec::new(), presented: Vec::new(), path, _dir: dir })
+    }
+
+    fn compiled(&mut self, event: Option<Instant>, started: Instant, done: Instant) {
+        self.compiled.push((event.unwrap_or(started), started, done));
+    }
+
+    /// After a frame that traced; true when all saves are measured.
+    fn presented(&mut self, at: Instant) -> bool {
+        if self.presented.len() < self.compiled.len() {
+            self.presented.push(at);
+        }
+        if self.presented.len() < self.saves {
+            return false;
+        }
+        self.report();
+        true
+    }
+
+    fn report(&self) {
+        let saved = self.saved_at.lock().expect("not poisoned").clone();
+        let n = saved.len().min(self.presented.len());
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
+        let mut stages: [Vec<f64>; 4] = Default::default();
+        for k in 0..n {
+            let (event, started, done) = self.compiled[k];
+            stages[0].push(ms(event.saturating_duration_since(saved[k])));
+            stages[1].push(ms(done.saturating_duration_since(started)));
+            stages[2].push(ms(self.presented[k].saturating_duration_since(done)));
+            stages[3].push(ms(self.presented[k].saturating_duration_since(saved[k])));
+        }
+        println!(
+            "Save-to-new-pixels latency over {n} saves (truncate-and-write, {} ms debounce).",
+            WATCH_DEBOUNCE.as_millis()
+        );
+        println!();
+        println!("| stage | p50 ms | p95 ms |");
+        println!("|---|---:|---:|");
+        for (name, values) in [
+            "save -> debounced event",
+            "compile (naga + pipeline)",
+            "compiled -> first frame presented",
+            "total",
+        ]
+        .iter()
+        .zip(stages.iter_mut())
+        {
+            values.sort_by(f64::total_cmp);
+            let at = |q: f64| {
+                values.get(((values.len() as f64 - 1.0) * q).round() as usize).copied().unwrap_or(f64::NAN)
+            };
+            println!("| {name} | {:.1} | {:.1} |", at(0.5), at(0.95));
+        }
+        let beyond: Vec<f64> = (0..n).map(|k| stages[3][k] - stages[1][k]).collect();
+        let mut beyond = beyond;
+        beyond.sort_by(f64::total_cmp);
+        let p95 =
+            beyond.get(((beyond.len() as f64 - 1.0) * 0.95).round() as usize).copied().unwrap_or(f64::NAN);
+        println!();
+        println!("p95 beyond the compile itself: {p95:.1} ms (target <= 150 ms)");
+    }
+}
+
+/// The shader file the reload benchmark edits.
+fn reload_bench_shader_path(dir: &Path) -> PathBuf {
+    dir.join("reload-bench.wgsl")
+}
+
+/// The benchmark's shader, version `k`: a different colour each time.
+fn reload_bench_shader(k: usize) -> String {
+    let v = (k % 10) as f32 / 10.0;
+    format!(
+        "fn main_image(pixel: vec2<f32>) -> vec4<f32> {{\n    return vec4<f32>({v:.1}, 0.5, 1.0 - {v:.1}, 1.0);\n}}\n"
+    )
 }
