@@ -394,6 +394,9 @@ struct Reload {
     missing_since: Option<Instant>,
     /// When the last change was seen, for the latency report.
     changed_at: Option<Instant>,
+    /// The shader's files as last composed (also when it then failed to validate, so
+    /// that fixing an included file is seen).
+    files: Vec<PathBuf>,
 }
 
 /// Watches the directories of the files in use (not the files: editors replace them).
@@ -528,6 +531,9 @@ impl Running {
             .create_surface(window.clone())
             .context("cannot create a drawing surface for the window")?;
         let gpu = Gpu::new(instance, Some(&surface))?;
+        // Anything wgpu reports outside an error scope is logged, not fatal: the viewer
+        // keeps the last good state rather than exiting.
+        gpu.device.on_uncaptured_error(std::sync::Arc::new(|error| log::error!("wgpu: {error}")));
         let size = window.inner_size();
         let caps = surface.get_capabilities(&gpu.adapter);
         // An sRGB surface, so linear colour is encoded as in the offscreen PNGs. The scene
@@ -567,7 +573,9 @@ impl Running {
             }
         };
         let mut shader_error = None;
+        let mut shader_files = Vec::new();
         let renderer = match origin.compose().map_err(RenderError::from).and_then(|shader| {
+            shader_files = shader.files.clone();
             Renderer::with_shader(&gpu.device, trace_format, &scene, Output::Shaded, shader)
         }) {
             Ok(renderer) => renderer,
@@ -658,6 +666,7 @@ impl Running {
                 retry_at: None,
                 missing_since: None,
                 changed_at: None,
+                files: shader_files,
             },
             scene,
             param_values: None,
@@ -765,7 +774,7 @@ impl Running {
     fn watch_current_files(&mut self) {
         let mut files: Vec<PathBuf> = match &self.reload.origin {
             ShaderOrigin::File(main) => {
-                let mut files = self.renderer.shader().files.clone();
+                let mut files = self.reload.files.clone();
                 if !files.contains(main) {
                     files.push(main.clone());
                 }
@@ -828,6 +837,10 @@ impl Running {
             }
         };
         self.reload.missing_since = None;
+        if composed.files != self.reload.files {
+            self.reload.files = composed.files.clone();
+            self.watch_current_files();
+        }
         if composed.content_hash() == self.renderer.shader().content_hash() {
             // Same text as what is drawing (a save without changes, or an error undone).
             if self.reload.shader_error.take().is_some() {

@@ -405,6 +405,33 @@ fn viewer_reloads_the_shader_on_every_kind_of_save() {
     assert_eq!(corner(&fixed)[..3], [255, 0, 255]);
     assert_eq!(corner(&cleared)[..3], [255, 0, 255]);
 
+    // Included files are watched too: switch to a shader that includes one, then edit
+    // only the included file.
+    let include = work.path().join("color.wgsl");
+    std::fs::write(&include, "fn color() -> vec3<f32> { return vec3<f32>(1.0, 1.0, 1.0); }\n").unwrap();
+    std::fs::write(
+        &shader,
+        "#include \"color.wgsl\"\nfn main_image(pixel: vec2<f32>) -> vec4<f32> { return vec4<f32>(color(), 1.0); }\n",
+    )
+    .unwrap();
+    wait_for_screen(
+        &display,
+        &window,
+        &shot,
+        Duration::from_secs(5),
+        "white from the include",
+        is([255, 255, 255]),
+    );
+    std::fs::write(&include, "fn color() -> vec3<f32> { return vec3<f32>(0.0, 0.0, 0.0); }\n").unwrap();
+    wait_for_screen(
+        &display,
+        &window,
+        &shot,
+        Duration::from_secs(2),
+        "black after editing the include",
+        is([0, 0, 0]),
+    );
+
     run(&display, "xdotool", &["windowfocus", "--sync", &window]);
     run(&display, "xdotool", &["key", "Escape"]);
     let start = Instant::now();
