@@ -12,10 +12,22 @@
 // every acceptance test is written so that a NaN operand rejects the hit.
 
 // What the fragment stage writes, fixed when the pipeline is built (no runtime branch):
-// 0 = the shaded image, 1 = the hit mask (white where the camera ray hit something).
+// 0 = the shaded image, 1 = the hit mask (white where the camera ray hit something),
+// 2 = the hit distance t, its f32 bits packed into the four 8-bit channels of a
+// non-sRGB target (NO_HIT for a miss), for accuracy measurements.
 override OUTPUT: u32 = 0u;
 const OUTPUT_SHADED: u32 = 0u;
 const OUTPUT_HIT_MASK: u32 = 1u;
+const OUTPUT_DISTANCE: u32 = 2u;
+
+// The accuracy knobs (DESIGN.md §2, §4): pipeline-overridable constants, so the variant
+// not chosen is folded away when the pipeline is built and costs nothing.
+// SPHERE_FORM: 0 = the lecture's quadratic formula, 1 = the stable form.
+// TRIANGLE_FORM: 0 = Cramer's rule (lecture), 1 = Moller-Trumbore, 2 = watertight.
+// OFFSET_METHOD: 0 = fixed epsilon along the normal, 1 = scale-aware (Wachter & Binder).
+override SPHERE_FORM: u32 = 0u;
+override TRIANGLE_FORM: u32 = 0u;
+override OFFSET_METHOD: u32 = 0u;
 
 // "No hit": larger than any distance in a scene, finite because WGSL may assume that
 // there are no infinities.
@@ -50,10 +62,19 @@ struct Surface {
     albedo: vec3<f32>,
 }
 
-// The lecture's ray-sphere intersection: (d.d) t^2 + 2 d.f t + (f.f - r^2) = 0 with
-// f = o - c, solved with the quadratic formula. Returns the nearest root in
-// (t_min, t_max), or NO_HIT. A tangent ray (discriminant 0) is a miss.
+// The nearest root in (t_min, t_max) of the ray against the sphere, or NO_HIT, by the
+// form SPHERE_FORM selects.
 fn intersect_sphere(ray: Ray, sphere: Sphere, t_min: f32, t_max: f32) -> f32 {
+    if SPHERE_FORM == 1u {
+        return intersect_sphere_stable(ray, sphere, t_min, t_max);
+    }
+    return intersect_sphere_lecture(ray, sphere, t_min, t_max);
+}
+
+// The lecture's ray-sphere intersection: (d.d) t^2 + 2 d.f t + (f.f - r^2) = 0 with
+// f = o - c, solved with the quadratic formula. A tangent ray (discriminant 0) is a miss.
+// Loses all precision when |f| >> r: b^2 and 4ac cancel.
+fn intersect_sphere_lecture(ray: Ray, sphere: Sphere, t_min: f32, t_max: f32) -> f32 {
     let f = ray.origin - sphere.center;
     let a = dot(ray.direction, ray.direction);
     let b = 2.0 * dot(ray.direction, f);
@@ -75,14 +96,57 @@ fn intersect_sphere(ray: Ray, sphere: Sphere, t_min: f32, t_max: f32) -> f32 {
     return NO_HIT;
 }
 
+// The stable form (Haines, Gunther, Akenine-Moller, Ray Tracing Gems ch. 7): the
+// discriminant from the part of f perpendicular to the ray, which has no cancellation,
+// and the roots as q / a and c / q with q = beta + sign(beta) sqrt(a disc) (Press et al.),
+// which never subtracts nearly equal numbers.
+fn intersect_sphere_stable(ray: Ray, sphere: Sphere, t_min: f32, t_max: f32) -> f32 {
+    let f = ray.origin - sphere.center;
+    let a = dot(ray.direction, ray.direction);
+    let beta = -dot(f, ray.direction);
+    let perpendicular = f + (beta / a) * ray.direction;
+    let r2 = sphere.radius * sphere.radius;
+    let discriminant = r2 - dot(perpendicular, perpendicular);
+    if !(discriminant > 0.0) {
+        return NO_HIT;
+    }
+    let c = dot(f, f) - r2;
+    let q = beta + select(-1.0, 1.0, beta >= 0.0) * sqrt(a * discriminant);
+    // q = 0 only for beta = 0 and a tangent ray, excluded above.
+    let t_a = c / q;
+    let t_b = q / a;
+    let t0 = min(t_a, t_b);
+    let t1 = max(t_a, t_b);
+    if t0 > t_min && t0 < t_max {
+        return t0;
+    }
+    if t1 > t_min && t1 < t_max {
+        return t1;
+    }
+    return NO_HIT;
+}
+
 fn determinant(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>) -> f32 {
     return dot(c0, cross(c1, c2));
 }
 
-// The lecture's ray-triangle intersection: Cramer's rule on
-// [a-b, a-c, d] [beta gamma t]^T = a - o. Returns (t, beta, gamma); t is NO_HIT for a
-// miss. A degenerate (zero-area) triangle has determinant 0 and never hits.
+// (t, beta, gamma) of the ray against the triangle, t = NO_HIT for a miss, by the form
+// TRIANGLE_FORM selects.
 fn intersect_triangle(ray: Ray, triangle: Triangle, t_min: f32, t_max: f32) -> vec3<f32> {
+    if TRIANGLE_FORM == 1u {
+        return intersect_triangle_moller_trumbore(ray, triangle, t_min, t_max);
+    }
+    if TRIANGLE_FORM == 2u {
+        return intersect_triangle_watertight(ray, triangle, t_min, t_max);
+    }
+    return intersect_triangle_cramer(ray, triangle, t_min, t_max);
+}
+
+// The lecture's ray-triangle intersection: Cramer's rule on
+// [a-b, a-c, d] [beta gamma t]^T = a - o. A degenerate (zero-area) triangle has
+// determinant 0 and never hits. The strict inequalities reject a ray exactly on an edge
+// in both triangles that share it: a crack.
+fn intersect_triangle_cramer(ray: Ray, triangle: Triangle, t_min: f32, t_max: f32) -> vec3<f32> {
     let a_b = triangle.a - triangle.b;
     let a_c = triangle.a - triangle.c;
     let a_o = triangle.a - ray.origin;
@@ -97,6 +161,109 @@ fn intersect_triangle(ray: Ray, triangle: Triangle, t_min: f32, t_max: f32) -> v
         return vec3<f32>(t, beta, gamma);
     }
     return vec3<f32>(NO_HIT, 0.0, 0.0);
+}
+
+// The absolute determinant threshold of the original Moller-Trumbore paper. It silently
+// drops small triangles (edges of 1e-3 and below): kept, so that the cost is measured.
+const MOLLER_TRUMBORE_EPSILON: f32 = 1.0e-6;
+
+// Moller & Trumbore (1997): the same determinants as Cramer's rule, fewer operations.
+fn intersect_triangle_moller_trumbore(ray: Ray, triangle: Triangle, t_min: f32, t_max: f32) -> vec3<f32> {
+    let e1 = triangle.b - triangle.a;
+    let e2 = triangle.c - triangle.a;
+    let p = cross(ray.direction, e2);
+    let det = dot(e1, p);
+    if !(abs(det) > MOLLER_TRUMBORE_EPSILON) {
+        return vec3<f32>(NO_HIT, 0.0, 0.0);
+    }
+    let inv_det = 1.0 / det;
+    let s = ray.origin - triangle.a;
+    let beta = dot(s, p) * inv_det;
+    let q = cross(s, e1);
+    let gamma = dot(ray.direction, q) * inv_det;
+    let t = dot(e2, q) * inv_det;
+    if t > t_min && t < t_max && beta >= 0.0 && gamma >= 0.0 && beta + gamma <= 1.0 {
+        return vec3<f32>(t, beta, gamma);
+    }
+    return vec3<f32>(NO_HIT, 0.0, 0.0);
+}
+
+fn max_dimension(v: vec3<f32>) -> u32 {
+    if v.x > v.y {
+        return select(2u, 0u, v.x > v.z);
+    }
+    return select(2u, 1u, v.y > v.z);
+}
+
+fn permute(v: vec3<f32>, kx: u32, ky: u32, kz: u32) -> vec3<f32> {
+    return vec3<f32>(v[kx], v[ky], v[kz]);
+}
+
+// gamma(n) of Higham / pbrt: a bound on the relative error of n f32 operations.
+fn gamma_bound(n: f32) -> f32 {
+    let epsilon = 0.5 * 1.1920929e-7;
+    return (n * epsilon) / (1.0 - n * epsilon);
+}
+
+// Watertight ray-triangle intersection (Woop, Benthin, Wald, JCGT 2013; as in pbrt-v4):
+// shear the ray to +z, decide inside/outside by 2D edge functions that are exactly
+// consistent between triangles sharing an edge, and accept t only above a conservative
+// error bound. pbrt redoes edge functions of exactly 0 in f64; WGSL has no f64, so an
+// edge hit counts for both triangles instead: no cracks, at worst a double hit.
+fn intersect_triangle_watertight(ray: Ray, triangle: Triangle, t_min: f32, t_max: f32) -> vec3<f32> {
+    let miss = vec3<f32>(NO_HIT, 0.0, 0.0);
+    var p0 = triangle.a - ray.origin;
+    var p1 = triangle.b - ray.origin;
+    var p2 = triangle.c - ray.origin;
+    let kz = max_dimension(abs(ray.direction));
+    let kx = (kz + 1u) % 3u;
+    let ky = (kx + 1u) % 3u;
+    let d = permute(ray.direction, kx, ky, kz);
+    p0 = permute(p0, kx, ky, kz);
+    p1 = permute(p1, kx, ky, kz);
+    p2 = permute(p2, kx, ky, kz);
+    let sx = -d.x / d.z;
+    let sy = -d.y / d.z;
+    let sz = 1.0 / d.z;
+    p0 = vec3<f32>(p0.x + sx * p0.z, p0.y + sy * p0.z, p0.z);
+    p1 = vec3<f32>(p1.x + sx * p1.z, p1.y + sy * p1.z, p1.z);
+    p2 = vec3<f32>(p2.x + sx * p2.z, p2.y + sy * p2.z, p2.z);
+    let e0 = p1.x * p2.y - p1.y * p2.x;
+    let e1 = p2.x * p0.y - p2.y * p0.x;
+    let e2 = p0.x * p1.y - p0.y * p1.x;
+    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        return miss;
+    }
+    let det = e0 + e1 + e2;
+    if det == 0.0 {
+        return miss;
+    }
+    p0.z *= sz;
+    p1.z *= sz;
+    p2.z *= sz;
+    let t_scaled = e0 * p0.z + e1 * p1.z + e2 * p2.z;
+    if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+        return miss;
+    }
+    if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+        return miss;
+    }
+    let inv_det = 1.0 / det;
+    let t = t_scaled * inv_det;
+    // Conservative bound on the error of t (pbrt-v4): reject hits too close to tell from 0.
+    let max_zt = max(max(abs(p0.z), abs(p1.z)), abs(p2.z));
+    let delta_z = gamma_bound(3.0) * max_zt;
+    let max_xt = max(max(abs(p0.x), abs(p1.x)), abs(p2.x));
+    let max_yt = max(max(abs(p0.y), abs(p1.y)), abs(p2.y));
+    let delta_x = gamma_bound(5.0) * (max_xt + max_zt);
+    let delta_y = gamma_bound(5.0) * (max_yt + max_zt);
+    let delta_e = 2.0 * (gamma_bound(2.0) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+    let max_e = max(max(abs(e0), abs(e1)), abs(e2));
+    let delta_t = 3.0 * (gamma_bound(3.0) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * abs(inv_det);
+    if !(t > delta_t && t > t_min && t < t_max) {
+        return miss;
+    }
+    return vec3<f32>(t, e1 * inv_det, e2 * inv_det);
 }
 
 // The lecture's loop: every object, keep the closest hit.
@@ -158,6 +325,37 @@ fn surface_at(ray: Ray, hit: Hit) -> Surface {
     return Surface(position, geometric, shading, materials[triangle.material].color);
 }
 
+// Where a secondary ray leaving `position` (on a surface with normal `n`, facing the side
+// the ray leaves from) starts, by the method OFFSET_METHOD selects.
+fn offset_origin(position: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    if OFFSET_METHOD == 1u {
+        return offset_scale_aware(position, n);
+    }
+    return position + SHADOW_EPSILON * n;
+}
+
+// Wachter & Binder, "A Fast and Robust Method for Avoiding Self-Intersection" (Ray
+// Tracing Gems ch. 6): move each coordinate a fixed number of ulps along the normal, so
+// the offset grows with the coordinate's magnitude; near the origin, where ulps vanish,
+// a small fixed offset instead.
+const OFFSET_ORIGIN: f32 = 1.0 / 32.0;
+const OFFSET_FLOAT_SCALE: f32 = 1.0 / 65536.0;
+const OFFSET_INT_SCALE: f32 = 256.0;
+
+fn offset_scale_aware(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    let of_i = vec3<i32>(OFFSET_INT_SCALE * n);
+    let p_i = vec3<f32>(
+        bitcast<f32>(bitcast<i32>(p.x) + select(of_i.x, -of_i.x, p.x < 0.0)),
+        bitcast<f32>(bitcast<i32>(p.y) + select(of_i.y, -of_i.y, p.y < 0.0)),
+        bitcast<f32>(bitcast<i32>(p.z) + select(of_i.z, -of_i.z, p.z < 0.0)),
+    );
+    return vec3<f32>(
+        select(p_i.x, p.x + OFFSET_FLOAT_SCALE * n.x, abs(p.x) < OFFSET_ORIGIN),
+        select(p_i.y, p.y + OFFSET_FLOAT_SCALE * n.y, abs(p.y) < OFFSET_ORIGIN),
+        select(p_i.z, p.z + OFFSET_FLOAT_SCALE * n.z, abs(p.z) < OFFSET_ORIGIN),
+    );
+}
+
 // Lambert: albedo times (ambient + the sum over lights of radiance * cos, when the shadow
 // ray reaches the light). A point light falls off as 1 / distance^2.
 fn shade(ray: Ray, hit: Hit) -> vec3<f32> {
@@ -187,7 +385,7 @@ fn shade(ray: Ray, hit: Hit) -> vec3<f32> {
         if !(cosine > 0.0 && dot(surface.geometric_normal, to_light) > 0.0) {
             continue;
         }
-        let shadow = Ray(surface.position + SHADOW_EPSILON * surface.geometric_normal, to_light);
+        let shadow = Ray(offset_origin(surface.position, surface.geometric_normal), to_light);
         if !occluded(shadow, distance) {
             light_sum += radiance * cosine;
         }
@@ -209,6 +407,10 @@ fn main_image(pixel: vec2<f32>) -> vec4<f32> {
     if OUTPUT == OUTPUT_HIT_MASK {
         let hit = closest_hit(ray, 0.0, NO_HIT);
         return vec4<f32>(vec3<f32>(select(0.0, 1.0, hit.kind != HIT_NONE)), 1.0);
+    }
+    if OUTPUT == OUTPUT_DISTANCE {
+        // Exact: a unorm8 target stores k / 255 as the byte k.
+        return unpack4x8unorm(bitcast<u32>(closest_hit(ray, 0.0, NO_HIT).t));
     }
     return vec4<f32>(trace(ray), 1.0);
 }

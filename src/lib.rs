@@ -26,6 +26,7 @@
 //! assert_eq!(image.dimensions(), (64, 36));
 //! ```
 
+pub mod accuracy;
 pub mod bench;
 pub mod camera;
 pub mod compare;

@@ -15,6 +15,7 @@ use wgpu::util::DeviceExt;
 use crate::camera::{Basis, Camera, CameraError, Film};
 use crate::scene::{LightKind, Scene};
 
+use crate::accuracy::Accuracy;
 use crate::params::{PARAMS_GROUP, ParamsLayout};
 pub use crate::shader::RAYTRACE_WGSL;
 use crate::shader::{ComposedShader, ShaderError};
@@ -28,6 +29,9 @@ pub enum Output {
     Shaded,
     /// White where the camera ray hits any object, black where it misses.
     HitMask,
+    /// The camera ray's hit distance `t` as f32 bits in the four channels; needs an
+    /// `Rgba8Unorm` target (see [`crate::gpu::render_distances`]).
+    Distance,
 }
 
 /// Why the renderer could not do what was asked.
@@ -368,6 +372,7 @@ pub struct Renderer {
     params: ParamsBuffer,
     target_format: wgpu::TextureFormat,
     output: Output,
+    accuracy: Accuracy,
     shader: ComposedShader,
 }
 
@@ -425,12 +430,14 @@ impl Renderer {
             label: Some("params layout"),
             entries: &[layout_entry(0, wgpu::BufferBindingType::Uniform)],
         });
+        let accuracy = scene.accuracy;
         let (pipeline, params) = build_pipeline(
             device,
             [&scene_layout, &history_layout, &params_layout],
             target_format,
             &shader,
             output,
+            accuracy,
         )?;
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame uniforms"),
@@ -474,6 +481,7 @@ impl Renderer {
             params,
             target_format,
             output,
+            accuracy,
             shader,
         })
     }
@@ -488,6 +496,7 @@ impl Renderer {
             self.target_format,
             &shader,
             self.output,
+            self.accuracy,
         )?;
         self.pipeline = pipeline;
         self.params = params_buffer(device, &self.params_layout, params);
@@ -518,10 +527,35 @@ impl Renderer {
         history_bind_group(device, &self.history_layout, view, &self.history_sampler)
     }
 
-    /// Replaces the scene. On error the previous scene stays in place.
+    /// Replaces the scene (rebuilding the pipeline when its accuracy knobs changed). On
+    /// error the previous scene stays in place.
     pub fn set_scene(&mut self, device: &wgpu::Device, scene: &Scene) -> Result<(), RenderError> {
-        self.scene =
+        let buffers =
             upload_scene(device, &self.scene_layout, &self.frame_buffer, GpuSceneData::from_scene(scene))?;
+        if scene.accuracy != self.accuracy {
+            self.set_accuracy(device, scene.accuracy)?;
+        }
+        self.scene = buffers;
+        Ok(())
+    }
+
+    /// The accuracy knobs the pipeline was built with.
+    pub fn accuracy(&self) -> Accuracy {
+        self.accuracy
+    }
+
+    /// Rebuilds the pipeline with other accuracy knobs; on error the old one stays.
+    pub fn set_accuracy(&mut self, device: &wgpu::Device, accuracy: Accuracy) -> Result<(), RenderError> {
+        let (pipeline, _) = build_pipeline(
+            device,
+            [&self.scene_layout, &self.history_layout, &self.params_layout],
+            self.target_format,
+            &self.shader,
+            self.output,
+            accuracy,
+        )?;
+        self.pipeline = pipeline;
+        self.accuracy = accuracy;
         Ok(())
     }
 
@@ -638,6 +672,7 @@ fn build_pipeline(
     target_format: wgpu::TextureFormat,
     shader: &ComposedShader,
     output: Output,
+    accuracy: Accuracy,
 ) -> Result<(wgpu::RenderPipeline, Option<ParamsLayout>), RenderError> {
     let (module, _) = shader.validate()?;
     let params = ParamsLayout::reflect(&module, shader.user_source()).map_err(RenderError::Pipeline)?;
@@ -652,13 +687,18 @@ fn build_pipeline(
         bind_group_layouts: &[Some(layouts[0]), Some(layouts[1]), Some(layouts[2])],
         immediate_size: 0,
     });
-    // `OUTPUT` is the built-in ray tracer's; a user's shader need not declare it.
-    let has_output = module.overrides.iter().any(|(_, o)| o.name.as_deref() == Some("OUTPUT"));
     let output_value = match output {
         Output::Shaded => 0.0,
         Output::HitMask => 1.0,
+        Output::Distance => 2.0,
     };
-    let constants: Vec<(&str, f64)> = if has_output { vec![("OUTPUT", output_value)] } else { Vec::new() };
+    // The constants are the built-in ray tracer's; a user's shader need not declare them,
+    // and wgpu refuses constants a shader does not declare.
+    let declared = |name: &str| module.overrides.iter().any(|(_, o)| o.name.as_deref() == Some(name));
+    let constants: Vec<(&str, f64)> = std::iter::once(("OUTPUT", output_value))
+        .chain(accuracy.constants())
+        .filter(|(name, _)| declared(name))
+        .collect();
     let pipeline =
         fullscreen_pipeline(device, "raytrace pipeline", &gpu_module, &layout, target_format, &constants);
     match pollster::block_on(scope.pop()) {

@@ -18,6 +18,7 @@ use glam::DVec3;
 use serde::Deserialize;
 use toml::Spanned;
 
+use crate::accuracy::Accuracy;
 use crate::camera::{Camera, CameraError, Film};
 pub use crate::location::Location;
 
@@ -36,6 +37,8 @@ pub const DEFAULT_COLOR: DVec3 = DVec3::new(0.8, 0.8, 0.8);
 pub struct Scene {
     /// The camera and its film.
     pub camera: Camera,
+    /// The accuracy knobs (`[render]` table): intersection forms and ray offsets.
+    pub accuracy: Accuracy,
     /// Linear RGB of rays that hit nothing.
     pub background: DVec3,
     /// Linear RGB light that reaches every surface unshadowed, multiplied by its colour.
@@ -324,6 +327,8 @@ struct SceneFile {
     camera: Spanned<CameraFile>,
     film: Option<FilmFile>,
     #[serde(default)]
+    render: Accuracy,
+    #[serde(default)]
     materials: BTreeMap<String, MaterialFile>,
     #[serde(default)]
     spheres: Vec<Spanned<SphereFile>>,
@@ -523,7 +528,16 @@ impl Checker<'_> {
 
         let lights = file.lights.iter().map(|l| self.light(l)).collect::<Result<Vec<_>, _>>()?;
 
-        Ok(Scene { camera, background, ambient, materials: table.materials, spheres, triangles, lights })
+        Ok(Scene {
+            camera,
+            accuracy: file.render,
+            background,
+            ambient,
+            materials: table.materials,
+            spheres,
+            triangles,
+            lights,
+        })
     }
 
     fn camera(&self, camera: &Spanned<CameraFile>, film: Option<&FilmFile>) -> Result<Camera, SceneError> {

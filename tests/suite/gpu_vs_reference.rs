@@ -54,6 +54,7 @@ fn sphere_up_and_right() -> Scene {
             up: DVec3::Y,
             film: Film { width: 1.0, height: 0.75, distance: 1.0 },
         },
+        accuracy: Default::default(),
         background: DVec3::ZERO,
         ambient: DVec3::splat(0.2),
         materials: vec![Material { color: DVec3::ONE }],
