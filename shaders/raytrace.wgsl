@@ -19,6 +19,9 @@ override OUTPUT: u32 = 0u;
 const OUTPUT_SHADED: u32 = 0u;
 const OUTPUT_HIT_MASK: u32 = 1u;
 const OUTPUT_DISTANCE: u32 = 2u;
+// 3 = white where the hit distance or the shaded colour is NaN or infinite, tested on
+// the bits, which a compiler that assumes finite floats cannot fold away.
+const OUTPUT_NON_FINITE: u32 = 3u;
 
 // The accuracy knobs (DESIGN.md §2, §4): pipeline-overridable constants, so the variant
 // not chosen is folded away when the pipeline is built and costs nothing.
@@ -402,11 +405,21 @@ fn trace(ray: Ray) -> vec3<f32> {
     return shade(ray, hit);
 }
 
+fn is_non_finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
+}
+
 fn main_image(pixel: vec2<f32>) -> vec4<f32> {
     let ray = camera_ray(pixel);
     if OUTPUT == OUTPUT_HIT_MASK {
         let hit = closest_hit(ray, 0.0, NO_HIT);
         return vec4<f32>(vec3<f32>(select(0.0, 1.0, hit.kind != HIT_NONE)), 1.0);
+    }
+    if OUTPUT == OUTPUT_NON_FINITE {
+        let t = closest_hit(ray, 0.0, NO_HIT).t;
+        let c = trace(ray);
+        let bad = is_non_finite(t) || is_non_finite(c.x) || is_non_finite(c.y) || is_non_finite(c.z);
+        return vec4<f32>(vec3<f32>(select(0.0, 1.0, bad)), 1.0);
     }
     if OUTPUT == OUTPUT_DISTANCE {
         // Exact: a unorm8 target stores k / 255 as the byte k.

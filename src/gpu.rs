@@ -279,3 +279,15 @@ pub fn render_image(
     Offscreen::with_format(&gpu.device, frame.resolution, renderer.target_format())?
         .render_to_image(gpu, renderer, frame)
 }
+
+/// The camera ray's hit distance for every pixel (row-major; [`crate::reference::NO_HIT`]
+/// as f32 for a miss), from a renderer built with `Output::Distance` for `Rgba8Unorm`:
+/// the f32 bits come back exactly.
+pub fn render_distances(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    frame: &FrameParams,
+) -> Result<Vec<f32>, RenderError> {
+    let image = render_image(gpu, renderer, frame)?;
+    Ok(image.pixels().map(|p| f32::from_bits(u32::from_le_bytes(p.0))).collect())
+}

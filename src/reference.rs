@@ -9,6 +9,7 @@
 use glam::DVec3;
 use image::RgbaImage;
 
+use crate::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
 use crate::camera::{Basis, Film, Ray};
 use crate::renderer::FrameParams;
 use crate::scene::{LightKind, Scene, Sphere, Triangle};
@@ -111,6 +112,7 @@ pub fn linear_to_srgb8(linear: f64) -> u8 {
 
 /// The scene as the shader sees it, in f64: counts, arrays and per-frame values.
 struct Frame<'a> {
+    accuracy: Accuracy,
     basis: Basis,
     film: Film,
     resolution: [u32; 2],
@@ -120,7 +122,13 @@ struct Frame<'a> {
 /// Renders `scene` from `frame`'s camera at `frame.resolution`, on all CPU cores.
 pub fn render(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
     let [width, height] = frame.resolution;
-    let f = Frame { basis: frame.basis, film: frame.film, resolution: frame.resolution, scene };
+    let f = Frame {
+        accuracy: scene.accuracy,
+        basis: frame.basis,
+        film: frame.film,
+        resolution: frame.resolution,
+        scene,
+    };
     let pixel_count = width as usize * height as usize;
     let mut color = vec![DVec3::ZERO; pixel_count];
     let mut hit = vec![false; pixel_count];
@@ -159,8 +167,16 @@ fn camera_ray(frame: &Frame, pixel_x: f64, pixel_y: f64) -> Ray {
     frame.basis.ray_through(&frame.film, pixel_x, pixel_y, frame.resolution)
 }
 
-/// The lecture's quadratic; twin of `intersect_sphere` in the shader.
-pub fn intersect_sphere(ray: &Ray, sphere: &Sphere, t_min: f64, t_max: f64) -> f64 {
+/// Twin of `intersect_sphere` in the shader: the form chosen by `form`.
+pub fn intersect_sphere(form: SphereForm, ray: &Ray, sphere: &Sphere, t_min: f64, t_max: f64) -> f64 {
+    match form {
+        SphereForm::Lecture => intersect_sphere_lecture(ray, sphere, t_min, t_max),
+        SphereForm::Stable => intersect_sphere_stable(ray, sphere, t_min, t_max),
+    }
+}
+
+/// The lecture's quadratic; twin of `intersect_sphere_lecture` in the shader.
+pub fn intersect_sphere_lecture(ray: &Ray, sphere: &Sphere, t_min: f64, t_max: f64) -> f64 {
     let f = ray.origin - sphere.center;
     let a = ray.direction.dot(ray.direction);
     let b = 2.0 * ray.direction.dot(f);
@@ -181,12 +197,152 @@ pub fn intersect_sphere(ray: &Ray, sphere: &Sphere, t_min: f64, t_max: f64) -> f
     NO_HIT
 }
 
+/// The stable form; twin of `intersect_sphere_stable` in the shader.
+pub fn intersect_sphere_stable(ray: &Ray, sphere: &Sphere, t_min: f64, t_max: f64) -> f64 {
+    let f = ray.origin - sphere.center;
+    let a = ray.direction.dot(ray.direction);
+    let beta = -f.dot(ray.direction);
+    let perpendicular = f + (beta / a) * ray.direction;
+    let r2 = sphere.radius * sphere.radius;
+    let discriminant = r2 - perpendicular.dot(perpendicular);
+    if !(discriminant > 0.0) {
+        return NO_HIT;
+    }
+    let c = f.dot(f) - r2;
+    let q = beta + if beta >= 0.0 { 1.0 } else { -1.0 } * (a * discriminant).sqrt();
+    let (t_a, t_b) = (c / q, q / a);
+    let (t0, t1) = (t_a.min(t_b), t_a.max(t_b));
+    if t0 > t_min && t0 < t_max {
+        return t0;
+    }
+    if t1 > t_min && t1 < t_max {
+        return t1;
+    }
+    NO_HIT
+}
+
 fn determinant(c0: DVec3, c1: DVec3, c2: DVec3) -> f64 {
     c0.dot(c1.cross(c2))
 }
 
-/// Cramer's rule; twin of `intersect_triangle` in the shader. Returns `(t, beta, gamma)`.
-pub fn intersect_triangle(ray: &Ray, triangle: &Triangle, t_min: f64, t_max: f64) -> DVec3 {
+/// Twin of `intersect_triangle` in the shader: `(t, beta, gamma)` by the form chosen.
+pub fn intersect_triangle(
+    form: TriangleForm,
+    ray: &Ray,
+    triangle: &Triangle,
+    t_min: f64,
+    t_max: f64,
+) -> DVec3 {
+    match form {
+        TriangleForm::Cramer => intersect_triangle_cramer(ray, triangle, t_min, t_max),
+        TriangleForm::MollerTrumbore => intersect_triangle_moller_trumbore(ray, triangle, t_min, t_max),
+        TriangleForm::Watertight => intersect_triangle_watertight(ray, triangle, t_min, t_max),
+    }
+}
+
+/// The shader's `MOLLER_TRUMBORE_EPSILON`.
+pub const MOLLER_TRUMBORE_EPSILON: f64 = 1.0e-6;
+
+/// Möller–Trumbore; twin of `intersect_triangle_moller_trumbore` in the shader.
+pub fn intersect_triangle_moller_trumbore(ray: &Ray, triangle: &Triangle, t_min: f64, t_max: f64) -> DVec3 {
+    let [a, b, c] = triangle.vertices;
+    let e1 = b - a;
+    let e2 = c - a;
+    let p = ray.direction.cross(e2);
+    let det = e1.dot(p);
+    if !(det.abs() > MOLLER_TRUMBORE_EPSILON) {
+        return DVec3::new(NO_HIT, 0.0, 0.0);
+    }
+    let inv_det = 1.0 / det;
+    let s = ray.origin - a;
+    let beta = s.dot(p) * inv_det;
+    let q = s.cross(e1);
+    let gamma = ray.direction.dot(q) * inv_det;
+    let t = e2.dot(q) * inv_det;
+    if t > t_min && t < t_max && beta >= 0.0 && gamma >= 0.0 && beta + gamma <= 1.0 {
+        return DVec3::new(t, beta, gamma);
+    }
+    DVec3::new(NO_HIT, 0.0, 0.0)
+}
+
+fn max_dimension(v: DVec3) -> usize {
+    if v.x > v.y {
+        if v.x > v.z { 0 } else { 2 }
+    } else if v.y > v.z {
+        1
+    } else {
+        2
+    }
+}
+
+fn permute(v: DVec3, kx: usize, ky: usize, kz: usize) -> DVec3 {
+    DVec3::new(v[kx], v[ky], v[kz])
+}
+
+fn gamma_bound(n: f64) -> f64 {
+    let epsilon = 0.5 * f64::EPSILON;
+    (n * epsilon) / (1.0 - n * epsilon)
+}
+
+/// Watertight (Woop et al. 2013); twin of `intersect_triangle_watertight` in the shader.
+pub fn intersect_triangle_watertight(ray: &Ray, triangle: &Triangle, t_min: f64, t_max: f64) -> DVec3 {
+    let miss = DVec3::new(NO_HIT, 0.0, 0.0);
+    let [a, b, c] = triangle.vertices;
+    let kz = max_dimension(ray.direction.abs());
+    let kx = (kz + 1) % 3;
+    let ky = (kx + 1) % 3;
+    let d = permute(ray.direction, kx, ky, kz);
+    let mut p0 = permute(a - ray.origin, kx, ky, kz);
+    let mut p1 = permute(b - ray.origin, kx, ky, kz);
+    let mut p2 = permute(c - ray.origin, kx, ky, kz);
+    let sx = -d.x / d.z;
+    let sy = -d.y / d.z;
+    let sz = 1.0 / d.z;
+    for p in [&mut p0, &mut p1, &mut p2] {
+        p.x += sx * p.z;
+        p.y += sy * p.z;
+    }
+    let e0 = p1.x * p2.y - p1.y * p2.x;
+    let e1 = p2.x * p0.y - p2.y * p0.x;
+    let e2 = p0.x * p1.y - p0.y * p1.x;
+    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        return miss;
+    }
+    let det = e0 + e1 + e2;
+    if det == 0.0 {
+        return miss;
+    }
+    p0.z *= sz;
+    p1.z *= sz;
+    p2.z *= sz;
+    let t_scaled = e0 * p0.z + e1 * p1.z + e2 * p2.z;
+    if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+        return miss;
+    }
+    if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+        return miss;
+    }
+    let inv_det = 1.0 / det;
+    let t = t_scaled * inv_det;
+    let max_zt = p0.z.abs().max(p1.z.abs()).max(p2.z.abs());
+    let delta_z = gamma_bound(3.0) * max_zt;
+    let max_xt = p0.x.abs().max(p1.x.abs()).max(p2.x.abs());
+    let max_yt = p0.y.abs().max(p1.y.abs()).max(p2.y.abs());
+    let delta_x = gamma_bound(5.0) * (max_xt + max_zt);
+    let delta_y = gamma_bound(5.0) * (max_yt + max_zt);
+    let delta_e = 2.0 * (gamma_bound(2.0) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+    let max_e = e0.abs().max(e1.abs()).max(e2.abs());
+    let delta_t =
+        3.0 * (gamma_bound(3.0) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
+    if !(t > delta_t && t > t_min && t < t_max) {
+        return miss;
+    }
+    DVec3::new(t, e1 * inv_det, e2 * inv_det)
+}
+
+/// Cramer's rule; twin of `intersect_triangle_cramer` in the shader. Returns
+/// `(t, beta, gamma)`.
+pub fn intersect_triangle_cramer(ray: &Ray, triangle: &Triangle, t_min: f64, t_max: f64) -> DVec3 {
     let [a, b, c] = triangle.vertices;
     let a_b = a - b;
     let a_c = a - c;
@@ -207,13 +363,13 @@ pub fn intersect_triangle(ray: &Ray, triangle: &Triangle, t_min: f64, t_max: f64
 fn closest_hit(frame: &Frame, ray: &Ray, t_min: f64, t_max: f64) -> Hit {
     let mut hit = Hit { t: t_max, kind: HitKind::None, index: 0, beta: 0.0, gamma: 0.0 };
     for (i, sphere) in frame.scene.spheres.iter().enumerate() {
-        let t = intersect_sphere(ray, sphere, t_min, hit.t);
+        let t = intersect_sphere(frame.accuracy.sphere, ray, sphere, t_min, hit.t);
         if t < hit.t {
             hit = Hit { t, kind: HitKind::Sphere, index: i, beta: 0.0, gamma: 0.0 };
         }
     }
     for (i, triangle) in frame.scene.triangles.iter().enumerate() {
-        let tbg = intersect_triangle(ray, triangle, t_min, hit.t);
+        let tbg = intersect_triangle(frame.accuracy.triangle, ray, triangle, t_min, hit.t);
         if tbg.x < hit.t {
             hit = Hit { t: tbg.x, kind: HitKind::Triangle, index: i, beta: tbg.y, gamma: tbg.z };
         }
@@ -223,12 +379,12 @@ fn closest_hit(frame: &Frame, ray: &Ray, t_min: f64, t_max: f64) -> Hit {
 
 fn occluded(frame: &Frame, ray: &Ray, t_max: f64) -> bool {
     for sphere in &frame.scene.spheres {
-        if intersect_sphere(ray, sphere, 0.0, t_max) < t_max {
+        if intersect_sphere(frame.accuracy.sphere, ray, sphere, 0.0, t_max) < t_max {
             return true;
         }
     }
     for triangle in &frame.scene.triangles {
-        if intersect_triangle(ray, triangle, 0.0, t_max).x < t_max {
+        if intersect_triangle(frame.accuracy.triangle, ray, triangle, 0.0, t_max).x < t_max {
             return true;
         }
     }
@@ -269,6 +425,30 @@ fn surface_at(frame: &Frame, ray: &Ray, hit: &Hit) -> Surface {
         shading_normal: shading,
         albedo: scene.materials[triangle.material as usize].color,
     }
+}
+
+/// Twin of `offset_origin` in the shader.
+pub fn offset_origin(method: OffsetMethod, position: DVec3, n: DVec3) -> DVec3 {
+    match method {
+        OffsetMethod::Fixed => position + SHADOW_EPSILON * n,
+        OffsetMethod::ScaleAware => offset_scale_aware(position, n),
+    }
+}
+
+/// Twin of `offset_scale_aware` in the shader, on f64's bits: the same number of ulps,
+/// which in f64 is a far smaller distance, as a reference should have.
+pub fn offset_scale_aware(p: DVec3, n: DVec3) -> DVec3 {
+    const ORIGIN: f64 = 1.0 / 32.0;
+    const FLOAT_SCALE: f64 = 1.0 / 65536.0;
+    const INT_SCALE: f64 = 256.0;
+    let one = |p: f64, n: f64| {
+        if p.abs() < ORIGIN {
+            return p + FLOAT_SCALE * n;
+        }
+        let of = (INT_SCALE * n) as i64;
+        f64::from_bits((p.to_bits() as i64 + if p < 0.0 { -of } else { of }) as u64)
+    };
+    DVec3::new(one(p.x, n.x), one(p.y, n.y), one(p.z, n.z))
 }
 
 fn shade(frame: &Frame, ray: &Ray, hit: &Hit, rays: &mut u64) -> DVec3 {
@@ -347,23 +527,24 @@ mod tests {
     #[test]
     fn sphere_hit_from_outside_and_inside() {
         let sphere = Sphere { center: DVec3::ZERO, radius: 1.0, material: 0 };
-        let t = intersect_sphere(&ray([0.0, 0.0, 5.0], [0.0, 0.0, -1.0]), &sphere, 0.0, NO_HIT);
+        let t = intersect_sphere_lecture(&ray([0.0, 0.0, 5.0], [0.0, 0.0, -1.0]), &sphere, 0.0, NO_HIT);
         assert!((t - 4.0).abs() < 1e-12);
-        let t = intersect_sphere(&ray([0.0, 0.0, 0.5], [0.0, 0.0, -1.0]), &sphere, 0.0, NO_HIT);
+        let t = intersect_sphere_lecture(&ray([0.0, 0.0, 0.5], [0.0, 0.0, -1.0]), &sphere, 0.0, NO_HIT);
         assert!((t - 1.5).abs() < 1e-12, "inside: far root, got {t}");
-        let t = intersect_sphere(&ray([0.0, 2.0, 5.0], [0.0, 0.0, -1.0]), &sphere, 0.0, NO_HIT);
+        let t = intersect_sphere_lecture(&ray([0.0, 2.0, 5.0], [0.0, 0.0, -1.0]), &sphere, 0.0, NO_HIT);
         assert_eq!(t, NO_HIT);
         // Behind the ray.
-        let t = intersect_sphere(&ray([0.0, 0.0, 5.0], [0.0, 0.0, 1.0]), &sphere, 0.0, NO_HIT);
+        let t = intersect_sphere_lecture(&ray([0.0, 0.0, 5.0], [0.0, 0.0, 1.0]), &sphere, 0.0, NO_HIT);
         assert_eq!(t, NO_HIT);
     }
 
     #[test]
     fn triangle_hit_gives_barycentrics() {
         let triangle = Triangle { vertices: [DVec3::ZERO, DVec3::X, DVec3::Y], normals: None, material: 0 };
-        let tbg = intersect_triangle(&ray([0.25, 0.5, 2.0], [0.0, 0.0, -1.0]), &triangle, 0.0, NO_HIT);
+        let tbg = intersect_triangle_cramer(&ray([0.25, 0.5, 2.0], [0.0, 0.0, -1.0]), &triangle, 0.0, NO_HIT);
         assert!((tbg - DVec3::new(2.0, 0.25, 0.5)).length() < 1e-12, "{tbg:?}");
-        let miss = intersect_triangle(&ray([0.75, 0.5, 2.0], [0.0, 0.0, -1.0]), &triangle, 0.0, NO_HIT);
+        let miss =
+            intersect_triangle_cramer(&ray([0.75, 0.5, 2.0], [0.0, 0.0, -1.0]), &triangle, 0.0, NO_HIT);
         assert_eq!(miss.x, NO_HIT);
     }
 
@@ -371,7 +552,7 @@ mod tests {
     fn degenerate_triangle_never_hits() {
         let triangle =
             Triangle { vertices: [DVec3::ZERO, DVec3::ONE, DVec3::splat(2.0)], normals: None, material: 0 };
-        let tbg = intersect_triangle(&ray([1.0, 1.0, 5.0], [0.0, 0.0, -1.0]), &triangle, 0.0, NO_HIT);
+        let tbg = intersect_triangle_cramer(&ray([1.0, 1.0, 5.0], [0.0, 0.0, -1.0]), &triangle, 0.0, NO_HIT);
         assert_eq!(tbg.x, NO_HIT);
         assert!(tbg.is_finite());
     }

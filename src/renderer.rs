@@ -32,6 +32,8 @@ pub enum Output {
     /// The camera ray's hit distance `t` as f32 bits in the four channels; needs an
     /// `Rgba8Unorm` target (see [`crate::gpu::render_distances`]).
     Distance,
+    /// White where the hit distance or the shaded colour is NaN or infinite.
+    NonFinite,
 }
 
 /// Why the renderer could not do what was asked.
@@ -691,6 +693,7 @@ fn build_pipeline(
         Output::Shaded => 0.0,
         Output::HitMask => 1.0,
         Output::Distance => 2.0,
+        Output::NonFinite => 3.0,
     };
     // The constants are the built-in ray tracer's; a user's shader need not declare them,
     // and wgpu refuses constants a shader does not declare.

@@ -7,6 +7,8 @@ mod common;
 
 /// The CLI binary, run as a user would.
 mod cli;
+/// Numerical stability at the extremes, per accuracy variant.
+mod extremes;
 /// Renders of every example scene against checked-in golden PNGs.
 mod golden;
 /// The GPU renderer against the f64 CPU reference.

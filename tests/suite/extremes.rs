@@ -1,0 +1,500 @@
+//! Numerical stability at the extremes (DESIGN.md §2), on the GPU in f32 against the f64
+//! reference: far and huge spheres, grazing rays, shared triangle edges and vertices,
+//! tiny and degenerate triangles, degenerate and far cameras, extreme films and image
+//! sizes, cracks in a closed mesh and shadow acne. Every render here is also checked for
+//! NaN and Inf (on the float bits, in the shader).
+//!
+//! Where a variant is allowed to fail, the test prints by how much (`cargo test --
+//! --nocapture extremes`), and `raysandbox bench accuracy` reports the same numbers.
+
+use glam::DVec3;
+use image::RgbaImage;
+use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::camera::{Camera, Film};
+use raysandbox::compare::mask_from_image;
+use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_distances, render_image};
+use raysandbox::reference;
+use raysandbox::renderer::{FrameParams, Output, Renderer};
+use raysandbox::scene::{Light, LightKind, Material, Scene, Sphere, Triangle};
+
+use crate::common::require_gpu;
+
+fn camera(from: DVec3, to: DVec3, film: Film) -> Camera {
+    Camera { from, to, up: DVec3::Y, film }
+}
+
+fn scene(camera: Camera, spheres: Vec<Sphere>, triangles: Vec<Triangle>) -> Scene {
+    Scene {
+        camera,
+        accuracy: Accuracy::default(),
+        background: DVec3::new(0.0, 0.0, 1.0),
+        ambient: DVec3::splat(0.1),
+        materials: vec![Material { color: DVec3::splat(0.8) }],
+        spheres,
+        triangles,
+        lights: vec![Light {
+            kind: LightKind::Directional { direction: DVec3::new(-0.3, -1.0, -0.5).normalize() },
+            color: DVec3::ONE,
+            intensity: 1.0,
+        }],
+    }
+}
+
+fn with(scene: &Scene, accuracy: Accuracy) -> Scene {
+    Scene { accuracy, ..scene.clone() }
+}
+
+fn render(gpu: &Gpu, scene: &Scene, resolution: [u32; 2], output: Output) -> RgbaImage {
+    let format = if output == Output::Distance { wgpu::TextureFormat::Rgba8Unorm } else { OFFSCREEN_FORMAT };
+    let renderer = Renderer::new(&gpu.device, format, scene, output).expect("pipeline builds");
+    let frame = FrameParams::new(&scene.camera, resolution).expect("valid camera");
+    render_image(gpu, &renderer, &frame).expect("render")
+}
+
+/// The GPU hit mask of `scene`, after checking that its render is free of NaN and Inf.
+fn gpu_mask(gpu: &Gpu, scene: &Scene, resolution: [u32; 2]) -> Vec<bool> {
+    assert_finite(gpu, scene, resolution);
+    mask_from_image(&render(gpu, scene, resolution, Output::HitMask))
+}
+
+/// Every pixel's hit distance and shaded colour are finite (checked on the bits in the
+/// shader), and so is the f64 reference's.
+fn assert_finite(gpu: &Gpu, scene: &Scene, resolution: [u32; 2]) {
+    let flags = mask_from_image(&render(gpu, scene, resolution, Output::NonFinite));
+    let bad = flags.iter().filter(|f| **f).count();
+    assert_eq!(bad, 0, "{bad} GPU pixels are NaN or infinite ({})", scene.accuracy);
+    let frame = FrameParams::new(&scene.camera, resolution).unwrap();
+    let cpu = reference::render(scene, &frame);
+    assert!(cpu.color.iter().all(|c| c.is_finite()) && cpu.t.iter().all(|t| t.is_finite()), "reference NaN");
+    let distances = {
+        let renderer =
+            Renderer::new(&gpu.device, wgpu::TextureFormat::Rgba8Unorm, scene, Output::Distance).unwrap();
+        render_distances(gpu, &renderer, &frame).unwrap()
+    };
+    assert!(distances.iter().all(|t| t.is_finite()), "GPU distances NaN or infinite");
+}
+
+fn reference_mask(scene: &Scene, resolution: [u32; 2]) -> Vec<bool> {
+    reference::render(scene, &FrameParams::new(&scene.camera, resolution).unwrap()).hit
+}
+
+/// Pixels within `radius` pixels of a change in `mask`: the silhouette band.
+fn band(mask: &[bool], [w, h]: [u32; 2], radius: i32) -> Vec<bool> {
+    let (w, h) = (w as i32, h as i32);
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let here = mask[(y * w + x) as usize];
+            (-radius..=radius).any(|dy| {
+                (-radius..=radius).any(|dx| {
+                    let (nx, ny) = (x + dx, y + dy);
+                    nx >= 0 && ny >= 0 && nx < w && ny < h && mask[(ny * w + nx) as usize] != here
+                })
+            })
+        })
+        .collect()
+}
+
+fn disagreement(a: &[bool], b: &[bool], within: &[bool]) -> (usize, usize) {
+    let n = within.iter().filter(|x| **x).count();
+    let wrong = a.iter().zip(b).zip(within).filter(|((x, y), w)| **w && x != y).count();
+    (wrong, n)
+}
+
+const STABLE: Accuracy = Accuracy {
+    sphere: SphereForm::Stable,
+    triangle: TriangleForm::Watertight,
+    offset: OffsetMethod::ScaleAware,
+};
+
+/// A radius-1 sphere at distance 1e3, 1e4 and 1e5, framed to fill most of the image:
+/// the stable form gets hit/miss right on >= 99.9% of the silhouette band's pixels; the
+/// lecture form is allowed to fail, and the test prints by how much.
+#[test]
+fn far_sphere_silhouette_is_stable_with_the_stable_form() {
+    let gpu = require_gpu!();
+    let resolution = [128, 128];
+    for distance in [1e3, 1e4, 1e5] {
+        // The sphere subtends 2/distance: a film 2.4/distance wide at distance 1 frames it.
+        let film = Film { width: 2.4 / distance, height: 2.4 / distance, distance: 1.0 };
+        let s = scene(
+            camera(DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), film),
+            vec![Sphere { center: DVec3::new(0.0, 0.0, -distance), radius: 1.0, material: 0 }],
+            vec![],
+        );
+        let truth = reference_mask(&with(&s, STABLE), resolution);
+        let silhouette = band(&truth, resolution, 2);
+        for form in SphereForm::ALL {
+            let variant = with(&s, Accuracy { sphere: form, ..Accuracy::default() });
+            let mask = gpu_mask(gpu, &variant, resolution);
+            let (wrong, n) = disagreement(&mask, &truth, &silhouette);
+            let (wrong_all, _) = disagreement(&mask, &truth, &vec![true; mask.len()]);
+            eprintln!(
+                "sphere at {distance:e}, {form}: {wrong}/{n} band pixels wrong, {wrong_all} in the image"
+            );
+            if form == SphereForm::Stable {
+                assert!(n > 500, "the band is substantial");
+                assert!(
+                    (wrong as f64) <= 0.001 * n as f64,
+                    "stable form at {distance:e}: {wrong} of {n} wrong"
+                );
+            }
+        }
+    }
+}
+
+/// The camera 1 unit above a radius-1e4 ground sphere, looking at the horizon: grazing
+/// rays. The stable form agrees with f64 on >= 99.9% of all pixels; nothing is NaN.
+#[test]
+fn grazing_rays_over_a_huge_ground_sphere() {
+    let gpu = require_gpu!();
+    let resolution = [160, 90];
+    let s = scene(
+        camera(DVec3::new(0.0, 1.0, 0.0), DVec3::new(0.0, 0.9, -100.0), Film::default()),
+        vec![Sphere { center: DVec3::new(0.0, -1e4, 0.0), radius: 1e4, material: 0 }],
+        vec![],
+    );
+    let truth = reference_mask(&with(&s, STABLE), resolution);
+    assert!(truth.iter().any(|h| *h) && truth.iter().any(|h| !*h), "horizon in view");
+    for form in SphereForm::ALL {
+        let mask = gpu_mask(gpu, &with(&s, Accuracy { sphere: form, ..Accuracy::default() }), resolution);
+        let (wrong, n) = disagreement(&mask, &truth, &vec![true; mask.len()]);
+        eprintln!("grazing, {form}: {wrong}/{n} pixels wrong");
+        if form == SphereForm::Stable {
+            assert!((wrong as f64) <= 0.001 * n as f64, "{wrong} of {n}");
+        }
+    }
+}
+
+/// A camera inside a sphere sees its far side everywhere, at the right distance.
+#[test]
+fn ray_origin_inside_a_sphere_hits_the_far_side() {
+    let gpu = require_gpu!();
+    let s = scene(
+        camera(DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), Film::default()),
+        vec![Sphere { center: DVec3::ZERO, radius: 5.0, material: 0 }],
+        vec![],
+    );
+    for form in SphereForm::ALL {
+        let variant = with(&s, Accuracy { sphere: form, ..Accuracy::default() });
+        assert!(gpu_mask(gpu, &variant, [32, 18]).iter().all(|h| *h), "{form}: every pixel hits");
+        let renderer =
+            Renderer::new(&gpu.device, wgpu::TextureFormat::Rgba8Unorm, &variant, Output::Distance).unwrap();
+        let t =
+            render_distances(gpu, &renderer, &FrameParams::new(&variant.camera, [32, 18]).unwrap()).unwrap();
+        assert!(t.iter().all(|t| (t - 5.0).abs() < 1e-4), "{form}: t = 5 everywhere");
+    }
+}
+
+/// An exactly tangent ray is a clean miss, not a NaN, in every form (CPU, where the ray
+/// can be placed exactly).
+#[test]
+fn tangent_ray_is_a_clean_miss() {
+    let sphere = Sphere { center: DVec3::ZERO, radius: 1.0, material: 0 };
+    let ray =
+        raysandbox::camera::Ray { origin: DVec3::new(1.0, 0.0, 5.0), direction: DVec3::new(0.0, 0.0, -1.0) };
+    for form in SphereForm::ALL {
+        let t = reference::intersect_sphere(form, &ray, &sphere, 0.0, reference::NO_HIT);
+        assert_eq!(t, reference::NO_HIT, "{form}");
+    }
+}
+
+/// Counts pixels where the ray slips through geometry that covers the whole view (the
+/// background shows), per triangle form. Watertight: zero.
+fn count_cracks(gpu: &Gpu, s: &Scene, resolution: [u32; 2]) -> Vec<(TriangleForm, usize)> {
+    TriangleForm::ALL
+        .iter()
+        .map(|&form| {
+            let mask =
+                gpu_mask(gpu, &with(s, Accuracy { triangle: form, ..Accuracy::default() }), resolution);
+            (form, mask.iter().filter(|h| !**h).count())
+        })
+        .collect()
+}
+
+/// A unit quad whose shared diagonal runs through pixel centres (the camera looks at its
+/// centre head-on), and a fan of 7 triangles around one vertex at the image centre:
+/// with watertight, no pixel sees through.
+#[test]
+fn shared_edges_and_vertices_have_no_cracks_when_watertight() {
+    let gpu = require_gpu!();
+    let resolution = [101, 101];
+    let film = Film { width: 0.5, height: 0.5, distance: 1.0 };
+    let cam = camera(DVec3::new(0.0, 0.0, 2.0), DVec3::ZERO, film);
+    let quad = [
+        DVec3::new(-1.0, -1.0, 0.0),
+        DVec3::new(1.0, -1.0, 0.0),
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(-1.0, 1.0, 0.0),
+    ];
+    let tri = |a: DVec3, b: DVec3, c: DVec3| Triangle { vertices: [a, b, c], normals: None, material: 0 };
+    let quad_scene = scene(cam, vec![], vec![tri(quad[0], quad[1], quad[2]), tri(quad[0], quad[2], quad[3])]);
+    let fan_triangles: Vec<Triangle> = (0..7)
+        .map(|k| {
+            let angle = |k: usize| std::f64::consts::TAU * k as f64 / 7.0 + 0.1;
+            let rim = |k: usize| DVec3::new(3.0 * angle(k).cos(), 3.0 * angle(k).sin(), 0.0);
+            tri(DVec3::ZERO, rim(k), rim(k + 1))
+        })
+        .collect();
+    let fan_scene = scene(cam, vec![], fan_triangles);
+    for (name, s) in [("quad diagonal", &quad_scene), ("fan of 7", &fan_scene)] {
+        let counts = count_cracks(gpu, s, resolution);
+        eprintln!("{name}: background pixels per form {counts:?}");
+        let watertight = counts.iter().find(|(f, _)| *f == TriangleForm::Watertight).unwrap().1;
+        assert_eq!(watertight, 0, "{name}: watertight lets rays through");
+    }
+}
+
+/// A closed icosphere of 5120 triangles in front of a contrasting background: pixels
+/// where the background shows through the surface, per triangle form. Watertight: 0.
+#[test]
+fn closed_mesh_has_no_cracks_when_watertight() {
+    let gpu = require_gpu!();
+    let resolution = [96, 96];
+    let film = Film { width: 0.6, height: 0.6, distance: 1.0 };
+    let s = scene(camera(DVec3::new(0.3, 0.2, 3.0), DVec3::ZERO, film), vec![], icosphere(4));
+    assert_eq!(s.triangles.len(), 5120);
+    // Inside the silhouette, shrunk by 2 px so that the rim's true misses do not count.
+    let truth = reference_mask(&with(&s, STABLE), resolution);
+    let rim = band(&truth, resolution, 2);
+    let inside: Vec<bool> = truth.iter().zip(&rim).map(|(t, r)| *t && !*r).collect();
+    assert!(inside.iter().filter(|x| **x).count() > 2000);
+    for form in TriangleForm::ALL {
+        let mask = gpu_mask(gpu, &with(&s, Accuracy { triangle: form, ..Accuracy::default() }), resolution);
+        let cracks = mask.iter().zip(&inside).filter(|(m, i)| **i && !**m).count();
+        eprintln!("icosphere, {form}: {cracks} background pixels inside the silhouette");
+        if form == TriangleForm::Watertight {
+            assert_eq!(cracks, 0);
+        }
+    }
+}
+
+/// The unit icosahedron subdivided `levels` times, projected onto the unit sphere.
+pub fn icosphere(levels: u32) -> Vec<Triangle> {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let v = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .map(|p| DVec3::from_array(p).normalize());
+    let faces = [
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    let mut triangles: Vec<[DVec3; 3]> = faces.iter().map(|f| [v[f[0]], v[f[1]], v[f[2]]]).collect();
+    for _ in 0..levels {
+        triangles = triangles
+            .iter()
+            .flat_map(|&[a, b, c]| {
+                // Midpoints computed from the same two endpoints in the same order on both
+                // sides of an edge, so neighbouring faces share exactly the same vertex.
+                let mid = |p: DVec3, q: DVec3| {
+                    let (p, q) = if p.to_array() < q.to_array() { (p, q) } else { (q, p) };
+                    ((p + q) * 0.5).normalize()
+                };
+                let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
+                [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
+            })
+            .collect();
+    }
+    triangles.into_iter().map(|vertices| Triangle { vertices, normals: None, material: 0 }).collect()
+}
+
+/// Triangles with edges of 1e-4 seen from close by, rays grazing a triangle at 1e-6 rad,
+/// and degenerate (collinear, zero-area) triangles: no NaN anywhere, degenerate triangles
+/// never hit, and watertight and Cramer see the small triangle where f64 does (Möller–
+/// Trumbore's absolute epsilon drops it: printed, allowed).
+#[test]
+fn tiny_grazing_and_degenerate_triangles() {
+    let gpu = require_gpu!();
+    let resolution = [64, 64];
+    let tri = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| Triangle {
+        vertices: [DVec3::from_array(a), DVec3::from_array(b), DVec3::from_array(c)],
+        normals: None,
+        material: 0,
+    };
+    let small = 1e-4;
+    let tiny = scene(
+        camera(DVec3::new(0.0, 0.0, 4e-4), DVec3::ZERO, Film::default()),
+        vec![],
+        vec![tri([-small, -small, 0.0], [small, -small, 0.0], [0.0, small, 0.0])],
+    );
+    let truth = reference_mask(&tiny, resolution);
+    let hits = truth.iter().filter(|h| **h).count();
+    assert!(hits > 200, "the small triangle fills part of the view: {hits}");
+    for form in TriangleForm::ALL {
+        let mask =
+            gpu_mask(gpu, &with(&tiny, Accuracy { triangle: form, ..Accuracy::default() }), resolution);
+        let (wrong, n) = disagreement(&mask, &truth, &vec![true; mask.len()]);
+        eprintln!("1e-4 triangle, {form}: {wrong}/{n} pixels disagree with f64");
+        if form != TriangleForm::MollerTrumbore {
+            assert!((wrong as f64) < 0.01 * hits as f64, "{form}: {wrong} wrong");
+        }
+    }
+
+    // Rays grazing a triangle at 1e-6 rad: the plane is almost edge-on to the camera.
+    let angle: f64 = 1e-6;
+    let grazing = scene(
+        camera(DVec3::new(0.0, 10.0 * angle.sin(), 10.0), DVec3::ZERO, Film::default()),
+        vec![],
+        vec![tri([-1.0, 0.0, -1.0], [1.0, 0.0, -1.0], [0.0, 0.0, 1.0])],
+    );
+    for form in TriangleForm::ALL {
+        assert_finite(gpu, &with(&grazing, Accuracy { triangle: form, ..Accuracy::default() }), resolution);
+    }
+
+    let degenerate = scene(
+        camera(DVec3::new(0.0, 0.0, 3.0), DVec3::ZERO, Film::default()),
+        vec![],
+        vec![
+            tri([-1.0, -1.0, 0.0], [0.0, 0.0, 0.0], [1.0, 1.0, 0.0]),
+            tri([0.2, 0.3, 0.0], [0.2, 0.3, 0.0], [0.2, 0.3, 0.0]),
+            tri([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+        ],
+    );
+    for form in TriangleForm::ALL {
+        let mask =
+            gpu_mask(gpu, &with(&degenerate, Accuracy { triangle: form, ..Accuracy::default() }), resolution);
+        assert!(mask.iter().all(|h| !*h), "{form}: a degenerate triangle was hit");
+    }
+}
+
+/// Cameras at the edge: `up` within 1e-7 rad of the view direction, 1e6 from the origin,
+/// films 1e-6 and 1e6 wide, and images of 1x1 and 4096x16: all render, without NaN.
+/// (`up` parallel to the view, `from == to` and a zero `up` are load-time errors: see
+/// the camera unit tests.)
+#[test]
+fn extreme_cameras_films_and_image_sizes_render_finite_images() {
+    let gpu = require_gpu!();
+    let base = scene(
+        camera(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, Film::default()),
+        vec![Sphere { center: DVec3::ZERO, radius: 1.0, material: 0 }],
+        vec![],
+    );
+    let mut near_pole = base.clone();
+    near_pole.camera.from = DVec3::new(0.0, 5.0, 0.0);
+    near_pole.camera.up = DVec3::new(0.0, 1e-7f64.cos(), -1e-7f64.sin());
+    let mut far = base.clone();
+    let offset = DVec3::splat(1e6);
+    far.camera.from += offset;
+    far.camera.to += offset;
+    far.spheres[0].center += offset;
+    let mut narrow = base.clone();
+    narrow.camera.film = Film { width: 1e-6, height: 1e-6, distance: 1.0 };
+    let mut wide = base.clone();
+    wide.camera.film = Film { width: 1e6, height: 5e5, distance: 1.0 };
+    let cases: [(&str, &Scene, [u32; 2]); 6] = [
+        ("up 1e-7 rad from the view", &near_pole, [64, 36]),
+        ("camera 1e6 from the origin", &far, [64, 36]),
+        ("film 1e-6 wide", &narrow, [64, 64]),
+        ("film 1e6 wide", &wide, [64, 32]),
+        ("1x1 image", &base, [1, 1]),
+        ("4096x16 image", &base, [4096, 16]),
+    ];
+    for (name, s, resolution) in cases {
+        for accuracy in [Accuracy::default(), STABLE] {
+            assert_finite(gpu, &with(s, accuracy), resolution);
+        }
+        let mask = gpu_mask(gpu, &with(s, STABLE), resolution);
+        let truth = reference_mask(&with(s, STABLE), resolution);
+        let (wrong, n) = disagreement(&mask, &truth, &vec![true; mask.len()]);
+        eprintln!("{name}: {wrong}/{n} pixels disagree with f64");
+        assert!(wrong as f64 <= (0.01 * n as f64).max(1.0), "{name}: {wrong} of {n} disagree");
+    }
+}
+
+/// Luminance of an sRGB pixel, 0..255.
+fn luminance(p: [u8; 4]) -> f64 {
+    0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2])
+}
+
+/// Pixels the f64 reference shows lit (as are all its neighbours, so no shadow edge is
+/// counted) but the GPU shows darker by more than 20/255: wrong self-shadowing.
+fn acne_pixels(gpu_image: &RgbaImage, reference_image: &RgbaImage, lit_threshold: f64) -> usize {
+    let (w, h) = gpu_image.dimensions();
+    let mut count = 0;
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let lit = |x: u32, y: u32| luminance(reference_image.get_pixel(x, y).0) > lit_threshold;
+            let all_lit = (0..3).all(|dy| (0..3).all(|dx| lit(x + dx - 1, y + dy - 1)));
+            let darker =
+                luminance(reference_image.get_pixel(x, y).0) - luminance(gpu_image.get_pixel(x, y).0);
+            if all_lit && darker > 20.0 {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+/// A sphere on a ground plane near the origin at scale 1, and the same scene scaled by
+/// 1e4 and moved 1e5 from the origin: wrongly self-shadowed pixels per offset method.
+/// Scale-aware: 0 in both.
+#[test]
+fn scale_aware_offsets_have_no_shadow_acne() {
+    let gpu = require_gpu!();
+    let resolution = [128, 72];
+    let build = |scale: f64, origin: DVec3| {
+        let p = |x: f64, y: f64, z: f64| origin + scale * DVec3::new(x, y, z);
+        let tri = |a, b, c| Triangle { vertices: [a, b, c], normals: None, material: 0 };
+        let mut s = scene(
+            camera(p(0.0, 1.5, 5.0), p(0.0, 0.5, 0.0), Film::default()),
+            vec![Sphere { center: p(0.0, 1.0, 0.0), radius: scale, material: 0 }],
+            vec![
+                tri(p(-20.0, 0.0, -20.0), p(20.0, 0.0, 20.0), p(20.0, 0.0, -20.0)),
+                tri(p(-20.0, 0.0, -20.0), p(-20.0, 0.0, 20.0), p(20.0, 0.0, 20.0)),
+            ],
+        );
+        s.background = DVec3::ZERO;
+        s
+    };
+    for (name, s) in [
+        ("scale 1 at the origin", build(1.0, DVec3::ZERO)),
+        ("scale 1e4 at 1e5", build(1e4, DVec3::splat(1e5))),
+    ] {
+        for offset in OffsetMethod::ALL {
+            let accuracy =
+                Accuracy { offset, sphere: SphereForm::Stable, triangle: TriangleForm::Watertight };
+            let variant = with(&s, accuracy);
+            let gpu_image = render(gpu, &variant, resolution, Output::Shaded);
+            // The yardstick: f64 with the scale-aware offset, which f64 makes exact here.
+            let truth =
+                reference::render(&with(&s, STABLE), &FrameParams::new(&s.camera, resolution).unwrap())
+                    .to_rgba8();
+            let acne = acne_pixels(&gpu_image, &truth, 60.0);
+            eprintln!("{name}, {offset}: {acne} wrongly self-shadowed pixels");
+            assert_finite(gpu, &variant, resolution);
+            if offset == OffsetMethod::ScaleAware {
+                assert_eq!(acne, 0, "{name}: scale-aware offsets still shadow themselves");
+            }
+        }
+    }
+}
