@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 
+use raysandbox::accuracy::{OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::bench;
 use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
 use raysandbox::renderer::{FrameParams, Output, Renderer};
@@ -34,9 +35,34 @@ struct ViewArgs {
     /// Present without waiting for vertical sync (for measuring frame times).
     #[arg(long)]
     no_vsync: bool,
+    #[command(flatten)]
+    knobs: Knobs,
     /// Initial window size in logical pixels, WIDTHxHEIGHT.
     #[arg(long, default_value = "960x540", value_parser = parse_size)]
     size: [u32; 2],
+}
+
+/// Accuracy knobs on the command line; each overrides the scene's `[render]` table.
+#[derive(clap::Args, Clone, Copy, Default)]
+struct Knobs {
+    /// Sphere intersection [default: the scene's, else lecture].
+    #[arg(long, value_enum)]
+    sphere: Option<SphereForm>,
+    /// Triangle intersection [default: the scene's, else cramer].
+    #[arg(long, value_enum)]
+    triangle: Option<TriangleForm>,
+    /// Shadow-ray origin offset [default: the scene's, else fixed].
+    #[arg(long, value_enum)]
+    offset: Option<OffsetMethod>,
+}
+
+impl Knobs {
+    fn apply(&self, scene: &mut Scene) {
+        let a = &mut scene.accuracy;
+        a.sphere = self.sphere.unwrap_or(a.sphere);
+        a.triangle = self.triangle.unwrap_or(a.triangle);
+        a.offset = self.offset.unwrap_or(a.offset);
+    }
 }
 
 fn parse_size(text: &str) -> Result<[u32; 2], String> {
@@ -73,6 +99,8 @@ enum Command {
         /// Render with the f64 CPU reference renderer instead of the GPU.
         #[arg(long)]
         reference: bool,
+        #[command(flatten)]
+        knobs: Knobs,
     },
     /// Measure ms/frame and rays/s of the GPU renderer and the CPU reference.
     Bench {
@@ -80,7 +108,9 @@ enum Command {
         /// shown against a bare offscreen render, and frames where only the panel changes.
         /// `reload` measures save-to-new-pixels latency of hot reload over --frames saves
         /// (at least 20).
-        #[arg(value_parser = ["viewer", "reload"])]
+        /// `accuracy` runs every accuracy variant on scenes with the extremes and writes a
+        /// Markdown report, a CSV and a PNG plot (see --report).
+        #[arg(value_parser = ["viewer", "reload", "accuracy"])]
         what: Option<String>,
         /// Scene file (TOML); the built-in scene when omitted.
         #[arg(long)]
@@ -97,6 +127,10 @@ enum Command {
         /// CPU reference frames to time.
         #[arg(long, default_value_t = 5)]
         cpu_frames: usize,
+        /// For `bench accuracy`: a directory to write accuracy.md, accuracy.csv and
+        /// accuracy.png into.
+        #[arg(long)]
+        report: Option<PathBuf>,
     },
 }
 
@@ -104,21 +138,26 @@ enum Command {
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
     let Some(command) = cli.command else {
-        let ViewArgs { scene, shader, no_vsync, size } = cli.view;
+        let ViewArgs { scene, shader, no_vsync, size, knobs } = cli.view;
         return crate::viewer::run(crate::viewer::ViewerOptions {
             scene_path: scene,
             shader_path: shader,
+            accuracy: (knobs.sphere, knobs.triangle, knobs.offset),
             vsync: !no_vsync,
             size,
             bench: None,
         });
     };
     match command {
-        Command::Render { scene, shader, out, width, height, reference } => {
+        Command::Render { scene, shader, out, width, height, reference, knobs } => {
             if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
                 bail!("--out {}: the output must be a .png file", out.display());
             }
-            let scene = load_scene(scene.as_deref())?;
+            if reference && shader.is_some() {
+                bail!("--reference renders the built-in ray tracer only; it cannot run --shader");
+            }
+            let mut scene = load_scene(scene.as_deref())?;
+            knobs.apply(&mut scene);
             let resolution = resolution(&scene, width, height);
             let frame =
                 FrameParams::new(&scene.camera, resolution).context("the scene's camera cannot be used")?;
@@ -141,10 +180,26 @@ pub fn run() -> Result<()> {
             eprintln!("wrote {} ({}x{})", out.display(), resolution[0], resolution[1]);
             Ok(())
         }
+        Command::Bench { what: Some(what), frames, report, .. } if what == "accuracy" => {
+            let gpu = Gpu::headless()?;
+            let rows = bench::accuracy_bench(&gpu, frames.min(20))?;
+            let markdown = bench::accuracy_markdown(&rows, &gpu.adapter_summary());
+            println!("{markdown}");
+            if let Some(dir) = report {
+                std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+                std::fs::write(dir.join("accuracy.md"), &markdown)?;
+                std::fs::write(dir.join("accuracy.csv"), bench::accuracy_csv(&rows))?;
+                bench::accuracy_plot(&rows, &dir.join("accuracy.png"))
+                    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+                eprintln!("wrote accuracy.md, accuracy.csv and accuracy.png to {}", dir.display());
+            }
+            Ok(())
+        }
         Command::Bench { what: what @ Some(_), scene, width, height, frames, .. } => {
             crate::viewer::run(crate::viewer::ViewerOptions {
                 scene_path: scene,
                 shader_path: None,
+                accuracy: (None, None, None),
                 vsync: false,
                 size: [width, height],
                 bench: Some(match what.as_deref() {
@@ -153,7 +208,7 @@ pub fn run() -> Result<()> {
                 }),
             })
         }
-        Command::Bench { what: None, scene, width, height, frames, cpu_frames } => {
+        Command::Bench { what: None, scene, width, height, frames, cpu_frames, .. } => {
             let scene = load_scene(scene.as_deref())?;
             let gpu = Gpu::headless()?;
             let report = bench::frame_bench(&gpu, &scene, [width, height], frames, cpu_frames)?;

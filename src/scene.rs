@@ -712,6 +712,67 @@ impl Checker<'_> {
     }
 }
 
+/// The unit icosahedron subdivided `levels` times (20 * 4^levels triangles), projected
+/// onto the unit sphere: a closed mesh for crack tests. Neighbouring faces share their
+/// vertices bit for bit.
+pub fn icosphere(levels: u32, material: u32) -> Vec<Triangle> {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let v = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .map(|p| DVec3::from_array(p).normalize());
+    let faces = [
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    let mut triangles: Vec<[DVec3; 3]> = faces.iter().map(|f| [v[f[0]], v[f[1]], v[f[2]]]).collect();
+    for _ in 0..levels {
+        triangles = triangles
+            .iter()
+            .flat_map(|&[a, b, c]| {
+                // Midpoints computed from the same two endpoints in the same order on both
+                // sides of an edge, so neighbouring faces share exactly the same vertex.
+                let mid = |p: DVec3, q: DVec3| {
+                    let (p, q) = if p.to_array() < q.to_array() { (p, q) } else { (q, p) };
+                    ((p + q) * 0.5).normalize()
+                };
+                let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
+                [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
+            })
+            .collect();
+    }
+    triangles.into_iter().map(|vertices| Triangle { vertices, normals: None, material }).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -21,6 +21,7 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
+use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::camera::Camera;
 use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
 use raysandbox::params::{ParamKind, ParamValues, ParamsLayout};
@@ -36,6 +37,8 @@ pub struct ViewerOptions {
     pub vsync: bool,
     /// The fragment shader; the built-in ray tracer when `None`.
     pub shader_path: Option<PathBuf>,
+    /// Accuracy knobs from the command line, overriding the scene's.
+    pub accuracy: (Option<SphereForm>, Option<TriangleForm>, Option<OffsetMethod>),
     /// Initial inner size of the window in logical pixels.
     pub size: [u32; 2],
     /// Run a scripted benchmark instead of waiting for input.
@@ -63,10 +66,14 @@ const DOLLY_PER_LINE: f64 = 0.9;
 
 /// Opens the window and runs until it is closed.
 pub fn run(options: ViewerOptions) -> Result<()> {
-    let (scene, source) = match &options.scene_path {
+    let (mut scene, source) = match &options.scene_path {
         Some(path) => (Scene::load(path)?, SceneSource::File(path.clone())),
         None => (Scene::builtin(), SceneSource::Builtin),
     };
+    let (sphere, triangle, offset) = options.accuracy;
+    let a = &mut scene.accuracy;
+    (a.sphere, a.triangle, a.offset) =
+        (sphere.unwrap_or(a.sphere), triangle.unwrap_or(a.triangle), offset.unwrap_or(a.offset));
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
         .context("cannot open a window: no display connection")?;
@@ -1083,6 +1090,7 @@ impl Running {
         let mut full_output = self.egui_ctx.run_ui(raw_input, |ui| {
             if self.view.panel_visible {
                 let status = Status {
+                    accuracy: self.renderer.accuracy(),
                     stats: &self.stats,
                     timer: self.timer.as_ref(),
                     gpu: &self.gpu,
@@ -1330,6 +1338,12 @@ impl Running {
         if let Some(control) = actions.time {
             self.time_control(control);
         }
+        if let Some(accuracy) = actions.accuracy {
+            match self.renderer.set_accuracy(&self.gpu.device, accuracy) {
+                Ok(()) => self.needs_trace = true,
+                Err(error) => self.show_shader_error(error.to_string()),
+            }
+        }
         if actions.lock_changed || actions.draft_changed {
             self.apply_aspect_lock();
         }
@@ -1371,6 +1385,7 @@ struct PanelActions {
     lock_changed: bool,
     scale_changed: bool,
     params_changed: bool,
+    accuracy: Option<Accuracy>,
     time: Option<TimeControl>,
     reset: bool,
     save_png: bool,
@@ -1387,6 +1402,7 @@ enum TimeControl {
 
 /// What the status section shows.
 struct Status<'a> {
+    accuracy: Accuracy,
     stats: &'a Stats,
     timer: Option<&'a GpuTimer>,
     gpu: &'a Gpu,
@@ -1511,7 +1527,7 @@ fn panel(
     params: Option<(&ParamsLayout, &mut ParamValues)>,
     status: &Status<'_>,
 ) -> PanelActions {
-    let Status { stats, timer, gpu, message, clock } = *status;
+    let Status { stats, timer, gpu, message, clock, .. } = *status;
     let mut actions = PanelActions::default();
     // Scrolls when the window is too short for everything.
     let max_height = (ui.ctx().content_rect().height() - 60.0).max(100.0);
@@ -1573,6 +1589,30 @@ fn panel(
                     if at.elapsed() < Duration::from_secs(8) {
                         ui.label(text);
                     }
+                }
+                ui.separator();
+                let mut accuracy = status.accuracy;
+                let mut changed = false;
+                ui.horizontal(|ui| {
+                    ui.label("sphere");
+                    for v in SphereForm::ALL {
+                        changed |= ui.radio_value(&mut accuracy.sphere, v, v.to_string()).changed();
+                    }
+                });
+                ui.horizontal(|ui| {
+                    ui.label("triangle");
+                    for v in TriangleForm::ALL {
+                        changed |= ui.radio_value(&mut accuracy.triangle, v, v.to_string()).changed();
+                    }
+                });
+                ui.horizontal(|ui| {
+                    ui.label("offset");
+                    for v in OffsetMethod::ALL {
+                        changed |= ui.radio_value(&mut accuracy.offset, v, v.to_string()).changed();
+                    }
+                });
+                if changed {
+                    actions.accuracy = Some(accuracy);
                 }
                 if let Some((layout, values)) = params {
                     ui.separator();

@@ -10,12 +10,15 @@
 use glam::DVec3;
 use image::RgbaImage;
 use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::bench::{
+    REFERENCE_ACCURACY, acne_scene, far_sphere_scene, icosphere_scene, quad_scene, test_scene,
+};
 use raysandbox::camera::{Camera, Film};
 use raysandbox::compare::mask_from_image;
 use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_distances, render_image};
 use raysandbox::reference;
 use raysandbox::renderer::{FrameParams, Output, Renderer};
-use raysandbox::scene::{Light, LightKind, Material, Scene, Sphere, Triangle};
+use raysandbox::scene::{Scene, Sphere, Triangle};
 
 use crate::common::require_gpu;
 
@@ -23,22 +26,7 @@ fn camera(from: DVec3, to: DVec3, film: Film) -> Camera {
     Camera { from, to, up: DVec3::Y, film }
 }
 
-fn scene(camera: Camera, spheres: Vec<Sphere>, triangles: Vec<Triangle>) -> Scene {
-    Scene {
-        camera,
-        accuracy: Accuracy::default(),
-        background: DVec3::new(0.0, 0.0, 1.0),
-        ambient: DVec3::splat(0.1),
-        materials: vec![Material { color: DVec3::splat(0.8) }],
-        spheres,
-        triangles,
-        lights: vec![Light {
-            kind: LightKind::Directional { direction: DVec3::new(-0.3, -1.0, -0.5).normalize() },
-            color: DVec3::ONE,
-            intensity: 1.0,
-        }],
-    }
-}
+use test_scene as scene;
 
 fn with(scene: &Scene, accuracy: Accuracy) -> Scene {
     Scene { accuracy, ..scene.clone() }
@@ -101,11 +89,8 @@ fn disagreement(a: &[bool], b: &[bool], within: &[bool]) -> (usize, usize) {
     (wrong, n)
 }
 
-const STABLE: Accuracy = Accuracy {
-    sphere: SphereForm::Stable,
-    triangle: TriangleForm::Watertight,
-    offset: OffsetMethod::ScaleAware,
-};
+/// The yardstick's knobs, also what "stable" means in these tests.
+const STABLE: Accuracy = REFERENCE_ACCURACY;
 
 /// A radius-1 sphere at distance 1e3, 1e4 and 1e5, framed to fill most of the image:
 /// the stable form gets hit/miss right on >= 99.9% of the silhouette band's pixels; the
@@ -115,13 +100,7 @@ fn far_sphere_silhouette_is_stable_with_the_stable_form() {
     let gpu = require_gpu!();
     let resolution = [128, 128];
     for distance in [1e3, 1e4, 1e5] {
-        // The sphere subtends 2/distance: a film 2.4/distance wide at distance 1 frames it.
-        let film = Film { width: 2.4 / distance, height: 2.4 / distance, distance: 1.0 };
-        let s = scene(
-            camera(DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), film),
-            vec![Sphere { center: DVec3::new(0.0, 0.0, -distance), radius: 1.0, material: 0 }],
-            vec![],
-        );
+        let s = far_sphere_scene(distance);
         let truth = reference_mask(&with(&s, STABLE), resolution);
         let silhouette = band(&truth, resolution, 2);
         for form in SphereForm::ALL {
@@ -219,16 +198,9 @@ fn count_cracks(gpu: &Gpu, s: &Scene, resolution: [u32; 2]) -> Vec<(TriangleForm
 fn shared_edges_and_vertices_have_no_cracks_when_watertight() {
     let gpu = require_gpu!();
     let resolution = [101, 101];
-    let film = Film { width: 0.5, height: 0.5, distance: 1.0 };
-    let cam = camera(DVec3::new(0.0, 0.0, 2.0), DVec3::ZERO, film);
-    let quad = [
-        DVec3::new(-1.0, -1.0, 0.0),
-        DVec3::new(1.0, -1.0, 0.0),
-        DVec3::new(1.0, 1.0, 0.0),
-        DVec3::new(-1.0, 1.0, 0.0),
-    ];
+    let quad_scene = quad_scene();
+    let cam = quad_scene.camera;
     let tri = |a: DVec3, b: DVec3, c: DVec3| Triangle { vertices: [a, b, c], normals: None, material: 0 };
-    let quad_scene = scene(cam, vec![], vec![tri(quad[0], quad[1], quad[2]), tri(quad[0], quad[2], quad[3])]);
     let fan_triangles: Vec<Triangle> = (0..7)
         .map(|k| {
             let angle = |k: usize| std::f64::consts::TAU * k as f64 / 7.0 + 0.1;
@@ -251,8 +223,7 @@ fn shared_edges_and_vertices_have_no_cracks_when_watertight() {
 fn closed_mesh_has_no_cracks_when_watertight() {
     let gpu = require_gpu!();
     let resolution = [96, 96];
-    let film = Film { width: 0.6, height: 0.6, distance: 1.0 };
-    let s = scene(camera(DVec3::new(0.3, 0.2, 3.0), DVec3::ZERO, film), vec![], icosphere(4));
+    let s = icosphere_scene();
     assert_eq!(s.triangles.len(), 5120);
     // Inside the silhouette, shrunk by 2 px so that the rim's true misses do not count.
     let truth = reference_mask(&with(&s, STABLE), resolution);
@@ -267,65 +238,6 @@ fn closed_mesh_has_no_cracks_when_watertight() {
             assert_eq!(cracks, 0);
         }
     }
-}
-
-/// The unit icosahedron subdivided `levels` times, projected onto the unit sphere.
-pub fn icosphere(levels: u32) -> Vec<Triangle> {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let v = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ]
-    .map(|p| DVec3::from_array(p).normalize());
-    let faces = [
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    let mut triangles: Vec<[DVec3; 3]> = faces.iter().map(|f| [v[f[0]], v[f[1]], v[f[2]]]).collect();
-    for _ in 0..levels {
-        triangles = triangles
-            .iter()
-            .flat_map(|&[a, b, c]| {
-                // Midpoints computed from the same two endpoints in the same order on both
-                // sides of an edge, so neighbouring faces share exactly the same vertex.
-                let mid = |p: DVec3, q: DVec3| {
-                    let (p, q) = if p.to_array() < q.to_array() { (p, q) } else { (q, p) };
-                    ((p + q) * 0.5).normalize()
-                };
-                let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
-                [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
-            })
-            .collect();
-    }
-    triangles.into_iter().map(|vertices| Triangle { vertices, normals: None, material: 0 }).collect()
 }
 
 /// Triangles with edges of 1e-4 seen from close by, rays grazing a triangle at 1e-6 rad,
@@ -462,20 +374,7 @@ fn acne_pixels(gpu_image: &RgbaImage, reference_image: &RgbaImage, lit_threshold
 fn scale_aware_offsets_have_no_shadow_acne() {
     let gpu = require_gpu!();
     let resolution = [128, 72];
-    let build = |scale: f64, origin: DVec3| {
-        let p = |x: f64, y: f64, z: f64| origin + scale * DVec3::new(x, y, z);
-        let tri = |a, b, c| Triangle { vertices: [a, b, c], normals: None, material: 0 };
-        let mut s = scene(
-            camera(p(0.0, 1.5, 5.0), p(0.0, 0.5, 0.0), Film::default()),
-            vec![Sphere { center: p(0.0, 1.0, 0.0), radius: scale, material: 0 }],
-            vec![
-                tri(p(-20.0, 0.0, -20.0), p(20.0, 0.0, 20.0), p(20.0, 0.0, -20.0)),
-                tri(p(-20.0, 0.0, -20.0), p(-20.0, 0.0, 20.0), p(20.0, 0.0, 20.0)),
-            ],
-        );
-        s.background = DVec3::ZERO;
-        s
-    };
+    let build = acne_scene;
     for (name, s) in [
         ("scale 1 at the origin", build(1.0, DVec3::ZERO)),
         ("scale 1e4 at 1e5", build(1e4, DVec3::splat(1e5))),
