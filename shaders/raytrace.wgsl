@@ -28,6 +28,8 @@ const OUTPUT_NON_FINITE: u32 = 3u;
 // SPHERE_FORM: 0 = the lecture's quadratic formula, 1 = the stable form.
 // TRIANGLE_FORM: 0 = Cramer's rule (lecture), 1 = Moller-Trumbore, 2 = watertight.
 // OFFSET_METHOD: 0 = fixed epsilon along the normal, 1 = scale-aware (Wachter & Binder).
+// SAMPLES_PER_AXIS: n gives n x n camera rays per pixel on a stratified, jittered grid.
+override SAMPLES_PER_AXIS: u32 = 1u;
 override SPHERE_FORM: u32 = 0u;
 override TRIANGLE_FORM: u32 = 0u;
 override OFFSET_METHOD: u32 = 0u;
@@ -409,6 +411,42 @@ fn is_non_finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
 }
 
+// PCG hash (Jarzynski & Olano, JCGT 2020): a well-mixed u32 from a u32. Mirrored in
+// src/reference.rs, so the CPU samples the same positions.
+fn pcg(v: u32) -> u32 {
+    let state = v * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// A number in [0, 1) from 24 hash bits (exact in f32).
+fn random01(seed: u32) -> f32 {
+    return f32(pcg(seed) >> 8u) / 16777216.0;
+}
+
+// Sample k of the pixel: stratum (k % n, k / n) of an n x n grid, jittered inside it;
+// offsets in pixels from the pixel centre. A new jitter every frame.
+fn sample_offset(pixel: vec2<f32>, k: u32) -> vec2<f32> {
+    let n = SAMPLES_PER_AXIS;
+    let seed = pcg(u32(pixel.x) ^ pcg(u32(pixel.y) ^ pcg(k ^ pcg(frame.frame_index))));
+    let jitter = vec2<f32>(random01(seed), random01(seed ^ 0x68bc21ebu));
+    return (vec2<f32>(f32(k % n), f32(k / n)) + jitter) / f32(n) - 0.5;
+}
+
+// The pixel's colour: one ray through its centre, or the mean of SAMPLES_PER_AXIS^2
+// stratified rays (or one jittered ray while the viewer accumulates).
+fn pixel_color(pixel: vec2<f32>) -> vec3<f32> {
+    if SAMPLES_PER_AXIS == 1u && frame.jitter == 0u {
+        return trace(camera_ray(pixel));
+    }
+    var sum = vec3<f32>(0.0);
+    let count = SAMPLES_PER_AXIS * SAMPLES_PER_AXIS;
+    for (var k = 0u; k < count; k += 1u) {
+        sum += trace(camera_ray(pixel + sample_offset(pixel, k)));
+    }
+    return sum / f32(count);
+}
+
 fn main_image(pixel: vec2<f32>) -> vec4<f32> {
     let ray = camera_ray(pixel);
     if OUTPUT == OUTPUT_HIT_MASK {
@@ -425,5 +463,11 @@ fn main_image(pixel: vec2<f32>) -> vec4<f32> {
         // Exact: a unorm8 target stores k / 255 as the byte k.
         return unpack4x8unorm(bitcast<u32>(closest_hit(ray, 0.0, NO_HIT).t));
     }
-    return vec4<f32>(trace(ray), 1.0);
+    var color = pixel_color(pixel);
+    // Progressive accumulation: the running mean over the frames so far.
+    if frame.accumulated > 0u {
+        let previous = textureLoad(previous_frame, vec2<i32>(pixel), 0).rgb;
+        color = mix(previous, color, 1.0 / f32(frame.accumulated + 1u));
+    }
+    return vec4<f32>(color, 1.0);
 }

@@ -46,7 +46,7 @@ pub enum OffsetMethod {
 }
 
 /// The full set of knobs of one render.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Accuracy {
     /// Sphere intersection.
@@ -58,6 +58,39 @@ pub struct Accuracy {
     /// Secondary-ray origin offset.
     #[serde(default)]
     pub offset: OffsetMethod,
+    /// Camera rays per pixel, on a stratified jittered grid: a perfect square (1, 4, 9,
+    /// 16, ...). 1 samples the pixel centre, as the lecture does.
+    #[serde(default = "one")]
+    pub samples: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+/// The largest samples per pixel accepted (32 x 32).
+pub const MAX_SAMPLES: u32 = 1024;
+
+/// Whether `n` is a valid samples-per-pixel count: a perfect square in 1..=MAX_SAMPLES.
+pub fn valid_samples(n: u32) -> bool {
+    (1..=MAX_SAMPLES).contains(&n) && samples_per_axis(n) * samples_per_axis(n) == n
+}
+
+/// The side of the stratification grid for `n` samples.
+pub fn samples_per_axis(n: u32) -> u32 {
+    (f64::from(n).sqrt().round() as u32).max(1)
+}
+
+impl Default for Accuracy {
+    /// The lecture's forms, a fixed offset, one sample at the pixel centre.
+    fn default() -> Self {
+        Accuracy {
+            sphere: SphereForm::default(),
+            triangle: TriangleForm::default(),
+            offset: OffsetMethod::default(),
+            samples: 1,
+        }
+    }
 }
 
 impl SphereForm {
@@ -78,11 +111,12 @@ impl OffsetMethod {
 
 impl Accuracy {
     /// The pipeline constants of `shaders/raytrace.wgsl` for these knobs.
-    pub fn constants(&self) -> [(&'static str, f64); 3] {
+    pub fn constants(&self) -> [(&'static str, f64); 4] {
         [
             ("SPHERE_FORM", self.sphere as u32 as f64),
             ("TRIANGLE_FORM", self.triangle as u32 as f64),
             ("OFFSET_METHOD", self.offset as u32 as f64),
+            ("SAMPLES_PER_AXIS", f64::from(samples_per_axis(self.samples))),
         ]
     }
 }
@@ -117,7 +151,7 @@ impl fmt::Display for OffsetMethod {
 
 impl fmt::Display for Accuracy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "sphere {}, triangle {}, offset {}", self.sphere, self.triangle, self.offset)
+        write!(f, "sphere {}, triangle {}, offset {}, {} spp", self.sphere, self.triangle, self.offset, self.samples)
     }
 }
 
@@ -131,11 +165,13 @@ mod tests {
             sphere: SphereForm::Stable,
             triangle: TriangleForm::Watertight,
             offset: OffsetMethod::ScaleAware,
+            samples: 9,
         };
-        assert_eq!(a.constants(), [("SPHERE_FORM", 1.0), ("TRIANGLE_FORM", 2.0), ("OFFSET_METHOD", 1.0)]);
         assert_eq!(
-            Accuracy::default().constants(),
-            [("SPHERE_FORM", 0.0), ("TRIANGLE_FORM", 0.0), ("OFFSET_METHOD", 0.0)]
+            a.constants(),
+            [("SPHERE_FORM", 1.0), ("TRIANGLE_FORM", 2.0), ("OFFSET_METHOD", 1.0), ("SAMPLES_PER_AXIS", 3.0)]
         );
+        assert_eq!(Accuracy::default().constants()[3], ("SAMPLES_PER_AXIS", 1.0));
+        assert!(valid_samples(1) && valid_samples(16) && !valid_samples(0) && !valid_samples(8) && !valid_samples(4096));
     }
 }

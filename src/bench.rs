@@ -155,6 +155,7 @@ pub const REFERENCE_ACCURACY: Accuracy = Accuracy {
     sphere: SphereForm::Stable,
     triangle: TriangleForm::Watertight,
     offset: OffsetMethod::ScaleAware,
+    samples: 1,
 };
 
 /// A plain test scene: grey diffuse objects, blue background, a directional light.
@@ -253,7 +254,7 @@ pub fn all_variants() -> Vec<Accuracy> {
     for sphere in SphereForm::ALL {
         for triangle in TriangleForm::ALL {
             for offset in OffsetMethod::ALL {
-                out.push(Accuracy { sphere, triangle, offset });
+                out.push(Accuracy { sphere, triangle, offset, samples: 1 });
             }
         }
     }

@@ -92,6 +92,8 @@ pub struct FrameParams {
     pub mouse: [f32; 4],
     /// Mouse buttons held: bit 0 left, bit 1 right, bit 2 middle.
     pub mouse_buttons: u32,
+    /// Frames already averaged into the previous frame; 0 draws the frame on its own.
+    pub accumulated: u32,
 }
 
 impl FrameParams {
@@ -106,6 +108,7 @@ impl FrameParams {
             frame_index: 0,
             mouse: [0.0; 4],
             mouse_buttons: 0,
+            accumulated: 0,
         })
     }
 }
@@ -148,8 +151,12 @@ pub struct FrameUniforms {
     pub mouse: [f32; 4],
     /// Mouse buttons held, as bits.
     pub mouse_buttons: u32,
+    /// Frames already averaged into the previous frame (progressive accumulation).
+    pub accumulated: u32,
+    /// 1 when the sample inside the pixel should be jittered even at 1 sample per pixel.
+    pub jitter: u32,
     /// Pads the struct to a multiple of 16 bytes, as WGSL's uniform layout requires.
-    pub _padding: [u32; 3],
+    pub _padding: u32,
 }
 const _: () = assert!(size_of::<FrameUniforms>() == 144);
 
@@ -329,7 +336,9 @@ impl GpuSceneData {
             frame_index: frame.frame_index,
             mouse: frame.mouse,
             mouse_buttons: frame.mouse_buttons,
-            _padding: [0; 3],
+            accumulated: frame.accumulated,
+            jitter: u32::from(frame.accumulated > 0),
+            _padding: 0,
         }
     }
 }

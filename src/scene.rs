@@ -326,8 +326,7 @@ struct SceneFile {
     ambient: Option<Vec3File>,
     camera: Spanned<CameraFile>,
     film: Option<FilmFile>,
-    #[serde(default)]
-    render: Accuracy,
+    render: Option<Spanned<Accuracy>>,
     #[serde(default)]
     materials: BTreeMap<String, MaterialFile>,
     #[serde(default)]
@@ -527,10 +526,27 @@ impl Checker<'_> {
         }
 
         let lights = file.lights.iter().map(|l| self.light(l)).collect::<Result<Vec<_>, _>>()?;
+        let accuracy = match &file.render {
+            Some(render) => {
+                let accuracy = *render.get_ref();
+                if !crate::accuracy::valid_samples(accuracy.samples) {
+                    return Err(self.error(
+                        render.span(),
+                        SceneErrorKind::Parse(format!(
+                            "samples = {} is not a square number of samples per pixel in 1..={} (1, 4, 9, 16, ...)",
+                            accuracy.samples,
+                            crate::accuracy::MAX_SAMPLES
+                        )),
+                    ));
+                }
+                accuracy
+            }
+            None => Accuracy::default(),
+        };
 
         Ok(Scene {
             camera,
-            accuracy: file.render,
+            accuracy,
             background,
             ambient,
             materials: table.materials,

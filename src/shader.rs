@@ -270,13 +270,12 @@ impl ComposedShader {
         &self.user_source
     }
 
-    /// Whether the shader reads anything that changes with time (`frame.time`,
-    /// `frame.frame_index`, `frame.mouse` or the previous frame), so that the viewer
-    /// must keep drawing. A textual check of the user's part.
+    /// Whether the shader reads the clock or the mouse (`frame.time`, `frame.mouse`), so
+    /// that the viewer must keep drawing while the clock runs. A textual check of the
+    /// user's part. (`frame.frame_index` and `previous_frame` alone do not count: the
+    /// built-in ray tracer reads them for jitter and accumulation.)
     pub fn is_animated(&self) -> bool {
-        ["frame.time", "frame.frame_index", "previous_frame", "frame.mouse"]
-            .iter()
-            .any(|k| self.user_source.contains(k))
+        ["frame.time", "frame.mouse"].iter().any(|k| self.user_source.contains(k))
     }
 
     /// Maps a byte span of the composed source to the user's file, line and column.

@@ -381,7 +381,7 @@ fn scale_aware_offsets_have_no_shadow_acne() {
     ] {
         for offset in OffsetMethod::ALL {
             let accuracy =
-                Accuracy { offset, sphere: SphereForm::Stable, triangle: TriangleForm::Watertight };
+                Accuracy { offset, ..REFERENCE_ACCURACY };
             let variant = with(&s, accuracy);
             let gpu_image = render(gpu, &variant, resolution, Output::Shaded);
             // The yardstick: f64 with the scale-aware offset, which f64 makes exact here.

@@ -52,9 +52,9 @@ fn gpu_structs_match_the_shader() {
             ("frame_index", offset_of!(FrameUniforms, frame_index)),
             ("mouse", offset_of!(FrameUniforms, mouse)),
             ("mouse_buttons", offset_of!(FrameUniforms, mouse_buttons)),
-            ("_padding0", offset_of!(FrameUniforms, _padding)),
-            ("_padding1", offset_of!(FrameUniforms, _padding) + 4),
-            ("_padding2", offset_of!(FrameUniforms, _padding) + 8),
+            ("accumulated", offset_of!(FrameUniforms, accumulated)),
+            ("jitter", offset_of!(FrameUniforms, jitter)),
+            ("_padding", offset_of!(FrameUniforms, _padding)),
         ],
     );
     assert_layout(
