@@ -151,7 +151,11 @@ impl fmt::Display for OffsetMethod {
 
 impl fmt::Display for Accuracy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "sphere {}, triangle {}, offset {}, {} spp", self.sphere, self.triangle, self.offset, self.samples)
+        write!(
+            f,
+            "sphere {}, triangle {}, offset {}, {} spp",
+            self.sphere, self.triangle, self.offset, self.samples
+        )
     }
 }
 
@@ -172,6 +176,12 @@ mod tests {
             [("SPHERE_FORM", 1.0), ("TRIANGLE_FORM", 2.0), ("OFFSET_METHOD", 1.0), ("SAMPLES_PER_AXIS", 3.0)]
         );
         assert_eq!(Accuracy::default().constants()[3], ("SAMPLES_PER_AXIS", 1.0));
-        assert!(valid_samples(1) && valid_samples(16) && !valid_samples(0) && !valid_samples(8) && !valid_samples(4096));
+        assert!(
+            valid_samples(1)
+                && valid_samples(16)
+                && !valid_samples(0)
+                && !valid_samples(8)
+                && !valid_samples(4096)
+        );
     }
 }

@@ -35,6 +35,10 @@ struct ViewArgs {
     /// Present without waiting for vertical sync (for measuring frame times).
     #[arg(long)]
     no_vsync: bool,
+    /// Start with progressive accumulation on: jittered frames averaged while the view
+    /// is still.
+    #[arg(long)]
+    accumulate: bool,
     #[command(flatten)]
     knobs: Knobs,
     /// Initial window size in logical pixels, WIDTHxHEIGHT.
@@ -54,6 +58,17 @@ struct Knobs {
     /// Shadow-ray origin offset [default: the scene's, else fixed].
     #[arg(long, value_enum)]
     offset: Option<OffsetMethod>,
+    /// Camera rays per pixel, stratified and jittered: 1, 4, 9, 16, ... [default: the
+    /// scene's, else 1].
+    #[arg(long, value_parser = parse_samples)]
+    samples: Option<u32>,
+}
+
+fn parse_samples(text: &str) -> Result<u32, String> {
+    match text.parse::<u32>() {
+        Ok(n) if raysandbox::accuracy::valid_samples(n) => Ok(n),
+        _ => Err(format!("`{text}`: give a square number of samples per pixel, 1..=1024 (1, 4, 9, 16, ...)")),
+    }
 }
 
 impl Knobs {
@@ -62,6 +77,7 @@ impl Knobs {
         a.sphere = self.sphere.unwrap_or(a.sphere);
         a.triangle = self.triangle.unwrap_or(a.triangle);
         a.offset = self.offset.unwrap_or(a.offset);
+        a.samples = self.samples.unwrap_or(a.samples);
     }
 }
 
@@ -138,13 +154,14 @@ enum Command {
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
     let Some(command) = cli.command else {
-        let ViewArgs { scene, shader, no_vsync, size, knobs } = cli.view;
+        let ViewArgs { scene, shader, no_vsync, size, knobs, accumulate } = cli.view;
         return crate::viewer::run(crate::viewer::ViewerOptions {
             scene_path: scene,
             shader_path: shader,
-            accuracy: (knobs.sphere, knobs.triangle, knobs.offset),
+            knobs: Box::new(move |scene: &mut Scene| knobs.apply(scene)),
             vsync: !no_vsync,
             size,
+            accumulate,
             bench: None,
         });
     };
@@ -199,9 +216,10 @@ pub fn run() -> Result<()> {
             crate::viewer::run(crate::viewer::ViewerOptions {
                 scene_path: scene,
                 shader_path: None,
-                accuracy: (None, None, None),
+                knobs: Box::new(|_: &mut Scene| {}),
                 vsync: false,
                 size: [width, height],
+                accumulate: false,
                 bench: Some(match what.as_deref() {
                     Some("reload") => crate::viewer::BenchKind::Reload(frames.clamp(20, 200)),
                     _ => crate::viewer::BenchKind::Frames(frames),

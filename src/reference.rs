@@ -501,9 +501,40 @@ fn trace(frame: &Frame, ray: &Ray, rays: &mut u64) -> Traced {
     Traced { color: shade(frame, ray, &hit, rays), hit }
 }
 
+/// Twin of `pcg` in the shader (wrapping u32 arithmetic, as WGSL's).
+pub fn pcg(v: u32) -> u32 {
+    let state = v.wrapping_mul(747796405).wrapping_add(2891336453);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277803737);
+    (word >> 22) ^ word
+}
+
+fn random01(seed: u32) -> f64 {
+    f64::from(pcg(seed) >> 8) / 16777216.0
+}
+
+/// Twin of `sample_offset` in the shader, at frame 0 (the reference renders single
+/// frames).
+fn sample_offset(n: u32, pixel_x: f64, pixel_y: f64, k: u32) -> (f64, f64) {
+    let frame_index = 0u32;
+    let seed = pcg(pixel_x as u32 ^ pcg(pixel_y as u32 ^ pcg(k ^ pcg(frame_index))));
+    let (jx, jy) = (random01(seed), random01(seed ^ 0x68bc21eb));
+    ((f64::from(k % n) + jx) / f64::from(n) - 0.5, (f64::from(k / n) + jy) / f64::from(n) - 0.5)
+}
+
+/// Twin of `main_image`: the colour from `pixel_color`'s samples, the hit of the centre
+/// ray (what the shader's hit-mask and distance outputs report).
 fn fs_main(frame: &Frame, pixel_x: f64, pixel_y: f64, rays: &mut u64) -> Traced {
-    let ray = camera_ray(frame, pixel_x, pixel_y);
-    trace(frame, &ray, rays)
+    let centre = trace(frame, &camera_ray(frame, pixel_x, pixel_y), rays);
+    let n = crate::accuracy::samples_per_axis(frame.accuracy.samples);
+    if n == 1 {
+        return centre;
+    }
+    let mut sum = DVec3::ZERO;
+    for k in 0..n * n {
+        let (dx, dy) = sample_offset(n, pixel_x, pixel_y, k);
+        sum += trace(frame, &camera_ray(frame, pixel_x + dx, pixel_y + dy), rays).color;
+    }
+    Traced { color: sum / f64::from(n * n), hit: centre.hit }
 }
 
 #[cfg(test)]

@@ -37,10 +37,13 @@ pub struct ViewerOptions {
     pub vsync: bool,
     /// The fragment shader; the built-in ray tracer when `None`.
     pub shader_path: Option<PathBuf>,
-    /// Accuracy knobs from the command line, overriding the scene's.
-    pub accuracy: (Option<SphereForm>, Option<TriangleForm>, Option<OffsetMethod>),
+    /// Applies the command line's accuracy knobs to a loaded scene (they override its
+    /// `[render]` table).
+    pub knobs: Box<dyn Fn(&mut Scene)>,
     /// Initial inner size of the window in logical pixels.
     pub size: [u32; 2],
+    /// Start with progressive accumulation on.
+    pub accumulate: bool,
     /// Run a scripted benchmark instead of waiting for input.
     pub bench: Option<BenchKind>,
 }
@@ -70,10 +73,7 @@ pub fn run(options: ViewerOptions) -> Result<()> {
         Some(path) => (Scene::load(path)?, SceneSource::File(path.clone())),
         None => (Scene::builtin(), SceneSource::Builtin),
     };
-    let (sphere, triangle, offset) = options.accuracy;
-    let a = &mut scene.accuracy;
-    (a.sphere, a.triangle, a.offset) =
-        (sphere.unwrap_or(a.sphere), triangle.unwrap_or(a.triangle), offset.unwrap_or(a.offset));
+    (options.knobs)(&mut scene);
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
         .context("cannot open a window: no display connection")?;
@@ -189,6 +189,24 @@ struct ViewState {
     render_scale: f32,
     /// Whether the panel is drawn.
     panel_visible: bool,
+    /// Progressive accumulation: keep tracing jittered frames into a running mean while
+    /// nothing changes.
+    accumulate: bool,
+}
+
+/// Frames averaged at most by progressive accumulation: beyond this the 8-bit sRGB
+/// target cannot resolve the next frame's 1/(n+1) share.
+const MAX_ACCUMULATED: u32 = 64;
+
+/// Everything that changes the traced image; accumulation restarts when it changes.
+#[derive(Clone, PartialEq)]
+struct ImageKey {
+    camera: Camera,
+    size: [u32; 2],
+    accuracy: Accuracy,
+    shader: u64,
+    scene: u64,
+    params: Vec<u8>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -363,6 +381,11 @@ struct Running {
     scene: Scene,
     /// Values of the shader's declared parameters.
     param_values: Option<ParamValues>,
+    /// Frames in the running mean of progressive accumulation, and what they showed.
+    accumulated: u32,
+    accumulated_key: Option<ImageKey>,
+    /// Counts scene reloads, for [`ImageKey`].
+    scene_generation: u64,
 }
 
 /// Where the shader comes from.
@@ -646,6 +669,7 @@ impl Running {
                 lock_aspect: true,
                 render_scale: 1.0,
                 panel_visible: options.bench.is_none(),
+                accumulate: options.accumulate,
             },
             source,
             drag: None,
@@ -677,6 +701,9 @@ impl Running {
             },
             scene,
             param_values: None,
+            accumulated: 0,
+            accumulated_key: None,
+            scene_generation: 0,
         };
         running.apply_aspect_lock();
         running.param_values = running.renderer.params_layout().map(ParamsLayout::defaults);
@@ -905,6 +932,7 @@ impl Running {
                     self.apply_aspect_lock();
                 }
                 self.scene = scene;
+                self.scene_generation += 1;
                 self.reload.scene_error = None;
                 log::info!("scene reloaded");
                 self.needs_trace = true;
@@ -1091,6 +1119,7 @@ impl Running {
             if self.view.panel_visible {
                 let status = Status {
                     accuracy: self.renderer.accuracy(),
+                    accumulated: self.accumulated,
                     stats: &self.stats,
                     timer: self.timer.as_ref(),
                     gpu: &self.gpu,
@@ -1165,6 +1194,25 @@ impl Running {
             let (mx, my) = (self.cursor.x * scale[0], self.cursor.y * scale[1]);
             frame.mouse = [mx as f32, my as f32, (mx / w) as f32, (my / h) as f32];
             frame.mouse_buttons = self.mouse_buttons;
+            // Accumulate onto the previous frame only if it showed the same image.
+            let key = ImageKey {
+                camera: self.view.camera,
+                size: pair.size,
+                accuracy: self.renderer.accuracy(),
+                shader: self.renderer.shader().content_hash(),
+                scene: self.scene_generation,
+                params: match (self.renderer.params_layout(), &self.param_values) {
+                    (Some(layout), Some(values)) => layout.bytes(values),
+                    _ => Vec::new(),
+                },
+            };
+            let same = self.accumulated_key.as_ref() == Some(&key);
+            frame.accumulated = if self.view.accumulate && same { self.accumulated } else { 0 };
+            self.accumulated = frame.accumulated + 1;
+            if self.view.accumulate && self.accumulated == MAX_ACCUMULATED {
+                log::info!("accumulation complete: {MAX_ACCUMULATED} frames");
+            }
+            self.accumulated_key = Some(key);
             let timestamps = self.timer.as_ref().filter(|_| timed).map(|t| wgpu::RenderPassTimestampWrites {
                 query_set: &t.queries,
                 beginning_of_pass_write_index: Some(0),
@@ -1292,6 +1340,11 @@ impl Running {
             }
             _ => {}
         }
+        // Accumulation keeps tracing until the mean has enough frames.
+        if self.view.accumulate && self.accumulated < MAX_ACCUMULATED && self.bench.is_none() {
+            self.needs_trace = true;
+            self.window.request_redraw();
+        }
         // A shader that reads time, the mouse or its previous frame keeps drawing while
         // the clock runs.
         if self.renderer.shader().is_animated() && self.clock.running() && self.bench.is_none() {
@@ -1337,6 +1390,9 @@ impl Running {
         }
         if let Some(control) = actions.time {
             self.time_control(control);
+        }
+        if actions.accumulate_changed {
+            self.needs_trace = true;
         }
         if let Some(accuracy) = actions.accuracy {
             match self.renderer.set_accuracy(&self.gpu.device, accuracy) {
@@ -1386,6 +1442,7 @@ struct PanelActions {
     scale_changed: bool,
     params_changed: bool,
     accuracy: Option<Accuracy>,
+    accumulate_changed: bool,
     time: Option<TimeControl>,
     reset: bool,
     save_png: bool,
@@ -1403,6 +1460,7 @@ enum TimeControl {
 /// What the status section shows.
 struct Status<'a> {
     accuracy: Accuracy,
+    accumulated: u32,
     stats: &'a Stats,
     timer: Option<&'a GpuTimer>,
     gpu: &'a Gpu,
@@ -1611,8 +1669,25 @@ fn panel(
                         changed |= ui.radio_value(&mut accuracy.offset, v, v.to_string()).changed();
                     }
                 });
+                ui.horizontal(|ui| {
+                    ui.label("samples/pixel");
+                    for n in [1, 4, 9, 16] {
+                        changed |= ui.radio_value(&mut accuracy.samples, n, n.to_string()).changed();
+                    }
+                });
                 if changed {
                     actions.accuracy = Some(accuracy);
+                }
+                if ui.checkbox(&mut view.accumulate, "accumulate frames (progressive)").changed() {
+                    actions.accumulate_changed = true;
+                }
+                if view.accumulate {
+                    ui.label(format!(
+                        "{} frames x {} spp = {} samples per pixel",
+                        status.accumulated,
+                        accuracy.samples,
+                        status.accumulated * accuracy.samples
+                    ));
                 }
                 if let Some((layout, values)) = params {
                     ui.separator();

@@ -380,8 +380,7 @@ fn scale_aware_offsets_have_no_shadow_acne() {
         ("scale 1e4 at 1e5", build(1e4, DVec3::splat(1e5))),
     ] {
         for offset in OffsetMethod::ALL {
-            let accuracy =
-                Accuracy { offset, ..REFERENCE_ACCURACY };
+            let accuracy = Accuracy { offset, ..REFERENCE_ACCURACY };
             let variant = with(&s, accuracy);
             let gpu_image = render(gpu, &variant, resolution, Output::Shaded);
             // The yardstick: f64 with the scale-aware offset, which f64 makes exact here.

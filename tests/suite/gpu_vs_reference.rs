@@ -151,3 +151,24 @@ fn narrower_field_of_view_magnifies() {
     let (w1, w2) = (width_at(1.0), width_at(2.0));
     assert!((w2 / w1 - 2.0).abs() < 0.1, "doubling the film distance should double the width: {w1} -> {w2}");
 }
+
+/// With 16 stratified jittered samples per pixel the GPU matches the f64 reference, which
+/// samples the same positions (the same PCG hash), and silhouettes become smooth: many
+/// more distinct colours than at 1 sample.
+#[test]
+fn supersampled_render_matches_the_reference() {
+    let gpu = require_gpu!();
+    let mut scene = example_scene("default");
+    scene.accuracy.samples = 16;
+    let resolution = [160, 90];
+    let frame = FrameParams::new(&scene.camera, resolution).unwrap();
+    let cpu = reference::render(&scene, &frame);
+    let gpu_image = gpu_render(gpu, &scene, resolution, Output::Shaded);
+    let diff = compare(&cpu.to_rgba8(), &gpu_image);
+    // Same limit and reason as the 1-sample comparison above.
+    assert!(diff.mean < 0.01, "mean error {}", diff.mean);
+    let distinct =
+        |img: &image::RgbaImage| img.pixels().map(|p| p.0).collect::<std::collections::HashSet<_>>().len();
+    let single = gpu_render(gpu, &example_scene("default"), resolution, Output::Shaded);
+    assert!(distinct(&gpu_image) > distinct(&single), "{} vs {}", distinct(&gpu_image), distinct(&single));
+}

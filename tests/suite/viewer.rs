@@ -497,3 +497,43 @@ fn viewer_reloads_the_scene() {
         corner(img)[..3] == [0, 0, 255] && error_pixels(img) == 0
     });
 }
+
+/// `--accumulate`: while the view is still, jittered frames are averaged until 64 have
+/// been, then tracing stops; the result is anti-aliased, with far more distinct colours
+/// than the single-sample image of the same view.
+#[test]
+fn viewer_accumulates_a_still_view() {
+    let Some(gpu) = gpu() else {
+        return;
+    };
+    if !require_tools() {
+        return;
+    }
+    let (_xvfb, display) = start_xvfb();
+    let work = tempfile::tempdir().unwrap();
+    let (_viewer, window, lines) =
+        start_viewer(&display, work.path(), &["--size", "480x270", "--accumulate"]);
+    run(&display, "xdotool", &["windowfocus", "--sync", &window]);
+    run(&display, "xdotool", &["key", "h"]);
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        let line = lines
+            .recv_timeout(deadline.saturating_duration_since(Instant::now()))
+            .expect("accumulation completes");
+        if line.contains("accumulation complete") {
+            break;
+        }
+    }
+    let shot = work.path().join("accumulated.png");
+    // The panel may still be fading from the frame before H took effect: wait it out.
+    let accumulated = wait_for_screen(&display, &window, &shot, Duration::from_secs(10), "no panel", |img| {
+        img.pixels().filter(|p| p.0[..3] == [27, 27, 27]).count() < 10
+    });
+    let scene = raysandbox::scene::Scene::builtin();
+    let single = crate::common::gpu_render(gpu, &scene, [480, 270], raysandbox::renderer::Output::Shaded);
+    let distinct = |img: &RgbaImage| {
+        img.pixels().map(|p| [p.0[0], p.0[1], p.0[2]]).collect::<std::collections::HashSet<_>>().len()
+    };
+    let (a, s) = (distinct(&accumulated), distinct(&single));
+    assert!(a as f64 > 1.5 * s as f64, "accumulated {a} distinct colours vs {s} at one sample");
+}
