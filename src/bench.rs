@@ -261,6 +261,22 @@ pub fn all_variants() -> Vec<Accuracy> {
     out
 }
 
+/// Samples-per-pixel variants (with the robust forms), measured where a frame is cheap
+/// enough to take 16 samples.
+pub const SAMPLE_VARIANTS: [u32; 2] = [4, 16];
+
+/// Samples per pixel of the f64 reference the samples-per-pixel rows' image error is
+/// measured against: close to the pixel's true mean colour.
+pub const REFERENCE_SAMPLES: u32 = 64;
+
+fn variants_for(case: &AccuracyCase) -> Vec<Accuracy> {
+    let mut variants = all_variants();
+    if case.name != "icosphere 5120" {
+        variants.extend(SAMPLE_VARIANTS.map(|samples| Accuracy { samples, ..REFERENCE_ACCURACY }));
+    }
+    variants
+}
+
 /// One variant on one scene.
 #[derive(Clone, Debug)]
 pub struct AccuracyRow {
@@ -291,7 +307,14 @@ pub fn accuracy_bench(gpu: &Gpu, frames: usize) -> Result<Vec<AccuracyRow>, Rend
         let frame = FrameParams::new(&case.scene.camera, case.resolution)?;
         let truth = reference::render(&truth_scene, &frame);
         let truth_image = truth.to_rgba8();
-        let variants = all_variants();
+        // The samples-per-pixel rows are compared with a 64-sample reference: what more
+        // samples buy is a colour closer to the pixel's mean.
+        let supersampled = Scene {
+            accuracy: Accuracy { samples: REFERENCE_SAMPLES, ..REFERENCE_ACCURACY },
+            ..case.scene.clone()
+        };
+        let supersampled_image = reference::render(&supersampled, &frame).to_rgba8();
+        let variants = variants_for(&case);
         let scenes: Vec<Scene> =
             variants.iter().map(|&accuracy| Scene { accuracy, ..case.scene.clone() }).collect();
         let renderers = scenes
@@ -333,11 +356,16 @@ pub fn accuracy_bench(gpu: &Gpu, frames: usize) -> Result<Vec<AccuracyRow>, Rend
                 case: case.name,
                 accuracy: scene.accuracy,
                 ms,
-                mrays: truth.rays as f64 / (ms * 1e-3) / 1e6,
+                // The reference counts 1-sample rays; n samples trace about n times as many.
+                mrays: truth.rays as f64 * f64::from(scene.accuracy.samples) / (ms * 1e-3) / 1e6,
                 hit_disagreement: 100.0 * wrong as f64 / mask.len() as f64,
                 dt_median: dt.get(dt.len() / 2).copied().unwrap_or(0.0),
                 dt_max: dt.last().copied().unwrap_or(0.0),
-                image_error: compare(&truth_image, &image).mean,
+                image_error: if scene.accuracy.samples > 1 {
+                    compare(&supersampled_image, &image).mean
+                } else {
+                    compare(&truth_image, &image).mean
+                },
             });
         }
     }
@@ -350,20 +378,26 @@ pub fn accuracy_markdown(rows: &[AccuracyRow], adapter: &str) -> String {
     let mut out = String::new();
     let _ =
         writeln!(out, "Accuracy variants on {adapter}, against the f64 reference ({REFERENCE_ACCURACY}).");
+    let _ = writeln!(
+        out,
+        "Rows with more than 1 spp: image error against the f64 reference at {REFERENCE_SAMPLES} spp \
+         (hit/miss and t are of the pixel-centre ray)."
+    );
     let _ = writeln!(out);
     let _ = writeln!(
         out,
-        "| scene | sphere | triangle | offset | ms/frame | Mrays/s | hit/miss wrong % | median dt/t | max dt/t | image error |"
+        "| scene | sphere | triangle | offset | spp | ms/frame | Mrays/s | hit/miss wrong % | median dt/t | max dt/t | image error |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(out, "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|");
     for r in rows {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {:.2} | {:.1} | {:.3} | {:.1e} | {:.1e} | {:.4} |",
+            "| {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.3} | {:.1e} | {:.1e} | {:.4} |",
             r.case,
             r.accuracy.sphere,
             r.accuracy.triangle,
             r.accuracy.offset,
+            r.accuracy.samples,
             r.ms,
             r.mrays,
             r.hit_disagreement,
@@ -418,14 +452,15 @@ pub fn accuracy_targets(rows: &[AccuracyRow]) -> String {
 
 /// The rows as CSV.
 pub fn accuracy_csv(rows: &[AccuracyRow]) -> String {
-    let mut out = "scene,sphere,triangle,offset,ms_per_frame,mrays_per_s,hit_miss_wrong_percent,median_dt_over_t,max_dt_over_t,image_error\n".to_string();
+    let mut out = "scene,sphere,triangle,offset,samples,ms_per_frame,mrays_per_s,hit_miss_wrong_percent,median_dt_over_t,max_dt_over_t,image_error\n".to_string();
     for r in rows {
         out += &format!(
-            "{},{},{},{},{:.4},{:.3},{:.5},{:.3e},{:.3e},{:.6}\n",
+            "{},{},{},{},{},{:.4},{:.3},{:.5},{:.3e},{:.3e},{:.6}\n",
             r.case,
             r.accuracy.sphere,
             r.accuracy.triangle,
             r.accuracy.offset,
+            r.accuracy.samples,
             r.ms,
             r.mrays,
             r.hit_disagreement,
@@ -450,7 +485,8 @@ pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(),
             epaint_default_fonts::UBUNTU_LIGHT,
         );
     });
-    let variants = all_variants();
+    let mut variants = all_variants();
+    variants.extend(SAMPLE_VARIANTS.map(|samples| Accuracy { samples, ..REFERENCE_ACCURACY }));
     let points: Vec<(f64, f64, String)> = variants
         .iter()
         .filter_map(|v| {
@@ -467,7 +503,8 @@ pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(),
                 .sum::<f64>()
                 / mine.len() as f64;
             let wrong = mine.iter().map(|r| r.hit_disagreement).sum::<f64>() / mine.len() as f64;
-            let label = format!("{}/{}/{}", v.sphere, short(v.triangle), v.offset);
+            let spp = if v.samples > 1 { format!("/{}spp", v.samples) } else { String::new() };
+            let label = format!("{}/{}/{}{spp}", v.sphere, short(v.triangle), v.offset);
             Some((ms, wrong.max(1e-3), label))
         })
         .collect();
