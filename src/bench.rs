@@ -474,7 +474,8 @@ pub fn accuracy_csv(rows: &[AccuracyRow]) -> String {
 
 /// A PNG scatter plot, one labelled point per variant: its cost relative to the
 /// lecture/Cramer/fixed baseline (the mean over scenes of its time over the baseline's,
-/// so no scene dominates) against its mean hit/miss disagreement (log scale).
+/// so no scene dominates) against its mean image error (both log scale): the error that
+/// every knob moves, hit/miss mistakes, cracks and acne as well as sampling.
 pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(), String> {
     use plotters::prelude::*;
     static FONT: std::sync::Once = std::sync::Once::new();
@@ -502,10 +503,10 @@ pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(),
                 })
                 .sum::<f64>()
                 / mine.len() as f64;
-            let wrong = mine.iter().map(|r| r.hit_disagreement).sum::<f64>() / mine.len() as f64;
+            let error = mine.iter().map(|r| r.image_error).sum::<f64>() / mine.len() as f64;
             let spp = if v.samples > 1 { format!("/{}spp", v.samples) } else { String::new() };
             let label = format!("{}/{}/{}{spp}", v.sphere, short(v.triangle), v.offset);
-            Some((ms, wrong.max(1e-3), label))
+            Some((ms, error.max(1e-5), label))
         })
         .collect();
     let (w, h) = (960u32, 640u32);
@@ -513,20 +514,22 @@ pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(),
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let x_max = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.2;
+        // Room on the right for the slowest point's label.
+        let x_max = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.6;
         let x_min = points.iter().map(|p| p.0).fold(f64::MAX, f64::min) * 0.95;
-        let y_max = points.iter().map(|p| p.1).fold(1e-3, f64::max) * 3.0;
+        let y_max = points.iter().map(|p| p.1).fold(1e-4, f64::max) * 3.0;
+        let y_min = points.iter().map(|p| p.1).fold(1.0, f64::min) / 3.0;
         let mut chart = ChartBuilder::on(&root)
-            .caption("accuracy variants: time against hit/miss error", ("sans-serif", 24))
+            .caption("accuracy variants: time against error", ("sans-serif", 24))
             .margin(20)
             .x_label_area_size(50)
             .y_label_area_size(80)
-            .build_cartesian_2d(x_min..x_max, (5e-4..y_max).log_scale())
+            .build_cartesian_2d((x_min..x_max).log_scale(), (y_min..y_max).log_scale())
             .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
             .x_desc("time relative to lecture/cramer/fixed (mean over the scenes)")
-            .y_desc("mean hit/miss disagreement, % (floored at 0.001)")
+            .y_desc("mean image error against the f64 reference")
             .label_style(("sans-serif", 15))
             .draw()
             .map_err(|e| e.to_string())?;
