@@ -1587,129 +1587,127 @@ fn panel(
 ) -> PanelActions {
     let Status { stats, timer, gpu, message, clock, .. } = *status;
     let mut actions = PanelActions::default();
-    // Scrolls when the window is too short for everything.
-    let max_height = (ui.ctx().content_rect().height() - 60.0).max(100.0);
+    // Sized to its contents (egui keeps windows inside the screen; the title bar's
+    // arrow collapses it when the window is short).
     egui::Window::new("raysandbox").default_pos([8.0, 8.0]).default_width(260.0).resizable(false).show(
         ui.ctx(),
         |ui| {
-            egui::ScrollArea::vertical().max_height(max_height).show(ui, |ui| {
-                let draft = &mut view.draft;
-                let scale = (draft.from - draft.to).length().max(1e-3) * 0.005;
-                egui::Grid::new("camera").num_columns(1).show(ui, |ui| {
-                    actions.draft_changed |= vec3_row(ui, "from", &mut draft.from, scale);
-                    ui.end_row();
-                    actions.draft_changed |= vec3_row(ui, "to  ", &mut draft.to, scale);
-                    ui.end_row();
-                    actions.draft_changed |= vec3_row(ui, "up  ", &mut draft.up, 0.01);
-                    ui.end_row();
-                });
-                ui.separator();
-                let film = &mut draft.film;
-                fn film_slider<'a>(value: &'a mut f64, label: &str) -> egui::Slider<'a> {
-                    egui::Slider::new(value, 1e-3..=1e3).logarithmic(true).text(label).max_decimals(4)
+            let draft = &mut view.draft;
+            let scale = (draft.from - draft.to).length().max(1e-3) * 0.005;
+            egui::Grid::new("camera").num_columns(1).show(ui, |ui| {
+                actions.draft_changed |= vec3_row(ui, "from", &mut draft.from, scale);
+                ui.end_row();
+                actions.draft_changed |= vec3_row(ui, "to  ", &mut draft.to, scale);
+                ui.end_row();
+                actions.draft_changed |= vec3_row(ui, "up  ", &mut draft.up, 0.01);
+                ui.end_row();
+            });
+            ui.separator();
+            let film = &mut draft.film;
+            fn film_slider<'a>(value: &'a mut f64, label: &str) -> egui::Slider<'a> {
+                egui::Slider::new(value, 1e-3..=1e3).logarithmic(true).text(label).max_decimals(4)
+            }
+            actions.draft_changed |= ui.add(film_slider(&mut film.width, "film width")).changed();
+            actions.draft_changed |=
+                ui.add_enabled(!view.lock_aspect, film_slider(&mut film.height, "film height")).changed();
+            actions.draft_changed |= ui.add(film_slider(&mut film.distance, "film distance")).changed();
+            actions.lock_changed |=
+                ui.checkbox(&mut view.lock_aspect, "lock film aspect to window").changed();
+            ui.label(format!("horizontal FOV {:.2}°", draft.horizontal_fov().to_degrees()));
+            actions.scale_changed |= ui
+                .add(
+                    egui::Slider::new(&mut view.render_scale, RENDER_SCALE_RANGE)
+                        .text("render scale")
+                        .step_by(0.05),
+                )
+                .changed();
+            if let Some(error) = &view.draft_error {
+                ui.colored_label(egui::Color32::from_rgb(255, 110, 90), format!("not applied: {error}"));
+            }
+            ui.horizontal(|ui| {
+                actions.reset = ui.button("reset (R)").clicked();
+                actions.save_png = ui.button("save PNG (P)").clicked();
+                actions.save_view = ui.button("save view to scene").clicked();
+            });
+            ui.separator();
+            let info = gpu.adapter.get_info();
+            let gpu_ms = match timer {
+                Some(timer) => timer.ms().map_or("pending".to_string(), |ms| format!("{ms:.2} ms")),
+                None => "n/a (no timestamp queries)".to_string(),
+            };
+            let fps = stats.fps().map_or("idle".to_string(), |fps| format!("{fps:.1} fps"));
+            ui.label(format!("{fps}, frame {:.2} ms CPU, last trace {gpu_ms} GPU", stats.cpu_ms));
+            ui.label(format!(
+                "trace {}x{}, {} traces in {} frames",
+                stats.trace_size[0], stats.trace_size[1], stats.traces, stats.frames
+            ));
+            ui.label(format!("{} ({:?})", info.name, info.backend));
+            if let Some((text, at)) = message {
+                if at.elapsed() < Duration::from_secs(8) {
+                    ui.label(text);
                 }
-                actions.draft_changed |= ui.add(film_slider(&mut film.width, "film width")).changed();
-                actions.draft_changed |=
-                    ui.add_enabled(!view.lock_aspect, film_slider(&mut film.height, "film height")).changed();
-                actions.draft_changed |= ui.add(film_slider(&mut film.distance, "film distance")).changed();
-                actions.lock_changed |=
-                    ui.checkbox(&mut view.lock_aspect, "lock film aspect to window").changed();
-                ui.label(format!("horizontal FOV {:.2}°", draft.horizontal_fov().to_degrees()));
-                actions.scale_changed |= ui
-                    .add(
-                        egui::Slider::new(&mut view.render_scale, RENDER_SCALE_RANGE)
-                            .text("render scale")
-                            .step_by(0.05),
-                    )
-                    .changed();
-                if let Some(error) = &view.draft_error {
-                    ui.colored_label(egui::Color32::from_rgb(255, 110, 90), format!("not applied: {error}"));
+            }
+            ui.separator();
+            let mut accuracy = status.accuracy;
+            let mut changed = false;
+            ui.horizontal(|ui| {
+                ui.label("sphere");
+                for v in SphereForm::ALL {
+                    changed |= ui.radio_value(&mut accuracy.sphere, v, v.to_string()).changed();
                 }
-                ui.horizontal(|ui| {
-                    actions.reset = ui.button("reset (R)").clicked();
-                    actions.save_png = ui.button("save PNG (P)").clicked();
-                    actions.save_view = ui.button("save view to scene").clicked();
-                });
-                ui.separator();
-                let info = gpu.adapter.get_info();
-                let gpu_ms = match timer {
-                    Some(timer) => timer.ms().map_or("pending".to_string(), |ms| format!("{ms:.2} ms")),
-                    None => "n/a (no timestamp queries)".to_string(),
-                };
-                let fps = stats.fps().map_or("idle".to_string(), |fps| format!("{fps:.1} fps"));
-                ui.label(format!("{fps}, frame {:.2} ms CPU, last trace {gpu_ms} GPU", stats.cpu_ms));
+            });
+            ui.horizontal(|ui| {
+                ui.label("triangle");
+                for v in TriangleForm::ALL {
+                    changed |= ui.radio_value(&mut accuracy.triangle, v, v.to_string()).changed();
+                }
+            });
+            ui.horizontal(|ui| {
+                ui.label("offset");
+                for v in OffsetMethod::ALL {
+                    changed |= ui.radio_value(&mut accuracy.offset, v, v.to_string()).changed();
+                }
+            });
+            ui.horizontal(|ui| {
+                ui.label("samples/pixel");
+                for n in [1, 4, 9, 16] {
+                    changed |= ui.radio_value(&mut accuracy.samples, n, n.to_string()).changed();
+                }
+            });
+            if changed {
+                actions.accuracy = Some(accuracy);
+            }
+            if ui.checkbox(&mut view.accumulate, "accumulate frames (progressive)").changed() {
+                actions.accumulate_changed = true;
+            }
+            if view.accumulate {
                 ui.label(format!(
-                    "trace {}x{}, {} traces in {} frames",
-                    stats.trace_size[0], stats.trace_size[1], stats.traces, stats.frames
+                    "{} frames x {} spp = {} samples per pixel",
+                    status.accumulated,
+                    accuracy.samples,
+                    status.accumulated * accuracy.samples
                 ));
-                ui.label(format!("{} ({:?})", info.name, info.backend));
-                if let Some((text, at)) = message {
-                    if at.elapsed() < Duration::from_secs(8) {
-                        ui.label(text);
-                    }
-                }
+            }
+            if let Some((layout, values)) = params {
                 ui.separator();
-                let mut accuracy = status.accuracy;
-                let mut changed = false;
-                ui.horizontal(|ui| {
-                    ui.label("sphere");
-                    for v in SphereForm::ALL {
-                        changed |= ui.radio_value(&mut accuracy.sphere, v, v.to_string()).changed();
-                    }
-                });
-                ui.horizontal(|ui| {
-                    ui.label("triangle");
-                    for v in TriangleForm::ALL {
-                        changed |= ui.radio_value(&mut accuracy.triangle, v, v.to_string()).changed();
-                    }
-                });
-                ui.horizontal(|ui| {
-                    ui.label("offset");
-                    for v in OffsetMethod::ALL {
-                        changed |= ui.radio_value(&mut accuracy.offset, v, v.to_string()).changed();
-                    }
-                });
-                ui.horizontal(|ui| {
-                    ui.label("samples/pixel");
-                    for n in [1, 4, 9, 16] {
-                        changed |= ui.radio_value(&mut accuracy.samples, n, n.to_string()).changed();
-                    }
-                });
-                if changed {
-                    actions.accuracy = Some(accuracy);
+                ui.label("shader parameters");
+                actions.params_changed = params_ui(ui, layout, values);
+            }
+            ui.separator();
+            ui.horizontal(|ui| {
+                ui.label(format!("time {:.2} s, frame {}", clock.seconds(), clock.frame));
+                let pause = if clock.running() { "pause (Space)" } else { "resume (Space)" };
+                if ui.button(pause).clicked() {
+                    actions.time = Some(TimeControl::PauseResume);
                 }
-                if ui.checkbox(&mut view.accumulate, "accumulate frames (progressive)").changed() {
-                    actions.accumulate_changed = true;
+                if ui.button("step (N)").clicked() {
+                    actions.time = Some(TimeControl::Step);
                 }
-                if view.accumulate {
-                    ui.label(format!(
-                        "{} frames x {} spp = {} samples per pixel",
-                        status.accumulated,
-                        accuracy.samples,
-                        status.accumulated * accuracy.samples
-                    ));
+                if ui.button("reset (T)").clicked() {
+                    actions.time = Some(TimeControl::Reset);
                 }
-                if let Some((layout, values)) = params {
-                    ui.separator();
-                    ui.label("shader parameters");
-                    actions.params_changed = params_ui(ui, layout, values);
-                }
-                ui.separator();
-                ui.horizontal(|ui| {
-                    ui.label(format!("time {:.2} s, frame {}", clock.seconds(), clock.frame));
-                    let pause = if clock.running() { "pause (Space)" } else { "resume (Space)" };
-                    if ui.button(pause).clicked() {
-                        actions.time = Some(TimeControl::PauseResume);
-                    }
-                    if ui.button("step (N)").clicked() {
-                        actions.time = Some(TimeControl::Step);
-                    }
-                    if ui.button("reset (T)").clicked() {
-                        actions.time = Some(TimeControl::Reset);
-                    }
-                });
-                ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · H hides");
-            })
+            });
+            ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · H hides");
         },
     );
     actions
