@@ -116,34 +116,8 @@ fn viewer_orbits_saves_png_and_exits_cleanly() {
     let (_xvfb, display) = start_xvfb();
     let work = tempfile::tempdir().unwrap();
     let scene: PathBuf = root().join("tests/scenes/orbit.toml");
-    let mut viewer = Command::new(env!("CARGO_BIN_EXE_raysandbox"))
-        .args(["--size", "480x270", scene.to_str().unwrap()])
-        .current_dir(work.path())
-        .env("DISPLAY", &display)
-        .env("RUST_LOG", "raysandbox=info")
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("viewer starts");
-    let stderr = viewer.stderr.take().unwrap();
-    let mut viewer = Killed(viewer);
-    let (lines_tx, lines) = mpsc::channel();
-    std::thread::spawn(move || {
-        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
-            let _ = lines_tx.send(line);
-        }
-    });
-    let deadline = Instant::now() + Duration::from_secs(60);
-    loop {
-        let line = lines
-            .recv_timeout(deadline.saturating_duration_since(Instant::now()))
-            .expect("the viewer presents a first frame");
-        if line.contains("first frame presented") {
-            break;
-        }
-    }
-
-    let window = run(&display, "xdotool", &["search", "--sync", "--name", "^raysandbox"]);
-    let window = window.lines().next().expect("the window exists").to_string();
+    let (mut viewer, window, _lines) =
+        start_viewer(&display, work.path(), &["--size", "480x270", scene.to_str().unwrap()]);
     run(&display, "xdotool", &["windowfocus", "--sync", &window]);
     let shots = work.path();
     // H hides the panel: then nothing but the two spheres on black, no grey pixels. A key
