@@ -290,6 +290,9 @@ pub struct AccuracyRow {
     pub mrays: f64,
     /// Share of pixels whose hit/miss differs from the f64 reference, in percent.
     pub hit_disagreement: f64,
+    /// The same for the f32 CPU mode (exactly rounded f32): equal to the GPU's when the
+    /// GPU's mistakes are f32's own.
+    pub cpu_f32_hit_disagreement: f64,
     /// Median |Δt|/t over pixels both hit.
     pub dt_median: f64,
     /// Largest |Δt|/t over pixels both hit.
@@ -344,6 +347,8 @@ pub fn accuracy_bench(gpu: &Gpu, frames: usize) -> Result<Vec<AccuracyRow>, Rend
                 Renderer::new(&gpu.device, wgpu::TextureFormat::Rgba8Unorm, scene, Output::Distance)?;
             let t = render_distances(gpu, &distance_renderer, &frame)?;
             let wrong = mask.iter().zip(&truth.hit).filter(|(a, b)| a != b).count();
+            let (cpu32, _) = reference::hits_f32(scene, &frame);
+            let cpu32_wrong = cpu32.iter().zip(&truth.hit).filter(|(a, b)| a != b).count();
             let mut dt: Vec<f64> = t
                 .iter()
                 .zip(&truth.t)
@@ -359,6 +364,7 @@ pub fn accuracy_bench(gpu: &Gpu, frames: usize) -> Result<Vec<AccuracyRow>, Rend
                 // The reference counts 1-sample rays; n samples trace about n times as many.
                 mrays: truth.rays as f64 * f64::from(scene.accuracy.samples) / (ms * 1e-3) / 1e6,
                 hit_disagreement: 100.0 * wrong as f64 / mask.len() as f64,
+                cpu_f32_hit_disagreement: 100.0 * cpu32_wrong as f64 / mask.len() as f64,
                 dt_median: dt.get(dt.len() / 2).copied().unwrap_or(0.0),
                 dt_max: dt.last().copied().unwrap_or(0.0),
                 image_error: if scene.accuracy.samples > 1 {
@@ -386,13 +392,13 @@ pub fn accuracy_markdown(rows: &[AccuracyRow], adapter: &str) -> String {
     let _ = writeln!(out);
     let _ = writeln!(
         out,
-        "| scene | sphere | triangle | offset | spp | ms/frame | Mrays/s | hit/miss wrong % | median dt/t | max dt/t | image error |"
+        "| scene | sphere | triangle | offset | spp | ms/frame | Mrays/s | hit/miss wrong % | f32 CPU hit/miss wrong % | median dt/t | max dt/t | image error |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(out, "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for r in rows {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.3} | {:.1e} | {:.1e} | {:.4} |",
+            "| {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.3} | {:.3} | {:.1e} | {:.1e} | {:.4} |",
             r.case,
             r.accuracy.sphere,
             r.accuracy.triangle,
@@ -401,6 +407,7 @@ pub fn accuracy_markdown(rows: &[AccuracyRow], adapter: &str) -> String {
             r.ms,
             r.mrays,
             r.hit_disagreement,
+            r.cpu_f32_hit_disagreement,
             r.dt_median,
             r.dt_max,
             r.image_error
@@ -452,10 +459,10 @@ pub fn accuracy_targets(rows: &[AccuracyRow]) -> String {
 
 /// The rows as CSV.
 pub fn accuracy_csv(rows: &[AccuracyRow]) -> String {
-    let mut out = "scene,sphere,triangle,offset,samples,ms_per_frame,mrays_per_s,hit_miss_wrong_percent,median_dt_over_t,max_dt_over_t,image_error\n".to_string();
+    let mut out = "scene,sphere,triangle,offset,samples,ms_per_frame,mrays_per_s,hit_miss_wrong_percent,cpu_f32_hit_miss_wrong_percent,median_dt_over_t,max_dt_over_t,image_error\n".to_string();
     for r in rows {
         out += &format!(
-            "{},{},{},{},{},{:.4},{:.3},{:.5},{:.3e},{:.3e},{:.6}\n",
+            "{},{},{},{},{},{:.4},{:.3},{:.5},{:.5},{:.3e},{:.3e},{:.6}\n",
             r.case,
             r.accuracy.sphere,
             r.accuracy.triangle,
@@ -464,6 +471,7 @@ pub fn accuracy_csv(rows: &[AccuracyRow]) -> String {
             r.ms,
             r.mrays,
             r.hit_disagreement,
+            r.cpu_f32_hit_disagreement,
             r.dt_median,
             r.dt_max,
             r.image_error

@@ -396,3 +396,40 @@ fn scale_aware_offsets_have_no_shadow_acne() {
         }
     }
 }
+
+/// The f32 CPU mode tells f32 effects from GPU effects: at distance 1e4 the lecture
+/// form fails on the GPU and fails about as much in exactly rounded f32 on the CPU (so
+/// the failure is f32's, not the GPU's), and the stable form succeeds in both.
+#[test]
+fn f32_cpu_mode_reproduces_the_gpus_f32_behaviour() {
+    let gpu = require_gpu!();
+    let resolution = [128, 128];
+    let s = far_sphere_scene(1e4);
+    let truth = reference_mask(&with(&s, STABLE), resolution);
+    let silhouette = band(&truth, resolution, 2);
+    let all = vec![true; truth.len()];
+    for form in SphereForm::ALL {
+        let variant = with(&s, Accuracy { sphere: form, ..Accuracy::default() });
+        let gpu_wrong = disagreement(&gpu_mask(gpu, &variant, resolution), &truth, &all).0;
+        let (cpu32, _) =
+            reference::hits_f32(&variant, &FrameParams::new(&variant.camera, resolution).unwrap());
+        let cpu_wrong = disagreement(&cpu32, &truth, &all).0;
+        let band_size = silhouette.iter().filter(|b| **b).count();
+        eprintln!(
+            "sphere at 1e4, {form}: GPU {gpu_wrong}, f32 CPU {cpu_wrong} pixels wrong (band {band_size})"
+        );
+        match form {
+            SphereForm::Lecture => {
+                assert!(cpu_wrong > band_size / 4 && gpu_wrong > band_size / 4, "both fail");
+                let (lo, hi) = (cpu_wrong.min(gpu_wrong) as f64, cpu_wrong.max(gpu_wrong) as f64);
+                assert!(lo > 0.5 * hi, "the f32 CPU mode fails as the GPU does: {cpu_wrong} vs {gpu_wrong}");
+            }
+            SphereForm::Stable => {
+                assert!(
+                    cpu_wrong as f64 <= 0.001 * band_size as f64
+                        && gpu_wrong as f64 <= 0.001 * band_size as f64
+                );
+            }
+        }
+    }
+}
