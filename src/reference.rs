@@ -6,6 +6,10 @@
 //! every accuracy claim the project makes; do not "improve" it without changing the
 //! shader the same way.
 
+// `!(x > 0.0)` is deliberate throughout, as in the shader: it also rejects NaN, which
+// `x <= 0.0` would let through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use glam::{DVec3, Vec3};
 use image::RgbaImage;
 
