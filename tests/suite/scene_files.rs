@@ -283,3 +283,26 @@ fn readme_scene_example_parses() {
     let scene = Scene::from_toml(block, "README.md").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((scene.spheres.len(), scene.triangles.len(), scene.lights.len()), (1, 3, 2));
 }
+
+#[test]
+fn render_table_sets_the_accuracy_knobs() {
+    use raysandbox::accuracy::{OffsetMethod, SphereForm, TriangleForm};
+    let scene = Scene::from_toml(
+        &format!("{HEADER}[render]\nsphere = \"stable\"\ntriangle = \"moller-trumbore\"\noffset = \"scale-aware\"\nsamples = 9\n"),
+        "test.toml",
+    )
+    .unwrap();
+    let a = scene.accuracy;
+    assert_eq!(
+        (a.sphere, a.triangle, a.offset, a.samples),
+        (SphereForm::Stable, TriangleForm::MollerTrumbore, OffsetMethod::ScaleAware, 9)
+    );
+    assert_eq!(Scene::from_toml(HEADER, "test.toml").unwrap().accuracy, Default::default());
+
+    let e = error_of("[render]\nsamples = 8\n");
+    assert!(e.to_string().contains("samples = 8"), "{e}");
+    assert_eq!(located(&e).0, 4);
+    let e = error_of("[render]\ntriangle = \"fast\"\n");
+    assert_eq!(located(&e), (5, 12));
+    assert!(e.to_string().contains("watertight"), "lists the variants: {e}");
+}
