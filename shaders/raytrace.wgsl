@@ -29,7 +29,10 @@ const OUTPUT_NON_FINITE: u32 = 3u;
 // TRIANGLE_FORM: 0 = Cramer's rule (lecture), 1 = Moller-Trumbore, 2 = watertight.
 // OFFSET_METHOD: 0 = fixed epsilon along the normal, 1 = scale-aware (Wachter & Binder).
 // SAMPLES_PER_AXIS: n gives n x n camera rays per pixel on a stratified, jittered grid.
+// PROGRESSIVE: the viewer accumulates frames (jitter, and a running mean with the
+// previous frame); off, that code is not in the pipeline at all (it cost ~25% here).
 override SAMPLES_PER_AXIS: u32 = 1u;
+override PROGRESSIVE: bool = false;
 override SPHERE_FORM: u32 = 0u;
 override TRIANGLE_FORM: u32 = 0u;
 override OFFSET_METHOD: u32 = 0u;
@@ -436,7 +439,7 @@ fn sample_offset(pixel: vec2<f32>, k: u32) -> vec2<f32> {
 // The pixel's colour: one ray through its centre, or the mean of SAMPLES_PER_AXIS^2
 // stratified rays (or one jittered ray while the viewer accumulates).
 fn pixel_color(pixel: vec2<f32>) -> vec3<f32> {
-    if SAMPLES_PER_AXIS == 1u && frame.jitter == 0u {
+    if SAMPLES_PER_AXIS == 1u && !(PROGRESSIVE && frame.jitter != 0u) {
         return trace(camera_ray(pixel));
     }
     var sum = vec3<f32>(0.0);
@@ -465,7 +468,7 @@ fn main_image(pixel: vec2<f32>) -> vec4<f32> {
     }
     var color = pixel_color(pixel);
     // Progressive accumulation: the running mean over the frames so far.
-    if frame.accumulated > 0u {
+    if PROGRESSIVE && frame.accumulated > 0u {
         let previous = textureLoad(previous_frame, vec2<i32>(pixel), 0).rgb;
         color = mix(previous, color, 1.0 / f32(frame.accumulated + 1u));
     }

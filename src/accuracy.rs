@@ -62,6 +62,10 @@ pub struct Accuracy {
     /// 16, ...). 1 samples the pixel centre, as the lecture does.
     #[serde(default = "one")]
     pub samples: u32,
+    /// Progressive accumulation (the viewer's, not a scene setting): compiles in the
+    /// jitter and the running mean with the previous frame.
+    #[serde(skip)]
+    pub progressive: bool,
 }
 
 fn one() -> u32 {
@@ -89,6 +93,7 @@ impl Default for Accuracy {
             triangle: TriangleForm::default(),
             offset: OffsetMethod::default(),
             samples: 1,
+            progressive: false,
         }
     }
 }
@@ -111,8 +116,9 @@ impl OffsetMethod {
 
 impl Accuracy {
     /// The pipeline constants of `shaders/raytrace.wgsl` for these knobs.
-    pub fn constants(&self) -> [(&'static str, f64); 4] {
+    pub fn constants(&self) -> [(&'static str, f64); 5] {
         [
+            ("PROGRESSIVE", f64::from(u8::from(self.progressive))),
             ("SPHERE_FORM", self.sphere as u32 as f64),
             ("TRIANGLE_FORM", self.triangle as u32 as f64),
             ("OFFSET_METHOD", self.offset as u32 as f64),
@@ -170,12 +176,19 @@ mod tests {
             triangle: TriangleForm::Watertight,
             offset: OffsetMethod::ScaleAware,
             samples: 9,
+            progressive: false,
         };
         assert_eq!(
             a.constants(),
-            [("SPHERE_FORM", 1.0), ("TRIANGLE_FORM", 2.0), ("OFFSET_METHOD", 1.0), ("SAMPLES_PER_AXIS", 3.0)]
+            [
+                ("PROGRESSIVE", 0.0),
+                ("SPHERE_FORM", 1.0),
+                ("TRIANGLE_FORM", 2.0),
+                ("OFFSET_METHOD", 1.0),
+                ("SAMPLES_PER_AXIS", 3.0)
+            ]
         );
-        assert_eq!(Accuracy::default().constants()[3], ("SAMPLES_PER_AXIS", 1.0));
+        assert_eq!(Accuracy::default().constants()[4], ("SAMPLES_PER_AXIS", 1.0));
         assert!(
             valid_samples(1)
                 && valid_samples(16)

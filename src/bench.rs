@@ -156,6 +156,7 @@ pub const REFERENCE_ACCURACY: Accuracy = Accuracy {
     triangle: TriangleForm::Watertight,
     offset: OffsetMethod::ScaleAware,
     samples: 1,
+    progressive: false,
 };
 
 /// A plain test scene: grey diffuse objects, blue background, a directional light.
@@ -254,7 +255,7 @@ pub fn all_variants() -> Vec<Accuracy> {
     for sphere in SphereForm::ALL {
         for triangle in TriangleForm::ALL {
             for offset in OffsetMethod::ALL {
-                out.push(Accuracy { sphere, triangle, offset, samples: 1 });
+                out.push(Accuracy { sphere, triangle, offset, samples: 1, progressive: false });
             }
         }
     }

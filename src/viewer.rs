@@ -74,6 +74,7 @@ pub fn run(options: ViewerOptions) -> Result<()> {
         None => (Scene::builtin(), SceneSource::Builtin),
     };
     (options.knobs)(&mut scene);
+    scene.accuracy.progressive = options.accumulate;
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
         .context("cannot open a window: no display connection")?;
@@ -919,7 +920,9 @@ impl Running {
             return;
         };
         match Scene::load(path) {
-            Ok(scene) => {
+            Ok(mut scene) => {
+                // Accumulation is the viewer's setting, not the file's.
+                scene.accuracy.progressive = self.view.accumulate;
                 if let Err(error) = self.renderer.set_scene(&self.gpu.device, &scene) {
                     self.reload.scene_error = Some(error.to_string());
                     return;
@@ -1392,7 +1395,12 @@ impl Running {
             self.time_control(control);
         }
         if actions.accumulate_changed {
-            self.needs_trace = true;
+            // Jitter and the running mean are compiled in only while accumulating.
+            let accuracy = Accuracy { progressive: self.view.accumulate, ..self.renderer.accuracy() };
+            match self.renderer.set_accuracy(&self.gpu.device, accuracy) {
+                Ok(()) => self.needs_trace = true,
+                Err(error) => self.show_shader_error(error.to_string()),
+            }
         }
         if let Some(accuracy) = actions.accuracy {
             match self.renderer.set_accuracy(&self.gpu.device, accuracy) {
