@@ -473,8 +473,8 @@ fn viewer_reloads_the_scene() {
 }
 
 /// `--accumulate`: while the view is still, jittered frames are averaged until 64 have
-/// been, then tracing stops; the result is anti-aliased, with far more distinct colours
-/// than the single-sample image of the same view.
+/// been; the result is anti-aliased, with far more distinct colours than the
+/// single-sample image of the same view.
 #[test]
 fn viewer_accumulates_a_still_view() {
     let Some(gpu) = gpu() else {
@@ -486,9 +486,7 @@ fn viewer_accumulates_a_still_view() {
     let (_xvfb, display) = start_xvfb();
     let work = tempfile::tempdir().unwrap();
     let (_viewer, window, lines) =
-        start_viewer(&display, work.path(), &["--size", "480x270", "--accumulate"]);
-    run(&display, "xdotool", &["windowfocus", "--sync", &window]);
-    run(&display, "xdotool", &["key", "h"]);
+        start_viewer(&display, work.path(), &["--size", "800x450", "--accumulate"]);
     let deadline = Instant::now() + Duration::from_secs(60);
     loop {
         let line = lines
@@ -498,13 +496,12 @@ fn viewer_accumulates_a_still_view() {
             break;
         }
     }
-    let shot = work.path().join("accumulated.png");
-    // The panel may still be fading from the frame before H took effect: wait it out.
-    let accumulated = wait_for_screen(&display, &window, &shot, Duration::from_secs(10), "no panel", |img| {
-        img.pixels().filter(|p| p.0[..3] == [27, 27, 27]).count() < 10
-    });
+    // The right half of the window: clear of the panel, with both spheres' edges.
+    let right_half = |img: &RgbaImage| image::imageops::crop_imm(img, 400, 0, 400, 450).to_image();
+    let accumulated = right_half(&screenshot(&display, &window, &work.path().join("accumulated.png")));
     let scene = raysandbox::scene::Scene::builtin();
-    let single = crate::common::gpu_render(gpu, &scene, [480, 270], raysandbox::renderer::Output::Shaded);
+    let single =
+        right_half(&crate::common::gpu_render(gpu, &scene, [800, 450], raysandbox::renderer::Output::Shaded));
     let distinct = |img: &RgbaImage| {
         img.pixels().map(|p| [p.0[0], p.0[1], p.0[2]]).collect::<std::collections::HashSet<_>>().len()
     };
