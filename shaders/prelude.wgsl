@@ -16,7 +16,6 @@
 //   mouse                   (x, y) in pixels from the top-left, then (x, y) in 0..1
 //   mouse_buttons           bit 0 left, bit 1 right, bit 2 middle
 //   accumulated             frames already averaged into `previous_frame` (0: none)
-//   jitter                  1 when a 1-sample-per-pixel shader should jitter its sample
 //   *_count                 valid entries of the scene arrays below
 struct Frame {
     eye: vec3<f32>,
@@ -37,8 +36,8 @@ struct Frame {
     mouse: vec4<f32>,
     mouse_buttons: u32,
     accumulated: u32,
-    jitter: u32,
-    _padding: u32,
+    _padding0: u32,
+    _padding1: u32,
 }
 
 // Keep in sync with `GpuSphere` in src/renderer.rs.

@@ -439,7 +439,8 @@ fn sample_offset(pixel: vec2<f32>, k: u32) -> vec2<f32> {
 // The pixel's colour: one ray through its centre, or the mean of SAMPLES_PER_AXIS^2
 // stratified rays (or one jittered ray while the viewer accumulates).
 fn pixel_color(pixel: vec2<f32>) -> vec3<f32> {
-    if SAMPLES_PER_AXIS == 1u && !(PROGRESSIVE && frame.jitter != 0u) {
+    // Accumulated frames after the first jitter their one sample.
+    if SAMPLES_PER_AXIS == 1u && !(PROGRESSIVE && frame.accumulated != 0u) {
         return trace(camera_ray(pixel));
     }
     var sum = vec3<f32>(0.0);

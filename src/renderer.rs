@@ -153,10 +153,8 @@ pub struct FrameUniforms {
     pub mouse_buttons: u32,
     /// Frames already averaged into the previous frame (progressive accumulation).
     pub accumulated: u32,
-    /// 1 when the sample inside the pixel should be jittered even at 1 sample per pixel.
-    pub jitter: u32,
     /// Pads the struct to a multiple of 16 bytes, as WGSL's uniform layout requires.
-    pub _padding: u32,
+    pub _padding: [u32; 2],
 }
 const _: () = assert!(size_of::<FrameUniforms>() == 144);
 
@@ -337,8 +335,7 @@ impl GpuSceneData {
             mouse: frame.mouse,
             mouse_buttons: frame.mouse_buttons,
             accumulated: frame.accumulated,
-            jitter: u32::from(frame.accumulated > 0),
-            _padding: 0,
+            _padding: [0; 2],
         }
     }
 }

@@ -53,8 +53,8 @@ fn gpu_structs_match_the_shader() {
             ("mouse", offset_of!(FrameUniforms, mouse)),
             ("mouse_buttons", offset_of!(FrameUniforms, mouse_buttons)),
             ("accumulated", offset_of!(FrameUniforms, accumulated)),
-            ("jitter", offset_of!(FrameUniforms, jitter)),
-            ("_padding", offset_of!(FrameUniforms, _padding)),
+            ("_padding0", offset_of!(FrameUniforms, _padding)),
+            ("_padding1", offset_of!(FrameUniforms, _padding) + 4),
         ],
     );
     assert_layout(
