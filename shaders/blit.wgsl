@@ -1,9 +1,11 @@
-// Draws the traced image, an offscreen texture at the render scale, over the whole
-// window with bilinear filtering. The texture is sRGB, so sampling yields linear colour
-// and the sRGB surface encodes it again: a render scale of 1 reproduces it exactly.
+// Draws the traced image, an offscreen texture at the render scale, into the image
+// area of the window (the viewport) with bilinear filtering. The filtering is done
+// here with textureLoad, so that the same pass shows an 8-bit sRGB trace and the f32
+// target of progressive accumulation (f32 textures are not filterable everywhere).
+// textureLoad of an sRGB texture yields linear colour and the sRGB surface encodes it
+// again: when the image is as large as the area, every pixel is reproduced exactly.
 
 @group(0) @binding(0) var image: texture_2d<f32>;
-@group(0) @binding(1) var image_sampler: sampler;
 
 struct VertexOutput {
     @builtin(position) position: vec4<f32>,
@@ -21,7 +23,19 @@ fn vs_main(@builtin(vertex_index) index: u32) -> VertexOutput {
     return out;
 }
 
+fn texel(p: vec2<i32>, size: vec2<i32>) -> vec4<f32> {
+    return textureLoad(image, clamp(p, vec2<i32>(0), size - 1), 0);
+}
+
 @fragment
 fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
-    return textureSample(image, image_sampler, in.uv);
+    let size = vec2<i32>(textureDimensions(image));
+    // Texel centres sit at half-integers: at equal sizes `f` is 0 and the texel is exact.
+    let p = in.uv * vec2<f32>(size) - 0.5;
+    let base = floor(p);
+    let f = p - base;
+    let i = vec2<i32>(base);
+    let top = mix(texel(i, size), texel(i + vec2<i32>(1, 0), size), f.x);
+    let bottom = mix(texel(i + vec2<i32>(0, 1), size), texel(i + vec2<i32>(1, 1), size), f.x);
+    return mix(top, bottom, f.y);
 }

@@ -165,6 +165,51 @@ impl fmt::Display for Accuracy {
     }
 }
 
+/// Knobs chosen by the user (command line, panel) rather than the scene file: each one
+/// set wins over the file's `[render]` table, also when the file reloads; the ones left
+/// `None` follow the file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Knobs {
+    /// Sphere intersection.
+    pub sphere: Option<SphereForm>,
+    /// Triangle intersection.
+    pub triangle: Option<TriangleForm>,
+    /// Shadow-ray origin offset.
+    pub offset: Option<OffsetMethod>,
+    /// Samples per pixel.
+    pub samples: Option<u32>,
+}
+
+impl Knobs {
+    /// The file's knobs with the user's chosen ones in their place.
+    pub fn apply(&self, file: Accuracy) -> Accuracy {
+        Accuracy {
+            sphere: self.sphere.unwrap_or(file.sphere),
+            triangle: self.triangle.unwrap_or(file.triangle),
+            offset: self.offset.unwrap_or(file.offset),
+            samples: self.samples.unwrap_or(file.samples),
+            progressive: file.progressive,
+        }
+    }
+
+    /// Marks as chosen every knob in which `to` differs from `from` (an edit in the
+    /// panel), keeping earlier choices.
+    pub fn choose_changes(&mut self, from: Accuracy, to: Accuracy) {
+        if to.sphere != from.sphere {
+            self.sphere = Some(to.sphere);
+        }
+        if to.triangle != from.triangle {
+            self.triangle = Some(to.triangle);
+        }
+        if to.offset != from.offset {
+            self.offset = Some(to.offset);
+        }
+        if to.samples != from.samples {
+            self.samples = Some(to.samples);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -196,5 +241,20 @@ mod tests {
                 && !valid_samples(8)
                 && !valid_samples(4096)
         );
+    }
+
+    #[test]
+    fn chosen_knobs_win_over_the_file_and_the_rest_follow_it() {
+        let mut knobs = Knobs { sphere: Some(SphereForm::Stable), ..Knobs::default() };
+        let file = Accuracy { triangle: TriangleForm::Watertight, ..Accuracy::default() };
+        let applied = knobs.apply(file);
+        assert_eq!((applied.sphere, applied.triangle), (SphereForm::Stable, TriangleForm::Watertight));
+        // A panel edit of the offset is a choice; the file's later samples still apply.
+        knobs.choose_changes(applied, Accuracy { offset: OffsetMethod::ScaleAware, ..applied });
+        let reloaded = knobs.apply(Accuracy { sphere: SphereForm::Lecture, samples: 4, ..Accuracy::default() });
+        assert_eq!(reloaded.sphere, SphereForm::Stable);
+        assert_eq!(reloaded.offset, OffsetMethod::ScaleAware);
+        assert_eq!(reloaded.samples, 4);
+        assert_eq!(reloaded.triangle, TriangleForm::Cramer);
     }
 }

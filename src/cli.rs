@@ -41,6 +41,10 @@ struct ViewArgs {
     accumulate: bool,
     #[command(flatten)]
     knobs: Knobs,
+    /// Write the viewer's events to standard output as JSON lines (first frame,
+    /// traces, reloads and their errors, saves, exit): see the README's "Event stream".
+    #[arg(long)]
+    events: bool,
     /// Initial window size in logical pixels, WIDTHxHEIGHT.
     #[arg(long, default_value = "960x540", value_parser = parse_size)]
     size: [u32; 2],
@@ -72,12 +76,18 @@ fn parse_samples(text: &str) -> Result<u32, String> {
 }
 
 impl Knobs {
+    /// The knobs the user chose; the others follow the scene file.
+    fn chosen(&self) -> raysandbox::accuracy::Knobs {
+        raysandbox::accuracy::Knobs {
+            sphere: self.sphere,
+            triangle: self.triangle,
+            offset: self.offset,
+            samples: self.samples,
+        }
+    }
+
     fn apply(&self, scene: &mut Scene) {
-        let a = &mut scene.accuracy;
-        a.sphere = self.sphere.unwrap_or(a.sphere);
-        a.triangle = self.triangle.unwrap_or(a.triangle);
-        a.offset = self.offset.unwrap_or(a.offset);
-        a.samples = self.samples.unwrap_or(a.samples);
+        scene.accuracy = self.chosen().apply(scene.accuracy);
     }
 }
 
@@ -154,14 +164,15 @@ enum Command {
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
     let Some(command) = cli.command else {
-        let ViewArgs { scene, shader, no_vsync, size, knobs, accumulate } = cli.view;
+        let ViewArgs { scene, shader, no_vsync, size, knobs, accumulate, events } = cli.view;
         return crate::viewer::run(crate::viewer::ViewerOptions {
             scene_path: scene,
             shader_path: shader,
-            knobs: Box::new(move |scene: &mut Scene| knobs.apply(scene)),
+            knobs: knobs.chosen(),
             vsync: !no_vsync,
             size,
             accumulate,
+            events,
             bench: None,
         });
     };
@@ -216,10 +227,11 @@ pub fn run() -> Result<()> {
             crate::viewer::run(crate::viewer::ViewerOptions {
                 scene_path: scene,
                 shader_path: None,
-                knobs: Box::new(|_: &mut Scene| {}),
+                knobs: Default::default(),
                 vsync: false,
                 size: [width, height],
                 accumulate: false,
+                events: false,
                 bench: Some(match what.as_deref() {
                     Some("reload") => crate::viewer::BenchKind::Reload(frames.clamp(20, 200)),
                     _ => crate::viewer::BenchKind::Frames(frames),

@@ -382,6 +382,8 @@ pub struct Renderer {
     output: Output,
     accuracy: Accuracy,
     shader: ComposedShader,
+    /// The override constants `shader` declares.
+    overrides: Vec<String>,
 }
 
 impl Renderer {
@@ -419,7 +421,7 @@ impl Renderer {
             entries: &[layout_entry(0, wgpu::BufferBindingType::Uniform)],
         });
         let accuracy = scene.accuracy;
-        let (pipeline, params) = build_pipeline(
+        let (pipeline, params, overrides) = build_pipeline(
             device,
             [&scene_layout, &history_layout, &params_layout],
             target_format,
@@ -471,6 +473,7 @@ impl Renderer {
             output,
             accuracy,
             shader,
+            overrides,
         })
     }
 
@@ -478,7 +481,7 @@ impl Renderer {
     /// error scope, and swaps it in only when both succeed. On error the previous shader
     /// keeps drawing and the error says where, in the user's file.
     pub fn set_shader(&mut self, device: &wgpu::Device, shader: ComposedShader) -> Result<(), RenderError> {
-        let (pipeline, params) = build_pipeline(
+        let (pipeline, params, overrides) = build_pipeline(
             device,
             [&self.scene_layout, &self.history_layout, &self.params_layout],
             self.target_format,
@@ -489,7 +492,14 @@ impl Renderer {
         self.pipeline = pipeline;
         self.params = params_buffer(device, &self.params_layout, params);
         self.shader = shader;
+        self.overrides = overrides;
         Ok(())
+    }
+
+    /// Whether the shader declares the override constant `name` (the built-in ray
+    /// tracer's knobs; `PROGRESSIVE` means it can accumulate frames).
+    pub fn declares_override(&self, name: &str) -> bool {
+        self.overrides.iter().any(|o| o == name)
     }
 
     /// The shader being drawn.
@@ -534,7 +544,7 @@ impl Renderer {
 
     /// Rebuilds the pipeline with other accuracy knobs; on error the old one stays.
     pub fn set_accuracy(&mut self, device: &wgpu::Device, accuracy: Accuracy) -> Result<(), RenderError> {
-        let (pipeline, _) = build_pipeline(
+        let (pipeline, _, _) = build_pipeline(
             device,
             [&self.scene_layout, &self.history_layout, &self.params_layout],
             self.target_format,
@@ -680,7 +690,8 @@ fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLay
 }
 
 /// Builds the pipeline for `shader`: naga validation first (errors located in the user's
-/// files), then wgpu inside a validation error scope. Also reflects the shader's params.
+/// files), then wgpu inside a validation error scope. Also reflects the shader's params
+/// and names its override constants.
 fn build_pipeline(
     device: &wgpu::Device,
     layouts: [&wgpu::BindGroupLayout; 3],
@@ -688,7 +699,7 @@ fn build_pipeline(
     shader: &ComposedShader,
     output: Output,
     accuracy: Accuracy,
-) -> Result<(wgpu::RenderPipeline, Option<ParamsLayout>), RenderError> {
+) -> Result<(wgpu::RenderPipeline, Option<ParamsLayout>, Vec<String>), RenderError> {
     let (module, _) = shader.validate()?;
     let params = ParamsLayout::reflect(&module, shader.user_source()).map_err(RenderError::Pipeline)?;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -717,8 +728,9 @@ fn build_pipeline(
         .collect();
     let pipeline =
         fullscreen_pipeline(device, "raytrace pipeline", &gpu_module, &layout, target_format, &constants);
+    let overrides = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
     match pollster::block_on(scope.pop()) {
-        None => Ok((pipeline, params)),
+        None => Ok((pipeline, params, overrides)),
         Some(error) => Err(RenderError::Pipeline(error.to_string())),
     }
 }

@@ -1,0 +1,335 @@
+//! The viewer's benchmarks, `raysandbox bench viewer` and `raysandbox bench reload`,
+//! and the one hook they drive the app through: [`Script`]. The app calls the script
+//! around every frame, whether or not a benchmark runs (interactively it is
+//! [`Interactive`], which does nothing).
+
+use std::ops::ControlFlow;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::Result;
+
+use raysandbox::camera::Camera;
+use raysandbox::gpu::{Gpu, Offscreen};
+use raysandbox::renderer::{FrameParams, Renderer};
+
+use super::events::Event;
+use super::panel::lean_style;
+use super::reload::WATCH_DEBOUNCE;
+use super::view::ViewState;
+
+/// The viewer's benchmarks.
+#[derive(Clone, Copy, Debug)]
+pub enum BenchKind {
+    /// Frame times of the window (`raysandbox bench viewer`), this many frames a phase.
+    Frames(usize),
+    /// Save-to-new-pixels latency over this many saves (`raysandbox bench reload`).
+    Reload(usize),
+}
+
+/// What a frame did, for the script.
+pub struct FrameDone<'a> {
+    /// When the frame started (before egui ran).
+    pub started: Instant,
+    /// Whether it traced the scene, and at what size.
+    pub traced: bool,
+    pub trace_size: [u32; 2],
+    pub camera: &'a Camera,
+    pub gpu: &'a Gpu,
+    pub renderer: &'a Renderer,
+    /// The viewer's events since the last frame, with when they happened.
+    pub events: &'a [(Instant, Event)],
+}
+
+/// Drives the viewer: the one hook benchmarks get.
+pub trait Script {
+    /// Before a frame is laid out: may change the view and egui's style.
+    fn before_frame(&mut self, _view: &mut ViewState, _egui: &egui::Context) {}
+    /// After a frame was presented; `Break` closes the viewer.
+    fn after_frame(&mut self, _frame: &FrameDone<'_>) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+    /// Whether the viewer should draw another frame even when nothing changed.
+    fn keeps_drawing(&self) -> bool {
+        false
+    }
+}
+
+/// The viewer as the user drives it.
+pub struct Interactive;
+
+impl Script for Interactive {}
+
+/// What a benchmark needs set up before the window opens.
+pub struct Setup {
+    pub script: Box<dyn Script>,
+    /// The shader the viewer must open instead of the one asked for.
+    pub shader: Option<PathBuf>,
+}
+
+/// The script for `kind` (interactive without one).
+pub fn setup(kind: Option<BenchKind>) -> Result<Setup> {
+    Ok(match kind {
+        None => Setup { script: Box::new(Interactive), shader: None },
+        Some(BenchKind::Frames(frames)) => Setup { script: Box::new(ViewerBench::new(frames)), shader: None },
+        Some(BenchKind::Reload(saves)) => {
+            let bench = ReloadBench::start(saves)?;
+            let shader = Some(bench.path.clone());
+            Setup { script: Box::new(bench), shader }
+        }
+    })
+}
+
+/// Median of `samples` (NaN when empty).
+fn median(samples: impl Iterator<Item = f64>) -> f64 {
+    percentile(samples.collect(), 0.5)
+}
+
+/// The `q` quantile of `values`, nearest rank (NaN when empty).
+fn percentile(mut values: Vec<f64>, q: f64) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values.get(((values.len() as f64 - 1.0) * q).round() as usize).copied().unwrap_or(f64::NAN)
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// `raysandbox bench viewer`: drives the real window through a fixed script and times
+/// each phase. Every window frame that traces is paired with a bare offscreen render of
+/// the same shader, camera and size, timed right after it, and the report gives the
+/// median of the per-pair ratios: on a shared, noisy machine the pairs drift together.
+struct ViewerBench {
+    frames_per_phase: usize,
+    phase: usize,
+    frame_in_phase: usize,
+    /// Per phase: window frame milliseconds, and the paired offscreen render's.
+    samples: Vec<Vec<(f64, Option<f64>)>>,
+    traces: Vec<u64>,
+    offscreen: Option<Offscreen>,
+    size: [u32; 2],
+}
+
+const BENCH_PHASES: [&str; 5] = [
+    "panel hidden, tracing every frame",
+    "panel shown (lean style: no shadows), tracing every frame",
+    "panel shown (lean style, no anti-aliasing feathering), tracing every frame",
+    "panel shown (egui default style), tracing every frame",
+    "panel shown (lean style), only the panel changes",
+];
+
+/// The phase in which only the panel changes (no camera change, no trace expected).
+const PANEL_ONLY_PHASE: usize = 4;
+
+/// Frames at the start of each phase that are not counted: they pay for style changes
+/// and warm-up.
+const WARM_UP_FRAMES: usize = 3;
+
+impl ViewerBench {
+    fn new(frames_per_phase: usize) -> ViewerBench {
+        ViewerBench {
+            frames_per_phase: frames_per_phase.max(5),
+            phase: 0,
+            frame_in_phase: 0,
+            samples: vec![Vec::new(); BENCH_PHASES.len()],
+            traces: vec![0; BENCH_PHASES.len()],
+            offscreen: None,
+            size: [0, 0],
+        }
+    }
+
+    fn report(&self, gpu: &Gpu) {
+        let [w, h] = self.size;
+        println!(
+            "Viewer frame times, traces of {w}x{h} on {}, vsync off, medians of {} frames.",
+            gpu.adapter_summary(),
+            self.frames_per_phase
+        );
+        println!(
+            "Each tracing frame is paired with a bare offscreen render of the same shader, timed right after it."
+        );
+        println!();
+        println!("| window frame | ms/frame | paired offscreen ms | ratio (median of pairs) | traces |");
+        println!("|---|---:|---:|---:|---:|");
+        for (k, name) in BENCH_PHASES.iter().enumerate() {
+            let window = median(self.samples[k].iter().map(|s| s.0));
+            let traces = self.traces[k];
+            if k == PANEL_ONLY_PHASE {
+                println!("| {name} | {window:.2} | – | – | {traces} |");
+                continue;
+            }
+            let offscreen = median(self.samples[k].iter().filter_map(|s| s.1));
+            let ratio = median(self.samples[k].iter().filter_map(|(w, o)| o.map(|o| w / o)));
+            println!("| {name} | {window:.2} | {offscreen:.2} | {ratio:.2} | {traces} |");
+        }
+    }
+}
+
+impl Script for ViewerBench {
+    fn before_frame(&mut self, view: &mut ViewState, egui: &egui::Context) {
+        if self.frame_in_phase == 0 {
+            view.panel_visible = self.phase > 0;
+            match self.phase {
+                2 => egui.tessellation_options_mut(|o| o.feathering = false),
+                3 => {
+                    egui.tessellation_options_mut(|o| o.feathering = true);
+                    egui.all_styles_mut(|s| *s = egui::Style::default());
+                }
+                PANEL_ONLY_PHASE => lean_style(egui),
+                _ => {}
+            }
+        }
+        if self.phase == PANEL_ONLY_PHASE {
+            // Only the panel changes: egui repaints, the camera stays.
+            egui.request_repaint();
+        } else {
+            // A camera move too small to see: a full trace, like a real drag.
+            view.change_camera(|camera| camera.orbit(1e-6, 0.0));
+        }
+    }
+
+    fn after_frame(&mut self, frame: &FrameDone<'_>) -> ControlFlow<()> {
+        frame.gpu.wait_idle();
+        let elapsed = ms(frame.started.elapsed());
+        let size = frame.trace_size;
+        if self.offscreen.as_ref().is_none_or(|o| o.size() != size) {
+            let target = Offscreen::with_format(&frame.gpu.device, size, frame.renderer.target_format());
+            self.offscreen = Some(target.expect("a target of the window's trace size"));
+            self.size = size;
+        }
+        let paired = (self.phase != PANEL_ONLY_PHASE).then(|| {
+            let target = self.offscreen.as_ref().expect("created above");
+            let params = FrameParams::new(frame.camera, size).expect("the drawn camera is valid");
+            let start = Instant::now();
+            target.render(frame.gpu, frame.renderer, &params).expect("offscreen render");
+            ms(start.elapsed())
+        });
+        if self.frame_in_phase >= WARM_UP_FRAMES {
+            self.samples[self.phase].push((elapsed, paired));
+            self.traces[self.phase] += u64::from(frame.traced);
+        }
+        self.frame_in_phase += 1;
+        if self.frame_in_phase < self.frames_per_phase + WARM_UP_FRAMES {
+            return ControlFlow::Continue(());
+        }
+        self.phase += 1;
+        self.frame_in_phase = 0;
+        if self.phase < BENCH_PHASES.len() {
+            return ControlFlow::Continue(());
+        }
+        self.report(frame.gpu);
+        ControlFlow::Break(())
+    }
+
+    fn keeps_drawing(&self) -> bool {
+        true
+    }
+}
+
+/// `raysandbox bench reload`: a writer thread saves the running shader `saves` times,
+/// 300 ms apart (a new colour each time, by truncate-and-write), and each save is timed
+/// through the stages: the save until the debounced event arrives, the event until the
+/// new pipeline is built (naga + wgpu), and the build until the first frame with it has
+/// been presented and finished on the GPU. The stages come from the viewer's events.
+struct ReloadBench {
+    saves: usize,
+    /// When each save happened, written by the writer thread.
+    saved_at: Arc<Mutex<Vec<Instant>>>,
+    /// Per reload: (file event arrived, compile started, compile done).
+    compiled: Vec<(Instant, Instant, Instant)>,
+    /// Per reload: first frame presented.
+    presented: Vec<Instant>,
+    /// The shader file being edited.
+    path: PathBuf,
+    _dir: tempfile::TempDir,
+}
+
+/// Time between two saves of the reload benchmark.
+const SAVE_INTERVAL: Duration = Duration::from_millis(300);
+
+impl ReloadBench {
+    /// Writes the shader into a temporary directory and starts the writer thread.
+    fn start(saves: usize) -> Result<ReloadBench> {
+        let dir = tempfile::tempdir()?;
+        let path = dir.path().join("reload-bench.wgsl");
+        std::fs::write(&path, reload_bench_shader(0))?;
+        let saved_at = Arc::new(Mutex::new(Vec::new()));
+        let (times, target) = (saved_at.clone(), path.clone());
+        std::thread::spawn(move || {
+            // Give the window time to open and draw before the first save.
+            std::thread::sleep(Duration::from_millis(1500));
+            for k in 1..=saves {
+                times.lock().expect("not poisoned").push(Instant::now());
+                if std::fs::write(&target, reload_bench_shader(k)).is_err() {
+                    return;
+                }
+                std::thread::sleep(SAVE_INTERVAL);
+            }
+        });
+        Ok(ReloadBench { saves, saved_at, compiled: Vec::new(), presented: Vec::new(), path, _dir: dir })
+    }
+
+    fn report(&self) {
+        let saved = self.saved_at.lock().expect("not poisoned").clone();
+        let n = saved.len().min(self.presented.len());
+        let mut stages: [Vec<f64>; 4] = Default::default();
+        for k in 0..n {
+            let (event, started, done) = self.compiled[k];
+            stages[0].push(ms(event.saturating_duration_since(saved[k])));
+            stages[1].push(ms(done.saturating_duration_since(started)));
+            stages[2].push(ms(self.presented[k].saturating_duration_since(done)));
+            stages[3].push(ms(self.presented[k].saturating_duration_since(saved[k])));
+        }
+        let beyond: Vec<f64> = (0..n).map(|k| stages[3][k] - stages[1][k]).collect();
+        println!(
+            "Save-to-new-pixels latency over {n} saves (truncate-and-write, {} ms debounce).",
+            WATCH_DEBOUNCE.as_millis()
+        );
+        println!();
+        println!("| stage | p50 ms | p95 ms |");
+        println!("|---|---:|---:|");
+        let names =
+            ["save -> debounced event", "compile (naga + pipeline)", "compiled -> first frame presented", "total"];
+        for (name, values) in names.iter().zip(stages) {
+            println!("| {name} | {:.1} | {:.1} |", percentile(values.clone(), 0.5), percentile(values, 0.95));
+        }
+        println!();
+        println!(
+            "p95 beyond the compile itself: {:.1} ms (target <= 150 ms)",
+            percentile(beyond, 0.95)
+        );
+    }
+}
+
+impl Script for ReloadBench {
+    fn before_frame(&mut self, view: &mut ViewState, _egui: &egui::Context) {
+        view.panel_visible = false;
+    }
+
+    fn after_frame(&mut self, frame: &FrameDone<'_>) -> ControlFlow<()> {
+        for (at, event) in frame.events {
+            if let Event::Reloaded { what: "shader", build_ms, since_change_ms, .. } = event {
+                let back = |ms: f64| at.checked_sub(Duration::from_secs_f64(ms / 1e3)).unwrap_or(*at);
+                self.compiled.push((back(*since_change_ms), back(*build_ms), *at));
+            }
+        }
+        if frame.traced && self.presented.len() < self.compiled.len() {
+            frame.gpu.wait_idle();
+            self.presented.push(Instant::now());
+        }
+        if self.presented.len() < self.saves {
+            return ControlFlow::Continue(());
+        }
+        self.report();
+        ControlFlow::Break(())
+    }
+}
+
+/// The benchmark's shader, version `k`: a different colour each time.
+fn reload_bench_shader(k: usize) -> String {
+    let v = (k % 10) as f32 / 10.0;
+    format!(
+        "fn main_image(pixel: vec2<f32>) -> vec4<f32> {{\n    return vec4<f32>({v:.1}, 0.5, 1.0 - {v:.1}, 1.0);\n}}\n"
+    )
+}

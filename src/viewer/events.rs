@@ -1,0 +1,135 @@
+//! The viewer's event stream: what happened, as one JSON object per line on standard
+//! output (`raysandbox --events`), for scripts and end-to-end tests. The format is an
+//! interface, documented in the README ("Event stream"): add fields and events, never
+//! rename them.
+//!
+//! Every event is also logged (at `info`, errors at `error`), and handed to the running
+//! [`super::bench::Script`] with the time it happened.
+
+use std::io::Write as _;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use raysandbox::location::Location;
+
+/// One thing that happened in the viewer.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum Event {
+    /// The first frame was presented.
+    FirstFrame {
+        /// The window's inner size in physical pixels.
+        window: [u32; 2],
+        /// Where the image is drawn: left, top, width, height.
+        image: [u32; 4],
+        /// The adapter, as `name (backend, type)`.
+        adapter: String,
+    },
+    /// The scene was traced.
+    Trace {
+        /// The traced size in pixels.
+        size: [u32; 2],
+        /// Frames in the running mean, this one included (1 without accumulation).
+        accumulated: u32,
+    },
+    /// Progressive accumulation reached its last frame.
+    AccumulationComplete { frames: u32 },
+    /// A shader or scene file was reloaded and is drawing.
+    Reloaded {
+        /// "shader" or "scene".
+        what: &'static str,
+        /// The main file.
+        file: String,
+        /// Milliseconds to rebuild (naga and the pipeline, or parsing and upload).
+        build_ms: f64,
+        /// Milliseconds from the file event until the rebuild was done.
+        since_change_ms: f64,
+    },
+    /// A reloaded file (or the one at start) has an error: the last good version keeps
+    /// drawing.
+    ReloadFailed {
+        /// "shader" or "scene".
+        what: &'static str,
+        /// Where the error is, when it has a place.
+        file: Option<String>,
+        line: Option<usize>,
+        column: Option<usize>,
+        /// The whole message, as the overlay shows it.
+        message: String,
+    },
+    /// A PNG or the view was written.
+    Saved {
+        /// "png" or "view".
+        what: &'static str,
+        path: String,
+    },
+    /// Something the user asked for failed (saving a PNG, saving the view).
+    Failed { what: &'static str, message: String },
+    /// The viewer is closing.
+    Exit,
+}
+
+impl Event {
+    /// A reload error, located where the error has a location.
+    pub fn reload_failed(what: &'static str, location: Option<&Location>, message: String) -> Event {
+        Event::ReloadFailed {
+            what,
+            file: location.map(|l| l.file.clone()),
+            line: location.map(|l| l.line),
+            column: location.map(|l| l.column),
+            message,
+        }
+    }
+}
+
+/// Where events go: the log, standard output when asked, and the script.
+pub struct EventLog {
+    /// Write JSON lines to standard output.
+    stdout: bool,
+    /// Events since the script last took them, with when they happened.
+    pending: Vec<(Instant, Event)>,
+}
+
+impl EventLog {
+    pub fn new(stdout: bool) -> EventLog {
+        EventLog { stdout, pending: Vec::new() }
+    }
+
+    /// Reports `event`.
+    pub fn emit(&mut self, event: Event) {
+        match &event {
+            Event::ReloadFailed { message, .. } | Event::Failed { message, .. } => log::error!("{message}"),
+            Event::Trace { .. } => log::debug!("{event:?}"),
+            _ => log::info!("{event:?}"),
+        }
+        if self.stdout {
+            // One line, written whole and flushed, so a reader never sees half an event.
+            let line = serde_json::to_string(&event).expect("events serialise");
+            let mut out = std::io::stdout().lock();
+            let _ = writeln!(out, "{line}").and_then(|()| out.flush());
+        }
+        self.pending.push((Instant::now(), event));
+    }
+
+    /// The events since the last call.
+    pub fn take(&mut self) -> Vec<(Instant, Event)> {
+        std::mem::take(&mut self.pending)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn events_are_one_json_object_tagged_by_name() {
+        let trace = serde_json::to_string(&Event::Trace { size: [4, 2], accumulated: 1 }).unwrap();
+        assert_eq!(trace, r#"{"event":"trace","size":[4,2],"accumulated":1}"#);
+        let location = Location::from_span("a.wgsl", "\n\nfn x( {", 8..9);
+        let failed = serde_json::to_value(Event::reload_failed("shader", Some(&location), "bad".into())).unwrap();
+        assert_eq!(failed["event"], "reload_failed");
+        assert_eq!((failed["file"].as_str(), failed["line"].as_u64()), (Some("a.wgsl"), Some(3)));
+        assert_eq!(serde_json::to_string(&Event::Exit).unwrap(), r#"{"event":"exit"}"#);
+    }
+}

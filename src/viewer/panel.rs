@@ -1,0 +1,309 @@
+//! The egui side panel beside the image (camera, film, accuracy, parameters, clock,
+//! status) and the error overlay over the image. The panel only reports what the user
+//! asked for ([`PanelActions`]); the viewer applies it.
+
+use std::time::{Duration, Instant};
+
+use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::gpu::Gpu;
+use raysandbox::params::{ParamKind, ParamValues, ParamsLayout};
+
+use super::stats::{GpuTimer, Stats};
+use super::view::{Clock, RENDER_SCALE_RANGE, TimeControl, ViewState};
+
+/// The panel's width when the viewer opens, in points.
+const DEFAULT_WIDTH: f32 = 300.0;
+
+/// What the panel asked for this frame.
+#[derive(Default)]
+pub struct PanelActions {
+    /// The camera or film was edited (or the aspect lock toggled).
+    pub draft_changed: bool,
+    pub params_changed: bool,
+    pub accuracy: Option<Accuracy>,
+    pub accumulate_changed: bool,
+    pub time: Option<TimeControl>,
+    pub reset: bool,
+    pub save_png: bool,
+    pub save_view: bool,
+}
+
+/// What the status section shows.
+pub struct Status<'a> {
+    pub accuracy: Accuracy,
+    /// The shader can accumulate frames (it declares the `PROGRESSIVE` knob).
+    pub can_accumulate: bool,
+    pub accumulated: u32,
+    pub stats: &'a Stats,
+    pub timer: Option<&'a GpuTimer>,
+    pub gpu: &'a Gpu,
+    pub message: &'a Option<(String, Instant)>,
+    pub clock: &'a Clock,
+}
+
+/// The colour of error text in the overlay.
+const ERROR_COLOR: egui::Color32 = egui::Color32::from_rgb(255, 120, 100);
+
+/// The side panel, collapsible (H, or dragging its edge) and resizable; returns what
+/// the user asked for and the rectangle left for the image, in points.
+pub fn side_panel(
+    ui: &mut egui::Ui,
+    view: &mut ViewState,
+    params: Option<(&ParamsLayout, &mut ParamValues)>,
+    status: &Status<'_>,
+) -> (PanelActions, egui::Rect) {
+    let mut actions = PanelActions::default();
+    let mut expanded = view.panel_visible;
+    // At most half the window, so the image always keeps the other half.
+    let max_width = (ui.available_width() * 0.5).max(120.0);
+    egui::Panel::left("raysandbox panel")
+        .resizable(true)
+        .default_size(DEFAULT_WIDTH.min(max_width))
+        .size_range(120.0..=max_width)
+        .show_collapsible(ui, &mut expanded, |ui| {
+            egui::ScrollArea::both().auto_shrink([false, false]).show(ui, |ui| {
+                actions = panel_contents(ui, view, params, status);
+            });
+        });
+    view.panel_visible = expanded;
+    (actions, ui.available_rect_before_wrap())
+}
+
+/// Sliders for three coordinates; true when one changed.
+fn vec3_row(ui: &mut egui::Ui, label: &str, v: &mut glam::DVec3, speed: f64) -> bool {
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label(label);
+        for (axis, value) in ["x", "y", "z"].iter().zip([&mut v.x, &mut v.y, &mut v.z]) {
+            changed |= ui
+                .add(egui::DragValue::new(value).speed(speed).prefix(format!("{axis} ")).max_decimals(4))
+                .changed();
+        }
+    });
+    changed
+}
+
+fn panel_contents(
+    ui: &mut egui::Ui,
+    view: &mut ViewState,
+    params: Option<(&ParamsLayout, &mut ParamValues)>,
+    status: &Status<'_>,
+) -> PanelActions {
+    let Status { stats, timer, gpu, message, clock, .. } = *status;
+    let mut actions = PanelActions::default();
+    ui.heading("raysandbox");
+    let draft = &mut view.draft;
+    let scale = (draft.from - draft.to).length().max(1e-3) * 0.005;
+    actions.draft_changed |= vec3_row(ui, "from", &mut draft.from, scale);
+    actions.draft_changed |= vec3_row(ui, "to  ", &mut draft.to, scale);
+    actions.draft_changed |= vec3_row(ui, "up  ", &mut draft.up, 0.01);
+    ui.separator();
+    let film = &mut draft.film;
+    fn film_slider<'a>(value: &'a mut f64, label: &str) -> egui::Slider<'a> {
+        egui::Slider::new(value, 1e-3..=1e3).logarithmic(true).text(label).max_decimals(4)
+    }
+    actions.draft_changed |= ui.add(film_slider(&mut film.width, "film width")).changed();
+    actions.draft_changed |=
+        ui.add_enabled(!view.lock_aspect, film_slider(&mut film.height, "film height")).changed();
+    actions.draft_changed |= ui.add(film_slider(&mut film.distance, "film distance")).changed();
+    actions.draft_changed |= ui.checkbox(&mut view.lock_aspect, "lock film aspect to image").changed();
+    ui.label(format!("horizontal FOV {:.2}°", draft.horizontal_fov().to_degrees()));
+    ui.add(egui::Slider::new(&mut view.render_scale, RENDER_SCALE_RANGE).text("render scale").step_by(0.05));
+    if let Some(error) = &view.draft_error {
+        ui.colored_label(ERROR_COLOR, format!("not applied: {error}"));
+    }
+    ui.horizontal_wrapped(|ui| {
+        actions.reset = ui.button("reset (R)").clicked();
+        actions.save_png = ui.button("save PNG (P)").clicked();
+        actions.save_view = ui.button("save view to scene").clicked();
+    });
+    ui.separator();
+    let info = gpu.adapter.get_info();
+    let gpu_ms = match timer {
+        Some(timer) => timer.ms().map_or("pending".to_string(), |ms| format!("{ms:.2} ms")),
+        None => "n/a (no timestamp queries)".to_string(),
+    };
+    let fps = stats.fps().map_or("idle".to_string(), |fps| format!("{fps:.1} fps"));
+    ui.label(format!("{fps}, frame {:.2} ms CPU, last trace {gpu_ms} GPU", stats.cpu_ms));
+    ui.label(format!(
+        "trace {}x{}, {} traces in {} frames",
+        stats.trace_size[0], stats.trace_size[1], stats.traces, stats.frames
+    ));
+    ui.label(format!("{} ({:?})", info.name, info.backend));
+    if let Some((text, at)) = message {
+        if at.elapsed() < Duration::from_secs(8) {
+            ui.label(text);
+        }
+    }
+    ui.separator();
+    actions.accuracy = accuracy_ui(ui, status.accuracy);
+    let accumulate = egui::Checkbox::new(&mut view.accumulate, "accumulate frames (progressive)");
+    actions.accumulate_changed = ui
+        .add_enabled(status.can_accumulate, accumulate)
+        .on_disabled_hover_text("this shader has no PROGRESSIVE constant")
+        .changed();
+    if view.accumulate && status.can_accumulate {
+        let samples = status.accuracy.samples;
+        ui.label(format!(
+            "{} frames x {samples} spp = {} samples per pixel",
+            status.accumulated,
+            u64::from(status.accumulated) * u64::from(samples)
+        ));
+    }
+    if let Some((layout, values)) = params {
+        ui.separator();
+        ui.label("shader parameters");
+        actions.params_changed = params_ui(ui, layout, values);
+    }
+    ui.separator();
+    ui.label(format!("time {:.2} s, frame {}", clock.seconds(), clock.frame));
+    ui.horizontal_wrapped(|ui| {
+        let pause = if clock.running() { "pause (Space)" } else { "resume (Space)" };
+        if ui.button(pause).clicked() {
+            actions.time = Some(TimeControl::PauseResume);
+        }
+        if ui.button("step (N)").clicked() {
+            actions.time = Some(TimeControl::Step);
+        }
+        if ui.button("reset (T)").clicked() {
+            actions.time = Some(TimeControl::Reset);
+        }
+    });
+    ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · H hides the panel");
+    actions
+}
+
+/// Radio buttons for the accuracy knobs; the new knobs when one changed.
+fn accuracy_ui(ui: &mut egui::Ui, current: Accuracy) -> Option<Accuracy> {
+    let mut accuracy = current;
+    ui.horizontal_wrapped(|ui| {
+        ui.label("sphere");
+        for v in SphereForm::ALL {
+            ui.radio_value(&mut accuracy.sphere, v, v.to_string());
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("triangle");
+        for v in TriangleForm::ALL {
+            ui.radio_value(&mut accuracy.triangle, v, v.to_string());
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("offset");
+        for v in OffsetMethod::ALL {
+            ui.radio_value(&mut accuracy.offset, v, v.to_string());
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("samples/pixel");
+        for n in [1, 4, 9, 16] {
+            ui.radio_value(&mut accuracy.samples, n, n.to_string());
+        }
+    });
+    (accuracy != current).then_some(accuracy)
+}
+
+/// Shader and scene errors, in red, at the bottom left of the image area: the old
+/// image keeps drawing under them.
+pub fn error_overlay(ctx: &egui::Context, image: egui::Rect, errors: &[&str]) {
+    egui::Window::new("error")
+        .pivot(egui::Align2::LEFT_BOTTOM)
+        .fixed_pos(image.left_bottom() + egui::vec2(8.0, -8.0))
+        .title_bar(false)
+        .resizable(false)
+        .show(ctx, |ui| {
+            for error in errors {
+                // No wrapping: the caret line must stay under the column it points at.
+                let text = egui::RichText::new(*error).monospace().color(ERROR_COLOR);
+                ui.add(egui::Label::new(text).wrap_mode(egui::TextWrapMode::Extend));
+            }
+            ui.weak("the last good version keeps drawing; save the file again to retry");
+        });
+}
+
+/// egui styled for a software rasteriser: no shadows, which are most of egui's cost on
+/// lavapipe (`raysandbox bench viewer` measures it), and no animations.
+pub fn lean_style(ctx: &egui::Context) {
+    ctx.all_styles_mut(|style| {
+        style.visuals.window_shadow = egui::epaint::Shadow::NONE;
+        style.visuals.popup_shadow = egui::epaint::Shadow::NONE;
+        style.animation_time = 0.0;
+    });
+}
+
+/// Widgets for the shader's declared parameters; true when one changed.
+fn params_ui(ui: &mut egui::Ui, layout: &ParamsLayout, values: &mut ParamValues) -> bool {
+    let mut changed = false;
+    for (field, value) in layout.fields.iter().zip(values.0.iter_mut()) {
+        ui.horizontal(|ui| {
+            let range = field.range.map(|(lo, hi)| lo..=hi);
+            match field.kind {
+                ParamKind::Toggle => {
+                    let mut on = value[0] != 0.0;
+                    if ui.checkbox(&mut on, field.name.as_str()).changed() {
+                        value[0] = f64::from(u8::from(on));
+                        changed = true;
+                    }
+                }
+                ParamKind::Color(n) => {
+                    let mut rgba = [value[0] as f32, value[1] as f32, value[2] as f32, value[3] as f32];
+                    let response = if n == 4 {
+                        ui.color_edit_button_rgba_unmultiplied(&mut rgba)
+                    } else {
+                        let mut rgb = [rgba[0], rgba[1], rgba[2]];
+                        let r = ui.color_edit_button_rgb(&mut rgb);
+                        rgba[..3].copy_from_slice(&rgb);
+                        r
+                    };
+                    if response.changed() {
+                        for (v, c) in value.iter_mut().zip(rgba) {
+                            *v = f64::from(c);
+                        }
+                        changed = true;
+                    }
+                    ui.label(field.name.as_str());
+                }
+                ParamKind::Float | ParamKind::Int | ParamKind::Uint => {
+                    let integer = field.kind != ParamKind::Float;
+                    let response = match range {
+                        Some(range) => ui.add(
+                            egui::Slider::new(&mut value[0], range).integer_if(integer).text(&field.name),
+                        ),
+                        None => {
+                            ui.label(field.name.as_str());
+                            ui.add(egui::DragValue::new(&mut value[0]).speed(if integer {
+                                1.0
+                            } else {
+                                0.01
+                            }))
+                        }
+                    };
+                    changed |= response.changed();
+                }
+                ParamKind::Vector(n) => {
+                    ui.label(field.name.as_str());
+                    for v in value.iter_mut().take(n as usize) {
+                        let drag = egui::DragValue::new(v).speed(0.01);
+                        let drag = match &range {
+                            Some(range) => drag.range(range.clone()),
+                            None => drag,
+                        };
+                        changed |= ui.add(drag).changed();
+                    }
+                }
+            }
+        });
+    }
+    changed
+}
+
+/// `Slider::integer` when `integer`.
+trait IntegerIf {
+    fn integer_if(self, integer: bool) -> Self;
+}
+
+impl IntegerIf for egui::Slider<'_> {
+    fn integer_if(self, integer: bool) -> Self {
+        if integer { self.integer() } else { self }
+    }
+}

@@ -1,0 +1,358 @@
+//! Hot reload: watching the shader's files and the scene file, and rebuilding what
+//! changed. A rebuild is validated and built before it replaces anything; on error the
+//! last good shader or scene keeps drawing and the error is shown.
+//!
+//! The watcher watches the files' directories, not the files, so every way editors
+//! save (in place, truncate-and-write, rename over, delete and recreate) is seen. A file
+//! that vanishes for a moment during a save is looked for again before that is an error.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use raysandbox::accuracy::Knobs;
+use raysandbox::gpu::Gpu;
+use raysandbox::params::ParamValues;
+use raysandbox::renderer::{RenderError, Renderer};
+use raysandbox::scene::Scene;
+use raysandbox::shader::{ComposedShader, Disk, ShaderError};
+
+use super::UserEvent;
+use super::events::{Event, EventLog};
+
+/// How long a file may stay missing during a save before that is an error.
+const MISSING_FILE_GRACE: Duration = Duration::from_millis(500);
+
+/// How soon a missing file is looked for again.
+const MISSING_FILE_RETRY: Duration = Duration::from_millis(50);
+
+/// Debounce window of the file watcher: editors write a file in several steps.
+pub const WATCH_DEBOUNCE: Duration = Duration::from_millis(30);
+
+/// Where the shader comes from.
+#[derive(Clone, Debug)]
+pub enum ShaderOrigin {
+    /// The copy compiled into the binary.
+    Embedded,
+    /// A file on disk (the built-in shader in the source tree, or the user's).
+    File(PathBuf),
+}
+
+impl ShaderOrigin {
+    /// The user's shader, or the built-in one from the source tree when it is there (so
+    /// that editing `shaders/raytrace.wgsl` reloads), else the embedded copy.
+    pub fn for_path(path: Option<&Path>) -> ShaderOrigin {
+        match path {
+            Some(path) => ShaderOrigin::File(path.to_path_buf()),
+            None => {
+                let in_tree = Path::new(raysandbox::shader::SHADER_DIR).join("raytrace.wgsl");
+                if in_tree.exists() { ShaderOrigin::File(in_tree) } else { ShaderOrigin::Embedded }
+            }
+        }
+    }
+
+    pub fn compose(&self) -> Result<ComposedShader, ShaderError> {
+        match self {
+            ShaderOrigin::Embedded => Ok(ComposedShader::builtin()),
+            ShaderOrigin::File(path) => ComposedShader::compose(path, &Disk),
+        }
+    }
+}
+
+/// Where the scene came from, which decides what reloads and where "save view" writes.
+#[derive(Clone, Debug)]
+pub enum SceneSource {
+    Builtin,
+    File(PathBuf),
+}
+
+/// Which of the viewer's inputs a batch of file events touched.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Touched {
+    pub shader: bool,
+    pub scene: bool,
+}
+
+/// Hot-reload state.
+pub struct Reload {
+    watcher: Option<Watcher>,
+    pub origin: ShaderOrigin,
+    pub shader_error: Option<String>,
+    pub scene_error: Option<String>,
+    /// When a vanished shader file is looked for again.
+    pub retry_at: Option<Instant>,
+    /// Since when the shader file has been missing.
+    missing_since: Option<Instant>,
+    /// When the last relevant file event arrived.
+    changed_at: Option<Instant>,
+    /// The shader's files as last composed (also when it then failed to validate, so
+    /// that fixing an included file is seen).
+    files: Vec<PathBuf>,
+}
+
+impl Reload {
+    /// Reload state for `origin`, watching with events sent through `proxy` (hot reload
+    /// is off, with a warning, where the platform has no watcher).
+    pub fn new(origin: ShaderOrigin, proxy: winit::event_loop::EventLoopProxy<UserEvent>) -> Reload {
+        let watcher = Watcher::new(proxy)
+            .inspect_err(|error| log::warn!("hot reload is off: {error}"))
+            .ok();
+        Reload {
+            watcher,
+            origin,
+            shader_error: None,
+            scene_error: None,
+            retry_at: None,
+            missing_since: None,
+            changed_at: None,
+            files: Vec::new(),
+        }
+    }
+
+    /// The renderer to start with: the origin's shader, or the built-in ray tracer
+    /// under the error when that shader does not build.
+    pub fn first_renderer(
+        &mut self,
+        gpu: &Gpu,
+        format: wgpu::TextureFormat,
+        scene: &Scene,
+        events: &mut EventLog,
+    ) -> Result<Renderer, RenderError> {
+        let output = raysandbox::renderer::Output::Shaded;
+        let built = self.origin.compose().map_err(RenderError::from).and_then(|shader| {
+            self.files = shader.files.clone();
+            Renderer::with_shader(&gpu.device, format, scene, output, shader)
+        });
+        match built {
+            Ok(renderer) => Ok(renderer),
+            Err(error) => {
+                self.shader_failed(&error, events);
+                Renderer::new(&gpu.device, format, scene, output)
+            }
+        }
+    }
+
+    /// Points the watcher at the shader's files and the scene file.
+    pub fn watch(&mut self, scene: &SceneSource) {
+        let mut files = match &self.origin {
+            ShaderOrigin::File(main) => {
+                let mut files = self.files.clone();
+                if !files.contains(main) {
+                    files.push(main.clone());
+                }
+                files
+            }
+            ShaderOrigin::Embedded => Vec::new(),
+        };
+        if let SceneSource::File(path) = scene {
+            files.push(path.clone());
+        }
+        if let Some(watcher) = &mut self.watcher {
+            watcher.watch(&files);
+        }
+    }
+
+    /// Sorts the watcher's changed paths into shader and scene.
+    pub fn touched(&mut self, paths: &[PathBuf], scene: &SceneSource) -> Touched {
+        let Some(watcher) = &self.watcher else {
+            return Touched::default();
+        };
+        let scene_key = match scene {
+            SceneSource::File(path) => watch_key(path),
+            SceneSource::Builtin => None,
+        };
+        let mut touched = Touched::default();
+        for key in paths.iter().filter(|p| watcher.is_watched(p)).map(|p| watch_key(p)) {
+            if key.is_some() && key == scene_key {
+                touched.scene = true;
+            } else {
+                touched.shader = true;
+            }
+        }
+        if touched != Touched::default() {
+            self.changed_at = Some(Instant::now());
+        }
+        touched
+    }
+
+    /// Recomposes the shader from disk and swaps it in if it changed and builds; else
+    /// the running pipeline stays and the error is shown. Parameters whose name and
+    /// type are unchanged keep their values. True when a new shader is drawing.
+    pub fn reload_shader(
+        &mut self,
+        gpu: &Gpu,
+        renderer: &mut Renderer,
+        params: &mut Option<ParamValues>,
+        scene: &SceneSource,
+        events: &mut EventLog,
+    ) -> bool {
+        self.retry_at = None;
+        let composed = match self.origin.compose() {
+            Ok(composed) => composed,
+            // Editors that delete and recreate, or rename over, leave a moment without
+            // the file: look again shortly, and only complain if it stays gone.
+            Err(error) if error.is_missing_file() => {
+                let since = *self.missing_since.get_or_insert_with(Instant::now);
+                if since.elapsed() < MISSING_FILE_GRACE {
+                    self.retry_at = Some(Instant::now() + MISSING_FILE_RETRY);
+                } else {
+                    self.shader_failed(&error.into(), events);
+                }
+                return false;
+            }
+            Err(error) => {
+                self.missing_since = None;
+                self.shader_failed(&error.into(), events);
+                return false;
+            }
+        };
+        self.missing_since = None;
+        if composed.files != self.files {
+            self.files = composed.files.clone();
+            self.watch(scene);
+        }
+        if composed.content_hash() == renderer.shader().content_hash() {
+            // The text that is drawing (a save without changes, or an error undone).
+            self.shader_error = None;
+            log::debug!("shader unchanged: no rebuild");
+            return false;
+        }
+        let old_params = renderer.params_layout().cloned().zip(params.clone());
+        let file = composed.files.first().map(|f| f.display().to_string()).unwrap_or_default();
+        let started = Instant::now();
+        if let Err(error) = renderer.set_shader(&gpu.device, composed) {
+            self.shader_failed(&error, events);
+            return false;
+        }
+        let done = Instant::now();
+        self.shader_error = None;
+        *params = renderer.params_layout().map(|layout| layout.carry_over(old_params.as_ref().map(|(l, v)| (l, v))));
+        if let (Some(layout), Some(values)) = (renderer.params_layout(), params.as_ref()) {
+            renderer.set_params(&gpu.queue, &layout.bytes(values));
+        }
+        events.emit(Event::Reloaded {
+            what: "shader",
+            file,
+            build_ms: ms(done - started),
+            since_change_ms: ms(done - self.changed_at.unwrap_or(started)),
+        });
+        true
+    }
+
+    fn shader_failed(&mut self, error: &RenderError, events: &mut EventLog) {
+        let location = match error {
+            RenderError::Shader(error) => error.location(),
+            _ => None,
+        };
+        let message = error.to_string();
+        events.emit(Event::reload_failed("shader", location, message.clone()));
+        self.shader_error = Some(message);
+    }
+
+    /// Reloads the scene file with `knobs` (the user's) over its `[render]` table, and
+    /// puts it into `renderer`. On error the previous scene keeps drawing and `None`
+    /// is returned.
+    pub fn reload_scene(
+        &mut self,
+        gpu: &Gpu,
+        renderer: &mut Renderer,
+        source: &SceneSource,
+        knobs: &Knobs,
+        progressive: bool,
+        events: &mut EventLog,
+    ) -> Option<Scene> {
+        let SceneSource::File(path) = source else {
+            return None;
+        };
+        let started = Instant::now();
+        let loaded = Scene::load(path).map_err(|e| (e.location().cloned(), e.to_string())).and_then(|mut scene| {
+            scene.accuracy = knobs.apply(scene.accuracy);
+            // Accumulation is the viewer's setting, not the file's.
+            scene.accuracy.progressive = progressive;
+            renderer.set_scene(&gpu.device, &scene).map_err(|e| (None, e.to_string()))?;
+            Ok(scene)
+        });
+        match loaded {
+            Ok(scene) => {
+                let done = Instant::now();
+                self.scene_error = None;
+                events.emit(Event::Reloaded {
+                    what: "scene",
+                    file: path.display().to_string(),
+                    build_ms: ms(done - started),
+                    since_change_ms: ms(done - self.changed_at.unwrap_or(started)),
+                });
+                Some(scene)
+            }
+            Err((location, message)) => {
+                events.emit(Event::reload_failed("scene", location.as_ref(), message.clone()));
+                self.scene_error = Some(message);
+                None
+            }
+        }
+    }
+
+    /// The errors to show, shader first.
+    pub fn errors(&self) -> Vec<&str> {
+        [&self.shader_error, &self.scene_error].into_iter().flatten().map(String::as_str).collect()
+    }
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// Watches the directories of the files in use (not the files: editors replace them).
+struct Watcher {
+    debouncer:
+        notify_debouncer_full::Debouncer<notify::RecommendedWatcher, notify_debouncer_full::RecommendedCache>,
+    dirs: BTreeSet<PathBuf>,
+    /// The files that matter, as canonical directory + file name.
+    files: Vec<PathBuf>,
+}
+
+/// A path as the watcher reports it: canonical directory, then the file name (the file
+/// itself may be missing for a moment).
+fn watch_key(path: &Path) -> Option<PathBuf> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    Some(std::fs::canonicalize(dir).ok()?.join(path.file_name()?))
+}
+
+impl Watcher {
+    fn new(proxy: winit::event_loop::EventLoopProxy<UserEvent>) -> notify::Result<Watcher> {
+        let debouncer = notify_debouncer_full::new_debouncer(
+            WATCH_DEBOUNCE,
+            None,
+            move |result: notify_debouncer_full::DebounceEventResult| match result {
+                Ok(events) => {
+                    let paths: Vec<PathBuf> = events.into_iter().flat_map(|e| e.event.paths).collect();
+                    if !paths.is_empty() {
+                        let _ = proxy.send_event(UserEvent::FilesChanged(paths));
+                    }
+                }
+                Err(errors) => log::warn!("file watcher: {errors:?}"),
+            },
+        )
+        .map_err(|e| notify::Error::generic(&e.to_string()))?;
+        Ok(Watcher { debouncer, dirs: BTreeSet::new(), files: Vec::new() })
+    }
+
+    /// Watches exactly the directories of `files`.
+    fn watch(&mut self, files: &[PathBuf]) {
+        self.files = files.iter().filter_map(|f| watch_key(f)).collect();
+        let dirs: BTreeSet<PathBuf> = self.files.iter().filter_map(|f| f.parent().map(Path::to_path_buf)).collect();
+        for gone in self.dirs.difference(&dirs) {
+            let _ = self.debouncer.unwatch(gone);
+        }
+        for new in dirs.difference(&self.dirs) {
+            if let Err(e) = self.debouncer.watch(new, notify::RecursiveMode::NonRecursive) {
+                log::warn!("cannot watch {}: {e}", new.display());
+            }
+        }
+        self.dirs = dirs;
+    }
+
+    fn is_watched(&self, path: &Path) -> bool {
+        watch_key(path).is_some_and(|k| self.files.contains(&k))
+    }
+}

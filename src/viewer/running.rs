@@ -1,0 +1,568 @@
+//! The open viewer: owns the window's parts and runs a frame as a short sequence of
+//! named steps (see [`Running::redraw`]). Whether the scene is traced is decided in one
+//! place, [`Running::image_is_stale`], by comparing [`ImageKey`]s.
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context as _, Result};
+use winit::event::WindowEvent;
+use winit::event_loop::ActiveEventLoop;
+use winit::window::Window;
+
+use raysandbox::accuracy::{Accuracy, Knobs};
+use raysandbox::gpu::Gpu;
+use raysandbox::params::{ParamValues, ParamsLayout};
+use raysandbox::renderer::{FrameParams, Renderer};
+use raysandbox::scene::Scene;
+
+use super::bench::{FrameDone, Script};
+use super::compositor::{Compositor, Overlay};
+use super::events::{Event, EventLog};
+use super::input::{self, Action, Pointer};
+use super::panel::{self, PanelActions, Status};
+use super::reload::{Reload, SceneSource, ShaderOrigin};
+use super::save;
+use super::stats::{GpuTimer, Stats};
+use super::surface::{Acquired, WindowSurface};
+use super::view::{Clock, ImageArea, ImageKey, MAX_ACCUMULATED, ViewState};
+use super::{UserEvent, ViewerOptions};
+
+/// Whether the event loop goes on.
+pub enum Flow {
+    Continue,
+    Quit,
+}
+
+/// How long to wait before trying again when the surface gives no texture (occluded,
+/// lost, timed out).
+const SKIPPED_FRAME_RETRY: Duration = Duration::from_millis(16);
+
+/// Everything that exists once the window is open.
+pub struct Running {
+    window: Arc<Window>,
+    gpu: Gpu,
+    surface: WindowSurface,
+    compositor: Compositor,
+    renderer: Renderer,
+    egui_ctx: egui::Context,
+    egui_state: egui_winit::State,
+    view: ViewState,
+    pointer: Pointer,
+    clock: Clock,
+    /// The scene as last loaded, and where from.
+    scene: Scene,
+    source: SceneSource,
+    /// Counts scene loads, for [`ImageKey`].
+    scene_generation: u64,
+    /// The knobs the user chose (command line, panel): they survive scene reloads.
+    knobs: Knobs,
+    /// Values of the shader's declared parameters.
+    params: Option<ParamValues>,
+    reload: Reload,
+    stats: Stats,
+    timer: Option<GpuTimer>,
+    events: EventLog,
+    script: Box<dyn Script>,
+    /// The last thing the user should know about (saved files, errors), with its time.
+    message: Option<(String, Instant)>,
+    /// What the image in the trace target shows, and the frames in its running mean.
+    traced: Option<ImageKey>,
+    accumulated: u32,
+    /// When egui wants the next frame.
+    repaint_at: Option<Instant>,
+    /// No frame before this (the surface gave no texture).
+    blocked_until: Option<Instant>,
+    first_frame_done: bool,
+}
+
+impl Running {
+    /// Opens the window on `scene` and builds everything a frame needs.
+    pub fn new(
+        event_loop: &ActiveEventLoop,
+        options: &ViewerOptions,
+        mut scene: Scene,
+        script: Box<dyn Script>,
+        shader_path: Option<&Path>,
+        proxy: winit::event_loop::EventLoopProxy<UserEvent>,
+    ) -> Result<Running> {
+        let source = match &options.scene_path {
+            Some(path) => SceneSource::File(path.clone()),
+            None => SceneSource::Builtin,
+        };
+        let attributes = Window::default_attributes()
+            .with_title(window_title(&source))
+            .with_inner_size(winit::dpi::LogicalSize::new(options.size[0], options.size[1]));
+        let window = Arc::new(event_loop.create_window(attributes).context("cannot create the window")?);
+
+        let instance = Gpu::instance();
+        let surface =
+            instance.create_surface(window.clone()).context("cannot create a drawing surface for the window")?;
+        let gpu = Gpu::new(instance, Some(&surface))?;
+        // Anything wgpu reports outside an error scope is logged, not fatal: the viewer
+        // keeps the last good state rather than exiting.
+        gpu.device.on_uncaptured_error(Arc::new(|error| log::error!("wgpu: {error}")));
+        let surface = WindowSurface::new(surface, &gpu, &window, options.vsync)?;
+
+        let mut events = EventLog::new(options.events);
+        let knobs = options.knobs;
+        scene.accuracy = knobs.apply(scene.accuracy);
+        scene.accuracy.progressive = options.accumulate;
+        let mut reload = Reload::new(ShaderOrigin::for_path(shader_path), proxy);
+        let renderer = reload.first_renderer(&gpu, surface.trace_format, &scene, &mut events)?;
+        reload.watch(&source);
+
+        let egui_ctx = egui::Context::default();
+        panel::lean_style(&egui_ctx);
+        let max_texture_side = gpu.device.limits().max_texture_dimension_2d as usize;
+        let egui_state = egui_winit::State::new(
+            egui_ctx.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(max_texture_side),
+        );
+        log::info!("viewer on {}", gpu.adapter_summary());
+        let params = renderer.params_layout().map(ParamsLayout::defaults);
+        Ok(Running {
+            compositor: Compositor::new(&gpu.device, surface.format()),
+            timer: GpuTimer::new(&gpu),
+            view: ViewState::new(scene.camera, options.accumulate),
+            window,
+            gpu,
+            surface,
+            renderer,
+            egui_ctx,
+            egui_state,
+            pointer: Pointer::default(),
+            clock: Clock::new(),
+            scene,
+            source,
+            scene_generation: 0,
+            knobs,
+            params,
+            reload,
+            stats: Stats::default(),
+            events,
+            script,
+            message: None,
+            traced: None,
+            accumulated: 0,
+            repaint_at: Some(Instant::now()),
+            blocked_until: None,
+            first_frame_done: false,
+        })
+    }
+
+    /// Routes a window event: egui first, then what it left becomes an [`Action`].
+    pub fn window_event(&mut self, event: WindowEvent) -> Result<Flow> {
+        let response = self.egui_state.on_window_event(&self.window, &event);
+        // egui-winit asks for a repaint on every RedrawRequested too; honouring that
+        // would redraw forever.
+        if response.repaint && !matches!(event, WindowEvent::RedrawRequested) {
+            self.repaint_now();
+        }
+        let free = !response.consumed;
+        let on_image = free && !self.egui_ctx.is_pointer_over_egui() && self.pointer.over(&self.view.image_area);
+        let action = match event {
+            WindowEvent::RedrawRequested => return self.redraw(),
+            WindowEvent::CloseRequested => Some(Action::Quit),
+            WindowEvent::Resized(size) => {
+                self.surface.resize(&self.gpu, [size.width, size.height]);
+                self.repaint_now();
+                None
+            }
+            WindowEvent::CursorMoved { position, .. } => self.pointer.moved(position),
+            WindowEvent::MouseInput { state, button, .. } => {
+                self.pointer.button(state, button, on_image);
+                None
+            }
+            WindowEvent::MouseWheel { delta, .. } if on_image => Some(Action::Dolly(input::wheel_lines(delta))),
+            WindowEvent::KeyboardInput { event, .. } if free && !self.egui_ctx.egui_wants_keyboard_input() => {
+                input::key_action(&event)
+            }
+            _ => None,
+        };
+        Ok(match action {
+            Some(action) => self.perform(action),
+            None => Flow::Continue,
+        })
+    }
+
+    /// Does what the user asked for with a key or the mouse.
+    fn perform(&mut self, action: Action) -> Flow {
+        match action {
+            Action::Quit => return Flow::Quit,
+            Action::ResetCamera => self.view.reset_camera(),
+            Action::TogglePanel => self.view.panel_visible = !self.view.panel_visible,
+            Action::SavePng => self.save_png(),
+            Action::Time(control) => self.clock.control(control),
+            Action::Orbit(dx, dy) => self.view.orbit_by(dx, dy),
+            Action::Pan(dx, dy) => self.view.pan_by(dx, dy),
+            Action::Dolly(lines) => self.view.dolly_by(lines),
+        }
+        // The panel shows the result (and the image, if it changed, is stale).
+        self.repaint_now();
+        Flow::Continue
+    }
+
+    fn repaint_now(&mut self) {
+        self.repaint_at = Some(Instant::now());
+    }
+
+    /// Asks for a frame if one is due and says when to wake up next: the one place that
+    /// schedules frames.
+    pub fn schedule(&mut self) -> Option<Instant> {
+        let now = Instant::now();
+        if self.blocked_until.is_some_and(|at| at > now) {
+            return self.blocked_until;
+        }
+        self.blocked_until = None;
+        let egui_due = self.repaint_at.is_some_and(|at| at <= now);
+        if egui_due || self.script.keeps_drawing() || self.image_is_stale() {
+            self.repaint_at = None;
+            self.window.request_redraw();
+            return None;
+        }
+        [self.repaint_at, self.reload.retry_at].into_iter().flatten().min()
+    }
+
+    /// A wake-up time was reached: look again for a shader file that was missing.
+    pub fn wake_up(&mut self, now: Instant) {
+        if self.reload.retry_at.is_some_and(|at| at <= now) {
+            self.reload_shader();
+        }
+    }
+
+    /// The watcher reports changed paths: reload what they belong to.
+    pub fn files_changed(&mut self, paths: &[PathBuf]) {
+        let touched = self.reload.touched(paths, &self.source);
+        if touched.shader {
+            self.reload_shader();
+        }
+        if touched.scene {
+            self.reload_scene();
+        }
+    }
+
+    fn reload_shader(&mut self) {
+        self.reload.reload_shader(&self.gpu, &mut self.renderer, &mut self.params, &self.source, &mut self.events);
+        // A new shader is a new image key; an error (or its end) changes the overlay.
+        self.repaint_now();
+    }
+
+    fn reload_scene(&mut self) {
+        let reloaded = self.reload.reload_scene(
+            &self.gpu,
+            &mut self.renderer,
+            &self.source,
+            &self.knobs,
+            self.view.accumulate,
+            &mut self.events,
+        );
+        if let Some(scene) = reloaded {
+            // A camera edited in the file wins; otherwise the user's view stays.
+            if scene.camera != self.scene.camera {
+                self.view.set_home(scene.camera);
+            }
+            self.scene = scene;
+            self.scene_generation += 1;
+        }
+        self.repaint_now();
+    }
+
+    /// Whether the shader can accumulate frames.
+    fn can_accumulate(&self) -> bool {
+        self.renderer.declares_override("PROGRESSIVE")
+    }
+
+    /// The shader's time, mouse and buttons for a trace of `size`: the mouse relative
+    /// to the image area, in trace pixels.
+    fn shader_inputs(&self, size: [u32; 2]) -> (f32, [f32; 4], u32) {
+        let area = self.view.image_area;
+        let [x, y] = self.pointer.in_area(&area);
+        let [w, h] = size.map(f64::from);
+        let (mx, my) = (x * w / f64::from(area.size[0].max(1)), y * h / f64::from(area.size[1].max(1)));
+        let mouse = [mx as f32, my as f32, (mx / w) as f32, (my / h) as f32];
+        (self.clock.seconds() as f32, mouse, self.pointer.buttons)
+    }
+
+    /// Everything the image drawn now would depend on.
+    fn image_key(&self) -> ImageKey {
+        let size = self.view.trace_size(self.gpu.device.limits().max_texture_dimension_2d);
+        let (time, mouse, buttons) = self.shader_inputs(size);
+        let animated = self.renderer.shader().is_animated();
+        ImageKey {
+            camera: self.view.camera,
+            size,
+            accuracy: self.renderer.accuracy(),
+            shader: self.renderer.shader().content_hash(),
+            scene: self.scene_generation,
+            params: match (self.renderer.params_layout(), &self.params) {
+                (Some(layout), Some(values)) => layout.bytes(values),
+                _ => Vec::new(),
+            },
+            inputs: if animated {
+                let [x, y, u, v] = mouse.map(f32::to_bits);
+                [time.to_bits(), x, y, u, v, buttons]
+            } else {
+                [0; 6]
+            },
+        }
+    }
+
+    /// Whether a frame drawn now must trace: the image shows something else, or
+    /// accumulation has frames to add.
+    fn image_is_stale(&self) -> bool {
+        let size = self.window.inner_size();
+        if size.width == 0 || size.height == 0 || self.view.image_area.is_empty() {
+            return false; // Minimised, or no room for the image: nothing to trace.
+        }
+        self.traced.as_ref() != Some(&self.image_key()) || self.accumulating()
+    }
+
+    /// Whether the image is unchanged but its running mean wants more frames.
+    fn accumulating(&self) -> bool {
+        self.view.accumulate && self.can_accumulate() && self.accumulated < MAX_ACCUMULATED
+    }
+
+    /// One frame: the script's turn, the panel, then trace (if stale), compose, present.
+    fn redraw(&mut self) -> Result<Flow> {
+        let size = self.window.inner_size();
+        if size.width == 0 || size.height == 0 {
+            return Ok(Flow::Continue); // Minimised: nothing to draw until it is restored.
+        }
+        let started = Instant::now();
+        self.script.before_frame(&mut self.view, &self.egui_ctx);
+        let overlay = self.run_panel();
+        let Acquired::Frame(frame) = self.surface.acquire(&self.gpu)? else {
+            self.blocked_until = Some(Instant::now() + SKIPPED_FRAME_RETRY);
+            return Ok(Flow::Continue);
+        };
+        let mut encoder =
+            self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("viewer frame") });
+        let traced = self.trace_if_stale(&mut encoder)?;
+        let mut buffers = self.compositor.compose(
+            &self.gpu,
+            &mut encoder,
+            &frame.texture,
+            self.surface.takes_copies,
+            self.view.image_area,
+            &overlay,
+        );
+        buffers.push(encoder.finish());
+        self.gpu.queue.submit(buffers);
+        if let Some(timer) = &mut self.timer {
+            timer.submitted();
+        }
+        self.window.pre_present_notify();
+        self.gpu.queue.present(frame);
+        self.compositor.frame_submitted();
+        // Collect finished timestamp readbacks without blocking.
+        let _ = self.gpu.device.poll(wgpu::PollType::Poll);
+        self.stats.frame_done(started, traced);
+        self.frame_presented(size);
+        Ok(self.script_after_frame(started, traced))
+    }
+
+    /// Runs egui: the panel and the overlay. Applies what the panel asked for and lays
+    /// out the image area; returns what egui paints.
+    fn run_panel(&mut self) -> Overlay {
+        let raw_input = self.egui_state.take_egui_input(&self.window);
+        let mut actions = PanelActions::default();
+        let mut image_rect = egui::Rect::NOTHING;
+        let errors = self.reload.errors();
+        let status = Status {
+            accuracy: self.renderer.accuracy(),
+            can_accumulate: self.renderer.declares_override("PROGRESSIVE"),
+            accumulated: self.accumulated,
+            stats: &self.stats,
+            timer: self.timer.as_ref(),
+            gpu: &self.gpu,
+            message: &self.message,
+            clock: &self.clock,
+        };
+        let mut params = self.renderer.params_layout().zip(self.params.as_mut());
+        let mut output = self.egui_ctx.run_ui(raw_input, |ui| {
+            let params = params.as_mut().map(|(layout, values)| (*layout, &mut **values));
+            (actions, image_rect) = panel::side_panel(ui, &mut self.view, params, &status);
+            if !errors.is_empty() {
+                panel::error_overlay(ui.ctx(), image_rect, &errors);
+            }
+        });
+        self.egui_state.handle_platform_output(&self.window, std::mem::take(&mut output.platform_output));
+        self.compositor.update_textures(&self.gpu, std::mem::take(&mut output.textures_delta));
+        let delay = output.viewport_output.get(&egui::ViewportId::ROOT).map(|v| v.repaint_delay);
+        self.repaint_at = match delay {
+            Some(delay) if delay < Duration::from_secs(3600) => Some(Instant::now() + delay),
+            _ => None,
+        };
+        let ppp = output.pixels_per_point;
+        self.view.set_image_area(physical_area(image_rect, ppp, self.surface.size()));
+        self.apply_panel(actions);
+        Overlay { paint_jobs: self.egui_ctx.tessellate(output.shapes, ppp), pixels_per_point: ppp }
+    }
+
+    /// Applies what the panel asked for.
+    fn apply_panel(&mut self, actions: PanelActions) {
+        if actions.params_changed {
+            if let (Some(layout), Some(values)) = (self.renderer.params_layout(), &self.params) {
+                self.renderer.set_params(&self.gpu.queue, &layout.bytes(values));
+            }
+        }
+        if let Some(control) = actions.time {
+            self.clock.control(control);
+        }
+        if let Some(accuracy) = actions.accuracy {
+            self.knobs.choose_changes(self.renderer.accuracy(), accuracy);
+            self.set_accuracy(accuracy);
+        }
+        if actions.accumulate_changed {
+            // Jitter and the running mean are compiled in only while accumulating.
+            self.set_accuracy(Accuracy { progressive: self.view.accumulate, ..self.renderer.accuracy() });
+        }
+        if actions.draft_changed {
+            self.view.commit_draft();
+        }
+        if actions.reset {
+            self.view.reset_camera();
+        }
+        if actions.save_png {
+            self.save_png();
+        }
+        if actions.save_view {
+            self.save_view();
+        }
+    }
+
+    fn set_accuracy(&mut self, accuracy: Accuracy) {
+        if let Err(error) = self.renderer.set_accuracy(&self.gpu.device, accuracy) {
+            self.tell_failure("accuracy", format!("{error}"));
+        }
+    }
+
+    /// Traces the scene into the trace target if the image is stale; returns the size
+    /// traced.
+    fn trace_if_stale(&mut self, encoder: &mut wgpu::CommandEncoder) -> Result<Option<[u32; 2]>> {
+        if self.view.image_area.is_empty() {
+            return Ok(None);
+        }
+        let size = self.view.trace_size(self.gpu.device.limits().max_texture_dimension_2d);
+        if self.compositor.ensure_targets(&self.gpu.device, &self.renderer, size) {
+            self.traced = None; // New targets hold no image, and no running mean.
+        }
+        let key = self.image_key();
+        let same = self.traced.as_ref() == Some(&key);
+        if same && !self.accumulating() {
+            return Ok(None);
+        }
+        let mut frame = FrameParams::new(&self.view.camera, size)?;
+        (frame.time, frame.mouse, frame.mouse_buttons) = self.shader_inputs(size);
+        frame.frame_index = self.clock.frame;
+        // Accumulate onto the previous frame only if it showed the same image.
+        frame.accumulated = if same { self.accumulated } else { 0 };
+        let timestamps = self.timer.as_mut().and_then(GpuTimer::begin);
+        self.compositor.trace(&self.gpu.queue, encoder, &self.renderer, &frame, timestamps);
+        if let Some(timer) = &self.timer {
+            timer.resolve(encoder);
+        }
+        self.accumulated = frame.accumulated + 1;
+        self.traced = Some(key);
+        self.clock.frame_drawn();
+        self.events.emit(Event::Trace { size, accumulated: self.accumulated });
+        if self.view.accumulate && self.can_accumulate() && self.accumulated == MAX_ACCUMULATED {
+            self.events.emit(Event::AccumulationComplete { frames: MAX_ACCUMULATED });
+        }
+        Ok(Some(size))
+    }
+
+    fn frame_presented(&mut self, window: winit::dpi::PhysicalSize<u32>) {
+        if !std::mem::replace(&mut self.first_frame_done, true) {
+            let ImageArea { origin: [x, y], size: [w, h] } = self.view.image_area;
+            self.events.emit(Event::FirstFrame {
+                window: [window.width, window.height],
+                image: [x, y, w, h],
+                adapter: self.gpu.adapter_summary(),
+            });
+        }
+    }
+
+    /// The script's turn after a frame; what it says decides whether the viewer goes on.
+    fn script_after_frame(&mut self, started: Instant, traced: Option<[u32; 2]>) -> Flow {
+        let events = self.events.take();
+        let done = FrameDone {
+            started,
+            traced: traced.is_some(),
+            trace_size: traced.unwrap_or(self.stats.trace_size),
+            camera: &self.view.camera,
+            gpu: &self.gpu,
+            renderer: &self.renderer,
+            events: &events,
+        };
+        match self.script.after_frame(&done) {
+            ControlFlow::Continue(()) => Flow::Continue,
+            ControlFlow::Break(()) => Flow::Quit,
+        }
+    }
+
+    /// Writes the current view at the image area's full resolution through the headless
+    /// path.
+    fn save_png(&mut self) {
+        let size = self.view.image_area.size.map(|s| s.max(1));
+        match save::save_png(&self.gpu, &self.renderer, &self.view.camera, size) {
+            Ok(path) => self.tell_saved("png", &path, format!("saved {} ({}x{})", path.display(), size[0], size[1])),
+            Err(error) => self.tell_failure("png", format!("could not save the PNG: {error:#}")),
+        }
+    }
+
+    /// Writes the camera and film into the scene file (or a new one for the built-in
+    /// scene), which then becomes the scene's source.
+    fn save_view(&mut self) {
+        match save::save_view(&self.source, &self.view.camera) {
+            Ok(path) => {
+                self.source = SceneSource::File(path.clone());
+                self.view.home = self.view.camera;
+                self.window.set_title(&window_title(&self.source));
+                self.reload.watch(&self.source);
+                self.tell_saved("view", &path, format!("saved the view to {}", path.display()));
+            }
+            Err(error) => self.tell_failure("view", format!("could not save the view: {error:#}")),
+        }
+    }
+
+    fn tell_saved(&mut self, what: &'static str, path: &Path, message: String) {
+        self.events.emit(Event::Saved { what, path: path.display().to_string() });
+        self.message = Some((message, Instant::now()));
+    }
+
+    fn tell_failure(&mut self, what: &'static str, message: String) {
+        self.events.emit(Event::Failed { what, message: message.clone() });
+        self.message = Some((message, Instant::now()));
+    }
+
+    /// The event loop has ended.
+    pub fn exit(&mut self) {
+        self.events.emit(Event::Exit);
+    }
+}
+
+fn window_title(source: &SceneSource) -> String {
+    match source {
+        SceneSource::Builtin => "raysandbox — built-in scene".to_string(),
+        SceneSource::File(path) => format!("raysandbox — {}", path.display()),
+    }
+}
+
+/// The physical pixels of `rect` (points), inside a surface of `surface` pixels.
+fn physical_area(rect: egui::Rect, pixels_per_point: f32, surface: [u32; 2]) -> ImageArea {
+    if !rect.is_positive() {
+        return ImageArea::default();
+    }
+    let px = |v: f32, max: u32| ((v * pixels_per_point).round().max(0.0) as u32).min(max);
+    let (x0, y0) = (px(rect.min.x, surface[0]), px(rect.min.y, surface[1]));
+    let (x1, y1) = (px(rect.max.x, surface[0]), px(rect.max.y, surface[1]));
+    ImageArea { origin: [x0, y0], size: [x1.saturating_sub(x0), y1.saturating_sub(y0)] }
+}

@@ -1,0 +1,53 @@
+//! Saving from the viewer: a PNG of the current view through the headless render path,
+//! and the current camera and film written into the scene file.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context as _, Result};
+
+use raysandbox::camera::Camera;
+use raysandbox::gpu::{Gpu, render_image};
+use raysandbox::renderer::{FrameParams, Renderer};
+use raysandbox::scene::{self, DEFAULT_SCENE_SOURCE};
+
+use super::reload::SceneSource;
+
+/// Renders `camera` at `size` through the same path as `raysandbox render` and writes
+/// it to the first free `raysandbox-N.png` in the working directory.
+pub fn save_png(gpu: &Gpu, renderer: &Renderer, camera: &Camera, size: [u32; 2]) -> Result<PathBuf> {
+    let frame = FrameParams::new(camera, size)?;
+    let image = render_image(gpu, renderer, &frame)?;
+    let path = free_path("raysandbox", "png");
+    image.save(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path)
+}
+
+/// Writes `camera`'s view and film into the scene file, re-reading it first and
+/// changing only `[camera]` and `[film]` keys; for the built-in scene, into a new
+/// `scene-N.toml`. Returns the file written.
+pub fn save_view(source: &SceneSource, camera: &Camera) -> Result<PathBuf> {
+    let (path, text) = match source {
+        SceneSource::File(path) => {
+            // Re-read: the file may have been edited since it was loaded.
+            let text =
+                std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+            (path.clone(), text)
+        }
+        SceneSource::Builtin => (free_path("scene", "toml"), DEFAULT_SCENE_SOURCE.to_string()),
+    };
+    let updated = scene::write_view(&text, &path.display().to_string(), camera)?;
+    write_atomically(&path, &updated)?;
+    Ok(path)
+}
+
+/// The first `stem-N.ext` (N = 1, 2, …) in the working directory that does not exist.
+fn free_path(stem: &str, ext: &str) -> PathBuf {
+    (1..).map(|n| PathBuf::from(format!("{stem}-{n}.{ext}"))).find(|p| !p.exists()).expect("some name is free")
+}
+
+/// Writes through a temporary file and a rename, so a crash never leaves half a file.
+fn write_atomically(path: &Path, contents: &str) -> Result<()> {
+    let tmp = path.with_extension("toml.raysandbox-tmp");
+    std::fs::write(&tmp, contents).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot replace {}", path.display()))
+}
