@@ -8,10 +8,10 @@
 
 use std::fmt;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// How rays are intersected with spheres.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum SphereForm {
     /// The lecture's quadratic formula: loses all precision far from the sphere.
@@ -22,7 +22,7 @@ pub enum SphereForm {
 }
 
 /// How rays are intersected with triangles.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum TriangleForm {
     /// The lecture's Cramer's rule: cracks on shared edges.
@@ -35,7 +35,7 @@ pub enum TriangleForm {
 }
 
 /// Where shadow rays start.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum OffsetMethod {
     /// A fixed 1e-4 along the normal: right for scenes of size ~1 near the origin.
@@ -46,7 +46,7 @@ pub enum OffsetMethod {
 }
 
 /// The full set of knobs of one render.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Accuracy {
     /// Sphere intersection.
@@ -251,7 +251,8 @@ mod tests {
         assert_eq!((applied.sphere, applied.triangle), (SphereForm::Stable, TriangleForm::Watertight));
         // A panel edit of the offset is a choice; the file's later samples still apply.
         knobs.choose_changes(applied, Accuracy { offset: OffsetMethod::ScaleAware, ..applied });
-        let reloaded = knobs.apply(Accuracy { sphere: SphereForm::Lecture, samples: 4, ..Accuracy::default() });
+        let reloaded =
+            knobs.apply(Accuracy { sphere: SphereForm::Lecture, samples: 4, ..Accuracy::default() });
         assert_eq!(reloaded.sphere, SphereForm::Stable);
         assert_eq!(reloaded.offset, OffsetMethod::ScaleAware);
         assert_eq!(reloaded.samples, 4);

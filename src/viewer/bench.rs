@@ -289,16 +289,17 @@ impl ReloadBench {
         println!();
         println!("| stage | p50 ms | p95 ms |");
         println!("|---|---:|---:|");
-        let names =
-            ["save -> debounced event", "compile (naga + pipeline)", "compiled -> first frame presented", "total"];
+        let names = [
+            "save -> debounced event",
+            "compile (naga + pipeline)",
+            "compiled -> first frame presented",
+            "total",
+        ];
         for (name, values) in names.iter().zip(stages) {
             println!("| {name} | {:.1} | {:.1} |", percentile(values.clone(), 0.5), percentile(values, 0.95));
         }
         println!();
-        println!(
-            "p95 beyond the compile itself: {:.1} ms (target <= 150 ms)",
-            percentile(beyond, 0.95)
-        );
+        println!("p95 beyond the compile itself: {:.1} ms (target <= 150 ms)", percentile(beyond, 0.95));
     }
 }
 

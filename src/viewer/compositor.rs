@@ -111,7 +111,10 @@ impl Compositor {
             let blit = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("blit bind group"),
                 layout: &self.blit_layout,
-                entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) }],
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                }],
             });
             let history = renderer.history_bind_group(device, &view);
             TraceTarget { texture, view, blit, history }
@@ -198,7 +201,11 @@ impl Compositor {
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: if copied { wgpu::LoadOp::Load } else { wgpu::LoadOp::Clear(wgpu::Color::BLACK) },
+                        load: if copied {
+                            wgpu::LoadOp::Load
+                        } else {
+                            wgpu::LoadOp::Clear(wgpu::Color::BLACK)
+                        },
                         store: wgpu::StoreOp::Store,
                     },
                 })],

@@ -11,6 +11,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use raysandbox::accuracy::Accuracy;
 use raysandbox::location::Location;
 
 /// One thing that happened in the viewer.
@@ -32,6 +33,8 @@ pub enum Event {
         size: [u32; 2],
         /// Frames in the running mean, this one included (1 without accumulation).
         accumulated: u32,
+        /// The accuracy knobs it was traced with, as in a scene's `[render]` table.
+        accuracy: Accuracy,
     },
     /// Progressive accumulation reached its last frame.
     AccumulationComplete { frames: u32 },
@@ -124,10 +127,14 @@ mod tests {
 
     #[test]
     fn events_are_one_json_object_tagged_by_name() {
-        let trace = serde_json::to_string(&Event::Trace { size: [4, 2], accumulated: 1 }).unwrap();
-        assert_eq!(trace, r#"{"event":"trace","size":[4,2],"accumulated":1}"#);
+        let trace = Event::Trace { size: [4, 2], accumulated: 1, accuracy: Accuracy::default() };
+        assert_eq!(
+            serde_json::to_string(&trace).unwrap(),
+            r#"{"event":"trace","size":[4,2],"accumulated":1,"accuracy":{"sphere":"lecture","triangle":"cramer","offset":"fixed","samples":1}}"#
+        );
         let location = Location::from_span("a.wgsl", "\n\nfn x( {", 8..9);
-        let failed = serde_json::to_value(Event::reload_failed("shader", Some(&location), "bad".into())).unwrap();
+        let failed =
+            serde_json::to_value(Event::reload_failed("shader", Some(&location), "bad".into())).unwrap();
         assert_eq!(failed["event"], "reload_failed");
         assert_eq!((failed["file"].as_str(), failed["line"].as_u64()), (Some("a.wgsl"), Some(3)));
         assert_eq!(serde_json::to_string(&Event::Exit).unwrap(), r#"{"event":"exit"}"#);

@@ -94,9 +94,7 @@ impl Reload {
     /// Reload state for `origin`, watching with events sent through `proxy` (hot reload
     /// is off, with a warning, where the platform has no watcher).
     pub fn new(origin: ShaderOrigin, proxy: winit::event_loop::EventLoopProxy<UserEvent>) -> Reload {
-        let watcher = Watcher::new(proxy)
-            .inspect_err(|error| log::warn!("hot reload is off: {error}"))
-            .ok();
+        let watcher = Watcher::new(proxy).inspect_err(|error| log::warn!("hot reload is off: {error}")).ok();
         Reload {
             watcher,
             origin,
@@ -226,7 +224,9 @@ impl Reload {
         }
         let done = Instant::now();
         self.shader_error = None;
-        *params = renderer.params_layout().map(|layout| layout.carry_over(old_params.as_ref().map(|(l, v)| (l, v))));
+        *params = renderer
+            .params_layout()
+            .map(|layout| layout.carry_over(old_params.as_ref().map(|(l, v)| (l, v))));
         if let (Some(layout), Some(values)) = (renderer.params_layout(), params.as_ref()) {
             renderer.set_params(&gpu.queue, &layout.bytes(values));
         }
@@ -265,13 +265,14 @@ impl Reload {
             return None;
         };
         let started = Instant::now();
-        let loaded = Scene::load(path).map_err(|e| (e.location().cloned(), e.to_string())).and_then(|mut scene| {
-            scene.accuracy = knobs.apply(scene.accuracy);
-            // Accumulation is the viewer's setting, not the file's.
-            scene.accuracy.progressive = progressive;
-            renderer.set_scene(&gpu.device, &scene).map_err(|e| (None, e.to_string()))?;
-            Ok(scene)
-        });
+        let loaded =
+            Scene::load(path).map_err(|e| (e.location().cloned(), e.to_string())).and_then(|mut scene| {
+                scene.accuracy = knobs.apply(scene.accuracy);
+                // Accumulation is the viewer's setting, not the file's.
+                scene.accuracy.progressive = progressive;
+                renderer.set_scene(&gpu.device, &scene).map_err(|e| (None, e.to_string()))?;
+                Ok(scene)
+            });
         match loaded {
             Ok(scene) => {
                 let done = Instant::now();
@@ -340,7 +341,8 @@ impl Watcher {
     /// Watches exactly the directories of `files`.
     fn watch(&mut self, files: &[PathBuf]) {
         self.files = files.iter().filter_map(|f| watch_key(f)).collect();
-        let dirs: BTreeSet<PathBuf> = self.files.iter().filter_map(|f| f.parent().map(Path::to_path_buf)).collect();
+        let dirs: BTreeSet<PathBuf> =
+            self.files.iter().filter_map(|f| f.parent().map(Path::to_path_buf)).collect();
         for gone in self.dirs.difference(&dirs) {
             let _ = self.debouncer.unwatch(gone);
         }

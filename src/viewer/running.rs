@@ -98,8 +98,9 @@ impl Running {
         let window = Arc::new(event_loop.create_window(attributes).context("cannot create the window")?);
 
         let instance = Gpu::instance();
-        let surface =
-            instance.create_surface(window.clone()).context("cannot create a drawing surface for the window")?;
+        let surface = instance
+            .create_surface(window.clone())
+            .context("cannot create a drawing surface for the window")?;
         let gpu = Gpu::new(instance, Some(&surface))?;
         // Anything wgpu reports outside an error scope is logged, not fatal: the viewer
         // keeps the last good state rather than exiting.
@@ -166,7 +167,8 @@ impl Running {
             self.repaint_now();
         }
         let free = !response.consumed;
-        let on_image = free && !self.egui_ctx.is_pointer_over_egui() && self.pointer.over(&self.view.image_area);
+        let on_image =
+            free && !self.egui_ctx.is_pointer_over_egui() && self.pointer.over(&self.view.image_area);
         let action = match event {
             WindowEvent::RedrawRequested => return self.redraw(),
             WindowEvent::CloseRequested => Some(Action::Quit),
@@ -180,8 +182,12 @@ impl Running {
                 self.pointer.button(state, button, on_image);
                 None
             }
-            WindowEvent::MouseWheel { delta, .. } if on_image => Some(Action::Dolly(input::wheel_lines(delta))),
-            WindowEvent::KeyboardInput { event, .. } if free && !self.egui_ctx.egui_wants_keyboard_input() => {
+            WindowEvent::MouseWheel { delta, .. } if on_image => {
+                Some(Action::Dolly(input::wheel_lines(delta)))
+            }
+            WindowEvent::KeyboardInput { event, .. }
+                if free && !self.egui_ctx.egui_wants_keyboard_input() =>
+            {
                 input::key_action(&event)
             }
             _ => None,
@@ -249,7 +255,13 @@ impl Running {
     }
 
     fn reload_shader(&mut self) {
-        self.reload.reload_shader(&self.gpu, &mut self.renderer, &mut self.params, &self.source, &mut self.events);
+        self.reload.reload_shader(
+            &self.gpu,
+            &mut self.renderer,
+            &mut self.params,
+            &self.source,
+            &mut self.events,
+        );
         // A new shader is a new image key; an error (or its end) changes the overlay.
         self.repaint_now();
     }
@@ -342,8 +354,10 @@ impl Running {
             self.blocked_until = Some(Instant::now() + SKIPPED_FRAME_RETRY);
             return Ok(Flow::Continue);
         };
-        let mut encoder =
-            self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("viewer frame") });
+        let mut encoder = self
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("viewer frame") });
         let traced = self.trace_if_stale(&mut encoder)?;
         let mut buffers = self.compositor.compose(
             &self.gpu,
@@ -364,7 +378,7 @@ impl Running {
         // Collect finished timestamp readbacks without blocking.
         let _ = self.gpu.device.poll(wgpu::PollType::Poll);
         self.stats.frame_done(started, traced);
-        self.frame_presented(size);
+        self.frame_presented(size, traced);
         Ok(self.script_after_frame(started, traced))
     }
 
@@ -472,14 +486,11 @@ impl Running {
         self.accumulated = frame.accumulated + 1;
         self.traced = Some(key);
         self.clock.frame_drawn();
-        self.events.emit(Event::Trace { size, accumulated: self.accumulated });
-        if self.view.accumulate && self.can_accumulate() && self.accumulated == MAX_ACCUMULATED {
-            self.events.emit(Event::AccumulationComplete { frames: MAX_ACCUMULATED });
-        }
         Ok(Some(size))
     }
 
-    fn frame_presented(&mut self, window: winit::dpi::PhysicalSize<u32>) {
+    /// Reports the frame just presented: the first one, and the trace it showed.
+    fn frame_presented(&mut self, window: winit::dpi::PhysicalSize<u32>, traced: Option<[u32; 2]>) {
         if !std::mem::replace(&mut self.first_frame_done, true) {
             let ImageArea { origin: [x, y], size: [w, h] } = self.view.image_area;
             self.events.emit(Event::FirstFrame {
@@ -487,6 +498,14 @@ impl Running {
                 image: [x, y, w, h],
                 adapter: self.gpu.adapter_summary(),
             });
+        }
+        let Some(size) = traced else {
+            return;
+        };
+        let accuracy = self.renderer.accuracy();
+        self.events.emit(Event::Trace { size, accumulated: self.accumulated, accuracy });
+        if self.view.accumulate && self.can_accumulate() && self.accumulated == MAX_ACCUMULATED {
+            self.events.emit(Event::AccumulationComplete { frames: MAX_ACCUMULATED });
         }
     }
 
@@ -513,7 +532,9 @@ impl Running {
     fn save_png(&mut self) {
         let size = self.view.image_area.size.map(|s| s.max(1));
         match save::save_png(&self.gpu, &self.renderer, &self.view.camera, size) {
-            Ok(path) => self.tell_saved("png", &path, format!("saved {} ({}x{})", path.display(), size[0], size[1])),
+            Ok(path) => {
+                self.tell_saved("png", &path, format!("saved {} ({}x{})", path.display(), size[0], size[1]))
+            }
             Err(error) => self.tell_failure("png", format!("could not save the PNG: {error:#}")),
         }
     }

@@ -42,7 +42,10 @@ pub fn save_view(source: &SceneSource, camera: &Camera) -> Result<PathBuf> {
 
 /// The first `stem-N.ext` (N = 1, 2, …) in the working directory that does not exist.
 fn free_path(stem: &str, ext: &str) -> PathBuf {
-    (1..).map(|n| PathBuf::from(format!("{stem}-{n}.{ext}"))).find(|p| !p.exists()).expect("some name is free")
+    (1..)
+        .map(|n| PathBuf::from(format!("{stem}-{n}.{ext}")))
+        .find(|p| !p.exists())
+        .expect("some name is free")
 }
 
 /// Writes through a temporary file and a rename, so a crash never leaves half a file.

@@ -28,7 +28,12 @@ pub enum Acquired {
 
 impl WindowSurface {
     /// Configures `surface` (created for `window` on `gpu`'s instance).
-    pub fn new(surface: wgpu::Surface<'static>, gpu: &Gpu, window: &Arc<Window>, vsync: bool) -> Result<Self> {
+    pub fn new(
+        surface: wgpu::Surface<'static>,
+        gpu: &Gpu,
+        window: &Arc<Window>,
+        vsync: bool,
+    ) -> Result<Self> {
         let size = window.inner_size();
         let caps = surface.get_capabilities(&gpu.adapter);
         // An sRGB surface, so linear colour is encoded as in the offscreen PNGs.
@@ -39,7 +44,8 @@ impl WindowSurface {
             .get_default_config(&gpu.adapter, size.width.max(1), size.height.max(1))
             .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?;
         config.format = format;
-        config.present_mode = if vsync { wgpu::PresentMode::AutoVsync } else { wgpu::PresentMode::AutoNoVsync };
+        config.present_mode =
+            if vsync { wgpu::PresentMode::AutoVsync } else { wgpu::PresentMode::AutoNoVsync };
         if takes_copies {
             config.usage |= wgpu::TextureUsages::COPY_DST;
         }

@@ -19,5 +19,8 @@ mod scene_files;
 mod shader_layout;
 /// User shaders on the GPU: example shaders, broken shaders keep the old pipeline.
 mod shaders;
-/// The interactive viewer under Xvfb: orbit, screenshot key, clean exit.
+/// The interactive viewer under Xvfb: layout, orbit, screenshot key, reload, knobs,
+/// accumulation, clean exit.
 mod viewer;
+/// The viewer tests' harness: Xvfb, xdotool, screenshots and the event stream.
+mod xvfb;

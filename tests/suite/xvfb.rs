@@ -1,0 +1,208 @@
+//! The harness of the viewer tests: an X server (Xvfb), xdotool and ImageMagick, and
+//! the viewer binary driven through its event stream (`--events`: one JSON object per
+//! line on standard output; see the README's "Event stream").
+
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use image::RgbaImage;
+use serde_json::Value;
+
+use crate::common::load_png;
+
+/// Kills the child process when dropped, so a failing test leaves nothing running.
+pub struct Killed(pub Child);
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn have(tool: &str) -> bool {
+    Command::new("sh").args(["-c", &format!("command -v {tool}")]).output().is_ok_and(|o| o.status.success())
+}
+
+/// The tools, or skip (or fail under CI, which installs them).
+pub fn require_tools() -> bool {
+    let missing: Vec<&str> = ["Xvfb", "xdotool", "import", "vim"].into_iter().filter(|t| !have(t)).collect();
+    if missing.is_empty() {
+        return true;
+    }
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "CI is set but {missing:?} are missing (apt-get install xvfb xdotool imagemagick vim)"
+    );
+    eprintln!("skipping viewer test: {missing:?} not installed");
+    false
+}
+
+/// An X server on a free display, killed when dropped.
+pub struct Xvfb {
+    _server: Killed,
+    /// ":N".
+    pub display: String,
+}
+
+impl Xvfb {
+    pub fn start() -> Xvfb {
+        let mut child = Command::new("Xvfb")
+            .args(["-displayfd", "1", "-screen", "0", "1400x800x24", "-nolisten", "tcp"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb starts");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).expect("Xvfb prints its display");
+        Xvfb { display: format!(":{}", line.trim()), _server: Killed(child) }
+    }
+
+    /// Runs an X client (xdotool, import) on this display; its standard output.
+    pub fn run(&self, program: &str, args: &[&str]) -> String {
+        let output =
+            Command::new(program).args(args).env("DISPLAY", &self.display).output().expect("tool runs");
+        assert!(output.status.success(), "{program} {args:?}: {}", String::from_utf8_lossy(&output.stderr));
+        String::from_utf8_lossy(&output.stdout).into_owned()
+    }
+
+    pub fn screenshot(&self, window: &str, path: &Path) -> RgbaImage {
+        self.run("import", &["-window", window, &format!("PNG24:{}", path.display())]);
+        load_png(path)
+    }
+
+    /// Polls until `condition` holds on a fresh screenshot, or panics after `timeout`.
+    pub fn wait_for_screen(
+        &self,
+        window: &str,
+        path: &Path,
+        timeout: Duration,
+        what: &str,
+        condition: impl Fn(&RgbaImage) -> bool,
+    ) -> RgbaImage {
+        let start = Instant::now();
+        loop {
+            let image = self.screenshot(window, path);
+            if condition(&image) {
+                return image;
+            }
+            assert!(
+                start.elapsed() < timeout,
+                "timed out waiting for: {what} (last screenshot {})",
+                path.display()
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+}
+
+/// The viewer, running on an [`Xvfb`], with its event stream.
+pub struct Viewer {
+    pub process: Killed,
+    /// The X window id.
+    pub window: String,
+    /// The `first_frame` event.
+    pub first_frame: Value,
+    events: mpsc::Receiver<Value>,
+    /// Events received and not yet looked at by [`Viewer::wait_for`].
+    seen: Vec<Value>,
+}
+
+impl Viewer {
+    /// Starts the viewer with `args` (and `--events`) in `cwd` and waits for its first
+    /// frame.
+    pub fn start(x: &Xvfb, cwd: &Path, args: &[&str]) -> Viewer {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_raysandbox"))
+            .args(args)
+            .arg("--events")
+            .current_dir(cwd)
+            .env("DISPLAY", &x.display)
+            .env("RUST_LOG", "raysandbox=info")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("viewer starts");
+        let (stdout, stderr) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                eprintln!("viewer: {line}");
+            }
+        });
+        let (tx, events) = mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+                eprintln!("viewer event: {line}");
+                let event: Value = serde_json::from_str(&line).expect("every line of --events is JSON");
+                let _ = tx.send(event);
+            }
+        });
+        let mut viewer = Viewer {
+            process: Killed(child),
+            window: String::new(),
+            first_frame: Value::Null,
+            events,
+            seen: Vec::new(),
+        };
+        viewer.first_frame =
+            viewer.wait_for(Duration::from_secs(60), "the first frame", |e| e["event"] == "first_frame");
+        let window = x.run("xdotool", &["search", "--sync", "--name", "^raysandbox"]);
+        viewer.window = window.lines().next().expect("the window exists").to_string();
+        viewer
+    }
+
+    /// Waits for an event that satisfies `condition` and returns it; the events before it
+    /// are kept for [`Viewer::count`].
+    pub fn wait_for(&mut self, timeout: Duration, what: &str, condition: impl Fn(&Value) -> bool) -> Value {
+        let deadline = Instant::now() + timeout;
+        loop {
+            let event = self
+                .events
+                .recv_timeout(deadline.saturating_duration_since(Instant::now()))
+                .unwrap_or_else(|_| panic!("timed out waiting for the event: {what}"));
+            if condition(&event) {
+                return event;
+            }
+            self.seen.push(event);
+        }
+    }
+
+    /// How many events received so far satisfy `condition` (and forgets them all).
+    pub fn count(&mut self, condition: impl Fn(&Value) -> bool) -> usize {
+        self.seen.extend(self.events.try_iter());
+        let n = self.seen.iter().filter(|e| condition(e)).count();
+        self.seen.clear();
+        n
+    }
+
+    /// The image area of the first frame: left, top, width, height.
+    pub fn image_area(&self) -> [u32; 4] {
+        let area: Vec<u32> = self.first_frame["image"]
+            .as_array()
+            .expect("first_frame has the image area")
+            .iter()
+            .map(|v| v.as_u64().unwrap() as u32)
+            .collect();
+        area.try_into().unwrap()
+    }
+
+    /// Focuses the window (Xvfb has no window manager) and presses `key`.
+    pub fn key(&self, x: &Xvfb, key: &str) {
+        x.run("xdotool", &["windowfocus", "--sync", &self.window]);
+        x.run("xdotool", &["key", key]);
+    }
+
+    /// Waits for the process to end and returns whether it succeeded.
+    pub fn wait_exit(&mut self, timeout: Duration) -> bool {
+        let start = Instant::now();
+        loop {
+            if let Some(status) = self.process.0.try_wait().unwrap() {
+                return status.success();
+            }
+            assert!(start.elapsed() < timeout, "the viewer did not exit");
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
