@@ -107,8 +107,9 @@ struct ViewerBench {
     /// Per phase: window frame milliseconds, and the paired offscreen render's.
     samples: Vec<Vec<(f64, Option<f64>)>>,
     traces: Vec<u64>,
+    /// Per phase: the size traced.
+    sizes: Vec<[u32; 2]>,
     offscreen: Option<Offscreen>,
-    size: [u32; 2],
 }
 
 const BENCH_PHASES: [&str; 5] = [
@@ -134,15 +135,14 @@ impl ViewerBench {
             frame_in_phase: 0,
             samples: vec![Vec::new(); BENCH_PHASES.len()],
             traces: vec![0; BENCH_PHASES.len()],
+            sizes: vec![[0, 0]; BENCH_PHASES.len()],
             offscreen: None,
-            size: [0, 0],
         }
     }
 
     fn report(&self, gpu: &Gpu) {
-        let [w, h] = self.size;
         println!(
-            "Viewer frame times, traces of {w}x{h} on {}, vsync off, medians of {} frames.",
+            "Viewer frame times on {}, vsync off, medians of {} frames.",
             gpu.adapter_summary(),
             self.frames_per_phase
         );
@@ -150,18 +150,18 @@ impl ViewerBench {
             "Each tracing frame is paired with a bare offscreen render of the same shader, timed right after it."
         );
         println!();
-        println!("| window frame | ms/frame | paired offscreen ms | ratio (median of pairs) | traces |");
-        println!("|---|---:|---:|---:|---:|");
+        println!("| window frame | trace size | ms/frame | paired offscreen ms | ratio (median of pairs) | traces |");
+        println!("|---|---|---:|---:|---:|---:|");
         for (k, name) in BENCH_PHASES.iter().enumerate() {
             let window = median(self.samples[k].iter().map(|s| s.0));
-            let traces = self.traces[k];
+            let (traces, [w, h]) = (self.traces[k], self.sizes[k]);
             if k == PANEL_ONLY_PHASE {
-                println!("| {name} | {window:.2} | – | – | {traces} |");
+                println!("| {name} | – | {window:.2} | – | – | {traces} |");
                 continue;
             }
             let offscreen = median(self.samples[k].iter().filter_map(|s| s.1));
             let ratio = median(self.samples[k].iter().filter_map(|(w, o)| o.map(|o| w / o)));
-            println!("| {name} | {window:.2} | {offscreen:.2} | {ratio:.2} | {traces} |");
+            println!("| {name} | {w}x{h} | {window:.2} | {offscreen:.2} | {ratio:.2} | {traces} |");
         }
     }
 }
@@ -196,8 +196,8 @@ impl Script for ViewerBench {
         if self.offscreen.as_ref().is_none_or(|o| o.size() != size) {
             let target = Offscreen::with_format(&frame.gpu.device, size, frame.renderer.target_format());
             self.offscreen = Some(target.expect("a target of the window's trace size"));
-            self.size = size;
         }
+        self.sizes[self.phase] = size;
         let paired = (self.phase != PANEL_ONLY_PHASE).then(|| {
             let target = self.offscreen.as_ref().expect("created above");
             let params = FrameParams::new(frame.camera, size).expect("the drawn camera is valid");
