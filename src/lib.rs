@@ -10,7 +10,9 @@
 //! - [`gpu`]: adapter selection and offscreen rendering with readback;
 //! - [`reference`]: the f64 CPU copy of the shader, the yardstick for accuracy;
 //! - [`compare`]: image differences for tests and reports;
-//! - [`bench`]: the frame-time benchmark behind `raysandbox bench`.
+//! - [`fixtures`]: the scenes the tests and the benchmarks share;
+//! - [`bench`]: the frame-time and accuracy benchmarks behind `raysandbox bench`;
+//! - [`stats`]: the median and percentiles every benchmark reports.
 
 //! # Example
 //!
@@ -30,6 +32,7 @@ pub mod accuracy;
 pub mod bench;
 pub mod camera;
 pub mod compare;
+pub mod fixtures;
 pub mod gpu;
 pub mod location;
 pub mod params;
@@ -37,3 +40,4 @@ pub mod reference;
 pub mod renderer;
 pub mod scene;
 pub mod shader;
+pub mod stats;

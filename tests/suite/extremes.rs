@@ -10,11 +10,11 @@
 use glam::DVec3;
 use image::RgbaImage;
 use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
-use raysandbox::bench::{
-    REFERENCE_ACCURACY, acne_scene, far_sphere_scene, icosphere_scene, quad_scene, test_scene,
-};
 use raysandbox::camera::{Camera, Film};
 use raysandbox::compare::mask_from_image;
+use raysandbox::fixtures::{
+    REFERENCE_ACCURACY, acne_scene, far_sphere_scene, icosphere_scene, quad_scene, test_scene,
+};
 use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_distances, render_image};
 use raysandbox::reference;
 use raysandbox::renderer::{FrameParams, Output, Renderer};

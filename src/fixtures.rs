@@ -1,0 +1,119 @@
+//! The scenes the tests and the benchmarks share: small scenes built in code, each
+//! putting one numerical extreme in front of the camera (a far sphere, a shared
+//! triangle edge, a closed mesh, shadow acne), so that `tests/suite/extremes.rs` and
+//! `raysandbox bench accuracy` measure the same things.
+
+use glam::DVec3;
+
+use crate::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use crate::camera::{Camera, Film};
+use crate::scene::{Light, LightKind, Material, Scene, Sphere, Triangle, icosphere};
+
+/// The yardstick's knobs: the f64 reference with the robust variants.
+pub const REFERENCE_ACCURACY: Accuracy = Accuracy {
+    sphere: SphereForm::Stable,
+    triangle: TriangleForm::Watertight,
+    offset: OffsetMethod::ScaleAware,
+    samples: 1,
+    progressive: false,
+};
+
+/// A plain test scene: grey diffuse objects, blue background, a directional light.
+pub fn test_scene(camera: Camera, spheres: Vec<Sphere>, triangles: Vec<Triangle>) -> Scene {
+    Scene {
+        camera,
+        accuracy: Accuracy::default(),
+        background: DVec3::new(0.0, 0.0, 1.0),
+        ambient: DVec3::splat(0.1),
+        materials: vec![Material { color: DVec3::splat(0.8) }],
+        spheres,
+        triangles,
+        lights: vec![Light {
+            kind: LightKind::Directional { direction: DVec3::new(-0.3, -1.0, -0.5).normalize() },
+            color: DVec3::ONE,
+            intensity: 1.0,
+        }],
+    }
+}
+
+fn look(from: DVec3, to: DVec3, film: Film) -> Camera {
+    Camera { from, to, up: DVec3::Y, film }
+}
+
+/// A radius-1 sphere `distance` away, framed to fill most of the image.
+pub fn far_sphere_scene(distance: f64) -> Scene {
+    let film = Film { width: 2.4 / distance, height: 2.4 / distance, distance: 1.0 };
+    test_scene(
+        look(DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), film),
+        vec![Sphere { center: DVec3::new(0.0, 0.0, -distance), radius: 1.0, material: 0 }],
+        vec![],
+    )
+}
+
+/// A unit quad of two triangles seen head-on: its shared diagonal runs through pixel
+/// centres of an odd-sized image.
+pub fn quad_scene() -> Scene {
+    let q = [
+        DVec3::new(-1.0, -1.0, 0.0),
+        DVec3::new(1.0, -1.0, 0.0),
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(-1.0, 1.0, 0.0),
+    ];
+    let tri = |a, b, c| Triangle { vertices: [a, b, c], normals: None, material: 0 };
+    test_scene(
+        look(DVec3::new(0.0, 0.0, 2.0), DVec3::ZERO, Film { width: 0.5, height: 0.5, distance: 1.0 }),
+        vec![],
+        vec![tri(q[0], q[1], q[2]), tri(q[0], q[2], q[3])],
+    )
+}
+
+/// A closed icosphere of 5120 triangles.
+pub fn icosphere_scene() -> Scene {
+    test_scene(
+        look(DVec3::new(0.3, 0.2, 3.0), DVec3::ZERO, Film { width: 0.6, height: 0.6, distance: 1.0 }),
+        vec![],
+        icosphere(4, 0),
+    )
+}
+
+/// A sphere on a ground quad, `scale` times the unit size, at `origin`.
+pub fn acne_scene(scale: f64, origin: DVec3) -> Scene {
+    let p = |x: f64, y: f64, z: f64| origin + scale * DVec3::new(x, y, z);
+    let tri = |a, b, c| Triangle { vertices: [a, b, c], normals: None, material: 0 };
+    let mut s = test_scene(
+        look(p(0.0, 1.5, 5.0), p(0.0, 0.5, 0.0), Film::default()),
+        vec![Sphere { center: p(0.0, 1.0, 0.0), radius: scale, material: 0 }],
+        vec![
+            tri(p(-20.0, 0.0, -20.0), p(20.0, 0.0, 20.0), p(20.0, 0.0, -20.0)),
+            tri(p(-20.0, 0.0, -20.0), p(-20.0, 0.0, 20.0), p(20.0, 0.0, 20.0)),
+        ],
+    );
+    s.background = DVec3::ZERO;
+    s
+}
+
+/// One scene the accuracy benchmark measures.
+pub struct AccuracyCase {
+    /// Short name for tables.
+    pub name: &'static str,
+    /// The scene (its `accuracy` is replaced per variant).
+    pub scene: Scene,
+    /// Image size.
+    pub resolution: [u32; 2],
+}
+
+/// The accuracy benchmark's scenes: the built-in one and the extremes.
+pub fn accuracy_cases() -> Vec<AccuracyCase> {
+    vec![
+        AccuracyCase { name: "default", scene: Scene::builtin(), resolution: [320, 180] },
+        AccuracyCase { name: "sphere at 1e3", scene: far_sphere_scene(1e3), resolution: [128, 128] },
+        AccuracyCase { name: "sphere at 1e4", scene: far_sphere_scene(1e4), resolution: [128, 128] },
+        AccuracyCase { name: "quad diagonal", scene: quad_scene(), resolution: [101, 101] },
+        AccuracyCase { name: "icosphere 5120", scene: icosphere_scene(), resolution: [96, 96] },
+        AccuracyCase {
+            name: "acne 1e4 at 1e5",
+            scene: acne_scene(1e4, DVec3::splat(1e5)),
+            resolution: [160, 90],
+        },
+    ]
+}
