@@ -6,6 +6,7 @@ use crate::accuracy::{Accuracy, SphereForm, TriangleForm};
 use crate::fixtures::REFERENCE_ACCURACY;
 
 use super::accuracy::{AccuracyRow, REFERENCE_SAMPLES, SAMPLE_VARIANTS, all_variants};
+use super::significant;
 
 /// The rows as a Markdown table, with [`accuracy_targets`] below it.
 pub fn accuracy_markdown(rows: &[AccuracyRow], adapter: &str) -> String {
@@ -27,14 +28,14 @@ pub fn accuracy_markdown(rows: &[AccuracyRow], adapter: &str) -> String {
     for r in rows {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.3} | {:.3} | {:.1e} | {:.1e} | {:.4} |",
+            "| {} | {} | {} | {} | {} | {:.2} | {} | {:.3} | {:.3} | {:.1e} | {:.1e} | {:.4} |",
             r.case,
             r.accuracy.sphere,
             r.accuracy.triangle,
             r.accuracy.offset,
             r.accuracy.samples,
             r.ms,
-            r.mrays,
+            significant(r.mrays, 3),
             r.hit_disagreement,
             r.cpu_f32_hit_disagreement,
             r.dt_median,

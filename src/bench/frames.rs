@@ -13,6 +13,8 @@ use crate::renderer::{FrameParams, Output, RenderError, Renderer};
 use crate::scene::Scene;
 use crate::stats::{median, percentile};
 
+use super::significant;
+
 /// Timings of one renderer.
 #[derive(Clone, Debug)]
 pub struct Timing {
@@ -120,11 +122,11 @@ impl fmt::Display for FrameReport {
         ] {
             writeln!(
                 f,
-                "| {name} | {} | {:.2} | {:.2} | {:.1} |",
+                "| {name} | {} | {:.2} | {:.2} | {} |",
                 t.frames,
                 t.ms(),
                 t.min.as_secs_f64() * 1e3,
-                mrays(t)
+                significant(mrays(t), 3)
             )?;
         }
         writeln!(f)?;

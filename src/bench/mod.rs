@@ -17,3 +17,54 @@ pub mod frames;
 pub use accuracy::{AccuracyRow, REFERENCE_SAMPLES, SAMPLE_VARIANTS, accuracy_bench, all_variants};
 pub use accuracy_report::{accuracy_csv, accuracy_markdown, accuracy_plot, accuracy_targets};
 pub use frames::{FrameReport, Timing, frame_bench};
+
+/// `x` with `digits` significant figures, for report tables: rates that span orders of
+/// magnitude (0.0412 and 27.7 Mrays/s) keep their precision, where a fixed number of
+/// decimals would print the small ones as 0.0. Integer digits are never dropped (27712
+/// stays 27712); zero, NaN and infinities print as Rust prints them.
+pub fn significant(x: f64, digits: u32) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = digits.max(1) as usize;
+    // Scientific notation rounds to the figures asked for, including across a power of
+    // ten (9.996 becomes 1.00e1); its exponent then says how many decimals those are.
+    let scientific = format!("{x:.*e}", digits - 1);
+    let exponent: i64 = scientific.rsplit_once('e').and_then(|(_, e)| e.parse().ok()).unwrap_or(0);
+    let decimals = (digits as i64 - 1 - exponent).max(0) as usize;
+    if decimals == 0 {
+        return format!("{x:.0}");
+    }
+    let rounded: f64 = scientific.parse().unwrap_or(x);
+    format!("{rounded:.decimals$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::significant;
+
+    #[test]
+    fn significant_keeps_small_rates_visible() {
+        assert_eq!(significant(0.041_234, 3), "0.0412");
+        assert_eq!(significant(0.000_123_4, 3), "0.000123");
+        assert_eq!(significant(27.74, 3), "27.7");
+        assert_eq!(significant(1.0, 3), "1.00");
+        assert_eq!(significant(123.4, 3), "123");
+        assert_eq!(significant(27_712.3, 3), "27712");
+        assert_eq!(significant(-0.5, 2), "-0.50");
+    }
+
+    #[test]
+    fn significant_rounds_across_a_power_of_ten() {
+        // 0.09996 rounds up to 0.1000, which is shown with 3 figures, not 4.
+        assert_eq!(significant(0.099_96, 3), "0.100");
+        assert_eq!(significant(9.996, 3), "10.0");
+    }
+
+    #[test]
+    fn significant_passes_zero_and_non_finite_through() {
+        assert_eq!(significant(0.0, 3), "0");
+        assert_eq!(significant(f64::NAN, 3), "NaN");
+        assert_eq!(significant(f64::INFINITY, 3), "inf");
+    }
+}
