@@ -541,8 +541,10 @@ fn shade(frame: &Frame, ray: &Ray, hit: &Hit, rays: &mut u64) -> DVec3 {
         if !(cosine > 0.0 && surface.geometric_normal.dot(to_light) > 0.0) {
             continue;
         }
-        let shadow =
-            Ray { origin: surface.position + SHADOW_EPSILON * surface.geometric_normal, direction: to_light };
+        let shadow = Ray {
+            origin: offset_origin(frame.accuracy.offset, surface.position, surface.geometric_normal),
+            direction: to_light,
+        };
         *rays += 1;
         if !occluded(frame, &shadow, distance) {
             light_sum += radiance * cosine;

@@ -11,7 +11,7 @@ use glam::DVec3;
 use image::RgbaImage;
 use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::camera::{Camera, Film};
-use raysandbox::compare::mask_from_image;
+use raysandbox::compare::{compare, mask_from_image};
 use raysandbox::fixtures::{
     REFERENCE_ACCURACY, acne_scene, far_sphere_scene, icosphere_scene, quad_scene, test_scene,
 };
@@ -395,6 +395,57 @@ fn scale_aware_offsets_have_no_shadow_acne() {
             }
         }
     }
+}
+
+/// The f64 reference honours the offset method as the shader does. f64 needs no offset
+/// trick at the scales where f32 does, so the reference's acne shows where f64's own ulp
+/// outgrows the fixed epsilon: the acne scene at scale 1e4 moved 1e13 from the origin
+/// (f64's ulp there is 2e-3, twenty times the epsilon). Fixed offsets shadow the lit
+/// surfaces there, scale-aware offsets do not; the yardstick is the same scene at the
+/// origin, where both are exact. CPU only.
+#[test]
+fn reference_honours_the_offset_method() {
+    let resolution = [128, 72];
+    let at_origin = acne_scene(1e4, DVec3::ZERO);
+    let truth =
+        reference::render(&at_origin, &FrameParams::new(&at_origin.camera, resolution).unwrap()).to_rgba8();
+    let far = acne_scene(1e4, DVec3::splat(1e13));
+    for offset in OffsetMethod::ALL {
+        let variant = with(&far, Accuracy { offset, ..REFERENCE_ACCURACY });
+        let image =
+            reference::render(&variant, &FrameParams::new(&variant.camera, resolution).unwrap()).to_rgba8();
+        let acne = acne_pixels(&image, &truth, 60.0);
+        eprintln!("reference, scale 1e4 at 1e13, {offset}: {acne} wrongly self-shadowed pixels");
+        match offset {
+            OffsetMethod::Fixed => assert!(acne > 100, "the fixed epsilon is below f64's ulp: {acne}"),
+            OffsetMethod::ScaleAware => assert_eq!(acne, 0, "scale-aware offsets in f64"),
+        }
+    }
+}
+
+/// Per offset method, the GPU and the f64 reference draw the same image of a scene
+/// smaller than the fixed epsilon (the acne scene at scale 1e-4: the fixed offset lifts
+/// the floor's shadow rays halfway up the sphere, so its shadow shrinks), and the two
+/// methods draw visibly different images. Agreement within 1e-3 mean error (measured:
+/// about 6e-5, shadow-edge pixels); the methods differ by about 1.4e-2.
+#[test]
+fn gpu_and_reference_agree_per_offset_method() {
+    let gpu = require_gpu!();
+    let resolution = [128, 72];
+    let s = acne_scene(1e-4, DVec3::ZERO);
+    let mut references = Vec::new();
+    for offset in OffsetMethod::ALL {
+        let variant = with(&s, Accuracy { offset, ..REFERENCE_ACCURACY });
+        let frame = FrameParams::new(&variant.camera, resolution).unwrap();
+        let cpu = reference::render(&variant, &frame).to_rgba8();
+        let error = compare(&cpu, &render(gpu, &variant, resolution, Output::Shaded)).mean;
+        eprintln!("scale 1e-4, {offset}: GPU against reference, mean error {error:.2e}");
+        assert!(error < 1e-3, "{offset}: GPU and reference differ by {error}");
+        references.push(cpu);
+    }
+    let between = compare(&references[0], &references[1]).mean;
+    eprintln!("scale 1e-4: fixed against scale-aware, mean difference {between:.2e}");
+    assert!(between > 5e-3, "the offset methods should differ here: {between}");
 }
 
 /// The f32 CPU mode tells f32 effects from GPU effects: at distance 1e4 the lecture
