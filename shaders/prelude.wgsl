@@ -83,6 +83,8 @@ struct Light {
     _padding: u32,
 }
 
+// Light.kind: src/renderer.rs's LIGHT_POINT and LIGHT_DIRECTIONAL (checked by
+// tests/suite/shader_layout.rs).
 const LIGHT_POINT: u32 = 0u;
 const LIGHT_DIRECTIONAL: u32 = 1u;
 

@@ -15,7 +15,12 @@
 // 0 = the shaded image, 1 = the hit mask (white where the camera ray hit something),
 // 2 = the hit distance t, its f32 bits packed into the four 8-bit channels of a
 // non-sRGB target (NO_HIT for a miss), for accuracy measurements.
-override OUTPUT: u32 = 0u;
+//
+// Every `override` here is set by the renderer (`pipeline_constants` in src/renderer.rs):
+// a shader that declares any of them must declare them all, and the `OUTPUT_*`,
+// `SPHERE_*`, `TRIANGLE_*` and `OFFSET_*` values are the discriminants of the Rust enums
+// (tests/suite/shader_layout.rs checks both).
+override OUTPUT: u32 = OUTPUT_SHADED;
 const OUTPUT_SHADED: u32 = 0u;
 const OUTPUT_HIT_MASK: u32 = 1u;
 const OUTPUT_DISTANCE: u32 = 2u;
@@ -25,17 +30,25 @@ const OUTPUT_NON_FINITE: u32 = 3u;
 
 // The accuracy knobs (DESIGN.md §2, §4): pipeline-overridable constants, so the variant
 // not chosen is folded away when the pipeline is built and costs nothing.
-// SPHERE_FORM: 0 = the lecture's quadratic formula, 1 = the stable form.
-// TRIANGLE_FORM: 0 = Cramer's rule (lecture), 1 = Moller-Trumbore, 2 = watertight.
-// OFFSET_METHOD: 0 = fixed epsilon along the normal, 1 = scale-aware (Wachter & Binder).
+// SPHERE_FORM: the lecture's quadratic formula or the stable form.
+// TRIANGLE_FORM: Cramer's rule (lecture), Moller-Trumbore or watertight.
+// OFFSET_METHOD: a fixed epsilon along the normal, or scale-aware (Wachter & Binder).
 // SAMPLES_PER_AXIS: n gives n x n camera rays per pixel on a stratified, jittered grid.
 // PROGRESSIVE: the viewer accumulates frames (jitter, and a running mean with the
-// previous frame); off, that code is not in the pipeline at all (it cost ~25% here).
+// previous frame); off, that code is not in the pipeline at all, so a render that does
+// not accumulate pays nothing for it.
 override SAMPLES_PER_AXIS: u32 = 1u;
 override PROGRESSIVE: bool = false;
-override SPHERE_FORM: u32 = 0u;
-override TRIANGLE_FORM: u32 = 0u;
-override OFFSET_METHOD: u32 = 0u;
+override SPHERE_FORM: u32 = SPHERE_LECTURE;
+override TRIANGLE_FORM: u32 = TRIANGLE_CRAMER;
+override OFFSET_METHOD: u32 = OFFSET_FIXED;
+const SPHERE_LECTURE: u32 = 0u;
+const SPHERE_STABLE: u32 = 1u;
+const TRIANGLE_CRAMER: u32 = 0u;
+const TRIANGLE_MOLLER_TRUMBORE: u32 = 1u;
+const TRIANGLE_WATERTIGHT: u32 = 2u;
+const OFFSET_FIXED: u32 = 0u;
+const OFFSET_SCALE_AWARE: u32 = 1u;
 
 // "No hit": larger than any distance in a scene, finite because WGSL may assume that
 // there are no infinities.
@@ -73,7 +86,7 @@ struct Surface {
 // The nearest root in (t_min, t_max) of the ray against the sphere, or NO_HIT, by the
 // form SPHERE_FORM selects.
 fn intersect_sphere(ray: Ray, sphere: Sphere, t_min: f32, t_max: f32) -> f32 {
-    if SPHERE_FORM == 1u {
+    if SPHERE_FORM == SPHERE_STABLE {
         return intersect_sphere_stable(ray, sphere, t_min, t_max);
     }
     return intersect_sphere_lecture(ray, sphere, t_min, t_max);
@@ -141,10 +154,10 @@ fn determinant(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>) -> f32 {
 // (t, beta, gamma) of the ray against the triangle, t = NO_HIT for a miss, by the form
 // TRIANGLE_FORM selects.
 fn intersect_triangle(ray: Ray, triangle: Triangle, t_min: f32, t_max: f32) -> vec3<f32> {
-    if TRIANGLE_FORM == 1u {
+    if TRIANGLE_FORM == TRIANGLE_MOLLER_TRUMBORE {
         return intersect_triangle_moller_trumbore(ray, triangle, t_min, t_max);
     }
-    if TRIANGLE_FORM == 2u {
+    if TRIANGLE_FORM == TRIANGLE_WATERTIGHT {
         return intersect_triangle_watertight(ray, triangle, t_min, t_max);
     }
     return intersect_triangle_cramer(ray, triangle, t_min, t_max);
@@ -207,9 +220,12 @@ fn permute(v: vec3<f32>, kx: u32, ky: u32, kz: u32) -> vec3<f32> {
     return vec3<f32>(v[kx], v[ky], v[kz]);
 }
 
+// f32's machine epsilon, 2^-23.
+const F32_EPSILON: f32 = 1.1920929e-7;
+
 // gamma(n) of Higham / pbrt: a bound on the relative error of n f32 operations.
 fn gamma_bound(n: f32) -> f32 {
-    let epsilon = 0.5 * 1.1920929e-7;
+    let epsilon = 0.5 * F32_EPSILON;
     return (n * epsilon) / (1.0 - n * epsilon);
 }
 
@@ -336,7 +352,7 @@ fn surface_at(ray: Ray, hit: Hit) -> Surface {
 // Where a secondary ray leaving `position` (on a surface with normal `n`, facing the side
 // the ray leaves from) starts, by the method OFFSET_METHOD selects.
 fn offset_origin(position: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    if OFFSET_METHOD == 1u {
+    if OFFSET_METHOD == OFFSET_SCALE_AWARE {
         return offset_scale_aware(position, n);
     }
     return position + SHADOW_EPSILON * n;
@@ -416,9 +432,13 @@ fn is_non_finite(x: f32) -> bool {
 
 // PCG hash (Jarzynski & Olano, JCGT 2020): a well-mixed u32 from a u32. Mirrored in
 // src/reference.rs, so the CPU samples the same positions.
+const PCG_MULTIPLIER: u32 = 747796405u;
+const PCG_INCREMENT: u32 = 2891336453u;
+const PCG_OUTPUT_MULTIPLIER: u32 = 277803737u;
+
 fn pcg(v: u32) -> u32 {
-    let state = v * 747796405u + 2891336453u;
-    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    let state = v * PCG_MULTIPLIER + PCG_INCREMENT;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * PCG_OUTPUT_MULTIPLIER;
     return (word >> 22u) ^ word;
 }
 
@@ -427,12 +447,15 @@ fn random01(seed: u32) -> f32 {
     return f32(pcg(seed) >> 8u) / 16777216.0;
 }
 
+// Decorrelates a sample's y jitter from its x jitter.
+const JITTER_Y_SEED: u32 = 0x68bc21ebu;
+
 // Sample k of the pixel: stratum (k % n, k / n) of an n x n grid, jittered inside it;
 // offsets in pixels from the pixel centre. A new jitter every frame.
 fn sample_offset(pixel: vec2<f32>, k: u32) -> vec2<f32> {
     let n = SAMPLES_PER_AXIS;
     let seed = pcg(u32(pixel.x) ^ pcg(u32(pixel.y) ^ pcg(k ^ pcg(frame.frame_index))));
-    let jitter = vec2<f32>(random01(seed), random01(seed ^ 0x68bc21ebu));
+    let jitter = vec2<f32>(random01(seed), random01(seed ^ JITTER_Y_SEED));
     return (vec2<f32>(f32(k % n), f32(k / n)) + jitter) / f32(n) - 0.5;
 }
 

@@ -10,39 +10,43 @@ use std::fmt;
 
 use serde::Deserialize;
 
-/// How rays are intersected with spheres.
+/// How rays are intersected with spheres. The discriminants are the values of the
+/// shader's `SPHERE_FORM` (its `SPHERE_*` constants; tests/suite/shader_layout.rs checks
+/// them).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum SphereForm {
     /// The lecture's quadratic formula: loses all precision far from the sphere.
     #[default]
-    Lecture,
+    Lecture = 0,
     /// Ray Tracing Gems ch. 7: perpendicular-vector discriminant and the `q` root trick.
-    Stable,
+    Stable = 1,
 }
 
-/// How rays are intersected with triangles.
+/// How rays are intersected with triangles. The discriminants are the values of the
+/// shader's `TRIANGLE_FORM` (its `TRIANGLE_*` constants).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum TriangleForm {
     /// The lecture's Cramer's rule: cracks on shared edges.
     #[default]
-    Cramer,
+    Cramer = 0,
     /// Möller–Trumbore (1997), with its absolute determinant epsilon.
-    MollerTrumbore,
+    MollerTrumbore = 1,
     /// Woop, Benthin, Wald (2013): no cracks on shared edges or vertices.
-    Watertight,
+    Watertight = 2,
 }
 
-/// Where shadow rays start.
+/// Where shadow rays start. The discriminants are the values of the shader's
+/// `OFFSET_METHOD` (its `OFFSET_FIXED` and `OFFSET_SCALE_AWARE`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum OffsetMethod {
     /// A fixed 1e-4 along the normal: right for scenes of size ~1 near the origin.
     #[default]
-    Fixed,
+    Fixed = 0,
     /// Wächter & Binder (Ray Tracing Gems ch. 6): a number of ulps along the normal.
-    ScaleAware,
+    ScaleAware = 1,
 }
 
 /// The full set of knobs of one render.

@@ -500,17 +500,24 @@ pub fn offset_origin(method: OffsetMethod, position: DVec3, n: DVec3) -> DVec3 {
     }
 }
 
+/// The shader's `OFFSET_ORIGIN`: closer to 0 than this, a coordinate is offset by
+/// [`OFFSET_FLOAT_SCALE`] instead of by ulps.
+pub const OFFSET_ORIGIN: f64 = 1.0 / 32.0;
+
+/// The shader's `OFFSET_FLOAT_SCALE`.
+pub const OFFSET_FLOAT_SCALE: f64 = 1.0 / 65536.0;
+
+/// The shader's `OFFSET_INT_SCALE`: ulps per unit of normal.
+pub const OFFSET_INT_SCALE: f64 = 256.0;
+
 /// Twin of `offset_scale_aware` in the shader, on f64's bits: the same number of ulps,
 /// which in f64 is a far smaller distance, as a reference should have.
 pub fn offset_scale_aware(p: DVec3, n: DVec3) -> DVec3 {
-    const ORIGIN: f64 = 1.0 / 32.0;
-    const FLOAT_SCALE: f64 = 1.0 / 65536.0;
-    const INT_SCALE: f64 = 256.0;
     let one = |p: f64, n: f64| {
-        if p.abs() < ORIGIN {
-            return p + FLOAT_SCALE * n;
+        if p.abs() < OFFSET_ORIGIN {
+            return p + OFFSET_FLOAT_SCALE * n;
         }
-        let of = (INT_SCALE * n) as i64;
+        let of = (OFFSET_INT_SCALE * n) as i64;
         f64::from_bits((p.to_bits() as i64 + if p < 0.0 { -of } else { of }) as u64)
     };
     DVec3::new(one(p.x, n.x), one(p.y, n.y), one(p.z, n.z))
@@ -620,10 +627,23 @@ pub fn hits_f32(scene: &Scene, frame: &FrameParams) -> (Vec<bool>, Vec<f32>) {
 
 /// Twin of `pcg` in the shader (wrapping u32 arithmetic, as WGSL's).
 pub fn pcg(v: u32) -> u32 {
-    let state = v.wrapping_mul(747796405).wrapping_add(2891336453);
-    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277803737);
+    let state = v.wrapping_mul(PCG_MULTIPLIER).wrapping_add(PCG_INCREMENT);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(PCG_OUTPUT_MULTIPLIER);
     (word >> 22) ^ word
 }
+
+/// The shader's `PCG_MULTIPLIER`: the LCG step of [`pcg`].
+pub const PCG_MULTIPLIER: u32 = 747796405;
+
+/// The shader's `PCG_INCREMENT`.
+pub const PCG_INCREMENT: u32 = 2891336453;
+
+/// The shader's `PCG_OUTPUT_MULTIPLIER`: [`pcg`]'s output permutation.
+pub const PCG_OUTPUT_MULTIPLIER: u32 = 277803737;
+
+/// The shader's `JITTER_Y_SEED`: the y jitter of a sample hashes its seed xor this, so
+/// that it does not repeat the x jitter.
+pub const JITTER_Y_SEED: u32 = 0x68bc21eb;
 
 fn random01(seed: u32) -> f64 {
     f64::from(pcg(seed) >> 8) / 16777216.0
@@ -634,7 +654,7 @@ fn random01(seed: u32) -> f64 {
 fn sample_offset(n: u32, pixel_x: f64, pixel_y: f64, k: u32) -> (f64, f64) {
     let frame_index = 0u32;
     let seed = pcg(pixel_x as u32 ^ pcg(pixel_y as u32 ^ pcg(k ^ pcg(frame_index))));
-    let (jx, jy) = (random01(seed), random01(seed ^ 0x68bc21eb));
+    let (jx, jy) = (random01(seed), random01(seed ^ JITTER_Y_SEED));
     ((f64::from(k % n) + jx) / f64::from(n) - 0.5, (f64::from(k / n) + jy) / f64::from(n) - 0.5)
 }
 

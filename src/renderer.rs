@@ -21,19 +21,20 @@ pub use crate::shader::RAYTRACE_WGSL;
 use crate::shader::{ComposedShader, ShaderError};
 
 /// What the fragment stage writes; a pipeline-overridable constant, so the choice costs
-/// nothing at run time.
+/// nothing at run time. The discriminants are the values of the shader's `OUTPUT` (its
+/// `OUTPUT_*` constants; tests/suite/shader_layout.rs checks them).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Output {
     /// The shaded image.
     #[default]
-    Shaded,
+    Shaded = 0,
     /// White where the camera ray hits any object, black where it misses.
-    HitMask,
+    HitMask = 1,
     /// The camera ray's hit distance `t` as f32 bits in the four channels; needs an
     /// `Rgba8Unorm` target (see [`crate::gpu::render_distances`]).
-    Distance,
+    Distance = 2,
     /// White where the hit distance or the shaded colour is NaN or infinite.
-    NonFinite,
+    NonFinite = 3,
 }
 
 /// Why the renderer could not do what was asked.
@@ -221,7 +222,7 @@ const _: () = assert!(size_of::<GpuMaterial>() == 16);
 pub struct GpuLight {
     /// Position (point light) or unit travel direction (directional light).
     pub vector: [f32; 3],
-    /// `LIGHT_POINT` (0) or `LIGHT_DIRECTIONAL` (1).
+    /// [`LIGHT_POINT`] or [`LIGHT_DIRECTIONAL`].
     pub kind: u32,
     /// Colour times intensity.
     pub radiance: [f32; 3],
@@ -229,6 +230,12 @@ pub struct GpuLight {
     pub _padding: u32,
 }
 const _: () = assert!(size_of::<GpuLight>() == 32);
+
+/// [`GpuLight::kind`] of a point light: the prelude's `LIGHT_POINT`.
+pub const LIGHT_POINT: u32 = 0;
+
+/// [`GpuLight::kind`] of a directional light: the prelude's `LIGHT_DIRECTIONAL`.
+pub const LIGHT_DIRECTIONAL: u32 = 1;
 
 fn f32x3(v: glam::DVec3) -> [f32; 3] {
     v.as_vec3().to_array()
@@ -297,8 +304,8 @@ impl GpuSceneData {
                 .iter()
                 .map(|l| {
                     let (vector, kind) = match l.kind {
-                        LightKind::Point { position } => (position, 0),
-                        LightKind::Directional { direction } => (direction, 1),
+                        LightKind::Point { position } => (position, LIGHT_POINT),
+                        LightKind::Directional { direction } => (direction, LIGHT_DIRECTIONAL),
                     };
                     GpuLight {
                         vector: f32x3(vector),
@@ -702,25 +709,59 @@ fn build_pipeline(
         bind_group_layouts: &[Some(layouts[0]), Some(layouts[1]), Some(layouts[2])],
         immediate_size: 0,
     });
-    let output_value = match output {
-        Output::Shaded => 0.0,
-        Output::HitMask => 1.0,
-        Output::Distance => 2.0,
-        Output::NonFinite => 3.0,
-    };
-    // The constants are the built-in ray tracer's; a user's shader need not declare them,
-    // and wgpu refuses constants a shader does not declare.
-    let declared = |name: &str| module.overrides.iter().any(|(_, o)| o.name.as_deref() == Some(name));
-    let constants: Vec<(&str, f64)> = std::iter::once(("OUTPUT", output_value))
-        .chain(accuracy.constants())
-        .filter(|(name, _)| declared(name))
-        .collect();
+    let constants = shader_constants(&module, shader, pipeline_constants(output, accuracy))?;
     let pipeline =
         fullscreen_pipeline(device, "raytrace pipeline", &gpu_module, &layout, target_format, &constants);
     match pollster::block_on(scope.pop()) {
         None => Ok((pipeline, params)),
         Some(error) => Err(RenderError::Pipeline(error.to_string())),
     }
+}
+
+/// The pipeline-overridable constants of the built-in ray tracer with their values for
+/// `output` and `accuracy`: `OUTPUT`, then the accuracy knobs. Their names are the
+/// `override`s of shaders/raytrace.wgsl (tests/suite/shader_layout.rs checks that the
+/// shader declares each).
+pub fn pipeline_constants(output: Output, accuracy: Accuracy) -> Vec<(&'static str, f64)> {
+    std::iter::once(("OUTPUT", f64::from(output as u32))).chain(accuracy.constants()).collect()
+}
+
+/// Which of `constants` (from [`pipeline_constants`]) to build `shader`'s `module` with.
+///
+/// A shader that declares none of them, such as a user's shader, gets none (wgpu refuses
+/// constants a shader does not declare). A shader that declares any of them is written
+/// for the built-in ray tracer's knobs and must declare them all: a knob it lost to a
+/// rename or a typo would silently do nothing while every image still looked plausible.
+/// That is an error at the shader's first `override` of them.
+pub fn shader_constants(
+    module: &naga::Module,
+    shader: &ComposedShader,
+    constants: Vec<(&'static str, f64)>,
+) -> Result<Vec<(&'static str, f64)>, ShaderError> {
+    let declared = |name: &str| module.overrides.iter().any(|(_, o)| o.name.as_deref() == Some(name));
+    let missing: Vec<&str> = constants.iter().map(|(name, _)| *name).filter(|name| !declared(name)).collect();
+    if missing.is_empty() {
+        return Ok(constants);
+    }
+    let first_declared = module
+        .overrides
+        .iter()
+        .find(|(_, o)| constants.iter().any(|(name, _)| o.name.as_deref() == Some(name)));
+    let Some((handle, first)) = first_declared else {
+        return Ok(Vec::new());
+    };
+    fn quoted<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
+        names.into_iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+    }
+    let message = format!(
+        "this shader declares `{}` but not {}: a shader that declares any of the built-in ray \
+         tracer's pipeline constants ({}) must declare all of them, or the missing ones would \
+         be silently ignored",
+        first.name.as_deref().unwrap_or_default(),
+        quoted(missing),
+        quoted(constants.iter().map(|(name, _)| *name)),
+    );
+    Err(shader.error_at(module.overrides.get_span(handle).to_range(), message))
 }
 
 /// A pipeline that draws one fullscreen triangle (`vs_main`, no vertex buffers) and
@@ -798,4 +839,54 @@ fn upload_scene(
         ],
     });
     Ok(SceneBuffers { data, bind_group, _buffers: [spheres, triangles, materials, lights] })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::shader::SourceFiles;
+
+    /// One file's text, whatever the path.
+    struct Text(String);
+
+    impl SourceFiles for Text {
+        fn read(&self, _: &Path) -> std::io::Result<String> {
+            Ok(self.0.clone())
+        }
+    }
+
+    fn constants_for(source: &str) -> Result<Vec<(&'static str, f64)>, ShaderError> {
+        let shader = ComposedShader::compose(Path::new("raytrace.wgsl"), &Text(source.to_string()))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (module, _) = shader.validate().unwrap_or_else(|e| panic!("{e}"));
+        shader_constants(&module, &shader, pipeline_constants(Output::HitMask, Accuracy::default()))
+    }
+
+    #[test]
+    fn the_builtin_shader_gets_every_pipeline_constant() {
+        let constants = constants_for(RAYTRACE_WGSL).unwrap();
+        assert_eq!(constants, pipeline_constants(Output::HitMask, Accuracy::default()));
+        assert_eq!(constants[0], ("OUTPUT", 1.0));
+    }
+
+    #[test]
+    fn a_shader_that_declares_no_knob_gets_no_constants() {
+        let minimal = "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(1.0);\n}\n";
+        assert_eq!(constants_for(minimal).unwrap(), []);
+    }
+
+    /// Renaming one knob's `override` in the shader would leave that knob doing nothing
+    /// and every image plausible; it is an error at the shader's first knob instead.
+    #[test]
+    fn a_renamed_knob_is_an_error_not_a_silent_no_op() {
+        let renamed = RAYTRACE_WGSL.replace("SPHERE_FORM", "SPHERE_SHAPE");
+        let error = constants_for(&renamed).unwrap_err();
+        let message = error.to_string();
+        assert!(message.contains("`SPHERE_FORM`"), "{message}");
+        let at = error.location().expect("located");
+        let first_knob = RAYTRACE_WGSL.lines().position(|l| l.starts_with("override OUTPUT")).unwrap() + 1;
+        assert_eq!((at.file.as_str(), at.line, at.column), ("raytrace.wgsl", first_knob, 1), "{message}");
+    }
 }

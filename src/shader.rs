@@ -322,7 +322,9 @@ impl ComposedShader {
         Ok((module, info))
     }
 
-    fn error_at(&self, span: Option<std::ops::Range<usize>>, message: String) -> ShaderError {
+    /// An error at `span` of the composed source (the start of the user's file when
+    /// there is none), located in the user's files.
+    pub(crate) fn error_at(&self, span: Option<std::ops::Range<usize>>, message: String) -> ShaderError {
         let location = match span {
             Some(span) => self.locate(span),
             // No span: point at the start of the user's file.

@@ -1,6 +1,12 @@
 use std::mem::{offset_of, size_of};
 
-use raysandbox::renderer::{FrameUniforms, GpuLight, GpuMaterial, GpuSphere, GpuTriangle};
+use naga::Literal::{Bool, F32, U32};
+use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::reference;
+use raysandbox::renderer::{
+    FrameUniforms, GpuLight, GpuMaterial, GpuSphere, GpuTriangle, LIGHT_DIRECTIONAL, LIGHT_POINT, Output,
+    pipeline_constants,
+};
 use raysandbox::shader::ComposedShader;
 
 /// The built-in shader (prelude + raytrace.wgsl) parses and validates with naga.
@@ -106,4 +112,89 @@ fn gpu_structs_match_the_shader() {
             ("_padding", offset_of!(GpuLight, _padding)),
         ],
     );
+}
+
+/// The value of a global expression of the shader, following named constants to their
+/// values (naga evaluates a `const`'s initialiser to a literal).
+fn literal(module: &naga::Module, expression: naga::Handle<naga::Expression>) -> naga::Literal {
+    match module.global_expressions[expression] {
+        naga::Expression::Literal(literal) => literal,
+        naga::Expression::Constant(constant) => literal(module, module.constants[constant].init),
+        ref other => panic!("not a constant value: {other:?}"),
+    }
+}
+
+/// The value of the WGSL `const` `name` of the built-in shader (prelude included).
+fn wgsl_const(module: &naga::Module, name: &str) -> naga::Literal {
+    let (_, constant) = module
+        .constants
+        .iter()
+        .find(|(_, c)| c.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("no `const {name}` in the built-in shader"));
+    literal(module, constant.init)
+}
+
+/// Every number written both in Rust and in WGSL has the same value on both sides: the
+/// reference's epsilons and offsets (rounded to the shader's f32), and the numbering of
+/// outputs, accuracy variants and light kinds.
+#[test]
+fn constants_written_in_rust_and_wgsl_agree() {
+    let m = module();
+    let floats = [
+        ("NO_HIT", reference::NO_HIT),
+        ("SHADOW_EPSILON", reference::SHADOW_EPSILON),
+        ("MOLLER_TRUMBORE_EPSILON", reference::MOLLER_TRUMBORE_EPSILON),
+        ("OFFSET_ORIGIN", reference::OFFSET_ORIGIN),
+        ("OFFSET_FLOAT_SCALE", reference::OFFSET_FLOAT_SCALE),
+        ("OFFSET_INT_SCALE", reference::OFFSET_INT_SCALE),
+    ];
+    for (name, rust) in floats {
+        assert_eq!(wgsl_const(&m, name), F32(rust as f32), "{name}: WGSL (left) vs Rust (right)");
+    }
+    assert_eq!(wgsl_const(&m, "NO_HIT"), F32(reference::kernels_f32::NO_HIT), "the f32 CPU mode's NO_HIT");
+    // The watertight test's error bound is in units of f32's machine epsilon.
+    assert_eq!(wgsl_const(&m, "F32_EPSILON"), F32(f32::EPSILON));
+    let integers = [
+        ("OUTPUT_SHADED", Output::Shaded as u32),
+        ("OUTPUT_HIT_MASK", Output::HitMask as u32),
+        ("OUTPUT_DISTANCE", Output::Distance as u32),
+        ("OUTPUT_NON_FINITE", Output::NonFinite as u32),
+        ("SPHERE_LECTURE", SphereForm::Lecture as u32),
+        ("SPHERE_STABLE", SphereForm::Stable as u32),
+        ("TRIANGLE_CRAMER", TriangleForm::Cramer as u32),
+        ("TRIANGLE_MOLLER_TRUMBORE", TriangleForm::MollerTrumbore as u32),
+        ("TRIANGLE_WATERTIGHT", TriangleForm::Watertight as u32),
+        ("OFFSET_FIXED", OffsetMethod::Fixed as u32),
+        ("OFFSET_SCALE_AWARE", OffsetMethod::ScaleAware as u32),
+        ("LIGHT_POINT", LIGHT_POINT),
+        ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
+        ("PCG_MULTIPLIER", reference::PCG_MULTIPLIER),
+        ("PCG_INCREMENT", reference::PCG_INCREMENT),
+        ("PCG_OUTPUT_MULTIPLIER", reference::PCG_OUTPUT_MULTIPLIER),
+        ("JITTER_Y_SEED", reference::JITTER_Y_SEED),
+    ];
+    for (name, rust) in integers {
+        assert_eq!(wgsl_const(&m, name), U32(rust), "{name}: WGSL (left) vs Rust (right)");
+    }
+}
+
+/// Every pipeline constant the renderer sets is an `override` of the built-in shader
+/// (a knob the shader lost would otherwise do nothing), and the shader's defaults are
+/// the values for the shaded output and the default knobs.
+#[test]
+fn the_builtin_shader_declares_every_pipeline_constant() {
+    let m = module();
+    for (name, value) in pipeline_constants(Output::Shaded, Accuracy::default()) {
+        let (_, declared) = m
+            .overrides
+            .iter()
+            .find(|(_, o)| o.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("the built-in shader has no `override {name}`"));
+        let default = match declared.init.map(|init| literal(&m, init)) {
+            Some(U32(v)) => f64::from(v),
+            Some(Bool(b)) => f64::from(u8::from(b)),
+            other => panic!("`override {name}` has default {other:?}, not a u32 or bool"),
+        };
+        assert_eq!(default, value, "default of `override {name}`: WGSL (left) vs Rust (right)");
+    }
 }

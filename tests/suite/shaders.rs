@@ -52,6 +52,26 @@ fn broken_shader_is_refused_and_the_previous_pipeline_keeps_drawing() {
     assert!(renderer.shader().source.contains("1.0, 0.0, 0.0, 1.0"));
 }
 
+/// A copy of the built-in ray tracer that lost one of its knobs (`OFFSET_METHOD`
+/// renamed) is refused with a located error, instead of drawing with that knob ignored.
+#[test]
+fn a_shader_missing_one_knob_is_refused() {
+    let gpu = require_gpu!();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("raytrace.wgsl");
+    std::fs::write(&path, raysandbox::renderer::RAYTRACE_WGSL.replace("OFFSET_METHOD", "OFFSET_KIND"))
+        .unwrap();
+    let shader = ComposedShader::compose(&path, &Disk).unwrap();
+    let scene = example_scene("default");
+    let Err(error) = Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader)
+    else {
+        panic!("a shader without OFFSET_METHOD was accepted");
+    };
+    let RenderError::Shader(shader_error) = &error else { panic!("expected a located error, got {error}") };
+    assert_eq!(shader_error.location().expect("located").file, path.display().to_string());
+    assert!(error.to_string().contains("`OFFSET_METHOD`"), "{error}");
+}
+
 /// Every example shader validates, builds and renders the default scene.
 #[test]
 fn example_shaders_render() {
