@@ -10,6 +10,7 @@
 //! - [`gpu`]: adapter selection and offscreen rendering with readback;
 //! - [`reference`]: the f64 CPU copy of the shader, the yardstick for accuracy;
 //! - [`compare`]: image differences for tests and reports;
+//! - [`files`]: reading the user's scene and shader files, bounded;
 //! - [`fixtures`]: the scenes the tests and the benchmarks share;
 //! - [`bench`]: the frame-time and accuracy benchmarks behind `raysandbox bench`;
 //! - [`stats`]: the median and percentiles every benchmark reports.
@@ -32,6 +33,7 @@ pub mod accuracy;
 pub mod bench;
 pub mod camera;
 pub mod compare;
+pub mod files;
 pub mod fixtures;
 pub mod gpu;
 pub mod location;

@@ -29,6 +29,10 @@ pub const DEFAULT_SCENE_SOURCE: &str = include_str!("../examples/scenes/default.
 /// The name the built-in scene has in messages.
 pub const DEFAULT_SCENE_NAME: &str = "<built-in default.toml>";
 
+/// The largest scene file read (16 MiB): room for meshes of a few hundred thousand
+/// triangles, small enough that a wrong path cannot exhaust memory.
+pub const MAX_SCENE_FILE_BYTES: u64 = 16 << 20;
+
 /// Colour of an object that gives neither `color` nor `material`.
 pub const DEFAULT_COLOR: DVec3 = DVec3::new(0.8, 0.8, 0.8);
 
@@ -233,9 +237,10 @@ impl Scene {
             .expect("the built-in scene is valid (tested by `builtin_scene_parses`)")
     }
 
-    /// Reads and validates a scene file.
+    /// Reads and validates a scene file: a regular file of at most
+    /// [`MAX_SCENE_FILE_BYTES`].
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let source = std::fs::read_to_string(path)
+        let source = crate::files::read_text(path, MAX_SCENE_FILE_BYTES)
             .map_err(|source| SceneError::Read { path: path.to_path_buf(), source })?;
         Scene::from_toml(&source, &path.display().to_string())
     }

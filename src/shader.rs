@@ -23,6 +23,10 @@ pub const PRELUDE_WGSL: &str = include_str!("../shaders/prelude.wgsl");
 /// The built-in ray tracer, `shaders/raytrace.wgsl`.
 pub const RAYTRACE_WGSL: &str = include_str!("../shaders/raytrace.wgsl");
 
+/// The largest shader file read, the main file and each include alike (4 MiB): far more
+/// than any shader, small enough that a wrong path cannot exhaust memory.
+pub const MAX_SHADER_FILE_BYTES: u64 = 4 << 20;
+
 /// Where the built-in shaders are in the source tree: the viewer loads and watches them
 /// from here when they exist, so that editing `shaders/raytrace.wgsl` reloads.
 pub const SHADER_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
@@ -107,8 +111,9 @@ pub trait SourceFiles {
 pub struct Disk;
 
 impl SourceFiles for Disk {
+    /// Regular files of at most [`MAX_SHADER_FILE_BYTES`] only (see [`crate::files`]).
     fn read(&self, path: &Path) -> std::io::Result<String> {
-        std::fs::read_to_string(path)
+        crate::files::read_text(path, MAX_SHADER_FILE_BYTES)
     }
 }
 
@@ -428,6 +433,57 @@ mod tests {
         let at = e.location().unwrap();
         assert_eq!((at.file.as_str(), at.line, at.column, at.width), ("/s/main.wgsl", 2, 11, 9), "{e}");
         assert!(e.to_string().contains("nope.wgsl"), "{e}");
+    }
+
+    /// A main file and an include written to a temporary directory, read through [`Disk`].
+    fn on_disk(include: &str) -> (tempfile::TempDir, PathBuf) {
+        let dir = tempfile::tempdir().unwrap();
+        let main = dir.path().join("main.wgsl");
+        std::fs::write(&main, format!("// x\n#include \"{include}\"\n{MAIN}")).unwrap();
+        (dir, main)
+    }
+
+    fn include_error(main: &Path) -> ShaderError {
+        let Err(e) = ComposedShader::compose(main, &Disk) else { panic!("the include was read") };
+        let at = e.location().unwrap_or_else(|| panic!("not located: {e}"));
+        assert_eq!((at.file.clone(), at.line, at.column), (main.display().to_string(), 2, 11), "{e}");
+        e
+    }
+
+    /// `/dev/zero` never ends: including it is an error at the include, at once, instead of
+    /// a read that fills memory.
+    #[cfg(unix)]
+    #[test]
+    fn including_a_device_is_an_error_at_the_include() {
+        let (_dir, main) = on_disk("/dev/zero");
+        let e = include_error(&main);
+        assert!(e.to_string().contains("cannot include `/dev/zero`: not a regular file"), "{e}");
+    }
+
+    #[test]
+    fn including_a_directory_is_an_error_at_the_include() {
+        let (dir, main) = on_disk("lib");
+        std::fs::create_dir(dir.path().join("lib")).unwrap();
+        let e = include_error(&main);
+        assert!(e.to_string().contains("is a directory"), "{e}");
+    }
+
+    #[test]
+    fn an_include_over_the_size_limit_is_an_error_at_the_include() {
+        let (dir, main) = on_disk("big.wgsl");
+        // Sparse: the size is what counts, no 4 MiB are written.
+        let big = std::fs::File::create(dir.path().join("big.wgsl")).unwrap();
+        big.set_len(MAX_SHADER_FILE_BYTES + 1).unwrap();
+        let e = include_error(&main);
+        assert!(e.to_string().contains("4 MiB"), "{e}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_main_shader_that_is_a_device_is_a_read_error() {
+        let e = ComposedShader::compose(Path::new("/dev/zero"), &Disk).unwrap_err();
+        assert!(matches!(e, ShaderError::Read { .. }), "{e}");
+        assert!(e.to_string().contains("not a regular file"), "{e}");
     }
 
     #[test]

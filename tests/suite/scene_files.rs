@@ -248,6 +248,34 @@ fn unreadable_file_names_the_path() {
     assert!(e.to_string().contains("does-not-exist.toml"), "{e}");
 }
 
+/// A scene path must name a regular file of at most 16 MiB: a directory, a device such as
+/// `/dev/zero` (which never ends) and an oversized file are read errors that name the
+/// path and say why, at once and without reading the whole thing.
+#[test]
+fn scene_files_must_be_regular_files_under_the_size_limit() {
+    use raysandbox::scene::MAX_SCENE_FILE_BYTES;
+    let dir = tempfile::tempdir().unwrap();
+    let refused = |path: &std::path::Path, why: &str| {
+        let e = Scene::load(path).unwrap_err();
+        assert!(matches!(e, SceneError::Read { .. }), "{e}");
+        let message = e.to_string();
+        assert!(message.starts_with(&format!("{}: cannot read scene file: ", path.display())), "{message}");
+        assert!(message.contains(why), "{message}");
+    };
+    refused(dir.path(), "is a directory");
+    #[cfg(unix)]
+    refused(std::path::Path::new("/dev/zero"), "not a regular file");
+    let big = dir.path().join("big.toml");
+    // Sparse: the size is what counts, no 16 MiB are written.
+    std::fs::File::create(&big).unwrap().set_len(MAX_SCENE_FILE_BYTES + 1).unwrap();
+    refused(&big, "16 MiB");
+    let just_fits = dir.path().join("fits.toml");
+    let mut text = DEFAULT_SCENE_SOURCE.to_string();
+    text.push_str(&"#".repeat(MAX_SCENE_FILE_BYTES as usize - text.len()));
+    std::fs::write(&just_fits, text).unwrap();
+    Scene::load(&just_fits).unwrap_or_else(|e| panic!("a file of exactly the limit loads: {e}"));
+}
+
 /// No input makes the parser panic: every prefix of the default scene, and copies with
 /// single characters replaced by troublesome ones, parse or fail cleanly, and every
 /// failure inside the file has a location within it.
