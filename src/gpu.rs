@@ -28,9 +28,10 @@ pub enum GpuError {
         /// The adapters found.
         available: String,
     },
-    /// The adapter refused to give a device.
+    /// The adapter refused to give a device. The message includes wgpu's, which is
+    /// therefore not also the error's source.
     #[error("the GPU adapter refused to create a device: {0}")]
-    Device(#[from] wgpu::RequestDeviceError),
+    Device(wgpu::RequestDeviceError),
 }
 
 /// An adapter, its device and queue.
@@ -70,7 +71,8 @@ impl Gpu {
             // Ask for what the adapter has: large scenes need large storage buffers.
             required_limits: adapter.limits(),
             ..Default::default()
-        }))?;
+        }))
+        .map_err(GpuError::Device)?;
         Ok(Gpu { instance, adapter, device, queue })
     }
 

@@ -193,14 +193,14 @@ pub enum SceneErrorKind {
 /// A scene file that cannot be used, and why.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    /// The file could not be read.
-    #[error("{}: cannot read scene file: {source}", path.display())]
+    /// The file could not be read. The message includes the cause, so `error` is not
+    /// also exposed as [`std::error::Error::source`] (a chain would print it twice).
+    #[error("{}: cannot read scene file: {error}", path.display())]
     Read {
         /// The path given.
         path: PathBuf,
-        /// What the OS said.
-        #[source]
-        source: std::io::Error,
+        /// What the OS said, or why the file is not read (see [`crate::files`]).
+        error: std::io::Error,
     },
     /// The file was read but is not a valid scene.
     #[error("{}", location.render(kind))]
@@ -241,7 +241,7 @@ impl Scene {
     /// [`MAX_SCENE_FILE_BYTES`].
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let source = crate::files::read_text(path, MAX_SCENE_FILE_BYTES)
-            .map_err(|source| SceneError::Read { path: path.to_path_buf(), source })?;
+            .map_err(|error| SceneError::Read { path: path.to_path_buf(), error })?;
         Scene::from_toml(&source, &path.display().to_string())
     }
 

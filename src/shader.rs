@@ -67,14 +67,15 @@ pub struct ComposedShader {
 /// Why a shader cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum ShaderError {
-    /// The main shader file could not be read.
-    #[error("{}: cannot read shader: {source}", path.display())]
+    /// The main shader file could not be read. The message includes the cause, so
+    /// `error` is not also exposed as [`std::error::Error::source`] (a chain would print
+    /// it twice).
+    #[error("{}: cannot read shader: {error}", path.display())]
     Read {
         /// The path.
         path: PathBuf,
-        /// What the OS said.
-        #[source]
-        source: std::io::Error,
+        /// What the OS said, or why the file is not read (see [`crate::files`]).
+        error: std::io::Error,
     },
     /// An include, parse or validation error at a place in one of the files.
     #[error("{}", location.render(message))]
@@ -97,7 +98,7 @@ impl ShaderError {
 
     /// Whether the error is a missing main file (which may reappear: an editor saving).
     pub fn is_missing_file(&self) -> bool {
-        matches!(self, ShaderError::Read { source, .. } if source.kind() == std::io::ErrorKind::NotFound)
+        matches!(self, ShaderError::Read { error, .. } if error.kind() == std::io::ErrorKind::NotFound)
     }
 }
 
@@ -153,8 +154,7 @@ impl ComposedShader {
     /// Reads `main` and its includes through `files` and composes them with the
     /// prelude and epilogue.
     pub fn compose(main: &Path, files: &dyn SourceFiles) -> Result<ComposedShader, ShaderError> {
-        let text =
-            files.read(main).map_err(|source| ShaderError::Read { path: main.to_path_buf(), source })?;
+        let text = files.read(main).map_err(|error| ShaderError::Read { path: main.to_path_buf(), error })?;
         let mut composed = ComposedShader {
             source: String::new(),
             files: Vec::new(),

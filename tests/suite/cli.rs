@@ -85,6 +85,34 @@ fn scene_errors_reach_the_user_with_their_location() {
     assert!(stderr(&missing).contains("no/such/scene.toml"), "{}", stderr(&missing));
 }
 
+/// A file that cannot be read is reported with its path and the cause, once: the
+/// library's errors put the cause in their message and do not also expose it as a
+/// source, which the `{:#}` of `main` would print a second time.
+#[test]
+fn unreadable_files_are_reported_with_their_cause_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nonexist.toml");
+    let missing = missing.to_str().unwrap();
+    let out = dir.path().join("never.png");
+    let out = out.to_str().unwrap();
+    let cases: [(&[&str], String); 3] = [
+        (&[missing], format!("error: {missing}: cannot read scene file: ")),
+        (
+            &["render", "--scene", missing, "--out", out],
+            format!("error: {missing}: cannot read scene file: "),
+        ),
+        (&["render", "--shader", missing, "--out", out], format!("error: {missing}: cannot read shader: ")),
+    ];
+    for (args, expected) in cases {
+        let result = raysandbox(args);
+        assert_eq!(result.status.code(), Some(1), "{args:?}");
+        let message = stderr(&result);
+        assert!(message.contains(&expected), "{args:?}: {message}");
+        // ENOENT's text differs between systems; its number does not.
+        assert_eq!(message.matches("(os error 2)").count(), 1, "{args:?}: the cause once: {message}");
+    }
+}
+
 /// The examples directory holds the scenes the README promises.
 #[test]
 fn example_scene_files_exist() {
