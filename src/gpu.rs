@@ -1,7 +1,8 @@
 //! Getting a GPU, and drawing to an offscreen texture that is read back as an image.
 //!
 //! [`Gpu::headless`] picks an adapter without a window (lavapipe on a machine without a
-//! GPU; `WGPU_ADAPTER_NAME` and `WGPU_BACKEND` choose another). [`Offscreen`] is the
+//! GPU; `WGPU_ADAPTER_NAME` and `WGPU_BACKEND` choose another), on an instance that never
+//! contacts a display server. [`Offscreen`] is the
 //! texture the CLI, the benchmarks and the tests render into through
 //! [`Renderer::render`], and the readback that turns it into an [`image::RgbaImage`].
 
@@ -55,10 +56,40 @@ impl Gpu {
         wgpu::Instance::new(descriptor.with_env())
     }
 
-    /// Opens a device on the default adapter, or the one `WGPU_ADAPTER_NAME` names
-    /// (a case-insensitive substring of the adapter's name).
+    /// The wgpu instance of headless rendering, which never presents: where the backends
+    /// are Vulkan's alone (the default on Linux and the BSDs, or `WGPU_BACKEND=vulkan`),
+    /// a Vulkan instance without the window-system surface extensions (X11, Wayland);
+    /// otherwise [`Gpu::instance`].
+    ///
+    /// With those extensions enabled, Mesa's Vulkan device-select layer connects to the
+    /// Wayland compositor and the X server while it lists the GPUs, to put the one
+    /// driving the display first; without a Wayland session libwayland then prints
+    /// "error: XDG_RUNTIME_DIR is invalid or not set" on every render. A render to a
+    /// PNG has no business with a display server.
+    pub fn headless_instance() -> wgpu::Instance {
+        #[cfg(all(
+            unix,
+            not(target_vendor = "apple"),
+            not(target_os = "android"),
+            not(target_os = "netbsd")
+        ))]
+        {
+            // PRIMARY on these systems is Vulkan; GL is the backend that needs a display.
+            let backends = wgpu::Backends::PRIMARY.with_env();
+            if backends.contains(wgpu::Backends::VULKAN)
+                && !backends.contains(wgpu::Backends::GL)
+                && let Some(instance) = vulkan_without_window_system()
+            {
+                return instance;
+            }
+        }
+        Gpu::instance()
+    }
+
+    /// Opens a device on the default adapter of [`Gpu::headless_instance`], or the one
+    /// `WGPU_ADAPTER_NAME` names (a case-insensitive substring of the adapter's name).
     pub fn headless() -> Result<Gpu, GpuError> {
-        Gpu::new(Gpu::instance(), None)
+        Gpu::new(Gpu::headless_instance(), None)
     }
 
     /// Opens a device on an adapter of `instance` that can present to `surface` (when
@@ -86,6 +117,44 @@ impl Gpu {
     pub fn wait_idle(&self) {
         // An error here means the device was lost; the next call that uses it says so.
         let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+}
+
+/// A Vulkan instance like the one wgpu makes, with wgpu's usual instance extensions
+/// except the X11 and Wayland surface ones; `None` where Vulkan is unavailable (the
+/// caller then falls back to wgpu's own instance, and its error if that fails too).
+#[cfg(all(unix, not(target_vendor = "apple"), not(target_os = "android"), not(target_os = "netbsd")))]
+fn vulkan_without_window_system() -> Option<wgpu::Instance> {
+    use wgpu::hal;
+    const WINDOW_SYSTEMS: [&std::ffi::CStr; 3] =
+        [c"VK_KHR_xlib_surface", c"VK_KHR_xcb_surface", c"VK_KHR_wayland_surface"];
+    let descriptor = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
+    let hal_descriptor = hal::InstanceDescriptor {
+        name: "raysandbox headless",
+        flags: descriptor.flags,
+        memory_budget_thresholds: descriptor.memory_budget_thresholds,
+        backend_options: descriptor.backend_options,
+        telemetry: None,
+        display: None,
+    };
+    let leave_out_window_systems: Box<hal::vulkan::CreateInstanceCallback<'_>> =
+        Box::new(|args: hal::vulkan::CreateInstanceCallbackArgs<'_, '_, '_>| {
+            args.extensions.retain(|extension| !WINDOW_SYSTEMS.contains(extension));
+        });
+    // SAFETY: the descriptor is the one `wgpu::Instance::new` would pass to wgpu-hal.
+    // wgpu-hal asks callbacks not to remove extensions, because it may take an extension
+    // that the driver offers to be enabled. It does not for these: it records the list
+    // the instance was created with and checks that list before it makes an X11 or
+    // Wayland surface (and this instance makes no surfaces at all).
+    let instance =
+        unsafe { hal::vulkan::Instance::init_with_callback(&hal_descriptor, Some(leave_out_window_systems)) };
+    match instance {
+        // SAFETY: a valid Vulkan instance, just created; wgpu owns it from here on.
+        Ok(instance) => Some(unsafe { wgpu::Instance::from_hal::<hal::api::Vulkan>(instance) }),
+        Err(error) => {
+            log::debug!("no headless Vulkan instance ({error}); using wgpu's default instance");
+            None
+        }
     }
 }
 

@@ -38,6 +38,29 @@ fn render_writes_the_default_scene_as_png() {
     assert_eq!(load_png(&again), image, "rendering is deterministic");
 }
 
+/// A headless render reaches for no display server. Run where there is none (no
+/// `DISPLAY`, `WAYLAND_DISPLAY` or `XDG_RUNTIME_DIR`), it prints its own line and nothing
+/// else: no "XDG_RUNTIME_DIR is invalid" from libwayland, reached through Mesa's Vulkan
+/// device-select layer when the instance enables the window-system extensions.
+#[test]
+fn headless_render_prints_nothing_but_its_own_line() {
+    if gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("quiet.png");
+    let result = Command::new(env!("CARGO_BIN_EXE_raysandbox"))
+        .args(["render", "--out", out.to_str().unwrap(), "--width", "32"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("RUST_LOG")
+        .output()
+        .expect("the binary runs");
+    assert!(result.status.success(), "{}", stderr(&result));
+    assert_eq!(stderr(&result), format!("wrote {} (32x18)\n", out.display()));
+}
+
 /// Without --height the height follows the film's aspect ratio (16:9 in default.toml).
 #[test]
 fn render_derives_the_height_from_the_film() {
