@@ -1,9 +1,9 @@
 //! The one render path: [`Renderer::render`] draws the traced image into any
-//! `&wgpu::TextureView`: the offscreen texture of the CLI and the tests, and (later) the
-//! window. Nothing is drawn any other way.
+//! `&wgpu::TextureView`: the offscreen texture of the CLI and the tests, and the texture
+//! the viewer traces into. Nothing is drawn any other way.
 //!
 //! This module owns the GPU twins of the scene (`#[repr(C)]` `Pod` structs mirroring the
-//! structs in `shaders/raytrace.wgsl`), their storage buffers, the per-frame uniform
+//! structs in `shaders/prelude.wgsl`), their storage buffers, the per-frame uniform
 //! buffer and the pipeline. A pipeline is built inside a validation error scope, so a bad
 //! shader is an error value, never a panic or a lost device.
 

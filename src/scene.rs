@@ -57,7 +57,7 @@ pub struct Scene {
     pub lights: Vec<Light>,
 }
 
-/// A surface material. Only diffuse (Lambert) for now.
+/// A surface material: diffuse (Lambert).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     /// Linear RGB albedo.
