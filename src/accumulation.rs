@@ -72,8 +72,9 @@ pub fn render_accumulated(
     for k in 0..frames.max(1) {
         let (read, write) = ((k as usize + 1) % 2, k as usize % 2);
         let params = FrameParams { accumulated: k, frame_index: k, ..*frame };
-        let mut encoder =
-            gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("accumulated frame") });
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("accumulated frame") });
         let extras = RenderExtras { history: Some(&history[read]), ..Default::default() };
         renderer.render_with(&gpu.queue, &mut encoder, &targets[write].1, &params, extras);
         // One submit per frame: each frame's uniforms take effect at its submit.
@@ -82,7 +83,11 @@ pub fn render_accumulated(
     read_linear(gpu, &targets[(frames.max(1) as usize - 1) % 2].0)
 }
 
-fn accumulation_target(device: &wgpu::Device, size: [u32; 2], k: usize) -> (wgpu::Texture, wgpu::TextureView) {
+fn accumulation_target(
+    device: &wgpu::Device,
+    size: [u32; 2],
+    k: usize,
+) -> (wgpu::Texture, wgpu::TextureView) {
     let texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some(["accumulation target A", "accumulation target B"][k]),
         size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
@@ -114,8 +119,9 @@ pub fn read_linear(gpu: &Gpu, texture: &wgpu::Texture) -> Result<LinearImage, Re
         usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
         mapped_at_creation: false,
     });
-    let mut encoder =
-        gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("accumulation readback") });
+    let mut encoder = gpu
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("accumulation readback") });
     encoder.copy_texture_to_buffer(
         texture.as_image_copy(),
         wgpu::TexelCopyBufferInfo {
@@ -143,7 +149,9 @@ pub fn read_linear(gpu: &Gpu, texture: &wgpu::Texture) -> Result<LinearImage, Re
     {
         let mapped = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
         for row in mapped.chunks_exact(padded as usize) {
-            pixels.extend(row[..row_bytes as usize].chunks_exact(16).map(bytemuck::pod_read_unaligned::<[f32; 4]>));
+            pixels.extend(
+                row[..row_bytes as usize].chunks_exact(16).map(bytemuck::pod_read_unaligned::<[f32; 4]>),
+            );
         }
     }
     buffer.unmap();

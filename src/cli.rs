@@ -160,6 +160,10 @@ enum Command {
     },
 }
 
+/// The image size of the accumulation rows of `bench accuracy`: the f64 reference
+/// takes 1,024 samples for each of its pixels.
+const CONVERGENCE_SIZE: [u32; 2] = [160, 90];
+
 /// Runs the command line.
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
@@ -211,7 +215,12 @@ pub fn run() -> Result<()> {
         Command::Bench { what: Some(what), frames, report, .. } if what == "accuracy" => {
             let gpu = Gpu::headless()?;
             let rows = bench::accuracy_bench(&gpu, frames.min(20))?;
-            let markdown = bench::accuracy_markdown(&rows, &gpu.adapter_summary());
+            let convergence = bench::convergence_bench(&gpu, CONVERGENCE_SIZE)?;
+            let markdown = format!(
+                "{}\n{}",
+                bench::accuracy_markdown(&rows, &gpu.adapter_summary()),
+                bench::convergence_markdown(&convergence, CONVERGENCE_SIZE)
+            );
             println!("{markdown}");
             if let Some(dir) = report {
                 std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
@@ -219,7 +228,12 @@ pub fn run() -> Result<()> {
                 std::fs::write(dir.join("accuracy.csv"), bench::accuracy_csv(&rows))?;
                 bench::accuracy_plot(&rows, &dir.join("accuracy.png"))
                     .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-                eprintln!("wrote accuracy.md, accuracy.csv and accuracy.png to {}", dir.display());
+                bench::convergence_plot(&convergence, &dir.join("accumulation.png"))
+                    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+                eprintln!(
+                    "wrote accuracy.md, accuracy.csv, accuracy.png and accumulation.png to {}",
+                    dir.display()
+                );
             }
             Ok(())
         }

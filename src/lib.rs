@@ -10,7 +10,10 @@
 //! - [`gpu`]: adapter selection and offscreen rendering with readback;
 //! - [`reference`]: the f64 CPU copy of the shader, the yardstick for accuracy;
 //! - [`compare`]: image differences for tests and reports;
-//! - [`bench`]: the frame-time benchmark behind `raysandbox bench`.
+//! - [`files`]: reading the user's scene and shader files, bounded;
+//! - [`fixtures`]: the scenes the tests and the benchmarks share;
+//! - [`bench`]: the frame-time and accuracy benchmarks behind `raysandbox bench`;
+//! - [`stats`]: the median and percentiles every benchmark reports.
 
 //! # Example
 //!
@@ -26,10 +29,13 @@
 //! assert_eq!(image.dimensions(), (64, 36));
 //! ```
 
+pub mod accumulation;
 pub mod accuracy;
 pub mod bench;
 pub mod camera;
 pub mod compare;
+pub mod files;
+pub mod fixtures;
 pub mod gpu;
 pub mod location;
 pub mod params;
@@ -37,3 +43,4 @@ pub mod reference;
 pub mod renderer;
 pub mod scene;
 pub mod shader;
+pub mod stats;

@@ -1,9 +1,9 @@
 //! The one render path: [`Renderer::render`] draws the traced image into any
-//! `&wgpu::TextureView`: the offscreen texture of the CLI and the tests, and (later) the
-//! window. Nothing is drawn any other way.
+//! `&wgpu::TextureView`: the offscreen texture of the CLI and the tests, and the texture
+//! the viewer traces into. Nothing is drawn any other way.
 //!
 //! This module owns the GPU twins of the scene (`#[repr(C)]` `Pod` structs mirroring the
-//! structs in `shaders/raytrace.wgsl`), their storage buffers, the per-frame uniform
+//! structs in `shaders/prelude.wgsl`), their storage buffers, the per-frame uniform
 //! buffer and the pipeline. A pipeline is built inside a validation error scope, so a bad
 //! shader is an error value, never a panic or a lost device.
 
@@ -15,25 +15,27 @@ use wgpu::util::DeviceExt;
 use crate::camera::{Basis, Camera, CameraError, Film};
 use crate::scene::{LightKind, Scene};
 
+use crate::accumulation::ACCUMULATION_FORMAT;
 use crate::accuracy::Accuracy;
 use crate::params::{PARAMS_GROUP, ParamsLayout};
 pub use crate::shader::RAYTRACE_WGSL;
 use crate::shader::{ComposedShader, ShaderError};
 
 /// What the fragment stage writes; a pipeline-overridable constant, so the choice costs
-/// nothing at run time.
+/// nothing at run time. The discriminants are the values of the shader's `OUTPUT` (its
+/// `OUTPUT_*` constants; tests/suite/shader_layout.rs checks them).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Output {
     /// The shaded image.
     #[default]
-    Shaded,
+    Shaded = 0,
     /// White where the camera ray hits any object, black where it misses.
-    HitMask,
+    HitMask = 1,
     /// The camera ray's hit distance `t` as f32 bits in the four channels; needs an
     /// `Rgba8Unorm` target (see [`crate::gpu::render_distances`]).
-    Distance,
+    Distance = 2,
     /// White where the hit distance or the shaded colour is NaN or infinite.
-    NonFinite,
+    NonFinite = 3,
 }
 
 /// Why the renderer could not do what was asked.
@@ -221,7 +223,7 @@ const _: () = assert!(size_of::<GpuMaterial>() == 16);
 pub struct GpuLight {
     /// Position (point light) or unit travel direction (directional light).
     pub vector: [f32; 3],
-    /// `LIGHT_POINT` (0) or `LIGHT_DIRECTIONAL` (1).
+    /// [`LIGHT_POINT`] or [`LIGHT_DIRECTIONAL`].
     pub kind: u32,
     /// Colour times intensity.
     pub radiance: [f32; 3],
@@ -229,6 +231,12 @@ pub struct GpuLight {
     pub _padding: u32,
 }
 const _: () = assert!(size_of::<GpuLight>() == 32);
+
+/// [`GpuLight::kind`] of a point light: the prelude's `LIGHT_POINT`.
+pub const LIGHT_POINT: u32 = 0;
+
+/// [`GpuLight::kind`] of a directional light: the prelude's `LIGHT_DIRECTIONAL`.
+pub const LIGHT_DIRECTIONAL: u32 = 1;
 
 fn f32x3(v: glam::DVec3) -> [f32; 3] {
     v.as_vec3().to_array()
@@ -297,8 +305,8 @@ impl GpuSceneData {
                 .iter()
                 .map(|l| {
                     let (vector, kind) = match l.kind {
-                        LightKind::Point { position } => (position, 0),
-                        LightKind::Directional { direction } => (direction, 1),
+                        LightKind::Point { position } => (position, LIGHT_POINT),
+                        LightKind::Directional { direction } => (direction, LIGHT_DIRECTIONAL),
                     };
                     GpuLight {
                         vector: f32x3(vector),
@@ -369,21 +377,95 @@ pub struct RenderExtras<'a> {
 /// texture view.
 pub struct Renderer {
     pipeline: wgpu::RenderPipeline,
-    scene_layout: wgpu::BindGroupLayout,
-    history_layout: wgpu::BindGroupLayout,
-    params_layout: wgpu::BindGroupLayout,
+    layouts: Layouts,
     frame_buffer: wgpu::Buffer,
     scene: SceneBuffers,
-    /// A 1x1 black "previous frame" for renders that have none.
-    no_history: wgpu::BindGroup,
-    history_sampler: wgpu::Sampler,
     params: ParamsBuffer,
-    target_format: wgpu::TextureFormat,
+    /// The format of the targets the renderer is made for; while it accumulates it draws
+    /// [`ACCUMULATION_FORMAT`] instead.
+    base_format: wgpu::TextureFormat,
+    /// Whether the pipeline accumulates (progressive, and the shader declares it).
+    accumulating: bool,
     output: Output,
     accuracy: Accuracy,
     shader: ComposedShader,
     /// The override constants `shader` declares.
     overrides: Vec<String>,
+}
+
+/// How a previous frame is shown to the shader (group 1): its layout, its sampler, and a
+/// 1x1 black frame for renders that have none.
+struct History {
+    layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    none: wgpu::BindGroup,
+}
+
+impl History {
+    /// `filterable`: sampled with bilinear filtering (8-bit targets); otherwise read as
+    /// it is, which is what f32 targets allow everywhere.
+    fn new(device: &wgpu::Device, filterable: bool) -> History {
+        let label = if filterable { "previous frame" } else { "previous frame (accumulation)" };
+        let layout = texture_sampler_layout(device, label, filterable);
+        let filter = if filterable { wgpu::FilterMode::Linear } else { wgpu::FilterMode::Nearest };
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some(label),
+            mag_filter: filter,
+            min_filter: filter,
+            ..Default::default()
+        });
+        let black = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("no previous frame"),
+            size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let none = history_bind_group(device, &layout, &black.create_view(&Default::default()), &sampler);
+        History { layout, sampler, none }
+    }
+}
+
+/// The bind group layouts of the ray-trace pipelines.
+struct Layouts {
+    scene: wgpu::BindGroupLayout,
+    /// The previous frame of an 8-bit target.
+    history: History,
+    /// The previous frame of an accumulating f32 target.
+    accumulation: History,
+    params: wgpu::BindGroupLayout,
+}
+
+impl Layouts {
+    fn new(device: &wgpu::Device) -> Layouts {
+        let scene = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("raytrace scene layout"),
+            entries: &[
+                layout_entry(0, wgpu::BufferBindingType::Uniform),
+                layout_entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
+            ],
+        });
+        let params = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("params layout"),
+            entries: &[layout_entry(0, wgpu::BufferBindingType::Uniform)],
+        });
+        Layouts {
+            scene,
+            history: History::new(device, true),
+            accumulation: History::new(device, false),
+            params,
+        }
+    }
+
+    fn history(&self, accumulating: bool) -> &History {
+        if accumulating { &self.accumulation } else { &self.history }
+    }
 }
 
 impl Renderer {
@@ -397,7 +479,9 @@ impl Renderer {
         Renderer::with_shader(device, target_format, scene, output, ComposedShader::builtin())
     }
 
-    /// A renderer running `shader`.
+    /// A renderer running `shader` into targets of `target_format` (or, with
+    /// `scene.accuracy.progressive` and a shader that can accumulate, of
+    /// [`ACCUMULATION_FORMAT`]).
     pub fn with_shader(
         device: &wgpu::Device,
         target_format: wgpu::TextureFormat,
@@ -405,75 +489,29 @@ impl Renderer {
         output: Output,
         shader: ComposedShader,
     ) -> Result<Renderer, RenderError> {
-        let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("raytrace scene layout"),
-            entries: &[
-                layout_entry(0, wgpu::BufferBindingType::Uniform),
-                layout_entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
-                layout_entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
-                layout_entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
-                layout_entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
-            ],
-        });
-        let history_layout = texture_sampler_layout(device, "previous frame layout");
-        let params_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("params layout"),
-            entries: &[layout_entry(0, wgpu::BufferBindingType::Uniform)],
-        });
+        let layouts = Layouts::new(device);
         let accuracy = scene.accuracy;
-        let (pipeline, params, overrides) = build_pipeline(
-            device,
-            [&scene_layout, &history_layout, &params_layout],
-            target_format,
-            &shader,
-            output,
-            accuracy,
-        )?;
+        let built = build_pipeline(device, &layouts, target_format, &shader, output, accuracy)?;
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame uniforms"),
             size: size_of::<FrameUniforms>() as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let scene = upload_scene(device, &scene_layout, &frame_buffer, GpuSceneData::from_scene(scene))?;
-        let history_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("previous frame sampler"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
-        let black = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("no previous frame"),
-            size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8Unorm,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
-        let no_history = history_bind_group(
-            device,
-            &history_layout,
-            &black.create_view(&Default::default()),
-            &history_sampler,
-        );
-        let params = params_buffer(device, &params_layout, params);
+        let scene = upload_scene(device, &layouts.scene, &frame_buffer, GpuSceneData::from_scene(scene))?;
+        let params = params_buffer(device, &layouts.params, built.params);
         Ok(Renderer {
-            pipeline,
-            scene_layout,
-            history_layout,
-            params_layout,
+            pipeline: built.pipeline,
+            layouts,
             frame_buffer,
             scene,
-            no_history,
-            history_sampler,
             params,
-            target_format,
+            base_format: target_format,
+            accumulating: built.accumulating,
             output,
             accuracy,
             shader,
-            overrides,
+            overrides: built.overrides,
         })
     }
 
@@ -481,18 +519,13 @@ impl Renderer {
     /// error scope, and swaps it in only when both succeed. On error the previous shader
     /// keeps drawing and the error says where, in the user's file.
     pub fn set_shader(&mut self, device: &wgpu::Device, shader: ComposedShader) -> Result<(), RenderError> {
-        let (pipeline, params, overrides) = build_pipeline(
-            device,
-            [&self.scene_layout, &self.history_layout, &self.params_layout],
-            self.target_format,
-            &shader,
-            self.output,
-            self.accuracy,
-        )?;
-        self.pipeline = pipeline;
-        self.params = params_buffer(device, &self.params_layout, params);
+        let built =
+            build_pipeline(device, &self.layouts, self.base_format, &shader, self.output, self.accuracy)?;
+        self.pipeline = built.pipeline;
+        self.params = params_buffer(device, &self.layouts.params, built.params);
+        self.accumulating = built.accumulating;
         self.shader = shader;
-        self.overrides = overrides;
+        self.overrides = built.overrides;
         Ok(())
     }
 
@@ -520,16 +553,18 @@ impl Renderer {
         }
     }
 
-    /// A bind group that shows `view` to the shader as `previous_frame`.
+    /// A bind group that shows `view` (a target of [`Renderer::target_format`]) to the
+    /// shader as `previous_frame`.
     pub fn history_bind_group(&self, device: &wgpu::Device, view: &wgpu::TextureView) -> wgpu::BindGroup {
-        history_bind_group(device, &self.history_layout, view, &self.history_sampler)
+        let history = self.layouts.history(self.accumulating);
+        history_bind_group(device, &history.layout, view, &history.sampler)
     }
 
     /// Replaces the scene (rebuilding the pipeline when its accuracy knobs changed). On
     /// error the previous scene stays in place.
     pub fn set_scene(&mut self, device: &wgpu::Device, scene: &Scene) -> Result<(), RenderError> {
         let buffers =
-            upload_scene(device, &self.scene_layout, &self.frame_buffer, GpuSceneData::from_scene(scene))?;
+            upload_scene(device, &self.layouts.scene, &self.frame_buffer, GpuSceneData::from_scene(scene))?;
         if scene.accuracy != self.accuracy {
             self.set_accuracy(device, scene.accuracy)?;
         }
@@ -543,23 +578,20 @@ impl Renderer {
     }
 
     /// Rebuilds the pipeline with other accuracy knobs; on error the old one stays.
+    /// Switching progressive accumulation on or off changes [`Renderer::target_format`].
     pub fn set_accuracy(&mut self, device: &wgpu::Device, accuracy: Accuracy) -> Result<(), RenderError> {
-        let (pipeline, _, _) = build_pipeline(
-            device,
-            [&self.scene_layout, &self.history_layout, &self.params_layout],
-            self.target_format,
-            &self.shader,
-            self.output,
-            accuracy,
-        )?;
-        self.pipeline = pipeline;
+        let built =
+            build_pipeline(device, &self.layouts, self.base_format, &self.shader, self.output, accuracy)?;
+        self.pipeline = built.pipeline;
+        self.accumulating = built.accumulating;
         self.accuracy = accuracy;
         Ok(())
     }
 
-    /// The format of the views this renderer draws into.
+    /// The format of the views this renderer draws into now: [`ACCUMULATION_FORMAT`]
+    /// while it accumulates, else the format it was made for.
     pub fn target_format(&self) -> wgpu::TextureFormat {
-        self.target_format
+        if self.accumulating { ACCUMULATION_FORMAT } else { self.base_format }
     }
 
     /// The scene as uploaded.
@@ -610,16 +642,18 @@ impl Renderer {
         });
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.scene.bind_group, &[]);
-        pass.set_bind_group(1, extras.history.unwrap_or(&self.no_history), &[]);
+        let no_history = &self.layouts.history(self.accumulating).none;
+        pass.set_bind_group(1, extras.history.unwrap_or(no_history), &[]);
         pass.set_bind_group(PARAMS_GROUP, &self.params.bind_group, &[]);
         pass.draw(0..3, 0..1);
     }
 }
 
-/// A bind group layout of a filterable 2D texture (binding 0) and its sampler (binding
-/// 1), read by the fragment stage: the previous frame here, the traced image in the
-/// viewer's blit.
-pub fn texture_sampler_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
+/// The previous frame's bind group layout: a 2D float texture (binding 0) and its
+/// sampler (binding 1), read by the fragment stage; filtering or not.
+fn texture_sampler_layout(device: &wgpu::Device, label: &str, filterable: bool) -> wgpu::BindGroupLayout {
+    let sampler =
+        if filterable { wgpu::SamplerBindingType::Filtering } else { wgpu::SamplerBindingType::NonFiltering };
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some(label),
         entries: &[
@@ -627,7 +661,7 @@ pub fn texture_sampler_layout(device: &wgpu::Device, label: &str) -> wgpu::BindG
                 binding: 0,
                 visibility: wgpu::ShaderStages::FRAGMENT,
                 ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    sample_type: wgpu::TextureSampleType::Float { filterable },
                     view_dimension: wgpu::TextureViewDimension::D2,
                     multisampled: false,
                 },
@@ -636,7 +670,7 @@ pub fn texture_sampler_layout(device: &wgpu::Device, label: &str) -> wgpu::BindG
             wgpu::BindGroupLayoutEntry {
                 binding: 1,
                 visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                ty: wgpu::BindingType::Sampler(sampler),
                 count: None,
             },
         ],
@@ -689,17 +723,26 @@ fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLay
     }
 }
 
+/// A pipeline as [`build_pipeline`] made it, with what it found in the shader.
+struct Built {
+    pipeline: wgpu::RenderPipeline,
+    params: Option<ParamsLayout>,
+    overrides: Vec<String>,
+    /// It draws [`ACCUMULATION_FORMAT`] and reads the previous frame unfiltered.
+    accumulating: bool,
+}
+
 /// Builds the pipeline for `shader`: naga validation first (errors located in the user's
 /// files), then wgpu inside a validation error scope. Also reflects the shader's params
 /// and names its override constants.
 fn build_pipeline(
     device: &wgpu::Device,
-    layouts: [&wgpu::BindGroupLayout; 3],
+    layouts: &Layouts,
     target_format: wgpu::TextureFormat,
     shader: &ComposedShader,
     output: Output,
     accuracy: Accuracy,
-) -> Result<(wgpu::RenderPipeline, Option<ParamsLayout>, Vec<String>), RenderError> {
+) -> Result<Built, RenderError> {
     let (module, _) = shader.validate()?;
     let params = ParamsLayout::reflect(&module, shader.user_source()).map_err(RenderError::Pipeline)?;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -708,31 +751,71 @@ fn build_pipeline(
         label: Some(&module_label),
         source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(&shader.source)),
     });
+    let overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
+    // The running mean needs an f32 target; only a shader with the knob accumulates.
+    let accumulating = accuracy.progressive && overrides.iter().any(|o| o == "PROGRESSIVE");
+    let format = if accumulating { ACCUMULATION_FORMAT } else { target_format };
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("raytrace pipeline layout"),
-        bind_group_layouts: &[Some(layouts[0]), Some(layouts[1]), Some(layouts[2])],
+        bind_group_layouts: &[
+            Some(&layouts.scene),
+            Some(&layouts.history(accumulating).layout),
+            Some(&layouts.params),
+        ],
         immediate_size: 0,
     });
-    let output_value = match output {
-        Output::Shaded => 0.0,
-        Output::HitMask => 1.0,
-        Output::Distance => 2.0,
-        Output::NonFinite => 3.0,
-    };
-    // The constants are the built-in ray tracer's; a user's shader need not declare them,
-    // and wgpu refuses constants a shader does not declare.
-    let declared = |name: &str| module.overrides.iter().any(|(_, o)| o.name.as_deref() == Some(name));
-    let constants: Vec<(&str, f64)> = std::iter::once(("OUTPUT", output_value))
-        .chain(accuracy.constants())
-        .filter(|(name, _)| declared(name))
-        .collect();
-    let pipeline =
-        fullscreen_pipeline(device, "raytrace pipeline", &gpu_module, &layout, target_format, &constants);
-    let overrides = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
+    let constants = shader_constants(&module, shader, pipeline_constants(output, accuracy))?;
+    let pipeline = fullscreen_pipeline(device, "raytrace pipeline", &gpu_module, &layout, format, &constants);
     match pollster::block_on(scope.pop()) {
-        None => Ok((pipeline, params, overrides)),
+        None => Ok(Built { pipeline, params, overrides, accumulating }),
         Some(error) => Err(RenderError::Pipeline(error.to_string())),
     }
+}
+
+/// The pipeline-overridable constants of the built-in ray tracer with their values for
+/// `output` and `accuracy`: `OUTPUT`, then the accuracy knobs. Their names are the
+/// `override`s of shaders/raytrace.wgsl (tests/suite/shader_layout.rs checks that the
+/// shader declares each).
+pub fn pipeline_constants(output: Output, accuracy: Accuracy) -> Vec<(&'static str, f64)> {
+    std::iter::once(("OUTPUT", f64::from(output as u32))).chain(accuracy.constants()).collect()
+}
+
+/// Which of `constants` (from [`pipeline_constants`]) to build `shader`'s `module` with.
+///
+/// A shader that declares none of them, such as a user's shader, gets none (wgpu refuses
+/// constants a shader does not declare). A shader that declares any of them is written
+/// for the built-in ray tracer's knobs and must declare them all: a knob it lost to a
+/// rename or a typo would silently do nothing while every image still looked plausible.
+/// That is an error at the shader's first `override` of them.
+pub fn shader_constants(
+    module: &naga::Module,
+    shader: &ComposedShader,
+    constants: Vec<(&'static str, f64)>,
+) -> Result<Vec<(&'static str, f64)>, ShaderError> {
+    let declared = |name: &str| module.overrides.iter().any(|(_, o)| o.name.as_deref() == Some(name));
+    let missing: Vec<&str> = constants.iter().map(|(name, _)| *name).filter(|name| !declared(name)).collect();
+    if missing.is_empty() {
+        return Ok(constants);
+    }
+    let first_declared = module
+        .overrides
+        .iter()
+        .find(|(_, o)| constants.iter().any(|(name, _)| o.name.as_deref() == Some(name)));
+    let Some((handle, first)) = first_declared else {
+        return Ok(Vec::new());
+    };
+    fn quoted<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
+        names.into_iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+    }
+    let message = format!(
+        "this shader declares `{}` but not {}: a shader that declares any of the built-in ray \
+         tracer's pipeline constants ({}) must declare all of them, or the missing ones would \
+         be silently ignored",
+        first.name.as_deref().unwrap_or_default(),
+        quoted(missing),
+        quoted(constants.iter().map(|(name, _)| *name)),
+    );
+    Err(shader.error_at(module.overrides.get_span(handle).to_range(), message))
 }
 
 /// A pipeline that draws one fullscreen triangle (`vs_main`, no vertex buffers) and
@@ -810,4 +893,54 @@ fn upload_scene(
         ],
     });
     Ok(SceneBuffers { data, bind_group, _buffers: [spheres, triangles, materials, lights] })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::shader::SourceFiles;
+
+    /// One file's text, whatever the path.
+    struct Text(String);
+
+    impl SourceFiles for Text {
+        fn read(&self, _: &Path) -> std::io::Result<String> {
+            Ok(self.0.clone())
+        }
+    }
+
+    fn constants_for(source: &str) -> Result<Vec<(&'static str, f64)>, ShaderError> {
+        let shader = ComposedShader::compose(Path::new("raytrace.wgsl"), &Text(source.to_string()))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (module, _) = shader.validate().unwrap_or_else(|e| panic!("{e}"));
+        shader_constants(&module, &shader, pipeline_constants(Output::HitMask, Accuracy::default()))
+    }
+
+    #[test]
+    fn the_builtin_shader_gets_every_pipeline_constant() {
+        let constants = constants_for(RAYTRACE_WGSL).unwrap();
+        assert_eq!(constants, pipeline_constants(Output::HitMask, Accuracy::default()));
+        assert_eq!(constants[0], ("OUTPUT", 1.0));
+    }
+
+    #[test]
+    fn a_shader_that_declares_no_knob_gets_no_constants() {
+        let minimal = "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(1.0);\n}\n";
+        assert_eq!(constants_for(minimal).unwrap(), []);
+    }
+
+    /// Renaming one knob's `override` in the shader would leave that knob doing nothing
+    /// and every image plausible; it is an error at the shader's first knob instead.
+    #[test]
+    fn a_renamed_knob_is_an_error_not_a_silent_no_op() {
+        let renamed = RAYTRACE_WGSL.replace("SPHERE_FORM", "SPHERE_SHAPE");
+        let error = constants_for(&renamed).unwrap_err();
+        let message = error.to_string();
+        assert!(message.contains("`SPHERE_FORM`"), "{message}");
+        let at = error.location().expect("located");
+        let first_knob = RAYTRACE_WGSL.lines().position(|l| l.starts_with("override OUTPUT")).unwrap() + 1;
+        assert_eq!((at.file.as_str(), at.line, at.column), ("raytrace.wgsl", first_knob, 1), "{message}");
+    }
 }

@@ -29,6 +29,10 @@ pub const DEFAULT_SCENE_SOURCE: &str = include_str!("../examples/scenes/default.
 /// The name the built-in scene has in messages.
 pub const DEFAULT_SCENE_NAME: &str = "<built-in default.toml>";
 
+/// The largest scene file read (16 MiB): room for meshes of a few hundred thousand
+/// triangles, small enough that a wrong path cannot exhaust memory.
+pub const MAX_SCENE_FILE_BYTES: u64 = 16 << 20;
+
 /// Colour of an object that gives neither `color` nor `material`.
 pub const DEFAULT_COLOR: DVec3 = DVec3::new(0.8, 0.8, 0.8);
 
@@ -53,7 +57,7 @@ pub struct Scene {
     pub lights: Vec<Light>,
 }
 
-/// A surface material. Only diffuse (Lambert) for now.
+/// A surface material: diffuse (Lambert).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     /// Linear RGB albedo.
@@ -189,14 +193,14 @@ pub enum SceneErrorKind {
 /// A scene file that cannot be used, and why.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    /// The file could not be read.
-    #[error("{}: cannot read scene file: {source}", path.display())]
+    /// The file could not be read. The message includes the cause, so `error` is not
+    /// also exposed as [`std::error::Error::source`] (a chain would print it twice).
+    #[error("{}: cannot read scene file: {error}", path.display())]
     Read {
         /// The path given.
         path: PathBuf,
-        /// What the OS said.
-        #[source]
-        source: std::io::Error,
+        /// What the OS said, or why the file is not read (see [`crate::files`]).
+        error: std::io::Error,
     },
     /// The file was read but is not a valid scene.
     #[error("{}", location.render(kind))]
@@ -233,10 +237,11 @@ impl Scene {
             .expect("the built-in scene is valid (tested by `builtin_scene_parses`)")
     }
 
-    /// Reads and validates a scene file.
+    /// Reads and validates a scene file: a regular file of at most
+    /// [`MAX_SCENE_FILE_BYTES`].
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let source = std::fs::read_to_string(path)
-            .map_err(|source| SceneError::Read { path: path.to_path_buf(), source })?;
+        let source = crate::files::read_text(path, MAX_SCENE_FILE_BYTES)
+            .map_err(|error| SceneError::Read { path: path.to_path_buf(), error })?;
         Scene::from_toml(&source, &path.display().to_string())
     }
 

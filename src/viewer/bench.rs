@@ -83,13 +83,12 @@ pub fn setup(kind: Option<BenchKind>) -> Result<Setup> {
 
 /// Median of `samples` (NaN when empty).
 fn median(samples: impl Iterator<Item = f64>) -> f64 {
-    percentile(samples.collect(), 0.5)
+    raysandbox::stats::median(samples).unwrap_or(f64::NAN)
 }
 
 /// The `q` quantile of `values`, nearest rank (NaN when empty).
-fn percentile(mut values: Vec<f64>, q: f64) -> f64 {
-    values.sort_by(f64::total_cmp);
-    values.get(((values.len() as f64 - 1.0) * q).round() as usize).copied().unwrap_or(f64::NAN)
+fn percentile(values: Vec<f64>, q: f64) -> f64 {
+    raysandbox::stats::percentile(values, q).unwrap_or(f64::NAN)
 }
 
 fn ms(d: Duration) -> f64 {
@@ -150,7 +149,9 @@ impl ViewerBench {
             "Each tracing frame is paired with a bare offscreen render of the same shader, timed right after it."
         );
         println!();
-        println!("| window frame | trace size | ms/frame | paired offscreen ms | ratio (median of pairs) | traces |");
+        println!(
+            "| window frame | trace size | ms/frame | paired offscreen ms | ratio (median of pairs) | traces |"
+        );
         println!("|---|---|---:|---:|---:|---:|");
         for (k, name) in BENCH_PHASES.iter().enumerate() {
             let window = median(self.samples[k].iter().map(|s| s.0));

@@ -143,6 +143,11 @@ impl Compositor {
         pair.shown = next;
     }
 
+    /// The texture holding the latest trace, if there is one.
+    pub fn shown_texture(&self) -> Option<&wgpu::Texture> {
+        self.trace.as_ref().map(|pair| &pair.targets[pair.shown].texture)
+    }
+
     /// Uploads egui's new textures and schedules the freed ones. Call before a frame
     /// may be skipped, so that no upload is lost.
     pub fn update_textures(&mut self, gpu: &Gpu, mut delta: egui::TexturesDelta) {

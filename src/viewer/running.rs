@@ -12,6 +12,7 @@ use winit::event::WindowEvent;
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
+use raysandbox::accumulation::{self, ACCUMULATION_FORMAT};
 use raysandbox::accuracy::{Accuracy, Knobs};
 use raysandbox::gpu::Gpu;
 use raysandbox::params::{ParamValues, ParamsLayout};
@@ -528,12 +529,20 @@ impl Running {
     }
 
     /// Writes the current view at the image area's full resolution through the headless
-    /// path.
+    /// path; while accumulating, the running mean the window shows (at the trace size).
     fn save_png(&mut self) {
-        let size = self.view.image_area.size.map(|s| s.max(1));
-        match save::save_png(&self.gpu, &self.renderer, &self.view.camera, size) {
-            Ok(path) => {
-                self.tell_saved("png", &path, format!("saved {} ({}x{})", path.display(), size[0], size[1]))
+        let image = if self.renderer.target_format() == ACCUMULATION_FORMAT {
+            self.compositor
+                .shown_texture()
+                .ok_or_else(|| anyhow::anyhow!("nothing has been traced yet"))
+                .and_then(|texture| Ok(accumulation::read_linear(&self.gpu, texture)?.to_rgba8()))
+        } else {
+            let size = self.view.image_area.size.map(|s| s.max(1));
+            save::render_view(&self.gpu, &self.renderer, &self.view.camera, size)
+        };
+        match image.and_then(|image| Ok((save::write_png(&image)?, image.dimensions()))) {
+            Ok((path, (w, h))) => {
+                self.tell_saved("png", &path, format!("saved {} ({w}x{h})", path.display()))
             }
             Err(error) => self.tell_failure("png", format!("could not save the PNG: {error:#}")),
         }

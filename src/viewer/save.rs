@@ -1,9 +1,11 @@
-//! Saving from the viewer: a PNG of the current view through the headless render path,
-//! and the current camera and film written into the scene file.
+//! Saving from the viewer: a PNG of the current view (through the headless render path,
+//! or the running mean while accumulating), and the current camera and film written
+//! into the scene file.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context as _, Result};
+use image::RgbaImage;
 
 use raysandbox::camera::Camera;
 use raysandbox::gpu::{Gpu, render_image};
@@ -12,11 +14,14 @@ use raysandbox::scene::{self, DEFAULT_SCENE_SOURCE};
 
 use super::reload::SceneSource;
 
-/// Renders `camera` at `size` through the same path as `raysandbox render` and writes
-/// it to the first free `raysandbox-N.png` in the working directory.
-pub fn save_png(gpu: &Gpu, renderer: &Renderer, camera: &Camera, size: [u32; 2]) -> Result<PathBuf> {
+/// Renders `camera` at `size` through the same path as `raysandbox render`.
+pub fn render_view(gpu: &Gpu, renderer: &Renderer, camera: &Camera, size: [u32; 2]) -> Result<RgbaImage> {
     let frame = FrameParams::new(camera, size)?;
-    let image = render_image(gpu, renderer, &frame)?;
+    Ok(render_image(gpu, renderer, &frame)?)
+}
+
+/// Writes `image` to the first free `raysandbox-N.png` in the working directory.
+pub fn write_png(image: &RgbaImage) -> Result<PathBuf> {
     let path = free_path("raysandbox", "png");
     image.save(&path).with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path)
@@ -29,8 +34,8 @@ pub fn save_view(source: &SceneSource, camera: &Camera) -> Result<PathBuf> {
     let (path, text) = match source {
         SceneSource::File(path) => {
             // Re-read: the file may have been edited since it was loaded.
-            let text =
-                std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+            let text = raysandbox::files::read_text(path, scene::MAX_SCENE_FILE_BYTES)
+                .with_context(|| format!("cannot read {}", path.display()))?;
             (path.clone(), text)
         }
         SceneSource::Builtin => (free_path("scene", "toml"), DEFAULT_SCENE_SOURCE.to_string()),

@@ -38,6 +38,29 @@ fn render_writes_the_default_scene_as_png() {
     assert_eq!(load_png(&again), image, "rendering is deterministic");
 }
 
+/// A headless render reaches for no display server. Run where there is none (no
+/// `DISPLAY`, `WAYLAND_DISPLAY` or `XDG_RUNTIME_DIR`), it prints its own line and nothing
+/// else: no "XDG_RUNTIME_DIR is invalid" from libwayland, reached through Mesa's Vulkan
+/// device-select layer when the instance enables the window-system extensions.
+#[test]
+fn headless_render_prints_nothing_but_its_own_line() {
+    if gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("quiet.png");
+    let result = Command::new(env!("CARGO_BIN_EXE_raysandbox"))
+        .args(["render", "--out", out.to_str().unwrap(), "--width", "32"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("RUST_LOG")
+        .output()
+        .expect("the binary runs");
+    assert!(result.status.success(), "{}", stderr(&result));
+    assert_eq!(stderr(&result), format!("wrote {} (32x18)\n", out.display()));
+}
+
 /// Without --height the height follows the film's aspect ratio (16:9 in default.toml).
 #[test]
 fn render_derives_the_height_from_the_film() {
@@ -83,6 +106,34 @@ fn scene_errors_reach_the_user_with_their_location() {
     let missing = raysandbox(&["render", "--scene", "no/such/scene.toml", "--out", out.to_str().unwrap()]);
     assert_eq!(missing.status.code(), Some(1));
     assert!(stderr(&missing).contains("no/such/scene.toml"), "{}", stderr(&missing));
+}
+
+/// A file that cannot be read is reported with its path and the cause, once: the
+/// library's errors put the cause in their message and do not also expose it as a
+/// source, which the `{:#}` of `main` would print a second time.
+#[test]
+fn unreadable_files_are_reported_with_their_cause_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nonexist.toml");
+    let missing = missing.to_str().unwrap();
+    let out = dir.path().join("never.png");
+    let out = out.to_str().unwrap();
+    let cases: [(&[&str], String); 3] = [
+        (&[missing], format!("error: {missing}: cannot read scene file: ")),
+        (
+            &["render", "--scene", missing, "--out", out],
+            format!("error: {missing}: cannot read scene file: "),
+        ),
+        (&["render", "--shader", missing, "--out", out], format!("error: {missing}: cannot read shader: ")),
+    ];
+    for (args, expected) in cases {
+        let result = raysandbox(args);
+        assert_eq!(result.status.code(), Some(1), "{args:?}");
+        let message = stderr(&result);
+        assert!(message.contains(&expected), "{args:?}: {message}");
+        // ENOENT's text differs between systems; its number does not.
+        assert_eq!(message.matches("(os error 2)").count(), 1, "{args:?}: the cause once: {message}");
+    }
 }
 
 /// The examples directory holds the scenes the README promises.

@@ -5,6 +5,8 @@
 
 mod common;
 
+/// Progressive accumulation in its f32 target: convergence, and the mean it holds.
+mod accumulation;
 /// The CLI binary, run as a user would.
 mod cli;
 /// Numerical stability at the extremes, per accuracy variant.

@@ -9,6 +9,8 @@ use std::time::{Duration, Instant};
 use image::RgbaImage;
 use serde_json::Value;
 
+use raysandbox::compare::compare;
+
 use crate::common::{gpu, load_png, root};
 use crate::xvfb::{Viewer, Xvfb, require_tools};
 
@@ -145,13 +147,15 @@ fn viewer_orbits_saves_png_and_exits_cleanly() {
     args.extend(["mouseup", "1"].map(String::from));
     x.run("xdotool", &args.iter().map(String::as_str).collect::<Vec<_>>());
 
-    let after = x.wait_for_screen(
+    x.wait_for_screen(
         &window,
         &shots.join("after.png"),
         Duration::from_secs(10),
         "the view to change",
         |img| (blob(img, 0).0 - red_x).abs() > 3.0,
     );
+    // The drag's motion events may still be arriving: wait until the view stands still.
+    let after = x.wait_for_still(&window, &shots.join("after.png"), Duration::from_secs(10));
     let (red_x_after, red_n_after, _) = blob(&after, 0);
     let (_, blue_n_after, _) = blob(&after, 2);
     assert!(red_x_after > red_x + 10.0, "the red sphere moves right: {red_x} -> {red_x_after}");
@@ -413,8 +417,11 @@ fn viewer_keeps_chosen_knobs_when_the_scene_reloads() {
 }
 
 /// `--accumulate`: while the view is still, jittered frames are averaged into a float
-/// target; after 64 of them the image is anti-aliased, with far more distinct colours
-/// than the single-sample image of the same view at the same size.
+/// target; after 64 of them the window's image is much closer to the converged image (a
+/// 64-sample f64 reference of the same view) than the single-sample image is: its
+/// anti-aliased edges are what accumulation buys. At 64 frames the remaining error is
+/// about 1/8 of one sample's (noise falls as 1/sqrt(frames)); 1/2 leaves room for the
+/// screenshot's 8-bit rounding and the reference's own error.
 #[test]
 fn viewer_accumulates_a_still_view() {
     let Some(gpu) = gpu() else {
@@ -425,7 +432,7 @@ fn viewer_accumulates_a_still_view() {
     }
     let x = Xvfb::start();
     let work = tempfile::tempdir().unwrap();
-    let mut viewer = Viewer::start(&x, work.path(), &["--size", "640x360", "--accumulate"]);
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "480x270", "--accumulate"]);
     let [left, top, width, height] = viewer.image_area();
     viewer.wait_for(Duration::from_secs(120), "64 accumulated frames", |e| {
         e["event"] == "trace" && e["accumulated"].as_u64().unwrap() >= 64
@@ -437,9 +444,10 @@ fn viewer_accumulates_a_still_view() {
     film.height = film.width * f64::from(height) / f64::from(width);
     let single =
         crate::common::gpu_render(gpu, &scene, [width, height], raysandbox::renderer::Output::Shaded);
-    let distinct = |img: &RgbaImage| {
-        img.pixels().map(|p| [p.0[0], p.0[1], p.0[2]]).collect::<std::collections::HashSet<_>>().len()
-    };
-    let (a, s) = (distinct(&accumulated), distinct(&single));
-    assert!(a as f64 > 1.5 * s as f64, "accumulated {a} distinct colours vs {s} at one sample");
+    scene.accuracy.samples = 64;
+    let frame = raysandbox::renderer::FrameParams::new(&scene.camera, [width, height]).unwrap();
+    let converged = raysandbox::reference::render(&scene, &frame).to_rgba8();
+    let (a, s) = (compare(&accumulated, &converged).mean, compare(&single, &converged).mean);
+    eprintln!("error against the converged image: accumulated {a:.5}, one sample {s:.5}");
+    assert!(a < 0.5 * s, "accumulated error {a} is not far below one sample's {s}");
 }

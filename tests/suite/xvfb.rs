@@ -97,6 +97,25 @@ impl Xvfb {
             std::thread::sleep(Duration::from_millis(100));
         }
     }
+
+    /// Polls until two screenshots 200 ms apart are the same, and returns it.
+    pub fn wait_for_still(&self, window: &str, path: &Path, timeout: Duration) -> RgbaImage {
+        let start = Instant::now();
+        let mut last = self.screenshot(window, path);
+        loop {
+            std::thread::sleep(Duration::from_millis(200));
+            let image = self.screenshot(window, path);
+            if image == last {
+                return image;
+            }
+            assert!(
+                start.elapsed() < timeout,
+                "the window did not stand still (last screenshot {})",
+                path.display()
+            );
+            last = image;
+        }
+    }
 }
 
 /// The viewer, running on an [`Xvfb`], with its event stream.

@@ -1,0 +1,158 @@
+//! How progressive accumulation converges: the image error of the running mean after
+//! 1, 4, 16, 64, 256 and 1,024 frames, against an f64 reference with 1,024 stratified
+//! samples per pixel, with the time the frames took. Part of `raysandbox bench
+//! accuracy`; the running mean is read back from its f32 target as it is, so nothing
+//! but the sampling limits the error.
+
+use std::time::Instant;
+
+use crate::accumulation::render_accumulated;
+use crate::accuracy::{Accuracy, MAX_SAMPLES};
+use crate::fixtures::REFERENCE_ACCURACY;
+use crate::gpu::{Gpu, OFFSCREEN_FORMAT};
+use crate::reference::{self, ReferenceImage};
+use crate::renderer::{FrameParams, Output, RenderError, Renderer};
+use crate::scene::Scene;
+
+use super::significant;
+
+/// The frame counts measured.
+pub const CONVERGENCE_FRAMES: [u32; 6] = [1, 4, 16, 64, 256, 1024];
+
+/// The reference's samples per pixel: the most the reference takes (32 x 32 strata).
+pub const CONVERGENCE_REFERENCE_SAMPLES: u32 = MAX_SAMPLES;
+
+/// One frame count's result.
+#[derive(Clone, Debug)]
+pub struct ConvergenceRow {
+    /// Frames in the running mean.
+    pub frames: u32,
+    /// Milliseconds for all of them, waiting for the GPU at the end.
+    pub ms: f64,
+    /// Mean absolute linear-RGB difference from the reference.
+    pub error: f64,
+}
+
+/// The reference the accumulated images are measured against: `scene` with
+/// [`CONVERGENCE_REFERENCE_SAMPLES`] samples per pixel.
+pub fn convergence_reference(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
+    let accuracy = Accuracy { samples: CONVERGENCE_REFERENCE_SAMPLES, ..REFERENCE_ACCURACY };
+    reference::render(&Scene { accuracy, ..scene.clone() }, frame)
+}
+
+/// Accumulates `scene` (its own knobs, one sample per frame) for each of `frames` and
+/// measures the error against `truth` (from [`convergence_reference`]).
+pub fn convergence(
+    gpu: &Gpu,
+    scene: &Scene,
+    frame: &FrameParams,
+    truth: &ReferenceImage,
+    frames: &[u32],
+) -> Result<Vec<ConvergenceRow>, RenderError> {
+    let progressive =
+        Scene { accuracy: Accuracy { progressive: true, samples: 1, ..scene.accuracy }, ..scene.clone() };
+    let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &progressive, Output::Shaded)?;
+    // The first frames pay for the driver's shader compile.
+    render_accumulated(gpu, &renderer, frame, 2)?;
+    frames
+        .iter()
+        .map(|&n| {
+            let start = Instant::now();
+            let image = render_accumulated(gpu, &renderer, frame, n)?;
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            Ok(ConvergenceRow { frames: n, ms, error: image.mean_error(truth) })
+        })
+        .collect()
+}
+
+/// The benchmark: the built-in scene at `size` with the reference's knobs.
+pub fn convergence_bench(gpu: &Gpu, size: [u32; 2]) -> Result<Vec<ConvergenceRow>, RenderError> {
+    let mut scene = Scene { accuracy: REFERENCE_ACCURACY, ..Scene::builtin() };
+    scene.camera.film.height = scene.camera.film.width * f64::from(size[1]) / f64::from(size[0]);
+    let frame = FrameParams::new(&scene.camera, size)?;
+    let truth = convergence_reference(&scene, &frame);
+    convergence(gpu, &scene, &frame, &truth, &CONVERGENCE_FRAMES)
+}
+
+/// The Markdown section of the report.
+pub fn convergence_markdown(rows: &[ConvergenceRow], size: [u32; 2]) -> String {
+    let mut out = format!(
+        "## Progressive accumulation\n\nThe built-in scene at {}x{}, one jittered sample per frame, averaged in an f32 \
+         target; image error is the mean absolute linear-RGB difference from the f64 reference with {} stratified \
+         samples per pixel. Sampling noise falls as 1/sqrt(frames): each 4x more frames should halve the error \
+         until the reference's own error is reached.\n\n",
+        size[0], size[1], CONVERGENCE_REFERENCE_SAMPLES
+    );
+    out.push_str(
+        "| frames | ms (all frames) | image error | error / previous row |\n|---:|---:|---:|---:|\n",
+    );
+    for (k, row) in rows.iter().enumerate() {
+        let ratio =
+            k.checked_sub(1).map_or("–".to_string(), |p| format!("{:.2}", row.error / rows[p].error));
+        out.push_str(&format!(
+            "| {} | {} | {} | {ratio} |\n",
+            row.frames,
+            significant(row.ms, 3),
+            significant(row.error, 3)
+        ));
+    }
+    out
+}
+
+/// A PNG plot of image error against frames (both log scale), with the 1/sqrt(frames)
+/// line through the first point for comparison.
+pub fn convergence_plot(rows: &[ConvergenceRow], path: &std::path::Path) -> Result<(), String> {
+    use plotters::prelude::*;
+    super::accuracy_report::register_font();
+    let (w, h) = (720u32, 480u32);
+    let mut buffer = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let first = rows.first().ok_or("no rows")?;
+        let last = rows.last().ok_or("no rows")?;
+        let y_max = rows.iter().map(|r| r.error).fold(0.0, f64::max) * 2.0;
+        let y_min = rows.iter().map(|r| r.error).fold(f64::MAX, f64::min).min(first.error / 64.0) / 2.0;
+        let x_range = (f64::from(first.frames) / 1.5)..(f64::from(last.frames) * 1.5);
+        let mut chart = ChartBuilder::on(&root)
+            .caption("progressive accumulation: error against frames", ("sans-serif", 22))
+            .margin(20)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x_range.log_scale(), (y_min.max(1e-7)..y_max).log_scale())
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("frames accumulated")
+            .y_desc("mean image error against the f64 reference")
+            .label_style(("sans-serif", 15))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        let ideal = |n: f64| first.error / (n / f64::from(first.frames)).sqrt();
+        chart
+            .draw_series(LineSeries::new(
+                rows.iter().map(|r| (f64::from(r.frames), ideal(f64::from(r.frames)))),
+                BLACK.mix(0.4),
+            ))
+            .map_err(|e| e.to_string())?
+            .label("1/sqrt(frames)")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.4)));
+        chart
+            .draw_series(LineSeries::new(rows.iter().map(|r| (f64::from(r.frames), r.error)), BLUE))
+            .map_err(|e| e.to_string())?
+            .label("f32 running mean")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE));
+        chart
+            .draw_series(rows.iter().map(|r| Circle::new((f64::from(r.frames), r.error), 4, BLUE.filled())))
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 15))
+            .background_style(WHITE)
+            .border_style(BLACK.mix(0.3))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    image::RgbImage::from_raw(w, h, buffer).expect("w * h * 3 bytes").save(path).map_err(|e| e.to_string())
+}

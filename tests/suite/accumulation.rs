@@ -1,0 +1,81 @@
+//! Progressive accumulation in its f32 target: the running mean keeps converging past
+//! the 64 frames an 8-bit target could resolve, and it is the mean of the frames.
+
+use raysandbox::accumulation::{ACCUMULATION_FORMAT, render_accumulated};
+use raysandbox::accuracy::Accuracy;
+use raysandbox::bench::convergence::{convergence, convergence_reference};
+use raysandbox::fixtures::REFERENCE_ACCURACY;
+use raysandbox::gpu::OFFSCREEN_FORMAT;
+use raysandbox::renderer::{FrameParams, Output, Renderer};
+use raysandbox::scene::Scene;
+
+use crate::common::require_gpu;
+
+/// A small view of the built-in scene with square pixels.
+fn small_view(size: [u32; 2]) -> (Scene, FrameParams) {
+    let mut scene = Scene { accuracy: REFERENCE_ACCURACY, ..Scene::builtin() };
+    scene.camera.film.height = scene.camera.film.width * f64::from(size[1]) / f64::from(size[0]);
+    let frame = FrameParams::new(&scene.camera, size).expect("the built-in camera is valid");
+    (scene, frame)
+}
+
+/// Against a 1,024-sample f64 reference, the error after 16, 64 and 256 frames falls
+/// each time. Sampling noise falls as 1/sqrt(frames), so 4x the frames should halve the
+/// error; 0.8 leaves room for the reference's own error and for the noise of measuring
+/// on the few hundred edge pixels of a 64x36 image. (In an 8-bit target the 256-frame
+/// mean could not improve on the 64-frame one: a frame's 1/256 share is below the step.)
+#[test]
+fn accumulation_keeps_converging_past_64_frames() {
+    let gpu = require_gpu!();
+    let (scene, frame) = small_view([64, 36]);
+    let truth = convergence_reference(&scene, &frame);
+    let rows = convergence(gpu, &scene, &frame, &truth, &[16, 64, 256]).unwrap();
+    for pair in rows.windows(2) {
+        eprintln!(
+            "{} frames: {:.5}, {} frames: {:.5}",
+            pair[0].frames, pair[0].error, pair[1].frames, pair[1].error
+        );
+        assert!(
+            pair[1].error < 0.8 * pair[0].error,
+            "{} frames: error {} is not clearly below {} frames' {}",
+            pair[1].frames,
+            pair[1].error,
+            pair[0].frames,
+            pair[0].error
+        );
+    }
+}
+
+/// One accumulated frame is the pixel-centre image (frame 0 is not jittered): the same
+/// as a plain render, to the 8-bit rounding of the plain render's target.
+#[test]
+fn one_accumulated_frame_is_the_plain_image() {
+    let gpu = require_gpu!();
+    let (scene, frame) = small_view([48, 27]);
+    let plain = crate::common::gpu_render(gpu, &scene, frame.resolution, Output::Shaded);
+    let progressive = Scene { accuracy: Accuracy { progressive: true, ..scene.accuracy }, ..scene };
+    let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &progressive, Output::Shaded).unwrap();
+    assert_eq!(renderer.target_format(), ACCUMULATION_FORMAT, "accumulating renderers draw f32");
+    let one = render_accumulated(gpu, &renderer, &frame, 1).unwrap().to_rgba8();
+    let worst = plain
+        .pixels()
+        .zip(one.pixels())
+        .flat_map(|(a, b)| (0..3).map(move |c| a.0[c].abs_diff(b.0[c])))
+        .max();
+    assert!(worst <= Some(1), "largest channel difference {worst:?}");
+}
+
+/// A renderer that does not accumulate is refused by `render_accumulated`, and switching
+/// accumulation on and off moves the renderer between f32 and its own format.
+#[test]
+fn accumulation_switches_the_target_format() {
+    let gpu = require_gpu!();
+    let (scene, frame) = small_view([8, 8]);
+    let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded).unwrap();
+    assert!(render_accumulated(gpu, &renderer, &frame, 4).is_err());
+    renderer.set_accuracy(&gpu.device, Accuracy { progressive: true, ..scene.accuracy }).unwrap();
+    assert_eq!(renderer.target_format(), ACCUMULATION_FORMAT);
+    assert!(render_accumulated(gpu, &renderer, &frame, 4).is_ok());
+    renderer.set_accuracy(&gpu.device, scene.accuracy).unwrap();
+    assert_eq!(renderer.target_format(), OFFSCREEN_FORMAT);
+}
