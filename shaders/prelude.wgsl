@@ -9,7 +9,7 @@
 
 // Per-frame values. Keep in sync with `FrameUniforms` in src/renderer.rs (the layout is
 // checked by the `gpu_structs_match_the_shader` test).
-//   eye, u, v, w            the camera basis (DESIGN.md §1): eye, right, up, backwards
+//   eye, u, v, w            the camera basis (docs/design.md §1.1): eye, right, up, backwards
 //   film_*                  the film, world units
 //   resolution              the target size in physical pixels
 //   time, frame_index       seconds and frames since the start (pausable)
@@ -112,7 +112,7 @@ fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
 }
 
 // The camera ray through `pixel`, in pixels from the top-left corner of the image
-// (`(i + 0.5, j + 0.5)` is the centre of pixel (i, j)). DESIGN.md §1: the film is behind
+// (`(i + 0.5, j + 0.5)` is the centre of pixel (i, j)). docs/design.md §1.2-§1.4: the film is behind
 // the pinhole, so x runs from +width/2 on the left to -width/2 on the right, and
 // direction = (e - pixel) / |e - pixel| = -(x u + y v + z w) / |x u + y v + z w|,
 // formed without adding `e` so that a far-away camera keeps its precision.

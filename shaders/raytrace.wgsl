@@ -7,7 +7,7 @@
 // functions under the same names, with the same loops. Change the two together, so that
 // a failing GPU-vs-CPU test can be read side by side.
 //
-// WGSL float rules this file respects (DESIGN.md §3): no infinities or NaNs are relied
+// WGSL float rules this file respects (docs/design.md §2): no infinities or NaNs are relied
 // on ("no hit" is a large finite distance), every sqrt and division is guarded, and
 // every acceptance test is written so that a NaN operand rejects the hit.
 
@@ -28,7 +28,7 @@ const OUTPUT_DISTANCE: u32 = 2u;
 // the bits, which a compiler that assumes finite floats cannot fold away.
 const OUTPUT_NON_FINITE: u32 = 3u;
 
-// The accuracy knobs (DESIGN.md §2, §4): pipeline-overridable constants, so the variant
+// The accuracy knobs (docs/design.md §6.5): pipeline-overridable constants, so the variant
 // not chosen is folded away when the pipeline is built and costs nothing.
 // SPHERE_FORM: the lecture's quadratic formula or the stable form.
 // TRIANGLE_FORM: Cramer's rule (lecture), Moller-Trumbore or watertight.
@@ -56,7 +56,7 @@ const NO_HIT: f32 = 3.0e38;
 
 // How far a shadow ray starts above the surface, along the geometric normal. A fixed
 // world-space epsilon: right for scenes of size ~1 near the origin (the lecture's model);
-// DESIGN.md §2 explains where it fails.
+// docs/design.md §4.2 explains where it fails.
 const SHADOW_EPSILON: f32 = 1.0e-4;
 
 const HIT_NONE: u32 = 0u;

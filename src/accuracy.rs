@@ -1,4 +1,4 @@
-//! The accuracy knobs users trade speed against (DESIGN.md §2, §4): how spheres and
+//! The accuracy knobs users trade speed against (docs/design.md §3, §4, §6.5): how spheres and
 //! triangles are intersected and how secondary rays leave a surface.
 //!
 //! Each knob becomes a pipeline-overridable constant of `shaders/raytrace.wgsl`, so the

@@ -1,4 +1,4 @@
-//! The pinhole camera of the lecture, exactly as in `DESIGN.md` §1.
+//! The pinhole camera of the lecture, exactly as in `docs/design.md` §1.
 //!
 //! A camera is `from`, `to`, `up` and a film (`width`, `height`, `distance`, in world
 //! units). The film sits *behind* the pinhole, so the image on it is flipped; the pixel
@@ -108,7 +108,7 @@ pub enum CameraError {
 }
 
 impl Camera {
-    /// Builds the basis `u, v, w, e` of `DESIGN.md` §1, or says why the camera is
+    /// Builds the basis `u, v, w, e` of `docs/design.md` §1, or says why the camera is
     /// degenerate. This is the only place the basis is computed.
     pub fn basis(&self) -> Result<Basis, CameraError> {
         self.film.validate()?;

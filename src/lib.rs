@@ -1,7 +1,7 @@
 //! raysandbox: a desktop shader sandbox for ray tracing in WGSL.
 //!
 //! Where things are:
-//! - [`camera`]: the lecture's pinhole camera and its basis (DESIGN.md §1);
+//! - [`camera`]: the lecture's pinhole camera and its basis (docs/design.md §1);
 //! - [`scene`]: the scene model and the TOML scene format, with located errors;
 //! - `shaders/raytrace.wgsl`: the ray tracer that runs on the GPU (intersections,
 //!   shading);
@@ -9,10 +9,12 @@
 //!   twins of the scene structs;
 //! - [`gpu`]: adapter selection and offscreen rendering with readback;
 //! - [`reference`]: the f64 CPU copy of the shader, the yardstick for accuracy;
+//! - [`accumulation`]: progressive accumulation into an f32 target, headless;
 //! - [`compare`]: image differences for tests and reports;
 //! - [`files`]: reading the user's scene and shader files, bounded;
 //! - [`fixtures`]: the scenes the tests and the benchmarks share;
-//! - [`bench`]: the frame-time and accuracy benchmarks behind `raysandbox bench`;
+//! - [`bench`]: the frame-time, accuracy and convergence benchmarks behind
+//!   `raysandbox bench`;
 //! - [`stats`]: the median and percentiles every benchmark reports.
 
 //! # Example

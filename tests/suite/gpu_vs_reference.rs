@@ -80,7 +80,7 @@ fn centroid(mask: &[bool], width: u32) -> (f64, f64) {
     (sx / n, sy / n)
 }
 
-/// DESIGN.md §1: the image is upright and not mirrored. The sphere up and to the right
+/// docs/design.md §1.3: the image is upright and not mirrored. The sphere up and to the right
 /// of the view shows in the upper-right quadrant, at the pixel the camera projects its
 /// centre to, on the CPU and on the GPU.
 #[test]
