@@ -130,10 +130,10 @@ fn panel_contents(
         stats.trace_size[0], stats.trace_size[1], stats.traces, stats.frames
     ));
     ui.label(format!("{} ({:?})", info.name, info.backend));
-    if let Some((text, at)) = message {
-        if at.elapsed() < Duration::from_secs(8) {
-            ui.label(text);
-        }
+    if let Some((text, at)) = message
+        && at.elapsed() < Duration::from_secs(8)
+    {
+        ui.label(text);
     }
     ui.separator();
     actions.accuracy = accuracy_ui(ui, status.accuracy);

@@ -423,10 +423,10 @@ impl Running {
 
     /// Applies what the panel asked for.
     fn apply_panel(&mut self, actions: PanelActions) {
-        if actions.params_changed {
-            if let (Some(layout), Some(values)) = (self.renderer.params_layout(), &self.params) {
-                self.renderer.set_params(&self.gpu.queue, &layout.bytes(values));
-            }
+        if actions.params_changed
+            && let (Some(layout), Some(values)) = (self.renderer.params_layout(), &self.params)
+        {
+            self.renderer.set_params(&self.gpu.queue, &layout.bytes(values));
         }
         if let Some(control) = actions.time {
             self.clock.control(control);
