@@ -157,6 +157,11 @@ enum Command {
         /// accuracy.png into.
         #[arg(long)]
         report: Option<PathBuf>,
+        /// For `bench viewer`: run it this many times, each in a fresh process, and
+        /// count the runs whose window frames are slow against their paired offscreen
+        /// renders (fails if any is).
+        #[arg(long)]
+        runs: Option<usize>,
     },
 }
 
@@ -236,6 +241,16 @@ pub fn run() -> Result<()> {
                 );
             }
             Ok(())
+        }
+        Command::Bench { what: Some(what), runs: Some(runs), scene, width, height, frames, .. }
+            if what == "viewer" =>
+        {
+            let mut args =
+                vec![format!("--width={width}"), format!("--height={height}"), format!("--frames={frames}")];
+            if let Some(scene) = scene {
+                args.push(format!("--scene={}", scene.display()));
+            }
+            crate::repeat_bench::repeat_viewer_bench(runs, &args)
         }
         Command::Bench { what: what @ Some(_), scene, width, height, frames, .. } => {
             crate::viewer::run(crate::viewer::ViewerOptions {

@@ -1,6 +1,7 @@
 //! The `raysandbox` binary: parses the command line and hands over to [`cli::run`].
 
 mod cli;
+mod repeat_bench;
 mod viewer;
 
 use std::process::ExitCode;

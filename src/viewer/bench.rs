@@ -17,6 +17,7 @@ use raysandbox::renderer::{FrameParams, Renderer};
 use super::events::Event;
 use super::panel::lean_style;
 use super::reload::WATCH_DEBOUNCE;
+use super::stats::FrameStages;
 use super::view::ViewState;
 
 /// The viewer's benchmarks.
@@ -35,6 +36,8 @@ pub struct FrameDone<'a> {
     /// Whether it traced the scene, and at what size.
     pub traced: bool,
     pub trace_size: [u32; 2],
+    /// Where its CPU time went.
+    pub stages: FrameStages,
     pub camera: &'a Camera,
     pub gpu: &'a Gpu,
     pub renderer: &'a Renderer,
@@ -103,12 +106,25 @@ struct ViewerBench {
     frames_per_phase: usize,
     phase: usize,
     frame_in_phase: usize,
-    /// Per phase: window frame milliseconds, and the paired offscreen render's.
-    samples: Vec<Vec<(f64, Option<f64>)>>,
+    /// Per phase, per frame.
+    samples: Vec<Vec<Sample>>,
     traces: Vec<u64>,
     /// Per phase: the size traced.
     sizes: Vec<[u32; 2]>,
     offscreen: Option<Offscreen>,
+}
+
+/// One measured window frame.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    /// The whole frame, waiting for the GPU at its end, in milliseconds.
+    window: f64,
+    /// The paired offscreen render.
+    paired: Option<f64>,
+    /// Where the frame's CPU time went.
+    stages: FrameStages,
+    /// Waiting for the GPU after the frame was presented.
+    gpu_wait: f64,
 }
 
 const BENCH_PHASES: [&str; 5] = [
@@ -154,16 +170,57 @@ impl ViewerBench {
         );
         println!("|---|---|---:|---:|---:|---:|");
         for (k, name) in BENCH_PHASES.iter().enumerate() {
-            let window = median(self.samples[k].iter().map(|s| s.0));
+            let window = median(self.samples[k].iter().map(|s| s.window));
             let (traces, [w, h]) = (self.traces[k], self.sizes[k]);
             if k == PANEL_ONLY_PHASE {
                 println!("| {name} | – | {window:.2} | – | – | {traces} |");
                 continue;
             }
-            let offscreen = median(self.samples[k].iter().filter_map(|s| s.1));
-            let ratio = median(self.samples[k].iter().filter_map(|(w, o)| o.map(|o| w / o)));
-            println!("| {name} | {w}x{h} | {window:.2} | {offscreen:.2} | {ratio:.2} | {traces} |");
+            let offscreen = median(self.samples[k].iter().filter_map(|s| s.paired));
+            println!("| {name} | {w}x{h} | {window:.2} | {offscreen:.2} | {:.2} | {traces} |", self.ratio(k));
         }
+        println!();
+        println!(
+            "Where a window frame's time went (medians, ms): the CPU stages, then the wait for the GPU."
+        );
+        println!();
+        println!("| window frame | panel | acquire | record | submit | present | GPU wait |");
+        println!("|---|---:|---:|---:|---:|---:|---:|");
+        for (k, name) in BENCH_PHASES.iter().enumerate() {
+            let m = |f: fn(&Sample) -> f64| median(self.samples[k].iter().map(f));
+            println!(
+                "| {name} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+                m(|s| s.stages.panel),
+                m(|s| s.stages.acquire),
+                m(|s| s.stages.record),
+                m(|s| s.stages.submit),
+                m(|s| s.stages.present),
+                m(|s| s.gpu_wait)
+            );
+        }
+        // One line for scripts (`bench viewer --runs`): the ratio of each tracing phase.
+        let ratios: Vec<f64> =
+            (0..BENCH_PHASES.len()).filter(|k| *k != PANEL_ONLY_PHASE).map(|k| self.ratio(k)).collect();
+        let stages: Vec<[f64; 6]> = (0..BENCH_PHASES.len())
+            .map(|k| {
+                let m = |f: fn(&Sample) -> f64| median(self.samples[k].iter().map(f));
+                [
+                    m(|s| s.stages.panel),
+                    m(|s| s.stages.acquire),
+                    m(|s| s.stages.record),
+                    m(|s| s.stages.submit),
+                    m(|s| s.stages.present),
+                    m(|s| s.gpu_wait),
+                ]
+            })
+            .collect();
+        println!();
+        println!("{}", serde_json::json!({ "viewer_bench": { "ratios": ratios, "stages": stages } }));
+    }
+
+    /// The median of phase `k`'s window-to-offscreen ratios.
+    fn ratio(&self, k: usize) -> f64 {
+        median(self.samples[k].iter().filter_map(|s| s.paired.map(|o| s.window / o)))
     }
 }
 
@@ -191,7 +248,9 @@ impl Script for ViewerBench {
     }
 
     fn after_frame(&mut self, frame: &FrameDone<'_>) -> ControlFlow<()> {
+        let wait = Instant::now();
         frame.gpu.wait_idle();
+        let gpu_wait = ms(wait.elapsed());
         let elapsed = ms(frame.started.elapsed());
         let size = frame.trace_size;
         if self.offscreen.as_ref().is_none_or(|o| o.size() != size) {
@@ -207,7 +266,7 @@ impl Script for ViewerBench {
             ms(start.elapsed())
         });
         if self.frame_in_phase >= WARM_UP_FRAMES {
-            self.samples[self.phase].push((elapsed, paired));
+            self.samples[self.phase].push(Sample { window: elapsed, paired, stages: frame.stages, gpu_wait });
             self.traces[self.phase] += u64::from(frame.traced);
         }
         self.frame_in_phase += 1;

@@ -14,6 +14,8 @@ use serde::Serialize;
 use raysandbox::accuracy::Accuracy;
 use raysandbox::location::Location;
 
+use super::stats::FrameStages;
+
 /// One thing that happened in the viewer.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "event", rename_all = "snake_case")]
@@ -27,6 +29,8 @@ pub enum Event {
         /// The adapter, as `name (backend, type)`.
         adapter: String,
     },
+    /// A frame was presented, with where its CPU time went (milliseconds per stage).
+    Frame { traced: bool, ms: FrameStages },
     /// The scene was traced.
     Trace {
         /// The traced size in pixels.
@@ -103,7 +107,7 @@ impl EventLog {
     pub fn emit(&mut self, event: Event) {
         match &event {
             Event::ReloadFailed { message, .. } | Event::Failed { message, .. } => log::error!("{message}"),
-            Event::Trace { .. } => log::debug!("{event:?}"),
+            Event::Trace { .. } | Event::Frame { .. } => log::debug!("{event:?}"),
             _ => log::info!("{event:?}"),
         }
         if self.stdout {

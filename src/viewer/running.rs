@@ -26,7 +26,7 @@ use super::input::{self, Action, Pointer};
 use super::panel::{self, PanelActions, Status};
 use super::reload::{Reload, SceneSource, ShaderOrigin};
 use super::save;
-use super::stats::{GpuTimer, Stats};
+use super::stats::{FrameStages, GpuTimer, Laps, Stats};
 use super::surface::{Acquired, WindowSurface};
 use super::view::{Clock, ImageArea, ImageKey, MAX_ACCUMULATED, ViewState};
 use super::{UserEvent, ViewerOptions};
@@ -350,11 +350,14 @@ impl Running {
         }
         let started = Instant::now();
         self.script.before_frame(&mut self.view, &self.egui_ctx);
+        let mut laps = Laps::start();
         let overlay = self.run_panel();
+        laps.stages.panel = laps.lap();
         let Acquired::Frame(frame) = self.surface.acquire(&self.gpu)? else {
             self.blocked_until = Some(Instant::now() + SKIPPED_FRAME_RETRY);
             return Ok(Flow::Continue);
         };
+        laps.stages.acquire = laps.lap();
         let mut encoder = self
             .gpu
             .device
@@ -369,18 +372,21 @@ impl Running {
             &overlay,
         );
         buffers.push(encoder.finish());
+        laps.stages.record = laps.lap();
         self.gpu.queue.submit(buffers);
         if let Some(timer) = &mut self.timer {
             timer.submitted();
         }
+        laps.stages.submit = laps.lap();
         self.window.pre_present_notify();
         self.gpu.queue.present(frame);
+        laps.stages.present = laps.lap();
         self.compositor.frame_submitted();
         // Collect finished timestamp readbacks without blocking.
         let _ = self.gpu.device.poll(wgpu::PollType::Poll);
         self.stats.frame_done(started, traced);
-        self.frame_presented(size, traced);
-        Ok(self.script_after_frame(started, traced))
+        self.frame_presented(size, traced, laps.stages);
+        Ok(self.script_after_frame(started, traced, laps.stages))
     }
 
     /// Runs egui: the panel and the overlay. Applies what the panel asked for and lays
@@ -491,7 +497,12 @@ impl Running {
     }
 
     /// Reports the frame just presented: the first one, and the trace it showed.
-    fn frame_presented(&mut self, window: winit::dpi::PhysicalSize<u32>, traced: Option<[u32; 2]>) {
+    fn frame_presented(
+        &mut self,
+        window: winit::dpi::PhysicalSize<u32>,
+        traced: Option<[u32; 2]>,
+        stages: FrameStages,
+    ) {
         if !std::mem::replace(&mut self.first_frame_done, true) {
             let ImageArea { origin: [x, y], size: [w, h] } = self.view.image_area;
             self.events.emit(Event::FirstFrame {
@@ -500,6 +511,7 @@ impl Running {
                 adapter: self.gpu.adapter_summary(),
             });
         }
+        self.events.emit(Event::Frame { traced: traced.is_some(), ms: stages });
         let Some(size) = traced else {
             return;
         };
@@ -511,12 +523,18 @@ impl Running {
     }
 
     /// The script's turn after a frame; what it says decides whether the viewer goes on.
-    fn script_after_frame(&mut self, started: Instant, traced: Option<[u32; 2]>) -> Flow {
+    fn script_after_frame(
+        &mut self,
+        started: Instant,
+        traced: Option<[u32; 2]>,
+        stages: FrameStages,
+    ) -> Flow {
         let events = self.events.take();
         let done = FrameDone {
             started,
             traced: traced.is_some(),
             trace_size: traced.unwrap_or(self.stats.trace_size),
+            stages,
             camera: &self.view.camera,
             gpu: &self.gpu,
             renderer: &self.renderer,

@@ -45,6 +45,43 @@ impl Stats {
     }
 }
 
+/// Where the CPU time of one window frame went, in milliseconds: each stage from the
+/// end of the one before. The GPU's own time is not in here: it is the trace timer's,
+/// and a benchmark that waits for the GPU measures the rest.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct FrameStages {
+    /// egui: input, the panel's layout, applying what it asked, tessellation.
+    pub panel: f64,
+    /// Waiting for the surface's next texture.
+    pub acquire: f64,
+    /// Recording the trace (if any) and the compositing into the command encoder.
+    pub record: f64,
+    /// Submitting the command buffers.
+    pub submit: f64,
+    /// Presenting the surface texture.
+    pub present: f64,
+}
+
+/// Measures the stages of a frame as it runs.
+pub struct Laps {
+    last: Instant,
+    pub stages: FrameStages,
+}
+
+impl Laps {
+    pub fn start() -> Laps {
+        Laps { last: Instant::now(), stages: FrameStages::default() }
+    }
+
+    /// Milliseconds since the previous lap (or the start), and starts the next.
+    pub fn lap(&mut self) -> f64 {
+        let now = Instant::now();
+        let ms = (now - self.last).as_secs_f64() * 1e3;
+        self.last = now;
+        ms
+    }
+}
+
 /// How often the trace is timed: resolving, copying and mapping the queries every frame
 /// would cost more than the status line is worth.
 const TIMING_INTERVAL: Duration = Duration::from_millis(250);
