@@ -393,10 +393,12 @@ macro_rules! intersection_kernels {
                 p1.z *= sz;
                 p2.z *= sz;
                 let t_scaled = e0 * p0.z + e1 * p1.z + e2 * p2.z;
-                if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+                // No `t_max * det` here, as in the shader: it overflows f32 (design.md
+                // §2.1); the final test compares t with t_max.
+                if det < 0.0 && t_scaled >= 0.0 {
                     return miss;
                 }
-                if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+                if det > 0.0 && t_scaled <= 0.0 {
                     return miss;
                 }
                 let inv_det = 1.0 / det;
@@ -723,5 +725,95 @@ mod tests {
         let tbg = intersect_triangle_cramer(&ray([1.0, 1.0, 5.0], [0.0, 0.0, -1.0]), &triangle, 0.0, NO_HIT);
         assert_eq!(tbg.x, NO_HIT);
         assert!(tbg.is_finite());
+    }
+
+    /// A small generator for the randomised kernel checks (no dependency, reproducible).
+    struct Lcg(u64);
+
+    impl Lcg {
+        /// Uniform in [-1, 1).
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+
+        fn vec3(&mut self, scale: f64) -> DVec3 {
+            DVec3::new(self.next(), self.next(), self.next()) * scale
+        }
+    }
+
+    /// Big triangles seen from close by have |det| far above 1.13, where the former
+    /// pre-division test `t_scaled > t_max * det` overflowed f32 for `t_max = NO_HIT`
+    /// (design.md §2.1). In the f32 kernel, the shader's arithmetic, they are hit at the
+    /// right, finite distance, and barycentrics. (IEEE arithmetic gave the same answer
+    /// despite the overflow; `intersection_bounds_are_only_compared` in
+    /// tests/suite/shader_layout.rs is what catches such a product in the shader.)
+    #[test]
+    fn watertight_f32_hits_large_triangles_at_no_hit() {
+        let cases: [(f32, f32); 4] = [(1.0e2, 10.0), (1.0e4, 10.0), (1.0e6, 0.5), (1.0e8, 3.0e3)];
+        for (size, height) in cases {
+            let a = Vec3::new(-size, -size, 0.0);
+            let b = Vec3::new(size, -size, 0.0);
+            let c = Vec3::new(0.0, size, 0.0);
+            let o = Vec3::new(0.25 * size, -0.5 * size, height);
+            let (t, beta, gamma) =
+                kernels_f32::triangle_watertight(o, Vec3::NEG_Z, a, b, c, 0.0, kernels_f32::NO_HIT);
+            assert!(
+                t.is_finite() && beta.is_finite() && gamma.is_finite(),
+                "size {size}: {t} {beta} {gamma}"
+            );
+            assert!((t - height).abs() <= 1e-5 * height, "size {size}: t = {t}, want {height}");
+            assert!((beta - 0.5).abs() < 1e-5 && (gamma - 0.25).abs() < 1e-5, "size {size}: {beta} {gamma}");
+            // Both sides of the triangle (det of either sign), and t_max at the hit.
+            let (t, _, _) =
+                kernels_f32::triangle_watertight(o, Vec3::NEG_Z, a, c, b, 0.0, kernels_f32::NO_HIT);
+            assert!((t - height).abs() <= 1e-5 * height, "size {size}, reversed: t = {t}");
+            let (t_below, _, _) = kernels_f32::triangle_watertight(o, Vec3::NEG_Z, a, b, c, 0.0, t);
+            assert_eq!(t_below, kernels_f32::NO_HIT, "size {size}: t_max = t is a miss");
+        }
+    }
+
+    /// Whether a hit is within `t_max` is decided on the `t` the kernel returns, not on a
+    /// separately rounded product `t_max * det` (which can also overflow, §2.1): with
+    /// `t_max` one ulp above the hit found at `t_max = NO_HIT` the same hit is returned,
+    /// with `t_max` at it, a miss. `closest_hit` relies on this when it passes the best
+    /// `t` so far as `t_max`. Random rays and triangles from 1e-2 to 1e6 in size, f32 and
+    /// f64 kernels.
+    #[test]
+    fn watertight_t_max_is_decided_on_the_returned_t() {
+        let mut rng = Lcg(0x5eed_0001);
+        let (mut hits32, mut hits64) = (0, 0);
+        for i in 0..200_000 {
+            let scale = 10f64.powf(-2.0 + 8.0 * (0.5 + 0.5 * rng.next()));
+            let [a, b, c] = [rng.vec3(scale), rng.vec3(scale), rng.vec3(scale)];
+            let o = rng.vec3(4.0 * scale);
+            // Aim at a point of the triangle's plane near it, so that about half are hits.
+            let (u, v) = (0.5 + 0.7 * rng.next(), 0.5 * (0.5 + 0.7 * rng.next()));
+            let d = (a + u * (b - a) + v * (c - a) - o).normalize();
+            if !d.is_finite() {
+                continue;
+            }
+            let (o32, d32) = (o.as_vec3(), d.as_vec3());
+            let [a32, b32, c32] = [a.as_vec3(), b.as_vec3(), c.as_vec3()];
+            let hit = kernels_f32::triangle_watertight(o32, d32, a32, b32, c32, 0.0, kernels_f32::NO_HIT);
+            if hit.0 < kernels_f32::NO_HIT {
+                hits32 += 1;
+                let t = hit.0;
+                let above = kernels_f32::triangle_watertight(o32, d32, a32, b32, c32, 0.0, t.next_up());
+                assert_eq!(above, hit, "f32 case {i}: t_max one ulp above t = {t}");
+                let at = kernels_f32::triangle_watertight(o32, d32, a32, b32, c32, 0.0, t);
+                assert_eq!(at.0, kernels_f32::NO_HIT, "f32 case {i}: t_max = t = {t}");
+            }
+            let hit = kernels_f64::triangle_watertight(o, d, a, b, c, 0.0, NO_HIT);
+            if hit.0 < NO_HIT {
+                hits64 += 1;
+                let t = hit.0;
+                let above = kernels_f64::triangle_watertight(o, d, a, b, c, 0.0, t.next_up());
+                assert_eq!(above, hit, "f64 case {i}: t_max one ulp above t = {t}");
+                let at = kernels_f64::triangle_watertight(o, d, a, b, c, 0.0, t);
+                assert_eq!(at.0, NO_HIT, "f64 case {i}: t_max = t = {t}");
+            }
+        }
+        assert!(hits32 > 50_000 && hits64 > 50_000, "hits: f32 {hits32}, f64 {hits64}");
     }
 }

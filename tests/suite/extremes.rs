@@ -240,6 +240,52 @@ fn closed_mesh_has_no_cracks_when_watertight() {
     }
 }
 
+/// A ground of two triangles 2e4 across, seen from 1 unit above it, watertight: |det|
+/// is ~1e7, where the former pre-division bound `t_max * det` overflowed f32 for
+/// `t_max = NO_HIT` (design.md §2.1). Their shared edge runs under the camera, along a
+/// pixel column. The GPU hits every pixel the f64 reference hits (away from the
+/// horizon), at the f32 CPU mode's distances, and nothing is NaN or infinite.
+#[test]
+fn large_triangles_are_hit_when_watertight() {
+    let gpu = require_gpu!();
+    let resolution = [97, 55];
+    let tri = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| Triangle {
+        vertices: [DVec3::from_array(a), DVec3::from_array(b), DVec3::from_array(c)],
+        normals: None,
+        material: 0,
+    };
+    let (near, far, side) = ([0.0, 0.0, 1e4], [0.0, 0.0, -1e4], 1e4);
+    let s = scene(
+        camera(DVec3::new(0.0, 1.0, 0.0), DVec3::new(0.0, 0.0, -5.0), Film::default()),
+        vec![],
+        vec![tri(near, far, [-side, 0.0, 0.0]), tri(far, near, [side, 0.0, 0.0])],
+    );
+    let variant = with(&s, Accuracy { triangle: TriangleForm::Watertight, ..Accuracy::default() });
+    let truth = reference_mask(&with(&s, STABLE), resolution);
+    let horizon = band(&truth, resolution, 2);
+    let mask = gpu_mask(gpu, &variant, resolution);
+    let inside: Vec<bool> = truth.iter().zip(&horizon).map(|(t, h)| *t && !*h).collect();
+    let (wrong, n) = disagreement(&mask, &truth, &inside);
+    eprintln!("large watertight triangles: {wrong}/{n} ground pixels missed");
+    assert!(n > 2000 && truth.iter().any(|t| !*t), "ground and sky in view");
+    assert_eq!(wrong, 0, "the GPU misses ground the reference hits");
+
+    let frame = FrameParams::new(&variant.camera, resolution).unwrap();
+    let renderer =
+        Renderer::new(&gpu.device, wgpu::TextureFormat::Rgba8Unorm, &variant, Output::Distance).unwrap();
+    let gpu_t = render_distances(gpu, &renderer, &frame).unwrap();
+    let (_, cpu_t) = reference::hits_f32(&variant, &frame);
+    let f64_t = reference::render(&variant, &frame).t;
+    // t is a weighted mean of the sheared vertices' z, of size `side`: its f32 error is a
+    // few ulps of `side`, not of t (about 1.4e-3 at t = 5 here, on either CPU or GPU).
+    let tolerance = |t: f64| 8.0 * f64::from(f32::EPSILON) * side + 1e-6 * t;
+    for k in (0..inside.len()).filter(|k| inside[*k]) {
+        let (g, c, r) = (f64::from(gpu_t[k]), f64::from(cpu_t[k]), f64_t[k]);
+        assert!((g - c).abs() <= tolerance(r), "pixel {k}: GPU t = {g}, f32 CPU t = {c}");
+        assert!((g - r).abs() <= tolerance(r), "pixel {k}: GPU t = {g}, f64 t = {r}");
+    }
+}
+
 /// Triangles with edges of 1e-4 seen from close by, rays grazing a triangle at 1e-6 rad,
 /// and degenerate (collinear, zero-area) triangles: no NaN anywhere, degenerate triangles
 /// never hit, and watertight and Cramer see the small triangle where f64 does (Möller–

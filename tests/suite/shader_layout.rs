@@ -198,3 +198,57 @@ fn the_builtin_shader_declares_every_pipeline_constant() {
         assert_eq!(default, value, "default of `override {name}`: WGSL (left) vs Rust (right)");
     }
 }
+
+/// The expressions that `expression` reads, for the kinds a float can flow through.
+fn operands(expression: &naga::Expression) -> Vec<naga::Handle<naga::Expression>> {
+    use naga::Expression as E;
+    match *expression {
+        E::Binary { left, right, .. } => vec![left, right],
+        E::Unary { expr, .. } | E::As { expr, .. } | E::Splat { value: expr, .. } => vec![expr],
+        E::Relational { argument, .. } => vec![argument],
+        E::Select { condition, accept, reject } => vec![condition, accept, reject],
+        E::Math { arg, arg1, arg2, arg3, .. } => {
+            [Some(arg), arg1, arg2, arg3].into_iter().flatten().collect()
+        }
+        E::Compose { ref components, .. } => components.clone(),
+        _ => vec![],
+    }
+}
+
+/// The bounds `t_min` and `t_max` of every `intersect_*` function are only compared with
+/// a distance or passed on, never computed with: they can be `NO_HIT = 3e38`, and
+/// `t_max * det` overflows f32 once |det| > 1.13, which a compiler that assumes finite
+/// floats may fold or reorder (design.md §2.1; the watertight test had exactly that).
+#[test]
+fn intersection_bounds_are_only_compared() {
+    use naga::BinaryOperator as B;
+    let m = module();
+    let mut checked = 0;
+    for (_, function) in m.functions.iter() {
+        let name = function.name.as_deref().unwrap_or_default();
+        if !name.starts_with("intersect_") {
+            continue;
+        }
+        let bounds: Vec<u32> = (0u32..)
+            .zip(&function.arguments)
+            .filter(|(_, a)| matches!(a.name.as_deref(), Some("t_min" | "t_max")))
+            .map(|(i, _)| i)
+            .collect();
+        assert_eq!(bounds.len(), 2, "{name} takes t_min and t_max");
+        checked += 1;
+        let is_bound = |h: naga::Handle<naga::Expression>| matches!(function.expressions[h], naga::Expression::FunctionArgument(i) if bounds.contains(&i));
+        for (_, expression) in function.expressions.iter() {
+            let comparison = matches!(
+                expression,
+                naga::Expression::Binary {
+                    op: B::Less | B::LessEqual | B::Greater | B::GreaterEqual | B::Equal | B::NotEqual,
+                    ..
+                }
+            );
+            if !comparison && operands(expression).into_iter().any(is_bound) {
+                panic!("{name} computes with its t_min or t_max: {expression:?}");
+            }
+        }
+    }
+    assert_eq!(checked, 7, "intersect_sphere{{,_lecture,_stable}} and intersect_triangle{{,_cramer,...}}");
+}
