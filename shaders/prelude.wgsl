@@ -7,7 +7,7 @@
 // and returns the colour (linear RGB, alpha ignored). Everything below is in scope.
 // Line numbers in error messages refer to the user's own files, not to this prelude.
 
-// Per-frame values. Keep in sync with `FrameUniforms` in src/renderer.rs (the layout is
+// Per-frame values. Keep in sync with `FrameUniforms` in src/gpu_scene.rs (the layout is
 // checked by the `gpu_structs_match_the_shader` test).
 //   eye, u, v, w            the camera basis (docs/design.md §1.1): eye, right, up, backwards
 //   film_*                  the film, world units
@@ -40,7 +40,7 @@ struct Frame {
     _padding1: u32,
 }
 
-// Keep in sync with `GpuSphere` in src/renderer.rs.
+// Keep in sync with `GpuSphere` in src/gpu_scene.rs.
 struct Sphere {
     center: vec3<f32>,
     radius: f32,
@@ -50,7 +50,7 @@ struct Sphere {
     _padding2: u32,
 }
 
-// Keep in sync with `GpuTriangle` in src/renderer.rs. Normals of zero length mean "no
+// Keep in sync with `GpuTriangle` in src/gpu_scene.rs. Normals of zero length mean "no
 // vertex normals: shade with the geometric normal".
 struct Triangle {
     a: vec3<f32>,
@@ -67,13 +67,13 @@ struct Triangle {
     _padding4: u32,
 }
 
-// Keep in sync with `GpuMaterial` in src/renderer.rs.
+// Keep in sync with `GpuMaterial` in src/gpu_scene.rs.
 struct Material {
     color: vec3<f32>,
     _padding: u32,
 }
 
-// Keep in sync with `GpuLight` in src/renderer.rs. `vector` is the position of a point
+// Keep in sync with `GpuLight` in src/gpu_scene.rs. `vector` is the position of a point
 // light or the (unit) travel direction of a directional one; `radiance` is colour times
 // intensity.
 struct Light {
@@ -83,7 +83,7 @@ struct Light {
     _padding: u32,
 }
 
-// Light.kind: src/renderer.rs's LIGHT_POINT and LIGHT_DIRECTIONAL (checked by
+// Light.kind: src/gpu_scene.rs's LIGHT_POINT and LIGHT_DIRECTIONAL (checked by
 // tests/suite/shader_layout.rs).
 const LIGHT_POINT: u32 = 0u;
 const LIGHT_DIRECTIONAL: u32 = 1u;

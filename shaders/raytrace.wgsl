@@ -268,7 +268,7 @@ fn intersect_triangle_watertight(ray: Ray, triangle: Triangle, t_min: f32, t_max
     let t_scaled = e0 * p0.z + e1 * p1.z + e2 * p2.z;
     // t = t_scaled / det must be positive. pbrt also rejects |t_scaled| > t_max * |det|
     // here, before dividing, but that product overflows f32 for t_max = NO_HIT once
-    // |det| > 1.13 (DESIGN.md §2.1), so t_max is compared with t below instead: the t that
+    // |det| > 1.13 (docs/design.md §2.1), so t_max is compared with t below instead: the t that
     // is returned. t itself cannot overflow (for a finite 1/det): with the edge functions
     // of one sign it is a weighted mean of the p_i.z.
     if det < 0.0 && t_scaled >= 0.0 {

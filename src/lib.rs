@@ -5,8 +5,9 @@
 //! - [`scene`]: the scene model and the TOML scene format, with located errors;
 //! - `shaders/raytrace.wgsl`: the ray tracer that runs on the GPU (intersections,
 //!   shading);
-//! - [`renderer`]: the one render path, [`renderer::Renderer::render`], and the GPU
-//!   twins of the scene structs;
+//! - [`renderer`]: the one render path, [`renderer::Renderer::render`], its layouts and
+//!   pipelines;
+//! - [`gpu_scene`]: the GPU twins of the scene and frame structs, and their buffers;
 //! - [`gpu`]: adapter selection and offscreen rendering with readback;
 //! - [`reference`]: the f64 CPU copy of the shader, the yardstick for accuracy;
 //! - [`accumulation`]: progressive accumulation into an f32 target, headless;
@@ -39,6 +40,7 @@ pub mod compare;
 pub mod files;
 pub mod fixtures;
 pub mod gpu;
+pub mod gpu_scene;
 pub mod location;
 pub mod params;
 pub mod reference;

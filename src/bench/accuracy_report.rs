@@ -149,7 +149,7 @@ pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(),
         let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         // Room on the right for the slowest point's label.
-        let x_max = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.6;
+        let x_max = points.iter().map(|p| p.0).fold(0.0, f64::max) * 2.6;
         let x_min = points.iter().map(|p| p.0).fold(f64::MAX, f64::min) * 0.95;
         let y_max = points.iter().map(|p| p.1).fold(1e-4, f64::max) * 3.0;
         let y_min = points.iter().map(|p| p.1).fold(1.0, f64::min) / 3.0;

@@ -79,8 +79,9 @@ pub fn convergence_markdown(rows: &[ConvergenceRow], size: [u32; 2]) -> String {
     let mut out = format!(
         "## Progressive accumulation\n\nThe built-in scene at {}x{}, one jittered sample per frame, averaged in an f32 \
          target; image error is the mean absolute linear-RGB difference from the f64 reference with {} stratified \
-         samples per pixel. Sampling noise falls as 1/sqrt(frames): each 4x more frames should halve the error \
-         until the reference's own error is reached.\n\n",
+         samples per pixel. Frame 0 samples the pixel centres, later frames a random point of each pixel. Sampling \
+         noise falls as 1/sqrt(frames): each 4x more frames should halve the error until the reference's own \
+         error is reached.\n\n",
         size[0], size[1], CONVERGENCE_REFERENCE_SAMPLES
     );
     out.push_str(
@@ -100,7 +101,7 @@ pub fn convergence_markdown(rows: &[ConvergenceRow], size: [u32; 2]) -> String {
 }
 
 /// A PNG plot of image error against frames (both log scale), with the 1/sqrt(frames)
-/// line through the first point for comparison.
+/// line through the 64-frame point (or the middle one) for comparison.
 pub fn convergence_plot(rows: &[ConvergenceRow], path: &std::path::Path) -> Result<(), String> {
     use plotters::prelude::*;
     super::accuracy_report::register_font();
@@ -112,7 +113,7 @@ pub fn convergence_plot(rows: &[ConvergenceRow], path: &std::path::Path) -> Resu
         let first = rows.first().ok_or("no rows")?;
         let last = rows.last().ok_or("no rows")?;
         let y_max = rows.iter().map(|r| r.error).fold(0.0, f64::max) * 2.0;
-        let y_min = rows.iter().map(|r| r.error).fold(f64::MAX, f64::min).min(first.error / 64.0) / 2.0;
+        let y_min = rows.iter().map(|r| r.error).fold(f64::MAX, f64::min) / 2.0;
         let x_range = (f64::from(first.frames) / 1.5)..(f64::from(last.frames) * 1.5);
         let mut chart = ChartBuilder::on(&root)
             .caption("progressive accumulation: error against frames", ("sans-serif", 22))
@@ -125,10 +126,15 @@ pub fn convergence_plot(rows: &[ConvergenceRow], path: &std::path::Path) -> Resu
             .configure_mesh()
             .x_desc("frames accumulated")
             .y_desc("mean image error against the f64 reference")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .x_label_formatter(&|v| format!("{v:.0}"))
             .label_style(("sans-serif", 15))
             .draw()
             .map_err(|e| e.to_string())?;
-        let ideal = |n: f64| first.error / (n / f64::from(first.frames)).sqrt();
+        // Frame 0 is the pixel centre, not a random sample, so the line is drawn through
+        // a later point rather than the first.
+        let anchor = rows.iter().find(|r| r.frames == 64).unwrap_or(&rows[rows.len() / 2]);
+        let ideal = |n: f64| anchor.error * (f64::from(anchor.frames) / n).sqrt();
         chart
             .draw_series(LineSeries::new(
                 rows.iter().map(|r| (f64::from(r.frames), ideal(f64::from(r.frames)))),
@@ -147,6 +153,7 @@ pub fn convergence_plot(rows: &[ConvergenceRow], path: &std::path::Path) -> Resu
             .map_err(|e| e.to_string())?;
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
             .label_font(("sans-serif", 15))
             .background_style(WHITE)
             .border_style(BLACK.mix(0.3))

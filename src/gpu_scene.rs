@@ -1,0 +1,341 @@
+//! The GPU twins of the scene and the frame: `#[repr(C)]` `Pod` structs mirroring the
+//! structs in `shaders/prelude.wgsl` (tests/suite/shader_layout.rs checks each layout
+//! against naga's reflection of the shader), the scene flattened into them, and its
+//! storage buffers.
+
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+use crate::renderer::{FrameParams, RenderError};
+use crate::scene::{LightKind, Scene};
+
+/// Per-frame uniforms. Mirrors `struct Frame` in shaders/prelude.wgsl: keep in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct FrameUniforms {
+    /// The eye `e`.
+    pub eye: [f32; 3],
+    /// Number of valid entries in the sphere buffer.
+    pub sphere_count: u32,
+    /// Camera right.
+    pub u: [f32; 3],
+    /// Number of valid entries in the triangle buffer.
+    pub triangle_count: u32,
+    /// Camera up.
+    pub v: [f32; 3],
+    /// Number of valid entries in the light buffer.
+    pub light_count: u32,
+    /// Camera backwards.
+    pub w: [f32; 3],
+    /// Pinhole-to-film distance.
+    pub film_distance: f32,
+    /// Linear RGB of rays that miss.
+    pub background: [f32; 3],
+    /// Film width.
+    pub film_width: f32,
+    /// Linear RGB ambient light.
+    pub ambient: [f32; 3],
+    /// Film height.
+    pub film_height: f32,
+    /// Target size in pixels, as floats (the shader divides by it).
+    pub resolution: [f32; 2],
+    /// Seconds since the start.
+    pub time: f32,
+    /// Frames since the start.
+    pub frame_index: u32,
+    /// Mouse in pixels, then normalised.
+    pub mouse: [f32; 4],
+    /// Mouse buttons held, as bits.
+    pub mouse_buttons: u32,
+    /// Frames already averaged into the previous frame (progressive accumulation).
+    pub accumulated: u32,
+    /// Pads the struct to a multiple of 16 bytes, as WGSL's uniform layout requires.
+    pub _padding: [u32; 2],
+}
+const _: () = assert!(size_of::<FrameUniforms>() == 144);
+
+/// Mirrors `struct Sphere` in shaders/prelude.wgsl: keep in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuSphere {
+    /// Centre.
+    pub center: [f32; 3],
+    /// Radius.
+    pub radius: f32,
+    /// Index into the material buffer.
+    pub material: u32,
+    /// Pads to the struct's 16-byte alignment.
+    pub _padding: [u32; 3],
+}
+const _: () = assert!(size_of::<GpuSphere>() == 32);
+
+/// Mirrors `struct Triangle` in shaders/prelude.wgsl: keep in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuTriangle {
+    /// Corner `a`.
+    pub a: [f32; 3],
+    /// Index into the material buffer.
+    pub material: u32,
+    /// Corner `b`.
+    pub b: [f32; 3],
+    /// Fills `b`'s vec3 to 16 bytes.
+    pub _padding0: u32,
+    /// Corner `c`.
+    pub c: [f32; 3],
+    /// Fills `c`'s vec3 to 16 bytes.
+    pub _padding1: u32,
+    /// Unit shading normal at `a`, or zero for "use the geometric normal".
+    pub normal_a: [f32; 3],
+    /// Fills the vec3 to 16 bytes.
+    pub _padding2: u32,
+    /// Unit shading normal at `b`, or zero.
+    pub normal_b: [f32; 3],
+    /// Fills the vec3 to 16 bytes.
+    pub _padding3: u32,
+    /// Unit shading normal at `c`, or zero.
+    pub normal_c: [f32; 3],
+    /// Fills the vec3 to 16 bytes.
+    pub _padding4: u32,
+}
+const _: () = assert!(size_of::<GpuTriangle>() == 96);
+
+/// Mirrors `struct Material` in shaders/prelude.wgsl: keep in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuMaterial {
+    /// Linear RGB albedo.
+    pub color: [f32; 3],
+    /// Fills the vec3 to 16 bytes.
+    pub _padding: u32,
+}
+const _: () = assert!(size_of::<GpuMaterial>() == 16);
+
+/// Mirrors `struct Light` in shaders/prelude.wgsl: keep in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuLight {
+    /// Position (point light) or unit travel direction (directional light).
+    pub vector: [f32; 3],
+    /// [`LIGHT_POINT`] or [`LIGHT_DIRECTIONAL`].
+    pub kind: u32,
+    /// Colour times intensity.
+    pub radiance: [f32; 3],
+    /// Fills the vec3 to 16 bytes.
+    pub _padding: u32,
+}
+const _: () = assert!(size_of::<GpuLight>() == 32);
+
+/// [`GpuLight::kind`] of a point light: the prelude's `LIGHT_POINT`.
+pub const LIGHT_POINT: u32 = 0;
+
+/// [`GpuLight::kind`] of a directional light: the prelude's `LIGHT_DIRECTIONAL`.
+pub const LIGHT_DIRECTIONAL: u32 = 1;
+
+fn f32x3(v: glam::DVec3) -> [f32; 3] {
+    v.as_vec3().to_array()
+}
+
+/// The scene in GPU layout, before upload.
+#[derive(Clone, Debug, Default)]
+pub struct GpuSceneData {
+    /// One entry per sphere.
+    pub spheres: Vec<GpuSphere>,
+    /// One entry per triangle.
+    pub triangles: Vec<GpuTriangle>,
+    /// One entry per material.
+    pub materials: Vec<GpuMaterial>,
+    /// One entry per light.
+    pub lights: Vec<GpuLight>,
+    /// Background, linear RGB.
+    pub background: [f32; 3],
+    /// Ambient light, linear RGB.
+    pub ambient: [f32; 3],
+}
+
+impl GpuSceneData {
+    /// Rounds the scene to f32 in the shader's layout.
+    pub fn from_scene(scene: &Scene) -> GpuSceneData {
+        GpuSceneData {
+            spheres: scene
+                .spheres
+                .iter()
+                .map(|s| GpuSphere {
+                    center: f32x3(s.center),
+                    radius: s.radius as f32,
+                    material: s.material,
+                    _padding: [0; 3],
+                })
+                .collect(),
+            triangles: scene
+                .triangles
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = t.vertices.map(f32x3);
+                    let [normal_a, normal_b, normal_c] = t.normals.map_or([[0.0; 3]; 3], |ns| ns.map(f32x3));
+                    GpuTriangle {
+                        a,
+                        material: t.material,
+                        b,
+                        _padding0: 0,
+                        c,
+                        _padding1: 0,
+                        normal_a,
+                        _padding2: 0,
+                        normal_b,
+                        _padding3: 0,
+                        normal_c,
+                        _padding4: 0,
+                    }
+                })
+                .collect(),
+            materials: scene
+                .materials
+                .iter()
+                .map(|m| GpuMaterial { color: f32x3(m.color), _padding: 0 })
+                .collect(),
+            lights: scene
+                .lights
+                .iter()
+                .map(|l| {
+                    let (vector, kind) = match l.kind {
+                        LightKind::Point { position } => (position, LIGHT_POINT),
+                        LightKind::Directional { direction } => (direction, LIGHT_DIRECTIONAL),
+                    };
+                    GpuLight {
+                        vector: f32x3(vector),
+                        kind,
+                        radiance: f32x3(l.color * l.intensity),
+                        _padding: 0,
+                    }
+                })
+                .collect(),
+            background: f32x3(scene.background),
+            ambient: f32x3(scene.ambient),
+        }
+    }
+
+    /// The uniforms for one frame of this scene.
+    pub fn frame_uniforms(&self, frame: &FrameParams) -> FrameUniforms {
+        let b = &frame.basis;
+        FrameUniforms {
+            eye: f32x3(b.e),
+            sphere_count: self.spheres.len() as u32,
+            u: f32x3(b.u),
+            triangle_count: self.triangles.len() as u32,
+            v: f32x3(b.v),
+            light_count: self.lights.len() as u32,
+            w: f32x3(b.w),
+            film_distance: frame.film.distance as f32,
+            background: self.background,
+            film_width: frame.film.width as f32,
+            ambient: self.ambient,
+            film_height: frame.film.height as f32,
+            resolution: [frame.resolution[0] as f32, frame.resolution[1] as f32],
+            time: frame.time,
+            frame_index: frame.frame_index,
+            mouse: frame.mouse,
+            mouse_buttons: frame.mouse_buttons,
+            accumulated: frame.accumulated,
+            _padding: [0; 2],
+        }
+    }
+}
+
+/// The scene's GPU buffers and the bind group that ties them to the pipeline.
+pub(crate) struct SceneBuffers {
+    pub(crate) data: GpuSceneData,
+    pub(crate) bind_group: wgpu::BindGroup,
+    // The buffers are owned by the bind group too; kept here so their sizes are visible
+    // in a debugger and they are dropped with the scene.
+    _buffers: [wgpu::Buffer; 4],
+}
+
+/// Uploads the scene arrays, each padded to at least one element (a binding may not be
+/// empty; the shader reads only `*_count` entries).
+pub(crate) fn upload_scene(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    frame_buffer: &wgpu::Buffer,
+    data: GpuSceneData,
+) -> Result<SceneBuffers, RenderError> {
+    let limit = u64::from(device.limits().max_storage_buffer_binding_size);
+    let storage = |label: &'static str, bytes: &[u8], element: usize| -> Result<wgpu::Buffer, RenderError> {
+        let padding = vec![0u8; element];
+        let contents = if bytes.is_empty() { &padding[..] } else { bytes };
+        if contents.len() as u64 > limit {
+            return Err(RenderError::SceneTooLarge { what: label, bytes: contents.len() as u64, limit });
+        }
+        Ok(device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        }))
+    };
+    let spheres = storage("spheres", bytemuck::cast_slice(&data.spheres), size_of::<GpuSphere>())?;
+    let triangles = storage("triangles", bytemuck::cast_slice(&data.triangles), size_of::<GpuTriangle>())?;
+    let materials = storage("materials", bytemuck::cast_slice(&data.materials), size_of::<GpuMaterial>())?;
+    let lights = storage("lights", bytemuck::cast_slice(&data.lights), size_of::<GpuLight>())?;
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("raytrace scene bind group"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: spheres.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: triangles.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 3, resource: materials.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 4, resource: lights.as_entire_binding() },
+        ],
+    });
+    Ok(SceneBuffers { data, bind_group, _buffers: [spheres, triangles, materials, lights] })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::shader::SourceFiles;
+
+    /// One file's text, whatever the path.
+    struct Text(String);
+
+    impl SourceFiles for Text {
+        fn read(&self, _: &Path) -> std::io::Result<String> {
+            Ok(self.0.clone())
+        }
+    }
+
+    fn constants_for(source: &str) -> Result<Vec<(&'static str, f64)>, ShaderError> {
+        let shader = ComposedShader::compose(Path::new("raytrace.wgsl"), &Text(source.to_string()))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (module, _) = shader.validate().unwrap_or_else(|e| panic!("{e}"));
+        shader_constants(&module, &shader, pipeline_constants(Output::HitMask, Accuracy::default()))
+    }
+
+    #[test]
+    fn the_builtin_shader_gets_every_pipeline_constant() {
+        let constants = constants_for(RAYTRACE_WGSL).unwrap();
+        assert_eq!(constants, pipeline_constants(Output::HitMask, Accuracy::default()));
+        assert_eq!(constants[0], ("OUTPUT", 1.0));
+    }
+
+    #[test]
+    fn a_shader_that_declares_no_knob_gets_no_constants() {
+        let minimal = "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(1.0);\n}\n";
+        assert_eq!(constants_for(minimal).unwrap(), []);
+    }
+
+    /// Renaming one knob's `override` in the shader would leave that knob doing nothing
+    /// and every image plausible; it is an error at the shader's first knob instead.
+    #[test]
+    fn a_renamed_knob_is_an_error_not_a_silent_no_op() {
+        let renamed = RAYTRACE_WGSL.replace("SPHERE_FORM", "SPHERE_SHAPE");
+        let error = constants_for(&renamed).unwrap_err();
+        let message = error.to_string();
+        assert!(message.contains("`SPHERE_FORM`"), "{message}");
+        let at = error.location().expect("located");
+        let first_knob = RAYTRACE_WGSL.lines().position(|l| l.starts_with("override OUTPUT")).unwrap() + 1;
+        assert_eq!((at.file.as_str(), at.line, at.column), ("raytrace.wgsl", first_knob, 1), "{message}");
+    }
+}
