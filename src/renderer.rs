@@ -617,3 +617,53 @@ pub fn fullscreen_pipeline(
         cache: None,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::shader::SourceFiles;
+
+    /// One file's text, whatever the path.
+    struct Text(String);
+
+    impl SourceFiles for Text {
+        fn read(&self, _: &Path) -> std::io::Result<String> {
+            Ok(self.0.clone())
+        }
+    }
+
+    fn constants_for(source: &str) -> Result<Vec<(&'static str, f64)>, ShaderError> {
+        let shader = ComposedShader::compose(Path::new("raytrace.wgsl"), &Text(source.to_string()))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (module, _) = shader.validate().unwrap_or_else(|e| panic!("{e}"));
+        shader_constants(&module, &shader, pipeline_constants(Output::HitMask, Accuracy::default()))
+    }
+
+    #[test]
+    fn the_builtin_shader_gets_every_pipeline_constant() {
+        let constants = constants_for(RAYTRACE_WGSL).unwrap();
+        assert_eq!(constants, pipeline_constants(Output::HitMask, Accuracy::default()));
+        assert_eq!(constants[0], ("OUTPUT", 1.0));
+    }
+
+    #[test]
+    fn a_shader_that_declares_no_knob_gets_no_constants() {
+        let minimal = "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(1.0);\n}\n";
+        assert_eq!(constants_for(minimal).unwrap(), []);
+    }
+
+    /// Renaming one knob's `override` in the shader would leave that knob doing nothing
+    /// and every image plausible; it is an error at the shader's first knob instead.
+    #[test]
+    fn a_renamed_knob_is_an_error_not_a_silent_no_op() {
+        let renamed = RAYTRACE_WGSL.replace("SPHERE_FORM", "SPHERE_SHAPE");
+        let error = constants_for(&renamed).unwrap_err();
+        let message = error.to_string();
+        assert!(message.contains("`SPHERE_FORM`"), "{message}");
+        let at = error.location().expect("located");
+        let first_knob = RAYTRACE_WGSL.lines().position(|l| l.starts_with("override OUTPUT")).unwrap() + 1;
+        assert_eq!((at.file.as_str(), at.line, at.column), ("raytrace.wgsl", first_knob, 1), "{message}");
+    }
+}

@@ -398,7 +398,7 @@ impl Running {
         let errors = self.reload.errors();
         let status = Status {
             accuracy: self.renderer.accuracy(),
-            can_accumulate: self.renderer.declares_override("PROGRESSIVE"),
+            can_accumulate: self.can_accumulate(),
             accumulated: self.accumulated,
             stats: &self.stats,
             timer: self.timer.as_ref(),
