@@ -113,7 +113,7 @@ pub fn accuracy_csv(rows: &[AccuracyRow]) -> String {
     out
 }
 
-/// A PNG scatter plot, one labelled point per variant: its cost relative to the
+/// A PNG scatter plot, one numbered point per variant (the legend names them): its cost relative to the
 /// lecture/Cramer/fixed baseline (the mean over scenes of its time over the baseline's,
 /// so no scene dominates) against its mean image error (both log scale): the error that
 /// every knob moves, hit/miss mistakes, cracks and acne as well as sampling.
@@ -143,17 +143,20 @@ pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(),
             Some((ms, error.max(1e-5), label))
         })
         .collect();
-    let (w, h) = (960u32, 640u32);
+    let (w, h) = (1040u32, 640u32);
     let mut buffer = vec![0u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        // Room on the right for the slowest point's label.
-        let x_max = points.iter().map(|p| p.0).fold(0.0, f64::max) * 2.6;
-        let x_min = points.iter().map(|p| p.0).fold(f64::MAX, f64::min) * 0.95;
+        // Points carry numbers, the legend on the right their variants: variants of
+        // nearly equal time and error sit on top of each other, where names would not
+        // be readable.
+        let (plot, legend) = root.split_horizontally(760);
+        let x_max = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.3;
+        let x_min = points.iter().map(|p| p.0).fold(f64::MAX, f64::min) * 0.9;
         let y_max = points.iter().map(|p| p.1).fold(1e-4, f64::max) * 3.0;
         let y_min = points.iter().map(|p| p.1).fold(1.0, f64::min) / 3.0;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(&plot)
             .caption("accuracy variants: time against error", ("sans-serif", 24))
             .margin(20)
             .x_label_area_size(50)
@@ -164,18 +167,24 @@ pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(),
             .configure_mesh()
             .x_desc("time relative to lecture/cramer/fixed (mean over the scenes)")
             .y_desc("mean image error against the f64 reference")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
             .label_style(("sans-serif", 15))
             .draw()
             .map_err(|e| e.to_string())?;
         chart
-            .draw_series(points.iter().enumerate().map(|(k, (x, y, label))| {
-                // Staggered labels: variants with equal error sit on one line.
-                let dy = -7 + 15 * (k as i32 % 4) - 20;
+            .draw_series(points.iter().enumerate().map(|(k, (x, y, _))| {
+                // Staggered numbers, so that coinciding points stay tellable apart.
+                let (dx, dy) = (7 + 16 * (k as i32 % 3), -18 + 12 * (k as i32 / 3 % 2));
                 EmptyElement::at((*x, *y))
                     + Circle::new((0, 0), 5, BLUE.filled())
-                    + Text::new(label.clone(), (7, dy), ("sans-serif", 13))
+                    + Text::new(format!("{}", k + 1), (dx, dy), ("sans-serif", 14))
             }))
             .map_err(|e| e.to_string())?;
+        for (k, (_, _, label)) in points.iter().enumerate() {
+            legend
+                .draw(&Text::new(format!("{:>2}  {label}", k + 1), (10, 70 + 22 * k as i32), ("sans-serif", 15)))
+                .map_err(|e| e.to_string())?;
+        }
         root.present().map_err(|e| e.to_string())?;
     }
     image::RgbImage::from_raw(w, h, buffer).expect("w * h * 3 bytes").save(path).map_err(|e| e.to_string())
