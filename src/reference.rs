@@ -577,6 +577,20 @@ fn trace(frame: &Frame, ray: &Ray, rays: &mut u64) -> Traced {
     Traced { color: shade(frame, ray, &hit, rays), hit }
 }
 
+/// The distance along `ray` to the closest surface of `scene` (with its knobs), or
+/// `None` when it hits nothing: what the viewer's click-to-focus asks.
+pub fn hit_distance(scene: &Scene, ray: &Ray) -> Option<f64> {
+    let frame = Frame {
+        accuracy: scene.accuracy,
+        basis: scene.camera.basis().ok()?,
+        film: scene.camera.film,
+        resolution: [1, 1],
+        scene,
+    };
+    let hit = closest_hit(&frame, ray, 0.0, NO_HIT);
+    (hit.kind != HitKind::None).then_some(hit.t)
+}
+
 /// The f32 CPU mode: the camera ray and closest hit of every pixel, computed in f32
 /// with the shader's formulas and the scene's accuracy knobs (what a GPU computes, but on
 /// a CPU whose f32 arithmetic is exactly rounded, with no fused multiply-adds and exact

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use crate::accumulation::render_accumulated;
 use crate::accuracy::{Accuracy, MAX_SAMPLES};
+use crate::camera::Lens;
 use crate::fixtures::REFERENCE_ACCURACY;
 use crate::gpu::{Gpu, OFFSCREEN_FORMAT};
 use crate::reference::{self, ReferenceImage};
@@ -36,7 +37,8 @@ pub struct ConvergenceRow {
 /// The reference the accumulated images are measured against: `scene` with
 /// [`CONVERGENCE_REFERENCE_SAMPLES`] samples per pixel.
 pub fn convergence_reference(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
-    let accuracy = Accuracy { samples: CONVERGENCE_REFERENCE_SAMPLES, ..REFERENCE_ACCURACY };
+    let accuracy =
+        Accuracy { samples: CONVERGENCE_REFERENCE_SAMPLES, lens: scene.accuracy.lens, ..REFERENCE_ACCURACY };
     reference::render(&Scene { accuracy, ..scene.clone() }, frame)
 }
 
@@ -65,44 +67,77 @@ pub fn convergence(
         .collect()
 }
 
-/// The benchmark: the built-in scene at `size` with the reference's knobs.
-pub fn convergence_bench(gpu: &Gpu, size: [u32; 2]) -> Result<Vec<ConvergenceRow>, RenderError> {
-    let mut scene = Scene { accuracy: REFERENCE_ACCURACY, ..Scene::builtin() };
-    scene.camera.film.height = scene.camera.film.width * f64::from(size[1]) / f64::from(size[0]);
-    let frame = FrameParams::new(&scene.camera, size)?;
-    let truth = convergence_reference(&scene, &frame);
-    convergence(gpu, &scene, &frame, &truth, &CONVERGENCE_FRAMES)
+/// The lens radius of the thin-lens rows: about 1/75 of the built-in scene's camera
+/// distance, a visible but moderate depth of field.
+pub const CONVERGENCE_APERTURE: f64 = 0.08;
+
+/// One camera's convergence: its name and its rows.
+#[derive(Clone, Debug)]
+pub struct ConvergenceSeries {
+    pub name: String,
+    pub rows: Vec<ConvergenceRow>,
+}
+
+/// The benchmark: the built-in scene at `size` with the reference's knobs, through the
+/// pinhole and through a thin lens focused on `to` (the green sphere).
+pub fn convergence_bench(gpu: &Gpu, size: [u32; 2]) -> Result<Vec<ConvergenceSeries>, RenderError> {
+    let mut pinhole = Scene { accuracy: REFERENCE_ACCURACY, ..Scene::builtin() };
+    pinhole.camera.film.height = pinhole.camera.film.width * f64::from(size[1]) / f64::from(size[0]);
+    let mut lens = pinhole.clone();
+    lens.camera.lens = Lens { aperture: CONVERGENCE_APERTURE, focus: None };
+    lens.accuracy.lens = true;
+    [("pinhole".to_string(), pinhole), (format!("thin lens, aperture {CONVERGENCE_APERTURE}"), lens)]
+        .into_iter()
+        .map(|(name, scene)| {
+            let frame = FrameParams::new(&scene.camera, size)?;
+            let truth = convergence_reference(&scene, &frame);
+            Ok(ConvergenceSeries { name, rows: convergence(gpu, &scene, &frame, &truth, &CONVERGENCE_FRAMES)? })
+        })
+        .collect()
 }
 
 /// The Markdown section of the report.
-pub fn convergence_markdown(rows: &[ConvergenceRow], size: [u32; 2]) -> String {
+pub fn convergence_markdown(series: &[ConvergenceSeries], size: [u32; 2]) -> String {
     let mut out = format!(
         "## Progressive accumulation\n\nThe built-in scene at {}x{}, one jittered sample per frame, averaged in an f32 \
          target; image error is the mean absolute linear-RGB difference from the f64 reference with {} stratified \
-         samples per pixel. Frame 0 samples the pixel centres, later frames a random point of each pixel. Sampling \
-         noise falls as 1/sqrt(frames): each 4x more frames should halve the error until the reference's own \
-         error is reached.\n\n",
+         samples per pixel (through the same camera). Frame 0 samples the pixel centres (and, with the lens, one \
+         lens point), later frames a random point of each pixel. Sampling noise falls as 1/sqrt(frames): each 4x \
+         more frames should halve the error until the reference's own error is reached.\n",
         size[0], size[1], CONVERGENCE_REFERENCE_SAMPLES
     );
-    out.push_str(
-        "| frames | ms (all frames) | image error | error / previous row |\n|---:|---:|---:|---:|\n",
-    );
-    for (k, row) in rows.iter().enumerate() {
-        let ratio =
-            k.checked_sub(1).map_or("–".to_string(), |p| format!("{:.2}", row.error / rows[p].error));
+    for s in series {
         out.push_str(&format!(
-            "| {} | {} | {} | {ratio} |\n",
-            row.frames,
-            significant(row.ms, 3),
-            significant(row.error, 3)
+            "\n### {}\n\n| frames | ms (all frames) | image error | error / previous row |\n|---:|---:|---:|---:|\n",
+            s.name
+        ));
+        for (k, row) in s.rows.iter().enumerate() {
+            let ratio = k.checked_sub(1).map_or("–".to_string(), |p| format!("{:.2}", row.error / s.rows[p].error));
+            out.push_str(&format!(
+                "| {} | {} | {} | {ratio} |\n",
+                row.frames,
+                significant(row.ms, 3),
+                significant(row.error, 3)
+            ));
+        }
+    }
+    if let [pinhole, lens] = series {
+        // The cost of the lens code: per frame, over the longest run of each.
+        let per_frame = |s: &ConvergenceSeries| s.rows.last().map_or(f64::NAN, |r| r.ms / f64::from(r.frames));
+        out.push_str(&format!(
+            "\nThe lens code costs {:+.1}% per frame against the pinhole ({} ms against {} ms, over {} frames).\n",
+            (per_frame(lens) / per_frame(pinhole) - 1.0) * 100.0,
+            significant(per_frame(lens), 3),
+            significant(per_frame(pinhole), 3),
+            pinhole.rows.last().map_or(0, |r| r.frames)
         ));
     }
     out
 }
 
-/// A PNG plot of image error against frames (both log scale), with the 1/sqrt(frames)
-/// line through the 64-frame point (or the middle one) for comparison.
-pub fn convergence_plot(rows: &[ConvergenceRow], path: &std::path::Path) -> Result<(), String> {
+/// A PNG plot of image error against frames (both log scale), a line per series, with
+/// the 1/sqrt(frames) line through the first series' 64-frame point (or its middle one).
+pub fn convergence_plot(series: &[ConvergenceSeries], path: &std::path::Path) -> Result<(), String> {
     use plotters::prelude::*;
     super::accuracy_report::register_font();
     let (w, h) = (720u32, 480u32);
@@ -110,10 +145,12 @@ pub fn convergence_plot(rows: &[ConvergenceRow], path: &std::path::Path) -> Resu
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let rows = &series.first().ok_or("no series")?.rows;
+        let all = || series.iter().flat_map(|s| s.rows.iter());
         let first = rows.first().ok_or("no rows")?;
         let last = rows.last().ok_or("no rows")?;
-        let y_max = rows.iter().map(|r| r.error).fold(0.0, f64::max) * 2.0;
-        let y_min = rows.iter().map(|r| r.error).fold(f64::MAX, f64::min) / 2.0;
+        let y_max = all().map(|r| r.error).fold(0.0, f64::max) * 2.0;
+        let y_min = all().map(|r| r.error).fold(f64::MAX, f64::min) / 2.0;
         let x_range = (f64::from(first.frames) / 1.5)..(f64::from(last.frames) * 1.5);
         let mut chart = ChartBuilder::on(&root)
             .caption("progressive accumulation: error against frames", ("sans-serif", 22))
@@ -143,14 +180,16 @@ pub fn convergence_plot(rows: &[ConvergenceRow], path: &std::path::Path) -> Resu
             .map_err(|e| e.to_string())?
             .label("1/sqrt(frames)")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.4)));
-        chart
-            .draw_series(LineSeries::new(rows.iter().map(|r| (f64::from(r.frames), r.error)), BLUE))
-            .map_err(|e| e.to_string())?
-            .label("f32 running mean")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE));
-        chart
-            .draw_series(rows.iter().map(|r| Circle::new((f64::from(r.frames), r.error), 4, BLUE.filled())))
-            .map_err(|e| e.to_string())?;
+        for (k, s) in series.iter().enumerate() {
+            let color = [BLUE, RED, GREEN][k % 3];
+            let points = || s.rows.iter().map(|r| (f64::from(r.frames), r.error));
+            chart
+                .draw_series(LineSeries::new(points(), color))
+                .map_err(|e| e.to_string())?
+                .label(format!("{}, f32 running mean", s.name))
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color));
+            chart.draw_series(points().map(|p| Circle::new(p, 4, color.filled()))).map_err(|e| e.to_string())?;
+        }
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperRight)

@@ -15,6 +15,8 @@ pub enum Action {
     ResetCamera,
     TogglePanel,
     SavePng,
+    /// Arm click-to-focus: the next left click on the image sets the lens's focus.
+    PickFocus,
     Time(TimeControl),
     /// Orbit by a drag of (dx, dy) physical pixels.
     Orbit(f64, f64),
@@ -22,6 +24,8 @@ pub enum Action {
     Pan(f64, f64),
     /// Dolly by this many wheel lines.
     Dolly(f64),
+    /// Focus the lens on the surface at (x, y) physical pixels of the image area.
+    FocusAt(f64, f64),
 }
 
 /// The key bindings (README's table): a key press that egui did not take.
@@ -43,6 +47,7 @@ pub fn key_action(event: &KeyEvent) -> Option<Action> {
         _ if letter("t") => Action::Time(TimeControl::Reset),
         _ if letter("h") => Action::TogglePanel,
         _ if letter("p") => Action::SavePng,
+        _ if letter("f") => Action::PickFocus,
         _ => return None,
     })
 }

@@ -5,6 +5,7 @@
 use std::time::{Duration, Instant};
 
 use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::camera::Camera;
 use raysandbox::gpu::Gpu;
 use raysandbox::params::{ParamKind, ParamValues, ParamsLayout};
 
@@ -24,6 +25,8 @@ pub struct PanelActions {
     pub accumulate_changed: bool,
     pub time: Option<TimeControl>,
     pub reset: bool,
+    /// Arm click-to-focus.
+    pub pick_focus: bool,
     pub save_png: bool,
     pub save_view: bool,
 }
@@ -107,6 +110,7 @@ fn panel_contents(
         ui.add_enabled(!view.lock_aspect, film_slider(&mut film.height, "film height")).changed();
     actions.draft_changed |= ui.add(film_slider(&mut film.distance, "film distance")).changed();
     actions.draft_changed |= ui.checkbox(&mut view.lock_aspect, "lock film aspect to image").changed();
+    actions.draft_changed |= lens_ui(ui, &mut view.draft, view.picking_focus, &mut actions.pick_focus);
     ui.label(format!("horizontal FOV {:.2}°", draft.horizontal_fov().to_degrees()));
     ui.add(egui::Slider::new(&mut view.render_scale, RENDER_SCALE_RANGE).text("render scale").step_by(0.05));
     if let Some(error) = &view.draft_error {
@@ -169,8 +173,42 @@ fn panel_contents(
             actions.time = Some(TimeControl::Reset);
         }
     });
-    ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · H hides the panel");
+    ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · F: click to focus · H hides the panel");
     actions
+}
+
+/// The thin lens: aperture (0 is the pinhole), focus distance (automatic: `|to - from|`),
+/// and click-to-focus; true when the lens changed.
+fn lens_ui(ui: &mut egui::Ui, camera: &mut Camera, picking: bool, pick: &mut bool) -> bool {
+    let mut changed = false;
+    let scale = (camera.from - camera.to).length().max(1e-3);
+    let lens = &mut camera.lens;
+    changed |= ui
+        .add(
+            egui::Slider::new(&mut lens.aperture, 0.0..=0.1 * scale)
+                .text("lens aperture")
+                .max_decimals(4)
+                .clamping(egui::SliderClamping::Never),
+        )
+        .on_hover_text("lens radius in world units; 0 is the pinhole")
+        .changed();
+    let mut manual = lens.focus.is_some();
+    ui.horizontal(|ui| {
+        changed |= ui.checkbox(&mut manual, "focus").changed();
+        let mut focus = lens.focus.unwrap_or(scale);
+        let response = ui.add_enabled(
+            manual,
+            egui::DragValue::new(&mut focus).speed(0.005 * scale).range(1e-6..=f64::MAX).max_decimals(4),
+        );
+        changed |= response.changed();
+        lens.focus = manual.then_some(focus);
+        if !manual {
+            ui.weak("at `to`");
+        }
+        let label = if picking { "click the image…" } else { "pick (F)" };
+        *pick = ui.button(label).on_hover_text("the next click on the image focuses there").clicked();
+    });
+    changed
 }
 
 /// Radio buttons for the accuracy knobs; the new knobs when one changed.

@@ -180,8 +180,16 @@ impl Running {
             }
             WindowEvent::CursorMoved { position, .. } => self.pointer.moved(position),
             WindowEvent::MouseInput { state, button, .. } => {
-                self.pointer.button(state, button, on_image);
-                None
+                let pick = self.view.picking_focus
+                    && on_image
+                    && state == winit::event::ElementState::Pressed
+                    && button == winit::event::MouseButton::Left;
+                // A click that picks the focus does not start an orbit.
+                self.pointer.button(state, button, on_image && !pick);
+                pick.then(|| {
+                    let [x, y] = self.pointer.in_area(&self.view.image_area);
+                    Action::FocusAt(x, y)
+                })
             }
             WindowEvent::MouseWheel { delta, .. } if on_image => {
                 Some(Action::Dolly(input::wheel_lines(delta)))
@@ -206,6 +214,13 @@ impl Running {
             Action::ResetCamera => self.view.reset_camera(),
             Action::TogglePanel => self.view.panel_visible = !self.view.panel_visible,
             Action::SavePng => self.save_png(),
+            Action::PickFocus => self.view.picking_focus = true,
+            Action::FocusAt(x, y) => {
+                self.view.picking_focus = false;
+                if !self.view.focus_at(&self.scene, x, y) {
+                    self.message = Some(("no surface there to focus on".to_string(), Instant::now()));
+                }
+            }
             Action::Time(control) => self.clock.control(control),
             Action::Orbit(dx, dy) => self.view.orbit_by(dx, dy),
             Action::Pan(dx, dy) => self.view.pan_by(dx, dy),
@@ -451,6 +466,9 @@ impl Running {
         if actions.reset {
             self.view.reset_camera();
         }
+        if actions.pick_focus {
+            self.view.picking_focus = true;
+        }
         if actions.save_png {
             self.save_png();
         }
@@ -470,6 +488,11 @@ impl Running {
     fn trace_if_stale(&mut self, encoder: &mut wgpu::CommandEncoder) -> Result<Option<[u32; 2]>> {
         if self.view.image_area.is_empty() {
             return Ok(None);
+        }
+        // The lens code is compiled in only while the camera has an aperture.
+        let lens = !self.view.camera.lens.is_pinhole();
+        if self.renderer.accuracy().lens != lens {
+            self.set_accuracy(Accuracy { lens, ..self.renderer.accuracy() });
         }
         let size = self.view.trace_size(self.gpu.device.limits().max_texture_dimension_2d);
         if self.compositor.ensure_targets(&self.gpu.device, &self.renderer, size) {

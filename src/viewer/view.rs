@@ -6,6 +6,8 @@ use std::time::Instant;
 
 use raysandbox::accuracy::Accuracy;
 use raysandbox::camera::Camera;
+use raysandbox::reference;
+use raysandbox::scene::Scene;
 
 /// The render scale's range: a quarter of the image area's pixels up to twice as many
 /// per side.
@@ -44,6 +46,8 @@ pub struct ViewState {
     /// Where the image is drawn in the window, in physical pixels: the window less the
     /// panel.
     pub image_area: ImageArea,
+    /// Click-to-focus is armed: the next left click on the image sets the focus.
+    pub picking_focus: bool,
 }
 
 /// A rectangle of the window in physical pixels.
@@ -82,6 +86,7 @@ impl ViewState {
             panel_visible: true,
             accumulate,
             image_area: ImageArea::default(),
+            picking_focus: false,
         }
     }
 
@@ -141,6 +146,22 @@ impl ViewState {
     /// Dollies by `lines` of the mouse wheel (positive: towards `to`).
     pub fn dolly_by(&mut self, lines: f64) {
         self.change_camera(|camera| camera.dolly(DOLLY_PER_LINE.powf(lines)));
+    }
+
+    /// Focuses the lens on the surface under `(x, y)` (physical pixels from the image
+    /// area's corner), found by the f64 reference along the pinhole ray there: the focus
+    /// distance is that surface's depth along the view direction. False on a miss.
+    pub fn focus_at(&mut self, scene: &Scene, x: f64, y: f64) -> bool {
+        let Ok(basis) = self.camera.basis() else {
+            return false;
+        };
+        let ray = basis.ray_through(&self.camera.film, x, y, self.image_area.size.map(|s| s.max(1)));
+        let Some(t) = reference::hit_distance(scene, &ray) else {
+            return false;
+        };
+        let depth = t * ray.direction.dot(-basis.w);
+        self.change_camera(|camera| camera.lens.focus = Some(depth));
+        true
     }
 
     /// Back to the scene file's camera.
@@ -283,6 +304,27 @@ mod tests {
         view.commit_draft();
         assert_eq!(view.camera, good);
         assert!(view.draft_error.is_some());
+    }
+
+    /// Click-to-focus at the centre of an odd-sized image (its centre pixel lies on the
+    /// view axis) focuses on the green sphere's near surface: the depth there, solved in
+    /// closed form here, not by the reference that the viewer asks.
+    #[test]
+    fn clicking_the_image_focuses_on_the_surface_under_the_cursor() {
+        let scene = raysandbox::scene::Scene::builtin();
+        let mut view = ViewState::new(scene.camera, false);
+        view.set_image_area(ImageArea { origin: [0, 0], size: [101, 101] });
+        assert!(view.focus_at(&scene, 50.5, 50.5));
+        let (o, d) = (view.camera.from, (view.camera.to - view.camera.from).normalize());
+        let (center, radius) = (glam::DVec3::new(0.0, 0.9, -0.6), 0.9);
+        let f = o - center;
+        let b = f.dot(d);
+        let t = -b - (b * b - (f.dot(f) - radius * radius)).sqrt();
+        let focus = view.camera.lens.focus.expect("the click set a focus");
+        assert!((focus - t).abs() < 1e-9, "focus {focus}, surface at {t}");
+        // The sky has nothing to focus on: the focus stays.
+        assert!(!view.focus_at(&scene, 50.5, 0.5));
+        assert_eq!(view.camera.lens.focus, Some(focus));
     }
 
     #[test]
