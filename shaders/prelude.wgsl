@@ -16,6 +16,8 @@
 //   mouse                   (x, y) in pixels from the top-left, then (x, y) in 0..1
 //   mouse_buttons           bit 0 left, bit 1 right, bit 2 middle
 //   accumulated             frames already averaged into `previous_frame` (0: none)
+//   aperture, focus         the thin lens (docs/design.md §1.8): lens radius (0: pinhole)
+//                           and the eye's distance to the plane in focus, world units
 //   *_count                 valid entries of the scene arrays below
 struct Frame {
     eye: vec3<f32>,
@@ -36,8 +38,8 @@ struct Frame {
     mouse: vec4<f32>,
     mouse_buttons: u32,
     accumulated: u32,
-    _padding0: u32,
-    _padding1: u32,
+    aperture: f32,
+    focus: f32,
 }
 
 // Keep in sync with `GpuSphere` in src/gpu_scene.rs.
@@ -116,10 +118,51 @@ fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
 // the pinhole, so x runs from +width/2 on the left to -width/2 on the right, and
 // direction = (e - pixel) / |e - pixel| = -(x u + y v + z w) / |x u + y v + z w|,
 // formed without adding `e` so that a far-away camera keeps its precision.
+// This is always the pinhole ray; for the thin lens, call `camera_ray_lens` with a lens
+// sample of your own.
 fn camera_ray(pixel: vec2<f32>) -> Ray {
     let x = frame.film_width * (0.5 - pixel.x / frame.resolution.x);
     let y = frame.film_height * (pixel.y / frame.resolution.y - 0.5);
     let toward_pixel = x * frame.u + y * frame.v + frame.film_distance * frame.w;
     return Ray(frame.eye, -normalize(toward_pixel));
+}
+
+// Shirley & Chiu's concentric mapping of the unit square [0, 1)^2 onto the unit disc
+// (docs/design.md §1.8): squares around the centre become rings, so stratified samples
+// stay stratified. The centre maps to (0, 0) without dividing by zero.
+fn concentric_disc(u: vec2<f32>) -> vec2<f32> {
+    let a = 2.0 * u - 1.0;
+    if a.x == 0.0 && a.y == 0.0 {
+        return vec2<f32>(0.0);
+    }
+    let quarter = 0.7853981633974483;
+    var r: f32;
+    var phi: f32;
+    if abs(a.x) > abs(a.y) {
+        r = a.x;
+        phi = quarter * (a.y / a.x);
+    } else {
+        r = a.y;
+        phi = 2.0 * quarter - quarter * (a.x / a.y);
+    }
+    return r * vec2<f32>(cos(phi), sin(phi));
+}
+
+// The thin-lens camera ray (Kolb et al.; docs/design.md §1.8) through `pixel` for a lens
+// sample in [0, 1)^2: from a point on the lens of radius `frame.aperture` through the
+// point where the pinhole ray meets the plane in focus, `frame.focus` in front of the
+// eye. Both points are offsets from the eye in the camera basis, so `eye` is added once
+// and never subtracted. A zero aperture gives exactly `camera_ray(pixel)`.
+fn camera_ray_lens(pixel: vec2<f32>, lens_sample: vec2<f32>) -> Ray {
+    let pinhole = camera_ray(pixel);
+    if !(frame.aperture > 0.0) {
+        return pinhole;
+    }
+    let d = pinhole.direction;
+    // dot(d, -w) > 0: the film is behind the eye, so every camera ray goes forward.
+    let toward_focus = d * (frame.focus / dot(d, -frame.w));
+    let disc = concentric_disc(lens_sample);
+    let toward_lens = frame.aperture * (disc.x * frame.u + disc.y * frame.v);
+    return Ray(frame.eye + toward_lens, normalize(toward_focus - toward_lens));
 }
 

@@ -37,8 +37,11 @@ const OUTPUT_NON_FINITE: u32 = 3u;
 // PROGRESSIVE: the viewer accumulates frames (jitter, and a running mean with the
 // previous frame); off, that code is not in the pipeline at all, so a render that does
 // not accumulate pays nothing for it.
+// THIN_LENS: camera rays start on the lens (`camera_ray_lens`, docs/design.md §1.8), one
+// stratified lens sample per camera sample; off, the camera is today's pinhole.
 override SAMPLES_PER_AXIS: u32 = 1u;
 override PROGRESSIVE: bool = false;
+override THIN_LENS: bool = false;
 override SPHERE_FORM: u32 = SPHERE_LECTURE;
 override TRIANGLE_FORM: u32 = TRIANGLE_CRAMER;
 override OFFSET_METHOD: u32 = OFFSET_FIXED;
@@ -455,13 +458,40 @@ fn random01(seed: u32) -> f32 {
 // Decorrelates a sample's y jitter from its x jitter.
 const JITTER_Y_SEED: u32 = 0x68bc21ebu;
 
+// Decorrelate a sample's lens position from its jitter (and x from y).
+const LENS_X_SEED: u32 = 0x9e3779b9u;
+const LENS_Y_SEED: u32 = 0x85ebca6bu;
+
+// The seed of sample k of the pixel in this frame.
+fn sample_seed(pixel: vec2<f32>, k: u32) -> u32 {
+    return pcg(u32(pixel.x) ^ pcg(u32(pixel.y) ^ pcg(k ^ pcg(frame.frame_index))));
+}
+
 // Sample k of the pixel: stratum (k % n, k / n) of an n x n grid, jittered inside it;
 // offsets in pixels from the pixel centre. A new jitter every frame.
 fn sample_offset(pixel: vec2<f32>, k: u32) -> vec2<f32> {
     let n = SAMPLES_PER_AXIS;
-    let seed = pcg(u32(pixel.x) ^ pcg(u32(pixel.y) ^ pcg(k ^ pcg(frame.frame_index))));
+    let seed = sample_seed(pixel, k);
     let jitter = vec2<f32>(random01(seed), random01(seed ^ JITTER_Y_SEED));
     return (vec2<f32>(f32(k % n), f32(k / n)) + jitter) / f32(n) - 0.5;
+}
+
+// The lens position of sample k, in [0, 1)^2: the same stratum (k % n, k / n) as its
+// pixel jitter, at its own random point inside it from the same seed.
+fn lens_sample(pixel: vec2<f32>, k: u32) -> vec2<f32> {
+    let n = SAMPLES_PER_AXIS;
+    let seed = sample_seed(pixel, k);
+    let jitter = vec2<f32>(random01(seed ^ LENS_X_SEED), random01(seed ^ LENS_Y_SEED));
+    return (vec2<f32>(f32(k % n), f32(k / n)) + jitter) / f32(n);
+}
+
+// The camera ray of sample k through `pixel` (already jittered): the pinhole ray, or with
+// THIN_LENS a ray from the lens.
+fn sample_ray(pixel: vec2<f32>, centre: vec2<f32>, k: u32) -> Ray {
+    if THIN_LENS {
+        return camera_ray_lens(pixel, lens_sample(centre, k));
+    }
+    return camera_ray(pixel);
 }
 
 // The pixel's colour: one ray through its centre, or the mean of SAMPLES_PER_AXIS^2
@@ -469,18 +499,20 @@ fn sample_offset(pixel: vec2<f32>, k: u32) -> vec2<f32> {
 fn pixel_color(pixel: vec2<f32>) -> vec3<f32> {
     // Accumulated frames after the first jitter their one sample.
     if SAMPLES_PER_AXIS == 1u && !(PROGRESSIVE && frame.accumulated != 0u) {
-        return trace(camera_ray(pixel));
+        return trace(sample_ray(pixel, pixel, 0u));
     }
     var sum = vec3<f32>(0.0);
     let count = SAMPLES_PER_AXIS * SAMPLES_PER_AXIS;
     for (var k = 0u; k < count; k += 1u) {
-        sum += trace(camera_ray(pixel + sample_offset(pixel, k)));
+        sum += trace(sample_ray(pixel + sample_offset(pixel, k), pixel, k));
     }
     return sum / f32(count);
 }
 
 fn main_image(pixel: vec2<f32>) -> vec4<f32> {
-    let ray = camera_ray(pixel);
+    // The centre ray: sample 0's lens position with THIN_LENS, so that the hit mask and
+    // the non-finite check see the rays the image is made of.
+    let ray = sample_ray(pixel, pixel, 0u);
     if OUTPUT == OUTPUT_HIT_MASK {
         let hit = closest_hit(ray, 0.0, NO_HIT);
         return vec4<f32>(vec3<f32>(select(0.0, 1.0, hit.kind != HIT_NONE)), 1.0);

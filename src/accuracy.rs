@@ -70,6 +70,11 @@ pub struct Accuracy {
     /// jitter and the running mean with the previous frame.
     #[serde(skip)]
     pub progressive: bool,
+    /// The thin-lens code is compiled in (`THIN_LENS`, docs/design.md §1.8): set when the
+    /// scene's camera has an aperture, not a `[render]` setting. Off, the pipeline is
+    /// the pinhole's.
+    #[serde(skip)]
+    pub lens: bool,
 }
 
 fn one() -> u32 {
@@ -98,6 +103,7 @@ impl Default for Accuracy {
             offset: OffsetMethod::default(),
             samples: 1,
             progressive: false,
+            lens: false,
         }
     }
 }
@@ -120,9 +126,10 @@ impl OffsetMethod {
 
 impl Accuracy {
     /// The pipeline constants of `shaders/raytrace.wgsl` for these knobs.
-    pub fn constants(&self) -> [(&'static str, f64); 5] {
+    pub fn constants(&self) -> [(&'static str, f64); 6] {
         [
             ("PROGRESSIVE", f64::from(u8::from(self.progressive))),
+            ("THIN_LENS", f64::from(u8::from(self.lens))),
             ("SPHERE_FORM", self.sphere as u32 as f64),
             ("TRIANGLE_FORM", self.triangle as u32 as f64),
             ("OFFSET_METHOD", self.offset as u32 as f64),
@@ -193,6 +200,7 @@ impl Knobs {
             offset: self.offset.unwrap_or(file.offset),
             samples: self.samples.unwrap_or(file.samples),
             progressive: file.progressive,
+            lens: file.lens,
         }
     }
 
@@ -226,18 +234,20 @@ mod tests {
             offset: OffsetMethod::ScaleAware,
             samples: 9,
             progressive: false,
+            lens: true,
         };
         assert_eq!(
             a.constants(),
             [
                 ("PROGRESSIVE", 0.0),
+                ("THIN_LENS", 1.0),
                 ("SPHERE_FORM", 1.0),
                 ("TRIANGLE_FORM", 2.0),
                 ("OFFSET_METHOD", 1.0),
                 ("SAMPLES_PER_AXIS", 3.0)
             ]
         );
-        assert_eq!(Accuracy::default().constants()[4], ("SAMPLES_PER_AXIS", 1.0));
+        assert_eq!(Accuracy::default().constants()[5], ("SAMPLES_PER_AXIS", 1.0));
         assert!(
             valid_samples(1)
                 && valid_samples(16)

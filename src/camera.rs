@@ -1,4 +1,5 @@
-//! The pinhole camera of the lecture, exactly as in `docs/design.md` §1.
+//! The pinhole camera of the lecture, exactly as in `docs/design.md` §1, and its thin-lens
+//! extension (Kolb et al., §1.8): a [`Lens`] of radius `aperture` that focuses on a plane.
 //!
 //! A camera is `from`, `to`, `up` and a film (`width`, `height`, `distance`, in world
 //! units). The film sits *behind* the pinhole, so the image on it is flipped; the pixel
@@ -39,7 +40,40 @@ impl Default for Film {
     }
 }
 
-/// A look-at pinhole camera.
+/// The thin lens in front of the film (`docs/design.md` §1.8). The default is the
+/// pinhole: aperture 0.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Lens {
+    /// Lens radius in world units; 0 is the pinhole.
+    pub aperture: f64,
+    /// Distance from the eye to the plane in focus, along the view direction; `None`
+    /// focuses on `to` (`|to - from|`).
+    pub focus: Option<f64>,
+}
+
+impl Lens {
+    /// Whether this lens is a pinhole (no aperture): every ray starts at the eye.
+    pub fn is_pinhole(&self) -> bool {
+        self.aperture <= 0.0
+    }
+}
+
+/// The Shirley–Chiu concentric mapping of the unit square `[0, 1)²` onto the unit disc
+/// (`docs/design.md` §1.8): strata of the square stay strata of the disc, with little
+/// distortion. The centre maps to `(0, 0)` without dividing by zero. Mirrored by
+/// `concentric_disc` in `shaders/prelude.wgsl`.
+pub fn concentric_disc(u: (f64, f64)) -> (f64, f64) {
+    let (a, b) = (2.0 * u.0 - 1.0, 2.0 * u.1 - 1.0);
+    if a == 0.0 && b == 0.0 {
+        return (0.0, 0.0);
+    }
+    let quarter = std::f64::consts::FRAC_PI_4;
+    let (r, phi) =
+        if a.abs() > b.abs() { (a, quarter * (b / a)) } else { (b, 2.0 * quarter - quarter * (a / b)) };
+    (r * phi.cos(), r * phi.sin())
+}
+
+/// A look-at pinhole camera, optionally with a thin lens.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     /// The eye: the pinhole, origin of every camera ray.
@@ -50,6 +84,8 @@ pub struct Camera {
     pub up: DVec3,
     /// The film behind the pinhole.
     pub film: Film,
+    /// The lens; the default is the pinhole.
+    pub lens: Lens,
 }
 
 /// The camera's orthonormal, right-handed frame (lecture slide 20).
@@ -136,6 +172,11 @@ impl Camera {
         Ok(Basis { u, v, w, e: self.from })
     }
 
+    /// Distance from the eye to the plane in focus: the lens's `focus`, or `|to - from|`.
+    pub fn focus_distance(&self) -> f64 {
+        self.lens.focus.unwrap_or_else(|| (self.to - self.from).length())
+    }
+
     /// Horizontal field of view in radians: `2 atan(width / (2 distance))`.
     pub fn horizontal_fov(&self) -> f64 {
         2.0 * (self.film.width / (2.0 * self.film.distance)).atan()
@@ -179,6 +220,35 @@ impl Basis {
         let (x, y) = film.point(pixel_x, pixel_y, resolution);
         let toward_pixel = x * self.u + y * self.v + film.distance * self.w;
         Ray { origin: self.e, direction: -toward_pixel.normalize() }
+    }
+
+    /// The thin-lens camera ray through a position on the image (`docs/design.md` §1.8),
+    /// for a `lens_sample` in `[0, 1)²`. Mirrored by `camera_ray_lens` in
+    /// `shaders/prelude.wgsl`.
+    ///
+    /// The pinhole direction `d` meets the focus plane, `focus` in front of the eye, at
+    /// the offset `d · focus / (d · -w)` from the eye; the ray starts at the lens point
+    /// `e + aperture · (disc.x u + disc.y v)` and goes through that focus point. Both
+    /// are offsets from the eye, so no `e` is added and subtracted. A zero aperture is
+    /// the pinhole ray exactly.
+    pub fn ray_through_lens(
+        &self,
+        film: &Film,
+        aperture: f64,
+        focus: f64,
+        pixel: (f64, f64),
+        resolution: [u32; 2],
+        lens_sample: (f64, f64),
+    ) -> Ray {
+        let pinhole = self.ray_through(film, pixel.0, pixel.1, resolution);
+        if !(aperture > 0.0) {
+            return pinhole;
+        }
+        let d = pinhole.direction;
+        let toward_focus = d * (focus / d.dot(-self.w));
+        let disc = concentric_disc(lens_sample);
+        let toward_lens = aperture * (disc.0 * self.u + disc.1 * self.v);
+        Ray { origin: self.e + toward_lens, direction: (toward_focus - toward_lens).normalize() }
     }
 
     /// The camera ray through the centre of pixel `(i, j)`.
@@ -275,7 +345,7 @@ mod tests {
     use super::*;
 
     fn camera(from: DVec3, to: DVec3, up: DVec3) -> Camera {
-        Camera { from, to, up, film: Film::default() }
+        Camera { from, to, up, film: Film::default(), lens: Lens::default() }
     }
 
     fn assert_orthonormal_right_handed(b: &Basis) {

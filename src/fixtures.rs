@@ -6,7 +6,7 @@
 use glam::DVec3;
 
 use crate::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
-use crate::camera::{Camera, Film};
+use crate::camera::{Camera, Film, Lens};
 use crate::scene::{Light, LightKind, Material, Scene, Sphere, Triangle, icosphere};
 
 /// The yardstick's knobs: the f64 reference with the robust variants.
@@ -16,6 +16,7 @@ pub const REFERENCE_ACCURACY: Accuracy = Accuracy {
     offset: OffsetMethod::ScaleAware,
     samples: 1,
     progressive: false,
+    lens: false,
 };
 
 /// A plain test scene: grey diffuse objects, blue background, a directional light.
@@ -37,7 +38,7 @@ pub fn test_scene(camera: Camera, spheres: Vec<Sphere>, triangles: Vec<Triangle>
 }
 
 fn look(from: DVec3, to: DVec3, film: Film) -> Camera {
-    Camera { from, to, up: DVec3::Y, film }
+    Camera { from, to, up: DVec3::Y, film, lens: Lens::default() }
 }
 
 /// A radius-1 sphere `distance` away, framed to fill most of the image.

@@ -49,8 +49,10 @@ pub struct FrameUniforms {
     pub mouse_buttons: u32,
     /// Frames already averaged into the previous frame (progressive accumulation).
     pub accumulated: u32,
-    /// Pads the struct to a multiple of 16 bytes, as WGSL's uniform layout requires.
-    pub _padding: [u32; 2],
+    /// Lens radius, world units; 0 is the pinhole (docs/design.md §1.8).
+    pub aperture: f32,
+    /// Distance from the eye to the plane in focus.
+    pub focus: f32,
 }
 const _: () = assert!(size_of::<FrameUniforms>() == 144);
 
@@ -237,7 +239,8 @@ impl GpuSceneData {
             mouse: frame.mouse,
             mouse_buttons: frame.mouse_buttons,
             accumulated: frame.accumulated,
-            _padding: [0; 2],
+            aperture: frame.lens.aperture as f32,
+            focus: frame.lens.focus.unwrap_or(1.0) as f32,
         }
     }
 }

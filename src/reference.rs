@@ -119,6 +119,9 @@ struct Frame<'a> {
     accuracy: Accuracy,
     basis: Basis,
     film: Film,
+    /// The lens radius and focus distance (`frame.aperture`, `frame.focus`).
+    aperture: f64,
+    focus: f64,
     resolution: [u32; 2],
     scene: &'a Scene,
 }
@@ -130,6 +133,9 @@ pub fn render(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
         accuracy: scene.accuracy,
         basis: frame.basis,
         film: frame.film,
+        aperture: frame.lens.aperture,
+        // As `FrameUniforms` sends an unresolved focus.
+        focus: frame.lens.focus.unwrap_or(1.0),
         resolution: frame.resolution,
         scene,
     };
@@ -169,6 +175,21 @@ pub fn render(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
 
 fn camera_ray(frame: &Frame, pixel_x: f64, pixel_y: f64) -> Ray {
     frame.basis.ray_through(&frame.film, pixel_x, pixel_y, frame.resolution)
+}
+
+/// Twin of `concentric_disc` in the prelude (written once, in `camera.rs`).
+pub use crate::camera::concentric_disc;
+
+/// Twin of `camera_ray_lens` in the prelude.
+fn camera_ray_lens(frame: &Frame, pixel_x: f64, pixel_y: f64, lens_sample: (f64, f64)) -> Ray {
+    frame.basis.ray_through_lens(
+        &frame.film,
+        frame.aperture,
+        frame.focus,
+        (pixel_x, pixel_y),
+        frame.resolution,
+        lens_sample,
+    )
 }
 
 /// Twin of `intersect_sphere` in the shader: the form chosen by `form`.
@@ -651,19 +672,50 @@ fn random01(seed: u32) -> f64 {
     f64::from(pcg(seed) >> 8) / 16777216.0
 }
 
-/// Twin of `sample_offset` in the shader, at frame 0 (the reference renders single
-/// frames).
-fn sample_offset(n: u32, pixel_x: f64, pixel_y: f64, k: u32) -> (f64, f64) {
+/// The shader's `LENS_X_SEED`: a sample's lens position hashes its seed xor this (x) and
+/// [`LENS_Y_SEED`] (y), so that it repeats neither its jitter nor the other axis.
+pub const LENS_X_SEED: u32 = 0x9e3779b9;
+
+/// The shader's `LENS_Y_SEED`.
+pub const LENS_Y_SEED: u32 = 0x85ebca6b;
+
+/// Twin of `sample_seed` in the shader, at frame 0 (the reference renders single frames).
+fn sample_seed(pixel_x: f64, pixel_y: f64, k: u32) -> u32 {
     let frame_index = 0u32;
-    let seed = pcg(pixel_x as u32 ^ pcg(pixel_y as u32 ^ pcg(k ^ pcg(frame_index))));
+    pcg(pixel_x as u32 ^ pcg(pixel_y as u32 ^ pcg(k ^ pcg(frame_index))))
+}
+
+/// Twin of `sample_offset` in the shader.
+fn sample_offset(n: u32, pixel_x: f64, pixel_y: f64, k: u32) -> (f64, f64) {
+    let seed = sample_seed(pixel_x, pixel_y, k);
     let (jx, jy) = (random01(seed), random01(seed ^ JITTER_Y_SEED));
     ((f64::from(k % n) + jx) / f64::from(n) - 0.5, (f64::from(k / n) + jy) / f64::from(n) - 0.5)
 }
 
+/// Twin of `lens_sample` in the shader: sample `k`'s point on the lens square `[0, 1)²`,
+/// in the same stratum as its pixel jitter.
+fn lens_sample(n: u32, pixel_x: f64, pixel_y: f64, k: u32) -> (f64, f64) {
+    let seed = sample_seed(pixel_x, pixel_y, k);
+    let (jx, jy) = (random01(seed ^ LENS_X_SEED), random01(seed ^ LENS_Y_SEED));
+    ((f64::from(k % n) + jx) / f64::from(n), (f64::from(k / n) + jy) / f64::from(n))
+}
+
+/// Twin of `sample_ray` in the shader: sample `k`'s camera ray through `pixel` (already
+/// jittered), from the lens when `THIN_LENS` is compiled in; `centre` seeds the lens
+/// sample.
+fn sample_ray(frame: &Frame, pixel: (f64, f64), centre: (f64, f64), k: u32) -> Ray {
+    if frame.accuracy.lens {
+        let n = crate::accuracy::samples_per_axis(frame.accuracy.samples);
+        return camera_ray_lens(frame, pixel.0, pixel.1, lens_sample(n, centre.0, centre.1, k));
+    }
+    camera_ray(frame, pixel.0, pixel.1)
+}
+
 /// Twin of `main_image`: the colour from `pixel_color`'s samples, the hit of the centre
-/// ray (what the shader's hit-mask and distance outputs report).
+/// ray, sample 0's ray at the pixel centre (what the shader's hit-mask and distance
+/// outputs report).
 fn fs_main(frame: &Frame, pixel_x: f64, pixel_y: f64, rays: &mut u64) -> Traced {
-    let centre = trace(frame, &camera_ray(frame, pixel_x, pixel_y), rays);
+    let centre = trace(frame, &sample_ray(frame, (pixel_x, pixel_y), (pixel_x, pixel_y), 0), rays);
     let n = crate::accuracy::samples_per_axis(frame.accuracy.samples);
     if n == 1 {
         return centre;
@@ -671,7 +723,8 @@ fn fs_main(frame: &Frame, pixel_x: f64, pixel_y: f64, rays: &mut u64) -> Traced 
     let mut sum = DVec3::ZERO;
     for k in 0..n * n {
         let (dx, dy) = sample_offset(n, pixel_x, pixel_y, k);
-        sum += trace(frame, &camera_ray(frame, pixel_x + dx, pixel_y + dy), rays).color;
+        let ray = sample_ray(frame, (pixel_x + dx, pixel_y + dy), (pixel_x, pixel_y), k);
+        sum += trace(frame, &ray, rays).color;
     }
     Traced { color: sum / f64::from(n * n), hit: centre.hit }
 }

@@ -11,7 +11,7 @@ use std::borrow::Cow;
 
 use wgpu::util::DeviceExt;
 
-use crate::camera::{Basis, Camera, CameraError, Film};
+use crate::camera::{Basis, Camera, CameraError, Film, Lens};
 pub use crate::gpu_scene::{
     FrameUniforms, GpuLight, GpuMaterial, GpuSceneData, GpuSphere, GpuTriangle, LIGHT_DIRECTIONAL,
     LIGHT_POINT,
@@ -88,6 +88,9 @@ pub struct FrameParams {
     pub basis: Basis,
     /// The camera's film.
     pub film: Film,
+    /// The camera's lens, its `focus` resolved to [`Camera::focus_distance`] (always
+    /// `Some` from [`FrameParams::new`]; a `None` here is sent as focus 1).
+    pub lens: Lens,
     /// Size of the target in pixels; must equal the size of the view rendered into.
     pub resolution: [u32; 2],
     /// Seconds since the start (the viewer's clock can be paused and reset).
@@ -109,6 +112,7 @@ impl FrameParams {
         Ok(FrameParams {
             basis: camera.basis()?,
             film: camera.film,
+            lens: Lens { aperture: camera.lens.aperture, focus: Some(camera.focus_distance()) },
             resolution,
             time: 0.0,
             frame_index: 0,

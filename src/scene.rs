@@ -19,7 +19,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::accuracy::Accuracy;
-use crate::camera::{Camera, CameraError, Film};
+use crate::camera::{Camera, CameraError, Film, Lens};
 pub use crate::location::Location;
 
 /// The built-in scene: `examples/scenes/default.toml`, embedded so the binary needs no
@@ -146,6 +146,14 @@ pub enum SceneErrorKind {
         /// The component.
         value: f64,
     },
+    /// A value that must be zero or positive is negative.
+    #[error("{what} must be zero or positive, got {value}")]
+    Negative {
+        /// What the number is.
+        what: &'static str,
+        /// The number.
+        value: f64,
+    },
     /// A value that must be positive is not.
     #[error("{what} must be positive, got {value}")]
     NotPositive {
@@ -264,7 +272,7 @@ impl Scene {
     }
 }
 
-/// Writes `camera` (`from`, `to`, `up` and the film) into the scene file text `source`,
+/// Writes `camera` (`from`, `to`, `up`, the lens and the film) into the scene file text `source`,
 /// keeping everything else in it (other keys, comments, layout) as it is. `file` names
 /// the source in errors. Fails, writing nothing, when `source` is not valid TOML: the
 /// user may be in the middle of editing it.
@@ -299,6 +307,21 @@ pub fn write_view(source: &str, file: &str, camera: &Camera) -> Result<String, S
         };
         for (key, value) in entries {
             set_keeping_decor(table_like, key, value);
+        }
+        if table == "camera" {
+            // The lens keys only where they say something: an aperture once there is one
+            // (or the file has the key, which must then follow the view), a focus while it
+            // is set; a `None` focus follows `to`, so a stale `focus` key is removed.
+            let lens = camera.lens;
+            if !lens.is_pinhole() || table_like.contains_key("aperture") {
+                set_keeping_decor(table_like, "aperture", round(lens.aperture).into());
+            }
+            match lens.focus {
+                Some(focus) => set_keeping_decor(table_like, "focus", round(focus).into()),
+                None => {
+                    table_like.remove("focus");
+                }
+            }
         }
     }
     Ok(doc.to_string())
@@ -350,6 +373,10 @@ struct CameraFile {
     from: Vec3File,
     to: Vec3File,
     up: Option<Vec3File>,
+    /// Lens radius; absent or 0 is the pinhole.
+    aperture: Option<Spanned<f64>>,
+    /// Distance to the plane in focus; absent focuses on `to`.
+    focus: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -549,6 +576,8 @@ impl Checker<'_> {
             None => Accuracy::default(),
         };
 
+        // The lens code is compiled in only for a camera that has an aperture.
+        let accuracy = Accuracy { lens: !camera.lens.is_pinhole(), ..accuracy };
         Ok(Scene {
             camera,
             accuracy,
@@ -580,6 +609,7 @@ impl Checker<'_> {
             to: self.point(&c.to, "camera to")?,
             up,
             film,
+            lens: self.lens(c)?,
         };
         // A degenerate camera is a load-time error (see `camera.rs` for why), reported at
         // the field that makes it degenerate.
@@ -594,6 +624,25 @@ impl Checker<'_> {
                 Err(self.error(span, SceneErrorKind::Camera(e)))
             }
         }
+    }
+
+    /// The thin lens of `[camera]`: `aperture` zero or positive, `focus` positive, both
+    /// finite and in f32 range.
+    fn lens(&self, c: &CameraFile) -> Result<Lens, SceneError> {
+        let aperture = match &c.aperture {
+            Some(a) => {
+                let value = self.finite(*a.get_ref(), a.span(), "camera aperture")?;
+                if value < 0.0 {
+                    return Err(
+                        self.error(a.span(), SceneErrorKind::Negative { what: "camera aperture", value })
+                    );
+                }
+                self.f32_range(value, a.span(), "camera aperture")?
+            }
+            None => 0.0,
+        };
+        let focus = c.focus.as_ref().map(|f| self.positive(f, "camera focus")).transpose()?;
+        Ok(Lens { aperture, focus })
     }
 
     fn finite(&self, value: f64, span: Range<usize>, what: &'static str) -> Result<f64, SceneError> {
@@ -820,6 +869,26 @@ mod tests {
         let reread = Scene::from_toml(&written, "s.toml").unwrap();
         assert_eq!(reread.camera, scene.camera, "these values need no rounding");
         assert_eq!(reread.spheres, scene.spheres);
+    }
+
+    #[test]
+    fn write_view_writes_the_lens_only_when_there_is_one() {
+        let source = "[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n";
+        let mut scene = Scene::from_toml(source, "s.toml").unwrap();
+        assert!(!scene.accuracy.lens, "a pinhole compiles no lens code");
+        let pinhole = write_view(source, "s.toml", &scene.camera).unwrap();
+        assert!(!pinhole.contains("aperture") && !pinhole.contains("focus"), "{pinhole}");
+        scene.camera.lens = Lens { aperture: 0.25, focus: Some(6.5) };
+        let written = write_view(source, "s.toml", &scene.camera).unwrap();
+        let reread = Scene::from_toml(&written, "s.toml").unwrap();
+        assert_eq!(reread.camera, scene.camera, "{written}");
+        assert!(reread.accuracy.lens);
+        // Back to a pinhole focused on `to`: the keys follow instead of going stale.
+        scene.camera.lens = Lens::default();
+        let back =
+            Scene::from_toml(&write_view(&written, "s.toml", &scene.camera).unwrap(), "s.toml").unwrap();
+        assert_eq!(back.camera.lens, Lens::default());
+        assert_eq!(back.camera.focus_distance(), 10.0);
     }
 
     #[test]

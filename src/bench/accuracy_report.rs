@@ -182,7 +182,11 @@ pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(),
             .map_err(|e| e.to_string())?;
         for (k, (_, _, label)) in points.iter().enumerate() {
             legend
-                .draw(&Text::new(format!("{:>2}  {label}", k + 1), (10, 70 + 22 * k as i32), ("sans-serif", 15)))
+                .draw(&Text::new(
+                    format!("{:>2}  {label}", k + 1),
+                    (10, 70 + 22 * k as i32),
+                    ("sans-serif", 15),
+                ))
                 .map_err(|e| e.to_string())?;
         }
         root.present().map_err(|e| e.to_string())?;

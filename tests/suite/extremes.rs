@@ -10,7 +10,7 @@
 use glam::DVec3;
 use image::RgbaImage;
 use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
-use raysandbox::camera::{Camera, Film};
+use raysandbox::camera::{Camera, Film, Lens};
 use raysandbox::compare::{compare, mask_from_image};
 use raysandbox::fixtures::{
     REFERENCE_ACCURACY, acne_scene, far_sphere_scene, icosphere_scene, quad_scene, test_scene,
@@ -23,7 +23,7 @@ use raysandbox::scene::{Scene, Sphere, Triangle};
 use crate::common::require_gpu;
 
 fn camera(from: DVec3, to: DVec3, film: Film) -> Camera {
-    Camera { from, to, up: DVec3::Y, film }
+    Camera { from, to, up: DVec3::Y, film, lens: Lens::default() }
 }
 
 use test_scene as scene;

@@ -53,6 +53,7 @@ fn sphere_up_and_right() -> Scene {
             to: DVec3::ZERO,
             up: DVec3::Y,
             film: Film { width: 1.0, height: 0.75, distance: 1.0 },
+            lens: Default::default(),
         },
         accuracy: Default::default(),
         background: DVec3::ZERO,

@@ -59,8 +59,8 @@ fn gpu_structs_match_the_shader() {
             ("mouse", offset_of!(FrameUniforms, mouse)),
             ("mouse_buttons", offset_of!(FrameUniforms, mouse_buttons)),
             ("accumulated", offset_of!(FrameUniforms, accumulated)),
-            ("_padding0", offset_of!(FrameUniforms, _padding)),
-            ("_padding1", offset_of!(FrameUniforms, _padding) + 4),
+            ("aperture", offset_of!(FrameUniforms, aperture)),
+            ("focus", offset_of!(FrameUniforms, focus)),
         ],
     );
     assert_layout(
@@ -172,6 +172,8 @@ fn constants_written_in_rust_and_wgsl_agree() {
         ("PCG_INCREMENT", reference::PCG_INCREMENT),
         ("PCG_OUTPUT_MULTIPLIER", reference::PCG_OUTPUT_MULTIPLIER),
         ("JITTER_Y_SEED", reference::JITTER_Y_SEED),
+        ("LENS_X_SEED", reference::LENS_X_SEED),
+        ("LENS_Y_SEED", reference::LENS_Y_SEED),
     ];
     for (name, rust) in integers {
         assert_eq!(wgsl_const(&m, name), U32(rust), "{name}: WGSL (left) vs Rust (right)");
