@@ -240,6 +240,44 @@ fn degenerate_cameras_are_load_time_errors() {
     ));
 }
 
+/// `[camera] aperture` must be finite and zero or positive, `focus` finite and positive;
+/// each error points at the value (line 4, column 12 for `aperture = `, 9 for `focus = `).
+#[test]
+fn bad_lens_values_are_located_at_the_value() {
+    let cases = [
+        ("aperture = -0.5\n", (4, 12), "aperture"),
+        ("aperture = nan\n", (4, 12), "aperture"),
+        ("aperture = inf\n", (4, 12), "aperture"),
+        ("focus = 0.0\n", (4, 9), "focus"),
+        ("focus = -2\n", (4, 9), "focus"),
+        ("focus = nan\n", (4, 9), "focus"),
+        ("focus = -inf\n", (4, 9), "focus"),
+    ];
+    for (line, at, word) in cases {
+        let e = error_of(line);
+        assert!(
+            matches!(
+                e.kind(),
+                Some(
+                    SceneErrorKind::Negative { .. }
+                        | SceneErrorKind::NotPositive { .. }
+                        | SceneErrorKind::NonFinite { .. }
+                )
+            ),
+            "{line}: {e}"
+        );
+        assert_eq!(located(&e), at, "{line}: {e}");
+        assert!(e.to_string().contains(word), "{e}");
+    }
+    // Valid lenses load, and only an aperture compiles the lens code in.
+    let lens = Scene::from_toml(&format!("{HEADER}aperture = 0.05\nfocus = 6.0\n"), "t").unwrap();
+    assert_eq!(lens.camera.lens, raysandbox::camera::Lens { aperture: 0.05, focus: Some(6.0) });
+    assert!(lens.accuracy.lens);
+    let pinhole = Scene::from_toml(&format!("{HEADER}aperture = 0\nfocus = 6.0\n"), "t").unwrap();
+    assert!(!pinhole.accuracy.lens && pinhole.camera.lens.is_pinhole());
+    assert_eq!(Scene::from_toml(HEADER, "t").unwrap().camera.focus_distance(), 10.0);
+}
+
 #[test]
 fn unreadable_file_names_the_path() {
     let path = root().join("examples/scenes/does-not-exist.toml");
