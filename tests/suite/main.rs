@@ -15,6 +15,9 @@ mod extremes;
 mod golden;
 /// The GPU renderer against the f64 CPU reference.
 mod gpu_vs_reference;
+/// The thin-lens camera: circle of confusion, the focus plane, aperture → 0, GPU vs
+/// reference, a far camera.
+mod lens;
 /// Scene-file errors: each class names file, line and column.
 mod scene_files;
 /// The Rust twins of the WGSL structs against the shader, reflected with naga.
