@@ -605,6 +605,8 @@ pub fn hit_distance(scene: &Scene, ray: &Ray) -> Option<f64> {
         accuracy: scene.accuracy,
         basis: scene.camera.basis().ok()?,
         film: scene.camera.film,
+        aperture: scene.camera.lens.aperture,
+        focus: scene.camera.focus_distance(),
         resolution: [1, 1],
         scene,
     };

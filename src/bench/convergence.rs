@@ -91,7 +91,10 @@ pub fn convergence_bench(gpu: &Gpu, size: [u32; 2]) -> Result<Vec<ConvergenceSer
         .map(|(name, scene)| {
             let frame = FrameParams::new(&scene.camera, size)?;
             let truth = convergence_reference(&scene, &frame);
-            Ok(ConvergenceSeries { name, rows: convergence(gpu, &scene, &frame, &truth, &CONVERGENCE_FRAMES)? })
+            Ok(ConvergenceSeries {
+                name,
+                rows: convergence(gpu, &scene, &frame, &truth, &CONVERGENCE_FRAMES)?,
+            })
         })
         .collect()
 }
@@ -112,7 +115,8 @@ pub fn convergence_markdown(series: &[ConvergenceSeries], size: [u32; 2]) -> Str
             s.name
         ));
         for (k, row) in s.rows.iter().enumerate() {
-            let ratio = k.checked_sub(1).map_or("–".to_string(), |p| format!("{:.2}", row.error / s.rows[p].error));
+            let ratio =
+                k.checked_sub(1).map_or("–".to_string(), |p| format!("{:.2}", row.error / s.rows[p].error));
             out.push_str(&format!(
                 "| {} | {} | {} | {ratio} |\n",
                 row.frames,
@@ -123,7 +127,8 @@ pub fn convergence_markdown(series: &[ConvergenceSeries], size: [u32; 2]) -> Str
     }
     if let [pinhole, lens] = series {
         // The cost of the lens code: per frame, over the longest run of each.
-        let per_frame = |s: &ConvergenceSeries| s.rows.last().map_or(f64::NAN, |r| r.ms / f64::from(r.frames));
+        let per_frame =
+            |s: &ConvergenceSeries| s.rows.last().map_or(f64::NAN, |r| r.ms / f64::from(r.frames));
         out.push_str(&format!(
             "\nThe lens code costs {:+.1}% per frame against the pinhole ({} ms against {} ms, over {} frames).\n",
             (per_frame(lens) / per_frame(pinhole) - 1.0) * 100.0,
@@ -188,7 +193,9 @@ pub fn convergence_plot(series: &[ConvergenceSeries], path: &std::path::Path) ->
                 .map_err(|e| e.to_string())?
                 .label(format!("{}, f32 running mean", s.name))
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color));
-            chart.draw_series(points().map(|p| Circle::new(p, 4, color.filled()))).map_err(|e| e.to_string())?;
+            chart
+                .draw_series(points().map(|p| Circle::new(p, 4, color.filled())))
+                .map_err(|e| e.to_string())?;
         }
         chart
             .configure_series_labels()

@@ -18,7 +18,9 @@ pub mod frames;
 
 pub use accuracy::{AccuracyRow, REFERENCE_SAMPLES, SAMPLE_VARIANTS, accuracy_bench, all_variants};
 pub use accuracy_report::{accuracy_csv, accuracy_markdown, accuracy_plot, accuracy_targets};
-pub use convergence::{ConvergenceRow, ConvergenceSeries, convergence_bench, convergence_markdown, convergence_plot};
+pub use convergence::{
+    ConvergenceRow, ConvergenceSeries, convergence_bench, convergence_markdown, convergence_plot,
+};
 pub use frames::{FrameReport, Timing, frame_bench};
 
 /// `x` with `digits` significant figures, for report tables: rates that span orders of

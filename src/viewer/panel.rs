@@ -110,8 +110,8 @@ fn panel_contents(
         ui.add_enabled(!view.lock_aspect, film_slider(&mut film.height, "film height")).changed();
     actions.draft_changed |= ui.add(film_slider(&mut film.distance, "film distance")).changed();
     actions.draft_changed |= ui.checkbox(&mut view.lock_aspect, "lock film aspect to image").changed();
+    ui.label(format!("horizontal FOV {:.2}°", view.draft.horizontal_fov().to_degrees()));
     actions.draft_changed |= lens_ui(ui, &mut view.draft, view.picking_focus, &mut actions.pick_focus);
-    ui.label(format!("horizontal FOV {:.2}°", draft.horizontal_fov().to_degrees()));
     ui.add(egui::Slider::new(&mut view.render_scale, RENDER_SCALE_RANGE).text("render scale").step_by(0.05));
     if let Some(error) = &view.draft_error {
         ui.colored_label(ERROR_COLOR, format!("not applied: {error}"));

@@ -177,10 +177,14 @@ impl Viewer {
     pub fn wait_for(&mut self, timeout: Duration, what: &str, condition: impl Fn(&Value) -> bool) -> Value {
         let deadline = Instant::now() + timeout;
         loop {
-            let event = self
-                .events
-                .recv_timeout(deadline.saturating_duration_since(Instant::now()))
-                .unwrap_or_else(|_| panic!("timed out waiting for the event: {what}"));
+            let event = match self.events.recv_timeout(deadline.saturating_duration_since(Instant::now())) {
+                Ok(event) => event,
+                Err(mpsc::RecvTimeoutError::Timeout) => panic!("timed out waiting for the event: {what}"),
+                Err(mpsc::RecvTimeoutError::Disconnected) => {
+                    let status = self.process.0.wait().map(|s| s.to_string()).unwrap_or_default();
+                    panic!("the viewer exited ({status}) before the event: {what} (its stderr is above)")
+                }
+            };
             if condition(&event) {
                 return event;
             }
