@@ -203,7 +203,7 @@ fn lens_ui(ui: &mut egui::Ui, camera: &mut Camera, picking: bool, pick: &mut boo
         changed |= response.changed();
         lens.focus = manual.then_some(focus);
         if !manual {
-            ui.weak("at `to`");
+            ui.weak("at to");
         }
         let label = if picking { "click the image…" } else { "pick (F)" };
         *pick = ui.button(label).on_hover_text("the next click on the image focuses there").clicked();
