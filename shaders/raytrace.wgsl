@@ -461,6 +461,8 @@ const JITTER_Y_SEED: u32 = 0x68bc21ebu;
 // Decorrelate a sample's lens position from its jitter (and x from y).
 const LENS_X_SEED: u32 = 0x9e3779b9u;
 const LENS_Y_SEED: u32 = 0x85ebca6bu;
+// Seeds the pixel's shift between pixel strata and lens strata (see `lens_sample`).
+const LENS_SHIFT_SEED: u32 = 0x27d4eb2fu;
 
 // The seed of sample k of the pixel in this frame.
 fn sample_seed(pixel: vec2<f32>, k: u32) -> u32 {
@@ -476,13 +478,21 @@ fn sample_offset(pixel: vec2<f32>, k: u32) -> vec2<f32> {
     return (vec2<f32>(f32(k % n), f32(k / n)) + jitter) / f32(n) - 0.5;
 }
 
-// The lens position of sample k, in [0, 1)^2: the same stratum (k % n, k / n) as its
-// pixel jitter, at its own random point inside it from the same seed.
+// The lens position of sample k, in [0, 1)^2: stratum (j % n, j / n) of the lens's own
+// n x n grid, at a random point inside it. The lens strata are the pixel strata shifted
+// by a random amount per pixel and frame, j = (k + shift) mod n^2: with j = k, sample k's
+// lens point would always fall in the part of the lens that matches its part of the
+// pixel, and a defocused image would converge to the wrong blur; with the random shift
+// every pairing is equally likely, so the mean is right, and each 2D set stays
+// stratified.
 fn lens_sample(pixel: vec2<f32>, k: u32) -> vec2<f32> {
     let n = SAMPLES_PER_AXIS;
+    let count = n * n;
+    let shift = pcg(sample_seed(pixel, 0u) ^ LENS_SHIFT_SEED) % count;
+    let j = (k + shift) % count;
     let seed = sample_seed(pixel, k);
     let jitter = vec2<f32>(random01(seed ^ LENS_X_SEED), random01(seed ^ LENS_Y_SEED));
-    return (vec2<f32>(f32(k % n), f32(k / n)) + jitter) / f32(n);
+    return (vec2<f32>(f32(j % n), f32(j / n)) + jitter) / f32(n);
 }
 
 // The camera ray of sample k through `pixel` (already jittered): the pinhole ray, or with

@@ -695,6 +695,10 @@ pub const LENS_X_SEED: u32 = 0x9e3779b9;
 /// The shader's `LENS_Y_SEED`.
 pub const LENS_Y_SEED: u32 = 0x85ebca6b;
 
+/// The shader's `LENS_SHIFT_SEED`: seeds the pixel's shift between its pixel strata and
+/// its lens strata (see `lens_sample`).
+pub const LENS_SHIFT_SEED: u32 = 0x27d4eb2f;
+
 /// Twin of `sample_seed` in the shader, at frame 0 (the reference renders single frames).
 fn sample_seed(pixel_x: f64, pixel_y: f64, k: u32) -> u32 {
     let frame_index = 0u32;
@@ -709,11 +713,15 @@ fn sample_offset(n: u32, pixel_x: f64, pixel_y: f64, k: u32) -> (f64, f64) {
 }
 
 /// Twin of `lens_sample` in the shader: sample `k`'s point on the lens square `[0, 1)²`,
-/// in the same stratum as its pixel jitter.
+/// in lens stratum `(k + shift) mod n²`, the shift random per pixel (and, on the GPU, per
+/// frame), so that no pixel stratum is tied to one lens stratum.
 fn lens_sample(n: u32, pixel_x: f64, pixel_y: f64, k: u32) -> (f64, f64) {
+    let count = n * n;
+    let shift = pcg(sample_seed(pixel_x, pixel_y, 0) ^ LENS_SHIFT_SEED) % count;
+    let j = (k + shift) % count;
     let seed = sample_seed(pixel_x, pixel_y, k);
     let (jx, jy) = (random01(seed ^ LENS_X_SEED), random01(seed ^ LENS_Y_SEED));
-    ((f64::from(k % n) + jx) / f64::from(n), (f64::from(k / n) + jy) / f64::from(n))
+    ((f64::from(j % n) + jx) / f64::from(n), (f64::from(j / n) + jy) / f64::from(n))
 }
 
 /// Twin of `sample_ray` in the shader: sample `k`'s camera ray through `pixel` (already
@@ -747,6 +755,28 @@ fn fs_main(frame: &Frame, pixel_x: f64, pixel_y: f64, rays: &mut u64) -> Traced 
 
 #[cfg(test)]
 mod tests {
+
+    /// Sample k's lens point must not be tied to its pixel stratum k: tied, every sample
+    /// would see the part of the lens that matches its part of the pixel, and a
+    /// defocused image would converge to the wrong blur. With the random shift per pixel,
+    /// a lens stratum equals the pixel stratum for about 1 sample in n² (here 1/16).
+    #[test]
+    fn lens_strata_are_paired_with_pixel_strata_at_random() {
+        let n = 4;
+        let (mut same, mut total) = (0, 0);
+        for py in 0..100 {
+            for px in 0..100 {
+                for k in 0..n * n {
+                    let (x, y) = lens_sample(n, f64::from(px) + 0.5, f64::from(py) + 0.5, k);
+                    let j = (x * f64::from(n)) as u32 + n * (y * f64::from(n)) as u32;
+                    same += u32::from(j == k);
+                    total += 1;
+                }
+            }
+        }
+        let fraction = f64::from(same) / f64::from(total);
+        assert!((0.04..0.09).contains(&fraction), "{fraction} of the samples share their stratum");
+    }
     use super::*;
 
     fn ray(origin: [f64; 3], direction: [f64; 3]) -> Ray {

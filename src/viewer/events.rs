@@ -39,6 +39,9 @@ pub enum Event {
         accumulated: u32,
         /// The accuracy knobs it was traced with, as in a scene's `[render]` table.
         accuracy: Accuracy,
+        /// The camera's lens radius (0: the pinhole) and focus distance.
+        aperture: f64,
+        focus: f64,
     },
     /// Progressive accumulation reached its last frame.
     AccumulationComplete { frames: u32 },
@@ -131,10 +134,16 @@ mod tests {
 
     #[test]
     fn events_are_one_json_object_tagged_by_name() {
-        let trace = Event::Trace { size: [4, 2], accumulated: 1, accuracy: Accuracy::default() };
+        let trace = Event::Trace {
+            size: [4, 2],
+            accumulated: 1,
+            accuracy: Accuracy::default(),
+            aperture: 0.0,
+            focus: 6.0,
+        };
         assert_eq!(
             serde_json::to_string(&trace).unwrap(),
-            r#"{"event":"trace","size":[4,2],"accumulated":1,"accuracy":{"sphere":"lecture","triangle":"cramer","offset":"fixed","samples":1}}"#
+            r#"{"event":"trace","size":[4,2],"accumulated":1,"accuracy":{"sphere":"lecture","triangle":"cramer","offset":"fixed","samples":1},"aperture":0.0,"focus":6.0}"#
         );
         let location = Location::from_span("a.wgsl", "\n\nfn x( {", 8..9);
         let failed =

@@ -539,7 +539,9 @@ impl Running {
             return;
         };
         let accuracy = self.renderer.accuracy();
-        self.events.emit(Event::Trace { size, accumulated: self.accumulated, accuracy });
+        let camera = &self.view.camera;
+        let (aperture, focus) = (camera.lens.aperture, camera.focus_distance());
+        self.events.emit(Event::Trace { size, accumulated: self.accumulated, accuracy, aperture, focus });
         if self.view.accumulate && self.can_accumulate() && self.accumulated == MAX_ACCUMULATED {
             self.events.emit(Event::AccumulationComplete { frames: MAX_ACCUMULATED });
         }

@@ -46,6 +46,34 @@ fn accumulation_keeps_converging_past_64_frames() {
     }
 }
 
+/// The same through a thin lens: the running mean keeps converging to the lens
+/// reference. (That pixel and lens strata are paired at random, which the right blur
+/// needs, is checked on the sampler itself: `reference::tests`.)
+#[test]
+fn accumulation_through_a_lens_converges_to_the_lens_reference() {
+    let gpu = require_gpu!();
+    let (mut scene, _) = small_view([64, 36]);
+    scene.camera.lens = raysandbox::camera::Lens { aperture: 0.08, focus: None };
+    scene.accuracy.lens = true;
+    let frame = FrameParams::new(&scene.camera, [64, 36]).unwrap();
+    let truth = convergence_reference(&scene, &frame);
+    let rows = convergence(gpu, &scene, &frame, &truth, &[16, 64, 256]).unwrap();
+    for pair in rows.windows(2) {
+        eprintln!(
+            "lens: {} frames: {:.5}, {} frames: {:.5}",
+            pair[0].frames, pair[0].error, pair[1].frames, pair[1].error
+        );
+        assert!(
+            pair[1].error < 0.75 * pair[0].error,
+            "{} frames: error {} is not clearly below {} frames' {}",
+            pair[1].frames,
+            pair[1].error,
+            pair[0].frames,
+            pair[0].error
+        );
+    }
+}
+
 /// One accumulated frame is the pixel-centre image (frame 0 is not jittered): the same
 /// as a plain render, to the 8-bit rounding of the plain render's target.
 #[test]

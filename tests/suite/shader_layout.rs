@@ -174,6 +174,7 @@ fn constants_written_in_rust_and_wgsl_agree() {
         ("JITTER_Y_SEED", reference::JITTER_Y_SEED),
         ("LENS_X_SEED", reference::LENS_X_SEED),
         ("LENS_Y_SEED", reference::LENS_Y_SEED),
+        ("LENS_SHIFT_SEED", reference::LENS_SHIFT_SEED),
     ];
     for (name, rust) in integers {
         assert_eq!(wgsl_const(&m, name), U32(rust), "{name}: WGSL (left) vs Rust (right)");

@@ -416,6 +416,37 @@ fn viewer_keeps_chosen_knobs_when_the_scene_reloads() {
     assert_eq!(accuracy(&after), ("stable".into(), "watertight".into()), "{after}");
 }
 
+/// Click-to-focus: with a lens, F then a click on the image focuses on the surface under
+/// the cursor. A sphere of radius 1 straight ahead at distance 10 has its near surface
+/// at depth 9 on the view axis; the click at the image's centre sets the focus there
+/// (within 0.01: the centre pixel is half a pixel off the axis at most).
+#[test]
+fn viewer_focuses_where_clicked() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    std::fs::write(
+        work.path().join("lens.toml"),
+        "[camera]\nfrom = [0, 0, 0]\nto = [0, 0, -1]\naperture = 0.05\n[[spheres]]\ncenter = [0, 0, -10]\nradius = 1.0\n",
+    )
+    .unwrap();
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "480x270", "lens.toml"]);
+    let first = viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
+    assert_eq!((first["aperture"].as_f64(), first["focus"].as_f64()), (Some(0.05), Some(1.0)), "{first}");
+    let [left, top, width, height] = viewer.image_area();
+    let (cx, cy) = ((left + width / 2).to_string(), (top + height / 2).to_string());
+    viewer.key(&x, "f");
+    let window = viewer.window.clone();
+    x.run("xdotool", &["mousemove", "--window", &window, &cx, &cy, "click", "1"]);
+    let focused = viewer.wait_for(Duration::from_secs(10), "a trace focused on the sphere", |e| {
+        e["event"] == "trace" && e["focus"].as_f64().is_some_and(|f| (f - 1.0).abs() > 1e-9)
+    });
+    let focus = focused["focus"].as_f64().unwrap();
+    assert!((focus - 9.0).abs() < 0.01, "focus {focus}, the sphere's near surface is at depth 9");
+}
+
 /// `--accumulate`: while the view is still, jittered frames are averaged into a float
 /// target; after 64 of them the window's image is much closer to the converged image (a
 /// 64-sample f64 reference of the same view) than the single-sample image is: its
