@@ -3,7 +3,7 @@
 // `camera_ray`): one camera ray per pixel, the closest hit over every sphere and
 // triangle, Lambert shading with one shadow ray per light, the background on a miss.
 //
-// `src/reference.rs` is a copy of this file (and of `camera_ray`) in f64: the same
+// `src/reference/mod.rs` is a copy of this file (and of `camera_ray`) in f64: the same
 // functions under the same names, with the same loops. Change the two together, so that
 // a failing GPU-vs-CPU test can be read side by side.
 //
@@ -439,7 +439,7 @@ fn is_non_finite(x: f32) -> bool {
 }
 
 // PCG hash (Jarzynski & Olano, JCGT 2020): a well-mixed u32 from a u32. Mirrored in
-// src/reference.rs, so the CPU samples the same positions.
+// src/reference/mod.rs, so the CPU samples the same positions.
 const PCG_MULTIPLIER: u32 = 747796405u;
 const PCG_INCREMENT: u32 = 2891336453u;
 const PCG_OUTPUT_MULTIPLIER: u32 = 277803737u;
