@@ -1,0 +1,453 @@
+//! The scene file as serde sees it (private `*File` structs that keep every value's
+//! byte span) and the validation that turns it into the model of `mod.rs`, locating
+//! every error at its value.
+
+use std::collections::BTreeMap;
+use std::ops::Range;
+
+use glam::DVec3;
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::*;
+
+// ---------------------------------------------------------------------------------------
+// The file format, as serde sees it. Every number the validator may complain about is
+// `Spanned`, so its error can point at it.
+
+type Vec3File = Spanned<[f64; 3]>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SceneFile {
+    background: Option<Vec3File>,
+    ambient: Option<Vec3File>,
+    camera: Spanned<CameraFile>,
+    film: Option<FilmFile>,
+    render: Option<Spanned<Accuracy>>,
+    #[serde(default)]
+    materials: BTreeMap<String, MaterialFile>,
+    #[serde(default)]
+    spheres: Vec<Spanned<SphereFile>>,
+    #[serde(default)]
+    triangles: Vec<Spanned<TriangleFile>>,
+    #[serde(default)]
+    meshes: Vec<Spanned<MeshFile>>,
+    #[serde(default)]
+    lights: Vec<Spanned<LightFile>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraFile {
+    from: Vec3File,
+    to: Vec3File,
+    up: Option<Vec3File>,
+    /// Lens radius; absent or 0 is the pinhole.
+    aperture: Option<Spanned<f64>>,
+    /// Distance to the plane in focus; absent focuses on `to`.
+    focus: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FilmFile {
+    width: Spanned<f64>,
+    height: Spanned<f64>,
+    distance: Spanned<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaterialFile {
+    color: Vec3File,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SphereFile {
+    center: Vec3File,
+    radius: Spanned<f64>,
+    color: Option<Vec3File>,
+    material: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TriangleFile {
+    vertices: [Vec3File; 3],
+    normals: Option<[Vec3File; 3]>,
+    color: Option<Vec3File>,
+    material: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeshFile {
+    vertices: Vec<Vec3File>,
+    indices: Vec<[Spanned<i64>; 3]>,
+    normals: Option<Spanned<Vec<Vec3File>>>,
+    color: Option<Vec3File>,
+    material: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum LightType {
+    Point,
+    Directional,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightFile {
+    #[serde(rename = "type")]
+    kind: LightType,
+    position: Option<Vec3File>,
+    direction: Option<Vec3File>,
+    color: Option<Vec3File>,
+    intensity: Option<Spanned<f64>>,
+}
+
+// ---------------------------------------------------------------------------------------
+// Validation: from the file structs to the model.
+
+pub(super) struct Checker<'a> {
+    pub(super) file: &'a str,
+    pub(super) source: &'a str,
+}
+
+/// Materials as they are resolved: named ones first, then one per plain `color`.
+struct MaterialTable {
+    materials: Vec<Material>,
+    names: BTreeMap<String, u32>,
+    default: Option<u32>,
+}
+
+impl Checker<'_> {
+    fn error(&self, span: Range<usize>, kind: SceneErrorKind) -> SceneError {
+        SceneError::Invalid { location: Box::new(Location::from_span(self.file, self.source, span)), kind }
+    }
+
+    pub(super) fn scene(&mut self, file: SceneFile) -> Result<Scene, SceneError> {
+        let camera = self.camera(&file.camera, file.film.as_ref())?;
+        let background = match &file.background {
+            Some(c) => self.color(c, "background")?,
+            None => DVec3::ZERO,
+        };
+        let ambient = match &file.ambient {
+            Some(c) => self.color(c, "ambient")?,
+            None => DVec3::ZERO,
+        };
+
+        let mut table = MaterialTable { materials: Vec::new(), names: BTreeMap::new(), default: None };
+        for (name, material) in &file.materials {
+            let color = self.color(&material.color, "material color")?;
+            table.names.insert(name.clone(), table.materials.len() as u32);
+            table.materials.push(Material { color });
+        }
+
+        let mut spheres = Vec::with_capacity(file.spheres.len());
+        for sphere in &file.spheres {
+            let s = sphere.get_ref();
+            let center = self.point(&s.center, "sphere center")?;
+            let radius = *s.radius.get_ref();
+            if !radius.is_finite() {
+                return Err(self.error(
+                    s.radius.span(),
+                    SceneErrorKind::NonFinite { what: "sphere radius", value: radius },
+                ));
+            }
+            if radius <= 0.0 {
+                return Err(self.error(s.radius.span(), SceneErrorKind::NonPositiveRadius(radius)));
+            }
+            self.f32_range(radius, s.radius.span(), "sphere radius")?;
+            let material = self.material(&s.color, &s.material, &mut table)?;
+            spheres.push(Sphere { center, radius, material });
+        }
+
+        let mut triangles = Vec::new();
+        for triangle in &file.triangles {
+            let t = triangle.get_ref();
+            let mut vertices = [DVec3::ZERO; 3];
+            for (slot, v) in vertices.iter_mut().zip(&t.vertices) {
+                *slot = self.point(v, "triangle vertex")?;
+            }
+            let normals = match &t.normals {
+                Some(ns) => {
+                    let mut normals = [DVec3::ZERO; 3];
+                    for (slot, n) in normals.iter_mut().zip(ns) {
+                        *slot = self.normal(n)?;
+                    }
+                    Some(normals)
+                }
+                None => None,
+            };
+            let material = self.material(&t.color, &t.material, &mut table)?;
+            triangles.push(Triangle { vertices, normals, material });
+        }
+
+        for mesh in &file.meshes {
+            let m = mesh.get_ref();
+            let vertices =
+                m.vertices.iter().map(|v| self.point(v, "mesh vertex")).collect::<Result<Vec<_>, _>>()?;
+            let normals = match &m.normals {
+                Some(ns) => {
+                    if ns.get_ref().len() != vertices.len() {
+                        return Err(self.error(
+                            ns.span(),
+                            SceneErrorKind::NormalCountMismatch {
+                                vertex_count: vertices.len(),
+                                normal_count: ns.get_ref().len(),
+                            },
+                        ));
+                    }
+                    Some(ns.get_ref().iter().map(|n| self.normal(n)).collect::<Result<Vec<_>, _>>()?)
+                }
+                None => None,
+            };
+            let material = self.material(&m.color, &m.material, &mut table)?;
+            for corner_indices in &m.indices {
+                let mut corners = [0usize; 3];
+                for (slot, index) in corners.iter_mut().zip(corner_indices) {
+                    let i = *index.get_ref();
+                    if i < 0 || i as u64 >= vertices.len() as u64 {
+                        return Err(self.error(
+                            index.span(),
+                            SceneErrorKind::IndexOutOfRange { index: i, vertex_count: vertices.len() },
+                        ));
+                    }
+                    *slot = i as usize;
+                }
+                triangles.push(Triangle {
+                    vertices: corners.map(|i| vertices[i]),
+                    normals: normals.as_ref().map(|ns| corners.map(|i| ns[i])),
+                    material,
+                });
+            }
+        }
+
+        let lights = file.lights.iter().map(|l| self.light(l)).collect::<Result<Vec<_>, _>>()?;
+        let accuracy = match &file.render {
+            Some(render) => {
+                let accuracy = *render.get_ref();
+                if !crate::accuracy::valid_samples(accuracy.samples) {
+                    return Err(self.error(
+                        render.span(),
+                        SceneErrorKind::Parse(format!(
+                            "samples = {} is not a square number of samples per pixel in 1..={} (1, 4, 9, 16, ...)",
+                            accuracy.samples,
+                            crate::accuracy::MAX_SAMPLES
+                        )),
+                    ));
+                }
+                accuracy
+            }
+            None => Accuracy::default(),
+        };
+
+        // The lens code is compiled in only for a camera that has an aperture.
+        let accuracy = Accuracy { lens: !camera.lens.is_pinhole(), ..accuracy };
+        Ok(Scene {
+            camera,
+            accuracy,
+            background,
+            ambient,
+            materials: table.materials,
+            spheres,
+            triangles,
+            lights,
+        })
+    }
+
+    fn camera(&self, camera: &Spanned<CameraFile>, film: Option<&FilmFile>) -> Result<Camera, SceneError> {
+        let c = camera.get_ref();
+        let film = match film {
+            Some(f) => Film {
+                width: self.positive(&f.width, "film width")?,
+                height: self.positive(&f.height, "film height")?,
+                distance: self.positive(&f.distance, "film distance")?,
+            },
+            None => Film::default(),
+        };
+        let up = match &c.up {
+            Some(up) => self.point(up, "camera up")?,
+            None => DVec3::Y,
+        };
+        let camera_model = Camera {
+            from: self.point(&c.from, "camera from")?,
+            to: self.point(&c.to, "camera to")?,
+            up,
+            film,
+            lens: self.lens(c)?,
+        };
+        // A degenerate camera is a load-time error (see `camera.rs` for why), reported at
+        // the field that makes it degenerate.
+        match camera_model.basis() {
+            Ok(_) => Ok(camera_model),
+            Err(e) => {
+                let span = match (&e, &c.up) {
+                    (CameraError::ZeroUp | CameraError::UpParallelToView { .. }, Some(up)) => up.span(),
+                    (CameraError::FromEqualsTo(_), _) => c.to.span(),
+                    _ => camera.span(),
+                };
+                Err(self.error(span, SceneErrorKind::Camera(e)))
+            }
+        }
+    }
+
+    /// The thin lens of `[camera]`: `aperture` zero or positive, `focus` positive, both
+    /// finite and in f32 range.
+    fn lens(&self, c: &CameraFile) -> Result<Lens, SceneError> {
+        let aperture = match &c.aperture {
+            Some(a) => {
+                let value = self.finite(*a.get_ref(), a.span(), "camera aperture")?;
+                if value < 0.0 {
+                    return Err(
+                        self.error(a.span(), SceneErrorKind::Negative { what: "camera aperture", value })
+                    );
+                }
+                self.f32_range(value, a.span(), "camera aperture")?
+            }
+            None => 0.0,
+        };
+        let focus = c.focus.as_ref().map(|f| self.positive(f, "camera focus")).transpose()?;
+        Ok(Lens { aperture, focus })
+    }
+
+    fn finite(&self, value: f64, span: Range<usize>, what: &'static str) -> Result<f64, SceneError> {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.error(span, SceneErrorKind::NonFinite { what, value }))
+        }
+    }
+
+    fn f32_range(&self, value: f64, span: Range<usize>, what: &'static str) -> Result<f64, SceneError> {
+        if value.abs() < f64::from(f32::MAX) {
+            Ok(value)
+        } else {
+            Err(self.error(span, SceneErrorKind::OutOfRange { what, value }))
+        }
+    }
+
+    /// A finite point or vector that fits the GPU's f32.
+    fn point(&self, v: &Vec3File, what: &'static str) -> Result<DVec3, SceneError> {
+        for &x in v.get_ref() {
+            self.finite(x, v.span(), what)?;
+            self.f32_range(x, v.span(), what)?;
+        }
+        Ok(DVec3::from_array(*v.get_ref()))
+    }
+
+    /// A shading normal: normalised here; zero stays zero, which the shaders read as
+    /// "use the geometric normal".
+    fn normal(&self, v: &Vec3File) -> Result<DVec3, SceneError> {
+        Ok(self.point(v, "normal")?.normalize_or_zero())
+    }
+
+    fn color(&self, v: &Vec3File, what: &'static str) -> Result<DVec3, SceneError> {
+        let c = self.point(v, what)?;
+        if let Some(&value) = v.get_ref().iter().find(|x| **x < 0.0) {
+            return Err(self.error(v.span(), SceneErrorKind::NegativeColor { what, value }));
+        }
+        Ok(c)
+    }
+
+    fn positive(&self, v: &Spanned<f64>, what: &'static str) -> Result<f64, SceneError> {
+        let value = self.finite(*v.get_ref(), v.span(), what)?;
+        if value <= 0.0 {
+            return Err(self.error(v.span(), SceneErrorKind::NotPositive { what, value }));
+        }
+        self.f32_range(value, v.span(), what)
+    }
+
+    /// Resolves how an object names its material: a plain `color` (an anonymous diffuse
+    /// material), a named `material`, or neither (the default grey).
+    fn material(
+        &self,
+        color: &Option<Vec3File>,
+        material: &Option<Spanned<String>>,
+        table: &mut MaterialTable,
+    ) -> Result<u32, SceneError> {
+        match (color, material) {
+            (Some(_), Some(name)) => Err(self.error(name.span(), SceneErrorKind::ColorAndMaterial)),
+            (Some(color), None) => {
+                let color = self.color(color, "color")?;
+                table.materials.push(Material { color });
+                Ok(table.materials.len() as u32 - 1)
+            }
+            (None, Some(name)) => table.names.get(name.get_ref()).copied().ok_or_else(|| {
+                let defined: Vec<&str> = table.names.keys().map(String::as_str).collect();
+                self.error(
+                    name.span(),
+                    SceneErrorKind::UnknownMaterial {
+                        name: name.get_ref().clone(),
+                        defined: if defined.is_empty() { "none".to_string() } else { defined.join(", ") },
+                    },
+                )
+            }),
+            (None, None) => Ok(*table.default.get_or_insert_with(|| {
+                table.materials.push(Material { color: DEFAULT_COLOR });
+                table.materials.len() as u32 - 1
+            })),
+        }
+    }
+
+    fn light(&self, light: &Spanned<LightFile>) -> Result<Light, SceneError> {
+        let l = light.get_ref();
+        let kind = match (l.kind, &l.position, &l.direction) {
+            (LightType::Point, Some(p), None) => {
+                LightKind::Point { position: self.point(p, "light position")? }
+            }
+            (LightType::Directional, None, Some(d)) => {
+                let direction = self.point(d, "light direction")?;
+                if direction == DVec3::ZERO {
+                    return Err(
+                        self.error(d.span(), SceneErrorKind::LightFields("light direction must not be zero"))
+                    );
+                }
+                LightKind::Directional { direction: direction.normalize() }
+            }
+            (LightType::Point, _, Some(d)) => {
+                return Err(self.error(
+                    d.span(),
+                    SceneErrorKind::LightFields("a point light has a `position`, not a `direction`"),
+                ));
+            }
+            (LightType::Point, None, None) => {
+                return Err(
+                    self.error(light.span(), SceneErrorKind::LightFields("a point light needs a `position`"))
+                );
+            }
+            (LightType::Directional, Some(p), _) => {
+                return Err(self.error(
+                    p.span(),
+                    SceneErrorKind::LightFields("a directional light has a `direction`, not a `position`"),
+                ));
+            }
+            (LightType::Directional, None, None) => {
+                return Err(self.error(
+                    light.span(),
+                    SceneErrorKind::LightFields("a directional light needs a `direction`"),
+                ));
+            }
+        };
+        let color = match &l.color {
+            Some(c) => self.color(c, "light color")?,
+            None => DVec3::ONE,
+        };
+        let intensity = match &l.intensity {
+            Some(i) => {
+                let value = self.finite(*i.get_ref(), i.span(), "light intensity")?;
+                if value < 0.0 {
+                    return Err(self
+                        .error(i.span(), SceneErrorKind::NegativeColor { what: "light intensity", value }));
+                }
+                self.f32_range(value, i.span(), "light intensity")?
+            }
+            None => 1.0,
+        };
+        Ok(Light { kind, color, intensity })
+    }
+}
