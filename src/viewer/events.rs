@@ -3,7 +3,8 @@
 //! interface, documented in the README ("Event stream"): add fields and events, never
 //! rename them.
 //!
-//! Every event is also logged (at `info`, errors at `error`), and handed to the running
+//! Every event is also logged (errors at `error`, the per-frame `frame` and `trace` at
+//! `debug`, the rest at `info`), and handed to the running
 //! [`super::bench::Script`] with the time it happened.
 
 use std::io::Write as _;

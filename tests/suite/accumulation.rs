@@ -19,6 +19,25 @@ fn small_view(size: [u32; 2]) -> (Scene, FrameParams) {
     (scene, frame)
 }
 
+/// Each row's error is below `factor` times the row before it.
+fn assert_keeps_falling(rows: &[raysandbox::bench::ConvergenceRow], factor: f64) {
+    for pair in rows.windows(2) {
+        let (before, after) = (&pair[0], &pair[1]);
+        eprintln!(
+            "{} frames: {:.5}, {} frames: {:.5}",
+            before.frames, before.error, after.frames, after.error
+        );
+        assert!(
+            after.error < factor * before.error,
+            "{} frames: error {} is not clearly below {} frames' {}",
+            after.frames,
+            after.error,
+            before.frames,
+            before.error
+        );
+    }
+}
+
 /// Against a 1,024-sample f64 reference, the error after 16, 64 and 256 frames falls
 /// each time. Sampling noise falls as 1/sqrt(frames), so 4x the frames should halve the
 /// error; 0.8 leaves room for the reference's own error and for the noise of measuring
@@ -30,20 +49,7 @@ fn accumulation_keeps_converging_past_64_frames() {
     let (scene, frame) = small_view([64, 36]);
     let truth = convergence_reference(&scene, &frame);
     let rows = convergence(gpu, &scene, &frame, &truth, &[16, 64, 256]).unwrap();
-    for pair in rows.windows(2) {
-        eprintln!(
-            "{} frames: {:.5}, {} frames: {:.5}",
-            pair[0].frames, pair[0].error, pair[1].frames, pair[1].error
-        );
-        assert!(
-            pair[1].error < 0.8 * pair[0].error,
-            "{} frames: error {} is not clearly below {} frames' {}",
-            pair[1].frames,
-            pair[1].error,
-            pair[0].frames,
-            pair[0].error
-        );
-    }
+    assert_keeps_falling(&rows, 0.8);
 }
 
 /// The same through a thin lens: the running mean keeps converging to the lens
@@ -58,20 +64,11 @@ fn accumulation_through_a_lens_converges_to_the_lens_reference() {
     let frame = FrameParams::new(&scene.camera, [64, 36]).unwrap();
     let truth = convergence_reference(&scene, &frame);
     let rows = convergence(gpu, &scene, &frame, &truth, &[16, 64, 256]).unwrap();
-    for pair in rows.windows(2) {
-        eprintln!(
-            "lens: {} frames: {:.5}, {} frames: {:.5}",
-            pair[0].frames, pair[0].error, pair[1].frames, pair[1].error
-        );
-        assert!(
-            pair[1].error < 0.75 * pair[0].error,
-            "{} frames: error {} is not clearly below {} frames' {}",
-            pair[1].frames,
-            pair[1].error,
-            pair[0].frames,
-            pair[0].error
-        );
-    }
+    // Measured 0.50 and 0.64 here: the lens reference's own error flattens the curve
+    // sooner than the pinhole's (see the report), so the bound is 0.75, not 0.8 of a
+    // halving's slack; tied lens strata measured 0.58 and 0.71, which is why the pairing
+    // itself is tested on the sampler.
+    assert_keeps_falling(&rows, 0.75);
 }
 
 /// One accumulated frame is the pixel-centre image (frame 0 is not jittered): the same
