@@ -69,11 +69,32 @@ struct Triangle {
     _padding4: u32,
 }
 
-// Keep in sync with `GpuMaterial` in src/gpu_scene.rs.
+// Keep in sync with `GpuMaterial` in src/gpu_scene.rs (docs/design.md §7).
+//   color          albedo (diffuse) or tint (mirror, glass), linear RGB
+//   kind           MATERIAL_DIFFUSE, MATERIAL_MIRROR or MATERIAL_GLASS
+//   checker_color  the odd squares' colour of the 3D checker; checker_size is the edge
+//                  of a square in world units, 0 for no checker
+//   emission       light the surface emits, linear RGB
+//   ior            index of refraction inside glass (outside is 1)
+//   specular       weight of the Blinn-Phong highlight, shininess its exponent
 struct Material {
     color: vec3<f32>,
-    _padding: u32,
+    kind: u32,
+    checker_color: vec3<f32>,
+    checker_size: f32,
+    emission: vec3<f32>,
+    ior: f32,
+    specular: f32,
+    shininess: f32,
+    _padding0: u32,
+    _padding1: u32,
 }
+
+// Material.kind: the discriminants of `MaterialKind` in src/scene/mod.rs (checked by
+// tests/suite/shader_layout.rs).
+const MATERIAL_DIFFUSE: u32 = 0u;
+const MATERIAL_MIRROR: u32 = 1u;
+const MATERIAL_GLASS: u32 = 2u;
 
 // Keep in sync with `GpuLight` in src/gpu_scene.rs. `vector` is the position of a point
 // light or the (unit) travel direction of a directional one; `radiance` is colour times

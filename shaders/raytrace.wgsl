@@ -1,7 +1,10 @@
 // raysandbox's built-in ray tracer, written against the shader contract of
 // shaders/prelude.wgsl (which defines the scene buffers, `frame`, `Ray` and
-// `camera_ray`): one camera ray per pixel, the closest hit over every sphere and
-// triangle, Lambert shading with one shadow ray per light, the background on a miss.
+// `camera_ray`): Whitted ray tracing (docs/design.md §7). One camera ray per pixel, the
+// closest hit over every sphere and triangle; diffuse surfaces are shaded with Lambert,
+// an optional Blinn-Phong highlight and one shadow ray per light; mirrors and glass
+// spawn reflected and refracted rays, followed without recursion on a bounded stack up
+// to DEPTH bounces; the background on a miss.
 //
 // `src/reference/mod.rs` is a copy of this file (and of `camera_ray`) in f64: the same
 // functions under the same names, with the same loops. Change the two together, so that
@@ -42,6 +45,12 @@ const OUTPUT_NON_FINITE: u32 = 3u;
 override SAMPLES_PER_AXIS: u32 = 1u;
 override PROGRESSIVE: bool = false;
 override THIN_LENS: bool = false;
+// DEPTH: bounces through mirrors and glass (0: direct lighting only), at most MAX_DEPTH.
+// FRESNEL: Schlick's approximation or the exact dielectric equations.
+override DEPTH: u32 = 5u;
+override FRESNEL: u32 = FRESNEL_SCHLICK;
+const FRESNEL_SCHLICK: u32 = 0u;
+const FRESNEL_EXACT: u32 = 1u;
 override SPHERE_FORM: u32 = SPHERE_LECTURE;
 override TRIANGLE_FORM: u32 = TRIANGLE_CRAMER;
 override OFFSET_METHOD: u32 = OFFSET_FIXED;
@@ -83,7 +92,10 @@ struct Surface {
     geometric_normal: vec3<f32>,
     // Shading normal (interpolated for triangles), also facing the incoming ray.
     shading_normal: vec3<f32>,
-    albedo: vec3<f32>,
+    // Whether the ray arrives on the side the outward normal points to (a sphere's
+    // outside; for a triangle the side of (b - a) x (c - a)): glass is being entered.
+    entering: bool,
+    material: u32,
 }
 
 // The nearest root in (t_min, t_max) of the ray against the sphere, or NO_HIT, by the
@@ -340,11 +352,13 @@ fn surface_at(ray: Ray, hit: Hit) -> Surface {
     let position = ray.origin + hit.t * ray.direction;
     if hit.kind == HIT_SPHERE {
         let sphere = spheres[hit.index];
-        let n = face_forward((position - sphere.center) / sphere.radius, ray.direction);
-        return Surface(position, n, n, materials[sphere.material].color);
+        let outward = (position - sphere.center) / sphere.radius;
+        let n = face_forward(outward, ray.direction);
+        return Surface(position, n, n, dot(outward, ray.direction) < 0.0, sphere.material);
     }
     let triangle = triangles[hit.index];
-    let geometric = face_forward(normalize(cross(triangle.b - triangle.a, triangle.c - triangle.a)), ray.direction);
+    let outward = normalize(cross(triangle.b - triangle.a, triangle.c - triangle.a));
+    let geometric = face_forward(outward, ray.direction);
     // Barycentric interpolation of the vertex normals (lecture slide 44), falling back to
     // the geometric normal where there are none (all zero) or they cancel out.
     let alpha = 1.0 - hit.beta - hit.gamma;
@@ -354,7 +368,24 @@ fn surface_at(ray: Ray, hit: Hit) -> Surface {
     if length_squared > 0.0 {
         shading = face_forward(interpolated / sqrt(length_squared), ray.direction);
     }
-    return Surface(position, geometric, shading, materials[triangle.material].color);
+    return Surface(position, geometric, shading, dot(outward, ray.direction) < 0.0, triangle.material);
+}
+
+// How far behind the surface the checker is evaluated, in squares: a floor that lies on
+// a square boundary (y = 0, the usual place) would otherwise flicker between two rows of
+// squares with the rounding of each hit point.
+const CHECKER_NUDGE: f32 = 1.0e-3;
+
+// The diffuse colour at the surface: the material's, or the 3D checker's two colours
+// alternating in cubes of `checker_size` (docs/design.md §7.5).
+fn albedo_at(material: Material, surface: Surface) -> vec3<f32> {
+    if !(material.checker_size > 0.0) {
+        return material.color;
+    }
+    let outward = select(-surface.geometric_normal, surface.geometric_normal, surface.entering);
+    let cell = floor((surface.position - CHECKER_NUDGE * material.checker_size * outward) / material.checker_size);
+    let parity = i32(cell.x) + i32(cell.y) + i32(cell.z);
+    return select(material.color, material.checker_color, (parity & 1) != 0);
 }
 
 // Where a secondary ray leaving `position` (on a surface with normal `n`, facing the side
@@ -388,11 +419,18 @@ fn offset_scale_aware(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     );
 }
 
-// Lambert: albedo times (ambient + the sum over lights of radiance * cos, when the shadow
-// ray reaches the light). A point light falls off as 1 / distance^2.
-fn shade(ray: Ray, hit: Hit) -> vec3<f32> {
-    let surface = surface_at(ray, hit);
+// The light that reaches the surface straight from the lights: for a diffuse material
+// its albedo times (ambient + the sum over lights of radiance * cos, when the shadow ray
+// reaches the light); for every material the Blinn-Phong highlight of each light it
+// sees, weighted by `specular`. A point light falls off as 1 / distance^2. Mirrors and
+// glass block shadow rays (docs/design.md §7.4).
+fn direct_light(ray: Ray, surface: Surface, material: Material) -> vec3<f32> {
+    let diffuse = material.kind == MATERIAL_DIFFUSE;
+    if !diffuse && !(material.specular > 0.0) {
+        return vec3<f32>(0.0);
+    }
     var light_sum = frame.ambient;
+    var highlight = vec3<f32>(0.0);
     for (var i = 0u; i < frame.light_count; i += 1u) {
         let light = lights[i];
         var to_light: vec3<f32>;
@@ -418,20 +456,150 @@ fn shade(ray: Ray, hit: Hit) -> vec3<f32> {
             continue;
         }
         let shadow = Ray(offset_origin(surface.position, surface.geometric_normal), to_light);
-        if !occluded(shadow, distance) {
-            light_sum += radiance * cosine;
+        if occluded(shadow, distance) {
+            continue;
+        }
+        light_sum += radiance * cosine;
+        if material.specular > 0.0 {
+            // The half vector is never zero here: to_light is on the camera's side.
+            let half = normalize(to_light - ray.direction);
+            let n_dot_h = dot(surface.shading_normal, half);
+            if n_dot_h > 0.0 {
+                highlight += material.specular * pow(n_dot_h, material.shininess) * radiance;
+            }
         }
     }
-    return surface.albedo * light_sum;
+    if diffuse {
+        return albedo_at(material, surface) * light_sum + highlight;
+    }
+    return highlight;
 }
 
-// The colour of one camera ray (linear RGB; the sRGB target encodes it).
-fn trace(ray: Ray) -> vec3<f32> {
-    let hit = closest_hit(ray, 0.0, NO_HIT);
-    if hit.kind == HIT_NONE {
-        return frame.background;
+// The mirror direction of `d` about the unit normal `n`.
+fn reflect_direction(d: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    return d - 2.0 * dot(d, n) * n;
+}
+
+// Snell's law for the unit direction `d` arriving at the unit normal `n` that faces it,
+// with eta = n_from / n_to: the refracted direction (unit) and cos of the transmitted
+// angle, or total internal reflection.
+struct Refraction {
+    direction: vec3<f32>,
+    cos_t: f32,
+    total: bool,
+}
+
+fn refract_direction(d: vec3<f32>, n: vec3<f32>, eta: f32) -> Refraction {
+    let cos_i = -dot(d, n);
+    let sin2_t = eta * eta * max(0.0, 1.0 - cos_i * cos_i);
+    if !(sin2_t < 1.0) {
+        return Refraction(vec3<f32>(0.0), 0.0, true);
     }
-    return shade(ray, hit);
+    let cos_t = sqrt(1.0 - sin2_t);
+    return Refraction(normalize(eta * d + (eta * cos_i - cos_t) * n), cos_t, false);
+}
+
+// The share of light reflected at a dielectric interface, cos_i and cos_t the cosines
+// of the incident and transmitted angles, eta = n_from / n_to; by the method FRESNEL
+// selects (docs/design.md §7.3).
+fn fresnel_reflectance(cos_i: f32, cos_t: f32, eta: f32) -> f32 {
+    if FRESNEL == FRESNEL_EXACT {
+        return fresnel_exact(cos_i, cos_t, eta);
+    }
+    return fresnel_schlick(cos_i, cos_t, eta);
+}
+
+// The Fresnel equations for unpolarised light: the mean of the s and p reflectances.
+fn fresnel_exact(cos_i: f32, cos_t: f32, eta: f32) -> f32 {
+    let r_s = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+    let r_p = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+    return 0.5 * (r_s * r_s + r_p * r_p);
+}
+
+// Schlick's approximation: R0 + (1 - R0) (1 - cos)^5, with the cosine on the side of
+// the lower index (the transmitted one when light leaves the denser medium), which keeps
+// it right at both sides of an interface.
+fn fresnel_schlick(cos_i: f32, cos_t: f32, eta: f32) -> f32 {
+    let r0 = (eta - 1.0) / (eta + 1.0);
+    let cosine = select(cos_i, cos_t, eta > 1.0);
+    let m = 1.0 - cosine;
+    return r0 * r0 + (1.0 - r0 * r0) * (m * m * m * m * m);
+}
+
+// One ray of the Whitted tree: where it goes, how much of the pixel's colour it
+// carries, and how many bounces led to it.
+struct Branch {
+    ray: Ray,
+    weight: vec3<f32>,
+    depth: u32,
+}
+
+// The most bounces, and the size of the stack of deferred branches: a branch is deferred
+// only where glass splits, one bounce deeper than the last deferred one still pending,
+// so at most one per depth 1..=MAX_DEPTH is pending at a time.
+const MAX_DEPTH: u32 = 16u;
+
+// The colour of one camera ray (linear RGB; the sRGB target encodes it): Whitted's tree
+// of reflected and refracted rays, depth first, without recursion. Every hit adds its
+// emission and direct light times the branch's weight; a mirror continues with its
+// reflection (weight times tint); glass continues with its refraction and defers its
+// reflection on the stack (each times the tint and its Fresnel share; all of it
+// reflected on total internal reflection). A branch at DEPTH bounces spawns nothing:
+// what it would have gathered is black. At most 2^(DEPTH+1) - 1 branches.
+fn trace(camera: Ray) -> vec3<f32> {
+    var stack: array<Branch, MAX_DEPTH>;
+    var pending = 0u;
+    var branch = Branch(camera, vec3<f32>(1.0), 0u);
+    var color = vec3<f32>(0.0);
+    let depth_limit = min(DEPTH, MAX_DEPTH);
+    let max_branches = (2u << depth_limit) - 1u;
+    for (var step = 0u; step < max_branches; step += 1u) {
+        let ray = branch.ray;
+        let hit = closest_hit(ray, 0.0, NO_HIT);
+        // Whether `branch` became one of its children.
+        var followed = false;
+        if hit.kind == HIT_NONE {
+            color += branch.weight * frame.background;
+        } else {
+            let surface = surface_at(ray, hit);
+            let material = materials[surface.material];
+            color += branch.weight * (material.emission + direct_light(ray, surface, material));
+            if branch.depth < depth_limit && material.kind != MATERIAL_DIFFUSE {
+                let weight = branch.weight * material.color;
+                let n = surface.shading_normal;
+                let reflected = Ray(offset_origin(surface.position, surface.geometric_normal), reflect_direction(ray.direction, n));
+                var reflectance = 1.0;
+                var refraction = Refraction(vec3<f32>(0.0), 0.0, true);
+                if material.kind == MATERIAL_GLASS {
+                    // The index ratio n_from / n_to, inverted on the way out.
+                    let eta = select(material.ior, 1.0 / material.ior, surface.entering);
+                    refraction = refract_direction(ray.direction, n, eta);
+                    if !refraction.total {
+                        reflectance = fresnel_reflectance(-dot(ray.direction, n), refraction.cos_t, eta);
+                    }
+                }
+                if reflectance < 1.0 {
+                    if reflectance > 0.0 {
+                        stack[pending] = Branch(reflected, weight * reflectance, branch.depth + 1u);
+                        pending += 1u;
+                    }
+                    let refracted = Ray(offset_origin(surface.position, -surface.geometric_normal), refraction.direction);
+                    branch = Branch(refracted, weight * (1.0 - reflectance), branch.depth + 1u);
+                } else {
+                    branch = Branch(reflected, weight, branch.depth + 1u);
+                }
+                followed = true;
+            }
+        }
+        if !followed {
+            if pending == 0u {
+                break;
+            }
+            pending -= 1u;
+            branch = stack[pending];
+        }
+    }
+    return color;
 }
 
 fn is_non_finite(x: f32) -> bool {

@@ -1,5 +1,6 @@
-//! The accuracy knobs users trade speed against (docs/design.md §3, §4, §6.5): how spheres and
-//! triangles are intersected and how secondary rays leave a surface.
+//! The accuracy knobs users trade speed against (docs/design.md §3, §4, §6.5, §7): how spheres and
+//! triangles are intersected, how secondary rays leave a surface, how many bounces a ray
+//! makes and how glass weighs reflection against refraction.
 //!
 //! Each knob becomes a pipeline-overridable constant of `shaders/raytrace.wgsl`, so the
 //! variant not chosen is folded away when the pipeline is built, and the f64 reference
@@ -49,6 +50,56 @@ pub enum OffsetMethod {
     ScaleAware = 1,
 }
 
+/// How glass splits light between its reflected and refracted rays (docs/design.md
+/// §7.3). The discriminants are the values of the shader's `FRESNEL` (its `FRESNEL_*`
+/// constants).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Fresnel {
+    /// Schlick's approximation: a fifth power instead of the full equations. Reflects a
+    /// little even where the indices match.
+    #[default]
+    Schlick = 0,
+    /// The dielectric Fresnel equations, unpolarised (the mean of s and p).
+    Exact = 1,
+}
+
+impl Fresnel {
+    /// Every variant.
+    pub const ALL: [Fresnel; 2] = [Fresnel::Schlick, Fresnel::Exact];
+}
+
+impl fmt::Display for Fresnel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Fresnel::Schlick => "schlick",
+            Fresnel::Exact => "exact",
+        })
+    }
+}
+
+/// The most bounces a ray makes (`depth`): the shader's `MAX_DEPTH`, which sizes its ray
+/// stack.
+pub const MAX_DEPTH: u32 = 16;
+
+/// The bounces of a scene that gives no `depth`.
+pub const DEFAULT_DEPTH: u32 = 5;
+
+fn default_depth() -> u32 {
+    DEFAULT_DEPTH
+}
+
+/// `depth` as the file gives it: a number in 0..=MAX_DEPTH, refused where it stands (a
+/// serde error inside a value is located at that value).
+fn bounded_depth<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<u32, D::Error> {
+    let depth = i64::deserialize(deserializer)?;
+    u32::try_from(depth).ok().filter(|d| *d <= MAX_DEPTH).ok_or_else(|| {
+        serde::de::Error::custom(format!(
+            "depth = {depth} is out of range: 0 (direct lighting only) to {MAX_DEPTH} bounces"
+        ))
+    })
+}
+
 /// The full set of knobs of one render.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -66,6 +117,13 @@ pub struct Accuracy {
     /// 16, ...). 1 samples the pixel centre, as the lecture does.
     #[serde(default = "one")]
     pub samples: u32,
+    /// Bounces: how many mirror or glass interactions a ray follows (0: direct lighting
+    /// only), at most [`MAX_DEPTH`]. A ray cut off there carries no more light (black).
+    #[serde(default = "default_depth", deserialize_with = "bounded_depth")]
+    pub depth: u32,
+    /// How glass weighs reflection against refraction.
+    #[serde(default)]
+    pub fresnel: Fresnel,
     /// Progressive accumulation (the viewer's, not a scene setting): compiles in the
     /// jitter and the running mean with the previous frame.
     #[serde(skip)]
@@ -102,6 +160,8 @@ impl Default for Accuracy {
             triangle: TriangleForm::default(),
             offset: OffsetMethod::default(),
             samples: 1,
+            depth: DEFAULT_DEPTH,
+            fresnel: Fresnel::default(),
             progressive: false,
             lens: false,
         }
@@ -126,7 +186,7 @@ impl OffsetMethod {
 
 impl Accuracy {
     /// The pipeline constants of `shaders/raytrace.wgsl` for these knobs.
-    pub fn constants(&self) -> [(&'static str, f64); 6] {
+    pub fn constants(&self) -> [(&'static str, f64); 8] {
         [
             ("PROGRESSIVE", f64::from(u8::from(self.progressive))),
             ("THIN_LENS", f64::from(u8::from(self.lens))),
@@ -134,6 +194,8 @@ impl Accuracy {
             ("TRIANGLE_FORM", self.triangle as u32 as f64),
             ("OFFSET_METHOD", self.offset as u32 as f64),
             ("SAMPLES_PER_AXIS", f64::from(samples_per_axis(self.samples))),
+            ("DEPTH", f64::from(self.depth.min(MAX_DEPTH))),
+            ("FRESNEL", self.fresnel as u32 as f64),
         ]
     }
 }
@@ -170,8 +232,8 @@ impl fmt::Display for Accuracy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "sphere {}, triangle {}, offset {}, {} spp",
-            self.sphere, self.triangle, self.offset, self.samples
+            "sphere {}, triangle {}, offset {}, {} spp, depth {}, fresnel {}",
+            self.sphere, self.triangle, self.offset, self.samples, self.depth, self.fresnel
         )
     }
 }
@@ -189,6 +251,10 @@ pub struct Knobs {
     pub offset: Option<OffsetMethod>,
     /// Samples per pixel.
     pub samples: Option<u32>,
+    /// Bounces.
+    pub depth: Option<u32>,
+    /// Fresnel weights of glass.
+    pub fresnel: Option<Fresnel>,
 }
 
 impl Knobs {
@@ -199,6 +265,8 @@ impl Knobs {
             triangle: self.triangle.unwrap_or(file.triangle),
             offset: self.offset.unwrap_or(file.offset),
             samples: self.samples.unwrap_or(file.samples),
+            depth: self.depth.unwrap_or(file.depth),
+            fresnel: self.fresnel.unwrap_or(file.fresnel),
             progressive: file.progressive,
             lens: file.lens,
         }
@@ -219,6 +287,12 @@ impl Knobs {
         if to.samples != from.samples {
             self.samples = Some(to.samples);
         }
+        if to.depth != from.depth {
+            self.depth = Some(to.depth);
+        }
+        if to.fresnel != from.fresnel {
+            self.fresnel = Some(to.fresnel);
+        }
     }
 }
 
@@ -233,6 +307,8 @@ mod tests {
             triangle: TriangleForm::Watertight,
             offset: OffsetMethod::ScaleAware,
             samples: 9,
+            depth: 7,
+            fresnel: Fresnel::Exact,
             progressive: false,
             lens: true,
         };
@@ -244,7 +320,9 @@ mod tests {
                 ("SPHERE_FORM", 1.0),
                 ("TRIANGLE_FORM", 2.0),
                 ("OFFSET_METHOD", 1.0),
-                ("SAMPLES_PER_AXIS", 3.0)
+                ("SAMPLES_PER_AXIS", 3.0),
+                ("DEPTH", 7.0),
+                ("FRESNEL", 1.0)
             ]
         );
         assert_eq!(Accuracy::default().constants()[5], ("SAMPLES_PER_AXIS", 1.0));

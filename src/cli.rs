@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 
-use raysandbox::accuracy::{OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::accuracy::{Fresnel, OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::bench;
 use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
 use raysandbox::renderer::{FrameParams, Output, Renderer};
@@ -66,6 +66,13 @@ struct Knobs {
     /// scene's, else 1].
     #[arg(long, value_parser = parse_samples)]
     samples: Option<u32>,
+    /// Bounces through mirrors and glass, 0 (direct lighting only) to 16 [default: the
+    /// scene's, else 5].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=i64::from(raysandbox::accuracy::MAX_DEPTH)))]
+    depth: Option<u32>,
+    /// Fresnel weights of glass [default: the scene's, else schlick].
+    #[arg(long, value_enum)]
+    fresnel: Option<Fresnel>,
 }
 
 fn parse_samples(text: &str) -> Result<u32, String> {
@@ -83,6 +90,8 @@ impl Knobs {
             triangle: self.triangle,
             offset: self.offset,
             samples: self.samples,
+            depth: self.depth,
+            fresnel: self.fresnel,
         }
     }
 

@@ -15,6 +15,8 @@ pub const REFERENCE_ACCURACY: Accuracy = Accuracy {
     triangle: TriangleForm::Watertight,
     offset: OffsetMethod::ScaleAware,
     samples: 1,
+    depth: crate::accuracy::DEFAULT_DEPTH,
+    fresnel: crate::accuracy::Fresnel::Exact,
     progressive: false,
     lens: false,
 };
@@ -26,7 +28,7 @@ pub fn test_scene(camera: Camera, spheres: Vec<Sphere>, triangles: Vec<Triangle>
         accuracy: Accuracy::default(),
         background: DVec3::new(0.0, 0.0, 1.0),
         ambient: DVec3::splat(0.1),
-        materials: vec![Material { color: DVec3::splat(0.8) }],
+        materials: vec![Material::diffuse(DVec3::splat(0.8))],
         spheres,
         triangles,
         lights: vec![Light {

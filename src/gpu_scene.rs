@@ -7,7 +7,7 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use crate::renderer::{FrameParams, RenderError};
-use crate::scene::{LightKind, Scene};
+use crate::scene::{LightKind, Material, Scene};
 
 /// Per-frame uniforms. Mirrors `struct Frame` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
@@ -104,14 +104,49 @@ const _: () = assert!(size_of::<GpuTriangle>() == 96);
 
 /// Mirrors `struct Material` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct GpuMaterial {
-    /// Linear RGB albedo.
+    /// Linear RGB albedo (diffuse) or tint (mirror, glass).
     pub color: [f32; 3],
-    /// Fills the vec3 to 16 bytes.
-    pub _padding: u32,
+    /// The `MaterialKind` discriminant: the prelude's `MATERIAL_*`.
+    pub kind: u32,
+    /// Linear RGB of the checker's odd squares.
+    pub checker_color: [f32; 3],
+    /// Edge of a checker square, world units; 0 for no checker.
+    pub checker_size: f32,
+    /// Emitted linear RGB.
+    pub emission: [f32; 3],
+    /// Index of refraction inside glass.
+    pub ior: f32,
+    /// Weight of the Blinn-Phong highlight.
+    pub specular: f32,
+    /// Exponent of the Blinn-Phong highlight.
+    pub shininess: f32,
+    /// Pads to the struct's 16-byte alignment.
+    pub _padding: [u32; 2],
 }
-const _: () = assert!(size_of::<GpuMaterial>() == 16);
+const _: () = assert!(size_of::<GpuMaterial>() == 64);
+
+impl GpuMaterial {
+    /// The material rounded to f32 in the shader's layout.
+    pub fn from_material(m: &Material) -> GpuMaterial {
+        let (checker_color, checker_size) = match m.checker {
+            Some(c) => (f32x3(c.color), c.size as f32),
+            None => ([0.0; 3], 0.0),
+        };
+        GpuMaterial {
+            color: f32x3(m.color),
+            kind: m.kind as u32,
+            checker_color,
+            checker_size,
+            emission: f32x3(m.emission),
+            ior: m.ior as f32,
+            specular: m.specular as f32,
+            shininess: m.shininess as f32,
+            _padding: [0; 2],
+        }
+    }
+}
 
 /// Mirrors `struct Light` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
@@ -191,11 +226,7 @@ impl GpuSceneData {
                     }
                 })
                 .collect(),
-            materials: scene
-                .materials
-                .iter()
-                .map(|m| GpuMaterial { color: f32x3(m.color), _padding: 0 })
-                .collect(),
+            materials: scene.materials.iter().map(GpuMaterial::from_material).collect(),
             lights: scene
                 .lights
                 .iter()

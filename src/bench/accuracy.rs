@@ -20,7 +20,7 @@ pub fn all_variants() -> Vec<Accuracy> {
     for sphere in SphereForm::ALL {
         for triangle in TriangleForm::ALL {
             for offset in OffsetMethod::ALL {
-                out.push(Accuracy { sphere, triangle, offset, samples: 1, progressive: false, lens: false });
+                out.push(Accuracy { sphere, triangle, offset, ..Accuracy::default() });
             }
         }
     }

@@ -13,10 +13,10 @@
 use glam::{DVec3, Vec3};
 use image::RgbaImage;
 
-use crate::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use crate::accuracy::{Accuracy, Fresnel, MAX_DEPTH, OffsetMethod, SphereForm, TriangleForm};
 use crate::camera::{Basis, Film, Ray};
 use crate::renderer::FrameParams;
-use crate::scene::{LightKind, Scene, Sphere, Triangle};
+use crate::scene::{LightKind, Material, MaterialKind, Scene, Sphere, Triangle};
 
 /// "No hit", as in the shader (there it must be finite; here it matches for symmetry).
 pub const NO_HIT: f64 = 3.0e38;
@@ -59,8 +59,10 @@ pub struct Surface {
     pub geometric_normal: DVec3,
     /// Shading normal facing the incoming ray.
     pub shading_normal: DVec3,
-    /// Diffuse colour.
-    pub albedo: DVec3,
+    /// Whether the ray arrives on the outward side (glass is being entered).
+    pub entering: bool,
+    /// Index into [`Scene::materials`].
+    pub material: u32,
 }
 
 /// What the reference renders: linear colour, hit mask and hit distance per pixel.
@@ -290,17 +292,20 @@ fn surface_at(frame: &Frame, ray: &Ray, hit: &Hit) -> Surface {
     let position = ray.origin + hit.t * ray.direction;
     if hit.kind == HitKind::Sphere {
         let sphere = &scene.spheres[hit.index];
-        let n = face_forward((position - sphere.center) / sphere.radius, ray.direction);
+        let outward = (position - sphere.center) / sphere.radius;
+        let n = face_forward(outward, ray.direction);
         return Surface {
             position,
             geometric_normal: n,
             shading_normal: n,
-            albedo: scene.materials[sphere.material as usize].color,
+            entering: outward.dot(ray.direction) < 0.0,
+            material: sphere.material,
         };
     }
     let triangle = &scene.triangles[hit.index];
     let [a, b, c] = triangle.vertices;
-    let geometric = face_forward((b - a).cross(c - a).normalize(), ray.direction);
+    let outward = (b - a).cross(c - a).normalize();
+    let geometric = face_forward(outward, ray.direction);
     let alpha = 1.0 - hit.beta - hit.gamma;
     let [normal_a, normal_b, normal_c] = triangle.normals.unwrap_or([DVec3::ZERO; 3]);
     let interpolated = alpha * normal_a + hit.beta * normal_b + hit.gamma * normal_c;
@@ -313,8 +318,24 @@ fn surface_at(frame: &Frame, ray: &Ray, hit: &Hit) -> Surface {
         position,
         geometric_normal: geometric,
         shading_normal: shading,
-        albedo: scene.materials[triangle.material as usize].color,
+        entering: outward.dot(ray.direction) < 0.0,
+        material: triangle.material,
     }
+}
+
+/// The shader's `CHECKER_NUDGE`: how far behind the surface, in squares, the checker is
+/// evaluated.
+pub const CHECKER_NUDGE: f64 = 1.0e-3;
+
+/// Twin of `albedo_at` in the shader: the material's colour, or the checker's.
+fn albedo_at(material: &Material, surface: &Surface) -> DVec3 {
+    let Some(checker) = material.checker else {
+        return material.color;
+    };
+    let outward = if surface.entering { surface.geometric_normal } else { -surface.geometric_normal };
+    let cell = ((surface.position - CHECKER_NUDGE * checker.size * outward) / checker.size).floor();
+    let parity = cell.x as i64 + cell.y as i64 + cell.z as i64;
+    if parity & 1 != 0 { checker.color } else { material.color }
 }
 
 /// Twin of `offset_origin` in the shader.
@@ -348,9 +369,15 @@ pub fn offset_scale_aware(p: DVec3, n: DVec3) -> DVec3 {
     DVec3::new(one(p.x, n.x), one(p.y, n.y), one(p.z, n.z))
 }
 
-fn shade(frame: &Frame, ray: &Ray, hit: &Hit, rays: &mut u64) -> DVec3 {
-    let surface = surface_at(frame, ray, hit);
+/// Twin of `direct_light` in the shader: Lambert with shadow rays (diffuse), plus the
+/// Blinn-Phong highlight of every material.
+fn direct_light(frame: &Frame, ray: &Ray, surface: &Surface, material: &Material, rays: &mut u64) -> DVec3 {
+    let diffuse = material.kind == MaterialKind::Diffuse;
+    if !diffuse && !(material.specular > 0.0) {
+        return DVec3::ZERO;
+    }
     let mut light_sum = frame.scene.ambient;
+    let mut highlight = DVec3::ZERO;
     for light in &frame.scene.lights {
         let (to_light, distance, radiance);
         match light.kind {
@@ -378,11 +405,77 @@ fn shade(frame: &Frame, ray: &Ray, hit: &Hit, rays: &mut u64) -> DVec3 {
             direction: to_light,
         };
         *rays += 1;
-        if !occluded(frame, &shadow, distance) {
-            light_sum += radiance * cosine;
+        if occluded(frame, &shadow, distance) {
+            continue;
+        }
+        light_sum += radiance * cosine;
+        if material.specular > 0.0 {
+            let half = (to_light - ray.direction).normalize();
+            let n_dot_h = surface.shading_normal.dot(half);
+            if n_dot_h > 0.0 {
+                highlight += material.specular * n_dot_h.powf(material.shininess) * radiance;
+            }
         }
     }
-    surface.albedo * light_sum
+    if diffuse { albedo_at(material, surface) * light_sum + highlight } else { highlight }
+}
+
+/// Twin of `reflect_direction` in the shader.
+pub fn reflect_direction(d: DVec3, n: DVec3) -> DVec3 {
+    d - 2.0 * d.dot(n) * n
+}
+
+/// Twin of the shader's `Refraction`: the refracted unit direction and the cosine of the
+/// transmitted angle, or `None` for total internal reflection.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Refraction {
+    /// Unit direction of the transmitted ray.
+    pub direction: DVec3,
+    /// Cosine of the transmitted angle.
+    pub cos_t: f64,
+}
+
+/// Twin of `refract_direction` in the shader: Snell's law for the unit direction `d`
+/// at the unit normal `n` facing it, `eta = n_from / n_to`.
+pub fn refract_direction(d: DVec3, n: DVec3, eta: f64) -> Option<Refraction> {
+    let cos_i = -d.dot(n);
+    let sin2_t = eta * eta * (1.0 - cos_i * cos_i).max(0.0);
+    if !(sin2_t < 1.0) {
+        return None;
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    Some(Refraction { direction: (eta * d + (eta * cos_i - cos_t) * n).normalize(), cos_t })
+}
+
+/// Twin of `fresnel_reflectance` in the shader.
+pub fn fresnel_reflectance(method: Fresnel, cos_i: f64, cos_t: f64, eta: f64) -> f64 {
+    match method {
+        Fresnel::Exact => fresnel_exact(cos_i, cos_t, eta),
+        Fresnel::Schlick => fresnel_schlick(cos_i, cos_t, eta),
+    }
+}
+
+/// Twin of `fresnel_exact` in the shader: unpolarised dielectric reflectance.
+pub fn fresnel_exact(cos_i: f64, cos_t: f64, eta: f64) -> f64 {
+    let r_s = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+    let r_p = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+    0.5 * (r_s * r_s + r_p * r_p)
+}
+
+/// Twin of `fresnel_schlick` in the shader: the cosine on the lower index's side.
+pub fn fresnel_schlick(cos_i: f64, cos_t: f64, eta: f64) -> f64 {
+    let r0 = (eta - 1.0) / (eta + 1.0);
+    let cosine = if eta > 1.0 { cos_t } else { cos_i };
+    let m = 1.0 - cosine;
+    r0 * r0 + (1.0 - r0 * r0) * (m * m * m * m * m)
+}
+
+/// Twin of the shader's `Branch`: one ray of the Whitted tree.
+#[derive(Clone, Copy)]
+struct Branch {
+    ray: Ray,
+    weight: DVec3,
+    depth: u32,
 }
 
 /// The colour of a camera ray and the hit it found.
@@ -391,13 +484,87 @@ struct Traced {
     hit: Hit,
 }
 
-fn trace(frame: &Frame, ray: &Ray, rays: &mut u64) -> Traced {
-    *rays += 1;
-    let hit = closest_hit(frame, ray, 0.0, NO_HIT);
-    if hit.kind == HitKind::None {
-        return Traced { color: frame.scene.background, hit };
+/// Twin of `trace` in the shader: the Whitted tree, depth first, glass's reflections
+/// deferred on a stack of at most `MAX_DEPTH` branches (asserted: the shader's fixed
+/// array relies on it).
+fn trace(frame: &Frame, camera: &Ray, rays: &mut u64) -> Traced {
+    let scene = frame.scene;
+    let mut stack: Vec<Branch> = Vec::with_capacity(MAX_DEPTH as usize);
+    let mut branch = Branch { ray: *camera, weight: DVec3::ONE, depth: 0 };
+    let mut color = DVec3::ZERO;
+    let depth_limit = frame.accuracy.depth.min(MAX_DEPTH);
+    let max_branches = (2u32 << depth_limit) - 1;
+    let mut camera_hit = None;
+    for _ in 0..max_branches {
+        let ray = branch.ray;
+        *rays += 1;
+        let hit = closest_hit(frame, &ray, 0.0, NO_HIT);
+        camera_hit.get_or_insert(hit);
+        let mut followed = false;
+        if hit.kind == HitKind::None {
+            color += branch.weight * scene.background;
+        } else {
+            let surface = surface_at(frame, &ray, &hit);
+            let material = &scene.materials[surface.material as usize];
+            color +=
+                branch.weight * (material.emission + direct_light(frame, &ray, &surface, material, rays));
+            if branch.depth < depth_limit && material.kind != MaterialKind::Diffuse {
+                let weight = branch.weight * material.color;
+                let n = surface.shading_normal;
+                let reflected = Ray {
+                    origin: offset_origin(frame.accuracy.offset, surface.position, surface.geometric_normal),
+                    direction: reflect_direction(ray.direction, n),
+                };
+                let mut reflectance = 1.0;
+                let mut refraction = None;
+                if material.kind == MaterialKind::Glass {
+                    let eta = if surface.entering { 1.0 / material.ior } else { material.ior };
+                    refraction = refract_direction(ray.direction, n, eta);
+                    if let Some(r) = refraction {
+                        reflectance =
+                            fresnel_reflectance(frame.accuracy.fresnel, -ray.direction.dot(n), r.cos_t, eta);
+                    }
+                }
+                match refraction {
+                    Some(r) if reflectance < 1.0 => {
+                        if reflectance > 0.0 {
+                            stack.push(Branch {
+                                ray: reflected,
+                                weight: weight * reflectance,
+                                depth: branch.depth + 1,
+                            });
+                            assert!(
+                                stack.len() <= MAX_DEPTH as usize,
+                                "the deferred branches outgrew the shader's stack"
+                            );
+                        }
+                        let refracted = Ray {
+                            origin: offset_origin(
+                                frame.accuracy.offset,
+                                surface.position,
+                                -surface.geometric_normal,
+                            ),
+                            direction: r.direction,
+                        };
+                        branch = Branch {
+                            ray: refracted,
+                            weight: weight * (1.0 - reflectance),
+                            depth: branch.depth + 1,
+                        };
+                    }
+                    _ => branch = Branch { ray: reflected, weight, depth: branch.depth + 1 },
+                }
+                followed = true;
+            }
+        }
+        if !followed {
+            match stack.pop() {
+                Some(deferred) => branch = deferred,
+                None => break,
+            }
+        }
     }
-    Traced { color: shade(frame, ray, &hit, rays), hit }
+    Traced { color, hit: camera_hit.expect("the camera ray is traced first") }
 }
 
 /// The distance along `ray` to the closest surface of `scene` (with its knobs), or

@@ -57,10 +57,33 @@ struct FilmFile {
     distance: Spanned<f64>,
 }
 
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum MaterialType {
+    Diffuse,
+    Mirror,
+    Glass,
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct MaterialFile {
+    #[serde(rename = "type")]
+    kind: Option<MaterialType>,
+    /// Albedo or tint; absent: grey for diffuse, white for mirror and glass.
+    color: Option<Vec3File>,
+    checker: Option<CheckerFile>,
+    specular: Option<Spanned<f64>>,
+    shininess: Option<Spanned<f64>>,
+    emission: Option<Vec3File>,
+    ior: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CheckerFile {
     color: Vec3File,
+    size: Spanned<f64>,
 }
 
 #[derive(Deserialize)]
@@ -112,7 +135,7 @@ struct LightFile {
 // ---------------------------------------------------------------------------------------
 // Validation: from the file structs to the model.
 
-pub(super) struct Checker<'a> {
+pub(super) struct Validator<'a> {
     pub(super) file: &'a str,
     pub(super) source: &'a str,
 }
@@ -124,7 +147,7 @@ struct MaterialTable {
     default: Option<u32>,
 }
 
-impl Checker<'_> {
+impl Validator<'_> {
     fn error(&self, span: Range<usize>, kind: SceneErrorKind) -> SceneError {
         SceneError::Invalid { location: Box::new(Location::from_span(self.file, self.source, span)), kind }
     }
@@ -142,9 +165,9 @@ impl Checker<'_> {
 
         let mut table = MaterialTable { materials: Vec::new(), names: BTreeMap::new(), default: None };
         for (name, material) in &file.materials {
-            let color = self.color(&material.color, "material color")?;
+            let material = self.named_material(material)?;
             table.names.insert(name.clone(), table.materials.len() as u32);
-            table.materials.push(Material { color });
+            table.materials.push(material);
         }
 
         let mut spheres = Vec::with_capacity(file.spheres.len());
@@ -374,7 +397,7 @@ impl Checker<'_> {
             (Some(_), Some(name)) => Err(self.error(name.span(), SceneErrorKind::ColorAndMaterial)),
             (Some(color), None) => {
                 let color = self.color(color, "color")?;
-                table.materials.push(Material { color });
+                table.materials.push(Material::diffuse(color));
                 Ok(table.materials.len() as u32 - 1)
             }
             (None, Some(name)) => table.names.get(name.get_ref()).copied().ok_or_else(|| {
@@ -388,10 +411,59 @@ impl Checker<'_> {
                 )
             }),
             (None, None) => Ok(*table.default.get_or_insert_with(|| {
-                table.materials.push(Material { color: DEFAULT_COLOR });
+                table.materials.push(Material::diffuse(DEFAULT_COLOR));
                 table.materials.len() as u32 - 1
             })),
         }
+    }
+
+    /// A `[materials.NAME]` table: every value checked, every key that the type does not
+    /// use refused (it would silently do nothing).
+    fn named_material(&self, m: &MaterialFile) -> Result<Material, SceneError> {
+        let kind = match m.kind.unwrap_or(MaterialType::Diffuse) {
+            MaterialType::Diffuse => MaterialKind::Diffuse,
+            MaterialType::Mirror => MaterialKind::Mirror,
+            MaterialType::Glass => MaterialKind::Glass,
+        };
+        let color = match &m.color {
+            Some(c) => self.color(c, "material color")?,
+            None if kind == MaterialKind::Diffuse => DEFAULT_COLOR,
+            None => DVec3::ONE,
+        };
+        let mut material = Material { kind, ..Material::diffuse(color) };
+        if let Some(checker) = &m.checker {
+            material.checker = Some(Checker {
+                color: self.color(&checker.color, "checker color")?,
+                size: self.positive(&checker.size, "checker size")?,
+            });
+        }
+        if let Some(specular) = &m.specular {
+            material.specular = self.non_negative(specular, "specular")?;
+        }
+        if let Some(shininess) = &m.shininess {
+            material.shininess = self.non_negative(shininess, "shininess")?;
+        }
+        if let Some(emission) = &m.emission {
+            material.emission = self.color(emission, "emission")?;
+        }
+        if let Some(ior) = &m.ior {
+            if kind != MaterialKind::Glass {
+                return Err(self.error(
+                    ior.span(),
+                    SceneErrorKind::KeyNotForKind { key: "ior", applies_to: "glass", kind: kind.name() },
+                ));
+            }
+            material.ior = self.positive(ior, "ior")?;
+        }
+        Ok(material)
+    }
+
+    fn non_negative(&self, v: &Spanned<f64>, what: &'static str) -> Result<f64, SceneError> {
+        let value = self.finite(*v.get_ref(), v.span(), what)?;
+        if value < 0.0 {
+            return Err(self.error(v.span(), SceneErrorKind::Negative { what, value }));
+        }
+        self.f32_range(value, v.span(), what)
     }
 
     fn light(&self, light: &Spanned<LightFile>) -> Result<Light, SceneError> {

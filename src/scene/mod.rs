@@ -53,11 +53,93 @@ pub struct Scene {
     pub lights: Vec<Light>,
 }
 
-/// A surface material: diffuse (Lambert).
+/// A surface material (docs/design.md §7): what a hit shades with locally and which
+/// secondary rays it spawns.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
-    /// Linear RGB albedo.
+    /// What the surface does with light.
+    pub kind: MaterialKind,
+    /// Linear RGB: the albedo of a diffuse surface, the tint of a mirror or of glass.
     pub color: DVec3,
+    /// A procedural 3D checker that alternates `color` with its own colour.
+    pub checker: Option<Checker>,
+    /// Weight of the Blinn-Phong highlight of each light (0: none).
+    pub specular: f64,
+    /// Exponent of the Blinn-Phong highlight.
+    pub shininess: f64,
+    /// Linear RGB light the surface emits towards every ray that hits it.
+    pub emission: DVec3,
+    /// Index of refraction inside glass (outside is 1); unused by other kinds.
+    pub ior: f64,
+}
+
+/// The kind of a [`Material`]. The discriminants are the prelude's `MATERIAL_*`
+/// constants (checked by tests/suite/shader_layout.rs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum MaterialKind {
+    /// Lambert, with shadow rays to each light (and the optional highlight).
+    #[default]
+    Diffuse = 0,
+    /// A perfect mirror: the reflected ray's colour times the tint.
+    Mirror = 1,
+    /// A dielectric: reflection and refraction weighted by Fresnel, total internal
+    /// reflection, the tint at every interface.
+    Glass = 2,
+}
+
+impl MaterialKind {
+    /// Every kind, for the panel.
+    pub const ALL: [MaterialKind; 3] = [MaterialKind::Diffuse, MaterialKind::Mirror, MaterialKind::Glass];
+
+    /// The name the scene file uses (`type = "..."`).
+    pub fn name(self) -> &'static str {
+        match self {
+            MaterialKind::Diffuse => "diffuse",
+            MaterialKind::Mirror => "mirror",
+            MaterialKind::Glass => "glass",
+        }
+    }
+}
+
+/// A procedural checker in world units: cube `floor(p / size)` with an even sum of
+/// coordinates has the material's colour, an odd one this colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Checker {
+    /// Linear RGB of the odd squares.
+    pub color: DVec3,
+    /// Edge of one square, world units, positive.
+    pub size: f64,
+}
+
+/// The index of refraction of glass that gives none (crown glass).
+pub const DEFAULT_IOR: f64 = 1.5;
+
+/// The highlight exponent of a material that gives `specular` but no `shininess`.
+pub const DEFAULT_SHININESS: f64 = 32.0;
+
+impl Material {
+    /// A plain diffuse material of albedo `color`, the shorthand `color = [...]`.
+    pub fn diffuse(color: DVec3) -> Material {
+        Material {
+            kind: MaterialKind::Diffuse,
+            color,
+            checker: None,
+            specular: 0.0,
+            shininess: DEFAULT_SHININESS,
+            emission: DVec3::ZERO,
+            ior: DEFAULT_IOR,
+        }
+    }
+
+    /// A perfect mirror of tint `color`.
+    pub fn mirror(color: DVec3) -> Material {
+        Material { kind: MaterialKind::Mirror, ..Material::diffuse(color) }
+    }
+
+    /// Clear glass of index `ior`, tint `color`.
+    pub fn glass(ior: f64, color: DVec3) -> Material {
+        Material { kind: MaterialKind::Glass, ior, ..Material::diffuse(color) }
+    }
 }
 
 /// A sphere.
@@ -185,6 +267,16 @@ pub enum SceneErrorKind {
     /// Both `color` and `material` given on one object.
     #[error("give either `color` or `material`, not both")]
     ColorAndMaterial,
+    /// A material key that the material's type does not use (`ior` on a mirror).
+    #[error("`{key}` applies to {applies_to} materials only; this one is {kind}")]
+    KeyNotForKind {
+        /// The key given.
+        key: &'static str,
+        /// The types that use it.
+        applies_to: &'static str,
+        /// The material's type.
+        kind: &'static str,
+    },
     /// A point light without `position`, a directional light without `direction`, or a
     /// light with the other kind's field.
     #[error("{0}")]
@@ -258,7 +350,7 @@ impl Scene {
                 kind: SceneErrorKind::Parse(error.message().trim_end().to_string()),
             }
         })?;
-        let mut checker = file::Checker { file, source };
+        let mut checker = file::Validator { file, source };
         checker.scene(parsed)
     }
 

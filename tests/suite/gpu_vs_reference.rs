@@ -58,7 +58,7 @@ fn sphere_up_and_right() -> Scene {
         accuracy: Default::default(),
         background: DVec3::ZERO,
         ambient: DVec3::splat(0.2),
-        materials: vec![Material { color: DVec3::ONE }],
+        materials: vec![Material::diffuse(DVec3::ONE)],
         spheres: vec![Sphere { center: DVec3::new(2.0, 1.5, 0.0), radius: 0.8, material: 0 }],
         triangles: vec![],
         lights: vec![Light {

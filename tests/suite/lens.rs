@@ -27,7 +27,7 @@ fn bright_sphere(center: DVec3, radius: f64, lens: Lens, samples: u32) -> Scene 
         accuracy: Default::default(),
         background: DVec3::ZERO,
         ambient: DVec3::ONE,
-        materials: vec![Material { color: DVec3::ONE }],
+        materials: vec![Material::diffuse(DVec3::ONE)],
         spheres: vec![Sphere { center, radius, material: 0 }],
         triangles: vec![],
         lights: vec![],

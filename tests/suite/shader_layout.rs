@@ -1,12 +1,13 @@
 use std::mem::{offset_of, size_of};
 
 use naga::Literal::{Bool, F32, U32};
-use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::accuracy::{Accuracy, Fresnel, MAX_DEPTH, OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::reference;
 use raysandbox::renderer::{
     FrameUniforms, GpuLight, GpuMaterial, GpuSphere, GpuTriangle, LIGHT_DIRECTIONAL, LIGHT_POINT, Output,
     pipeline_constants,
 };
+use raysandbox::scene::MaterialKind;
 use raysandbox::shader::ComposedShader;
 
 /// The built-in shader (prelude + raytrace.wgsl) parses and validates with naga.
@@ -99,7 +100,18 @@ fn gpu_structs_match_the_shader() {
         &m,
         "Material",
         size_of::<GpuMaterial>(),
-        &[("color", offset_of!(GpuMaterial, color)), ("_padding", offset_of!(GpuMaterial, _padding))],
+        &[
+            ("color", offset_of!(GpuMaterial, color)),
+            ("kind", offset_of!(GpuMaterial, kind)),
+            ("checker_color", offset_of!(GpuMaterial, checker_color)),
+            ("checker_size", offset_of!(GpuMaterial, checker_size)),
+            ("emission", offset_of!(GpuMaterial, emission)),
+            ("ior", offset_of!(GpuMaterial, ior)),
+            ("specular", offset_of!(GpuMaterial, specular)),
+            ("shininess", offset_of!(GpuMaterial, shininess)),
+            ("_padding0", offset_of!(GpuMaterial, _padding)),
+            ("_padding1", offset_of!(GpuMaterial, _padding) + 4),
+        ],
     );
     assert_layout(
         &m,
@@ -147,6 +159,7 @@ fn constants_written_in_rust_and_wgsl_agree() {
         ("OFFSET_ORIGIN", reference::OFFSET_ORIGIN),
         ("OFFSET_FLOAT_SCALE", reference::OFFSET_FLOAT_SCALE),
         ("OFFSET_INT_SCALE", reference::OFFSET_INT_SCALE),
+        ("CHECKER_NUDGE", reference::CHECKER_NUDGE),
     ];
     for (name, rust) in floats {
         assert_eq!(wgsl_const(&m, name), F32(rust as f32), "{name}: WGSL (left) vs Rust (right)");
@@ -166,6 +179,12 @@ fn constants_written_in_rust_and_wgsl_agree() {
         ("TRIANGLE_WATERTIGHT", TriangleForm::Watertight as u32),
         ("OFFSET_FIXED", OffsetMethod::Fixed as u32),
         ("OFFSET_SCALE_AWARE", OffsetMethod::ScaleAware as u32),
+        ("FRESNEL_SCHLICK", Fresnel::Schlick as u32),
+        ("FRESNEL_EXACT", Fresnel::Exact as u32),
+        ("MAX_DEPTH", MAX_DEPTH),
+        ("MATERIAL_DIFFUSE", MaterialKind::Diffuse as u32),
+        ("MATERIAL_MIRROR", MaterialKind::Mirror as u32),
+        ("MATERIAL_GLASS", MaterialKind::Glass as u32),
         ("LIGHT_POINT", LIGHT_POINT),
         ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
         ("PCG_MULTIPLIER", reference::PCG_MULTIPLIER),
