@@ -348,20 +348,32 @@ fn face_forward(n: vec3<f32>, direction: vec3<f32>) -> vec3<f32> {
     return select(n, -n, dot(n, direction) > 0.0);
 }
 
+// The hit point and its normals. The lecture's hit point is o + t d, whose rounding
+// error grows with the ray's origin and length; the scale-aware offset method needs it
+// to be within a few ulps of the surface's own coordinates (docs/design.md §4.3), so with
+// OFFSET_SCALE_AWARE it is recomputed from the surface instead: from the barycentrics
+// on a triangle, projected back onto a sphere.
 fn surface_at(ray: Ray, hit: Hit) -> Surface {
-    let position = ray.origin + hit.t * ray.direction;
+    var position = ray.origin + hit.t * ray.direction;
     if hit.kind == HIT_SPHERE {
         let sphere = spheres[hit.index];
-        let outward = (position - sphere.center) / sphere.radius;
+        var outward = (position - sphere.center) / sphere.radius;
+        if OFFSET_METHOD == OFFSET_SCALE_AWARE {
+            outward = normalize(position - sphere.center);
+            position = sphere.center + sphere.radius * outward;
+        }
         let n = face_forward(outward, ray.direction);
         return Surface(position, n, n, dot(outward, ray.direction) < 0.0, sphere.material);
     }
     let triangle = triangles[hit.index];
     let outward = normalize(cross(triangle.b - triangle.a, triangle.c - triangle.a));
     let geometric = face_forward(outward, ray.direction);
+    let alpha = 1.0 - hit.beta - hit.gamma;
+    if OFFSET_METHOD == OFFSET_SCALE_AWARE {
+        position = alpha * triangle.a + hit.beta * triangle.b + hit.gamma * triangle.c;
+    }
     // Barycentric interpolation of the vertex normals (lecture slide 44), falling back to
     // the geometric normal where there are none (all zero) or they cancel out.
-    let alpha = 1.0 - hit.beta - hit.gamma;
     let interpolated = alpha * triangle.normal_a + hit.beta * triangle.normal_b + hit.gamma * triangle.normal_c;
     let length_squared = dot(interpolated, interpolated);
     var shading = geometric;

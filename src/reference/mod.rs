@@ -287,12 +287,19 @@ fn face_forward(n: DVec3, direction: DVec3) -> DVec3 {
     if n.dot(direction) > 0.0 { -n } else { n }
 }
 
+/// Twin of `surface_at` in the shader: with the scale-aware offset, the hit point from
+/// the surface's own coordinates.
 fn surface_at(frame: &Frame, ray: &Ray, hit: &Hit) -> Surface {
     let scene = frame.scene;
-    let position = ray.origin + hit.t * ray.direction;
+    let scale_aware = frame.accuracy.offset == OffsetMethod::ScaleAware;
+    let mut position = ray.origin + hit.t * ray.direction;
     if hit.kind == HitKind::Sphere {
         let sphere = &scene.spheres[hit.index];
-        let outward = (position - sphere.center) / sphere.radius;
+        let mut outward = (position - sphere.center) / sphere.radius;
+        if scale_aware {
+            outward = (position - sphere.center).normalize();
+            position = sphere.center + sphere.radius * outward;
+        }
         let n = face_forward(outward, ray.direction);
         return Surface {
             position,
@@ -307,6 +314,9 @@ fn surface_at(frame: &Frame, ray: &Ray, hit: &Hit) -> Surface {
     let outward = (b - a).cross(c - a).normalize();
     let geometric = face_forward(outward, ray.direction);
     let alpha = 1.0 - hit.beta - hit.gamma;
+    if scale_aware {
+        position = alpha * a + hit.beta * b + hit.gamma * c;
+    }
     let [normal_a, normal_b, normal_c] = triangle.normals.unwrap_or([DVec3::ZERO; 3]);
     let interpolated = alpha * normal_a + hit.beta * normal_b + hit.gamma * normal_c;
     let length_squared = interpolated.dot(interpolated);

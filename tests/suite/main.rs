@@ -27,5 +27,7 @@ mod shaders;
 /// The interactive viewer under Xvfb: layout, orbit, screenshot key, reload, knobs,
 /// accumulation, clean exit.
 mod viewer;
+/// Whitted ray tracing: mirrors, glass, Fresnel, the depth cutoff, and their extremes.
+mod whitted;
 /// The viewer tests' harness: Xvfb, xdotool, screenshots and the event stream.
 mod xvfb;
