@@ -467,18 +467,22 @@ fn direct_light(ray: Ray, surface: Surface, material: Material) -> vec3<f32> {
         if !(cosine > 0.0 && dot(surface.geometric_normal, to_light) > 0.0) {
             continue;
         }
+        var n_dot_h = 0.0;
+        if material.specular > 0.0 {
+            // The half vector is never zero here: to_light is on the camera's side.
+            n_dot_h = dot(surface.shading_normal, normalize(to_light - ray.direction));
+        }
+        // A mirror or glass gathers only the highlight: no shadow ray where it is zero.
+        if !diffuse && !(n_dot_h > 0.0) {
+            continue;
+        }
         let shadow = Ray(offset_origin(surface.position, surface.geometric_normal), to_light);
         if occluded(shadow, distance) {
             continue;
         }
         light_sum += radiance * cosine;
-        if material.specular > 0.0 {
-            // The half vector is never zero here: to_light is on the camera's side.
-            let half = normalize(to_light - ray.direction);
-            let n_dot_h = dot(surface.shading_normal, half);
-            if n_dot_h > 0.0 {
-                highlight += material.specular * pow(n_dot_h, material.shininess) * radiance;
-            }
+        if n_dot_h > 0.0 {
+            highlight += material.specular * pow(n_dot_h, material.shininess) * radiance;
         }
     }
     if diffuse {
@@ -551,21 +555,96 @@ struct Branch {
 // so at most one per depth 1..=MAX_DEPTH is pending at a time.
 const MAX_DEPTH: u32 = 16u;
 
+// What a mirror or glass hit of `branch` spawns, one bounce deeper: the branch followed
+// next (the reflection of a mirror, the refraction of glass, the reflection on total
+// internal reflection) and, where glass splits, its reflection, deferred. Each carries
+// the branch's weight times the tint and its Fresnel share.
+struct Children {
+    next: Branch,
+    deferred: Branch,
+    splits: bool,
+}
+
+fn children(branch: Branch, surface: Surface, material: Material) -> Children {
+    let ray = branch.ray;
+    let weight = branch.weight * material.color;
+    let depth = branch.depth + 1u;
+    let n = surface.shading_normal;
+    let reflected = Ray(offset_origin(surface.position, surface.geometric_normal), reflect_direction(ray.direction, n));
+    var reflectance = 1.0;
+    var refraction = Refraction(vec3<f32>(0.0), 0.0, true);
+    if material.kind == MATERIAL_GLASS {
+        // The index ratio n_from / n_to, inverted on the way out.
+        let eta = select(material.ior, 1.0 / material.ior, surface.entering);
+        refraction = refract_direction(ray.direction, n, eta);
+        if !refraction.total {
+            reflectance = fresnel_reflectance(-dot(ray.direction, n), refraction.cos_t, eta);
+        }
+    }
+    if !(reflectance < 1.0) {
+        return Children(Branch(reflected, weight, depth), Branch(reflected, vec3<f32>(0.0), depth), false);
+    }
+    let refracted = Ray(offset_origin(surface.position, -surface.geometric_normal), refraction.direction);
+    return Children(
+        Branch(refracted, weight * (1.0 - reflectance), depth),
+        Branch(reflected, weight * reflectance, depth),
+        reflectance > 0.0,
+    );
+}
+
 // The colour of one camera ray (linear RGB; the sRGB target encodes it): Whitted's tree
 // of reflected and refracted rays, depth first, without recursion. Every hit adds its
-// emission and direct light times the branch's weight; a mirror continues with its
-// reflection (weight times tint); glass continues with its refraction and defers its
-// reflection on the stack (each times the tint and its Fresnel share; all of it
-// reflected on total internal reflection). A branch at DEPTH bounces spawns nothing:
-// what it would have gathered is black. At most 2^(DEPTH+1) - 1 branches.
+// emission and direct light times its branch's weight; a mirror or glass hit continues
+// with its `children`. A branch at DEPTH bounces spawns nothing: what it would have
+// gathered is black. The camera ray is traced before, and outside, the loop over
+// bounces, and the renderer builds a scene without mirrors or glass with DEPTH = 0, so
+// that for such a scene the loop folds away when the pipeline is built (docs/design.md
+// §7.1: on lavapipe the bounce code cost the diffuse default scene 1.5x even though no
+// ray ever entered it).
 fn trace(camera: Ray) -> vec3<f32> {
-    var stack: array<Branch, MAX_DEPTH>;
+    let hit = closest_hit(camera, 0.0, NO_HIT);
+    if hit.kind == HIT_NONE {
+        return frame.background;
+    }
+    let surface = surface_at(camera, hit);
+    let material = materials[surface.material];
+    let color = material.emission + direct_light(camera, surface, material);
+    if DEPTH == 0u || material.kind == MATERIAL_DIFFUSE {
+        return color;
+    }
+    return color + bounces(children(Branch(camera, vec3<f32>(1.0), 0u), surface, material));
+}
+
+// The colour gathered by the camera ray's children and their descendants: depth first,
+// the deferred reflections on a stack of at most DEPTH branches. At most
+// 2^(DEPTH+1) - 1 branches in all, the camera ray included.
+//
+// Two copies that differ only in the size of their stack (WGSL has no generics, and a
+// function's array cannot be sized by an override): on lavapipe a stack of MAX_DEPTH
+// entries made the showcase at depth 5 1.35x slower than one of 5 (docs/design.md §7.1),
+// so depths up to SMALL_STACK use the small one and the other folds away when the
+// pipeline is built. tests/suite/shader_layout.rs checks that the two bodies are the same.
+const SMALL_STACK: u32 = 5u;
+
+fn bounces(first: Children) -> vec3<f32> {
+    if DEPTH <= SMALL_STACK {
+        return bounces_small(first);
+    }
+    return bounces_large(first);
+}
+
+fn bounces_small(first: Children) -> vec3<f32> {
+    var stack: array<Branch, SMALL_STACK>;
     var pending = 0u;
-    var branch = Branch(camera, vec3<f32>(1.0), 0u);
+    if first.splits {
+        stack[0] = first.deferred;
+        pending = 1u;
+    }
+    var branch = first.next;
     var color = vec3<f32>(0.0);
     let depth_limit = min(DEPTH, MAX_DEPTH);
     let max_branches = (2u << depth_limit) - 1u;
-    for (var step = 0u; step < max_branches; step += 1u) {
+    for (var step = 1u; step < max_branches; step += 1u) {
         let ray = branch.ray;
         let hit = closest_hit(ray, 0.0, NO_HIT);
         // Whether `branch` became one of its children.
@@ -577,29 +656,55 @@ fn trace(camera: Ray) -> vec3<f32> {
             let material = materials[surface.material];
             color += branch.weight * (material.emission + direct_light(ray, surface, material));
             if branch.depth < depth_limit && material.kind != MATERIAL_DIFFUSE {
-                let weight = branch.weight * material.color;
-                let n = surface.shading_normal;
-                let reflected = Ray(offset_origin(surface.position, surface.geometric_normal), reflect_direction(ray.direction, n));
-                var reflectance = 1.0;
-                var refraction = Refraction(vec3<f32>(0.0), 0.0, true);
-                if material.kind == MATERIAL_GLASS {
-                    // The index ratio n_from / n_to, inverted on the way out.
-                    let eta = select(material.ior, 1.0 / material.ior, surface.entering);
-                    refraction = refract_direction(ray.direction, n, eta);
-                    if !refraction.total {
-                        reflectance = fresnel_reflectance(-dot(ray.direction, n), refraction.cos_t, eta);
-                    }
+                let spawned = children(branch, surface, material);
+                if spawned.splits {
+                    stack[pending] = spawned.deferred;
+                    pending += 1u;
                 }
-                if reflectance < 1.0 {
-                    if reflectance > 0.0 {
-                        stack[pending] = Branch(reflected, weight * reflectance, branch.depth + 1u);
-                        pending += 1u;
-                    }
-                    let refracted = Ray(offset_origin(surface.position, -surface.geometric_normal), refraction.direction);
-                    branch = Branch(refracted, weight * (1.0 - reflectance), branch.depth + 1u);
-                } else {
-                    branch = Branch(reflected, weight, branch.depth + 1u);
+                branch = spawned.next;
+                followed = true;
+            }
+        }
+        if !followed {
+            if pending == 0u {
+                break;
+            }
+            pending -= 1u;
+            branch = stack[pending];
+        }
+    }
+    return color;
+}
+
+fn bounces_large(first: Children) -> vec3<f32> {
+    var stack: array<Branch, MAX_DEPTH>;
+    var pending = 0u;
+    if first.splits {
+        stack[0] = first.deferred;
+        pending = 1u;
+    }
+    var branch = first.next;
+    var color = vec3<f32>(0.0);
+    let depth_limit = min(DEPTH, MAX_DEPTH);
+    let max_branches = (2u << depth_limit) - 1u;
+    for (var step = 1u; step < max_branches; step += 1u) {
+        let ray = branch.ray;
+        let hit = closest_hit(ray, 0.0, NO_HIT);
+        // Whether `branch` became one of its children.
+        var followed = false;
+        if hit.kind == HIT_NONE {
+            color += branch.weight * frame.background;
+        } else {
+            let surface = surface_at(ray, hit);
+            let material = materials[surface.material];
+            color += branch.weight * (material.emission + direct_light(ray, surface, material));
+            if branch.depth < depth_limit && material.kind != MATERIAL_DIFFUSE {
+                let spawned = children(branch, surface, material);
+                if spawned.splits {
+                    stack[pending] = spawned.deferred;
+                    pending += 1u;
                 }
+                branch = spawned.next;
                 followed = true;
             }
         }

@@ -280,9 +280,22 @@ impl GpuSceneData {
 pub(crate) struct SceneBuffers {
     pub(crate) data: GpuSceneData,
     pub(crate) bind_group: wgpu::BindGroup,
-    // The buffers are owned by the bind group too; kept here so their sizes are visible
-    // in a debugger and they are dropped with the scene.
-    _buffers: [wgpu::Buffer; 4],
+    // The buffers are owned by the bind group too; kept here so that the materials can
+    // be rewritten in place, and they are dropped with the scene. Spheres, triangles,
+    // materials, lights.
+    buffers: [wgpu::Buffer; 4],
+}
+
+impl SceneBuffers {
+    /// Writes new materials into the material buffer, when their count is unchanged.
+    pub(crate) fn set_materials(&mut self, queue: &wgpu::Queue, materials: &[Material]) -> bool {
+        if materials.len() != self.data.materials.len() || materials.is_empty() {
+            return false;
+        }
+        self.data.materials = materials.iter().map(GpuMaterial::from_material).collect();
+        queue.write_buffer(&self.buffers[2], 0, bytemuck::cast_slice(&self.data.materials));
+        true
+    }
 }
 
 /// Uploads the scene arrays, each padded to at least one element (a binding may not be
@@ -321,5 +334,5 @@ pub(crate) fn upload_scene(
             wgpu::BindGroupEntry { binding: 4, resource: lights.as_entire_binding() },
         ],
     });
-    Ok(SceneBuffers { data, bind_group, _buffers: [spheres, triangles, materials, lights] })
+    Ok(SceneBuffers { data, bind_group, buffers: [spheres, triangles, materials, lights] })
 }

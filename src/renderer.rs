@@ -154,9 +154,25 @@ pub struct Renderer {
     accumulating: bool,
     output: Output,
     accuracy: Accuracy,
+    /// The uploaded scene has a mirror or glass: the pipeline is built with the
+    /// accuracy's depth; without, with depth 0 ([`built_accuracy`]).
+    reflective: bool,
     shader: ComposedShader,
     /// The override constants `shader` declares.
     overrides: Vec<String>,
+}
+
+/// Whether any material of `scene` spawns secondary rays (a mirror or glass).
+fn reflective(materials: &[crate::scene::Material]) -> bool {
+    materials.iter().any(|m| m.kind != crate::scene::MaterialKind::Diffuse)
+}
+
+/// The knobs a pipeline is built with: `accuracy`, with depth 0 for a scene without
+/// mirrors or glass. Its image is the same at every depth, and at depth 0 the bounce
+/// loop folds away when the pipeline is built, which measured 1.4x faster on lavapipe for
+/// the diffuse default scene (docs/design.md §7.1).
+pub fn built_accuracy(accuracy: Accuracy, reflective: bool) -> Accuracy {
+    Accuracy { depth: if reflective { accuracy.depth } else { 0 }, ..accuracy }
 }
 
 /// How a previous frame is shown to the shader (group 1): its layout, its sampler, and a
@@ -257,7 +273,15 @@ impl Renderer {
     ) -> Result<Renderer, RenderError> {
         let layouts = Layouts::new(device);
         let accuracy = scene.accuracy;
-        let built = build_pipeline(device, &layouts, target_format, &shader, output, accuracy)?;
+        let reflective = reflective(&scene.materials);
+        let built = build_pipeline(
+            device,
+            &layouts,
+            target_format,
+            &shader,
+            output,
+            built_accuracy(accuracy, reflective),
+        )?;
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame uniforms"),
             size: size_of::<FrameUniforms>() as u64,
@@ -276,6 +300,7 @@ impl Renderer {
             accumulating: built.accumulating,
             output,
             accuracy,
+            reflective,
             shader,
             overrides: built.overrides,
         })
@@ -285,8 +310,14 @@ impl Renderer {
     /// error scope, and swaps it in only when both succeed. On error the previous shader
     /// keeps drawing and the error says where, in the user's file.
     pub fn set_shader(&mut self, device: &wgpu::Device, shader: ComposedShader) -> Result<(), RenderError> {
-        let built =
-            build_pipeline(device, &self.layouts, self.base_format, &shader, self.output, self.accuracy)?;
+        let built = build_pipeline(
+            device,
+            &self.layouts,
+            self.base_format,
+            &shader,
+            self.output,
+            built_accuracy(self.accuracy, self.reflective),
+        )?;
         self.pipeline = built.pipeline;
         self.params = params_buffer(device, &self.layouts.params, built.params);
         self.accumulating = built.accumulating;
@@ -331,11 +362,29 @@ impl Renderer {
     pub fn set_scene(&mut self, device: &wgpu::Device, scene: &Scene) -> Result<(), RenderError> {
         let buffers =
             upload_scene(device, &self.layouts.scene, &self.frame_buffer, GpuSceneData::from_scene(scene))?;
-        if scene.accuracy != self.accuracy {
-            self.set_accuracy(device, scene.accuracy)?;
+        let reflective = reflective(&scene.materials);
+        if scene.accuracy != self.accuracy || reflective != self.reflective {
+            self.build(device, scene.accuracy, reflective)?;
         }
         self.scene = buffers;
         Ok(())
+    }
+
+    /// Replaces the scene's materials in place (the viewer's material editor): no new
+    /// buffers, no pipeline rebuild. The scene must have as many materials as the one
+    /// uploaded; otherwise nothing changes and `false` is returned.
+    pub fn set_materials(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        materials: &[crate::scene::Material],
+    ) -> Result<bool, RenderError> {
+        let reflective = reflective(materials);
+        if reflective != self.reflective {
+            // The first mirror or glass (or the last one gone): the bounce code comes in.
+            self.build(device, self.accuracy, reflective)?;
+        }
+        Ok(self.scene.set_materials(queue, materials))
     }
 
     /// The accuracy knobs the pipeline was built with.
@@ -346,11 +395,28 @@ impl Renderer {
     /// Rebuilds the pipeline with other accuracy knobs; on error the old one stays.
     /// Switching progressive accumulation on or off changes [`Renderer::target_format`].
     pub fn set_accuracy(&mut self, device: &wgpu::Device, accuracy: Accuracy) -> Result<(), RenderError> {
-        let built =
-            build_pipeline(device, &self.layouts, self.base_format, &self.shader, self.output, accuracy)?;
+        self.build(device, accuracy, self.reflective)
+    }
+
+    /// Rebuilds the pipeline; on error the old one stays.
+    fn build(
+        &mut self,
+        device: &wgpu::Device,
+        accuracy: Accuracy,
+        reflective: bool,
+    ) -> Result<(), RenderError> {
+        let built = build_pipeline(
+            device,
+            &self.layouts,
+            self.base_format,
+            &self.shader,
+            self.output,
+            built_accuracy(accuracy, reflective),
+        )?;
         self.pipeline = built.pipeline;
         self.accumulating = built.accumulating;
         self.accuracy = accuracy;
+        self.reflective = reflective;
         Ok(())
     }
 

@@ -410,6 +410,13 @@ fn direct_light(frame: &Frame, ray: &Ray, surface: &Surface, material: &Material
         if !(cosine > 0.0 && surface.geometric_normal.dot(to_light) > 0.0) {
             continue;
         }
+        let mut n_dot_h = 0.0;
+        if material.specular > 0.0 {
+            n_dot_h = surface.shading_normal.dot((to_light - ray.direction).normalize());
+        }
+        if !diffuse && !(n_dot_h > 0.0) {
+            continue;
+        }
         let shadow = Ray {
             origin: offset_origin(frame.accuracy.offset, surface.position, surface.geometric_normal),
             direction: to_light,
@@ -419,12 +426,8 @@ fn direct_light(frame: &Frame, ray: &Ray, surface: &Surface, material: &Material
             continue;
         }
         light_sum += radiance * cosine;
-        if material.specular > 0.0 {
-            let half = (to_light - ray.direction).normalize();
-            let n_dot_h = surface.shading_normal.dot(half);
-            if n_dot_h > 0.0 {
-                highlight += material.specular * n_dot_h.powf(material.shininess) * radiance;
-            }
+        if n_dot_h > 0.0 {
+            highlight += material.specular * n_dot_h.powf(material.shininess) * radiance;
         }
     }
     if diffuse { albedo_at(material, surface) * light_sum + highlight } else { highlight }
@@ -488,28 +491,87 @@ struct Branch {
     depth: u32,
 }
 
+/// Twin of the shader's `Children`: what a mirror or glass hit spawns.
+struct Children {
+    next: Branch,
+    deferred: Option<Branch>,
+}
+
+/// Twin of `children` in the shader.
+fn children(frame: &Frame, branch: &Branch, surface: &Surface, material: &Material) -> Children {
+    let ray = branch.ray;
+    let weight = branch.weight * material.color;
+    let depth = branch.depth + 1;
+    let n = surface.shading_normal;
+    let reflected = Ray {
+        origin: offset_origin(frame.accuracy.offset, surface.position, surface.geometric_normal),
+        direction: reflect_direction(ray.direction, n),
+    };
+    let mut reflectance = 1.0;
+    let mut refraction = None;
+    if material.kind == MaterialKind::Glass {
+        let eta = if surface.entering { 1.0 / material.ior } else { material.ior };
+        refraction = refract_direction(ray.direction, n, eta);
+        if let Some(r) = refraction {
+            reflectance = fresnel_reflectance(frame.accuracy.fresnel, -ray.direction.dot(n), r.cos_t, eta);
+        }
+    }
+    match refraction {
+        Some(r) if reflectance < 1.0 => {
+            let refracted = Ray {
+                origin: offset_origin(frame.accuracy.offset, surface.position, -surface.geometric_normal),
+                direction: r.direction,
+            };
+            Children {
+                next: Branch { ray: refracted, weight: weight * (1.0 - reflectance), depth },
+                deferred: (reflectance > 0.0).then_some(Branch {
+                    ray: reflected,
+                    weight: weight * reflectance,
+                    depth,
+                }),
+            }
+        }
+        _ => Children { next: Branch { ray: reflected, weight, depth }, deferred: None },
+    }
+}
+
 /// The colour of a camera ray and the hit it found.
 struct Traced {
     color: DVec3,
     hit: Hit,
 }
 
-/// Twin of `trace` in the shader: the Whitted tree, depth first, glass's reflections
-/// deferred on a stack of at most `MAX_DEPTH` branches (asserted: the shader's fixed
-/// array relies on it).
+/// Twin of `trace` in the shader: the camera ray, then its `bounces`.
 fn trace(frame: &Frame, camera: &Ray, rays: &mut u64) -> Traced {
     let scene = frame.scene;
-    let mut stack: Vec<Branch> = Vec::with_capacity(MAX_DEPTH as usize);
-    let mut branch = Branch { ray: *camera, weight: DVec3::ONE, depth: 0 };
+    *rays += 1;
+    let hit = closest_hit(frame, camera, 0.0, NO_HIT);
+    if hit.kind == HitKind::None {
+        return Traced { color: scene.background, hit };
+    }
+    let surface = surface_at(frame, camera, &hit);
+    let material = &scene.materials[surface.material as usize];
+    let color = material.emission + direct_light(frame, camera, &surface, material, rays);
+    if frame.accuracy.depth == 0 || material.kind == MaterialKind::Diffuse {
+        return Traced { color, hit };
+    }
+    let first = children(frame, &Branch { ray: *camera, weight: DVec3::ONE, depth: 0 }, &surface, material);
+    Traced { color: color + bounces(frame, first, rays), hit }
+}
+
+/// Twin of `bounces` in the shader: depth first, the deferred reflections on a stack of
+/// at most `MAX_DEPTH` branches (asserted: the shader's fixed array relies on it).
+fn bounces(frame: &Frame, first: Children, rays: &mut u64) -> DVec3 {
+    let scene = frame.scene;
+    let mut stack: Vec<Branch> = first.deferred.into_iter().collect();
+    let mut branch = first.next;
     let mut color = DVec3::ZERO;
     let depth_limit = frame.accuracy.depth.min(MAX_DEPTH);
     let max_branches = (2u32 << depth_limit) - 1;
-    let mut camera_hit = None;
-    for _ in 0..max_branches {
+    for _ in 1..max_branches {
         let ray = branch.ray;
         *rays += 1;
         let hit = closest_hit(frame, &ray, 0.0, NO_HIT);
-        camera_hit.get_or_insert(hit);
         let mut followed = false;
         if hit.kind == HitKind::None {
             color += branch.weight * scene.background;
@@ -519,51 +581,15 @@ fn trace(frame: &Frame, camera: &Ray, rays: &mut u64) -> Traced {
             color +=
                 branch.weight * (material.emission + direct_light(frame, &ray, &surface, material, rays));
             if branch.depth < depth_limit && material.kind != MaterialKind::Diffuse {
-                let weight = branch.weight * material.color;
-                let n = surface.shading_normal;
-                let reflected = Ray {
-                    origin: offset_origin(frame.accuracy.offset, surface.position, surface.geometric_normal),
-                    direction: reflect_direction(ray.direction, n),
-                };
-                let mut reflectance = 1.0;
-                let mut refraction = None;
-                if material.kind == MaterialKind::Glass {
-                    let eta = if surface.entering { 1.0 / material.ior } else { material.ior };
-                    refraction = refract_direction(ray.direction, n, eta);
-                    if let Some(r) = refraction {
-                        reflectance =
-                            fresnel_reflectance(frame.accuracy.fresnel, -ray.direction.dot(n), r.cos_t, eta);
-                    }
+                let spawned = children(frame, &branch, &surface, material);
+                if let Some(deferred) = spawned.deferred {
+                    stack.push(deferred);
+                    assert!(
+                        stack.len() <= MAX_DEPTH as usize,
+                        "the deferred branches outgrew the shader's stack"
+                    );
                 }
-                match refraction {
-                    Some(r) if reflectance < 1.0 => {
-                        if reflectance > 0.0 {
-                            stack.push(Branch {
-                                ray: reflected,
-                                weight: weight * reflectance,
-                                depth: branch.depth + 1,
-                            });
-                            assert!(
-                                stack.len() <= MAX_DEPTH as usize,
-                                "the deferred branches outgrew the shader's stack"
-                            );
-                        }
-                        let refracted = Ray {
-                            origin: offset_origin(
-                                frame.accuracy.offset,
-                                surface.position,
-                                -surface.geometric_normal,
-                            ),
-                            direction: r.direction,
-                        };
-                        branch = Branch {
-                            ray: refracted,
-                            weight: weight * (1.0 - reflectance),
-                            depth: branch.depth + 1,
-                        };
-                    }
-                    _ => branch = Branch { ray: reflected, weight, depth: branch.depth + 1 },
-                }
+                branch = spawned.next;
                 followed = true;
             }
         }
@@ -574,12 +600,18 @@ fn trace(frame: &Frame, camera: &Ray, rays: &mut u64) -> Traced {
             }
         }
     }
-    Traced { color, hit: camera_hit.expect("the camera ray is traced first") }
+    color
 }
 
 /// The distance along `ray` to the closest surface of `scene` (with its knobs), or
 /// `None` when it hits nothing: what the viewer's click-to-focus asks.
 pub fn hit_distance(scene: &Scene, ray: &Ray) -> Option<f64> {
+    closest_object(scene, ray).map(|hit| hit.t)
+}
+
+/// The closest hit of `ray` in `scene` (with its knobs): which object, how far; `None`
+/// when it hits nothing. What the viewer's click-to-select asks.
+pub fn closest_object(scene: &Scene, ray: &Ray) -> Option<Hit> {
     let frame = Frame {
         accuracy: scene.accuracy,
         basis: scene.camera.basis().ok()?,
@@ -590,7 +622,7 @@ pub fn hit_distance(scene: &Scene, ray: &Ray) -> Option<f64> {
         scene,
     };
     let hit = closest_hit(&frame, ray, 0.0, NO_HIT);
-    (hit.kind != HitKind::None).then_some(hit.t)
+    (hit.kind != HitKind::None).then_some(hit)
 }
 
 /// The f32 CPU mode: the camera ray and closest hit of every pixel, computed in f32

@@ -165,7 +165,7 @@ impl Validator<'_> {
 
         let mut table = MaterialTable { materials: Vec::new(), names: BTreeMap::new(), default: None };
         for (name, material) in &file.materials {
-            let material = self.named_material(material)?;
+            let material = Material { name: Some(name.clone()), ..self.named_material(material)? };
             table.names.insert(name.clone(), table.materials.len() as u32);
             table.materials.push(material);
         }

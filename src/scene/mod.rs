@@ -57,6 +57,8 @@ pub struct Scene {
 /// secondary rays it spawns.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
+    /// The `[materials.NAME]` it was defined as; `None` for an object's own `color`.
+    pub name: Option<String>,
     /// What the surface does with light.
     pub kind: MaterialKind,
     /// Linear RGB: the albedo of a diffuse surface, the tint of a mirror or of glass.
@@ -121,6 +123,7 @@ impl Material {
     /// A plain diffuse material of albedo `color`, the shorthand `color = [...]`.
     pub fn diffuse(color: DVec3) -> Material {
         Material {
+            name: None,
             kind: MaterialKind::Diffuse,
             color,
             checker: None,

@@ -75,6 +75,15 @@ pub enum Event {
         what: &'static str,
         path: String,
     },
+    /// A click on the image selected an object (or nothing: `object` is null).
+    Selected {
+        /// "sphere N" or "triangle N", by index in the scene.
+        object: Option<String>,
+        /// The material's name in backticks, or "its own colour".
+        material: Option<String>,
+        /// "diffuse", "mirror" or "glass".
+        kind: Option<&'static str>,
+    },
     /// Something the user asked for failed (saving a PNG, saving the view).
     Failed { what: &'static str, message: String },
     /// The viewer is closing.

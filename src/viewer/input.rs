@@ -26,7 +26,14 @@ pub enum Action {
     Dolly(f64),
     /// Focus the lens on the surface at (x, y) physical pixels of the image area.
     FocusAt(f64, f64),
+    /// Select the object at (x, y) physical pixels of the image area (a left click that
+    /// did not drag).
+    SelectAt(f64, f64),
 }
+
+/// How far the cursor may move between a left press and its release for it to count as
+/// a click (select) rather than a drag (orbit), in physical pixels.
+const CLICK_SLOP: f64 = 3.0;
 
 /// The key bindings (README's table): a key press that egui did not take.
 pub fn key_action(event: &KeyEvent) -> Option<Action> {
@@ -67,6 +74,8 @@ pub struct Pointer {
     /// Buttons held, as the shader sees them: bit 0 left, bit 1 right, bit 2 middle.
     pub buttons: u32,
     drag: Option<(Drag, PhysicalPosition<f64>)>,
+    /// Where the left button went down on the image, while it is held.
+    press: Option<PhysicalPosition<f64>>,
 }
 
 impl Pointer {
@@ -83,8 +92,10 @@ impl Pointer {
     }
 
     /// A button changed. A press starts a drag only when `ours` (egui did not take it
-    /// and the cursor is over the image); a release ends the drag it started.
-    pub fn button(&mut self, state: ElementState, button: MouseButton, ours: bool) {
+    /// and the cursor is over the image); a release ends the drag it started. Returns
+    /// true for the release of a left click: pressed on the image and released within
+    /// [`CLICK_SLOP`] of where it went down.
+    pub fn button(&mut self, state: ElementState, button: MouseButton, ours: bool) -> bool {
         let bit = match button {
             MouseButton::Left => 1,
             MouseButton::Right => 2,
@@ -102,12 +113,22 @@ impl Pointer {
                 if let (Some(kind), true) = (kind, ours) {
                     self.drag = Some((kind, self.cursor));
                 }
+                if button == MouseButton::Left {
+                    self.press = ours.then_some(self.cursor);
+                }
+                false
             }
             ElementState::Released => {
                 self.buttons &= !bit;
                 if kind.is_some() && self.drag.is_some_and(|(k, _)| Some(k) == kind) {
                     self.drag = None;
                 }
+                if button != MouseButton::Left {
+                    return false;
+                }
+                self.press
+                    .take()
+                    .is_some_and(|at| (self.cursor.x - at.x).hypot(self.cursor.y - at.y) <= CLICK_SLOP)
             }
         }
     }
@@ -152,6 +173,21 @@ mod tests {
         pointer.button(ElementState::Released, MouseButton::Left, true);
         assert_eq!(pointer.moved(PhysicalPosition::new(0.0, 0.0)), None);
         assert_eq!(pointer.buttons, 0);
+    }
+
+    #[test]
+    fn a_left_press_and_release_in_place_is_a_click_and_a_drag_is_not() {
+        let mut pointer = Pointer::default();
+        pointer.moved(PhysicalPosition::new(100.0, 50.0));
+        pointer.button(ElementState::Pressed, MouseButton::Left, true);
+        pointer.moved(PhysicalPosition::new(101.0, 51.0));
+        assert!(pointer.button(ElementState::Released, MouseButton::Left, true), "a click");
+        pointer.button(ElementState::Pressed, MouseButton::Left, true);
+        pointer.moved(PhysicalPosition::new(120.0, 51.0));
+        assert!(!pointer.button(ElementState::Released, MouseButton::Left, true), "a drag");
+        // Pressed on the panel (not ours): never a click on the image.
+        pointer.button(ElementState::Pressed, MouseButton::Left, false);
+        assert!(!pointer.button(ElementState::Released, MouseButton::Left, true));
     }
 
     #[test]

@@ -32,6 +32,7 @@ mod panel;
 mod reload;
 mod running;
 mod save;
+mod selection;
 mod stats;
 mod surface;
 mod view;

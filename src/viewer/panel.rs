@@ -4,11 +4,13 @@
 
 use std::time::{Duration, Instant};
 
-use raysandbox::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::accuracy::{Accuracy, Fresnel, MAX_DEPTH, OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::camera::Camera;
 use raysandbox::gpu::Gpu;
 use raysandbox::params::{ParamKind, ParamValues, ParamsLayout};
+use raysandbox::scene::{Material, Scene};
 
+use super::selection::{self, Selection};
 use super::stats::{GpuTimer, Stats};
 use super::view::{Clock, RENDER_SCALE_RANGE, TimeControl, ViewState};
 
@@ -22,6 +24,8 @@ pub struct PanelActions {
     pub draft_changed: bool,
     pub params_changed: bool,
     pub accuracy: Option<Accuracy>,
+    /// The selected object's material was edited.
+    pub material_changed: bool,
     pub accumulate_changed: bool,
     pub time: Option<TimeControl>,
     pub reset: bool,
@@ -47,12 +51,20 @@ pub struct Status<'a> {
 /// The colour of error text in the overlay.
 const ERROR_COLOR: egui::Color32 = egui::Color32::from_rgb(255, 120, 100);
 
+/// The selected object and an editable copy of its material.
+pub struct Selected<'a> {
+    pub scene: &'a Scene,
+    pub selection: Selection,
+    pub material: &'a mut Material,
+}
+
 /// The side panel, collapsible (H, or dragging its edge) and resizable; returns what
 /// the user asked for and the rectangle left for the image, in points.
 pub fn side_panel(
     ui: &mut egui::Ui,
     view: &mut ViewState,
     params: Option<(&ParamsLayout, &mut ParamValues)>,
+    selected: Option<Selected<'_>>,
     status: &Status<'_>,
 ) -> (PanelActions, egui::Rect) {
     let mut actions = PanelActions::default();
@@ -65,7 +77,7 @@ pub fn side_panel(
         .size_range(120.0..=max_width)
         .show_collapsible(ui, &mut expanded, |ui| {
             egui::ScrollArea::both().auto_shrink([false, false]).show(ui, |ui| {
-                actions = panel_contents(ui, view, params, status);
+                actions = panel_contents(ui, view, params, selected, status);
             });
         });
     view.panel_visible = expanded;
@@ -90,6 +102,7 @@ fn panel_contents(
     ui: &mut egui::Ui,
     view: &mut ViewState,
     params: Option<(&ParamsLayout, &mut ParamValues)>,
+    selected: Option<Selected<'_>>,
     status: &Status<'_>,
 ) -> PanelActions {
     let Status { stats, timer, gpu, message, clock, .. } = *status;
@@ -153,6 +166,15 @@ fn panel_contents(
             status.accumulated,
             u64::from(status.accumulated) * u64::from(samples)
         ));
+    }
+    ui.separator();
+    match selected {
+        Some(Selected { scene, selection, material }) => {
+            actions.material_changed = selection::selection_ui(ui, scene, &selection, material);
+        }
+        None => {
+            ui.weak("click an object in the image to edit its material");
+        }
     }
     if let Some((layout, values)) = params {
         ui.separator();
@@ -236,6 +258,14 @@ fn accuracy_ui(ui: &mut egui::Ui, current: Accuracy) -> Option<Accuracy> {
         ui.label("samples/pixel");
         for n in [1, 4, 9, 16] {
             ui.radio_value(&mut accuracy.samples, n, n.to_string());
+        }
+    });
+    ui.add(egui::Slider::new(&mut accuracy.depth, 0..=MAX_DEPTH).text("depth (bounces)"))
+        .on_hover_text("mirror and glass bounces a ray follows; 0 is direct lighting only");
+    ui.horizontal_wrapped(|ui| {
+        ui.label("fresnel");
+        for v in Fresnel::ALL {
+            ui.radio_value(&mut accuracy.fresnel, v, v.to_string());
         }
     });
     (accuracy != current).then_some(accuracy)

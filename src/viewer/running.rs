@@ -23,9 +23,10 @@ use super::bench::{FrameDone, Script};
 use super::compositor::{Compositor, Overlay};
 use super::events::{Event, EventLog};
 use super::input::{self, Action, Pointer};
-use super::panel::{self, PanelActions, Status};
+use super::panel::{self, PanelActions, Selected, Status};
 use super::reload::{Reload, SceneSource, ShaderOrigin};
 use super::save;
+use super::selection::{self, MaterialEdits, Selection};
 use super::stats::{FrameStages, GpuTimer, Laps, Stats};
 use super::surface::{Acquired, WindowSurface};
 use super::view::{Clock, ImageArea, ImageKey, MAX_ACCUMULATED, ViewState};
@@ -62,6 +63,9 @@ pub struct Running {
     knobs: Knobs,
     /// Values of the shader's declared parameters.
     params: Option<ParamValues>,
+    /// The object clicked last, and the panel's edits of materials.
+    selection: Option<Selection>,
+    material_edits: MaterialEdits,
     reload: Reload,
     stats: Stats,
     timer: Option<GpuTimer>,
@@ -146,6 +150,8 @@ impl Running {
             scene_generation: 0,
             knobs,
             params,
+            selection: None,
+            material_edits: MaterialEdits::default(),
             reload,
             stats: Stats::default(),
             events,
@@ -185,11 +191,9 @@ impl Running {
                     && state == winit::event::ElementState::Pressed
                     && button == winit::event::MouseButton::Left;
                 // A click that picks the focus does not start an orbit.
-                self.pointer.button(state, button, on_image && !pick);
-                pick.then(|| {
-                    let [x, y] = self.pointer.in_area(&self.view.image_area);
-                    Action::FocusAt(x, y)
-                })
+                let clicked = self.pointer.button(state, button, on_image && !pick);
+                let [x, y] = self.pointer.in_area(&self.view.image_area);
+                if pick { Some(Action::FocusAt(x, y)) } else { clicked.then_some(Action::SelectAt(x, y)) }
             }
             WindowEvent::MouseWheel { delta, .. } if on_image => {
                 Some(Action::Dolly(input::wheel_lines(delta)))
@@ -221,6 +225,7 @@ impl Running {
                     self.message = Some(("no surface there to focus on".to_string(), Instant::now()));
                 }
             }
+            Action::SelectAt(x, y) => self.select_at(x, y),
             Action::Time(control) => self.clock.control(control),
             Action::Orbit(dx, dy) => self.view.orbit_by(dx, dy),
             Action::Pan(dx, dy) => self.view.pan_by(dx, dy),
@@ -291,11 +296,25 @@ impl Running {
             self.view.accumulate,
             &mut self.events,
         );
-        if let Some(scene) = reloaded {
+        if let Some(mut scene) = reloaded {
             // A camera edited in the file wins; otherwise the user's view stays.
             if scene.camera != self.scene.camera {
                 self.view.set_home(scene.camera);
             }
+            // So do materials the file changed; the panel's other edits stay.
+            let replaced = self.material_edits.reapply(&mut scene);
+            if !replaced.is_empty() {
+                let names = replaced.join(", ");
+                self.message =
+                    Some((format!("the file changed {names}: the panel's edit gave way"), Instant::now()));
+            }
+            // The scene just uploaded has these materials' count: written in place.
+            if let Err(error) =
+                self.renderer.set_materials(&self.gpu.device, &self.gpu.queue, &scene.materials)
+            {
+                self.tell_failure("material", format!("{error}"));
+            }
+            self.selection = self.selection.filter(|s| s.material < scene.materials.len());
             self.scene = scene;
             self.scene_generation += 1;
         }
@@ -422,9 +441,17 @@ impl Running {
             clock: &self.clock,
         };
         let mut params = self.renderer.params_layout().zip(self.params.as_mut());
+        let selection = self.selection.filter(|s| s.material < self.scene.materials.len());
+        let mut material = selection.map(|s| self.scene.materials[s.material].clone());
+        let scene = &self.scene;
         let mut output = self.egui_ctx.run_ui(raw_input, |ui| {
             let params = params.as_mut().map(|(layout, values)| (*layout, &mut **values));
-            (actions, image_rect) = panel::side_panel(ui, &mut self.view, params, &status);
+            let selected = selection.zip(material.as_mut()).map(|(selection, material)| Selected {
+                scene,
+                selection,
+                material,
+            });
+            (actions, image_rect) = panel::side_panel(ui, &mut self.view, params, selected, &status);
             if !errors.is_empty() {
                 panel::error_overlay(ui.ctx(), image_rect, &errors);
             }
@@ -438,6 +465,11 @@ impl Running {
         };
         let ppp = output.pixels_per_point;
         self.view.set_image_area(physical_area(image_rect, ppp, self.surface.size()));
+        if actions.material_changed
+            && let (Some(selection), Some(material)) = (selection, material)
+        {
+            self.edit_material(selection.material, material);
+        }
         self.apply_panel(actions);
         Overlay { paint_jobs: self.egui_ctx.tessellate(output.shapes, ppp), pixels_per_point: ppp }
     }
@@ -475,6 +507,29 @@ impl Running {
         if actions.save_view {
             self.save_view();
         }
+    }
+
+    /// Material `index` edited in the panel: live on the GPU without a rebuild, and kept
+    /// across reloads that leave it alone in the file.
+    fn edit_material(&mut self, index: usize, material: raysandbox::scene::Material) {
+        self.material_edits.record(index, &self.scene.materials[index], &material);
+        self.scene.materials[index] = material;
+        match self.renderer.set_materials(&self.gpu.device, &self.gpu.queue, &self.scene.materials) {
+            Ok(_) => self.scene_generation += 1,
+            Err(error) => self.tell_failure("material", format!("{error}")),
+        }
+    }
+
+    /// Selects the object at (x, y) of the image area, or nothing, and says which.
+    fn select_at(&mut self, x: f64, y: f64) {
+        let camera = self.view.camera;
+        self.selection = selection::pick(&self.scene, &camera, self.view.image_area.size, x, y);
+        let material = self.selection.map(|s| &self.scene.materials[s.material]);
+        self.events.emit(Event::Selected {
+            object: self.selection.map(|s| s.object.to_string()),
+            material: material.map(selection::material_label),
+            kind: material.map(|m| m.kind.name()),
+        });
     }
 
     fn set_accuracy(&mut self, accuracy: Accuracy) {

@@ -274,3 +274,20 @@ fn intersection_bounds_are_only_compared() {
     }
     assert_eq!(checked, 7, "intersect_sphere{{,_lecture,_stable}} and intersect_triangle{{,_cramer,...}}");
 }
+
+/// `bounces_small` and `bounces_large` in shaders/raytrace.wgsl are one function written
+/// twice (WGSL has no generics): apart from their names and their stack's size, the two
+/// bodies must be the same text, so that a fix in one cannot miss the other.
+#[test]
+fn the_two_bounce_loops_are_the_same_but_for_their_stack() {
+    let source = raysandbox::shader::RAYTRACE_WGSL;
+    let body = |name: &str| -> String {
+        let start = source.find(&format!("fn {name}(")).unwrap_or_else(|| panic!("no fn {name}"));
+        let end = source[start..].find("\n}\n").map(|e| start + e).expect("function end");
+        source[start..end].replacen(name, "bounces_N", 1)
+    };
+    let small = body("bounces_small").replace("array<Branch, SMALL_STACK>", "array<Branch, SIZE>");
+    let large = body("bounces_large").replace("array<Branch, MAX_DEPTH>", "array<Branch, SIZE>");
+    assert!(small.contains("array<Branch, SIZE>") && small.lines().count() > 20, "{small}");
+    assert_eq!(small, large);
+}
