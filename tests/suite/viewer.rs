@@ -482,3 +482,39 @@ fn viewer_accumulates_a_still_view() {
     eprintln!("error against the converged image: accumulated {a:.5}, one sample {s:.5}");
     assert!(a < 0.5 * s, "accumulated error {a} is not far below one sample's {s}");
 }
+
+/// Click-to-select: a left click that does not drag selects the object under the cursor
+/// (the event names it and its material), a click on the sky selects nothing. The click
+/// positions are the two spheres' centres of whitted.toml projected into the image area.
+#[test]
+fn viewer_selects_the_clicked_object() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let scene_path = root().join("examples/scenes/whitted.toml");
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "480x270", scene_path.to_str().unwrap()]);
+    viewer.wait_for(Duration::from_secs(20), "a trace", is_event("trace"));
+    let [left, top, width, height] = viewer.image_area();
+    let mut scene = raysandbox::scene::Scene::load(&scene_path).unwrap();
+    let film = &mut scene.camera.film;
+    film.height = film.width * f64::from(height) / f64::from(width);
+    let basis = scene.camera.basis().unwrap();
+    let window = viewer.window.clone();
+    let mut click = |px: f64, py: f64| {
+        let (cx, cy) =
+            ((f64::from(left) + px).round().to_string(), (f64::from(top) + py).round().to_string());
+        x.run("xdotool", &["mousemove", "--window", &window, &cx, &cy, "click", "1"]);
+        viewer.wait_for(Duration::from_secs(10), "a selection", is_event("selected"))
+    };
+    for (index, material, kind) in [(1, "`glass`", "glass"), (0, "`chrome`", "mirror")] {
+        let (px, py) =
+            basis.project(&scene.camera.film, scene.spheres[index].center, [width, height]).unwrap();
+        let selected = click(px, py);
+        assert_eq!(selected["object"], format!("sphere {index}"), "{selected}");
+        assert_eq!((selected["material"].as_str(), selected["kind"].as_str()), (Some(material), Some(kind)));
+    }
+    let sky = click(f64::from(width) - 5.0, 5.0);
+    assert!(sky["object"].is_null() && sky["material"].is_null(), "{sky}");
+}

@@ -9,8 +9,9 @@ use raysandbox::accuracy::{Accuracy, Fresnel, MAX_DEPTH, OffsetMethod, SphereFor
 use raysandbox::camera::{Camera, Film, Lens};
 use raysandbox::compare::{compare, mask_from_image};
 use raysandbox::fixtures::test_scene;
+use raysandbox::gpu::{OFFSCREEN_FORMAT, render_image};
 use raysandbox::reference::{self, ReferenceImage, kernels_f64};
-use raysandbox::renderer::{FrameParams, Output};
+use raysandbox::renderer::{FrameParams, Output, Renderer};
 use raysandbox::scene::{Light, LightKind, Material, Scene, Sphere, Triangle};
 
 use crate::common::{example_scene, gpu_render, require_gpu, resolution_for};
@@ -519,4 +520,30 @@ fn rays_grazing_a_glass_silhouette() {
         eprintln!("grazing glass, {fresnel}: {diff:?}");
         assert!(diff.mean < 0.03, "grazing glass, {fresnel}: {diff:?}");
     }
+}
+
+/// The viewer's material editor writes materials in place (`Renderer::set_materials`).
+/// The image must then be what a renderer built for the edited scene draws, also when the
+/// edit brings the first mirror into a diffuse scene, whose pipeline was built without
+/// the bounce code (depth 0): it is rebuilt with it, and the mirror reflects.
+#[test]
+fn a_material_edit_draws_what_a_fresh_renderer_draws() {
+    let gpu = require_gpu!();
+    let mut scene = Scene::builtin();
+    let resolution = [160, 90];
+    let frame = FrameParams::new(&scene.camera, resolution).unwrap();
+    let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded).unwrap();
+    let before = render_image(gpu, &renderer, &frame).unwrap();
+    let green = scene.spheres[1].material as usize;
+    scene.materials[green] = Material::mirror(DVec3::splat(0.9));
+    assert!(renderer.set_materials(&gpu.device, &gpu.queue, &scene.materials).unwrap());
+    let edited = render_image(gpu, &renderer, &frame).unwrap();
+    let fresh = gpu_render(gpu, &scene, resolution, Output::Shaded);
+    assert_eq!(edited, fresh, "the edited renderer draws the edited scene");
+    let change = compare(&before, &edited);
+    assert!(change.noticeable_pixels > 500, "the mirror shows: {change:?}");
+    // And it is the reference's image, which follows the reflection: a pipeline left at
+    // depth 0 would draw the mirror black (its cutoff colour), thousands of pixels off.
+    let reference = reference_render(&scene, resolution).to_rgba8();
+    assert!(compare(&reference, &edited).mean < 0.01);
 }
