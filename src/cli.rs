@@ -230,10 +230,12 @@ pub fn run() -> Result<()> {
             let gpu = Gpu::headless()?;
             let rows = bench::accuracy_bench(&gpu, frames.min(20))?;
             let convergence = bench::convergence_bench(&gpu, CONVERGENCE_SIZE)?;
+            let bounces = bench::bounce_bench(&gpu, frames.min(20))?;
             let markdown = format!(
-                "{}\n{}",
+                "{}\n{}\n{}",
                 bench::accuracy_markdown(&rows, &gpu.adapter_summary()),
-                bench::convergence_markdown(&convergence, CONVERGENCE_SIZE)
+                bench::convergence_markdown(&convergence, CONVERGENCE_SIZE),
+                bench::bounce_markdown(&bounces)
             );
             println!("{markdown}");
             if let Some(dir) = report {
@@ -244,8 +246,10 @@ pub fn run() -> Result<()> {
                     .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
                 bench::convergence_plot(&convergence, &dir.join("accumulation.png"))
                     .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+                bench::bounce_plot(&bounces, &dir.join("bounces.png"))
+                    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
                 eprintln!(
-                    "wrote accuracy.md, accuracy.csv, accuracy.png and accumulation.png to {}",
+                    "wrote accuracy.md, accuracy.csv, accuracy.png, accumulation.png and bounces.png to {}",
                     dir.display()
                 );
             }

@@ -169,7 +169,7 @@ fn reflective(materials: &[crate::scene::Material]) -> bool {
 
 /// The knobs a pipeline is built with: `accuracy`, with depth 0 for a scene without
 /// mirrors or glass. Its image is the same at every depth, and at depth 0 the bounce
-/// loop folds away when the pipeline is built, which measured 1.4x faster on lavapipe for
+/// loop folds away when the pipeline is built, which measured 1.5x faster on lavapipe for
 /// the diffuse default scene (docs/design.md §7.1).
 pub fn built_accuracy(accuracy: Accuracy, reflective: bool) -> Accuracy {
     Accuracy { depth: if reflective { accuracy.depth } else { 0 }, ..accuracy }

@@ -5,7 +5,8 @@
 //! - [`accuracy`]: every accuracy variant on the scenes of [`crate::fixtures`], time
 //!   and error against the f64 reference side by side;
 //! - [`accuracy_report`]: that benchmark's Markdown table, CSV and plot;
-//! - [`convergence`]: progressive accumulation's error against the number of frames.
+//! - [`convergence`]: progressive accumulation's error against the number of frames;
+//! - [`bounces`]: the Whitted showcase's time and error against depth and Fresnel.
 //!
 //! The viewer's own benchmarks (`bench viewer`, `bench reload`) drive the window and
 //! live with it. Every benchmark takes its medians and percentiles from
@@ -13,11 +14,13 @@
 
 pub mod accuracy;
 pub mod accuracy_report;
+pub mod bounces;
 pub mod convergence;
 pub mod frames;
 
 pub use accuracy::{AccuracyRow, REFERENCE_SAMPLES, SAMPLE_VARIANTS, accuracy_bench, all_variants};
 pub use accuracy_report::{accuracy_csv, accuracy_markdown, accuracy_plot, accuracy_targets};
+pub use bounces::{BounceRow, bounce_bench, bounce_markdown, bounce_plot};
 pub use convergence::{
     ConvergenceRow, ConvergenceSeries, convergence_bench, convergence_markdown, convergence_plot,
 };

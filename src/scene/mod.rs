@@ -18,12 +18,16 @@ use crate::accuracy::Accuracy;
 use crate::camera::{Camera, CameraError, Film, Lens};
 pub use crate::location::Location;
 
-/// The built-in scene: `examples/scenes/default.toml`, embedded so the binary needs no
-/// files next to it.
-pub const DEFAULT_SCENE_SOURCE: &str = include_str!("../../examples/scenes/default.toml");
+/// The built-in scene: `examples/scenes/whitted.toml`, the lecture's Whitted image,
+/// embedded so the binary needs no files next to it.
+pub const DEFAULT_SCENE_SOURCE: &str = include_str!("../../examples/scenes/whitted.toml");
 
 /// The name the built-in scene has in messages.
-pub const DEFAULT_SCENE_NAME: &str = "<built-in default.toml>";
+pub const DEFAULT_SCENE_NAME: &str = "<built-in whitted.toml>";
+
+/// `examples/scenes/default.toml`, the diffuse scene (three spheres on a floor, no
+/// mirrors or glass) that the accuracy benchmarks and several tests measure on.
+pub const DIFFUSE_SCENE_SOURCE: &str = include_str!("../../examples/scenes/default.toml");
 
 /// The largest scene file read (16 MiB): room for meshes of a few hundred thousand
 /// triangles, small enough that a wrong path cannot exhaust memory.
@@ -330,6 +334,12 @@ impl SceneError {
 }
 
 impl Scene {
+    /// The diffuse example scene, `examples/scenes/default.toml`.
+    pub fn diffuse() -> Scene {
+        Scene::from_toml(DIFFUSE_SCENE_SOURCE, "<built-in default.toml>")
+            .expect("the diffuse scene is valid (tested by `builtin_scene_parses`)")
+    }
+
     /// The built-in default scene.
     pub fn builtin() -> Scene {
         Scene::from_toml(DEFAULT_SCENE_SOURCE, DEFAULT_SCENE_NAME)
@@ -502,9 +512,12 @@ mod tests {
     #[test]
     fn builtin_scene_parses() {
         let scene = Scene::builtin();
-        assert!(scene.spheres.len() >= 3);
+        assert_eq!(scene.spheres.len(), 2, "the glass and the mirror");
         assert!(!scene.triangles.is_empty());
         assert_eq!(scene.lights.len(), 1);
+        let diffuse = Scene::diffuse();
+        assert!(diffuse.spheres.len() >= 3);
+        assert!(diffuse.materials.iter().all(|m| m.kind == MaterialKind::Diffuse));
     }
 
     #[test]

@@ -11,8 +11,9 @@ fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
-/// `raysandbox render` writes a PNG of the asked size showing the default scene: sky at
-/// the top, an object in the middle, and the same bytes on a second run.
+/// `raysandbox render` writes a PNG of the asked size showing the built-in scene (the
+/// Whitted image): sky at the top, the checkered floor at the bottom, and the same bytes
+/// on a second run.
 #[test]
 fn render_writes_the_default_scene_as_png() {
     if gpu().is_none() {
@@ -25,12 +26,16 @@ fn render_writes_the_default_scene_as_png() {
     assert!(result.status.success(), "render failed: {}", stderr(&result));
     let image = load_png(&out);
     assert_eq!(image.dimensions(), (96, 54));
-    // Top row: the background [0.30, 0.45, 0.70], sRGB-encoded.
-    let sky = image.get_pixel(48, 0).0;
+    // Top row: the background [0.22, 0.42, 0.80], sRGB-encoded.
+    let sky = image.get_pixel(2, 0).0;
     assert!(sky[2] > sky[1] && sky[1] > sky[0] && sky[2] > 200, "sky pixel {sky:?}");
-    // The centre: the green sphere.
-    let centre = image.get_pixel(48, 24).0;
-    assert!(centre[1] > centre[0] + 40 && centre[1] > centre[2] + 40, "centre pixel {centre:?}");
+    // The bottom row: red and yellow squares, both far more red than blue.
+    for x in [2, 30, 60, 93] {
+        let floor = image.get_pixel(x, 53).0;
+        assert!(floor[0] > floor[2] + 100, "floor pixel {floor:?} at x = {x}");
+    }
+    let reds = (0..96).filter(|&x| image.get_pixel(x, 53).0[1] < 100).count();
+    assert!(reds > 5 && reds < 90, "both colours of the checker on the bottom row: {reds} red of 96");
 
     let again = dir.path().join("again.png");
     let result = raysandbox(&["render", "--out", again.to_str().unwrap(), "--width", "96", "--height", "54"]);
@@ -61,7 +66,7 @@ fn headless_render_prints_nothing_but_its_own_line() {
     assert_eq!(stderr(&result), format!("wrote {} (32x18)\n", out.display()));
 }
 
-/// Without --height the height follows the film's aspect ratio (16:9 in default.toml).
+/// Without --height the height follows the film's aspect ratio (16:9 in whitted.toml).
 #[test]
 fn render_derives_the_height_from_the_film() {
     let dir = tempfile::tempdir().unwrap();
@@ -142,4 +147,38 @@ fn example_scene_files_exist() {
     for name in crate::common::EXAMPLE_SCENES {
         assert!(root().join("examples/scenes").join(format!("{name}.toml")).exists(), "{name}");
     }
+}
+
+/// `--depth` and `--fresnel` reach the render: the Whitted scene at depth 0 draws its
+/// mirror and glass spheres without their reflections (a different image from depth 5),
+/// `--fresnel exact` changes the glass, and a depth beyond 16 is refused by name.
+#[test]
+fn render_takes_depth_and_fresnel_from_the_command_line() {
+    if gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let scene = root().join("examples/scenes/whitted.toml");
+    let render = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let mut args = vec!["render", "--scene", scene.to_str().unwrap(), "--out", out.to_str().unwrap()];
+        args.extend(["--width", "96"]);
+        args.extend(extra);
+        let result = raysandbox(&args);
+        assert!(result.status.success(), "{name}: {}", stderr(&result));
+        load_png(&out)
+    };
+    let file = render("file.png", &[]);
+    let depth5 = render("depth5.png", &["--depth", "5"]);
+    assert_eq!(file, depth5, "the file's depth is 5");
+    let depth0 = render("depth0.png", &["--depth", "0"]);
+    let exact = render("exact.png", &["--fresnel", "exact"]);
+    let changed =
+        |a: &image::RgbaImage, b: &image::RgbaImage| raysandbox::compare::compare(a, b).noticeable_pixels;
+    assert!(changed(&file, &depth0) > 200, "depth 0 loses the reflections");
+    assert!(changed(&file, &exact) > 0, "exact Fresnel weights differ from Schlick's");
+    let refused =
+        raysandbox(&["render", "--out", dir.path().join("x.png").to_str().unwrap(), "--depth", "17"]);
+    assert!(!refused.status.success());
+    assert!(stderr(&refused).contains("--depth"), "{}", stderr(&refused));
 }

@@ -1,4 +1,4 @@
-//! Numerical stability at the extremes (docs/design.md §7.5, with §3 and §4), on the GPU in f32 against the f64
+//! Numerical stability at the extremes (docs/design.md §8.5, with §3 and §4), on the GPU in f32 against the f64
 //! reference: far and huge spheres, grazing rays, shared triangle edges and vertices,
 //! tiny and degenerate triangles, degenerate and far cameras, extreme films and image
 //! sizes, cracks in a closed mesh and shadow acne. Every render here is also checked for

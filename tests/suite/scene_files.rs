@@ -33,10 +33,11 @@ fn every_example_scene_parses() {
 }
 
 #[test]
-fn builtin_scene_is_the_shipped_default_toml() {
-    let shipped = std::fs::read_to_string(root().join("examples/scenes/default.toml")).unwrap();
+fn builtin_scene_is_the_shipped_whitted_toml() {
+    let shipped = std::fs::read_to_string(root().join("examples/scenes/whitted.toml")).unwrap();
     assert_eq!(shipped, DEFAULT_SCENE_SOURCE);
-    assert_eq!(Scene::builtin(), example_scene("default"));
+    assert_eq!(Scene::builtin(), example_scene("whitted"));
+    assert_eq!(Scene::diffuse(), example_scene("default"));
 }
 
 #[test]
@@ -371,4 +372,61 @@ fn render_table_sets_the_accuracy_knobs() {
     let e = error_of("[render]\ntriangle = \"fast\"\n");
     assert_eq!(located(&e), (5, 12));
     assert!(e.to_string().contains("watertight"), "lists the variants: {e}");
+}
+
+/// The Whitted material format as the issue fixes it: every key read with its meaning.
+#[test]
+fn whitted_materials_are_read_with_their_meanings() {
+    use raysandbox::accuracy::Fresnel;
+    use raysandbox::scene::MaterialKind;
+    let source = format!(
+        "{HEADER}[render]\ndepth = 7\nfresnel = \"exact\"\n\
+         [materials.floor]\ntype = \"diffuse\"\ncolor = [0.8, 0.8, 0.8]\n\
+         checker = {{ color = [0.1, 0.1, 0.1], size = 2.0 }}\nspecular = 0.4\nshininess = 64.0\n\
+         emission = [0.5, 0.0, 0.0]\n\
+         [materials.chrome]\ntype = \"mirror\"\ncolor = [0.95, 0.95, 0.95]\n\
+         [materials.glass]\ntype = \"glass\"\nior = 1.33\n\
+         [[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"glass\"\n"
+    );
+    let scene = Scene::from_toml(&source, "test.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((scene.accuracy.depth, scene.accuracy.fresnel), (7, Fresnel::Exact));
+    let by_name = |n: &str| scene.materials.iter().find(|m| m.name.as_deref() == Some(n)).unwrap();
+    let floor = by_name("floor");
+    assert_eq!(floor.kind, MaterialKind::Diffuse);
+    let checker = floor.checker.expect("a checker");
+    assert_eq!((checker.color.x, checker.size), (0.1, 2.0));
+    assert_eq!((floor.specular, floor.shininess, floor.emission.x), (0.4, 64.0, 0.5));
+    assert_eq!(by_name("chrome").kind, MaterialKind::Mirror);
+    let glass = by_name("glass");
+    assert_eq!((glass.kind, glass.ior), (MaterialKind::Glass, 1.33));
+    assert_eq!(glass.color, glam::DVec3::ONE, "glass without a colour is clear");
+    // Without a [render] table: depth 5, Schlick.
+    let plain = Scene::from_toml(HEADER, "test.toml").unwrap();
+    assert_eq!((plain.accuracy.depth, plain.accuracy.fresnel), (5, Fresnel::Schlick));
+}
+
+/// Each bad Whitted value is an error at its own line and column.
+#[test]
+fn bad_material_values_are_located_errors() {
+    let cases: [(&str, usize, usize, &str); 9] = [
+        ("[materials.m]\ntype = \"metal\"\n", 5, 8, "unknown variant"),
+        ("[materials.m]\ntype = \"glass\"\nior = 0.0\n", 6, 7, "ior must be positive"),
+        ("[materials.m]\ntype = \"glass\"\nior = nan\n", 6, 7, "ior must be finite"),
+        (
+            "[materials.m]\nchecker = { color = [0, 0, 0], size = -1.0 }\n",
+            5,
+            39,
+            "checker size must be positive",
+        ),
+        ("[materials.m]\nshininess = -2.0\n", 5, 13, "shininess must be zero or positive"),
+        ("[materials.m]\nemission = [0.0, -1.0, 0.0]\n", 5, 12, "emission components"),
+        ("[materials.m]\ncolor = [-0.5, 1.0, 1.0]\n", 5, 9, "material color components"),
+        ("[materials.m]\ntype = \"mirror\"\nior = 1.5\n", 6, 7, "`ior` applies to glass"),
+        ("[render]\ndepth = 17\n", 5, 9, "depth = 17 is out of range"),
+    ];
+    for (body, line, column, words) in cases {
+        let e = error_of(body);
+        assert_eq!(located(&e), (line, column), "{body}: {e}");
+        assert!(e.to_string().contains(words), "{body}: {e}");
+    }
 }

@@ -463,14 +463,16 @@ fn viewer_accumulates_a_still_view() {
     }
     let x = Xvfb::start();
     let work = tempfile::tempdir().unwrap();
-    let mut viewer = Viewer::start(&x, work.path(), &["--size", "480x270", "--accumulate"]);
+    let diffuse = root().join("examples/scenes/default.toml");
+    let mut viewer =
+        Viewer::start(&x, work.path(), &["--size", "480x270", "--accumulate", diffuse.to_str().unwrap()]);
     let [left, top, width, height] = viewer.image_area();
     viewer.wait_for(Duration::from_secs(120), "64 accumulated frames", |e| {
         e["event"] == "trace" && e["accumulated"].as_u64().unwrap() >= 64
     });
     let shot = x.screenshot(&viewer.window, &work.path().join("accumulated.png"));
     let accumulated = image::imageops::crop_imm(&shot, left, top, width, height).to_image();
-    let mut scene = raysandbox::scene::Scene::builtin();
+    let mut scene = raysandbox::scene::Scene::diffuse();
     let film = &mut scene.camera.film;
     film.height = film.width * f64::from(height) / f64::from(width);
     let single =
