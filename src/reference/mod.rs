@@ -13,7 +13,7 @@
 use glam::{DVec3, Vec3};
 use image::RgbaImage;
 
-use crate::accuracy::{Accuracy, Fresnel, MAX_DEPTH, OffsetMethod, SphereForm, TriangleForm};
+use crate::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
 use crate::camera::{Basis, Film, Ray};
 use crate::renderer::FrameParams;
 use crate::scene::{LightKind, Material, MaterialKind, Scene, Sphere, Triangle};
@@ -252,6 +252,12 @@ pub fn intersect_triangle_cramer(ray: &Ray, triangle: &Triangle, t_min: f64, t_m
 mod kernels;
 pub use kernels::{kernels_f32, kernels_f64};
 
+mod whitted;
+pub use whitted::{
+    Refraction, fresnel_exact, fresnel_reflectance, fresnel_schlick, reflect_direction, refract_direction,
+};
+use whitted::{Traced, trace};
+
 fn closest_hit(frame: &Frame, ray: &Ray, t_min: f64, t_max: f64) -> Hit {
     let mut hit = Hit { t: t_max, kind: HitKind::None, index: 0, beta: 0.0, gamma: 0.0 };
     for (i, sphere) in frame.scene.spheres.iter().enumerate() {
@@ -431,176 +437,6 @@ fn direct_light(frame: &Frame, ray: &Ray, surface: &Surface, material: &Material
         }
     }
     if diffuse { albedo_at(material, surface) * light_sum + highlight } else { highlight }
-}
-
-/// Twin of `reflect_direction` in the shader.
-pub fn reflect_direction(d: DVec3, n: DVec3) -> DVec3 {
-    d - 2.0 * d.dot(n) * n
-}
-
-/// Twin of the shader's `Refraction`: the refracted unit direction and the cosine of the
-/// transmitted angle, or `None` for total internal reflection.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Refraction {
-    /// Unit direction of the transmitted ray.
-    pub direction: DVec3,
-    /// Cosine of the transmitted angle.
-    pub cos_t: f64,
-}
-
-/// Twin of `refract_direction` in the shader: Snell's law for the unit direction `d`
-/// at the unit normal `n` facing it, `eta = n_from / n_to`.
-pub fn refract_direction(d: DVec3, n: DVec3, eta: f64) -> Option<Refraction> {
-    let cos_i = -d.dot(n);
-    let sin2_t = eta * eta * (1.0 - cos_i * cos_i).max(0.0);
-    if !(sin2_t < 1.0) {
-        return None;
-    }
-    let cos_t = (1.0 - sin2_t).sqrt();
-    Some(Refraction { direction: (eta * d + (eta * cos_i - cos_t) * n).normalize(), cos_t })
-}
-
-/// Twin of `fresnel_reflectance` in the shader.
-pub fn fresnel_reflectance(method: Fresnel, cos_i: f64, cos_t: f64, eta: f64) -> f64 {
-    match method {
-        Fresnel::Exact => fresnel_exact(cos_i, cos_t, eta),
-        Fresnel::Schlick => fresnel_schlick(cos_i, cos_t, eta),
-    }
-}
-
-/// Twin of `fresnel_exact` in the shader: unpolarised dielectric reflectance.
-pub fn fresnel_exact(cos_i: f64, cos_t: f64, eta: f64) -> f64 {
-    let r_s = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
-    let r_p = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
-    0.5 * (r_s * r_s + r_p * r_p)
-}
-
-/// Twin of `fresnel_schlick` in the shader: the cosine on the lower index's side.
-pub fn fresnel_schlick(cos_i: f64, cos_t: f64, eta: f64) -> f64 {
-    let r0 = (eta - 1.0) / (eta + 1.0);
-    let cosine = if eta > 1.0 { cos_t } else { cos_i };
-    let m = 1.0 - cosine;
-    r0 * r0 + (1.0 - r0 * r0) * (m * m * m * m * m)
-}
-
-/// Twin of the shader's `Branch`: one ray of the Whitted tree.
-#[derive(Clone, Copy)]
-struct Branch {
-    ray: Ray,
-    weight: DVec3,
-    depth: u32,
-}
-
-/// Twin of the shader's `Children`: what a mirror or glass hit spawns.
-struct Children {
-    next: Branch,
-    deferred: Option<Branch>,
-}
-
-/// Twin of `children` in the shader.
-fn children(frame: &Frame, branch: &Branch, surface: &Surface, material: &Material) -> Children {
-    let ray = branch.ray;
-    let weight = branch.weight * material.color;
-    let depth = branch.depth + 1;
-    let n = surface.shading_normal;
-    let reflected = Ray {
-        origin: offset_origin(frame.accuracy.offset, surface.position, surface.geometric_normal),
-        direction: reflect_direction(ray.direction, n),
-    };
-    let mut reflectance = 1.0;
-    let mut refraction = None;
-    if material.kind == MaterialKind::Glass {
-        let eta = if surface.entering { 1.0 / material.ior } else { material.ior };
-        refraction = refract_direction(ray.direction, n, eta);
-        if let Some(r) = refraction {
-            reflectance = fresnel_reflectance(frame.accuracy.fresnel, -ray.direction.dot(n), r.cos_t, eta);
-        }
-    }
-    match refraction {
-        Some(r) if reflectance < 1.0 => {
-            let refracted = Ray {
-                origin: offset_origin(frame.accuracy.offset, surface.position, -surface.geometric_normal),
-                direction: r.direction,
-            };
-            Children {
-                next: Branch { ray: refracted, weight: weight * (1.0 - reflectance), depth },
-                deferred: (reflectance > 0.0).then_some(Branch {
-                    ray: reflected,
-                    weight: weight * reflectance,
-                    depth,
-                }),
-            }
-        }
-        _ => Children { next: Branch { ray: reflected, weight, depth }, deferred: None },
-    }
-}
-
-/// The colour of a camera ray and the hit it found.
-struct Traced {
-    color: DVec3,
-    hit: Hit,
-}
-
-/// Twin of `trace` in the shader: the camera ray, then its `bounces`.
-fn trace(frame: &Frame, camera: &Ray, rays: &mut u64) -> Traced {
-    let scene = frame.scene;
-    *rays += 1;
-    let hit = closest_hit(frame, camera, 0.0, NO_HIT);
-    if hit.kind == HitKind::None {
-        return Traced { color: scene.background, hit };
-    }
-    let surface = surface_at(frame, camera, &hit);
-    let material = &scene.materials[surface.material as usize];
-    let color = material.emission + direct_light(frame, camera, &surface, material, rays);
-    if frame.accuracy.depth == 0 || material.kind == MaterialKind::Diffuse {
-        return Traced { color, hit };
-    }
-    let first = children(frame, &Branch { ray: *camera, weight: DVec3::ONE, depth: 0 }, &surface, material);
-    Traced { color: color + bounces(frame, first, rays), hit }
-}
-
-/// Twin of `bounces` in the shader: depth first, the deferred reflections on a stack of
-/// at most `MAX_DEPTH` branches (asserted: the shader's fixed array relies on it).
-fn bounces(frame: &Frame, first: Children, rays: &mut u64) -> DVec3 {
-    let scene = frame.scene;
-    let mut stack: Vec<Branch> = first.deferred.into_iter().collect();
-    let mut branch = first.next;
-    let mut color = DVec3::ZERO;
-    let depth_limit = frame.accuracy.depth.min(MAX_DEPTH);
-    let max_branches = (2u32 << depth_limit) - 1;
-    for _ in 1..max_branches {
-        let ray = branch.ray;
-        *rays += 1;
-        let hit = closest_hit(frame, &ray, 0.0, NO_HIT);
-        let mut followed = false;
-        if hit.kind == HitKind::None {
-            color += branch.weight * scene.background;
-        } else {
-            let surface = surface_at(frame, &ray, &hit);
-            let material = &scene.materials[surface.material as usize];
-            color +=
-                branch.weight * (material.emission + direct_light(frame, &ray, &surface, material, rays));
-            if branch.depth < depth_limit && material.kind != MaterialKind::Diffuse {
-                let spawned = children(frame, &branch, &surface, material);
-                if let Some(deferred) = spawned.deferred {
-                    stack.push(deferred);
-                    assert!(
-                        stack.len() <= MAX_DEPTH as usize,
-                        "the deferred branches outgrew the shader's stack"
-                    );
-                }
-                branch = spawned.next;
-                followed = true;
-            }
-        }
-        if !followed {
-            match stack.pop() {
-                Some(deferred) => branch = deferred,
-                None => break,
-            }
-        }
-    }
-    color
 }
 
 /// The distance along `ray` to the closest surface of `scene` (with its knobs), or
