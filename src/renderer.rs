@@ -695,17 +695,25 @@ mod tests {
     use super::*;
     use crate::shader::SourceFiles;
 
-    /// One file's text, whatever the path.
-    struct Text(String);
+    /// The built-in shader's two files, as given.
+    struct Files<'a> {
+        main: &'a str,
+        intersect: &'a str,
+    }
 
-    impl SourceFiles for Text {
-        fn read(&self, _: &Path) -> std::io::Result<String> {
-            Ok(self.0.clone())
+    impl SourceFiles for Files<'_> {
+        fn read(&self, path: &Path) -> std::io::Result<String> {
+            let intersect = path.file_name().is_some_and(|n| n == "intersect.wgsl");
+            Ok(if intersect { self.intersect } else { self.main }.to_string())
         }
     }
 
     fn constants_for(source: &str) -> Result<Vec<(&'static str, f64)>, ShaderError> {
-        let shader = ComposedShader::compose(Path::new("raytrace.wgsl"), &Text(source.to_string()))
+        constants_for_files(source, crate::shader::INTERSECT_WGSL)
+    }
+
+    fn constants_for_files(main: &str, intersect: &str) -> Result<Vec<(&'static str, f64)>, ShaderError> {
+        let shader = ComposedShader::compose(Path::new("raytrace.wgsl"), &Files { main, intersect })
             .unwrap_or_else(|e| panic!("{e}"));
         let (module, _) = shader.validate().unwrap_or_else(|e| panic!("{e}"));
         shader_constants(&module, &shader, pipeline_constants(Output::HitMask, Accuracy::default()))
@@ -728,8 +736,9 @@ mod tests {
     /// and every image plausible; it is an error at the shader's first knob instead.
     #[test]
     fn a_renamed_knob_is_an_error_not_a_silent_no_op() {
-        let renamed = RAYTRACE_WGSL.replace("SPHERE_FORM", "SPHERE_SHAPE");
-        let error = constants_for(&renamed).unwrap_err();
+        let rename = |text: &str| text.replace("SPHERE_FORM", "SPHERE_SHAPE");
+        let error =
+            constants_for_files(&rename(RAYTRACE_WGSL), &rename(crate::shader::INTERSECT_WGSL)).unwrap_err();
         let message = error.to_string();
         assert!(message.contains("`SPHERE_FORM`"), "{message}");
         let at = error.location().expect("located");

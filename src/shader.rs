@@ -23,6 +23,22 @@ pub const PRELUDE_WGSL: &str = include_str!("../shaders/prelude.wgsl");
 /// The built-in ray tracer, `shaders/raytrace.wgsl`.
 pub const RAYTRACE_WGSL: &str = include_str!("../shaders/raytrace.wgsl");
 
+/// The built-in ray tracer's intersection routines, `#include`d by [`RAYTRACE_WGSL`].
+pub const INTERSECT_WGSL: &str = include_str!("../shaders/intersect.wgsl");
+
+/// The built-in shader's files, embedded: `intersect.wgsl` is [`INTERSECT_WGSL`], any
+/// other name the main file given (the built-in tracer, or a variant of it in tests).
+pub struct BuiltinFiles<'a>(pub &'a str);
+
+impl SourceFiles for BuiltinFiles<'_> {
+    fn read(&self, path: &Path) -> std::io::Result<String> {
+        if path.file_name().is_some_and(|n| n == "intersect.wgsl") {
+            return Ok(INTERSECT_WGSL.to_string());
+        }
+        Ok(self.0.to_string())
+    }
+}
+
 /// The largest shader file read, the main file and each include alike (4 MiB): far more
 /// than any shader, small enough that a wrong path cannot exhaust memory.
 pub const MAX_SHADER_FILE_BYTES: u64 = 4 << 20;
@@ -141,14 +157,8 @@ fn parse_include(line: &str) -> Option<Result<(usize, &str), usize>> {
 impl ComposedShader {
     /// The built-in ray tracer, from the copy compiled into the binary.
     pub fn builtin() -> ComposedShader {
-        struct Embedded;
-        impl SourceFiles for Embedded {
-            fn read(&self, _: &Path) -> std::io::Result<String> {
-                Ok(RAYTRACE_WGSL.to_string())
-            }
-        }
-        ComposedShader::compose(Path::new("raytrace.wgsl"), &Embedded)
-            .expect("the built-in shader has no includes")
+        ComposedShader::compose(Path::new("raytrace.wgsl"), &BuiltinFiles(RAYTRACE_WGSL))
+            .expect("the built-in shader composes (its one include is embedded)")
     }
 
     /// Reads `main` and its includes through `files` and composes them with the

@@ -1,6 +1,6 @@
 //! The intersection routines of the reference, written once as a macro and compiled for
 //! f64 (the reference proper) and for f32 (the f32 CPU mode). Each is the twin of the
-//! shader function of the same name in `shaders/raytrace.wgsl`.
+//! shader function of the same name in `shaders/intersect.wgsl`.
 
 /// The intersection routines, written once and compiled twice: for f64 (the reference)
 /// and for f32 (the f32 CPU mode, which tells what f32 arithmetic does from what the GPU

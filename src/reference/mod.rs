@@ -1,4 +1,5 @@
-//! The CPU reference renderer: `shaders/raytrace.wgsl` copied into Rust, in f64.
+//! The CPU reference renderer: `shaders/raytrace.wgsl` (with `shaders/intersect.wgsl`)
+//! copied into Rust, in f64.
 //!
 //! Every function here has a twin of the same name in the shader, with the same loops in
 //! the same order, so that a GPU-vs-CPU difference can be traced by reading the two side
