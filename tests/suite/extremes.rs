@@ -92,6 +92,15 @@ fn disagreement(a: &[bool], b: &[bool], within: &[bool]) -> (usize, usize) {
 /// The yardstick's knobs, also what "stable" means in these tests.
 const STABLE: Accuracy = REFERENCE_ACCURACY;
 
+/// Whether the adapter is lavapipe (Mesa llvmpipe), on which the README's figures were
+/// measured and which reproduces them exactly, run after run: there the tests below
+/// assert those figures to the pixel; on other drivers f32 rounding (fused multiply-adds,
+/// division) moves the failures of the lecture's forms, and they assert the failure with
+/// a tolerance instead.
+fn on_lavapipe(gpu: &Gpu) -> bool {
+    gpu.adapter.get_info().name.contains("llvmpipe")
+}
+
 /// A radius-1 sphere at distance 1e3, 1e4 and 1e5, framed to fill most of the image:
 /// the stable form gets hit/miss right on >= 99.9% of the silhouette band's pixels; the
 /// lecture form is allowed to fail, and the test prints by how much.
@@ -117,6 +126,16 @@ fn far_sphere_silhouette_is_stable_with_the_stable_form() {
                     (wrong as f64) <= 0.001 * n as f64,
                     "stable form at {distance:e}: {wrong} of {n} wrong"
                 );
+            } else if distance >= 1e4 {
+                // The positive control (without it the stable form's 0 proves nothing),
+                // and the README's figure: the lecture form is wrong on 54% of the image
+                // at 1e4 (8,920 of 16,384 pixels on lavapipe). Elsewhere: 40-70%, the
+                // cancellation being f32's whatever the driver.
+                let share = wrong_all as f64 / mask.len() as f64;
+                if on_lavapipe(gpu) {
+                    assert_eq!(wrong_all, 8920, "lecture form at {distance:e}");
+                }
+                assert!((0.4..0.7).contains(&share), "lecture form at {distance:e}: {share:.3} of the image");
             }
         }
     }
@@ -214,6 +233,16 @@ fn shared_edges_and_vertices_have_no_cracks_when_watertight() {
         eprintln!("{name}: background pixels per form {counts:?}");
         let watertight = counts.iter().find(|(f, _)| *f == TriangleForm::Watertight).unwrap().1;
         assert_eq!(watertight, 0, "{name}: watertight lets rays through");
+        if name == "quad diagonal" {
+            // The positive control and the README's figure: Cramer's strict inequalities
+            // open the diagonal, 78 of its 101 pixels on lavapipe; which ones crack
+            // follows the f32 rounding of the determinants, so elsewhere at least 20.
+            let cramer = counts[0].1;
+            if on_lavapipe(gpu) {
+                assert_eq!(cramer, 78, "Cramer's cracks on the quad diagonal");
+            }
+            assert!(cramer >= 20, "Cramer's rule no longer cracks the shared diagonal: {cramer}");
+        }
     }
 }
 
@@ -315,6 +344,11 @@ fn tiny_grazing_and_degenerate_triangles() {
         eprintln!("1e-4 triangle, {form}: {wrong}/{n} pixels disagree with f64");
         if form != TriangleForm::MollerTrumbore {
             assert!((wrong as f64) < 0.01 * hits as f64, "{form}: {wrong} wrong");
+        } else {
+            // The README's figure (896 of 4,096): the determinant of a triangle with 1e-4
+            // edges is below Moller-Trumbore's absolute 1e-6, so every one of its pixels
+            // is dropped, on any driver.
+            assert_eq!(wrong, hits, "Moller-Trumbore drops the whole 1e-4 triangle");
         }
     }
 
@@ -438,6 +472,15 @@ fn scale_aware_offsets_have_no_shadow_acne() {
             assert_finite(gpu, &variant, resolution);
             if offset == OffsetMethod::ScaleAware {
                 assert_eq!(acne, 0, "{name}: scale-aware offsets still shadow themselves");
+            } else if name.starts_with("scale 1e4") {
+                // The positive control and the README's "over a thousand pixels" (1,014
+                // on lavapipe): at 1e5 the f32 spacing (0.008) dwarfs the fixed 1e-4.
+                if on_lavapipe(gpu) {
+                    assert_eq!(acne, 1014, "{name}: fixed offsets' acne");
+                }
+                assert!(acne > 500, "{name}: fixed offsets no longer show acne ({acne} pixels)");
+            } else {
+                assert_eq!(acne, 0, "{name}: the fixed offset is right at scale 1 near the origin");
             }
         }
     }
@@ -518,8 +561,19 @@ fn f32_cpu_mode_reproduces_the_gpus_f32_behaviour() {
         match form {
             SphereForm::Lecture => {
                 assert!(cpu_wrong > band_size / 4 && gpu_wrong > band_size / 4, "both fail");
-                let (lo, hi) = (cpu_wrong.min(gpu_wrong) as f64, cpu_wrong.max(gpu_wrong) as f64);
-                assert!(lo > 0.5 * hi, "the f32 CPU mode fails as the GPU does: {cpu_wrong} vs {gpu_wrong}");
+                if on_lavapipe(gpu) {
+                    // The README's "pixel for pixel": lavapipe's f32 is exactly rounded
+                    // and unfused here, as the CPU's is.
+                    assert_eq!(gpu_mask(gpu, &variant, resolution), cpu32, "GPU and f32 CPU masks");
+                } else {
+                    // A driver that fuses multiply-adds rounds differently: the same
+                    // failure, not the same pixels.
+                    let (lo, hi) = (cpu_wrong.min(gpu_wrong) as f64, cpu_wrong.max(gpu_wrong) as f64);
+                    assert!(
+                        lo > 0.5 * hi,
+                        "the f32 CPU mode fails as the GPU does: {cpu_wrong} vs {gpu_wrong}"
+                    );
+                }
             }
             SphereForm::Stable => {
                 assert!(
@@ -529,4 +583,45 @@ fn f32_cpu_mode_reproduces_the_gpus_f32_behaviour() {
             }
         }
     }
+}
+
+/// The NaN/Inf flag's positive control: without it, every "no NaN" above could come from
+/// a flag that never fires. A copy of the built-in shader whose misses return a NaN and
+/// an Inf, made from their bits (`bitcast` of a runtime `u32`, which no compiler can
+/// assume finite), must be flagged on exactly the missed pixels, on any driver.
+///
+/// Measured while writing this: a NaN made by arithmetic, `background / (a - a)` of a
+/// uniform `a`, is *not* flagged on lavapipe. Its compiler assumes floats are finite
+/// (as WGSL allows) and folds the division's result away before the bit test sees it,
+/// so the flag proves that no NaN reached a colour, not that none was computed
+/// (docs/design.md §2.5).
+#[test]
+fn the_non_finite_flag_fires_on_nan_and_inf() {
+    let gpu = require_gpu!();
+    let source = raysandbox::shader::RAYTRACE_WGSL;
+    let miss = "    if hit.kind == HIT_NONE {\n        return frame.background;\n    }";
+    assert!(source.contains(miss), "the built-in trace's miss has moved: update this test");
+    let poison =
+        "bitcast<f32>(0x7fc00000u | frame.frame_index), bitcast<f32>(0x7f800000u | frame.frame_index)";
+    let poisoned = source.replace(
+        miss,
+        &format!("    if hit.kind == HIT_NONE {{\n        return vec3<f32>({poison}, 0.0);\n    }}"),
+    );
+    let shader = raysandbox::shader::ComposedShader::compose(
+        std::path::Path::new("raytrace.wgsl"),
+        &raysandbox::shader::BuiltinFiles(&poisoned),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let s = far_sphere_scene(10.0);
+    let resolution = [64, 64];
+    let renderer =
+        Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &s, Output::NonFinite, shader).unwrap();
+    let frame = FrameParams::new(&s.camera, resolution).unwrap();
+    let flags = mask_from_image(&render_image(gpu, &renderer, &frame).unwrap());
+    let hits = reference_mask(&with(&s, STABLE), resolution);
+    let misses = hits.iter().filter(|h| !**h).count();
+    assert!(misses > 1000 && misses < hits.len() - 1000, "both hits and misses in view: {misses} misses");
+    // The silhouette's f32-against-f64 pixels may go either way.
+    let wrong = flags.iter().zip(&hits).filter(|(f, h)| **f == **h).count();
+    assert!(wrong <= 64, "{wrong} pixels flagged where they should not be, or not where they should");
 }
