@@ -631,6 +631,19 @@ mod tests {
         Ray { origin: DVec3::from_array(origin), direction: DVec3::from_array(direction).normalize() }
     }
 
+    /// PCG hash values computed independently from the definition in Jarzynski & Olano
+    /// (JCGT 2020), which the shader's `pcg` implements too (its constants are checked
+    /// equal in tests/suite/shader_layout.rs): a changed shift or constant on either side
+    /// would move every jittered sample without any image test noticing.
+    #[test]
+    fn pcg_gives_the_papers_values() {
+        assert_eq!(pcg(0), 129708002);
+        assert_eq!(pcg(1), 2831084092);
+        assert_eq!(pcg(2), 2055130248);
+        assert_eq!(pcg(0xdeadbeef), 1730779506);
+        assert_eq!(pcg(0xffffffff), 3861530882);
+    }
+
     #[test]
     fn srgb_encoding_matches_known_values() {
         assert_eq!(linear_to_srgb8(0.0), 0);

@@ -70,7 +70,10 @@ pub fn gpu_render(gpu: &Gpu, scene: &Scene, resolution: [u32; 2], output: Output
 pub fn check_golden(name: &str, actual: &RgbaImage, max_mean: f64, max_noticeable_fraction: f64) {
     let dir = root().join("tests/golden");
     let golden_path = dir.join(format!("{name}.png"));
+    let ci = std::env::var_os("CI").is_some();
     if std::env::var_os("RAYSANDBOX_BLESS").is_some() {
+        // A golden is checked in only after a person has looked at it: never from CI.
+        assert!(!ci, "RAYSANDBOX_BLESS is refused under CI: bless goldens locally and look at them");
         actual.save(&golden_path).expect("write golden");
         eprintln!("blessed {}", golden_path.display());
         return;
@@ -90,6 +93,16 @@ pub fn check_golden(name: &str, actual: &RgbaImage, max_mean: f64, max_noticeabl
         fail(format!("size {:?} differs from the golden's {:?}", actual.dimensions(), golden.dimensions()));
     }
     let diff = compare(&golden, actual);
+    // The goldens are rendered on lavapipe, which reproduces them exactly: in CI on
+    // lavapipe (which `.ci/run` pins) no channel may move by more than 1/255, where the
+    // tolerance below, meant for other drivers, would let a real change through.
+    let lavapipe = gpu().is_some_and(|gpu| gpu.adapter.get_info().name.contains("llvmpipe"));
+    if ci && lavapipe && diff.max > 1 {
+        fail(format!(
+            "a channel differs by {}/255 on lavapipe, which reproduces its goldens exactly",
+            diff.max
+        ));
+    }
     if diff.mean > max_mean || diff.noticeable_fraction() > max_noticeable_fraction {
         fail(format!(
             "mean error {:.5} (limit {max_mean}), {:.3}% noticeably different pixels (limit {:.3}%)",

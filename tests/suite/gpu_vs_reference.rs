@@ -135,7 +135,9 @@ fn resolution_changes_detail_not_content() {
 }
 
 /// Changing the film's distance changes the field of view as `2 atan(w / 2d)` says: a
-/// sphere's apparent width scales with 1/tan(fov/2).
+/// sphere's apparent width scales with 1/tan(fov/2), on the reference and on the GPU
+/// (whose every other render uses distance 1), and the GPU's image at distance 2 is the
+/// reference's.
 #[test]
 fn narrower_field_of_view_magnifies() {
     let mut scene = sphere_up_and_right();
@@ -147,10 +149,51 @@ fn narrower_field_of_view_magnifies() {
         let frame = FrameParams::new(&s.camera, resolution).unwrap();
         let cpu = reference::render(&s, &frame);
         let row = resolution[1] as usize / 2;
-        cpu.hit[row * 200..(row + 1) * 200].iter().filter(|h| **h).count() as f64
+        let width = |mask: &[bool]| mask[row * 200..(row + 1) * 200].iter().filter(|h| **h).count() as f64;
+        let gpu = crate::common::gpu().map(|gpu| {
+            let shaded = gpu_render(gpu, &s, resolution, Output::Shaded);
+            let diff = compare(&cpu.to_rgba8(), &shaded);
+            assert!(diff.mean < 0.01, "distance {distance}: GPU against reference {diff:?}");
+            width(&mask_from_image(&gpu_render(gpu, &s, resolution, Output::HitMask)))
+        });
+        (width(&cpu.hit), gpu)
     };
-    let (w1, w2) = (width_at(1.0), width_at(2.0));
+    let ((w1, g1), (w2, g2)) = (width_at(1.0), width_at(2.0));
     assert!((w2 / w1 - 2.0).abs() < 0.1, "doubling the film distance should double the width: {w1} -> {w2}");
+    if let (Some(g1), Some(g2)) = (g1, g2) {
+        assert!((g2 / g1 - 2.0).abs() < 0.1, "on the GPU too: {g1} -> {g2}");
+    }
+}
+
+/// Lambert, checked against its closed form rather than the reference: a sphere seen
+/// head-on with a directional light from behind the camera has, at the pixel on the view
+/// axis, cos θ = 1, so its colour is albedo × (ambient + radiance). The sphere gives no
+/// colour, so its albedo is the documented default grey 0.8. A triangle seen from behind
+/// with the light on the camera's side is lit the same way (surfaces are two-sided).
+#[test]
+fn lambert_default_grey_and_two_sided_surfaces_have_their_closed_form() {
+    let gpu = require_gpu!();
+    let source = "ambient = [0.05, 0.1, 0.15]\n[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
+                  [[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n\
+                  [[lights]]\ntype = \"directional\"\ndirection = [0, 0, -1]\nintensity = 0.5\n";
+    let sphere = Scene::from_toml(source, "lambert.toml").unwrap();
+    assert_eq!(sphere.materials[0].color, raysandbox::scene::DEFAULT_COLOR);
+    // The triangle faces away from the camera ((b - a) x (c - a) points to -z).
+    let back = "[[triangles]]\nvertices = [[-2, -2, 0], [0, 2, 0], [2, -2, 0]]\n";
+    let triangle =
+        Scene::from_toml(&source.replace("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n", back), "t.toml")
+            .unwrap();
+    let resolution = [33, 33];
+    let centre = 16 * 33 + 16;
+    for (what, scene) in [("sphere", sphere), ("back of a triangle", triangle)] {
+        let expected = DVec3::splat(0.8) * (DVec3::new(0.05, 0.1, 0.15) + DVec3::splat(0.5));
+        let bytes = expected.to_array().map(reference::linear_to_srgb8);
+        let shaded = gpu_render(gpu, &scene, resolution, Output::Shaded);
+        assert_eq!(shaded.as_raw()[centre * 4..centre * 4 + 3], bytes, "{what} on the GPU");
+        let frame = FrameParams::new(&scene.camera, resolution).unwrap();
+        let cpu = reference::render(&scene, &frame);
+        assert!((cpu.color[centre] - expected).abs().max_element() < 1e-12, "{what}: {}", cpu.color[centre]);
+    }
 }
 
 /// With 16 stratified jittered samples per pixel the GPU matches the f64 reference, which
@@ -172,4 +215,8 @@ fn supersampled_render_matches_the_reference() {
         |img: &image::RgbaImage| img.pixels().map(|p| p.0).collect::<std::collections::HashSet<_>>().len();
     let single = gpu_render(gpu, &example_scene("default"), resolution, Output::Shaded);
     assert!(distinct(&gpu_image) > distinct(&single), "{} vs {}", distinct(&gpu_image), distinct(&single));
+    // A mean can hide a few pixels sampled at other positions; the GPU and the reference
+    // sample the same ones, so at most 0.5% of the pixels may differ noticeably (f32
+    // against f64 at silhouettes), and one sample of 16 moved changes a pixel by 1/16.
+    assert!(diff.noticeable_fraction() < 0.005, "{diff:?}");
 }
