@@ -520,3 +520,52 @@ fn viewer_selects_the_clicked_object() {
     let sky = click(f64::from(width) - 5.0, 5.0);
     assert!(sky["object"].is_null() && sky["material"].is_null(), "{sky}");
 }
+
+/// The key table, followed through the event stream: the wheel dollies towards `to` (the
+/// focus distance, `|from - to|` without a lens focus, shrinks), R resets it exactly, a
+/// right-drag pans (the image changes, the distance stays), F12 saves a PNG, a still
+/// window draws nothing for a quiet second, and Q quits cleanly.
+#[test]
+fn viewer_keys_and_wheel_do_what_the_table_says() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let scene = root().join("tests/scenes/orbit.toml");
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "480x270", scene.to_str().unwrap()]);
+    let focus = |e: &Value| e["focus"].as_f64().unwrap();
+    let home = focus(&viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace")));
+    let [left, top, width, height] = viewer.image_area();
+    let (cx, cy) = ((left + width / 2).to_string(), (top + height / 2).to_string());
+    let window = viewer.window.clone();
+    x.run("xdotool", &["mousemove", "--window", &window, &cx, &cy, "click", "4"]);
+    let closer = viewer.wait_for(Duration::from_secs(10), "a dollied trace", |e| {
+        e["event"] == "trace" && focus(e) < home - 1e-9
+    });
+    assert!(focus(&closer) > 0.0, "a dolly never reaches `to`");
+    viewer.key(&x, "r");
+    viewer.wait_for(Duration::from_secs(10), "the reset view", |e| {
+        e["event"] == "trace" && (focus(e) - home).abs() < 1e-9
+    });
+    let moved = cx.parse::<u32>().unwrap() + 40;
+    x.run(
+        "xdotool",
+        &["mousedown", "3", "mousemove", "--window", &window, &moved.to_string(), &cy, "mouseup", "3"],
+    );
+    let panned = viewer.wait_for(Duration::from_secs(10), "a panned trace", is_event("trace"));
+    assert!((focus(&panned) - home).abs() < 1e-6, "a pan keeps the distance to `to`: {panned}");
+    viewer.key(&x, "F12");
+    let saved =
+        viewer.wait_for(Duration::from_secs(20), "the PNG", |e| e["event"] == "saved" && e["what"] == "png");
+    assert!(work.path().join(saved["path"].as_str().unwrap()).exists(), "{saved}");
+    // Let the save's message and any last frames settle, then listen for a second.
+    std::thread::sleep(Duration::from_secs(9));
+    viewer.count(|_| true);
+    std::thread::sleep(Duration::from_secs(1));
+    let frames = viewer.count(is_event("frame"));
+    assert_eq!(frames, 0, "a still window drew {frames} frames in a quiet second");
+    viewer.key(&x, "q");
+    viewer.wait_for(Duration::from_secs(10), "the exit event", is_event("exit"));
+    assert!(viewer.wait_exit(Duration::from_secs(10)), "Q exits with success");
+}
