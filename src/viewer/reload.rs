@@ -251,12 +251,15 @@ impl Reload {
 
     /// Reloads the scene file with `knobs` (the user's) over its `[render]` table, and
     /// puts it into `renderer`. On error the previous scene keeps drawing and `None`
-    /// is returned.
+    /// is returned; so it is when the file says what `current` (the scene drawing) does
+    /// already: a save that changes nothing rebuilds nothing.
+    #[allow(clippy::too_many_arguments)]
     pub fn reload_scene(
         &mut self,
         gpu: &Gpu,
         renderer: &mut Renderer,
         source: &SceneSource,
+        current: &Scene,
         knobs: &Knobs,
         progressive: bool,
         events: &mut EventLog,
@@ -265,15 +268,34 @@ impl Reload {
             return None;
         };
         let started = Instant::now();
+        let mut unchanged = false;
         let loaded =
             Scene::load(path).map_err(|e| (e.location().cloned(), e.to_string())).and_then(|mut scene| {
                 scene.accuracy = knobs.apply(scene.accuracy);
                 // Accumulation is the viewer's setting, not the file's.
                 scene.accuracy.progressive = progressive;
-                renderer.set_scene(&gpu.device, &scene).map_err(|e| (None, e.to_string()))?;
+                unchanged = scene == *current;
+                if !unchanged {
+                    renderer.set_scene(&gpu.device, &scene).map_err(|e| (None, e.to_string()))?;
+                }
                 Ok(scene)
             });
+        if unchanged && self.scene_error.is_none() {
+            log::debug!("scene unchanged: no rebuild");
+            return None;
+        }
         match loaded {
+            Ok(_) if unchanged => {
+                // Back to what was drawing before a broken save: only the error goes.
+                self.scene_error = None;
+                events.emit(Event::Reloaded {
+                    what: "scene",
+                    file: path.display().to_string(),
+                    build_ms: ms(started.elapsed()),
+                    since_change_ms: ms(Instant::now() - self.changed_at.unwrap_or(started)),
+                });
+                None
+            }
             Ok(scene) => {
                 let done = Instant::now();
                 self.scene_error = None;

@@ -292,6 +292,7 @@ impl Running {
             &self.gpu,
             &mut self.renderer,
             &self.source,
+            &self.scene,
             &self.knobs,
             self.view.accumulate,
             &mut self.events,

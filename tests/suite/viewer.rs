@@ -569,3 +569,96 @@ fn viewer_keys_and_wheel_do_what_the_table_says() {
     viewer.wait_for(Duration::from_secs(10), "the exit event", is_event("exit"));
     assert!(viewer.wait_exit(Duration::from_secs(10)), "Q exits with success");
 }
+
+/// Reload semantics the README states, through the event stream: a save that leaves the
+/// text unchanged rebuilds nothing; an edit of the camera in the file moves the view
+/// there (the next trace's focus distance is the new `|from - to|`) after exactly one
+/// reload, within a second; deleting the file and recreating it at once (inside the
+/// 0.5 s grace) is one reload and no error.
+#[test]
+fn viewer_follows_scene_saves_as_documented() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let scene = work.path().join("scene.toml");
+    let text = |z: f64| {
+        format!(
+            "[camera]\nfrom = [0, 0, {z}]\nto = [0, 0, 0]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n"
+        )
+    };
+    std::fs::write(&scene, text(5.0)).unwrap();
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "320x180", "scene.toml"]);
+    let first = viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
+    assert!((first["focus"].as_f64().unwrap() - 5.0).abs() < 1e-9, "{first}");
+    let reloads =
+        |viewer: &mut Viewer| viewer.count(|e| e["event"] == "reloaded" || e["event"] == "reload_failed");
+
+    std::fs::write(&scene, text(5.0)).unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    assert_eq!(reloads(&mut viewer), 0, "an unchanged save rebuilt the scene");
+
+    let saved = Instant::now();
+    std::fs::write(&scene, text(8.0)).unwrap();
+    let moved = viewer.wait_for(Duration::from_secs(5), "a trace from the new camera", |e| {
+        e["event"] == "trace" && (e["focus"].as_f64().unwrap() - 8.0).abs() < 1e-9
+    });
+    assert!(
+        saved.elapsed() < Duration::from_secs(1),
+        "the edited camera drew after {:?}: {moved}",
+        saved.elapsed()
+    );
+    std::thread::sleep(Duration::from_millis(500));
+    assert_eq!(reloads(&mut viewer), 1, "one save, one reload");
+
+    std::fs::remove_file(&scene).unwrap();
+    std::fs::write(&scene, text(6.0)).unwrap();
+    viewer.wait_for(Duration::from_secs(5), "a trace after the recreation", |e| {
+        e["event"] == "trace" && (e["focus"].as_f64().unwrap() - 6.0).abs() < 1e-9
+    });
+    std::thread::sleep(Duration::from_millis(800));
+    assert_eq!(viewer.count(is_event("reload_failed")), 0, "a vanished-and-recreated file is not an error");
+}
+
+/// A shader that reads the clock draws continuously while the clock runs (and Space
+/// pauses it: then a still window draws nothing); progressive accumulation restarts at 1
+/// when the view changes.
+#[test]
+fn animated_shaders_run_and_accumulation_restarts_on_change() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let animated = root().join("examples/shaders/animated.wgsl");
+    let mut viewer =
+        Viewer::start(&x, work.path(), &["--size", "320x180", "--shader", animated.to_str().unwrap()]);
+    viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
+    viewer.count(|_| true);
+    std::thread::sleep(Duration::from_secs(1));
+    let running = viewer.count(|e| e["event"] == "frame" && e["traced"] == true);
+    assert!(running >= 5, "an animated shader traced {running} frames in a second");
+    viewer.key(&x, "space");
+    std::thread::sleep(Duration::from_secs(1));
+    viewer.count(|_| true);
+    std::thread::sleep(Duration::from_secs(1));
+    let paused = viewer.count(|e| e["event"] == "frame" && e["traced"] == true);
+    assert_eq!(paused, 0, "a paused animated shader traced {paused} frames in a second");
+    drop(viewer);
+
+    let diffuse = root().join("examples/scenes/default.toml");
+    let mut viewer =
+        Viewer::start(&x, work.path(), &["--size", "320x180", "--accumulate", diffuse.to_str().unwrap()]);
+    viewer.wait_for(Duration::from_secs(60), "8 accumulated frames", |e| {
+        e["event"] == "trace" && e["accumulated"].as_u64().unwrap() >= 8
+    });
+    let [left, top, width, height] = viewer.image_area();
+    let (cx, cy) = ((left + width / 2).to_string(), (top + height / 2).to_string());
+    let window = viewer.window.clone();
+    x.run("xdotool", &["mousemove", "--window", &window, &cx, &cy, "click", "5"]);
+    let restarted = viewer.wait_for(Duration::from_secs(10), "a restarted running mean", |e| {
+        e["event"] == "trace" && e["accumulated"] == 1
+    });
+    assert!(restarted["focus"].as_f64().unwrap() > 6.0, "the wheel moved the camera back: {restarted}");
+}
