@@ -380,7 +380,11 @@ fn tiny_grazing_and_degenerate_triangles() {
 }
 
 /// Cameras at the edge: `up` within 1e-7 rad of the view direction, 1e6 from the origin,
-/// films 1e-6 and 1e6 wide, and images of 1x1 and 4096x16: all render, without NaN.
+/// films 1e-6 and 1e6 wide, and images of 1x1 and 4096x16: all render, without NaN, and
+/// agree with f64 on all but 1% of the pixels (none, below 100 pixels). Each case sees
+/// both hits and misses, or all hits, so that neither a black nor a white image passes:
+/// the 1e6-wide film looks almost sideways (the pixel next to the centre is 89.99 degrees
+/// off the axis), so its camera stands inside a sphere that every ray meets.
 /// (`up` parallel to the view, `from == to` and a zero `up` are load-time errors: see
 /// the camera unit tests.)
 #[test]
@@ -403,6 +407,7 @@ fn extreme_cameras_films_and_image_sizes_render_finite_images() {
     narrow.camera.film = Film { width: 1e-6, height: 1e-6, distance: 1.0 };
     let mut wide = base.clone();
     wide.camera.film = Film { width: 1e6, height: 5e5, distance: 1.0 };
+    wide.spheres.push(Sphere { center: wide.camera.from, radius: 3.0, material: 0 });
     let cases: [(&str, &Scene, [u32; 2]); 6] = [
         ("up 1e-7 rad from the view", &near_pole, [64, 36]),
         ("camera 1e6 from the origin", &far, [64, 36]),
@@ -419,7 +424,12 @@ fn extreme_cameras_films_and_image_sizes_render_finite_images() {
         let truth = reference_mask(&with(s, STABLE), resolution);
         let (wrong, n) = disagreement(&mask, &truth, &vec![true; mask.len()]);
         eprintln!("{name}: {wrong}/{n} pixels disagree with f64");
-        assert!(wrong as f64 <= (0.01 * n as f64).max(1.0), "{name}: {wrong} of {n} disagree");
+        assert!(truth.iter().any(|h| *h), "{name}: the view must hit something");
+        // The narrow film sees only the sphere, the wide one only the sphere around it.
+        if n > 1 && !name.starts_with("film") {
+            assert!(truth.iter().any(|h| !*h), "{name}: the view must miss somewhere too");
+        }
+        assert!(wrong <= n / 100, "{name}: {wrong} of {n} disagree");
     }
 }
 

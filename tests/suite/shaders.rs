@@ -91,6 +91,11 @@ fn example_shaders_render() {
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let image = render_image(gpu, &renderer, &frame).unwrap();
         assert_eq!(image.dimensions(), (64, 36));
+        // Something is drawn, not one flat colour (which a shader that failed to run, or
+        // ran on the wrong inputs, would give). feedback.wgsl headless paints only its
+        // brush under the mouse at (0, 0): two colours.
+        let colours = image.pixels().map(|p| p.0).collect::<std::collections::HashSet<_>>().len();
+        assert!(colours >= 2, "{}: one flat colour", path.display());
         count += 1;
     }
     assert!(count >= 3, "at least three example shaders, found {count}");
