@@ -154,9 +154,21 @@ fn parse_include(line: &str) -> Option<Result<(usize, &str), usize>> {
     Some(Ok((quote_at + 1, &inner[..end])))
 }
 
+/// A directory with a `raytrace.wgsl` (and the `intersect.wgsl` it includes) to use as
+/// the built-in shader instead of the embedded copy. For the WGSL mutation run
+/// (`.ci/mutate-wgsl`), which changes the shader and reruns the tests without a rebuild;
+/// nothing else sets it.
+pub const BUILTIN_SHADERS_ENV: &str = "RAYSANDBOX_BUILTIN_SHADERS";
+
 impl ComposedShader {
-    /// The built-in ray tracer, from the copy compiled into the binary.
+    /// The built-in ray tracer, from the copy compiled into the binary (or from
+    /// [`BUILTIN_SHADERS_ENV`]'s directory when that is set).
     pub fn builtin() -> ComposedShader {
+        if let Some(dir) = std::env::var_os(BUILTIN_SHADERS_ENV) {
+            let main = Path::new(&dir).join("raytrace.wgsl");
+            return ComposedShader::compose(&main, &Disk)
+                .unwrap_or_else(|e| panic!("{BUILTIN_SHADERS_ENV}={}: {e}", main.display()));
+        }
         ComposedShader::compose(Path::new("raytrace.wgsl"), &BuiltinFiles(RAYTRACE_WGSL))
             .expect("the built-in shader composes (its one include is embedded)")
     }
