@@ -220,3 +220,36 @@ fn supersampled_render_matches_the_reference() {
     // against f64 at silhouettes), and one sample of 16 moved changes a pixel by 1/16.
     assert!(diff.noticeable_fraction() < 0.005, "{diff:?}");
 }
+
+/// A point light's shadow rays reach all the way to the light: a triangle three quarters
+/// of the way from the floor to the light shadows the floor under it (ambient only, the
+/// closed form), and the floor beside the shadow is lit. (A mutant that tested only the
+/// first half of the way survived every other test: `docs/testing.md`.)
+#[test]
+fn an_occluder_near_a_point_light_casts_its_shadow() {
+    let gpu = require_gpu!();
+    let source = "ambient = [0.1, 0.1, 0.1]\n\
+                  [camera]\nfrom = [0, 8, 0.001]\nto = [0, 0, 0]\nup = [0, 0, -1]\n\
+                  [film]\nwidth = 1.0\nheight = 1.0\ndistance = 1.0\n\
+                  [[triangles]]\nvertices = [[-6, 0, -6], [-6, 0, 6], [6, 0, 6]]\n\
+                  [[triangles]]\nvertices = [[-6, 0, -6], [6, 0, 6], [6, 0, -6]]\n\
+                  [[triangles]]\nvertices = [[-0.5, 3, -0.5], [0.5, 3, -0.5], [0, 3, 0.5]]\ncolor = [0.8, 0.8, 0.8]\n\
+                  [[lights]]\ntype = \"point\"\nposition = [0, 4, 0]\nintensity = 16.0\n";
+    let scene = Scene::from_toml(source, "shadow.toml").unwrap();
+    let resolution = [33, 33];
+    let frame = FrameParams::new(&scene.camera, resolution).unwrap();
+    let cpu = reference::render(&scene, &frame);
+    let shaded = gpu_render(gpu, &scene, resolution, Output::Shaded);
+    // The camera looks down on the occluder, which hides the floor right under it; its
+    // shadow, cast from the light one unit above it, is four times its size. Pixel row
+    // 10 sees the floor at z = -1.45, whose ray to the light crosses y = 3 inside the
+    // triangle; row 2 sees it at z = -3.39, whose ray passes the triangle by.
+    let pixel = |i: u32, j: u32| (j * 33 + i) as usize;
+    let (shadowed, lit) = (pixel(16, 10), pixel(16, 2));
+    let ambient_only = 0.8 * 0.1;
+    assert!((cpu.color[shadowed].x - ambient_only).abs() < 1e-12, "in the shadow: {}", cpu.color[shadowed]);
+    assert!(cpu.color[lit].x > ambient_only + 0.1, "beside it: lit {}", cpu.color[lit]);
+    let byte = reference::linear_to_srgb8(ambient_only);
+    assert_eq!(shaded.as_raw()[shadowed * 4], byte, "the GPU's shadow");
+    assert!(shaded.as_raw()[lit * 4] > byte + 20, "the GPU lights the floor beside it");
+}

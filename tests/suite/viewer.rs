@@ -544,10 +544,8 @@ fn viewer_keys_and_wheel_do_what_the_table_says() {
         e["event"] == "trace" && focus(e) < home - 1e-9
     });
     assert!(focus(&closer) > 0.0, "a dolly never reaches `to`");
-    viewer.key(&x, "r");
-    viewer.wait_for(Duration::from_secs(10), "the reset view", |e| {
-        e["event"] == "trace" && (focus(e) - home).abs() < 1e-9
-    });
+    viewer
+        .press_until(&x, "r", "the reset view", |e| e["event"] == "trace" && (focus(e) - home).abs() < 1e-9);
     let moved = cx.parse::<u32>().unwrap() + 40;
     x.run(
         "xdotool",
@@ -555,9 +553,7 @@ fn viewer_keys_and_wheel_do_what_the_table_says() {
     );
     let panned = viewer.wait_for(Duration::from_secs(10), "a panned trace", is_event("trace"));
     assert!((focus(&panned) - home).abs() < 1e-6, "a pan keeps the distance to `to`: {panned}");
-    viewer.key(&x, "F12");
-    let saved =
-        viewer.wait_for(Duration::from_secs(20), "the PNG", |e| e["event"] == "saved" && e["what"] == "png");
+    let saved = viewer.press_until(&x, "F12", "the PNG", |e| e["event"] == "saved" && e["what"] == "png");
     assert!(work.path().join(saved["path"].as_str().unwrap()).exists(), "{saved}");
     // Let the save's message and any last frames settle, then listen for a second.
     std::thread::sleep(Duration::from_secs(9));
@@ -565,8 +561,7 @@ fn viewer_keys_and_wheel_do_what_the_table_says() {
     std::thread::sleep(Duration::from_secs(1));
     let frames = viewer.count(is_event("frame"));
     assert_eq!(frames, 0, "a still window drew {frames} frames in a quiet second");
-    viewer.key(&x, "q");
-    viewer.wait_for(Duration::from_secs(10), "the exit event", is_event("exit"));
+    viewer.press_until(&x, "q", "the exit event", is_event("exit"));
     assert!(viewer.wait_exit(Duration::from_secs(10)), "Q exits with success");
 }
 
@@ -635,16 +630,32 @@ fn animated_shaders_run_and_accumulation_restarts_on_change() {
     let mut viewer =
         Viewer::start(&x, work.path(), &["--size", "320x180", "--shader", animated.to_str().unwrap()]);
     viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
-    viewer.count(|_| true);
-    std::thread::sleep(Duration::from_secs(1));
-    let running = viewer.count(|e| e["event"] == "frame" && e["traced"] == true);
-    assert!(running >= 5, "an animated shader traced {running} frames in a second");
-    viewer.key(&x, "space");
-    std::thread::sleep(Duration::from_secs(1));
-    viewer.count(|_| true);
-    std::thread::sleep(Duration::from_secs(1));
-    let paused = viewer.count(|e| e["event"] == "frame" && e["traced"] == true);
-    assert_eq!(paused, 0, "a paused animated shader traced {paused} frames in a second");
+    let traced = |viewer: &mut Viewer| viewer.count(|e| e["event"] == "frame" && e["traced"] == true);
+    // A still window that does not animate traces nothing; this one keeps tracing (on a
+    // loaded machine a frame can take a few hundred milliseconds, hence 3 in 2 s).
+    traced(&mut viewer);
+    std::thread::sleep(Duration::from_secs(2));
+    let running = traced(&mut viewer);
+    assert!(running >= 3, "an animated shader traced {running} frames in two seconds");
+    // Space pauses the clock, and a quiet second follows. A key sent while Xvfb (which
+    // has no window manager) has not given the window focus yet is lost, so a press
+    // that changed nothing for two seconds is repeated, at most three times.
+    let mut pressed = 0;
+    loop {
+        viewer.key(&x, "space");
+        pressed += 1;
+        std::thread::sleep(Duration::from_secs(1));
+        traced(&mut viewer);
+        std::thread::sleep(Duration::from_secs(1));
+        let still = traced(&mut viewer);
+        if still == 0 {
+            break;
+        }
+        assert!(
+            pressed < 3,
+            "after {pressed} presses of Space the shader still traces ({still} frames a second)"
+        );
+    }
     drop(viewer);
 
     let diffuse = root().join("examples/scenes/default.toml");

@@ -192,6 +192,32 @@ impl Viewer {
         }
     }
 
+    /// Presses `key` and waits for an event that satisfies `condition`, pressing again
+    /// (at most three times in all) when none came within 3 s: a key sent while Xvfb,
+    /// which has no window manager, has not given the window focus yet is lost. For keys
+    /// whose effect shows as an event; pressing twice must be harmless.
+    pub fn press_until(
+        &mut self,
+        x: &Xvfb,
+        key: &str,
+        what: &str,
+        condition: impl Fn(&Value) -> bool,
+    ) -> Value {
+        for _ in 0..2 {
+            self.key(x, key);
+            let deadline = Instant::now() + Duration::from_secs(3);
+            while let Ok(event) = self.events.recv_timeout(deadline.saturating_duration_since(Instant::now()))
+            {
+                if condition(&event) {
+                    return event;
+                }
+                self.seen.push(event);
+            }
+        }
+        self.key(x, key);
+        self.wait_for(Duration::from_secs(10), what, condition)
+    }
+
     /// How many events received so far satisfy `condition` (and forgets them all).
     pub fn count(&mut self, condition: impl Fn(&Value) -> bool) -> usize {
         self.seen.extend(self.events.try_iter());
