@@ -109,29 +109,33 @@ fn sphere_up_and_right_appears_in_the_upper_right() {
 }
 
 /// Lecture slide 23: the resolution changes how finely the scene is seen, never what is
-/// seen. The default scene at 320x180, averaged down 2x2, matches it rendered at 160x90.
+/// seen. The default scene at 320x180, averaged down 2x2, matches it rendered at 160x90;
+/// so does a portrait film (9:16, 180x320 against 90x160) and a square one.
 ///
 /// Limits: mean 0.01, since the 2x2 average blurs every edge by half a pixel while the
-/// 160x90 image samples it sharply, and hit coverage within 0.5 percentage points.
+/// coarse image samples it sharply, and hit coverage within 0.5 percentage points.
 #[test]
 fn resolution_changes_detail_not_content() {
     let gpu = require_gpu!();
-    let scene = example_scene("default");
-    let fine = gpu_render(gpu, &scene, [320, 180], Output::Shaded);
-    let coarse = gpu_render(gpu, &scene, [160, 90], Output::Shaded);
-    let diff = compare(&downsample(&fine, 2), &coarse);
-    assert!(diff.mean < 0.01, "mean difference {} between resolutions", diff.mean);
-
     let coverage = |image| {
         let mask = mask_from_image(&image);
         mask.iter().filter(|h| **h).count() as f64 / mask.len() as f64
     };
-    let fine_coverage = coverage(gpu_render(gpu, &scene, [320, 180], Output::HitMask));
-    let coarse_coverage = coverage(gpu_render(gpu, &scene, [160, 90], Output::HitMask));
-    assert!(
-        (fine_coverage - coarse_coverage).abs() < 0.005,
-        "hit coverage {fine_coverage} at 320x180 vs {coarse_coverage} at 160x90"
-    );
+    for [w, h] in [[320u32, 180u32], [180, 320], [240, 240]] {
+        let mut scene = example_scene("default");
+        scene.camera.film.height = scene.camera.film.width * f64::from(h) / f64::from(w);
+        let fine = gpu_render(gpu, &scene, [w, h], Output::Shaded);
+        let coarse = gpu_render(gpu, &scene, [w / 2, h / 2], Output::Shaded);
+        let diff = compare(&downsample(&fine, 2), &coarse);
+        assert!(diff.mean < 0.01, "{w}x{h}: mean difference {} between resolutions", diff.mean);
+        let fine_coverage = coverage(gpu_render(gpu, &scene, [w, h], Output::HitMask));
+        let coarse_coverage = coverage(gpu_render(gpu, &scene, [w / 2, h / 2], Output::HitMask));
+        assert!(
+            (fine_coverage - coarse_coverage).abs() < 0.005,
+            "{w}x{h}: hit coverage {fine_coverage} against {coarse_coverage} at half the size"
+        );
+        assert!(fine_coverage > 0.05 && fine_coverage < 0.95, "{w}x{h}: both hits and misses in view");
+    }
 }
 
 /// Changing the film's distance changes the field of view as `2 atan(w / 2d)` says: a
