@@ -673,3 +673,39 @@ fn animated_shaders_run_and_accumulation_restarts_on_change() {
     });
     assert!(restarted["focus"].as_f64().unwrap() > 6.0, "the wheel moved the camera back: {restarted}");
 }
+
+/// A drag that starts on the panel (here on its heading) and moves over the image never
+/// orbits the camera: no trace follows, while the same drag started on the image does
+/// trace (the positive control).
+#[test]
+fn a_drag_from_the_panel_never_moves_the_camera() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let scene = root().join("tests/scenes/orbit.toml");
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "640x360", scene.to_str().unwrap()]);
+    viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
+    let [left, ..] = viewer.image_area();
+    let window = viewer.window.clone();
+    let drag = |from: u32, to: u32| {
+        let mut args: Vec<String> =
+            ["mousemove", "--window", &window, &from.to_string(), "12", "mousedown", "1"]
+                .map(String::from)
+                .to_vec();
+        for step in 1..=4 {
+            let at = from + (to - from) * step / 4;
+            args.extend(["mousemove", "--window", &window, &at.to_string(), "40"].map(String::from));
+        }
+        args.extend(["mouseup", "1"].map(String::from));
+        x.run("xdotool", &args.iter().map(String::as_str).collect::<Vec<_>>());
+    };
+    std::thread::sleep(Duration::from_millis(500));
+    viewer.count(|_| true);
+    drag(20, left + 200);
+    std::thread::sleep(Duration::from_millis(1500));
+    assert_eq!(viewer.count(is_event("trace")), 0, "a drag from the panel moved the camera");
+    drag(left + 100, left + 200);
+    viewer.wait_for(Duration::from_secs(10), "a trace after a drag on the image", is_event("trace"));
+}
