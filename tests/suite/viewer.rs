@@ -709,3 +709,50 @@ fn a_drag_from_the_panel_never_moves_the_camera() {
     drag(left + 100, left + 200);
     viewer.wait_for(Duration::from_secs(10), "a trace after a drag on the image", is_event("trace"));
 }
+
+/// The window shows the scene upright and not mirrored, vertically too: a red sphere
+/// above and left of the view axis and a blue one below and right appear in those
+/// quadrants of the image area (the offscreen check is `sphere_up_and_right_appears_in
+/// _the_upper_right` in tests/suite/gpu_vs_reference.rs; this one goes through the
+/// window's copy or blit).
+#[test]
+fn the_window_shows_up_as_up_and_left_as_left() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    std::fs::write(
+        work.path().join("quadrants.toml"),
+        "background = [0, 0, 0]\nambient = [0.3, 0.3, 0.3]\n[camera]\nfrom = [0, 0, 8]\nto = [0, 0, 0]\n\
+         [[spheres]]\ncenter = [-1.2, 0.6, 0]\nradius = 0.4\ncolor = [1, 0, 0]\n\
+         [[spheres]]\ncenter = [1.2, -0.6, 0]\nradius = 0.4\ncolor = [0, 0, 1]\n\
+         [[lights]]\ntype = \"directional\"\ndirection = [0, 0, -1]\nintensity = 0.7\n",
+    )
+    .unwrap();
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "480x270", "quadrants.toml"]);
+    viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
+    let [left, top, width, height] = viewer.image_area();
+    let shot = x.wait_for_screen(
+        &viewer.window,
+        &work.path().join("quadrants.png"),
+        Duration::from_secs(10),
+        "both spheres",
+        |img| blob(img, 0).1 > 50 && blob(img, 2).1 > 50,
+    );
+    let image = image::imageops::crop_imm(&shot, left, top, width, height).to_image();
+    let centroid = |channel: usize| {
+        let (mut sx, mut sy, mut n) = (0.0, 0.0, 0.0);
+        for (px, py, p) in image.enumerate_pixels() {
+            let others = (0..3).filter(|k| *k != channel).map(|k| p.0[k]).max().unwrap();
+            if p.0[channel] > 60 && others < 30 {
+                (sx, sy, n) = (sx + f64::from(px), sy + f64::from(py), n + 1.0);
+            }
+        }
+        (sx / n, sy / n)
+    };
+    let ((rx, ry), (bx, by)) = (centroid(0), centroid(2));
+    let (cx, cy) = (f64::from(width) / 2.0, f64::from(height) / 2.0);
+    assert!(rx < cx && ry < cy, "the red sphere is up and left: ({rx}, {ry}) in {width}x{height}");
+    assert!(bx > cx && by > cy, "the blue sphere is down and right: ({bx}, {by}) in {width}x{height}");
+}
