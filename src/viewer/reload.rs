@@ -285,17 +285,6 @@ impl Reload {
             return None;
         }
         match loaded {
-            Ok(_) if unchanged => {
-                // Back to what was drawing before a broken save: only the error goes.
-                self.scene_error = None;
-                events.emit(Event::Reloaded {
-                    what: "scene",
-                    file: path.display().to_string(),
-                    build_ms: ms(started.elapsed()),
-                    since_change_ms: ms(Instant::now() - self.changed_at.unwrap_or(started)),
-                });
-                None
-            }
             Ok(scene) => {
                 let done = Instant::now();
                 self.scene_error = None;
@@ -305,7 +294,9 @@ impl Reload {
                     build_ms: ms(done - started),
                     since_change_ms: ms(done - self.changed_at.unwrap_or(started)),
                 });
-                Some(scene)
+                // Unchanged here means back to what was drawing before a broken save:
+                // only the error goes.
+                (!unchanged).then_some(scene)
             }
             Err((location, message)) => {
                 events.emit(Event::reload_failed("scene", location.as_ref(), message.clone()));
