@@ -1,7 +1,38 @@
 // The built-in ray tracer's intersection routines, included by shaders/raytrace.wgsl
 // (whose constants, `Hit` and knobs they use): rays against spheres and triangles in
-// every form the SPHERE_FORM and TRIANGLE_FORM knobs select, the closest hit and the
-// shadow-ray test. Their f64 and f32 twins are in src/reference/kernels.rs.
+// every form the SPHERE_FORM and TRIANGLE_FORM knobs select, and the closest hit and
+// the shadow-ray test, by brute force or through the BVH as ACCEL selects. Their f64
+// and f32 twins are in src/reference/kernels.rs and src/reference/traversal.rs.
+
+// What the tests need of a ray alone, worked out once per ray rather than once per
+// triangle or box (docs/design.md §9.3): the watertight test's axis permutation
+// (kx, ky, kz) and shear, and the reciprocal direction of the box test.
+struct PreparedRay {
+    origin: vec3<f32>,
+    direction: vec3<f32>,
+    kx: u32,
+    ky: u32,
+    kz: u32,
+    // (-d.x / d.z, -d.y / d.z, 1 / d.z) of the permuted direction d.
+    shear: vec3<f32>,
+    inverse_direction: vec3<f32>,
+}
+
+// The smallest direction component the box test divides by: a zero component would
+// make 0 * inf = NaN where the origin lies on a slab's plane.
+const MIN_DIRECTION_COMPONENT: f32 = 1.0e-20;
+
+fn prepare_ray(ray: Ray) -> PreparedRay {
+    let kz = max_dimension(abs(ray.direction));
+    let kx = (kz + 1u) % 3u;
+    let ky = (kx + 1u) % 3u;
+    let d = permute(ray.direction, kx, ky, kz);
+    let shear = vec3<f32>(-d.x / d.z, -d.y / d.z, 1.0 / d.z);
+    let tiny = abs(ray.direction) < vec3<f32>(MIN_DIRECTION_COMPONENT);
+    let signed_tiny = select(vec3<f32>(-MIN_DIRECTION_COMPONENT), vec3<f32>(MIN_DIRECTION_COMPONENT), ray.direction >= vec3<f32>(0.0));
+    let safe = select(ray.direction, signed_tiny, tiny);
+    return PreparedRay(ray.origin, ray.direction, kx, ky, kz, shear, 1.0 / safe);
+}
 
 // The nearest root in (t_min, t_max) of the ray against the sphere, or NO_HIT, by the
 // form SPHERE_FORM selects.
@@ -73,14 +104,15 @@ fn determinant(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>) -> f32 {
 
 // (t, beta, gamma) of the ray against the triangle, t = NO_HIT for a miss, by the form
 // TRIANGLE_FORM selects.
-fn intersect_triangle(ray: Ray, triangle: Triangle, t_min: f32, t_max: f32) -> vec3<f32> {
+fn intersect_triangle(ray: PreparedRay, triangle: Triangle, t_min: f32, t_max: f32) -> vec3<f32> {
+    let plain = Ray(ray.origin, ray.direction);
     if TRIANGLE_FORM == TRIANGLE_MOLLER_TRUMBORE {
-        return intersect_triangle_moller_trumbore(ray, triangle, t_min, t_max);
+        return intersect_triangle_moller_trumbore(plain, triangle, t_min, t_max);
     }
     if TRIANGLE_FORM == TRIANGLE_WATERTIGHT {
         return intersect_triangle_watertight(ray, triangle, t_min, t_max);
     }
-    return intersect_triangle_cramer(ray, triangle, t_min, t_max);
+    return intersect_triangle_cramer(plain, triangle, t_min, t_max);
 }
 
 // The lecture's ray-triangle intersection: Cramer's rule on
@@ -153,22 +185,19 @@ fn gamma_bound(n: f32) -> f32 {
 // shear the ray to +z, decide inside/outside by 2D edge functions that are exactly
 // consistent between triangles sharing an edge, and accept t only above a conservative
 // error bound. pbrt redoes edge functions of exactly 0 in f64; WGSL has no f64, so an
-// edge hit counts for both triangles instead: no cracks, at worst a double hit.
-fn intersect_triangle_watertight(ray: Ray, triangle: Triangle, t_min: f32, t_max: f32) -> vec3<f32> {
+// edge hit counts for both triangles instead: no cracks, at worst a double hit. The
+// permutation and shear depend on the ray alone and come from `prepare_ray`.
+fn intersect_triangle_watertight(ray: PreparedRay, triangle: Triangle, t_min: f32, t_max: f32) -> vec3<f32> {
     let miss = vec3<f32>(NO_HIT, 0.0, 0.0);
-    var p0 = triangle.a - ray.origin;
-    var p1 = triangle.b - ray.origin;
-    var p2 = triangle.c - ray.origin;
-    let kz = max_dimension(abs(ray.direction));
-    let kx = (kz + 1u) % 3u;
-    let ky = (kx + 1u) % 3u;
-    let d = permute(ray.direction, kx, ky, kz);
-    p0 = permute(p0, kx, ky, kz);
-    p1 = permute(p1, kx, ky, kz);
-    p2 = permute(p2, kx, ky, kz);
-    let sx = -d.x / d.z;
-    let sy = -d.y / d.z;
-    let sz = 1.0 / d.z;
+    let kx = ray.kx;
+    let ky = ray.ky;
+    let kz = ray.kz;
+    var p0 = permute(triangle.a - ray.origin, kx, ky, kz);
+    var p1 = permute(triangle.b - ray.origin, kx, ky, kz);
+    var p2 = permute(triangle.c - ray.origin, kx, ky, kz);
+    let sx = ray.shear.x;
+    let sy = ray.shear.y;
+    let sz = ray.shear.z;
     p0 = vec3<f32>(p0.x + sx * p0.z, p0.y + sy * p0.z, p0.z);
     p1 = vec3<f32>(p1.x + sx * p1.z, p1.y + sy * p1.z, p1.z);
     p2 = vec3<f32>(p2.x + sx * p2.z, p2.y + sy * p2.z, p2.z);
@@ -215,11 +244,30 @@ fn intersect_triangle_watertight(ray: Ray, triangle: Triangle, t_min: f32, t_max
     return vec3<f32>(t, e1 * inv_det, e2 * inv_det);
 }
 
-// The lecture's loop: every object, keep the closest hit.
+// The closest hit in (t_min, t_max), by brute force or through the BVH.
 fn closest_hit(ray: Ray, t_min: f32, t_max: f32) -> Hit {
+    let prepared = prepare_ray(ray);
+    if ACCEL == ACCEL_BVH {
+        return closest_hit_bvh(prepared, t_min, t_max);
+    }
+    return closest_hit_brute(prepared, t_min, t_max);
+}
+
+// Whether anything lies on the ray strictly between t = 0 and t_max: a shadow ray.
+fn occluded(ray: Ray, t_max: f32) -> bool {
+    let prepared = prepare_ray(ray);
+    if ACCEL == ACCEL_BVH {
+        return occluded_bvh(prepared, t_max);
+    }
+    return occluded_brute(prepared, t_max);
+}
+
+// The lecture's loop: every object, keep the closest hit.
+fn closest_hit_brute(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
     var hit = Hit(t_max, HIT_NONE, 0u, 0.0, 0.0);
+    let plain = Ray(ray.origin, ray.direction);
     for (var i = 0u; i < frame.sphere_count; i += 1u) {
-        let t = intersect_sphere(ray, spheres[i], t_min, hit.t);
+        let t = intersect_sphere(plain, spheres[i], t_min, hit.t);
         if t < hit.t {
             hit = Hit(t, HIT_SPHERE, i, 0.0, 0.0);
         }
@@ -233,10 +281,11 @@ fn closest_hit(ray: Ray, t_min: f32, t_max: f32) -> Hit {
     return hit;
 }
 
-// Whether anything lies on the ray strictly between t = 0 and t_max: a shadow ray.
-fn occluded(ray: Ray, t_max: f32) -> bool {
+// Every object on the shadow ray, until one is found.
+fn occluded_brute(ray: PreparedRay, t_max: f32) -> bool {
+    let plain = Ray(ray.origin, ray.direction);
     for (var i = 0u; i < frame.sphere_count; i += 1u) {
-        if intersect_sphere(ray, spheres[i], 0.0, t_max) < t_max {
+        if intersect_sphere(plain, spheres[i], 0.0, t_max) < t_max {
             return true;
         }
     }
@@ -244,6 +293,131 @@ fn occluded(ray: Ray, t_max: f32) -> bool {
         if intersect_triangle(ray, triangles[i], 0.0, t_max).x < t_max {
             return true;
         }
+    }
+    return false;
+}
+
+// 1 + 2 gamma(3): the far slab distance is scaled up by this, so that the rounding of
+// the slab test can never cull a box the ray touches (Ize 2013, "Robust BVH Ray
+// Traversal"; pbrt-v4's Bounds3::IntersectP).
+const BOX_ROBUST: f32 = 1.0000004;
+// What `box_entry` returns for a box the ray misses: above every distance, NO_HIT too.
+const BOX_MISS: f32 = 3.4e38;
+
+// Where the ray enters the node's box within (t_min, t_max), or BOX_MISS: the slab test.
+fn box_entry(ray: PreparedRay, node: BvhNode, t_min: f32, t_max: f32) -> f32 {
+    let t0 = (node.min - ray.origin) * ray.inverse_direction;
+    let t1 = (node.max - ray.origin) * ray.inverse_direction;
+    let near = min(t0, t1);
+    let far = max(t0, t1);
+    let enter = max(max(near.x, near.y), max(near.z, t_min));
+    let leave = min(min(far.x, far.y), min(far.z, t_max)) * BOX_ROBUST;
+    return select(BOX_MISS, enter, enter <= leave);
+}
+
+// The hit of one BVH primitive if it is closer than `hit`, else `hit`.
+fn closer_primitive(ray: PreparedRay, primitive: u32, t_min: f32, hit: Hit) -> Hit {
+    if (primitive & BVH_TRIANGLE_BIT) != 0u {
+        let i = primitive & ~BVH_TRIANGLE_BIT;
+        let tbg = intersect_triangle(ray, triangles[i], t_min, hit.t);
+        if tbg.x < hit.t {
+            return Hit(tbg.x, HIT_TRIANGLE, i, tbg.y, tbg.z);
+        }
+        return hit;
+    }
+    let t = intersect_sphere(Ray(ray.origin, ray.direction), spheres[primitive], t_min, hit.t);
+    if t < hit.t {
+        return Hit(t, HIT_SPHERE, primitive, 0.0, 0.0);
+    }
+    return hit;
+}
+
+// The closest hit through the BVH: depth first, the nearer child first, the farther
+// one on a stack of at most BVH_STACK_SIZE nodes (the tree's depth bound), boxes
+// tested against the closest hit so far.
+fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
+    var hit = Hit(t_max, HIT_NONE, 0u, 0.0, 0.0);
+    if frame.sphere_count + frame.triangle_count == 0u || box_entry(ray, bvh_nodes[0], t_min, t_max) == BOX_MISS {
+        return hit;
+    }
+    var stack: array<u32, BVH_STACK_SIZE>;
+    var top = 0u;
+    var index = 0u;
+    loop {
+        let node = bvh_nodes[index];
+        if node.count > 0u {
+            for (var k = node.left_or_first; k < node.left_or_first + node.count; k += 1u) {
+                hit = closer_primitive(ray, bvh_primitives[k], t_min, hit);
+            }
+        } else {
+            let left = index + 1u;
+            let right = node.left_or_first;
+            let t_left = box_entry(ray, bvh_nodes[left], t_min, hit.t);
+            let t_right = box_entry(ray, bvh_nodes[right], t_min, hit.t);
+            if t_left != BOX_MISS && t_right != BOX_MISS {
+                let left_first = t_left <= t_right;
+                index = select(right, left, left_first);
+                stack[top] = select(left, right, left_first);
+                top += 1u;
+                continue;
+            }
+            if t_left != BOX_MISS {
+                index = left;
+                continue;
+            }
+            if t_right != BOX_MISS {
+                index = right;
+                continue;
+            }
+        }
+        if top == 0u {
+            break;
+        }
+        top -= 1u;
+        index = stack[top];
+    }
+    return hit;
+}
+
+// Whether anything lies on the ray in (0, t_max), through the BVH: the first hit ends
+// the walk.
+fn occluded_bvh(ray: PreparedRay, t_max: f32) -> bool {
+    if frame.sphere_count + frame.triangle_count == 0u || box_entry(ray, bvh_nodes[0], 0.0, t_max) == BOX_MISS {
+        return false;
+    }
+    let none = Hit(t_max, HIT_NONE, 0u, 0.0, 0.0);
+    var stack: array<u32, BVH_STACK_SIZE>;
+    var top = 0u;
+    var index = 0u;
+    loop {
+        let node = bvh_nodes[index];
+        if node.count > 0u {
+            for (var k = node.left_or_first; k < node.left_or_first + node.count; k += 1u) {
+                if closer_primitive(ray, bvh_primitives[k], 0.0, none).t < t_max {
+                    return true;
+                }
+            }
+        } else {
+            let left = index + 1u;
+            let right = node.left_or_first;
+            let enter_left = box_entry(ray, bvh_nodes[left], 0.0, t_max) != BOX_MISS;
+            let enter_right = box_entry(ray, bvh_nodes[right], 0.0, t_max) != BOX_MISS;
+            if enter_left && enter_right {
+                index = left;
+                stack[top] = right;
+                top += 1u;
+                continue;
+            }
+            if enter_left || enter_right {
+                index = select(right, left, enter_left);
+                continue;
+            }
+        }
+        if top == 0u {
+            break;
+        }
+        top -= 1u;
+        index = stack[top];
     }
     return false;
 }

@@ -116,11 +116,32 @@ struct Ray {
     direction: vec3<f32>,
 }
 
+// Keep in sync with `GpuBvhNode` in src/gpu_scene.rs (docs/design.md §9): one node of
+// the bounding volume hierarchy over spheres and triangles, depth-first. A leaf has
+// `count > 0` primitives, `bvh_primitives[left_or_first ..][.. count]`; an interior node
+// has `count == 0`, its left child right after it and its right child at
+// `left_or_first`. A primitive is a sphere index, or a triangle index with
+// BVH_TRIANGLE_BIT set. The boxes are rounded outwards to f32.
+struct BvhNode {
+    min: vec3<f32>,
+    left_or_first: u32,
+    max: vec3<f32>,
+    count: u32,
+}
+
+// src/bvh.rs's TRIANGLE_BIT and MAX_TREE_DEPTH (checked by tests/suite/shader_layout.rs).
+const BVH_TRIANGLE_BIT: u32 = 0x80000000u;
+const BVH_STACK_SIZE: u32 = 32u;
+
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var<storage, read> spheres: array<Sphere>;
 @group(0) @binding(2) var<storage, read> triangles: array<Triangle>;
 @group(0) @binding(3) var<storage, read> materials: array<Material>;
 @group(0) @binding(4) var<storage, read> lights: array<Light>;
+// The BVH over spheres and triangles: node 0 is the root (absent, one zero node, when
+// the scene has no objects).
+@group(0) @binding(5) var<storage, read> bvh_nodes: array<BvhNode>;
+@group(0) @binding(6) var<storage, read> bvh_primitives: array<u32>;
 
 // The previous frame, GLSL Sandbox's `backbuffer`: what this shader drew last frame, the
 // same size as the target (black in the first frame and in headless renders).

@@ -51,6 +51,10 @@ override DEPTH: u32 = 5u;
 override FRESNEL: u32 = FRESNEL_SCHLICK;
 const FRESNEL_SCHLICK: u32 = 0u;
 const FRESNEL_EXACT: u32 = 1u;
+// ACCEL: every object for every ray (the lecture's loop), or the BVH (docs/design.md §9).
+override ACCEL: u32 = ACCEL_BVH;
+const ACCEL_NONE: u32 = 0u;
+const ACCEL_BVH: u32 = 1u;
 override SPHERE_FORM: u32 = SPHERE_LECTURE;
 override TRIANGLE_FORM: u32 = TRIANGLE_CRAMER;
 override OFFSET_METHOD: u32 = OFFSET_FIXED;

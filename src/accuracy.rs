@@ -64,6 +64,32 @@ pub enum Fresnel {
     Exact = 1,
 }
 
+/// How rays find the objects they might hit (docs/design.md §9). The discriminants are
+/// the values of the shader's `ACCEL` (its `ACCEL_*` constants).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Accel {
+    /// The lecture's loop: every ray tests every sphere and every triangle.
+    None = 0,
+    /// A bounding volume hierarchy (binned SAH) over spheres and triangles together.
+    #[default]
+    Bvh = 1,
+}
+
+impl Accel {
+    /// Every variant.
+    pub const ALL: [Accel; 2] = [Accel::None, Accel::Bvh];
+}
+
+impl fmt::Display for Accel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Accel::None => "none",
+            Accel::Bvh => "bvh",
+        })
+    }
+}
+
 impl Fresnel {
     /// Every variant.
     pub const ALL: [Fresnel; 2] = [Fresnel::Schlick, Fresnel::Exact];
@@ -124,6 +150,9 @@ pub struct Accuracy {
     /// How glass weighs reflection against refraction.
     #[serde(default)]
     pub fresnel: Fresnel,
+    /// How rays find the objects: brute force or the BVH.
+    #[serde(default)]
+    pub accel: Accel,
     /// Progressive accumulation (the viewer's, not a scene setting): compiles in the
     /// jitter and the running mean with the previous frame.
     #[serde(skip)]
@@ -162,6 +191,7 @@ impl Default for Accuracy {
             samples: 1,
             depth: DEFAULT_DEPTH,
             fresnel: Fresnel::default(),
+            accel: Accel::default(),
             progressive: false,
             lens: false,
         }
@@ -186,7 +216,7 @@ impl OffsetMethod {
 
 impl Accuracy {
     /// The pipeline constants of `shaders/raytrace.wgsl` for these knobs.
-    pub fn constants(&self) -> [(&'static str, f64); 8] {
+    pub fn constants(&self) -> [(&'static str, f64); 9] {
         [
             ("PROGRESSIVE", f64::from(u8::from(self.progressive))),
             ("THIN_LENS", f64::from(u8::from(self.lens))),
@@ -196,6 +226,7 @@ impl Accuracy {
             ("SAMPLES_PER_AXIS", f64::from(samples_per_axis(self.samples))),
             ("DEPTH", f64::from(self.depth.min(MAX_DEPTH))),
             ("FRESNEL", self.fresnel as u32 as f64),
+            ("ACCEL", self.accel as u32 as f64),
         ]
     }
 }
@@ -232,8 +263,8 @@ impl fmt::Display for Accuracy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "sphere {}, triangle {}, offset {}, {} spp, depth {}, fresnel {}",
-            self.sphere, self.triangle, self.offset, self.samples, self.depth, self.fresnel
+            "sphere {}, triangle {}, offset {}, {} spp, depth {}, fresnel {}, accel {}",
+            self.sphere, self.triangle, self.offset, self.samples, self.depth, self.fresnel, self.accel
         )
     }
 }
@@ -255,6 +286,8 @@ pub struct Knobs {
     pub depth: Option<u32>,
     /// Fresnel weights of glass.
     pub fresnel: Option<Fresnel>,
+    /// Brute force or the BVH.
+    pub accel: Option<Accel>,
 }
 
 impl Knobs {
@@ -267,6 +300,7 @@ impl Knobs {
             samples: self.samples.unwrap_or(file.samples),
             depth: self.depth.unwrap_or(file.depth),
             fresnel: self.fresnel.unwrap_or(file.fresnel),
+            accel: self.accel.unwrap_or(file.accel),
             progressive: file.progressive,
             lens: file.lens,
         }
@@ -293,6 +327,9 @@ impl Knobs {
         if to.fresnel != from.fresnel {
             self.fresnel = Some(to.fresnel);
         }
+        if to.accel != from.accel {
+            self.accel = Some(to.accel);
+        }
     }
 }
 
@@ -309,6 +346,7 @@ mod tests {
             samples: 9,
             depth: 7,
             fresnel: Fresnel::Exact,
+            accel: Accel::None,
             progressive: false,
             lens: true,
         };
@@ -322,7 +360,8 @@ mod tests {
                 ("OFFSET_METHOD", 1.0),
                 ("SAMPLES_PER_AXIS", 3.0),
                 ("DEPTH", 7.0),
-                ("FRESNEL", 1.0)
+                ("FRESNEL", 1.0),
+                ("ACCEL", 0.0)
             ]
         );
         assert_eq!(Accuracy::default().constants()[5], ("SAMPLES_PER_AXIS", 1.0));

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 
-use raysandbox::accuracy::{Fresnel, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::accuracy::{Accel, Fresnel, OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::bench;
 use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
 use raysandbox::renderer::{FrameParams, Output, Renderer};
@@ -73,6 +73,10 @@ struct Knobs {
     /// Fresnel weights of glass [default: the scene's, else schlick].
     #[arg(long, value_enum)]
     fresnel: Option<Fresnel>,
+    /// How rays find objects: the BVH, or none (brute force, the lecture's loop)
+    /// [default: the scene's, else bvh].
+    #[arg(long, value_enum)]
+    accel: Option<Accel>,
 }
 
 fn parse_samples(text: &str) -> Result<u32, String> {
@@ -92,6 +96,7 @@ impl Knobs {
             samples: self.samples,
             depth: self.depth,
             fresnel: self.fresnel,
+            accel: self.accel,
         }
     }
 
@@ -145,7 +150,9 @@ enum Command {
         /// (at least 20).
         /// `accuracy` runs every accuracy variant on scenes with the extremes and writes a
         /// Markdown report, a CSV and a PNG plot (see --report).
-        #[arg(value_parser = ["viewer", "reload", "accuracy"])]
+        /// `scale` times tori of 1 to 1M triangles at 640x360, BVH against brute force, and
+        /// writes scale.md, scale.csv and scale.png (see --report).
+        #[arg(value_parser = ["viewer", "reload", "accuracy", "scale"])]
         what: Option<String>,
         /// Scene file (TOML); the built-in scene when omitted.
         #[arg(long)]
@@ -252,6 +259,20 @@ pub fn run() -> Result<()> {
                     "wrote accuracy.md, accuracy.csv, accuracy.png, accumulation.png and bounces.png to {}",
                     dir.display()
                 );
+            }
+            Ok(())
+        }
+        Command::Bench { what: Some(what), frames, report, .. } if what == "scale" => {
+            let gpu = Gpu::headless()?;
+            let rows = bench::scale_bench(&gpu, frames.clamp(1, 10), &bench::scale::SCALE_COUNTS)?;
+            let markdown = bench::scale_markdown(&rows, &gpu.adapter_summary());
+            println!("{markdown}");
+            if let Some(dir) = report {
+                std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+                std::fs::write(dir.join("scale.md"), &markdown)?;
+                std::fs::write(dir.join("scale.csv"), bench::scale_csv(&rows))?;
+                bench::scale_plot(&rows, &dir.join("scale.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+                eprintln!("wrote scale.md, scale.csv and scale.png to {}", dir.display());
             }
             Ok(())
         }

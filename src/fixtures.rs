@@ -17,6 +17,7 @@ pub const REFERENCE_ACCURACY: Accuracy = Accuracy {
     samples: 1,
     depth: crate::accuracy::DEFAULT_DEPTH,
     fresnel: crate::accuracy::Fresnel::Exact,
+    accel: crate::accuracy::Accel::Bvh,
     progressive: false,
     lens: false,
 };
@@ -36,6 +37,7 @@ pub fn test_scene(camera: Camera, spheres: Vec<Sphere>, triangles: Vec<Triangle>
             color: DVec3::ONE,
             intensity: 1.0,
         }],
+        models: Vec::new(),
     }
 }
 
@@ -124,4 +126,47 @@ pub fn accuracy_cases() -> Vec<AccuracyCase> {
             resolution: [160, 90],
         },
     ]
+}
+
+/// A torus of exactly `n` triangles (major radius 1, minor 0.4, about the y axis): a
+/// closed, evenly tessellated surface for the growth benchmark and the large-mesh tests.
+/// The grid has `sides` segments around the tube and enough rings for `n`; the last
+/// ring may be cut short, which leaves a gap but keeps the count exact.
+pub fn torus(n: usize, material: u32) -> Vec<Triangle> {
+    let sides = ((n as f64 / 6.0).sqrt().round() as usize).max(3);
+    let rings = n.div_ceil(2 * sides).max(3);
+    let point = |ring: usize, side: usize| {
+        let u = std::f64::consts::TAU * (ring % rings) as f64 / rings as f64;
+        let v = std::f64::consts::TAU * (side % sides) as f64 / sides as f64;
+        let r = 1.0 + 0.4 * v.cos();
+        DVec3::new(r * u.cos(), 0.4 * v.sin(), r * u.sin())
+    };
+    let mut triangles = Vec::with_capacity(n);
+    'grid: for ring in 0..rings {
+        for side in 0..sides {
+            let (a, b) = (point(ring, side), point(ring + 1, side));
+            let (c, d) = (point(ring + 1, side + 1), point(ring, side + 1));
+            for vertices in [[a, b, c], [a, c, d]] {
+                if triangles.len() == n {
+                    break 'grid;
+                }
+                triangles.push(Triangle { vertices, normals: None, material });
+            }
+        }
+    }
+    triangles
+}
+
+/// The growth benchmark's scene: a torus of `n` triangles seen from above at an angle,
+/// one point light with shadows, the robust forms.
+pub fn torus_scene(n: usize) -> Scene {
+    let camera = look(DVec3::new(0.0, 2.2, 2.6), DVec3::ZERO, Film::default());
+    let mut scene = test_scene(camera, Vec::new(), torus(n, 0));
+    scene.lights = vec![Light {
+        kind: LightKind::Point { position: DVec3::new(2.0, 4.0, 3.0) },
+        color: DVec3::ONE,
+        intensity: 25.0,
+    }];
+    scene.accuracy = Accuracy { samples: 1, ..REFERENCE_ACCURACY };
+    scene
 }

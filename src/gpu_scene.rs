@@ -58,7 +58,7 @@ const _: () = assert!(size_of::<FrameUniforms>() == 144);
 
 /// Mirrors `struct Sphere` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct GpuSphere {
     /// Centre.
     pub center: [f32; 3],
@@ -73,7 +73,7 @@ const _: () = assert!(size_of::<GpuSphere>() == 32);
 
 /// Mirrors `struct Triangle` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct GpuTriangle {
     /// Corner `a`.
     pub a: [f32; 3],
@@ -162,6 +162,95 @@ pub struct GpuLight {
     pub _padding: u32,
 }
 const _: () = assert!(size_of::<GpuLight>() == 32);
+
+/// Mirrors `struct BvhNode` in shaders/prelude.wgsl: keep in sync. The layout of
+/// [`crate::bvh::BvhNode`], with its box rounded outwards to f32.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuBvhNode {
+    /// Smallest corner.
+    pub min: [f32; 3],
+    /// A leaf's first primitive, or an interior node's right child.
+    pub left_or_first: u32,
+    /// Largest corner.
+    pub max: [f32; 3],
+    /// A leaf's primitive count; 0 for an interior node.
+    pub count: u32,
+}
+const _: () = assert!(size_of::<GpuBvhNode>() == 32);
+
+/// The BVH in GPU layout.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GpuBvh {
+    /// The nodes, depth-first.
+    pub nodes: Vec<GpuBvhNode>,
+    /// Primitive references, leaf by leaf.
+    pub primitives: Vec<u32>,
+    /// The tree's depth.
+    pub depth: u32,
+    /// How long building it took.
+    pub build_time: std::time::Duration,
+}
+
+impl GpuBvh {
+    /// The tree `bvh` (built over the f64 scene) with every box refitted around the f32
+    /// primitives the GPU intersects (`data`) and rounded outwards, so that no f32
+    /// primitive pokes out of its box: the same tree, conservative in f32.
+    pub fn from_bvh(bvh: &crate::bvh::Bvh, data: &GpuSceneData) -> GpuBvh {
+        use crate::bvh::{Aabb, TRIANGLE_BIT};
+        let to_f64 = |v: [f32; 3]| glam::DVec3::from(glam::Vec3::from(v).as_dvec3());
+        let primitive_box = |p: u32| -> Aabb {
+            if p & TRIANGLE_BIT != 0 {
+                let t = &data.triangles[(p & !TRIANGLE_BIT) as usize];
+                Aabb::EMPTY.with(to_f64(t.a)).with(to_f64(t.b)).with(to_f64(t.c))
+            } else {
+                let s = &data.spheres[p as usize];
+                let (c, r) = (to_f64(s.center), f64::from(s.radius));
+                Aabb { min: c - r, max: c + r }
+            }
+        };
+        let mut boxes = vec![Aabb::EMPTY; bvh.nodes.len()];
+        // Children come after their parents: refit from the back.
+        for (i, node) in bvh.nodes.iter().enumerate().rev() {
+            boxes[i] = if node.count > 0 {
+                bvh.primitives[node.left_or_first as usize..][..node.count as usize]
+                    .iter()
+                    .fold(Aabb::EMPTY, |b, &p| b.union(primitive_box(p)))
+            } else {
+                boxes[i + 1].union(boxes[node.left_or_first as usize])
+            };
+        }
+        let nodes = bvh
+            .nodes
+            .iter()
+            .zip(&boxes)
+            .map(|(node, b)| GpuBvhNode {
+                min: b.min.to_array().map(round_down),
+                left_or_first: node.left_or_first,
+                max: b.max.to_array().map(round_up),
+                count: node.count,
+            })
+            .collect();
+        GpuBvh { nodes, primitives: bvh.primitives.clone(), depth: bvh.depth, build_time: bvh.build_time }
+    }
+
+    /// Bytes the tree takes on the GPU.
+    pub fn bytes(&self) -> usize {
+        self.nodes.len() * size_of::<GpuBvhNode>() + self.primitives.len() * size_of::<u32>()
+    }
+}
+
+/// The largest f32 at or below `x`.
+pub fn round_down(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) > x { f.next_down() } else { f }
+}
+
+/// The smallest f32 at or above `x`.
+pub fn round_up(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) < x { f.next_up() } else { f }
+}
 
 /// [`GpuLight::kind`] of a point light: the prelude's `LIGHT_POINT`.
 pub const LIGHT_POINT: u32 = 0;
@@ -282,8 +371,10 @@ pub(crate) struct SceneBuffers {
     pub(crate) bind_group: wgpu::BindGroup,
     // The buffers are owned by the bind group too; kept here so that the materials can
     // be rewritten in place, and they are dropped with the scene. Spheres, triangles,
-    // materials, lights.
-    buffers: [wgpu::Buffer; 4],
+    // materials, lights, BVH nodes, BVH primitives.
+    buffers: [wgpu::Buffer; 6],
+    /// The tree, shared with the next scene while the geometry stays the same.
+    pub(crate) bvh: std::sync::Arc<GpuBvh>,
 }
 
 impl SceneBuffers {
@@ -305,6 +396,7 @@ pub(crate) fn upload_scene(
     layout: &wgpu::BindGroupLayout,
     frame_buffer: &wgpu::Buffer,
     data: GpuSceneData,
+    bvh: std::sync::Arc<GpuBvh>,
 ) -> Result<SceneBuffers, RenderError> {
     let limit = u64::from(device.limits().max_storage_buffer_binding_size);
     let storage = |label: &'static str, bytes: &[u8], element: usize| -> Result<wgpu::Buffer, RenderError> {
@@ -323,6 +415,8 @@ pub(crate) fn upload_scene(
     let triangles = storage("triangles", bytemuck::cast_slice(&data.triangles), size_of::<GpuTriangle>())?;
     let materials = storage("materials", bytemuck::cast_slice(&data.materials), size_of::<GpuMaterial>())?;
     let lights = storage("lights", bytemuck::cast_slice(&data.lights), size_of::<GpuLight>())?;
+    let nodes = storage("BVH nodes", bytemuck::cast_slice(&bvh.nodes), size_of::<GpuBvhNode>())?;
+    let primitives = storage("BVH primitives", bytemuck::cast_slice(&bvh.primitives), size_of::<u32>())?;
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("raytrace scene bind group"),
         layout,
@@ -332,7 +426,14 @@ pub(crate) fn upload_scene(
             wgpu::BindGroupEntry { binding: 2, resource: triangles.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 3, resource: materials.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 4, resource: lights.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 5, resource: nodes.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 6, resource: primitives.as_entire_binding() },
         ],
     });
-    Ok(SceneBuffers { data, bind_group, buffers: [spheres, triangles, materials, lights] })
+    Ok(SceneBuffers {
+        data,
+        bind_group,
+        buffers: [spheres, triangles, materials, lights, nodes, primitives],
+        bvh,
+    })
 }

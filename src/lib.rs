@@ -35,6 +35,7 @@
 pub mod accumulation;
 pub mod accuracy;
 pub mod bench;
+pub mod bvh;
 pub mod camera;
 pub mod compare;
 pub mod files;

@@ -8,6 +8,7 @@
 //! panic or a lost device.
 
 use std::borrow::Cow;
+use std::sync::Arc;
 
 use wgpu::util::DeviceExt;
 
@@ -16,7 +17,7 @@ pub use crate::gpu_scene::{
     FrameUniforms, GpuLight, GpuMaterial, GpuSceneData, GpuSphere, GpuTriangle, LIGHT_DIRECTIONAL,
     LIGHT_POINT,
 };
-use crate::gpu_scene::{SceneBuffers, upload_scene};
+use crate::gpu_scene::{GpuBvh, SceneBuffers, upload_scene};
 use crate::scene::Scene;
 
 use crate::accumulation::ACCUMULATION_FORMAT;
@@ -162,6 +163,27 @@ pub struct Renderer {
     overrides: Vec<String>,
 }
 
+/// The BVH for `scene` (whose f32 copy is `data`): `previous`'s when the spheres and
+/// triangles are the same as there, so that a reload that moves only the camera, the
+/// lights or the materials builds nothing; else built now, and its build time logged.
+fn scene_bvh(scene: &Scene, data: &GpuSceneData, previous: Option<&SceneBuffers>) -> Arc<GpuBvh> {
+    if let Some(previous) = previous
+        && previous.data.spheres == data.spheres
+        && previous.data.triangles == data.triangles
+    {
+        return previous.bvh.clone();
+    }
+    let bvh = GpuBvh::from_bvh(&crate::bvh::Bvh::build(&scene.spheres, &scene.triangles), data);
+    log::info!(
+        "BVH: {} nodes over {} primitives, depth {}, built in {:.1} ms",
+        bvh.nodes.len(),
+        bvh.primitives.len(),
+        bvh.depth,
+        bvh.build_time.as_secs_f64() * 1e3
+    );
+    Arc::new(bvh)
+}
+
 /// Whether any material of `scene` spawns secondary rays (a mirror or glass).
 fn reflective(materials: &[crate::scene::Material]) -> bool {
     materials.iter().any(|m| m.kind != crate::scene::MaterialKind::Diffuse)
@@ -231,6 +253,8 @@ impl Layouts {
                 layout_entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
                 layout_entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
                 layout_entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(5, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(6, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
         let params = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -288,7 +312,9 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let scene = upload_scene(device, &layouts.scene, &frame_buffer, GpuSceneData::from_scene(scene))?;
+        let data = GpuSceneData::from_scene(scene);
+        let bvh = scene_bvh(scene, &data, None);
+        let scene = upload_scene(device, &layouts.scene, &frame_buffer, data, bvh)?;
         let params = params_buffer(device, &layouts.params, built.params);
         Ok(Renderer {
             pipeline: built.pipeline,
@@ -357,11 +383,13 @@ impl Renderer {
         history_bind_group(device, &history.layout, view, &history.sampler)
     }
 
-    /// Replaces the scene (rebuilding the pipeline when its accuracy knobs changed). On
-    /// error the previous scene stays in place.
+    /// Replaces the scene (rebuilding the pipeline when its accuracy knobs changed, the
+    /// BVH only when its spheres or triangles did). On error the previous scene stays in
+    /// place.
     pub fn set_scene(&mut self, device: &wgpu::Device, scene: &Scene) -> Result<(), RenderError> {
-        let buffers =
-            upload_scene(device, &self.layouts.scene, &self.frame_buffer, GpuSceneData::from_scene(scene))?;
+        let data = GpuSceneData::from_scene(scene);
+        let bvh = scene_bvh(scene, &data, Some(&self.scene));
+        let buffers = upload_scene(device, &self.layouts.scene, &self.frame_buffer, data, bvh)?;
         let reflective = reflective(&scene.materials);
         if scene.accuracy != self.accuracy || reflective != self.reflective {
             self.build(device, scene.accuracy, reflective)?;
@@ -429,6 +457,11 @@ impl Renderer {
     /// The scene as uploaded.
     pub fn scene_data(&self) -> &GpuSceneData {
         &self.scene.data
+    }
+
+    /// The BVH of the uploaded scene (the same `Arc` for as long as the geometry stays).
+    pub fn bvh(&self) -> &Arc<GpuBvh> {
+        &self.scene.bvh
     }
 
     /// Records the drawing of one frame into `target` (whose size must be

@@ -6,7 +6,9 @@
 //!   and error against the f64 reference side by side;
 //! - [`accuracy_report`]: that benchmark's Markdown table, CSV and plot;
 //! - [`convergence`]: progressive accumulation's error against the number of frames;
-//! - [`bounces`]: the Whitted showcase's time and error against depth and Fresnel.
+//! - [`bounces`]: the Whitted showcase's time and error against depth and Fresnel;
+//! - [`scale`]: frame time, build time and memory against the triangle count, brute
+//!   force against the BVH.
 //!
 //! The viewer's own benchmarks (`bench viewer`, `bench reload`) drive the window and
 //! live with it. Every benchmark takes its medians and percentiles from
@@ -17,6 +19,7 @@ pub mod accuracy_report;
 pub mod bounces;
 pub mod convergence;
 pub mod frames;
+pub mod scale;
 
 pub use accuracy::{AccuracyRow, REFERENCE_SAMPLES, SAMPLE_VARIANTS, accuracy_bench, all_variants};
 pub use accuracy_report::{accuracy_csv, accuracy_markdown, accuracy_plot, accuracy_targets};
@@ -25,6 +28,7 @@ pub use convergence::{
     ConvergenceRow, ConvergenceSeries, convergence_bench, convergence_markdown, convergence_plot,
 };
 pub use frames::{FrameReport, Timing, frame_bench};
+pub use scale::{ScaleRow, scale_bench, scale_csv, scale_markdown, scale_plot};
 
 /// `x` with `digits` significant figures, for report tables: rates that span orders of
 /// magnitude (0.0412 and 27.7 Mrays/s) keep their precision, where a fixed number of

@@ -130,7 +130,27 @@ macro_rules! intersection_kernels {
                 (NO_HIT, 0.0, 0.0)
             }
 
-            /// Twin of `intersect_triangle_watertight` in the shader.
+            /// The watertight test's part of the shader's `PreparedRay`: what depends on
+            /// the ray alone, worked out once per ray.
+            #[derive(Clone, Copy, Debug)]
+            pub struct Shear {
+                /// The axis permutation: the largest direction component is `kz`.
+                pub k: [usize; 3],
+                /// `(-d.x / d.z, -d.y / d.z, 1 / d.z)` of the permuted direction.
+                pub s: $v,
+            }
+
+            /// Twin of the watertight part of `prepare_ray` in the shader.
+            pub fn shear(d: $v) -> Shear {
+                let kz = max_dimension(d.abs());
+                let kx = (kz + 1) % 3;
+                let ky = (kx + 1) % 3;
+                let d = permute(d, kx, ky, kz);
+                Shear { k: [kx, ky, kz], s: $v::new(-d.x / d.z, -d.y / d.z, 1.0 / d.z) }
+            }
+
+            /// Twin of `intersect_triangle_watertight` in the shader, for a ray whose
+            /// shear is worked out each time.
             pub fn triangle_watertight(
                 o: $v,
                 d: $v,
@@ -140,17 +160,25 @@ macro_rules! intersection_kernels {
                 t_min: $f,
                 t_max: $f,
             ) -> ($f, $f, $f) {
+                triangle_watertight_sheared(o, &shear(d), a, b, c, t_min, t_max)
+            }
+
+            /// Twin of `intersect_triangle_watertight` in the shader.
+            pub fn triangle_watertight_sheared(
+                o: $v,
+                shear: &Shear,
+                a: $v,
+                b: $v,
+                c: $v,
+                t_min: $f,
+                t_max: $f,
+            ) -> ($f, $f, $f) {
                 let miss: ($f, $f, $f) = (NO_HIT, 0.0, 0.0);
-                let kz = max_dimension(d.abs());
-                let kx = (kz + 1) % 3;
-                let ky = (kx + 1) % 3;
-                let d = permute(d, kx, ky, kz);
+                let [kx, ky, kz] = shear.k;
                 let mut p0 = permute(a - o, kx, ky, kz);
                 let mut p1 = permute(b - o, kx, ky, kz);
                 let mut p2 = permute(c - o, kx, ky, kz);
-                let sx = -d.x / d.z;
-                let sy = -d.y / d.z;
-                let sz = 1.0 / d.z;
+                let (sx, sy, sz) = (shear.s.x, shear.s.y, shear.s.z);
                 for p in [&mut p0, &mut p1, &mut p2] {
                     p.x += sx * p.z;
                     p.y += sy * p.z;

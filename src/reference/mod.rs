@@ -11,10 +11,11 @@
 // `x <= 0.0` would let through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 use image::RgbaImage;
 
-use crate::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use crate::accuracy::{Accel, Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use crate::bvh::Bvh;
 use crate::camera::{Basis, Film, Ray};
 use crate::renderer::FrameParams;
 use crate::scene::{LightKind, Material, MaterialKind, Scene, Sphere, Triangle};
@@ -127,11 +128,15 @@ struct Frame<'a> {
     focus: f64,
     resolution: [u32; 2],
     scene: &'a Scene,
+    /// The tree the rays traverse (`accel = "bvh"`); `None` is brute force.
+    bvh: Option<&'a Bvh>,
 }
 
 /// Renders `scene` from `frame`'s camera at `frame.resolution`, on all CPU cores.
 pub fn render(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
     let [width, height] = frame.resolution;
+    // The same tree the GPU gets: `Bvh::build` is deterministic.
+    let bvh = (scene.accuracy.accel == Accel::Bvh).then(|| Bvh::build(&scene.spheres, &scene.triangles));
     let f = Frame {
         accuracy: scene.accuracy,
         basis: frame.basis,
@@ -141,6 +146,7 @@ pub fn render(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
         focus: frame.lens.focus.unwrap_or(1.0),
         resolution: frame.resolution,
         scene,
+        bvh: bvh.as_ref(),
     };
     let pixel_count = width as usize * height as usize;
     let mut color = vec![DVec3::ZERO; pixel_count];
@@ -259,36 +265,11 @@ pub use whitted::{
 };
 use whitted::{Traced, trace};
 
-fn closest_hit(frame: &Frame, ray: &Ray, t_min: f64, t_max: f64) -> Hit {
-    let mut hit = Hit { t: t_max, kind: HitKind::None, index: 0, beta: 0.0, gamma: 0.0 };
-    for (i, sphere) in frame.scene.spheres.iter().enumerate() {
-        let t = intersect_sphere(frame.accuracy.sphere, ray, sphere, t_min, hit.t);
-        if t < hit.t {
-            hit = Hit { t, kind: HitKind::Sphere, index: i, beta: 0.0, gamma: 0.0 };
-        }
-    }
-    for (i, triangle) in frame.scene.triangles.iter().enumerate() {
-        let tbg = intersect_triangle(frame.accuracy.triangle, ray, triangle, t_min, hit.t);
-        if tbg.x < hit.t {
-            hit = Hit { t: tbg.x, kind: HitKind::Triangle, index: i, beta: tbg.y, gamma: tbg.z };
-        }
-    }
-    hit
-}
-
-fn occluded(frame: &Frame, ray: &Ray, t_max: f64) -> bool {
-    for sphere in &frame.scene.spheres {
-        if intersect_sphere(frame.accuracy.sphere, ray, sphere, 0.0, t_max) < t_max {
-            return true;
-        }
-    }
-    for triangle in &frame.scene.triangles {
-        if intersect_triangle(frame.accuracy.triangle, ray, triangle, 0.0, t_max).x < t_max {
-            return true;
-        }
-    }
-    false
-}
+mod traversal;
+pub use traversal::{
+    BOX_MISS_F32, BOX_ROBUST_F32, BOX_ROBUST_F64, MIN_DIRECTION_COMPONENT, box_entry, hits_f32,
+};
+use traversal::{closest_hit, occluded};
 
 fn face_forward(n: DVec3, direction: DVec3) -> DVec3 {
     if n.dot(direction) > 0.0 { -n } else { n }
@@ -447,7 +428,9 @@ pub fn hit_distance(scene: &Scene, ray: &Ray) -> Option<f64> {
 }
 
 /// The closest hit of `ray` in `scene` (with its knobs): which object, how far; `None`
-/// when it hits nothing. What the viewer's click-to-select asks.
+/// when it hits nothing. What the viewer's click-to-select asks. By brute force, for
+/// every `accel`: for one ray that is quicker than building a tree, and it finds the
+/// same hit.
 pub fn closest_object(scene: &Scene, ray: &Ray) -> Option<Hit> {
     let frame = Frame {
         accuracy: scene.accuracy,
@@ -457,59 +440,10 @@ pub fn closest_object(scene: &Scene, ray: &Ray) -> Option<Hit> {
         focus: scene.camera.focus_distance(),
         resolution: [1, 1],
         scene,
+        bvh: None,
     };
     let hit = closest_hit(&frame, ray, 0.0, NO_HIT);
     (hit.kind != HitKind::None).then_some(hit)
-}
-
-/// The f32 CPU mode: the camera ray and closest hit of every pixel, computed in f32
-/// with the shader's formulas and the scene's accuracy knobs (what a GPU computes, but on
-/// a CPU whose f32 arithmetic is exactly rounded, with no fused multiply-adds and exact
-/// division). Where it agrees with the GPU and both differ from the f64 reference, the
-/// difference is f32's; where the GPU differs from it, it is the GPU's. Returns the hit
-/// mask and the hit distances (`kernels_f32::NO_HIT` for a miss), row-major.
-pub fn hits_f32(scene: &Scene, frame: &FrameParams) -> (Vec<bool>, Vec<f32>) {
-    let [width, height] = frame.resolution;
-    let b = &frame.basis;
-    let (eye, u, v, w) = (b.e.as_vec3(), b.u.as_vec3(), b.v.as_vec3(), b.w.as_vec3());
-    let (film_width, film_height, distance) =
-        (frame.film.width as f32, frame.film.height as f32, frame.film.distance as f32);
-    let (res_x, res_y) = (width as f32, height as f32);
-    let spheres: Vec<(Vec3, f32)> =
-        scene.spheres.iter().map(|s| (s.center.as_vec3(), s.radius as f32)).collect();
-    let triangles: Vec<[Vec3; 3]> = scene.triangles.iter().map(|t| t.vertices.map(|p| p.as_vec3())).collect();
-    let accuracy = scene.accuracy;
-    let mut hit = Vec::with_capacity((width * height) as usize);
-    let mut t_out = Vec::with_capacity((width * height) as usize);
-    for j in 0..height {
-        for i in 0..width {
-            // camera_ray in the prelude, in f32.
-            let x = film_width * (0.5 - (i as f32 + 0.5) / res_x);
-            let y = film_height * ((j as f32 + 0.5) / res_y - 0.5);
-            let d = -(x * u + y * v + distance * w).normalize();
-            let mut t = kernels_f32::NO_HIT;
-            for &(center, radius) in &spheres {
-                let s = match accuracy.sphere {
-                    SphereForm::Lecture => kernels_f32::sphere_lecture(eye, d, center, radius, 0.0, t),
-                    SphereForm::Stable => kernels_f32::sphere_stable(eye, d, center, radius, 0.0, t),
-                };
-                t = t.min(s);
-            }
-            for &[a, b, c] in &triangles {
-                let (s, _, _) = match accuracy.triangle {
-                    TriangleForm::Cramer => kernels_f32::triangle_cramer(eye, d, a, b, c, 0.0, t),
-                    TriangleForm::MollerTrumbore => {
-                        kernels_f32::triangle_moller_trumbore(eye, d, a, b, c, 0.0, t)
-                    }
-                    TriangleForm::Watertight => kernels_f32::triangle_watertight(eye, d, a, b, c, 0.0, t),
-                };
-                t = t.min(s);
-            }
-            hit.push(t < kernels_f32::NO_HIT);
-            t_out.push(t);
-        }
-    }
-    (hit, t_out)
 }
 
 /// Twin of `pcg` in the shader (wrapping u32 arithmetic, as WGSL's).
@@ -603,6 +537,7 @@ fn fs_main(frame: &Frame, pixel_x: f64, pixel_y: f64, rays: &mut u64) -> Traced 
 
 #[cfg(test)]
 mod tests {
+    use glam::Vec3;
 
     /// Sample k's lens point must not be tied to its pixel stratum k: tied, every sample
     /// would see the part of the lens that matches its part of the pixel, and a

@@ -15,7 +15,7 @@ use super::*;
 // The file format, as serde sees it. Every number the validator may complain about is
 // `Spanned`, so its error can point at it.
 
-type Vec3File = Spanned<[f64; 3]>;
+pub(super) type Vec3File = Spanned<[f64; 3]>;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -32,7 +32,7 @@ pub(super) struct SceneFile {
     #[serde(default)]
     triangles: Vec<Spanned<TriangleFile>>,
     #[serde(default)]
-    meshes: Vec<Spanned<MeshFile>>,
+    meshes: Vec<Spanned<super::mesh::MeshFile>>,
     #[serde(default)]
     lights: Vec<Spanned<LightFile>>,
 }
@@ -104,16 +104,6 @@ struct TriangleFile {
     material: Option<Spanned<String>>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MeshFile {
-    vertices: Vec<Vec3File>,
-    indices: Vec<[Spanned<i64>; 3]>,
-    normals: Option<Spanned<Vec<Vec3File>>>,
-    color: Option<Vec3File>,
-    material: Option<Spanned<String>>,
-}
-
 #[derive(Deserialize, Clone, Copy)]
 #[serde(rename_all = "lowercase")]
 enum LightType {
@@ -138,17 +128,21 @@ struct LightFile {
 pub(super) struct Validator<'a> {
     pub(super) file: &'a str,
     pub(super) source: &'a str,
+    /// What relative paths in the file (`obj = ...`) are relative to.
+    pub(super) directory: &'a Path,
+    /// The models read so far.
+    pub(super) models: Vec<PathBuf>,
 }
 
 /// Materials as they are resolved: named ones first, then one per plain `color`.
-struct MaterialTable {
-    materials: Vec<Material>,
-    names: BTreeMap<String, u32>,
-    default: Option<u32>,
+pub(super) struct MaterialTable {
+    pub(super) materials: Vec<Material>,
+    pub(super) names: BTreeMap<String, u32>,
+    pub(super) default: Option<u32>,
 }
 
 impl Validator<'_> {
-    fn error(&self, span: Range<usize>, kind: SceneErrorKind) -> SceneError {
+    pub(super) fn error(&self, span: Range<usize>, kind: SceneErrorKind) -> SceneError {
         SceneError::Invalid { location: Box::new(Location::from_span(self.file, self.source, span)), kind }
     }
 
@@ -211,43 +205,7 @@ impl Validator<'_> {
         }
 
         for mesh in &file.meshes {
-            let m = mesh.get_ref();
-            let vertices =
-                m.vertices.iter().map(|v| self.point(v, "mesh vertex")).collect::<Result<Vec<_>, _>>()?;
-            let normals = match &m.normals {
-                Some(ns) => {
-                    if ns.get_ref().len() != vertices.len() {
-                        return Err(self.error(
-                            ns.span(),
-                            SceneErrorKind::NormalCountMismatch {
-                                vertex_count: vertices.len(),
-                                normal_count: ns.get_ref().len(),
-                            },
-                        ));
-                    }
-                    Some(ns.get_ref().iter().map(|n| self.normal(n)).collect::<Result<Vec<_>, _>>()?)
-                }
-                None => None,
-            };
-            let material = self.material(&m.color, &m.material, &mut table)?;
-            for corner_indices in &m.indices {
-                let mut corners = [0usize; 3];
-                for (slot, index) in corners.iter_mut().zip(corner_indices) {
-                    let i = *index.get_ref();
-                    if i < 0 || i as u64 >= vertices.len() as u64 {
-                        return Err(self.error(
-                            index.span(),
-                            SceneErrorKind::IndexOutOfRange { index: i, vertex_count: vertices.len() },
-                        ));
-                    }
-                    *slot = i as usize;
-                }
-                triangles.push(Triangle {
-                    vertices: corners.map(|i| vertices[i]),
-                    normals: normals.as_ref().map(|ns| corners.map(|i| ns[i])),
-                    material,
-                });
-            }
+            self.mesh(mesh, &mut table, &mut triangles)?;
         }
 
         let lights = file.lights.iter().map(|l| self.light(l)).collect::<Result<Vec<_>, _>>()?;
@@ -280,6 +238,7 @@ impl Validator<'_> {
             spheres,
             triangles,
             lights,
+            models: std::mem::take(&mut self.models),
         })
     }
 
@@ -338,7 +297,12 @@ impl Validator<'_> {
         Ok(Lens { aperture, focus })
     }
 
-    fn finite(&self, value: f64, span: Range<usize>, what: &'static str) -> Result<f64, SceneError> {
+    pub(super) fn finite(
+        &self,
+        value: f64,
+        span: Range<usize>,
+        what: &'static str,
+    ) -> Result<f64, SceneError> {
         if value.is_finite() {
             Ok(value)
         } else {
@@ -346,7 +310,12 @@ impl Validator<'_> {
         }
     }
 
-    fn f32_range(&self, value: f64, span: Range<usize>, what: &'static str) -> Result<f64, SceneError> {
+    pub(super) fn f32_range(
+        &self,
+        value: f64,
+        span: Range<usize>,
+        what: &'static str,
+    ) -> Result<f64, SceneError> {
         if value.abs() < f64::from(f32::MAX) {
             Ok(value)
         } else {
@@ -355,7 +324,7 @@ impl Validator<'_> {
     }
 
     /// A finite point or vector that fits the GPU's f32.
-    fn point(&self, v: &Vec3File, what: &'static str) -> Result<DVec3, SceneError> {
+    pub(super) fn point(&self, v: &Vec3File, what: &'static str) -> Result<DVec3, SceneError> {
         for &x in v.get_ref() {
             self.finite(x, v.span(), what)?;
             self.f32_range(x, v.span(), what)?;
@@ -365,11 +334,11 @@ impl Validator<'_> {
 
     /// A shading normal: normalised here; zero stays zero, which the shaders read as
     /// "use the geometric normal".
-    fn normal(&self, v: &Vec3File) -> Result<DVec3, SceneError> {
+    pub(super) fn normal(&self, v: &Vec3File) -> Result<DVec3, SceneError> {
         Ok(self.point(v, "normal")?.normalize_or_zero())
     }
 
-    fn color(&self, v: &Vec3File, what: &'static str) -> Result<DVec3, SceneError> {
+    pub(super) fn color(&self, v: &Vec3File, what: &'static str) -> Result<DVec3, SceneError> {
         let c = self.point(v, what)?;
         if let Some(&value) = v.get_ref().iter().find(|x| **x < 0.0) {
             return Err(self.error(v.span(), SceneErrorKind::NegativeColor { what, value }));
@@ -377,7 +346,7 @@ impl Validator<'_> {
         Ok(c)
     }
 
-    fn positive(&self, v: &Spanned<f64>, what: &'static str) -> Result<f64, SceneError> {
+    pub(super) fn positive(&self, v: &Spanned<f64>, what: &'static str) -> Result<f64, SceneError> {
         let value = self.finite(*v.get_ref(), v.span(), what)?;
         if value <= 0.0 {
             return Err(self.error(v.span(), SceneErrorKind::NotPositive { what, value }));
@@ -387,7 +356,7 @@ impl Validator<'_> {
 
     /// Resolves how an object names its material: a plain `color` (an anonymous diffuse
     /// material), a named `material`, or neither (the default grey).
-    fn material(
+    pub(super) fn material(
         &self,
         color: &Option<Vec3File>,
         material: &Option<Spanned<String>>,

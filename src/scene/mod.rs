@@ -55,6 +55,9 @@ pub struct Scene {
     pub triangles: Vec<Triangle>,
     /// Light sources.
     pub lights: Vec<Light>,
+    /// The OBJ models the file's meshes were read from, which the viewer watches with
+    /// the file.
+    pub models: Vec<PathBuf>,
 }
 
 /// A surface material (docs/design.md §7): what a hit shades with locally and which
@@ -291,6 +294,12 @@ pub enum SceneErrorKind {
     /// The camera cannot form an image.
     #[error(transparent)]
     Camera(#[from] CameraError),
+    /// The mesh's OBJ model cannot be read or parsed: the OBJ's own path and line.
+    #[error(transparent)]
+    Obj(#[from] obj::ObjError),
+    /// A mesh with both `obj` and inline `vertices`/`indices`, or with neither.
+    #[error("{0}")]
+    MeshSource(&'static str),
 }
 
 /// A scene file that cannot be used, and why.
@@ -363,7 +372,13 @@ impl Scene {
                 kind: SceneErrorKind::Parse(error.message().trim_end().to_string()),
             }
         })?;
-        let mut checker = file::Validator { file, source };
+        // Models are found next to the scene file; a name in <angle brackets> (the
+        // built-in scenes) is no path, and its models are found in the working directory.
+        let directory = match Path::new(file).parent() {
+            Some(dir) if !file.starts_with('<') => dir,
+            _ => Path::new(""),
+        };
+        let mut checker = file::Validator { file, source, directory, models: Vec::new() };
         checker.scene(parsed)
     }
 
@@ -443,6 +458,8 @@ fn set_keeping_decor(table: &mut dyn toml_edit::TableLike, key: &str, mut value:
 }
 
 mod file;
+mod mesh;
+pub mod obj;
 
 /// The unit icosahedron subdivided `levels` times (20 * 4^levels triangles), projected
 /// onto the unit sphere: a closed mesh for crack tests. Neighbouring faces share their

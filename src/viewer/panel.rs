@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use raysandbox::accuracy::{Accuracy, Fresnel, MAX_DEPTH, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::accuracy::{Accel, Accuracy, Fresnel, MAX_DEPTH, OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::camera::Camera;
 use raysandbox::gpu::Gpu;
 use raysandbox::params::{ParamKind, ParamValues, ParamsLayout};
@@ -268,6 +268,16 @@ fn accuracy_ui(ui: &mut egui::Ui, current: Accuracy) -> Option<Accuracy> {
             ui.radio_value(&mut accuracy.fresnel, v, v.to_string());
         }
     });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("accel");
+        for v in Accel::ALL {
+            ui.radio_value(&mut accuracy.accel, v, v.to_string());
+        }
+    })
+    .response
+    .on_hover_text(
+        "bvh: a bounding volume hierarchy; none: every ray tests every object (the lecture's loop)",
+    );
     (accuracy != current).then_some(accuracy)
 }
 

@@ -66,6 +66,7 @@ fn sphere_up_and_right() -> Scene {
             color: DVec3::ONE,
             intensity: 1.0,
         }],
+        models: vec![],
     }
 }
 

@@ -31,6 +31,7 @@ fn bright_sphere(center: DVec3, radius: f64, lens: Lens, samples: u32) -> Scene 
         spheres: vec![Sphere { center, radius, material: 0 }],
         triangles: vec![],
         lights: vec![],
+        models: vec![],
     };
     scene.accuracy.samples = samples;
     scene.accuracy.lens = !lens.is_pinhole();

@@ -7,6 +7,9 @@ mod common;
 
 /// Progressive accumulation in its f32 target: convergence, and the mean it holds.
 mod accumulation;
+/// The BVH against brute force: same hits, degenerate inputs, the extremes, 100k
+/// triangles from an OBJ, the tree kept across reloads.
+mod bvh;
 /// The CLI binary, run as a user would.
 mod cli;
 /// Numerical stability at the extremes, per accuracy variant.
@@ -18,6 +21,8 @@ mod gpu_vs_reference;
 /// The thin-lens camera: circle of confusion, the focus plane, aperture → 0, GPU vs
 /// reference, a far camera.
 mod lens;
+/// OBJ meshes in scene files: placement, colours, located errors.
+mod meshes;
 /// Scene-file errors: each class names file, line and column.
 mod scene_files;
 /// The Rust twins of the WGSL structs against the shader, reflected with naga.

@@ -124,6 +124,18 @@ fn gpu_structs_match_the_shader() {
             ("_padding", offset_of!(GpuLight, _padding)),
         ],
     );
+    use raysandbox::gpu_scene::GpuBvhNode;
+    assert_layout(
+        &m,
+        "BvhNode",
+        size_of::<GpuBvhNode>(),
+        &[
+            ("min", offset_of!(GpuBvhNode, min)),
+            ("left_or_first", offset_of!(GpuBvhNode, left_or_first)),
+            ("max", offset_of!(GpuBvhNode, max)),
+            ("count", offset_of!(GpuBvhNode, count)),
+        ],
+    );
 }
 
 /// The value of a global expression of the shader, following named constants to their
@@ -160,6 +172,7 @@ fn constants_written_in_rust_and_wgsl_agree() {
         ("OFFSET_FLOAT_SCALE", reference::OFFSET_FLOAT_SCALE),
         ("OFFSET_INT_SCALE", reference::OFFSET_INT_SCALE),
         ("CHECKER_NUDGE", reference::CHECKER_NUDGE),
+        ("MIN_DIRECTION_COMPONENT", reference::MIN_DIRECTION_COMPONENT),
     ];
     for (name, rust) in floats {
         assert_eq!(wgsl_const(&m, name), F32(rust as f32), "{name}: WGSL (left) vs Rust (right)");
@@ -167,6 +180,11 @@ fn constants_written_in_rust_and_wgsl_agree() {
     assert_eq!(wgsl_const(&m, "NO_HIT"), F32(reference::kernels_f32::NO_HIT), "the f32 CPU mode's NO_HIT");
     // The watertight test's error bound is in units of f32's machine epsilon.
     assert_eq!(wgsl_const(&m, "F32_EPSILON"), F32(f32::EPSILON));
+    // The box test's rounding allowance is 1 + 2 gamma(3) (Ize 2013), as in the f32 mode.
+    let gamma3 = 3.0 * 0.5 * f32::EPSILON / (1.0 - 3.0 * 0.5 * f32::EPSILON);
+    assert_eq!(wgsl_const(&m, "BOX_ROBUST"), F32(reference::BOX_ROBUST_F32));
+    assert!(reference::BOX_ROBUST_F32 >= 1.0 + 2.0 * gamma3, "{}", reference::BOX_ROBUST_F32);
+    assert_eq!(wgsl_const(&m, "BOX_MISS"), F32(reference::BOX_MISS_F32));
     let integers = [
         ("OUTPUT_SHADED", Output::Shaded as u32),
         ("OUTPUT_HIT_MASK", Output::HitMask as u32),
@@ -187,6 +205,10 @@ fn constants_written_in_rust_and_wgsl_agree() {
         ("MATERIAL_GLASS", MaterialKind::Glass as u32),
         ("LIGHT_POINT", LIGHT_POINT),
         ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
+        ("ACCEL_NONE", raysandbox::accuracy::Accel::None as u32),
+        ("ACCEL_BVH", raysandbox::accuracy::Accel::Bvh as u32),
+        ("BVH_TRIANGLE_BIT", raysandbox::bvh::TRIANGLE_BIT),
+        ("BVH_STACK_SIZE", raysandbox::bvh::MAX_TREE_DEPTH),
         ("PCG_MULTIPLIER", reference::PCG_MULTIPLIER),
         ("PCG_INCREMENT", reference::PCG_INCREMENT),
         ("PCG_OUTPUT_MULTIPLIER", reference::PCG_OUTPUT_MULTIPLIER),

@@ -1,0 +1,366 @@
+//! The bounding volume hierarchy over a scene's spheres and triangles together
+//! (docs/design.md §9): built on the CPU with binned SAH, flattened into an array of
+//! nodes in depth-first order, and traversed both by the shader (`closest_hit_bvh`,
+//! `occluded_bvh` in shaders/intersect.wgsl) and by the f64 reference
+//! (src/reference/traversal.rs), so that a BVH bug shows up as a GPU-against-reference
+//! difference.
+//!
+//! Layout: node `i` is a leaf when `count > 0` (its primitives are
+//! `primitives[first..first + count]`), else an interior node whose left child is `i + 1`
+//! and whose right child is `left_or_first`. A primitive is a sphere index, or a
+//! triangle index with [`TRIANGLE_BIT`] set. The tree is at most [`MAX_TREE_DEPTH`]
+//! deep, which bounds the shader's traversal stack.
+
+use std::time::{Duration, Instant};
+
+use glam::DVec3;
+
+use crate::scene::{Sphere, Triangle};
+
+/// Set in a primitive reference that names a triangle; clear for a sphere.
+pub const TRIANGLE_BIT: u32 = 1 << 31;
+
+/// The deepest a node may be (the root is depth 0): the shader's `BVH_STACK_SIZE`. A
+/// traversal holds at most one deferred node per level above the current one.
+pub const MAX_TREE_DEPTH: u32 = 32;
+
+/// The most primitives in a leaf.
+pub const MAX_LEAF_SIZE: usize = 4;
+
+/// SAH bins per axis.
+const BINS: usize = 16;
+
+/// The cost of visiting a node relative to intersecting one primitive, in the SAH.
+/// Measured on lavapipe (`raysandbox bench scale`): 1 gave the fastest frames among 0.5,
+/// 1 and 2 on the 100k-triangle torus.
+const TRAVERSAL_COST: f64 = 1.0;
+
+/// An axis-aligned box; empty when `min > max` on some axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    /// Smallest corner.
+    pub min: DVec3,
+    /// Largest corner.
+    pub max: DVec3,
+}
+
+impl Aabb {
+    /// The box that contains nothing: the identity of [`Aabb::union`].
+    pub const EMPTY: Aabb = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
+
+    /// The smallest box containing both.
+    pub fn union(self, other: Aabb) -> Aabb {
+        Aabb { min: self.min.min(other.min), max: self.max.max(other.max) }
+    }
+
+    /// The box grown to contain `p`.
+    pub fn with(self, p: DVec3) -> Aabb {
+        Aabb { min: self.min.min(p), max: self.max.max(p) }
+    }
+
+    /// Half the surface area (what the SAH compares); 0 for an empty or flat box.
+    pub fn half_area(self) -> f64 {
+        let e = (self.max - self.min).max(DVec3::ZERO);
+        e.x * e.y + e.y * e.z + e.z * e.x
+    }
+
+    /// The centre.
+    pub fn center(self) -> DVec3 {
+        0.5 * (self.min + self.max)
+    }
+
+    /// Whether `p` is inside or on the box.
+    pub fn contains(self, p: DVec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+}
+
+/// The box of a sphere.
+pub fn sphere_bounds(sphere: &Sphere) -> Aabb {
+    Aabb { min: sphere.center - sphere.radius, max: sphere.center + sphere.radius }
+}
+
+/// The box of a triangle.
+pub fn triangle_bounds(triangle: &Triangle) -> Aabb {
+    let [a, b, c] = triangle.vertices;
+    Aabb::EMPTY.with(a).with(b).with(c)
+}
+
+/// One node of the flattened tree (module docs for the layout).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BvhNode {
+    /// Contains every primitive below the node.
+    pub bounds: Aabb,
+    /// A leaf's first primitive, or an interior node's right child.
+    pub left_or_first: u32,
+    /// A leaf's primitive count; 0 for an interior node.
+    pub count: u32,
+}
+
+/// A built hierarchy.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bvh {
+    /// Depth-first: the root first, every left child right after its parent. Empty for a
+    /// scene without objects.
+    pub nodes: Vec<BvhNode>,
+    /// Primitive references, leaf by leaf.
+    pub primitives: Vec<u32>,
+    /// The deepest node's depth.
+    pub depth: u32,
+    /// How long [`Bvh::build`] took.
+    pub build_time: Duration,
+}
+
+/// A primitive while the tree is built.
+#[derive(Clone, Copy)]
+struct Item {
+    bounds: Aabb,
+    centroid: DVec3,
+    reference: u32,
+}
+
+impl Bvh {
+    /// Builds the tree over `spheres` and `triangles` (binned SAH over all three axes,
+    /// object median where the SAH cannot split or the depth bound requires it).
+    /// Deterministic: the same scene always gives the same tree.
+    pub fn build(spheres: &[Sphere], triangles: &[Triangle]) -> Bvh {
+        let start = Instant::now();
+        let item = |bounds: Aabb, reference: u32| Item { bounds, centroid: bounds.center(), reference };
+        let mut items: Vec<Item> = spheres
+            .iter()
+            .enumerate()
+            .map(|(i, s)| item(sphere_bounds(s), i as u32))
+            .chain(
+                triangles.iter().enumerate().map(|(i, t)| item(triangle_bounds(t), i as u32 | TRIANGLE_BIT)),
+            )
+            .collect();
+        let mut builder =
+            Builder { nodes: Vec::with_capacity(2 * items.len() / MAX_LEAF_SIZE + 1), depth: 0 };
+        if !items.is_empty() {
+            builder.node(&mut items, 0, 0);
+        }
+        Bvh {
+            nodes: builder.nodes,
+            primitives: items.iter().map(|i| i.reference).collect(),
+            depth: builder.depth,
+            build_time: start.elapsed(),
+        }
+    }
+
+    /// Number of leaves.
+    pub fn leaf_count(&self) -> usize {
+        self.nodes.iter().filter(|n| n.count > 0).count()
+    }
+}
+
+struct Builder {
+    nodes: Vec<BvhNode>,
+    depth: u32,
+}
+
+/// `ceil(log2(n))` for `n >= 1`.
+fn ceil_log2(n: usize) -> u32 {
+    usize::BITS - (n.max(1) - 1).leading_zeros()
+}
+
+/// The best SAH split of `items` found by binning: (axis, bin boundary, cost), where
+/// the cost counts primitive tests per unit of the parent's area.
+fn best_split(items: &[Item], centroids: Aabb) -> Option<(usize, usize, f64)> {
+    let mut best: Option<(usize, usize, f64)> = None;
+    let extent = centroids.max - centroids.min;
+    for axis in 0..3 {
+        if !(extent[axis] > 0.0) {
+            continue;
+        }
+        let scale = BINS as f64 / extent[axis];
+        let mut bins = [(Aabb::EMPTY, 0usize); BINS];
+        for item in items {
+            let b = bin_of(item.centroid[axis], centroids.min[axis], scale);
+            bins[b].0 = bins[b].0.union(item.bounds);
+            bins[b].1 += 1;
+        }
+        // Sweep from the right for the right-hand areas, then from the left.
+        let mut right_area = [0.0; BINS];
+        let mut right_count = [0usize; BINS];
+        let (mut bounds, mut count) = (Aabb::EMPTY, 0);
+        for b in (1..BINS).rev() {
+            bounds = bounds.union(bins[b].0);
+            count += bins[b].1;
+            right_area[b] = bounds.half_area();
+            right_count[b] = count;
+        }
+        let (mut bounds, mut count) = (Aabb::EMPTY, 0);
+        for split in 1..BINS {
+            bounds = bounds.union(bins[split - 1].0);
+            count += bins[split - 1].1;
+            if count == 0 || right_count[split] == 0 {
+                continue;
+            }
+            let cost = bounds.half_area() * count as f64 + right_area[split] * right_count[split] as f64;
+            if best.is_none_or(|(_, _, c)| cost < c) {
+                best = Some((axis, split, cost));
+            }
+        }
+    }
+    best
+}
+
+fn bin_of(x: f64, min: f64, scale: f64) -> usize {
+    (((x - min) * scale) as usize).min(BINS - 1)
+}
+
+impl Builder {
+    /// Builds the subtree over `items` (the primitives from `offset` on) at `depth`.
+    fn node(&mut self, items: &mut [Item], offset: usize, depth: u32) {
+        self.depth = self.depth.max(depth);
+        let index = self.nodes.len();
+        let bounds = items.iter().fold(Aabb::EMPTY, |b, i| b.union(i.bounds));
+        self.nodes.push(BvhNode { bounds, left_or_first: offset as u32, count: items.len() as u32 });
+        let n = items.len();
+        if n == 1 {
+            return;
+        }
+        let centroids = items.iter().fold(Aabb::EMPTY, |b, i| b.with(i.centroid));
+        // Object medians from here on still end within MAX_TREE_DEPTH; below this depth
+        // they must (an unbalanced SAH split could otherwise go on).
+        let sah_allowed = depth + ceil_log2(n) < MAX_TREE_DEPTH;
+        let split = if sah_allowed { best_split(items, centroids) } else { None };
+        let leaf_cost = n as f64;
+        let mid = match split {
+            Some((axis, boundary, cost)) => {
+                let area = bounds.half_area();
+                let split_cost = if area > 0.0 { TRAVERSAL_COST + cost / area } else { f64::INFINITY };
+                if n <= MAX_LEAF_SIZE && leaf_cost <= split_cost {
+                    return;
+                }
+                let scale = BINS as f64 / (centroids.max[axis] - centroids.min[axis]);
+                partition(items, |i| bin_of(i.centroid[axis], centroids.min[axis], scale) < boundary)
+            }
+            None if n <= MAX_LEAF_SIZE => return,
+            None => {
+                // Centroids all equal (or the depth bound): halve by position along the
+                // widest centroid axis.
+                let extent = centroids.max - centroids.min;
+                let axis = if extent.x >= extent.y && extent.x >= extent.z {
+                    0
+                } else if extent.y >= extent.z {
+                    1
+                } else {
+                    2
+                };
+                let mid = n / 2;
+                items.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
+                mid
+            }
+        };
+        self.nodes[index].count = 0;
+        let (left, right) = items.split_at_mut(mid);
+        self.node(left, offset, depth + 1);
+        self.nodes[index].left_or_first = self.nodes.len() as u32;
+        self.node(right, offset + mid, depth + 1);
+    }
+}
+
+/// Moves the items for which `left` holds to the front; returns how many there are.
+fn partition(items: &mut [Item], left: impl Fn(&Item) -> bool) -> usize {
+    let mut first_right = 0;
+    for k in 0..items.len() {
+        if left(&items[k]) {
+            items.swap(first_right, k);
+            first_right += 1;
+        }
+    }
+    first_right
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::icosphere;
+
+    fn check_invariants(bvh: &Bvh, primitive_count: usize) {
+        let mut seen = vec![0u32; primitive_count];
+        for &p in &bvh.primitives {
+            let i = (p & !TRIANGLE_BIT) as usize;
+            seen[i.min(primitive_count - 1)] += 1;
+        }
+        assert_eq!(bvh.primitives.len(), primitive_count);
+        // Every node's box contains its children's; every leaf's box its primitives'.
+        fn walk(bvh: &Bvh, i: usize, depth: u32) -> (usize, u32) {
+            let node = bvh.nodes[i];
+            assert!(depth <= MAX_TREE_DEPTH);
+            if node.count > 0 {
+                assert!(node.count as usize <= MAX_LEAF_SIZE, "leaf {i} holds {}", node.count);
+                return (node.count as usize, depth);
+            }
+            let (l, r) = (i + 1, node.left_or_first as usize);
+            for c in [l, r] {
+                let child = bvh.nodes[c].bounds;
+                assert_eq!(node.bounds.union(child), node.bounds, "child {c} outside node {i}");
+            }
+            let (nl, dl) = walk(bvh, l, depth + 1);
+            let (nr, dr) = walk(bvh, r, depth + 1);
+            (nl + nr, dl.max(dr))
+        }
+        let (count, depth) = walk(bvh, 0, 0);
+        assert_eq!(count, primitive_count);
+        assert_eq!(depth, bvh.depth);
+    }
+
+    #[test]
+    fn an_icosphere_gives_a_valid_shallow_tree() {
+        let triangles = icosphere(4, 0);
+        let bvh = Bvh::build(&[], &triangles);
+        check_invariants(&bvh, triangles.len());
+        let mut references: Vec<u32> = bvh.primitives.clone();
+        references.sort_unstable();
+        assert_eq!(references, (0..triangles.len() as u32).map(|i| i | TRIANGLE_BIT).collect::<Vec<_>>());
+        assert!(bvh.depth <= 16, "5120 triangles, depth {}", bvh.depth);
+        for node in bvh.nodes.iter().filter(|n| n.count > 0) {
+            assert!(node.count as usize <= MAX_LEAF_SIZE);
+            for &p in &bvh.primitives[node.left_or_first as usize..][..node.count as usize] {
+                let b = triangle_bounds(&triangles[(p & !TRIANGLE_BIT) as usize]);
+                assert_eq!(node.bounds.union(b), node.bounds);
+            }
+        }
+    }
+
+    #[test]
+    fn identical_primitives_still_make_a_bounded_tree() {
+        let t = icosphere(0, 0)[0];
+        let triangles = vec![t; 1000];
+        let bvh = Bvh::build(&[], &triangles);
+        check_invariants(&bvh, 1000);
+        assert!(bvh.depth <= ceil_log2(1000), "object medians halve: depth {}", bvh.depth);
+    }
+
+    #[test]
+    fn the_depth_bound_holds_for_a_pathological_sah_input() {
+        // Spheres at 2^k: every SAH split peels off the largest one, a list, not a tree.
+        let spheres: Vec<Sphere> = (0..200)
+            .map(|k| Sphere {
+                center: DVec3::splat(1.5f64.powi(k)),
+                radius: 0.5 * 1.5f64.powi(k),
+                material: 0,
+            })
+            .collect();
+        let bvh = Bvh::build(&spheres, &[]);
+        check_invariants(&bvh, spheres.len());
+        assert!(bvh.depth <= MAX_TREE_DEPTH);
+    }
+
+    #[test]
+    fn empty_and_single_scenes() {
+        let empty = Bvh::build(&[], &[]);
+        assert!(empty.nodes.is_empty() && empty.primitives.is_empty());
+        let one = Bvh::build(&[Sphere { center: DVec3::ZERO, radius: 1.0, material: 0 }], &[]);
+        assert_eq!(one.nodes.len(), 1);
+        assert_eq!((one.nodes[0].count, one.primitives[0]), (1, 0));
+        assert_eq!(one.nodes[0].bounds, Aabb { min: DVec3::splat(-1.0), max: DVec3::splat(1.0) });
+    }
+
+    #[test]
+    fn ceil_log2_values() {
+        assert_eq!([1, 2, 3, 4, 5, 1024, 1025].map(ceil_log2), [0, 1, 2, 2, 3, 10, 11]);
+    }
+}

@@ -1,0 +1,129 @@
+//! `[[meshes]] obj = "..."` in scene files: models placed by scale, rotate and translate,
+//! coloured by the scene or the `.mtl`, and every error located both in the scene file
+//! (the `obj` key's line) and in the OBJ (its path and line).
+
+use std::path::Path;
+
+use glam::DVec3;
+use raysandbox::scene::{DEFAULT_COLOR, Scene, SceneError, SceneErrorKind};
+
+const CAMERA: &str = "[camera]\nfrom = [0.0, 0.0, 10.0]\nto = [0.0, 0.0, 0.0]\n\n";
+
+/// A unit square given as one quad face with one normal, coloured by a red `.mtl`.
+const QUAD_OBJ: &str =
+    "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nusemtl red\nf 1//1 2//1 3//1 4//1\n";
+
+fn scene_in(dir: &Path, body: &str) -> Result<Scene, SceneError> {
+    std::fs::write(dir.join("quad.obj"), QUAD_OBJ).unwrap();
+    std::fs::write(dir.join("quad.mtl"), "newmtl red\nKd 0.9 0.1 0.1\n").unwrap();
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, format!("{CAMERA}{body}")).unwrap();
+    Scene::load(&path)
+}
+
+fn close(a: DVec3, b: DVec3) -> bool {
+    (a - b).length() < 1e-12
+}
+
+#[test]
+fn an_obj_mesh_is_scaled_then_rotated_then_translated() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "[[meshes]]\nobj = \"quad.obj\"\nscale = [2.0, 3.0, 1.0]\nrotate = [0.0, 0.0, 90.0]\ntranslate = [10.0, 0.0, 0.0]\n";
+    let scene = scene_in(dir.path(), body).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.triangles.len(), 2, "the quad is two triangles");
+    assert_eq!(scene.models, vec![dir.path().join("quad.obj")]);
+    // (1, 1, 0) scales to (2, 3, 0), turns 90 degrees about z to (-3, 2, 0), moves to (7, 2, 0).
+    let corners: Vec<DVec3> = scene.triangles.iter().flat_map(|t| t.vertices).collect();
+    assert!(corners.iter().any(|&p| close(p, DVec3::new(7.0, 2.0, 0.0))), "{corners:?}");
+    assert!(
+        corners.iter().any(|&p| close(p, DVec3::new(10.0, 2.0, 0.0))),
+        "(1, 0, 0) -> (10, 2, 0): {corners:?}"
+    );
+    // The normal (0, 0, 1) stays (0, 0, 1) under a rotation about z and any x/y scale.
+    let normals = scene.triangles[0].normals.expect("the file gives normals");
+    assert!(normals.iter().all(|&n| close(n, DVec3::Z)), "{normals:?}");
+    // No `color` or `material`: the .mtl's Kd.
+    let material = &scene.materials[scene.triangles[0].material as usize];
+    assert_eq!(material.color, DVec3::new(0.9, 0.1, 0.1));
+}
+
+#[test]
+fn normals_follow_a_non_uniform_scale_by_the_inverse_transpose() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("slope.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 1\nvn 0 -0.70710678 0.70710678\nf 1//1 2//1 3//1\n",
+    )
+    .unwrap();
+    let path = dir.path().join("s.toml");
+    std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"slope.obj\"\nscale = [1.0, 1.0, 2.0]\n"))
+        .unwrap();
+    let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let t = scene.triangles[0];
+    let geometric = (t.vertices[1] - t.vertices[0]).cross(t.vertices[2] - t.vertices[0]).normalize();
+    let shading = t.normals.unwrap()[0];
+    assert!(close(shading, geometric), "shading {shading} against the scaled surface's normal {geometric}");
+}
+
+#[test]
+fn the_scene_colour_wins_over_the_mtl_and_grey_is_the_last_resort() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_in(dir.path(), "[[meshes]]\nobj = \"quad.obj\"\ncolor = [0.1, 0.2, 0.3]\n").unwrap();
+    assert_eq!(scene.materials[scene.triangles[0].material as usize].color, DVec3::new(0.1, 0.2, 0.3));
+    let named = scene_in(
+        dir.path(),
+        "[materials.steel]\ntype = \"mirror\"\n\n[[meshes]]\nobj = \"quad.obj\"\nmaterial = \"steel\"\n",
+    )
+    .unwrap();
+    assert_eq!(named.materials[named.triangles[1].material as usize].name.as_deref(), Some("steel"));
+    // A missing .mtl is no error: the faces take the default grey.
+    std::fs::write(
+        dir.path().join("bare.obj"),
+        "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl x\nf 1 2 3\n",
+    )
+    .unwrap();
+    let path = dir.path().join("bare.toml");
+    std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"bare.obj\"\n")).unwrap();
+    let bare = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(bare.materials[bare.triangles[0].material as usize].color, DEFAULT_COLOR);
+    assert!(bare.triangles[0].normals.is_none(), "no normals in the file: flat shading");
+}
+
+/// The scene file's line and column of the `obj` key, and the OBJ's own path and line.
+#[test]
+fn obj_errors_name_the_scene_line_and_the_obj_line() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("broken.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 zero\nf 1 2 3\n").unwrap();
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"broken.obj\"\n")).unwrap();
+    let e = Scene::load(&path).unwrap_err();
+    let at = e.location().expect("located in the scene file");
+    assert_eq!((at.line, at.column), (6, 7), "{e}");
+    let message = e.to_string();
+    let obj = dir.path().join("broken.obj");
+    assert!(message.contains(&format!("{}:3: ", obj.display())), "the OBJ's path and line: {message}");
+    assert!(matches!(e.kind(), Some(SceneErrorKind::Obj(o)) if o.line == Some(3)), "{e:?}");
+
+    std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"missing.obj\"\n")).unwrap();
+    let e = Scene::load(&path).unwrap_err();
+    assert_eq!(e.location().unwrap().line, 6, "{e}");
+    assert!(e.to_string().contains("missing.obj: cannot read model"), "{e}");
+}
+
+#[test]
+fn a_mesh_gives_obj_or_inline_triangles_and_a_usable_scale() {
+    let dir = tempfile::tempdir().unwrap();
+    let both = "[[meshes]]\nobj = \"quad.obj\"\nvertices = [[0.0, 0.0, 0.0]]\nindices = []\n";
+    let e = scene_in(dir.path(), both).unwrap_err();
+    assert_eq!(e.location().unwrap().line, 6, "{e}");
+    assert!(e.to_string().contains("either `obj` or inline"), "{e}");
+    let neither = "[[meshes]]\ncolor = [1.0, 1.0, 1.0]\n";
+    assert!(scene_in(dir.path(), neither).unwrap_err().to_string().contains("a mesh needs"));
+    let flat = "[[meshes]]\nobj = \"quad.obj\"\nscale = [1.0, 0.0, 1.0]\n";
+    let e = scene_in(dir.path(), flat).unwrap_err();
+    assert_eq!(e.location().unwrap().line, 7, "{e}");
+    // Inline meshes take the placement too.
+    let inline = "[[meshes]]\nvertices = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]\nindices = [[0, 1, 2]]\ntranslate = [0.0, 0.0, -5.0]\n";
+    let scene = scene_in(dir.path(), inline).unwrap();
+    assert_eq!(scene.triangles[0].vertices[1], DVec3::new(1.0, 0.0, -5.0));
+}
