@@ -334,7 +334,9 @@ fn closer_primitive(ray: PreparedRay, primitive: u32, t_min: f32, hit: Hit) -> H
 
 // The closest hit through the BVH: depth first, the nearer child first, the farther
 // one on a stack of at most BVH_STACK_SIZE nodes (the tree's depth bound), boxes
-// tested against the closest hit so far.
+// tested against the closest hit so far. The walk descends to a leaf in an inner loop
+// and tests the leaf's primitives outside it ("while-while", Aila & Laine 2009), so
+// that the lanes of a SIMD group run the primitive tests together.
 fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
     var hit = Hit(t_max, HIT_NONE, 0u, 0.0, 0.0);
     if frame.sphere_count + frame.triangle_count == 0u || box_entry(ray, bvh_nodes[0], t_min, t_max) == BOX_MISS {
@@ -343,15 +345,32 @@ fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
     var stack: array<u32, BVH_STACK_SIZE>;
     var top = 0u;
     var index = 0u;
+    // Each step visits one node, and a walk visits each node at most once: the bound
+    // never cuts a walk short, but ends one that is not walking a tree (docs/design.md
+    // §9.3: lanes of a SIMD group that are switched off read zeros).
+    var steps = arrayLength(&bvh_nodes);
     loop {
-        let node = bvh_nodes[index];
-        if node.count > 0u {
-            for (var k = node.left_or_first; k < node.left_or_first + node.count; k += 1u) {
-                hit = closer_primitive(ray, bvh_primitives[k], t_min, hit);
+        // Down to a leaf, or to nothing left on this path.
+        var first = 0u;
+        var count = 0u;
+        loop {
+            if steps == 0u {
+                break;
             }
-        } else {
+            steps -= 1u;
+            let node = bvh_nodes[index];
+            if node.count > 0u {
+                first = node.left_or_first;
+                count = node.count;
+                break;
+            }
             let left = index + 1u;
             let right = node.left_or_first;
+            if right <= index {
+                // Not a tree (a zero node): a real right child comes after its parent.
+                steps = 0u;
+                break;
+            }
             let t_left = box_entry(ray, bvh_nodes[left], t_min, hit.t);
             let t_right = box_entry(ray, bvh_nodes[right], t_min, hit.t);
             if t_left != BOX_MISS && t_right != BOX_MISS {
@@ -359,18 +378,18 @@ fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
                 index = select(right, left, left_first);
                 stack[top] = select(left, right, left_first);
                 top += 1u;
-                continue;
-            }
-            if t_left != BOX_MISS {
+            } else if t_left != BOX_MISS {
                 index = left;
-                continue;
-            }
-            if t_right != BOX_MISS {
+            } else if t_right != BOX_MISS {
                 index = right;
-                continue;
+            } else {
+                break;
             }
         }
-        if top == 0u {
+        for (var k = first; k < first + count; k += 1u) {
+            hit = closer_primitive(ray, bvh_primitives[k], t_min, hit);
+        }
+        if top == 0u || steps == 0u {
             break;
         }
         top -= 1u;
@@ -380,7 +399,7 @@ fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
 }
 
 // Whether anything lies on the ray in (0, t_max), through the BVH: the first hit ends
-// the walk.
+// the walk. The same walk as `closest_hit_bvh`, in no particular order.
 fn occluded_bvh(ray: PreparedRay, t_max: f32) -> bool {
     if frame.sphere_count + frame.triangle_count == 0u || box_entry(ray, bvh_nodes[0], 0.0, t_max) == BOX_MISS {
         return false;
@@ -389,31 +408,45 @@ fn occluded_bvh(ray: PreparedRay, t_max: f32) -> bool {
     var stack: array<u32, BVH_STACK_SIZE>;
     var top = 0u;
     var index = 0u;
+    var steps = arrayLength(&bvh_nodes);
     loop {
-        let node = bvh_nodes[index];
-        if node.count > 0u {
-            for (var k = node.left_or_first; k < node.left_or_first + node.count; k += 1u) {
-                if closer_primitive(ray, bvh_primitives[k], 0.0, none).t < t_max {
-                    return true;
-                }
+        var first = 0u;
+        var count = 0u;
+        loop {
+            if steps == 0u {
+                break;
             }
-        } else {
+            steps -= 1u;
+            let node = bvh_nodes[index];
+            if node.count > 0u {
+                first = node.left_or_first;
+                count = node.count;
+                break;
+            }
             let left = index + 1u;
             let right = node.left_or_first;
+            if right <= index {
+                steps = 0u;
+                break;
+            }
             let enter_left = box_entry(ray, bvh_nodes[left], 0.0, t_max) != BOX_MISS;
             let enter_right = box_entry(ray, bvh_nodes[right], 0.0, t_max) != BOX_MISS;
             if enter_left && enter_right {
                 index = left;
                 stack[top] = right;
                 top += 1u;
-                continue;
-            }
-            if enter_left || enter_right {
+            } else if enter_left || enter_right {
                 index = select(right, left, enter_left);
-                continue;
+            } else {
+                break;
             }
         }
-        if top == 0u {
+        for (var k = first; k < first + count; k += 1u) {
+            if closer_primitive(ray, bvh_primitives[k], 0.0, none).t < t_max {
+                return true;
+            }
+        }
+        if top == 0u || steps == 0u {
             break;
         }
         top -= 1u;

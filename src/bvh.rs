@@ -294,6 +294,7 @@ mod tests {
                 return (node.count as usize, depth);
             }
             let (l, r) = (i + 1, node.left_or_first as usize);
+            assert!(r > l, "the shader ends a walk at a right child that is not after its parent");
             for c in [l, r] {
                 let child = bvh.nodes[c].bounds;
                 assert_eq!(node.bounds.union(child), node.bounds, "child {c} outside node {i}");

@@ -166,14 +166,20 @@ pub struct Renderer {
 /// The BVH for `scene` (whose f32 copy is `data`): `previous`'s when the spheres and
 /// triangles are the same as there, so that a reload that moves only the camera, the
 /// lights or the materials builds nothing; else built now, and its build time logged.
-fn scene_bvh(scene: &Scene, data: &GpuSceneData, previous: Option<&SceneBuffers>) -> Arc<GpuBvh> {
+fn scene_bvh(
+    scene: &Scene,
+    data: &GpuSceneData,
+    previous: Option<&SceneBuffers>,
+    prebuilt: Option<crate::bvh::Bvh>,
+) -> Arc<GpuBvh> {
     if let Some(previous) = previous
         && previous.data.spheres == data.spheres
         && previous.data.triangles == data.triangles
     {
         return previous.bvh.clone();
     }
-    let bvh = GpuBvh::from_bvh(&crate::bvh::Bvh::build(&scene.spheres, &scene.triangles), data);
+    let tree = prebuilt.unwrap_or_else(|| crate::bvh::Bvh::build(&scene.spheres, &scene.triangles));
+    let bvh = GpuBvh::from_bvh(&tree, data);
     log::info!(
         "BVH: {} nodes over {} primitives, depth {}, built in {:.1} ms",
         bvh.nodes.len(),
@@ -313,7 +319,7 @@ impl Renderer {
             mapped_at_creation: false,
         });
         let data = GpuSceneData::from_scene(scene);
-        let bvh = scene_bvh(scene, &data, None);
+        let bvh = scene_bvh(scene, &data, None, None);
         let scene = upload_scene(device, &layouts.scene, &frame_buffer, data, bvh)?;
         let params = params_buffer(device, &layouts.params, built.params);
         Ok(Renderer {
@@ -387,8 +393,19 @@ impl Renderer {
     /// BVH only when its spheres or triangles did). On error the previous scene stays in
     /// place.
     pub fn set_scene(&mut self, device: &wgpu::Device, scene: &Scene) -> Result<(), RenderError> {
+        self.set_scene_with(device, scene, None)
+    }
+
+    /// [`Renderer::set_scene`] with the scene's tree built already (`Bvh::build` of its
+    /// spheres and triangles, say on a loader thread), used when the geometry changed.
+    pub fn set_scene_with(
+        &mut self,
+        device: &wgpu::Device,
+        scene: &Scene,
+        prebuilt: Option<crate::bvh::Bvh>,
+    ) -> Result<(), RenderError> {
         let data = GpuSceneData::from_scene(scene);
-        let bvh = scene_bvh(scene, &data, Some(&self.scene));
+        let bvh = scene_bvh(scene, &data, Some(&self.scene), prebuilt);
         let buffers = upload_scene(device, &self.layouts.scene, &self.frame_buffer, data, bvh)?;
         let reflective = reflective(&scene.materials);
         if scene.accuracy != self.accuracy || reflective != self.reflective {

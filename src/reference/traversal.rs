@@ -181,6 +181,9 @@ pub(crate) fn walk_closest<T: Copy + PartialOrd>(
             }
         } else {
             let (left, right) = (index + 1, left_or_first as usize);
+            // The shader ends a walk here, on data that is not a tree; a built tree
+            // never has it.
+            assert!(right > index, "node {index}'s right child {right} is not after it");
             match (entry(left, t), entry(right, t)) {
                 (Some(t_left), Some(t_right)) => {
                     let left_first = t_left <= t_right;
@@ -233,6 +236,7 @@ pub(crate) fn walk_any(
             }
         } else {
             let (left, right) = (index + 1, left_or_first as usize);
+            assert!(right > index, "node {index}'s right child {right} is not after it");
             match (enters(left), enters(right)) {
                 (true, true) => {
                     index = left;

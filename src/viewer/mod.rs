@@ -32,6 +32,7 @@ mod panel;
 mod reload;
 mod running;
 mod save;
+mod scene_load;
 mod selection;
 mod stats;
 mod surface;
@@ -101,6 +102,8 @@ pub fn run(options: ViewerOptions) -> Result<()> {
 enum UserEvent {
     /// The watcher saw these paths change (debounced).
     FilesChanged(Vec<PathBuf>),
+    /// A scene file finished loading on the loader thread.
+    SceneLoaded(Box<scene_load::Loaded>),
 }
 
 /// What the window opens with.
@@ -152,6 +155,7 @@ impl ApplicationHandler<UserEvent> for App {
         };
         match event {
             UserEvent::FilesChanged(paths) => running.files_changed(&paths),
+            UserEvent::SceneLoaded(loaded) => running.scene_loaded(*loaded),
         }
     }
 

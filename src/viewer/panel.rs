@@ -46,6 +46,10 @@ pub struct Status<'a> {
     pub gpu: &'a Gpu,
     pub message: &'a Option<(String, Instant)>,
     pub clock: &'a Clock,
+    /// A scene file is loading on the loader thread.
+    pub loading: bool,
+    /// The scene's BVH: nodes, depth, build time.
+    pub bvh: &'a raysandbox::gpu_scene::GpuBvh,
 }
 
 /// The colour of error text in the overlay.
@@ -147,6 +151,20 @@ fn panel_contents(
         stats.trace_size[0], stats.trace_size[1], stats.traces, stats.frames
     ));
     ui.label(format!("{} ({:?})", info.name, info.backend));
+    let bvh = status.bvh;
+    ui.label(format!(
+        "BVH: {} nodes over {} objects, depth {}, built in {:.1} ms",
+        bvh.nodes.len(),
+        bvh.primitives.len(),
+        bvh.depth,
+        bvh.build_time.as_secs_f64() * 1e3
+    ));
+    if status.loading {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label("loading the scene; the last one keeps drawing");
+        });
+    }
     if let Some((text, at)) = message
         && at.elapsed() < Duration::from_secs(8)
     {

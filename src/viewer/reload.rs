@@ -19,6 +19,7 @@ use raysandbox::shader::{ComposedShader, Disk, ShaderError};
 
 use super::UserEvent;
 use super::events::{Event, EventLog};
+use super::scene_load::{Loaded, SceneLoader};
 
 /// How long a file may stay missing during a save before that is an error.
 const MISSING_FILE_GRACE: Duration = Duration::from_millis(500);
@@ -88,12 +89,17 @@ pub struct Reload {
     /// The shader's files as last composed (also when it then failed to validate, so
     /// that fixing an included file is seen).
     files: Vec<PathBuf>,
+    /// The OBJ models the scene file read: a change to one reloads the scene.
+    models: Vec<PathBuf>,
+    /// Loads scene files off the event loop's thread.
+    pub loader: SceneLoader,
 }
 
 impl Reload {
     /// Reload state for `origin`, watching with events sent through `proxy` (hot reload
     /// is off, with a warning, where the platform has no watcher).
     pub fn new(origin: ShaderOrigin, proxy: winit::event_loop::EventLoopProxy<UserEvent>) -> Reload {
+        let loader = SceneLoader::new(proxy.clone());
         let watcher = Watcher::new(proxy).inspect_err(|error| log::warn!("hot reload is off: {error}")).ok();
         Reload {
             watcher,
@@ -104,6 +110,8 @@ impl Reload {
             missing_since: None,
             changed_at: None,
             files: Vec::new(),
+            models: Vec::new(),
+            loader,
         }
     }
 
@@ -144,6 +152,7 @@ impl Reload {
         };
         if let SceneSource::File(path) = scene {
             files.push(path.clone());
+            files.extend(self.models.iter().cloned());
         }
         if let Some(watcher) = &mut self.watcher {
             watcher.watch(&files);
@@ -155,13 +164,15 @@ impl Reload {
         let Some(watcher) = &self.watcher else {
             return Touched::default();
         };
-        let scene_key = match scene {
-            SceneSource::File(path) => watch_key(path),
-            SceneSource::Builtin => None,
+        let scene_keys: Vec<PathBuf> = match scene {
+            SceneSource::File(path) => {
+                std::iter::once(path).chain(&self.models).filter_map(|p| watch_key(p)).collect()
+            }
+            SceneSource::Builtin => Vec::new(),
         };
         let mut touched = Touched::default();
         for key in paths.iter().filter(|p| watcher.is_watched(p)).map(|p| watch_key(p)) {
-            if key.is_some() && key == scene_key {
+            if key.as_ref().is_some_and(|k| scene_keys.contains(k)) {
                 touched.scene = true;
             } else {
                 touched.shader = true;
@@ -249,37 +260,46 @@ impl Reload {
         self.shader_error = Some(message);
     }
 
-    /// Reloads the scene file with `knobs` (the user's) over its `[render]` table, and
-    /// puts it into `renderer`. On error the previous scene keeps drawing and `None`
-    /// is returned; so it is when the file says what `current` (the scene drawing) does
-    /// already: a save that changes nothing rebuilds nothing.
-    #[allow(clippy::too_many_arguments)]
-    pub fn reload_scene(
+    /// Starts reloading the scene file with `knobs` (the user's) over its `[render]`
+    /// table, on the loader thread; [`Reload::finish_scene`] takes the result.
+    pub fn start_scene(&mut self, source: &SceneSource, knobs: &Knobs, progressive: bool) {
+        if let SceneSource::File(path) = source {
+            self.loader.start(path.clone(), *knobs, progressive);
+        }
+    }
+
+    /// Puts a loaded scene into `renderer` (with the tree the loader built). On error
+    /// the previous scene keeps drawing and `None` is returned; so it is when the file
+    /// says what `current` (the scene drawing) does already, a save that changes
+    /// nothing rebuilds nothing, and when a newer load has started since.
+    pub fn finish_scene(
         &mut self,
         gpu: &Gpu,
         renderer: &mut Renderer,
         source: &SceneSource,
+        loaded: Loaded,
         current: &Scene,
-        knobs: &Knobs,
-        progressive: bool,
         events: &mut EventLog,
     ) -> Option<Scene> {
-        let SceneSource::File(path) = source else {
+        if !self.loader.accept(&loaded) {
+            log::debug!("an older scene load finished after a newer one started: dropped");
             return None;
-        };
-        let started = Instant::now();
+        }
+        let Loaded { started, path, result, .. } = loaded;
         let mut unchanged = false;
-        let loaded =
-            Scene::load(path).map_err(|e| (e.location().cloned(), e.to_string())).and_then(|mut scene| {
-                scene.accuracy = knobs.apply(scene.accuracy);
-                // Accumulation is the viewer's setting, not the file's.
-                scene.accuracy.progressive = progressive;
-                unchanged = scene == *current;
-                if !unchanged {
-                    renderer.set_scene(&gpu.device, &scene).map_err(|e| (None, e.to_string()))?;
-                }
-                Ok(scene)
-            });
+        let loaded = result.and_then(|(scene, bvh)| {
+            unchanged = scene == *current;
+            if !unchanged {
+                renderer.set_scene_with(&gpu.device, &scene, Some(bvh)).map_err(|e| (None, e.to_string()))?;
+            }
+            Ok(scene)
+        });
+        if let Ok(scene) = &loaded
+            && scene.models != self.models
+        {
+            self.models = scene.models.clone();
+            self.watch(source);
+        }
         if unchanged && self.scene_error.is_none() {
             log::debug!("scene unchanged: no rebuild");
             return None;
@@ -304,6 +324,12 @@ impl Reload {
                 None
             }
         }
+    }
+
+    /// The OBJ models of the scene the viewer opened with, to watch with its file.
+    pub fn set_models(&mut self, models: &[PathBuf], source: &SceneSource) {
+        self.models = models.to_vec();
+        self.watch(source);
     }
 
     /// The errors to show, shader first.

@@ -118,7 +118,7 @@ impl Running {
         scene.accuracy.progressive = options.accumulate;
         let mut reload = Reload::new(ShaderOrigin::for_path(shader_path), proxy);
         let renderer = reload.first_renderer(&gpu, surface.trace_format, &scene, &mut events)?;
-        reload.watch(&source);
+        reload.set_models(&scene.models, &source);
 
         let egui_ctx = egui::Context::default();
         panel::lean_style(&egui_ctx);
@@ -288,13 +288,18 @@ impl Running {
     }
 
     fn reload_scene(&mut self) {
-        let reloaded = self.reload.reload_scene(
+        self.reload.start_scene(&self.source, &self.knobs, self.view.accumulate);
+        self.repaint_now();
+    }
+
+    /// The loader thread has read the scene file: swap it in.
+    pub fn scene_loaded(&mut self, loaded: super::scene_load::Loaded) {
+        let reloaded = self.reload.finish_scene(
             &self.gpu,
             &mut self.renderer,
             &self.source,
+            loaded,
             &self.scene,
-            &self.knobs,
-            self.view.accumulate,
             &mut self.events,
         );
         if let Some(mut scene) = reloaded {
@@ -440,6 +445,8 @@ impl Running {
             gpu: &self.gpu,
             message: &self.message,
             clock: &self.clock,
+            loading: self.reload.loader.busy(),
+            bvh: self.renderer.bvh(),
         };
         let mut params = self.renderer.params_layout().zip(self.params.as_mut());
         let selection = self.selection.filter(|s| s.material < self.scene.materials.len());

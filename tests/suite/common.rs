@@ -10,7 +10,7 @@ use raysandbox::renderer::{FrameParams, Output, Renderer};
 use raysandbox::scene::Scene;
 
 /// The example scenes every image test covers.
-pub const EXAMPLE_SCENES: &[&str] = &["default", "spheres", "box", "focus", "whitted"];
+pub const EXAMPLE_SCENES: &[&str] = &["default", "spheres", "box", "focus", "whitted", "meshes"];
 
 /// One device for the whole test binary (creating one per test costs ~100 ms on
 /// lavapipe). `None` when there is no adapter and `CI` is unset; panics when `CI` is set,

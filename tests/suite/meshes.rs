@@ -127,3 +127,17 @@ fn a_mesh_gives_obj_or_inline_triangles_and_a_usable_scale() {
     let scene = scene_in(dir.path(), inline).unwrap();
     assert_eq!(scene.triangles[0].vertices[1], DVec3::new(1.0, 0.0, -5.0));
 }
+
+/// The checked-in example model is what raysandbox generates (examples/models/README.md).
+#[test]
+fn the_example_knot_is_the_generated_one() {
+    let dir = crate::common::root().join("examples/models");
+    let (segments, sides) = raysandbox::fixtures::TORUS_KNOT_SIZE;
+    let obj = std::fs::read_to_string(dir.join("knot.obj")).unwrap();
+    assert!(
+        obj == raysandbox::fixtures::torus_knot_obj(segments, sides),
+        "run `cargo run --example make_models`"
+    );
+    assert_eq!(std::fs::read_to_string(dir.join("knot.mtl")).unwrap(), raysandbox::fixtures::TORUS_KNOT_MTL);
+    assert!(obj.len() < 1 << 20, "under 1 MB: {} bytes", obj.len());
+}

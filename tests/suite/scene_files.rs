@@ -347,8 +347,10 @@ fn readme_scene_example_parses() {
     let section = &readme[readme.find("## Scene files").expect("README has a Scene files section")..];
     let start = section.find("```toml\n").expect("with a toml block") + "```toml\n".len();
     let block = &section[start..start + section[start..].find("```").unwrap()];
+    // As a file at the top of the repository, whose `obj` path then names the example model.
     let scene = Scene::from_toml(block, "README.md").unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!((scene.spheres.len(), scene.triangles.len(), scene.lights.len()), (1, 3, 2));
+    let knot = 2 * raysandbox::fixtures::TORUS_KNOT_SIZE.0 * raysandbox::fixtures::TORUS_KNOT_SIZE.1;
+    assert_eq!((scene.spheres.len(), scene.triangles.len(), scene.lights.len()), (1, 3 + knot, 2));
 }
 
 #[test]

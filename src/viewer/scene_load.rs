@@ -1,0 +1,85 @@
+//! Scene files load on a worker thread: a large OBJ model takes seconds to parse and its
+//! BVH to build, and the window keeps drawing the last good scene meanwhile. The result
+//! comes back to the event loop as [`UserEvent::SceneLoaded`]; only the newest load
+//! counts, so a file saved twice in a row never lands its older version last.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use raysandbox::accuracy::Knobs;
+use raysandbox::bvh::Bvh;
+use raysandbox::scene::{Location, Scene};
+
+use super::UserEvent;
+
+/// A finished load: the scene with the user's knobs applied and its tree, or the error
+/// (with its place in the file, where there is one).
+#[derive(Debug)]
+pub struct Loaded {
+    generation: u64,
+    /// When the load started.
+    pub started: Instant,
+    /// The file loaded.
+    pub path: PathBuf,
+    /// The scene and its BVH, or what is wrong.
+    pub result: Result<(Scene, Bvh), (Option<Location>, String)>,
+}
+
+/// Starts loads and tells the newest from older ones.
+pub struct SceneLoader {
+    proxy: winit::event_loop::EventLoopProxy<UserEvent>,
+    generation: u64,
+    /// The generation of the load still running, if one is.
+    running: Option<u64>,
+}
+
+impl SceneLoader {
+    pub fn new(proxy: winit::event_loop::EventLoopProxy<UserEvent>) -> SceneLoader {
+        SceneLoader { proxy, generation: 0, running: None }
+    }
+
+    /// Loads `path` on a worker thread, with `knobs` over its `[render]` table and the
+    /// viewer's accumulation setting.
+    pub fn start(&mut self, path: PathBuf, knobs: Knobs, progressive: bool) {
+        self.generation += 1;
+        self.running = Some(self.generation);
+        let generation = self.generation;
+        let proxy = self.proxy.clone();
+        let spawned = std::thread::Builder::new().name("scene loader".into()).spawn(move || {
+            let started = Instant::now();
+            let result =
+                Scene::load(&path).map_err(|e| (e.location().cloned(), e.to_string())).map(|mut scene| {
+                    scene.accuracy = knobs.apply(scene.accuracy);
+                    // Accumulation is the viewer's setting, not the file's.
+                    scene.accuracy.progressive = progressive;
+                    let bvh = Bvh::build(&scene.spheres, &scene.triangles);
+                    (scene, bvh)
+                });
+            // The event loop is gone when the window closed meanwhile: nothing to do.
+            let _ = proxy.send_event(UserEvent::SceneLoaded(Box::new(Loaded {
+                generation,
+                started,
+                path,
+                result,
+            })));
+        });
+        if let Err(e) = spawned {
+            log::error!("cannot start the scene loader thread: {e}");
+            self.running = None;
+        }
+    }
+
+    /// Whether `loaded` is the newest load (older ones are dropped); marks it finished.
+    pub fn accept(&mut self, loaded: &Loaded) -> bool {
+        if loaded.generation != self.generation {
+            return false;
+        }
+        self.running = None;
+        true
+    }
+
+    /// Whether a load is running.
+    pub fn busy(&self) -> bool {
+        self.running.is_some()
+    }
+}
