@@ -756,3 +756,40 @@ fn the_window_shows_up_as_up_and_left_as_left() {
     assert!(rx < cx && ry < cy, "the red sphere is up and left: ({rx}, {ry}) in {width}x{height}");
     assert!(bx > cx && by > cy, "the blue sphere is down and right: ({bx}, {by}) in {width}x{height}");
 }
+
+/// The scene's OBJ model is watched with the scene file (loaded on the loader thread):
+/// saving the model reloads the scene once; a broken model is a `reload_failed` event at
+/// the scene file's `obj` line whose message names the model's own line, and the
+/// previous scene keeps drawing; fixing the model reloads again.
+#[test]
+fn viewer_reloads_the_scene_when_its_obj_model_is_saved() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let model = work.path().join("model.obj");
+    let write_model = |x: &str| {
+        std::fs::write(&model, format!("v -1 -1 0\nv 1 -1 0\nv {x} 1 0\nf 1 2 3\n")).unwrap();
+    };
+    write_model("0");
+    std::fs::write(
+        work.path().join("scene.toml"),
+        "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n\n[[meshes]]\nobj = \"model.obj\"\n",
+    )
+    .unwrap();
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "320x180", "scene.toml"]);
+    viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
+    write_model("0.5");
+    let reloaded = viewer.wait_for(Duration::from_secs(5), "the scene reload", is_reload("scene"));
+    assert!(reloaded["file"].as_str().unwrap().ends_with("scene.toml"), "{reloaded}");
+    viewer.wait_for(Duration::from_secs(10), "a trace after the reload", is_event("trace"));
+    std::fs::write(&model, "v -1 -1 0\nv 1 -1 0\nv 0 one 0\nf 1 2 3\n").unwrap();
+    let failed = viewer.wait_for(Duration::from_secs(5), "reload_failed", is_event("reload_failed"));
+    assert_eq!((failed["what"].as_str(), failed["line"].as_u64()), (Some("scene"), Some(6)), "{failed}");
+    assert!(failed["message"].as_str().unwrap().contains("model.obj:3: "), "{failed}");
+    write_model("-0.5");
+    viewer.wait_for(Duration::from_secs(5), "the reload after the fix", is_reload("scene"));
+    std::thread::sleep(Duration::from_millis(500));
+    assert_eq!(viewer.count(is_reload("scene")), 0, "one reload per save, not more");
+}
