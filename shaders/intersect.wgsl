@@ -266,13 +266,16 @@ fn occluded(ray: Ray, t_max: f32) -> bool {
 fn closest_hit_brute(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
     var hit = Hit(t_max, HIT_NONE, 0u, 0.0, 0.0);
     let plain = Ray(ray.origin, ray.direction);
-    for (var i = 0u; i < frame.sphere_count; i += 1u) {
+    // A kind the scene has none of is not in the pipeline (HAS_*, docs/design.md §10).
+    let sphere_count = select(0u, frame.sphere_count, HAS_SPHERES);
+    let triangle_count = select(0u, frame.triangle_count, HAS_TRIANGLES);
+    for (var i = 0u; i < sphere_count; i += 1u) {
         let t = intersect_sphere(plain, spheres[i], t_min, hit.t);
         if t < hit.t {
             hit = Hit(t, HIT_SPHERE, i, 0.0, 0.0);
         }
     }
-    for (var i = 0u; i < frame.triangle_count; i += 1u) {
+    for (var i = 0u; i < triangle_count; i += 1u) {
         let tbg = intersect_triangle(ray, triangles[i], t_min, hit.t);
         if tbg.x < hit.t {
             hit = Hit(tbg.x, HIT_TRIANGLE, i, tbg.y, tbg.z);
@@ -284,12 +287,14 @@ fn closest_hit_brute(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
 // Every object on the shadow ray, until one is found.
 fn occluded_brute(ray: PreparedRay, t_max: f32) -> bool {
     let plain = Ray(ray.origin, ray.direction);
-    for (var i = 0u; i < frame.sphere_count; i += 1u) {
+    let sphere_count = select(0u, frame.sphere_count, HAS_SPHERES);
+    let triangle_count = select(0u, frame.triangle_count, HAS_TRIANGLES);
+    for (var i = 0u; i < sphere_count; i += 1u) {
         if intersect_sphere(plain, spheres[i], 0.0, t_max) < t_max {
             return true;
         }
     }
-    for (var i = 0u; i < frame.triangle_count; i += 1u) {
+    for (var i = 0u; i < triangle_count; i += 1u) {
         if intersect_triangle(ray, triangles[i], 0.0, t_max).x < t_max {
             return true;
         }
@@ -317,12 +322,15 @@ fn box_entry(ray: PreparedRay, node: BvhNode, t_min: f32, t_max: f32) -> f32 {
 
 // The hit of one BVH primitive if it is closer than `hit`, else `hit`.
 fn closer_primitive(ray: PreparedRay, primitive: u32, t_min: f32, hit: Hit) -> Hit {
-    if (primitive & BVH_TRIANGLE_BIT) != 0u {
+    if HAS_TRIANGLES && (!HAS_SPHERES || (primitive & BVH_TRIANGLE_BIT) != 0u) {
         let i = primitive & ~BVH_TRIANGLE_BIT;
         let tbg = intersect_triangle(ray, triangles[i], t_min, hit.t);
         if tbg.x < hit.t {
             return Hit(tbg.x, HIT_TRIANGLE, i, tbg.y, tbg.z);
         }
+        return hit;
+    }
+    if !HAS_SPHERES {
         return hit;
     }
     let t = intersect_sphere(Ray(ray.origin, ray.direction), spheres[primitive], t_min, hit.t);

@@ -58,6 +58,17 @@ const ACCEL_BVH: u32 = 1u;
 override SPHERE_FORM: u32 = SPHERE_LECTURE;
 override TRIANGLE_FORM: u32 = TRIANGLE_CRAMER;
 override OFFSET_METHOD: u32 = OFFSET_FIXED;
+// What the scene uses (src/features.rs, docs/design.md §10): each `HAS_*` that is false
+// folds its code away when the pipeline is built, so that a scene's pipeline contains
+// only what the scene needs. All true is the generic pipeline, right for every scene.
+override HAS_SPHERES: bool = true;
+override HAS_TRIANGLES: bool = true;
+override HAS_MIRRORS: bool = true;
+override HAS_GLASS: bool = true;
+override HAS_CHECKER: bool = true;
+override HAS_HIGHLIGHTS: bool = true;
+override HAS_POINT_LIGHTS: bool = true;
+override HAS_DIRECTIONAL_LIGHTS: bool = true;
 const SPHERE_LECTURE: u32 = 0u;
 const SPHERE_STABLE: u32 = 1u;
 const TRIANGLE_CRAMER: u32 = 0u;
@@ -117,7 +128,7 @@ fn face_forward(n: vec3<f32>, direction: vec3<f32>) -> vec3<f32> {
 // on a triangle, projected back onto a sphere.
 fn surface_at(ray: Ray, hit: Hit) -> Surface {
     var position = ray.origin + hit.t * ray.direction;
-    if hit.kind == HIT_SPHERE {
+    if HAS_SPHERES && (!HAS_TRIANGLES || hit.kind == HIT_SPHERE) {
         let sphere = spheres[hit.index];
         var outward = (position - sphere.center) / sphere.radius;
         if OFFSET_METHOD == OFFSET_SCALE_AWARE {
@@ -153,7 +164,7 @@ const CHECKER_NUDGE: f32 = 1.0e-3;
 // The diffuse colour at the surface: the material's, or the 3D checker's two colours
 // alternating in cubes of `checker_size` (docs/design.md §7.5).
 fn albedo_at(material: Material, surface: Surface) -> vec3<f32> {
-    if !(material.checker_size > 0.0) {
+    if !HAS_CHECKER || !(material.checker_size > 0.0) {
         return material.color;
     }
     let outward = select(-surface.geometric_normal, surface.geometric_normal, surface.entering);
@@ -200,7 +211,7 @@ fn offset_scale_aware(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
 // glass block shadow rays (docs/design.md §7.4).
 fn direct_light(ray: Ray, surface: Surface, material: Material) -> vec3<f32> {
     let diffuse = material.kind == MATERIAL_DIFFUSE;
-    if !diffuse && !(material.specular > 0.0) {
+    if !diffuse && !(HAS_HIGHLIGHTS && material.specular > 0.0) {
         return vec3<f32>(0.0);
     }
     var light_sum = frame.ambient;
@@ -210,7 +221,7 @@ fn direct_light(ray: Ray, surface: Surface, material: Material) -> vec3<f32> {
         var to_light: vec3<f32>;
         var distance: f32;
         var radiance: vec3<f32>;
-        if light.kind == LIGHT_POINT {
+        if HAS_POINT_LIGHTS && (!HAS_DIRECTIONAL_LIGHTS || light.kind == LIGHT_POINT) {
             let offset = light.vector - surface.position;
             distance = length(offset);
             if !(distance > 0.0) {
@@ -230,7 +241,7 @@ fn direct_light(ray: Ray, surface: Surface, material: Material) -> vec3<f32> {
             continue;
         }
         var n_dot_h = 0.0;
-        if material.specular > 0.0 {
+        if HAS_HIGHLIGHTS && material.specular > 0.0 {
             // The half vector is never zero here: to_light is on the camera's side.
             n_dot_h = dot(surface.shading_normal, normalize(to_light - ray.direction));
         }
@@ -243,7 +254,7 @@ fn direct_light(ray: Ray, surface: Surface, material: Material) -> vec3<f32> {
             continue;
         }
         light_sum += radiance * cosine;
-        if n_dot_h > 0.0 {
+        if HAS_HIGHLIGHTS && n_dot_h > 0.0 {
             highlight += material.specular * pow(n_dot_h, material.shininess) * radiance;
         }
     }
@@ -335,7 +346,7 @@ fn children(branch: Branch, surface: Surface, material: Material) -> Children {
     let reflected = Ray(offset_origin(surface.position, surface.geometric_normal), reflect_direction(ray.direction, n));
     var reflectance = 1.0;
     var refraction = Refraction(vec3<f32>(0.0), 0.0, true);
-    if material.kind == MATERIAL_GLASS {
+    if HAS_GLASS && material.kind == MATERIAL_GLASS {
         // The index ratio n_from / n_to, inverted on the way out.
         let eta = select(material.ior, 1.0 / material.ior, surface.entering);
         refraction = refract_direction(ray.direction, n, eta);

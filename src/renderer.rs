@@ -2,13 +2,14 @@
 //! `&wgpu::TextureView`: the offscreen texture of the CLI and the tests, and the texture
 //! the viewer traces into. Nothing is drawn any other way.
 //!
-//! This module owns the per-frame uniform buffer, the bind group layouts and the
-//! pipeline (the scene's GPU twins and buffers are `src/gpu_scene.rs`'s). A pipeline is
-//! built inside a validation error scope, so a bad shader is an error value, never a
-//! panic or a lost device.
+//! This module owns the per-frame uniform buffer and chooses the pipeline for the scene
+//! and its knobs: the one specialised for what the scene uses ([`Features`]), from the
+//! cache of every pipeline built for the shader where it can. The scene's GPU twins and
+//! buffers are `src/gpu_scene.rs`'s; the layouts, the building and the cache
+//! `src/pipeline.rs`'s.
 
-use std::borrow::Cow;
 use std::sync::Arc;
+use std::time::Duration;
 
 use wgpu::util::DeviceExt;
 
@@ -22,14 +23,17 @@ use crate::scene::Scene;
 
 use crate::accumulation::ACCUMULATION_FORMAT;
 use crate::accuracy::Accuracy;
+use crate::features::Features;
 use crate::params::{PARAMS_GROUP, ParamsLayout};
+use crate::pipeline::{Layouts, PipelineCache, PipelineKey, build_pipeline, history_bind_group};
+pub use crate::pipeline::{fullscreen_pipeline, pipeline_constants, shader_constants};
 pub use crate::shader::RAYTRACE_WGSL;
 use crate::shader::{ComposedShader, ShaderError};
 
 /// What the fragment stage writes; a pipeline-overridable constant, so the choice costs
 /// nothing at run time. The discriminants are the values of the shader's `OUTPUT` (its
 /// `OUTPUT_*` constants; tests/suite/shader_layout.rs checks them).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Output {
     /// The shaded image.
     #[default]
@@ -155,12 +159,30 @@ pub struct Renderer {
     accumulating: bool,
     output: Output,
     accuracy: Accuracy,
-    /// The uploaded scene has a mirror or glass: the pipeline is built with the
-    /// accuracy's depth; without, with depth 0 ([`built_accuracy`]).
-    reflective: bool,
+    /// What the uploaded scene uses: the pipeline is specialised for it.
+    features: Features,
+    /// Build the generic pipeline ([`Features::ALL`]) instead, for comparisons.
+    generic: bool,
     shader: ComposedShader,
     /// The override constants `shader` declares.
     overrides: Vec<String>,
+    /// Every pipeline built for `shader`.
+    cache: PipelineCache,
+    /// How the current pipeline came to be.
+    build: PipelineBuild,
+}
+
+/// How the current pipeline came to be, for the panel and the log.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PipelineBuild {
+    /// The features it was specialised for ([`Features::ALL`]: generic).
+    pub features: Features,
+    /// The knobs it was built with ([`Features::built_accuracy`]).
+    pub accuracy: Accuracy,
+    /// How long its build took (when it was built, not when it came from the cache).
+    pub build_time: Duration,
+    /// It came from the cache: nothing was compiled for it this time.
+    pub cached: bool,
 }
 
 /// The BVH for `scene` (whose f32 copy is `data`): `previous`'s when the spheres and
@@ -190,96 +212,6 @@ fn scene_bvh(
     Arc::new(bvh)
 }
 
-/// Whether any material of `scene` spawns secondary rays (a mirror or glass).
-fn reflective(materials: &[crate::scene::Material]) -> bool {
-    materials.iter().any(|m| m.kind != crate::scene::MaterialKind::Diffuse)
-}
-
-/// The knobs a pipeline is built with: `accuracy`, with depth 0 for a scene without
-/// mirrors or glass. Its image is the same at every depth, and at depth 0 the bounce
-/// loop folds away when the pipeline is built, which measured 1.5x faster on lavapipe for
-/// the diffuse default scene (docs/design.md §7.1).
-pub fn built_accuracy(accuracy: Accuracy, reflective: bool) -> Accuracy {
-    Accuracy { depth: if reflective { accuracy.depth } else { 0 }, ..accuracy }
-}
-
-/// How a previous frame is shown to the shader (group 1): its layout, its sampler, and a
-/// 1x1 black frame for renders that have none.
-struct History {
-    layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
-    none: wgpu::BindGroup,
-}
-
-impl History {
-    /// `filterable`: sampled with bilinear filtering (8-bit targets); otherwise read as
-    /// it is, which is what f32 targets allow everywhere.
-    fn new(device: &wgpu::Device, filterable: bool) -> History {
-        let label = if filterable { "previous frame" } else { "previous frame (accumulation)" };
-        let layout = texture_sampler_layout(device, label, filterable);
-        let filter = if filterable { wgpu::FilterMode::Linear } else { wgpu::FilterMode::Nearest };
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some(label),
-            mag_filter: filter,
-            min_filter: filter,
-            ..Default::default()
-        });
-        let black = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("no previous frame"),
-            size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8Unorm,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
-        let none = history_bind_group(device, &layout, &black.create_view(&Default::default()), &sampler);
-        History { layout, sampler, none }
-    }
-}
-
-/// The bind group layouts of the ray-trace pipelines.
-struct Layouts {
-    scene: wgpu::BindGroupLayout,
-    /// The previous frame of an 8-bit target.
-    history: History,
-    /// The previous frame of an accumulating f32 target.
-    accumulation: History,
-    params: wgpu::BindGroupLayout,
-}
-
-impl Layouts {
-    fn new(device: &wgpu::Device) -> Layouts {
-        let scene = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("raytrace scene layout"),
-            entries: &[
-                layout_entry(0, wgpu::BufferBindingType::Uniform),
-                layout_entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
-                layout_entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
-                layout_entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
-                layout_entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
-                layout_entry(5, wgpu::BufferBindingType::Storage { read_only: true }),
-                layout_entry(6, wgpu::BufferBindingType::Storage { read_only: true }),
-            ],
-        });
-        let params = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("params layout"),
-            entries: &[layout_entry(0, wgpu::BufferBindingType::Uniform)],
-        });
-        Layouts {
-            scene,
-            history: History::new(device, true),
-            accumulation: History::new(device, false),
-            params,
-        }
-    }
-
-    fn history(&self, accumulating: bool) -> &History {
-        if accumulating { &self.accumulation } else { &self.history }
-    }
-}
-
 impl Renderer {
     /// The built-in ray tracer for `target_format`, with `scene` uploaded.
     pub fn new(
@@ -303,15 +235,18 @@ impl Renderer {
     ) -> Result<Renderer, RenderError> {
         let layouts = Layouts::new(device);
         let accuracy = scene.accuracy;
-        let reflective = reflective(&scene.materials);
-        let built = build_pipeline(
-            device,
-            &layouts,
-            target_format,
-            &shader,
-            output,
-            built_accuracy(accuracy, reflective),
-        )?;
+        let features = Features::of(scene);
+        let key = pipeline_key(output, target_format, accuracy, features, false);
+        let (pipeline, reflected) = build_pipeline(device, &layouts, &shader, key)?;
+        let key = PipelineKey { features: specialised_for(features, false, &reflected.overrides), ..key };
+        let mut cache = PipelineCache::default();
+        cache.insert(key, pipeline.clone());
+        let build = PipelineBuild {
+            features: key.features,
+            accuracy: key.accuracy,
+            build_time: pipeline.build_time,
+            cached: false,
+        };
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame uniforms"),
             size: size_of::<FrameUniforms>() as u64,
@@ -321,40 +256,44 @@ impl Renderer {
         let data = GpuSceneData::from_scene(scene);
         let bvh = scene_bvh(scene, &data, None, None);
         let scene = upload_scene(device, &layouts.scene, &frame_buffer, data, bvh)?;
-        let params = params_buffer(device, &layouts.params, built.params);
+        let params = params_buffer(device, &layouts.params, reflected.params);
         Ok(Renderer {
-            pipeline: built.pipeline,
+            pipeline: pipeline.pipeline,
             layouts,
             frame_buffer,
             scene,
             params,
             base_format: target_format,
-            accumulating: built.accumulating,
+            accumulating: pipeline.accumulating,
             output,
             accuracy,
-            reflective,
+            features,
+            generic: false,
             shader,
-            overrides: built.overrides,
+            overrides: reflected.overrides,
+            cache,
+            build,
         })
     }
 
     /// Replaces the shader: validates it with naga, builds the pipeline inside a wgpu
     /// error scope, and swaps it in only when both succeed. On error the previous shader
     /// keeps drawing and the error says where, in the user's file.
+    /// The pipelines built for the previous shader are forgotten.
     pub fn set_shader(&mut self, device: &wgpu::Device, shader: ComposedShader) -> Result<(), RenderError> {
-        let built = build_pipeline(
-            device,
-            &self.layouts,
-            self.base_format,
-            &shader,
-            self.output,
-            built_accuracy(self.accuracy, self.reflective),
-        )?;
-        self.pipeline = built.pipeline;
-        self.params = params_buffer(device, &self.layouts.params, built.params);
-        self.accumulating = built.accumulating;
+        // The key's features are only known once the shader says which constants it has.
+        let key = pipeline_key(self.output, self.base_format, self.accuracy, self.features, self.generic);
+        let (pipeline, reflected) = build_pipeline(device, &self.layouts, &shader, key)?;
+        let key = PipelineKey {
+            features: specialised_for(self.features, self.generic, &reflected.overrides),
+            ..key
+        };
+        self.cache.clear();
+        self.cache.insert(key, pipeline.clone());
+        self.params = params_buffer(device, &self.layouts.params, reflected.params);
         self.shader = shader;
-        self.overrides = built.overrides;
+        self.overrides = reflected.overrides;
+        self.swap_in(key, pipeline, false);
         Ok(())
     }
 
@@ -407,16 +346,14 @@ impl Renderer {
         let data = GpuSceneData::from_scene(scene);
         let bvh = scene_bvh(scene, &data, Some(&self.scene), prebuilt);
         let buffers = upload_scene(device, &self.layouts.scene, &self.frame_buffer, data, bvh)?;
-        let reflective = reflective(&scene.materials);
-        if scene.accuracy != self.accuracy || reflective != self.reflective {
-            self.build(device, scene.accuracy, reflective)?;
-        }
+        self.build(device, scene.accuracy, Features::of(scene))?;
         self.scene = buffers;
         Ok(())
     }
 
     /// Replaces the scene's materials in place (the viewer's material editor): no new
-    /// buffers, no pipeline rebuild. The scene must have as many materials as the one
+    /// buffers, and a pipeline rebuild only when a material feature comes or goes (the
+    /// first glass, the last checker). The scene must have as many materials as the one
     /// uploaded; otherwise nothing changes and `false` is returned.
     pub fn set_materials(
         &mut self,
@@ -424,11 +361,10 @@ impl Renderer {
         queue: &wgpu::Queue,
         materials: &[crate::scene::Material],
     ) -> Result<bool, RenderError> {
-        let reflective = reflective(materials);
-        if reflective != self.reflective {
-            // The first mirror or glass (or the last one gone): the bounce code comes in.
-            self.build(device, self.accuracy, reflective)?;
+        if materials.len() != self.scene.data.materials.len() {
+            return Ok(false);
         }
+        self.build(device, self.accuracy, self.features.with_materials(materials))?;
         Ok(self.scene.set_materials(queue, materials))
     }
 
@@ -440,29 +376,67 @@ impl Renderer {
     /// Rebuilds the pipeline with other accuracy knobs; on error the old one stays.
     /// Switching progressive accumulation on or off changes [`Renderer::target_format`].
     pub fn set_accuracy(&mut self, device: &wgpu::Device, accuracy: Accuracy) -> Result<(), RenderError> {
-        self.build(device, accuracy, self.reflective)
+        self.build(device, accuracy, self.features)
     }
 
-    /// Rebuilds the pipeline; on error the old one stays.
+    /// Builds the generic pipeline, with every feature compiled in, instead of the one
+    /// specialised for the scene (or back); for comparisons of the two.
+    pub fn set_generic(&mut self, device: &wgpu::Device, generic: bool) -> Result<(), RenderError> {
+        self.generic = generic;
+        self.build(device, self.accuracy, self.features)
+    }
+
+    /// What the scene uses, as uploaded.
+    pub fn features(&self) -> Features {
+        self.features
+    }
+
+    /// How the current pipeline came to be: what it is specialised for, its knobs, its
+    /// build time, whether it came from the cache.
+    pub fn pipeline_build(&self) -> PipelineBuild {
+        self.build
+    }
+
+    /// How many pipelines are cached for the current shader.
+    pub fn cached_pipelines(&self) -> usize {
+        self.cache.len()
+    }
+
+    /// Makes the pipeline for `accuracy` and `features` current: from the cache where it
+    /// was built before, else built now (and logged). On error the old one stays.
     fn build(
         &mut self,
         device: &wgpu::Device,
         accuracy: Accuracy,
-        reflective: bool,
+        features: Features,
     ) -> Result<(), RenderError> {
-        let built = build_pipeline(
-            device,
-            &self.layouts,
-            self.base_format,
-            &self.shader,
-            self.output,
-            built_accuracy(accuracy, reflective),
-        )?;
-        self.pipeline = built.pipeline;
-        self.accumulating = built.accumulating;
+        let key = pipeline_key(self.output, self.base_format, accuracy, features, self.generic);
+        let key = PipelineKey { features: specialised_for(features, self.generic, &self.overrides), ..key };
+        if (key.features, key.accuracy) != (self.build.features, self.build.accuracy) {
+            let (pipeline, cached) = self.cache.get_or_build(device, &self.layouts, &self.shader, key)?;
+            if !cached {
+                log::info!(
+                    "pipeline built in {:.0} ms for {}",
+                    pipeline.build_time.as_secs_f64() * 1e3,
+                    key.features.names().join(", ")
+                );
+            }
+            self.swap_in(key, pipeline, cached);
+        }
         self.accuracy = accuracy;
-        self.reflective = reflective;
+        self.features = features;
         Ok(())
+    }
+
+    fn swap_in(&mut self, key: PipelineKey, pipeline: crate::pipeline::Pipeline, cached: bool) {
+        self.pipeline = pipeline.pipeline;
+        self.accumulating = pipeline.accumulating;
+        self.build = PipelineBuild {
+            features: key.features,
+            accuracy: key.accuracy,
+            build_time: pipeline.build_time,
+            cached,
+        };
     }
 
     /// The format of the views this renderer draws into now: [`ACCUMULATION_FORMAT`]
@@ -531,50 +505,6 @@ impl Renderer {
     }
 }
 
-/// The previous frame's bind group layout: a 2D float texture (binding 0) and its
-/// sampler (binding 1), read by the fragment stage; filtering or not.
-fn texture_sampler_layout(device: &wgpu::Device, label: &str, filterable: bool) -> wgpu::BindGroupLayout {
-    let sampler =
-        if filterable { wgpu::SamplerBindingType::Filtering } else { wgpu::SamplerBindingType::NonFiltering };
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some(label),
-        entries: &[
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            },
-            wgpu::BindGroupLayoutEntry {
-                binding: 1,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(sampler),
-                count: None,
-            },
-        ],
-    })
-}
-
-fn history_bind_group(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-    view: &wgpu::TextureView,
-    sampler: &wgpu::Sampler,
-) -> wgpu::BindGroup {
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("previous frame bind group"),
-        layout,
-        entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(view) },
-            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(sampler) },
-        ],
-    })
-}
-
 /// A uniform buffer big enough for `layout` (16 bytes when the shader has no params),
 /// holding its defaults.
 fn params_buffer(
@@ -596,203 +526,22 @@ fn params_buffer(
     ParamsBuffer { layout, buffer, bind_group }
 }
 
-fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: None },
-        count: None,
-    }
-}
-
-/// A pipeline as [`build_pipeline`] made it, with what it found in the shader.
-struct Built {
-    pipeline: wgpu::RenderPipeline,
-    params: Option<ParamsLayout>,
-    overrides: Vec<String>,
-    /// It draws [`ACCUMULATION_FORMAT`] and reads the previous frame unfiltered.
-    accumulating: bool,
-}
-
-/// Builds the pipeline for `shader`: naga validation first (errors located in the user's
-/// files), then wgpu inside a validation error scope. Also reflects the shader's params
-/// and names its override constants.
-fn build_pipeline(
-    device: &wgpu::Device,
-    layouts: &Layouts,
-    target_format: wgpu::TextureFormat,
-    shader: &ComposedShader,
+/// The key of the pipeline for these knobs and features, before the shader is known to
+/// declare the `HAS_*` constants ([`specialised_for`] settles that).
+fn pipeline_key(
     output: Output,
-    accuracy: Accuracy,
-) -> Result<Built, RenderError> {
-    let (module, _) = shader.validate()?;
-    let params = ParamsLayout::reflect(&module, shader.user_source()).map_err(RenderError::Pipeline)?;
-    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let module_label = shader.files.first().map_or("shader".to_string(), |p| p.display().to_string());
-    let gpu_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some(&module_label),
-        source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(&shader.source)),
-    });
-    let overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
-    // The running mean needs an f32 target; only a shader with the knob accumulates.
-    let accumulating = accuracy.progressive && overrides.iter().any(|o| o == "PROGRESSIVE");
-    let format = if accumulating { ACCUMULATION_FORMAT } else { target_format };
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("raytrace pipeline layout"),
-        bind_group_layouts: &[
-            Some(&layouts.scene),
-            Some(&layouts.history(accumulating).layout),
-            Some(&layouts.params),
-        ],
-        immediate_size: 0,
-    });
-    let constants = shader_constants(&module, shader, pipeline_constants(output, accuracy))?;
-    let pipeline = fullscreen_pipeline(device, "raytrace pipeline", &gpu_module, &layout, format, &constants);
-    match pollster::block_on(scope.pop()) {
-        None => Ok(Built { pipeline, params, overrides, accumulating }),
-        Some(error) => Err(RenderError::Pipeline(error.to_string())),
-    }
-}
-
-/// The pipeline-overridable constants of the built-in ray tracer with their values for
-/// `output` and `accuracy`: `OUTPUT`, then the accuracy knobs. Their names are the
-/// `override`s of shaders/raytrace.wgsl (tests/suite/shader_layout.rs checks that the
-/// shader declares each).
-pub fn pipeline_constants(output: Output, accuracy: Accuracy) -> Vec<(&'static str, f64)> {
-    std::iter::once(("OUTPUT", f64::from(output as u32))).chain(accuracy.constants()).collect()
-}
-
-/// Which of `constants` (from [`pipeline_constants`]) to build `shader`'s `module` with.
-///
-/// A shader that declares none of them, such as a user's shader, gets none (wgpu refuses
-/// constants a shader does not declare). A shader that declares any of them is written
-/// for the built-in ray tracer's knobs and must declare them all: a knob it lost to a
-/// rename or a typo would silently do nothing while every image still looked plausible.
-/// That is an error at the shader's first `override` of them.
-pub fn shader_constants(
-    module: &naga::Module,
-    shader: &ComposedShader,
-    constants: Vec<(&'static str, f64)>,
-) -> Result<Vec<(&'static str, f64)>, ShaderError> {
-    let declared = |name: &str| module.overrides.iter().any(|(_, o)| o.name.as_deref() == Some(name));
-    let missing: Vec<&str> = constants.iter().map(|(name, _)| *name).filter(|name| !declared(name)).collect();
-    if missing.is_empty() {
-        return Ok(constants);
-    }
-    let first_declared = module
-        .overrides
-        .iter()
-        .find(|(_, o)| constants.iter().any(|(name, _)| o.name.as_deref() == Some(name)));
-    let Some((handle, first)) = first_declared else {
-        return Ok(Vec::new());
-    };
-    fn quoted<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
-        names.into_iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
-    }
-    let message = format!(
-        "this shader declares `{}` but not {}: a shader that declares any of the built-in ray \
-         tracer's pipeline constants ({}) must declare all of them, or the missing ones would \
-         be silently ignored",
-        first.name.as_deref().unwrap_or_default(),
-        quoted(missing),
-        quoted(constants.iter().map(|(name, _)| *name)),
-    );
-    Err(shader.error_at(module.overrides.get_span(handle).to_range(), message))
-}
-
-/// A pipeline that draws one fullscreen triangle (`vs_main`, no vertex buffers) and
-/// writes `fs_main` to a single unblended colour target: the ray tracer and the
-/// viewer's blit.
-pub fn fullscreen_pipeline(
-    device: &wgpu::Device,
-    label: &str,
-    module: &wgpu::ShaderModule,
-    layout: &wgpu::PipelineLayout,
     format: wgpu::TextureFormat,
-    constants: &[(&str, f64)],
-) -> wgpu::RenderPipeline {
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState {
-            module,
-            entry_point: Some("fs_main"),
-            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+    accuracy: Accuracy,
+    features: Features,
+    generic: bool,
+) -> PipelineKey {
+    let features = if generic { Features::ALL } else { features };
+    PipelineKey { output, format, accuracy: features.built_accuracy(accuracy), features }
 }
 
-#[cfg(test)]
-mod tests {
-    use std::path::Path;
-
-    use super::*;
-    use crate::shader::SourceFiles;
-
-    /// The built-in shader's two files, as given.
-    struct Files<'a> {
-        main: &'a str,
-        intersect: &'a str,
-    }
-
-    impl SourceFiles for Files<'_> {
-        fn read(&self, path: &Path) -> std::io::Result<String> {
-            let intersect = path.file_name().is_some_and(|n| n == "intersect.wgsl");
-            Ok(if intersect { self.intersect } else { self.main }.to_string())
-        }
-    }
-
-    fn constants_for(source: &str) -> Result<Vec<(&'static str, f64)>, ShaderError> {
-        constants_for_files(source, crate::shader::INTERSECT_WGSL)
-    }
-
-    fn constants_for_files(main: &str, intersect: &str) -> Result<Vec<(&'static str, f64)>, ShaderError> {
-        let shader = ComposedShader::compose(Path::new("raytrace.wgsl"), &Files { main, intersect })
-            .unwrap_or_else(|e| panic!("{e}"));
-        let (module, _) = shader.validate().unwrap_or_else(|e| panic!("{e}"));
-        shader_constants(&module, &shader, pipeline_constants(Output::HitMask, Accuracy::default()))
-    }
-
-    #[test]
-    fn the_builtin_shader_gets_every_pipeline_constant() {
-        let constants = constants_for(RAYTRACE_WGSL).unwrap();
-        assert_eq!(constants, pipeline_constants(Output::HitMask, Accuracy::default()));
-        assert_eq!(constants[0], ("OUTPUT", 1.0));
-    }
-
-    #[test]
-    fn a_shader_that_declares_no_knob_gets_no_constants() {
-        let minimal = "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(1.0);\n}\n";
-        assert_eq!(constants_for(minimal).unwrap(), []);
-    }
-
-    /// Renaming one knob's `override` in the shader would leave that knob doing nothing
-    /// and every image plausible; it is an error at the shader's first knob instead.
-    #[test]
-    fn a_renamed_knob_is_an_error_not_a_silent_no_op() {
-        let rename = |text: &str| text.replace("SPHERE_FORM", "SPHERE_SHAPE");
-        let error =
-            constants_for_files(&rename(RAYTRACE_WGSL), &rename(crate::shader::INTERSECT_WGSL)).unwrap_err();
-        let message = error.to_string();
-        assert!(message.contains("`SPHERE_FORM`"), "{message}");
-        let at = error.location().expect("located");
-        let first_knob = RAYTRACE_WGSL.lines().position(|l| l.starts_with("override OUTPUT")).unwrap() + 1;
-        assert_eq!((at.file.as_str(), at.line, at.column), ("raytrace.wgsl", first_knob, 1), "{message}");
-    }
+/// The features a pipeline of a shader with `overrides` is specialised for: the scene's,
+/// unless generic was asked for or the shader has no `HAS_*` constants (a user's shader:
+/// all of its pipelines are the same).
+fn specialised_for(features: Features, generic: bool, overrides: &[String]) -> Features {
+    if generic || !overrides.iter().any(|o| o == "HAS_SPHERES") { Features::ALL } else { features }
 }

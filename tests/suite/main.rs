@@ -29,6 +29,8 @@ mod scene_files;
 mod shader_layout;
 /// User shaders on the GPU: example shaders, broken shaders keep the old pipeline.
 mod shaders;
+/// Scene-specialised pipelines: the same image as the generic one, and the cache.
+mod specialise;
 /// The interactive viewer under Xvfb: layout, orbit, screenshot key, reload, knobs,
 /// accumulation, clean exit.
 mod viewer;

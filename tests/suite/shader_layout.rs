@@ -2,6 +2,7 @@ use std::mem::{offset_of, size_of};
 
 use naga::Literal::{Bool, F32, U32};
 use raysandbox::accuracy::{Accuracy, Fresnel, MAX_DEPTH, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::features::Features;
 use raysandbox::reference;
 use raysandbox::renderer::{
     FrameUniforms, GpuLight, GpuMaterial, GpuSphere, GpuTriangle, LIGHT_DIRECTIONAL, LIGHT_POINT, Output,
@@ -228,7 +229,7 @@ fn constants_written_in_rust_and_wgsl_agree() {
 #[test]
 fn the_builtin_shader_declares_every_pipeline_constant() {
     let m = module();
-    for (name, value) in pipeline_constants(Output::Shaded, Accuracy::default()) {
+    for (name, value) in pipeline_constants(Output::Shaded, Accuracy::default(), Features::ALL) {
         let (_, declared) = m
             .overrides
             .iter()

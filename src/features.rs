@@ -1,0 +1,139 @@
+//! What a scene uses, so that the pipeline built for it contains only that
+//! (docs/design.md §10): the primitive kinds, the material features and the light kinds
+//! present. Each is a pipeline-overridable `HAS_*` constant of shaders/raytrace.wgsl;
+//! off, its code folds away when the pipeline is built.
+
+use crate::accuracy::{Accuracy, Fresnel, SphereForm, TriangleForm};
+use crate::scene::{LightKind, Material, MaterialKind, Scene};
+
+/// The features of a scene that the built-in ray tracer can leave out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Features {
+    /// Any sphere: the sphere intersection and its shading.
+    pub spheres: bool,
+    /// Any triangle: the triangle intersection, barycentric normals.
+    pub triangles: bool,
+    /// Any mirror material: reflected rays.
+    pub mirrors: bool,
+    /// Any glass material: refraction, Fresnel, total internal reflection.
+    pub glass: bool,
+    /// Any material with a checker.
+    pub checker: bool,
+    /// Any material with a Blinn-Phong highlight.
+    pub highlights: bool,
+    /// Any point light (falloff with distance).
+    pub point_lights: bool,
+    /// Any directional light.
+    pub directional_lights: bool,
+}
+
+/// Each feature with its shader constant and its name in the panel and in `check`.
+const FEATURES: [(&str, &str, fn(&Features) -> bool); 8] = [
+    ("HAS_SPHERES", "spheres", |f| f.spheres),
+    ("HAS_TRIANGLES", "triangles", |f| f.triangles),
+    ("HAS_MIRRORS", "mirrors", |f| f.mirrors),
+    ("HAS_GLASS", "glass", |f| f.glass),
+    ("HAS_CHECKER", "checker", |f| f.checker),
+    ("HAS_HIGHLIGHTS", "highlights", |f| f.highlights),
+    ("HAS_POINT_LIGHTS", "point lights", |f| f.point_lights),
+    ("HAS_DIRECTIONAL_LIGHTS", "directional lights", |f| f.directional_lights),
+];
+
+impl Features {
+    /// Everything compiled in: the generic pipeline, right for every scene.
+    pub const ALL: Features = Features {
+        spheres: true,
+        triangles: true,
+        mirrors: true,
+        glass: true,
+        checker: true,
+        highlights: true,
+        point_lights: true,
+        directional_lights: true,
+    };
+
+    /// What `scene` uses. Every material counts, used by an object or not: the viewer's
+    /// material editor changes materials in place ([`Features::with_materials`]).
+    pub fn of(scene: &Scene) -> Features {
+        let lights = |pick: fn(&LightKind) -> bool| scene.lights.iter().any(|l| pick(&l.kind));
+        Features {
+            spheres: !scene.spheres.is_empty(),
+            triangles: !scene.triangles.is_empty(),
+            point_lights: lights(|k| matches!(k, LightKind::Point { .. })),
+            directional_lights: lights(|k| matches!(k, LightKind::Directional { .. })),
+            ..Features::ALL
+        }
+        .with_materials(&scene.materials)
+    }
+
+    /// These features with the material ones of `materials`.
+    pub fn with_materials(self, materials: &[Material]) -> Features {
+        let any = |pick: fn(&Material) -> bool| materials.iter().any(pick);
+        Features {
+            mirrors: any(|m| m.kind == MaterialKind::Mirror),
+            glass: any(|m| m.kind == MaterialKind::Glass),
+            checker: any(|m| m.checker.is_some()),
+            highlights: any(|m| m.specular > 0.0),
+            ..self
+        }
+    }
+
+    /// Whether a ray can bounce (a mirror or glass): without, the bounce code is out.
+    pub fn reflective(&self) -> bool {
+        self.mirrors || self.glass
+    }
+
+    /// The `HAS_*` override constants of shaders/raytrace.wgsl, 1 for a feature present.
+    pub fn constants(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
+        FEATURES.iter().map(move |(constant, _, get)| (*constant, f64::from(u8::from(get(self)))))
+    }
+
+    /// The names of the features present, in a fixed order.
+    pub fn names(&self) -> Vec<&'static str> {
+        FEATURES.iter().filter(|(_, _, get)| get(self)).map(|(_, name, _)| *name).collect()
+    }
+
+    /// The knobs a pipeline for these features is built with: `accuracy` with every knob
+    /// that changes nothing here set to its default, so that two requests that draw the
+    /// same image share one pipeline. Depth 0 without mirrors or glass (its image is the
+    /// same at every depth, and at depth 0 the bounce loop folds away: 1.5x faster on
+    /// lavapipe for the diffuse default scene, docs/design.md §7.1); the Fresnel knob
+    /// only with glass; the sphere and triangle forms only where there are spheres and
+    /// triangles.
+    pub fn built_accuracy(&self, accuracy: Accuracy) -> Accuracy {
+        Accuracy {
+            depth: if self.reflective() { accuracy.depth } else { 0 },
+            fresnel: if self.glass { accuracy.fresnel } else { Fresnel::default() },
+            sphere: if self.spheres { accuracy.sphere } else { SphereForm::default() },
+            triangle: if self.triangles { accuracy.triangle } else { TriangleForm::default() },
+            ..accuracy
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_builtin_scene_has_spheres_a_mesh_and_a_point_light_only() {
+        let features = Features::of(&Scene::builtin());
+        assert_eq!(features.names(), ["spheres", "triangles", "point lights"]);
+        assert!(!features.reflective());
+        assert_eq!(features.constants().filter(|(_, on)| *on == 1.0).count(), 3);
+        assert_eq!(Features::ALL.constants().count(), FEATURES.len());
+    }
+
+    #[test]
+    fn knobs_that_change_nothing_share_one_pipeline() {
+        let spheres_only = Features { triangles: false, mirrors: false, glass: false, ..Features::ALL };
+        let a = Accuracy {
+            triangle: TriangleForm::Watertight,
+            depth: 7,
+            fresnel: Fresnel::Exact,
+            ..Accuracy::default()
+        };
+        assert_eq!(spheres_only.built_accuracy(a), spheres_only.built_accuracy(Accuracy::default()));
+        assert_ne!(Features::ALL.built_accuracy(a), Features::ALL.built_accuracy(Accuracy::default()));
+    }
+}

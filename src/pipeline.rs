@@ -1,0 +1,423 @@
+//! The ray tracer's pipelines: their bind group layouts, how one is built from a shader
+//! (naga validation first, then wgpu inside a validation error scope, so that a bad
+//! shader is an error value, never a panic or a lost device), the pipeline-overridable
+//! constants it is built with, and the cache that keeps every pipeline built for the
+//! current shader, so that going back to a seen feature set or knob setting compiles
+//! nothing (docs/design.md §10).
+
+use std::borrow::Cow;
+use std::collections::HashMap;
+use std::time::{Duration, Instant};
+
+use crate::accumulation::ACCUMULATION_FORMAT;
+use crate::accuracy::Accuracy;
+use crate::features::Features;
+use crate::params::ParamsLayout;
+use crate::renderer::{Output, RenderError};
+use crate::shader::{ComposedShader, ShaderError};
+
+/// How a previous frame is shown to the shader (group 1): its layout, its sampler, and a
+/// 1x1 black frame for renders that have none.
+pub(crate) struct History {
+    pub layout: wgpu::BindGroupLayout,
+    pub sampler: wgpu::Sampler,
+    pub none: wgpu::BindGroup,
+}
+
+impl History {
+    /// `filterable`: sampled with bilinear filtering (8-bit targets); otherwise read as
+    /// it is, which is what f32 targets allow everywhere.
+    pub fn new(device: &wgpu::Device, filterable: bool) -> History {
+        let label = if filterable { "previous frame" } else { "previous frame (accumulation)" };
+        let layout = texture_sampler_layout(device, label, filterable);
+        let filter = if filterable { wgpu::FilterMode::Linear } else { wgpu::FilterMode::Nearest };
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some(label),
+            mag_filter: filter,
+            min_filter: filter,
+            ..Default::default()
+        });
+        let black = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("no previous frame"),
+            size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let none = history_bind_group(device, &layout, &black.create_view(&Default::default()), &sampler);
+        History { layout, sampler, none }
+    }
+}
+
+/// The bind group layouts of the ray-trace pipelines.
+pub(crate) struct Layouts {
+    pub scene: wgpu::BindGroupLayout,
+    /// The previous frame of an 8-bit target.
+    history: History,
+    /// The previous frame of an accumulating f32 target.
+    accumulation: History,
+    pub params: wgpu::BindGroupLayout,
+}
+
+impl Layouts {
+    pub fn new(device: &wgpu::Device) -> Layouts {
+        let scene = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("raytrace scene layout"),
+            entries: &[
+                layout_entry(0, wgpu::BufferBindingType::Uniform),
+                layout_entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(5, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(6, wgpu::BufferBindingType::Storage { read_only: true }),
+            ],
+        });
+        let params = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("params layout"),
+            entries: &[layout_entry(0, wgpu::BufferBindingType::Uniform)],
+        });
+        Layouts {
+            scene,
+            history: History::new(device, true),
+            accumulation: History::new(device, false),
+            params,
+        }
+    }
+
+    pub fn history(&self, accumulating: bool) -> &History {
+        if accumulating { &self.accumulation } else { &self.history }
+    }
+}
+
+/// The previous frame's bind group layout: a 2D float texture (binding 0) and its
+/// sampler (binding 1), read by the fragment stage; filtering or not.
+fn texture_sampler_layout(device: &wgpu::Device, label: &str, filterable: bool) -> wgpu::BindGroupLayout {
+    let sampler =
+        if filterable { wgpu::SamplerBindingType::Filtering } else { wgpu::SamplerBindingType::NonFiltering };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(sampler),
+                count: None,
+            },
+        ],
+    })
+}
+
+pub(crate) fn history_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    view: &wgpu::TextureView,
+    sampler: &wgpu::Sampler,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("previous frame bind group"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(view) },
+            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(sampler) },
+        ],
+    })
+}
+
+fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: None },
+        count: None,
+    }
+}
+
+/// What a pipeline is built for. Two requests with the same key draw the same image, so
+/// they share one pipeline: the accuracy is the one built ([`Features::built_accuracy`],
+/// knobs that change nothing for the features at their defaults), and the features of a
+/// shader that declares none of the built-in ray tracer's constants are [`Features::ALL`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct PipelineKey {
+    pub output: Output,
+    /// The format of the targets (an accumulating pipeline draws [`ACCUMULATION_FORMAT`]).
+    pub format: wgpu::TextureFormat,
+    pub accuracy: Accuracy,
+    pub features: Features,
+}
+
+/// One built pipeline.
+#[derive(Clone)]
+pub(crate) struct Pipeline {
+    pub pipeline: wgpu::RenderPipeline,
+    /// It draws [`ACCUMULATION_FORMAT`] and reads the previous frame unfiltered.
+    pub accumulating: bool,
+    /// How long it took to build: naga validation, wgpu and the driver's compile.
+    pub build_time: Duration,
+}
+
+/// What [`build_pipeline`] found in the shader besides the pipeline.
+pub(crate) struct Reflected {
+    pub params: Option<ParamsLayout>,
+    /// The names of the shader's override constants.
+    pub overrides: Vec<String>,
+}
+
+/// Every pipeline built for one shader, by key: a reload or a knob change back to a seen
+/// feature set or setting takes its pipeline from here and compiles nothing. Bounded, so
+/// that a long session of knob changes does not keep every pipeline alive.
+#[derive(Default)]
+pub(crate) struct PipelineCache {
+    pipelines: HashMap<PipelineKey, Pipeline>,
+}
+
+/// The most pipelines kept; past it the cache starts again (a few hundred kB of driver
+/// code each on lavapipe).
+const CACHE_CAPACITY: usize = 64;
+
+impl PipelineCache {
+    /// The pipeline for `key`, and whether it came from the cache; built on a miss. On
+    /// error the cache is as it was.
+    pub fn get_or_build(
+        &mut self,
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        shader: &ComposedShader,
+        key: PipelineKey,
+    ) -> Result<(Pipeline, bool), RenderError> {
+        if let Some(pipeline) = self.pipelines.get(&key) {
+            return Ok((pipeline.clone(), true));
+        }
+        let (pipeline, _) = build_pipeline(device, layouts, shader, key)?;
+        self.insert(key, pipeline.clone());
+        Ok((pipeline, false))
+    }
+
+    /// Keeps `pipeline` for `key`.
+    pub fn insert(&mut self, key: PipelineKey, pipeline: Pipeline) {
+        if self.pipelines.len() >= CACHE_CAPACITY {
+            self.pipelines.clear();
+        }
+        self.pipelines.insert(key, pipeline);
+    }
+
+    /// Forgets every pipeline: they were built for another shader.
+    pub fn clear(&mut self) {
+        self.pipelines.clear();
+    }
+
+    /// How many pipelines are kept.
+    pub fn len(&self) -> usize {
+        self.pipelines.len()
+    }
+}
+
+/// Builds the pipeline for `shader` and `key`: naga validation first (errors located in
+/// the user's files), then wgpu inside a validation error scope. Also reflects the
+/// shader's params and names its override constants.
+pub(crate) fn build_pipeline(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+    shader: &ComposedShader,
+    key: PipelineKey,
+) -> Result<(Pipeline, Reflected), RenderError> {
+    let started = Instant::now();
+    let (module, _) = shader.validate()?;
+    let params = ParamsLayout::reflect(&module, shader.user_source()).map_err(RenderError::Pipeline)?;
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module_label = shader.files.first().map_or("shader".to_string(), |p| p.display().to_string());
+    let gpu_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(&module_label),
+        source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(&shader.source)),
+    });
+    let overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
+    // The running mean needs an f32 target; only a shader with the knob accumulates.
+    let accumulating = key.accuracy.progressive && overrides.iter().any(|o| o == "PROGRESSIVE");
+    let format = if accumulating { ACCUMULATION_FORMAT } else { key.format };
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("raytrace pipeline layout"),
+        bind_group_layouts: &[
+            Some(&layouts.scene),
+            Some(&layouts.history(accumulating).layout),
+            Some(&layouts.params),
+        ],
+        immediate_size: 0,
+    });
+    let constants =
+        shader_constants(&module, shader, pipeline_constants(key.output, key.accuracy, key.features))?;
+    let pipeline = fullscreen_pipeline(device, "raytrace pipeline", &gpu_module, &layout, format, &constants);
+    match pollster::block_on(scope.pop()) {
+        None => Ok((
+            Pipeline { pipeline, accumulating, build_time: started.elapsed() },
+            Reflected { params, overrides },
+        )),
+        Some(error) => Err(RenderError::Pipeline(error.to_string())),
+    }
+}
+
+/// The pipeline-overridable constants of the built-in ray tracer with their values for
+/// `output`, `accuracy` and `features`: `OUTPUT`, the accuracy knobs, then the `HAS_*`
+/// features. Their names are the `override`s of shaders/raytrace.wgsl
+/// (tests/suite/shader_layout.rs checks that the shader declares each).
+pub fn pipeline_constants(
+    output: Output,
+    accuracy: Accuracy,
+    features: Features,
+) -> Vec<(&'static str, f64)> {
+    std::iter::once(("OUTPUT", f64::from(output as u32)))
+        .chain(accuracy.constants())
+        .chain(features.constants())
+        .collect()
+}
+
+/// Which of `constants` (from [`pipeline_constants`]) to build `shader`'s `module` with.
+///
+/// A shader that declares none of them, such as a user's shader, gets none (wgpu refuses
+/// constants a shader does not declare). A shader that declares any of them is written
+/// for the built-in ray tracer's knobs and must declare them all: a knob it lost to a
+/// rename or a typo would silently do nothing while every image still looked plausible.
+/// That is an error at the shader's first `override` of them.
+pub fn shader_constants(
+    module: &naga::Module,
+    shader: &ComposedShader,
+    constants: Vec<(&'static str, f64)>,
+) -> Result<Vec<(&'static str, f64)>, ShaderError> {
+    let declared = |name: &str| module.overrides.iter().any(|(_, o)| o.name.as_deref() == Some(name));
+    let missing: Vec<&str> = constants.iter().map(|(name, _)| *name).filter(|name| !declared(name)).collect();
+    if missing.is_empty() {
+        return Ok(constants);
+    }
+    let first_declared = module
+        .overrides
+        .iter()
+        .find(|(_, o)| constants.iter().any(|(name, _)| o.name.as_deref() == Some(name)));
+    let Some((handle, first)) = first_declared else {
+        return Ok(Vec::new());
+    };
+    fn quoted<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
+        names.into_iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+    }
+    let message = format!(
+        "this shader declares `{}` but not {}: a shader that declares any of the built-in ray \
+         tracer's pipeline constants ({}) must declare all of them, or the missing ones would \
+         be silently ignored",
+        first.name.as_deref().unwrap_or_default(),
+        quoted(missing),
+        quoted(constants.iter().map(|(name, _)| *name)),
+    );
+    Err(shader.error_at(module.overrides.get_span(handle).to_range(), message))
+}
+
+/// A pipeline that draws one fullscreen triangle (`vs_main`, no vertex buffers) and
+/// writes `fs_main` to a single unblended colour target: the ray tracer and the
+/// viewer's blit.
+pub fn fullscreen_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+    constants: &[(&str, f64)],
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::shader::{RAYTRACE_WGSL, SourceFiles};
+
+    /// The built-in shader's two files, as given.
+    struct Files<'a> {
+        main: &'a str,
+        intersect: &'a str,
+    }
+
+    impl SourceFiles for Files<'_> {
+        fn read(&self, path: &Path) -> std::io::Result<String> {
+            let intersect = path.file_name().is_some_and(|n| n == "intersect.wgsl");
+            Ok(if intersect { self.intersect } else { self.main }.to_string())
+        }
+    }
+
+    fn constants_for(source: &str) -> Result<Vec<(&'static str, f64)>, ShaderError> {
+        constants_for_files(source, crate::shader::INTERSECT_WGSL)
+    }
+
+    fn constants_for_files(main: &str, intersect: &str) -> Result<Vec<(&'static str, f64)>, ShaderError> {
+        let shader = ComposedShader::compose(Path::new("raytrace.wgsl"), &Files { main, intersect })
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (module, _) = shader.validate().unwrap_or_else(|e| panic!("{e}"));
+        shader_constants(
+            &module,
+            &shader,
+            pipeline_constants(Output::HitMask, Accuracy::default(), Features::ALL),
+        )
+    }
+
+    #[test]
+    fn the_builtin_shader_gets_every_pipeline_constant() {
+        let constants = constants_for(RAYTRACE_WGSL).unwrap();
+        assert_eq!(constants, pipeline_constants(Output::HitMask, Accuracy::default(), Features::ALL));
+        assert_eq!(constants[0], ("OUTPUT", 1.0));
+    }
+
+    #[test]
+    fn a_shader_that_declares_no_knob_gets_no_constants() {
+        let minimal = "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(1.0);\n}\n";
+        assert_eq!(constants_for(minimal).unwrap(), []);
+    }
+
+    /// Renaming one knob's `override` in the shader would leave that knob doing nothing
+    /// and every image plausible; it is an error at the shader's first knob instead.
+    #[test]
+    fn a_renamed_knob_is_an_error_not_a_silent_no_op() {
+        let rename = |text: &str| text.replace("SPHERE_FORM", "SPHERE_SHAPE");
+        let error =
+            constants_for_files(&rename(RAYTRACE_WGSL), &rename(crate::shader::INTERSECT_WGSL)).unwrap_err();
+        let message = error.to_string();
+        assert!(message.contains("`SPHERE_FORM`"), "{message}");
+        let at = error.location().expect("located");
+        let first_knob = RAYTRACE_WGSL.lines().position(|l| l.starts_with("override OUTPUT")).unwrap() + 1;
+        assert_eq!((at.file.as_str(), at.line, at.column), ("raytrace.wgsl", first_knob, 1), "{message}");
+    }
+}

@@ -1,0 +1,127 @@
+//! Scene-specialised pipelines (docs/design.md §10): the pipeline built for a scene
+//! leaves out what the scene does not use, draws the same image as the generic pipeline
+//! with everything compiled in, and is cached, so that going back to a seen feature set
+//! or knob setting compiles nothing.
+
+use glam::DVec3;
+use raysandbox::accuracy::{Accel, Accuracy, SphereForm, TriangleForm};
+use raysandbox::features::Features;
+use raysandbox::fixtures::{acne_scene, icosphere_scene, quad_scene};
+use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
+use raysandbox::renderer::{FrameParams, Output, Renderer};
+use raysandbox::scene::{Light, LightKind, MaterialKind, Scene};
+
+use crate::common::{EXAMPLE_SCENES, example_scene, require_gpu, resolution_for};
+
+fn render(gpu: &Gpu, renderer: &Renderer, scene: &Scene, width: u32) -> image::RgbaImage {
+    let frame = FrameParams::new(&scene.camera, resolution_for(scene, width)).expect("valid camera");
+    render_image(gpu, renderer, &frame).expect("render")
+}
+
+/// Asserts that `scene`'s specialised pipeline draws exactly the generic pipeline's
+/// image, with both brute force and the BVH. Exact: the code left out is code no pixel of
+/// the scene runs, and lavapipe compiles the code that stays the same way in both.
+fn assert_same_as_generic(gpu: &Gpu, scene: &Scene, what: &str) {
+    for accel in [Accel::Bvh, Accel::None] {
+        let scene = Scene { accuracy: Accuracy { accel, ..scene.accuracy }, ..scene.clone() };
+        let mut renderer =
+            Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded).expect("builds");
+        assert_eq!(renderer.pipeline_build().features, Features::of(&scene), "{what}: specialised");
+        let specialised = render(gpu, &renderer, &scene, 160);
+        renderer.set_generic(&gpu.device, true).expect("the generic pipeline builds");
+        assert_eq!(renderer.pipeline_build().features, Features::ALL, "{what}: generic");
+        let generic = render(gpu, &renderer, &scene, 160);
+        let differ = specialised.pixels().zip(generic.pixels()).filter(|(a, b)| a != b).count();
+        assert_eq!(differ, 0, "{what} ({accel:?}): {differ} pixels differ, specialised against generic");
+    }
+}
+
+#[test]
+fn specialised_and_generic_pipelines_draw_the_same_image_on_every_example_scene() {
+    let gpu = require_gpu!();
+    for name in EXAMPLE_SCENES {
+        let scene = example_scene(name);
+        assert_ne!(Features::of(&scene), Features::ALL, "{name} uses every feature: nothing is specialised");
+        assert_same_as_generic(gpu, &scene, name);
+    }
+}
+
+/// Scenes that leave out what every example scene has: no spheres (a quad, a closed
+/// mesh), only a directional light, a checker without highlights, and nothing at all.
+#[test]
+fn specialised_pipelines_match_the_generic_one_on_scenes_without_spheres_or_point_lights() {
+    let gpu = require_gpu!();
+    let sun = Light {
+        kind: LightKind::Directional { direction: DVec3::new(-0.3, -1.0, -0.5).normalize() },
+        color: DVec3::ONE,
+        intensity: 1.0,
+    };
+    let quad = Scene { lights: vec![sun.clone()], ..quad_scene() };
+    assert!(!Features::of(&quad).spheres && !Features::of(&quad).point_lights);
+    assert_same_as_generic(gpu, &quad, "quad under the sun");
+    let mesh = icosphere_scene();
+    assert!(!Features::of(&mesh).spheres);
+    assert_same_as_generic(gpu, &mesh, "icosphere");
+    let acne = acne_scene(1.0, DVec3::ZERO);
+    assert_same_as_generic(gpu, &acne, "acne scene at the origin");
+    let empty = Scene { spheres: vec![], triangles: vec![], ..Scene::builtin() };
+    assert_same_as_generic(gpu, &empty, "no objects");
+}
+
+/// A feature that comes into the scene comes into the pipeline: a material turned to
+/// glass in place (the viewer's material editor) draws what a fresh renderer draws.
+#[test]
+fn a_material_turned_to_glass_brings_refraction_into_the_pipeline() {
+    let gpu = require_gpu!();
+    let scene = example_scene("spheres");
+    let mut glass = scene.clone();
+    let index = glass.spheres[0].material as usize;
+    glass.materials[index].kind = MaterialKind::Glass;
+    assert!(!Features::of(&scene).glass && Features::of(&glass).glass);
+    let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded).expect("builds");
+    assert!(renderer.set_materials(&gpu.device, &gpu.queue, &glass.materials).expect("builds"));
+    assert!(renderer.pipeline_build().features.glass, "the pipeline has glass after the edit");
+    let edited = render(gpu, &renderer, &glass, 160);
+    let fresh = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &glass, Output::Shaded).expect("builds");
+    assert_eq!(edited, render(gpu, &fresh, &glass, 160), "edited in place against a fresh renderer");
+    assert_ne!(
+        edited,
+        render(
+            gpu,
+            &Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded).unwrap(),
+            &scene,
+            160
+        )
+    );
+}
+
+/// Going back to a feature set or a knob setting seen before takes the pipeline from the
+/// cache; a reload that changes neither builds nothing.
+#[test]
+fn pipelines_are_cached_per_feature_set_and_knobs() {
+    let gpu = require_gpu!();
+    let spheres = example_scene("spheres");
+    let mut renderer =
+        Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &spheres, Output::Shaded).expect("builds");
+    assert!(!renderer.pipeline_build().cached, "the first pipeline is built");
+    let stable = Accuracy { sphere: SphereForm::Stable, ..spheres.accuracy };
+    renderer.set_accuracy(&gpu.device, stable).unwrap();
+    assert!(!renderer.pipeline_build().cached, "a new knob setting is built");
+    renderer.set_accuracy(&gpu.device, spheres.accuracy).unwrap();
+    assert!(renderer.pipeline_build().cached, "back to the first setting: from the cache");
+    // A triangle knob changes nothing in a scene without triangles: the same pipeline.
+    let watertight = Accuracy { triangle: TriangleForm::Watertight, ..spheres.accuracy };
+    let before = renderer.cached_pipelines();
+    renderer.set_accuracy(&gpu.device, watertight).unwrap();
+    assert_eq!(renderer.cached_pipelines(), before, "a knob the scene has no use for builds nothing");
+    // Another scene with other features, then back.
+    let mesh = example_scene("meshes");
+    renderer.set_scene(&gpu.device, &mesh).unwrap();
+    assert!(renderer.pipeline_build().features.triangles);
+    renderer.set_scene(&gpu.device, &spheres).unwrap();
+    assert!(renderer.pipeline_build().cached, "back to the spheres scene: from the cache");
+    assert!(!renderer.pipeline_build().features.triangles);
+    // A new shader starts a new cache.
+    renderer.set_shader(&gpu.device, raysandbox::shader::ComposedShader::builtin()).unwrap();
+    assert_eq!(renderer.cached_pipelines(), 1);
+}
