@@ -116,12 +116,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_builtin_scene_has_spheres_a_mesh_and_a_point_light_only() {
-        let features = Features::of(&Scene::builtin());
+    fn the_diffuse_scene_has_spheres_a_mesh_and_a_point_light_only() {
+        let features = Features::of(&Scene::diffuse());
         assert_eq!(features.names(), ["spheres", "triangles", "point lights"]);
         assert!(!features.reflective());
         assert_eq!(features.constants().filter(|(_, on)| *on == 1.0).count(), 3);
         assert_eq!(Features::ALL.constants().count(), FEATURES.len());
+        let showcase = Features::of(&Scene::builtin());
+        assert!(showcase.mirrors && showcase.glass && showcase.checker);
     }
 
     #[test]
