@@ -152,7 +152,9 @@ enum Command {
         /// Markdown report, a CSV and a PNG plot (see --report).
         /// `scale` times tori of 1 to 1M triangles at 640x360, BVH against brute force, and
         /// writes scale.md, scale.csv and scale.png (see --report).
-        #[arg(value_parser = ["viewer", "reload", "accuracy", "scale"])]
+        /// `specialise` times pipelines specialised for the scene against the generic one
+        /// on three scenes and writes specialise.md (see --report).
+        #[arg(value_parser = ["viewer", "reload", "accuracy", "scale", "specialise"])]
         what: Option<String>,
         /// Scene file (TOML); the built-in scene when omitted.
         #[arg(long)]
@@ -273,6 +275,18 @@ pub fn run() -> Result<()> {
                 std::fs::write(dir.join("scale.csv"), bench::scale_csv(&rows))?;
                 bench::scale_plot(&rows, &dir.join("scale.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
                 eprintln!("wrote scale.md, scale.csv and scale.png to {}", dir.display());
+            }
+            Ok(())
+        }
+        Command::Bench { what: Some(what), frames, report, .. } if what == "specialise" => {
+            let gpu = Gpu::headless()?;
+            let rows = bench::specialise_bench(&gpu, frames.clamp(1, 50))?;
+            let markdown = bench::specialise_markdown(&rows, &gpu.adapter_summary());
+            println!("{markdown}");
+            if let Some(dir) = report {
+                std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+                std::fs::write(dir.join("specialise.md"), &markdown)?;
+                eprintln!("wrote specialise.md to {}", dir.display());
             }
             Ok(())
         }

@@ -239,6 +239,11 @@ impl Renderer {
         let key = pipeline_key(output, target_format, accuracy, features, false);
         let (pipeline, reflected) = build_pipeline(device, &layouts, &shader, key)?;
         let key = PipelineKey { features: specialised_for(features, false, &reflected.overrides), ..key };
+        log::info!(
+            "pipeline built in {:.0} ms for {}",
+            pipeline.build_time.as_secs_f64() * 1e3,
+            key.features.names().join(", ")
+        );
         let mut cache = PipelineCache::default();
         cache.insert(key, pipeline.clone());
         let build = PipelineBuild {

@@ -8,7 +8,8 @@
 //! - [`convergence`]: progressive accumulation's error against the number of frames;
 //! - [`bounces`]: the Whitted showcase's time and error against depth and Fresnel;
 //! - [`scale`]: frame time, build time and memory against the triangle count, brute
-//!   force against the BVH.
+//!   force against the BVH;
+//! - [`specialise`]: pipelines specialised for the scene against the generic one.
 //!
 //! The viewer's own benchmarks (`bench viewer`, `bench reload`) drive the window and
 //! live with it. Every benchmark takes its medians and percentiles from
@@ -20,6 +21,7 @@ pub mod bounces;
 pub mod convergence;
 pub mod frames;
 pub mod scale;
+pub mod specialise;
 
 pub use accuracy::{AccuracyRow, REFERENCE_SAMPLES, SAMPLE_VARIANTS, accuracy_bench, all_variants};
 pub use accuracy_report::{accuracy_csv, accuracy_markdown, accuracy_plot, accuracy_targets};
@@ -29,6 +31,7 @@ pub use convergence::{
 };
 pub use frames::{FrameReport, Timing, frame_bench};
 pub use scale::{ScaleRow, scale_bench, scale_csv, scale_markdown, scale_plot};
+pub use specialise::{SpecialiseRow, specialise_bench, specialise_markdown};
 
 /// `x` with `digits` significant figures, for report tables: rates that span orders of
 /// magnitude (0.0412 and 27.7 Mrays/s) keep their precision, where a fixed number of

@@ -50,6 +50,10 @@ pub struct Status<'a> {
     pub loading: bool,
     /// The scene's BVH: nodes, depth, build time.
     pub bvh: &'a raysandbox::gpu_scene::GpuBvh,
+    /// How the running pipeline came to be: what it is specialised for, its build.
+    pub pipeline: raysandbox::renderer::PipelineBuild,
+    /// The shader is the built-in ray tracer (it declares the `HAS_*` features).
+    pub specialisable: bool,
 }
 
 /// The colour of error text in the overlay.
@@ -159,6 +163,9 @@ fn panel_contents(
         bvh.depth,
         bvh.build_time.as_secs_f64() * 1e3
     ));
+    ui.label(pipeline_summary(status.pipeline, status.specialisable)).on_hover_text(
+        "the pipeline contains only what the scene uses; pipelines are cached per feature set and knobs",
+    );
     if status.loading {
         ui.horizontal(|ui| {
             ui.spinner();
@@ -402,4 +409,30 @@ impl IntegerIf for egui::Slider<'_> {
     fn integer_if(self, integer: bool) -> Self {
         if integer { self.integer() } else { self }
     }
+}
+
+/// What the running pipeline contains and how it came to be, one line.
+fn pipeline_summary(build: raysandbox::renderer::PipelineBuild, specialisable: bool) -> String {
+    let how = if build.cached {
+        "from the cache".to_string()
+    } else {
+        format!("built in {:.0} ms", build.build_time.as_secs_f64() * 1e3)
+    };
+    if !specialisable {
+        return format!("pipeline: the shader as written, {how}");
+    }
+    let mut parts = build.features.names();
+    if parts.is_empty() {
+        parts.push("no objects");
+    }
+    let depth = if build.features.reflective() {
+        format!("depth {}", build.accuracy.depth)
+    } else {
+        "no bounces".into()
+    };
+    let accel = match build.accuracy.accel {
+        raysandbox::accuracy::Accel::Bvh => "BVH",
+        raysandbox::accuracy::Accel::None => "brute force",
+    };
+    format!("compiled in: {}; {accel}, {depth}; {how}", parts.join(", "))
 }

@@ -447,6 +447,8 @@ impl Running {
             clock: &self.clock,
             loading: self.reload.loader.busy(),
             bvh: self.renderer.bvh(),
+            pipeline: self.renderer.pipeline_build(),
+            specialisable: self.renderer.declares_override("HAS_SPHERES"),
         };
         let mut params = self.renderer.params_layout().zip(self.params.as_mut());
         let selection = self.selection.filter(|s| s.material < self.scene.materials.len());

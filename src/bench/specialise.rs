@@ -1,0 +1,128 @@
+//! What specialising the pipeline for the scene buys (docs/design.md §10): frame time
+//! and pipeline build time of the pipeline specialised for each scene against the
+//! generic one with every feature compiled in, on a spheres-only scene, the Whitted
+//! showcase and a mesh scene. `raysandbox bench specialise`.
+
+use std::time::{Duration, Instant};
+
+use crate::features::Features;
+use crate::fixtures::{torus_scene, whitted_scene};
+use crate::gpu::{Gpu, OFFSCREEN_FORMAT, Offscreen};
+use crate::renderer::{FrameParams, Output, RenderError, Renderer};
+use crate::scene::Scene;
+use crate::stats::median;
+
+/// The image size of the frame times.
+pub const SPECIALISE_SIZE: [u32; 2] = [640, 360];
+
+/// Pipeline builds timed per variant; the report gives their median.
+const BUILDS: usize = 5;
+
+/// The triangles of the mesh scene's torus.
+const MESH_TRIANGLES: usize = 20_000;
+
+/// One scene, specialised against generic.
+#[derive(Clone, Debug)]
+pub struct SpecialiseRow {
+    /// The scene's name in the report.
+    pub scene: String,
+    /// What its specialised pipeline contains.
+    pub features: Features,
+    /// Median milliseconds per frame: generic, specialised.
+    pub frame_ms: [f64; 2],
+    /// Median pipeline build milliseconds: generic, specialised.
+    pub build_ms: [f64; 2],
+}
+
+/// The scenes measured: one with spheres only, the showcase with every material, a mesh.
+pub fn specialise_scenes() -> Vec<(String, Scene)> {
+    let spheres = Scene::from_toml(include_str!("../../examples/scenes/spheres.toml"), "spheres.toml")
+        .expect("the spheres example is valid (tests/suite/golden.rs renders it)");
+    vec![
+        ("spheres (examples/scenes/spheres.toml)".into(), spheres),
+        ("showcase (examples/scenes/whitted.toml)".into(), whitted_scene()),
+        (format!("torus of {MESH_TRIANGLES} triangles"), torus_scene(MESH_TRIANGLES)),
+    ]
+}
+
+/// Measures each scene: the frame times round-robin between the two pipelines (one
+/// frame of each per round, so that the machine's drift affects both alike), then
+/// [`BUILDS`] pipeline builds of each, alternating.
+pub fn specialise_bench(gpu: &Gpu, frames: usize) -> Result<Vec<SpecialiseRow>, RenderError> {
+    let target = Offscreen::new(&gpu.device, SPECIALISE_SIZE)?;
+    let mut rows = Vec::new();
+    for (name, scene) in specialise_scenes() {
+        let frame = FrameParams::new(&scene.camera, SPECIALISE_SIZE)?;
+        let specialised = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
+        let mut generic = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
+        generic.set_generic(&gpu.device, true)?;
+        let pair = [&generic, &specialised];
+        for renderer in pair {
+            target.render(gpu, renderer, &frame)?;
+        }
+        let mut samples = [Vec::new(), Vec::new()];
+        for _ in 0..frames.max(1) {
+            for (renderer, samples) in pair.iter().zip(&mut samples) {
+                let start = Instant::now();
+                target.render(gpu, renderer, &frame)?;
+                samples.push(start.elapsed());
+            }
+        }
+        // A build is the pipeline's own build time plus its first frame: lavapipe
+        // compiles a fragment shader to machine code when it first draws with it.
+        let mut builds = [Vec::new(), Vec::new()];
+        for _ in 0..BUILDS {
+            for (generic, builds) in [true, false].into_iter().zip(&mut builds) {
+                let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
+                if generic {
+                    renderer.set_generic(&gpu.device, true)?;
+                }
+                let start = Instant::now();
+                target.render(gpu, &renderer, &frame)?;
+                builds.push(renderer.pipeline_build().build_time + start.elapsed());
+            }
+        }
+        let ms = |d: &[Duration]| median(d.iter().copied()).unwrap_or_default().as_secs_f64() * 1e3;
+        rows.push(SpecialiseRow {
+            scene: name,
+            features: Features::of(&scene),
+            frame_ms: [ms(&samples[0]), ms(&samples[1])],
+            build_ms: [ms(&builds[0]), ms(&builds[1])],
+        });
+    }
+    Ok(rows)
+}
+
+/// The rows as a Markdown table, with the ratios generic / specialised.
+pub fn specialise_markdown(rows: &[SpecialiseRow], adapter: &str) -> String {
+    use std::fmt::Write;
+    let [w, h] = SPECIALISE_SIZE;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Specialised pipelines against the generic one (every feature compiled in), {w}x{h}, \
+         default knobs (BVH), on {adapter}: median frame time, and median build time of \
+         {BUILDS} pipelines (naga validation, wgpu, the driver's compile and the first frame, \
+         where lavapipe compiles the fragment shader to machine code). Ratios are generic / \
+         specialised, measured in one run."
+    );
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "| scene | compiled in | generic ms/frame | specialised ms/frame | frame ratio | generic build ms | specialised build ms | build ratio |"
+    );
+    let _ = writeln!(out, "|---|---|---:|---:|---:|---:|---:|---:|");
+    for row in rows {
+        let [fg, fs] = row.frame_ms;
+        let [bg, bs] = row.build_ms;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {fg:.2} | {fs:.2} | {:.2} | {bg:.0} | {bs:.0} | {:.2} |",
+            row.scene,
+            row.features.names().join(", "),
+            fg / fs,
+            bg / bs
+        );
+    }
+    out
+}
