@@ -161,8 +161,9 @@ pub struct Renderer {
     accuracy: Accuracy,
     /// What the uploaded scene uses: the pipeline is specialised for it.
     features: Features,
-    /// Build the generic pipeline ([`Features::ALL`]) instead, for comparisons.
-    generic: bool,
+    /// Build the pipeline for these features instead of the scene's, for comparisons
+    /// ([`Features::ALL`]: the generic pipeline).
+    forced: Option<Features>,
     shader: ComposedShader,
     /// The override constants `shader` declares.
     overrides: Vec<String>,
@@ -236,9 +237,9 @@ impl Renderer {
         let layouts = Layouts::new(device);
         let accuracy = scene.accuracy;
         let features = Features::of(scene);
-        let key = pipeline_key(output, target_format, accuracy, features, false);
+        let key = pipeline_key(output, target_format, accuracy, features, None);
         let (pipeline, reflected) = build_pipeline(device, &layouts, &shader, key)?;
-        let key = PipelineKey { features: specialised_for(features, false, &reflected.overrides), ..key };
+        let key = PipelineKey { features: specialised_for(features, None, &reflected.overrides), ..key };
         log::info!(
             "pipeline built in {:.0} ms for {}",
             pipeline.build_time.as_secs_f64() * 1e3,
@@ -273,7 +274,7 @@ impl Renderer {
             output,
             accuracy,
             features,
-            generic: false,
+            forced: None,
             shader,
             overrides: reflected.overrides,
             cache,
@@ -287,10 +288,10 @@ impl Renderer {
     /// The pipelines built for the previous shader are forgotten.
     pub fn set_shader(&mut self, device: &wgpu::Device, shader: ComposedShader) -> Result<(), RenderError> {
         // The key's features are only known once the shader says which constants it has.
-        let key = pipeline_key(self.output, self.base_format, self.accuracy, self.features, self.generic);
+        let key = pipeline_key(self.output, self.base_format, self.accuracy, self.features, self.forced);
         let (pipeline, reflected) = build_pipeline(device, &self.layouts, &shader, key)?;
         let key = PipelineKey {
-            features: specialised_for(self.features, self.generic, &reflected.overrides),
+            features: specialised_for(self.features, self.forced, &reflected.overrides),
             ..key
         };
         self.cache.clear();
@@ -387,7 +388,17 @@ impl Renderer {
     /// Builds the generic pipeline, with every feature compiled in, instead of the one
     /// specialised for the scene (or back); for comparisons of the two.
     pub fn set_generic(&mut self, device: &wgpu::Device, generic: bool) -> Result<(), RenderError> {
-        self.generic = generic;
+        self.set_forced_features(device, generic.then_some(Features::ALL))
+    }
+
+    /// Builds the pipeline for `features` instead of the scene's (`None`: the scene's),
+    /// for comparisons. Features the scene uses must be among them.
+    pub fn set_forced_features(
+        &mut self,
+        device: &wgpu::Device,
+        features: Option<Features>,
+    ) -> Result<(), RenderError> {
+        self.forced = features;
         self.build(device, self.accuracy, self.features)
     }
 
@@ -415,8 +426,8 @@ impl Renderer {
         accuracy: Accuracy,
         features: Features,
     ) -> Result<(), RenderError> {
-        let key = pipeline_key(self.output, self.base_format, accuracy, features, self.generic);
-        let key = PipelineKey { features: specialised_for(features, self.generic, &self.overrides), ..key };
+        let key = pipeline_key(self.output, self.base_format, accuracy, features, self.forced);
+        let key = PipelineKey { features: specialised_for(features, self.forced, &self.overrides), ..key };
         if (key.features, key.accuracy) != (self.build.features, self.build.accuracy) {
             let (pipeline, cached) = self.cache.get_or_build(device, &self.layouts, &self.shader, key)?;
             if !cached {
@@ -538,15 +549,18 @@ fn pipeline_key(
     format: wgpu::TextureFormat,
     accuracy: Accuracy,
     features: Features,
-    generic: bool,
+    forced: Option<Features>,
 ) -> PipelineKey {
-    let features = if generic { Features::ALL } else { features };
+    let features = forced.unwrap_or(features);
     PipelineKey { output, format, accuracy: features.built_accuracy(accuracy), features }
 }
 
 /// The features a pipeline of a shader with `overrides` is specialised for: the scene's,
-/// unless generic was asked for or the shader has no `HAS_*` constants (a user's shader:
+/// unless others were forced or the shader has no `HAS_*` constants (a user's shader:
 /// all of its pipelines are the same).
-fn specialised_for(features: Features, generic: bool, overrides: &[String]) -> Features {
-    if generic || !overrides.iter().any(|o| o == "HAS_SPHERES") { Features::ALL } else { features }
+fn specialised_for(features: Features, forced: Option<Features>, overrides: &[String]) -> Features {
+    if !overrides.iter().any(|o| o == "HAS_SPHERES") {
+        return Features::ALL;
+    }
+    forced.unwrap_or(features)
 }

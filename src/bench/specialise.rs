@@ -28,10 +28,23 @@ pub struct SpecialiseRow {
     pub scene: String,
     /// What its specialised pipeline contains.
     pub features: Features,
-    /// Median milliseconds per frame: generic, specialised.
-    pub frame_ms: [f64; 2],
-    /// Median pipeline build milliseconds: generic, specialised.
-    pub build_ms: [f64; 2],
+    /// Median milliseconds per frame of each [`Variant`].
+    pub frame_ms: [f64; 3],
+    /// Median pipeline build milliseconds of each [`Variant`].
+    pub build_ms: [f64; 3],
+}
+
+/// The pipelines compared: everything compiled in; only the bounce code left out of a
+/// scene without mirrors or glass (what raysandbox built before `HAS_*`, docs/design.md
+/// §7.1); specialised for the scene.
+const VARIANTS: [&str; 3] = ["generic", "bounces only", "specialised"];
+
+fn variant_features(variant: usize, scene: Features) -> Option<Features> {
+    match variant {
+        0 => Some(Features::ALL),
+        1 => Some(Features { mirrors: scene.mirrors, glass: scene.glass, ..Features::ALL }),
+        _ => None,
+    }
 }
 
 /// The scenes measured: one with spheres only, the showcase with every material, a mesh.
@@ -45,24 +58,28 @@ pub fn specialise_scenes() -> Vec<(String, Scene)> {
     ]
 }
 
-/// Measures each scene: the frame times round-robin between the two pipelines (one
-/// frame of each per round, so that the machine's drift affects both alike), then
-/// [`BUILDS`] pipeline builds of each, alternating.
+fn renderer_for(gpu: &Gpu, scene: &Scene, variant: usize) -> Result<Renderer, RenderError> {
+    let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, scene, Output::Shaded)?;
+    renderer.set_forced_features(&gpu.device, variant_features(variant, Features::of(scene)))?;
+    Ok(renderer)
+}
+
+/// Measures each scene: the frame times round-robin between the pipelines (one frame of
+/// each per round, so that the machine's drift affects them alike), then [`BUILDS`]
+/// pipeline builds of each, alternating.
 pub fn specialise_bench(gpu: &Gpu, frames: usize) -> Result<Vec<SpecialiseRow>, RenderError> {
     let target = Offscreen::new(&gpu.device, SPECIALISE_SIZE)?;
     let mut rows = Vec::new();
     for (name, scene) in specialise_scenes() {
         let frame = FrameParams::new(&scene.camera, SPECIALISE_SIZE)?;
-        let specialised = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
-        let mut generic = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
-        generic.set_generic(&gpu.device, true)?;
-        let pair = [&generic, &specialised];
-        for renderer in pair {
+        let renderers =
+            (0..VARIANTS.len()).map(|v| renderer_for(gpu, &scene, v)).collect::<Result<Vec<_>, _>>()?;
+        for renderer in &renderers {
             target.render(gpu, renderer, &frame)?;
         }
-        let mut samples = [Vec::new(), Vec::new()];
+        let mut samples = vec![Vec::new(); VARIANTS.len()];
         for _ in 0..frames.max(1) {
-            for (renderer, samples) in pair.iter().zip(&mut samples) {
+            for (renderer, samples) in renderers.iter().zip(&mut samples) {
                 let start = Instant::now();
                 target.render(gpu, renderer, &frame)?;
                 samples.push(start.elapsed());
@@ -70,24 +87,21 @@ pub fn specialise_bench(gpu: &Gpu, frames: usize) -> Result<Vec<SpecialiseRow>, 
         }
         // A build is the pipeline's own build time plus its first frame: lavapipe
         // compiles a fragment shader to machine code when it first draws with it.
-        let mut builds = [Vec::new(), Vec::new()];
+        let mut builds = vec![Vec::new(); VARIANTS.len()];
         for _ in 0..BUILDS {
-            for (generic, builds) in [true, false].into_iter().zip(&mut builds) {
-                let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded)?;
-                if generic {
-                    renderer.set_generic(&gpu.device, true)?;
-                }
+            for (variant, builds) in builds.iter_mut().enumerate() {
+                let renderer = renderer_for(gpu, &scene, variant)?;
                 let start = Instant::now();
                 target.render(gpu, &renderer, &frame)?;
                 builds.push(renderer.pipeline_build().build_time + start.elapsed());
             }
         }
-        let ms = |d: &[Duration]| median(d.iter().copied()).unwrap_or_default().as_secs_f64() * 1e3;
+        let ms = |d: &Vec<Duration>| median(d.iter().copied()).unwrap_or_default().as_secs_f64() * 1e3;
         rows.push(SpecialiseRow {
             scene: name,
             features: Features::of(&scene),
-            frame_ms: [ms(&samples[0]), ms(&samples[1])],
-            build_ms: [ms(&builds[0]), ms(&builds[1])],
+            frame_ms: [0, 1, 2].map(|v| ms(&samples[v])),
+            build_ms: [0, 1, 2].map(|v| ms(&builds[v])),
         });
     }
     Ok(rows)
@@ -100,24 +114,27 @@ pub fn specialise_markdown(rows: &[SpecialiseRow], adapter: &str) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "Specialised pipelines against the generic one (every feature compiled in), {w}x{h}, \
-         default knobs (BVH), on {adapter}: median frame time, and median build time of \
-         {BUILDS} pipelines (naga validation, wgpu, the driver's compile and the first frame, \
-         where lavapipe compiles the fragment shader to machine code). Ratios are generic / \
-         specialised, measured in one run."
+        "Pipelines specialised for the scene against the generic one (every feature compiled \
+         in) and against leaving out only the bounce code of a scene without mirrors or glass \
+         (what raysandbox did before), {w}x{h}, default knobs (BVH), on {adapter}: median \
+         frame time, and median build time of {BUILDS} pipelines (naga validation, wgpu, the \
+         driver's compile and the first frame, where lavapipe compiles the fragment shader \
+         to machine code). Ratios are generic / specialised, measured in one run."
     );
     let _ = writeln!(out);
     let _ = writeln!(
         out,
-        "| scene | compiled in | generic ms/frame | specialised ms/frame | frame ratio | generic build ms | specialised build ms | build ratio |"
+        "| scene | compiled in | ms/frame: {} | frame ratio | build ms: {} | build ratio |",
+        VARIANTS.join(" / "),
+        VARIANTS.join(" / ")
     );
-    let _ = writeln!(out, "|---|---|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(out, "|---|---|---:|---:|---:|---:|");
     for row in rows {
-        let [fg, fs] = row.frame_ms;
-        let [bg, bs] = row.build_ms;
+        let [fg, fb, fs] = row.frame_ms;
+        let [bg, bb, bs] = row.build_ms;
         let _ = writeln!(
             out,
-            "| {} | {} | {fg:.2} | {fs:.2} | {:.2} | {bg:.0} | {bs:.0} | {:.2} |",
+            "| {} | {} | {fg:.2} / {fb:.2} / {fs:.2} | {:.2} | {bg:.0} / {bb:.0} / {bs:.0} | {:.2} |",
             row.scene,
             row.features.names().join(", "),
             fg / fs,
