@@ -142,6 +142,14 @@ enum Command {
         #[command(flatten)]
         knobs: Knobs,
     },
+    /// Validate a scene file and print what its shader will contain, each accuracy knob
+    /// with where it came from, and the facts of the scene that bear on it.
+    Check {
+        /// Scene file (TOML).
+        scene: PathBuf,
+        #[command(flatten)]
+        knobs: Knobs,
+    },
     /// Measure ms/frame and rays/s of the GPU renderer and the CPU reference.
     Bench {
         /// `viewer` measures the window instead: frame times with the panel hidden and
@@ -205,6 +213,7 @@ pub fn run() -> Result<()> {
     };
     match command {
         Command::Render { scene, shader, out, width, height, reference, knobs } => {
+            let scene_path = scene.clone();
             if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
                 bail!("--out {}: the output must be a .png file", out.display());
             }
@@ -213,6 +222,15 @@ pub fn run() -> Result<()> {
             }
             let mut scene = load_scene(scene.as_deref())?;
             knobs.apply(&mut scene);
+            if shader.is_none() {
+                let source = match &scene_path {
+                    Some(path) => std::fs::read_to_string(path).ok(),
+                    None => Some(raysandbox::scene::DEFAULT_SCENE_SOURCE.to_string()),
+                };
+                for line in check_lines(&scene, source.as_deref(), &knobs) {
+                    log::info!("{line}");
+                }
+            }
             let resolution = resolution(&scene, width, height);
             let frame =
                 FrameParams::new(&scene.camera, resolution).context("the scene's camera cannot be used")?;
@@ -233,6 +251,17 @@ pub fn run() -> Result<()> {
                 .save_with_format(&out, image::ImageFormat::Png)
                 .with_context(|| format!("cannot write {}", out.display()))?;
             eprintln!("wrote {} ({}x{})", out.display(), resolution[0], resolution[1]);
+            Ok(())
+        }
+        Command::Check { scene: path, knobs } => {
+            let source = raysandbox::files::read_text(&path, raysandbox::scene::MAX_SCENE_FILE_BYTES)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            let mut scene = Scene::from_toml(&source, &path.display().to_string())?;
+            knobs.apply(&mut scene);
+            println!("{}: valid", path.display());
+            for line in check_lines(&scene, Some(&source), &knobs) {
+                println!("{line}");
+            }
             Ok(())
         }
         Command::Bench { what: Some(what), frames, report, .. } if what == "accuracy" => {
@@ -323,6 +352,31 @@ pub fn run() -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// `raysandbox check`'s lines for `scene` (read from `source`, the file's text, if any)
+/// after the command line's `knobs`.
+fn check_lines(scene: &Scene, source: Option<&str>, knobs: &Knobs) -> Vec<String> {
+    use raysandbox::check::Source;
+    let in_file = source.map(raysandbox::check::render_keys).unwrap_or_default();
+    let chosen = knobs.chosen();
+    let source_of = |knob: &str| {
+        let on_command_line = match knob {
+            "sphere" => chosen.sphere.is_some(),
+            "triangle" => chosen.triangle.is_some(),
+            "offset" => chosen.offset.is_some(),
+            "accel" => chosen.accel.is_some(),
+            _ => false,
+        };
+        if on_command_line {
+            Source::CommandLine
+        } else if in_file.iter().any(|k| k == knob) {
+            Source::File
+        } else {
+            Source::Default
+        }
+    };
+    raysandbox::check::check_lines(scene, source_of)
 }
 
 fn load_scene(path: Option<&Path>) -> Result<Scene> {

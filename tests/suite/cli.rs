@@ -182,3 +182,42 @@ fn render_takes_depth_and_fresnel_from_the_command_line() {
     assert!(!refused.status.success());
     assert!(stderr(&refused).contains("--depth"), "{}", stderr(&refused));
 }
+
+/// `raysandbox check` on every example scene: valid, the shader line lists exactly what
+/// the scene uses, one line per knob with where it came from.
+#[test]
+fn check_reports_every_example_scene() {
+    use raysandbox::features::Features;
+    for name in crate::common::EXAMPLE_SCENES {
+        let path = root().join(format!("examples/scenes/{name}.toml"));
+        let output = raysandbox(&["check", path.to_str().unwrap()]);
+        assert!(output.status.success(), "{name}: {}", stderr(&output));
+        let stdout = String::from_utf8_lossy(&output.stdout);
+        assert!(stdout.lines().next().unwrap().ends_with(": valid"), "{name}: {stdout}");
+        let features = Features::of(&crate::common::example_scene(name));
+        let shader = stdout.lines().find(|l| l.starts_with("shader: ")).expect("a shader line");
+        assert!(shader.starts_with(&format!("shader: {};", features.names().join(", "))), "{name}: {shader}");
+        for knob in ["sphere", "triangle", "offset", "accel"] {
+            let line = stdout.lines().find(|l| l.starts_with(&format!("{knob}: "))).expect("a line per knob");
+            assert!(line.contains("(default)") || line.contains("(set in the file)"), "{name}: {line}");
+        }
+    }
+    // meshes.toml sets its triangle form; the command line wins over the file.
+    let meshes = root().join("examples/scenes/meshes.toml");
+    let output = raysandbox(&["check", meshes.to_str().unwrap(), "--triangle", "cramer"]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("triangle: cramer (set on the command line)"), "{stdout}");
+    assert!(stdout.contains("Cramer's rule lets rays through shared edges"), "{stdout}");
+}
+
+/// A broken scene is the same located error as everywhere else, and a failure exit.
+#[test]
+fn check_locates_a_broken_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("broken.toml");
+    std::fs::write(&path, "[camera]\nfrom = [0.0, 1.0]\n").unwrap();
+    let output = raysandbox(&["check", path.to_str().unwrap()]);
+    assert!(!output.status.success());
+    let message = stderr(&output);
+    assert!(message.contains("broken.toml:2:"), "{message}");
+}
