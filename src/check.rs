@@ -45,8 +45,9 @@ pub fn render_keys(source: &str) -> Vec<String> {
 }
 
 /// The distance in sphere radii from the eye beyond which the lecture's sphere form is
-/// measurably wrong: at 1e3 radii it gets 4.05% of a sphere's pixels wrong (hit for miss
-/// or miss for hit), at 1e4 54.4% (docs/accuracy.md, "sphere at 1e3" and "sphere at 1e4").
+/// flagged: at 1e3 radii it gets 4.05% of a sphere's pixels wrong (hit for miss or miss
+/// for hit), at 1e4 54.4%, on the diffuse scene (about 1e1) none (docs/accuracy.md).
+/// A decade below the first failure measured; no sweep between 1e1 and 1e3 yet.
 const LECTURE_SPHERE_SAFE_RATIO: f64 = 1e2;
 
 /// The triangle size (shortest edge) below which Moller-Trumbore's absolute determinant
@@ -121,7 +122,8 @@ fn sphere_line(scene: &Scene, source: Source) -> String {
              54% at 1e4 (docs/accuracy.md); stable has no such error at the same cost"
         ),
         SphereForm::Lecture => format!(
-            "{head} — {fact}: within {} radii, where the lecture form measured no wrong pixel",
+            "{head} — {fact}: within {} radii, a decade short of 1e3, where the lecture form starts to \
+             go wrong (docs/accuracy.md)",
             sci(LECTURE_SPHERE_SAFE_RATIO)
         ),
         SphereForm::Stable => format!("{head} — {fact}: the stable form is right at every distance measured"),
