@@ -51,11 +51,15 @@ pub fn render_keys(source: &str) -> Vec<String> {
 const LECTURE_SPHERE_SAFE_RATIO: f64 = 1e2;
 
 /// The triangle size (shortest edge) below which Moller-Trumbore's absolute determinant
-/// epsilon (1e-6) drops hits: 896 of 4,096 pixels of triangles of size 1e-4
-/// (tests/suite/extremes.rs, README "Speed against accuracy").
+/// epsilon (1e-6) is flagged: it drops 896 of 4,096 pixels of triangles of size 1e-4
+/// (tests/suite/extremes.rs, README "Speed against accuracy"). The determinant scales
+/// with the square of the edges, so edges below 1e-3 fall under the epsilon even face
+/// on; flagged a decade before.
 const MOLLER_TRUMBORE_MIN_EDGE: f64 = 1e-2;
 
-/// The fixed offset along the normal (shaders/raytrace.wgsl `SHADOW_EPSILON`).
+/// The fixed offset along the normal (shaders/raytrace.wgsl `SHADOW_EPSILON`). Flagged
+/// when an f32 ulp of the hit points comes within a factor of 4 of it: the lecture's hit
+/// point o + t·d is off by a few ulps, and the acne scene at 1e5 (ulp 7.8e-3) self-shadows.
 const FIXED_OFFSET: f64 = 1e-4;
 
 /// Below this many objects brute force is faster than the BVH (docs/scale.md: the
