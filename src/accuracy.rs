@@ -131,13 +131,13 @@ fn bounded_depth<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<u3
 #[serde(deny_unknown_fields)]
 pub struct Accuracy {
     /// Sphere intersection.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "variant_or_auto")]
     pub sphere: SphereForm,
     /// Triangle intersection.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "variant_or_auto")]
     pub triangle: TriangleForm,
     /// Secondary-ray origin offset.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "variant_or_auto")]
     pub offset: OffsetMethod,
     /// Camera rays per pixel, on a stratified jittered grid: a perfect square (1, 4, 9,
     /// 16, ...). 1 samples the pixel centre, as the lecture does.
@@ -151,7 +151,7 @@ pub struct Accuracy {
     #[serde(default)]
     pub fresnel: Fresnel,
     /// How rays find the objects: brute force or the BVH.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "variant_or_auto")]
     pub accel: Accel,
     /// Progressive accumulation (the viewer's, not a scene setting): compiles in the
     /// jitter and the running mean with the previous frame.
@@ -162,6 +162,22 @@ pub struct Accuracy {
     /// the pinhole's.
     #[serde(skip)]
     pub lens: bool,
+}
+
+/// A knob's variant, or `"auto"`: the default here, decided afterwards for the scene
+/// (`AutoKnobs::of_file` says which knobs are auto, src/auto.rs).
+fn variant_or_auto<'de, D, T>(deserializer: D) -> Result<T, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de> + Default,
+{
+    use serde::de::{Error, IntoDeserializer};
+    let text = String::deserialize(deserializer)?;
+    if text == "auto" {
+        return Ok(T::default());
+    }
+    T::deserialize(text.as_str().into_deserializer())
+        .map_err(|e: D::Error| D::Error::custom(format!("{e}, or `auto`")))
 }
 
 fn one() -> u32 {
@@ -288,9 +304,24 @@ pub struct Knobs {
     pub fresnel: Option<Fresnel>,
     /// Brute force or the BVH.
     pub accel: Option<Accel>,
+    /// The knobs set back to `auto` (`--sphere auto`, the panel's auto button): they are
+    /// decided for the scene and view even where the file chose a variant.
+    pub auto: crate::auto::AutoKnobs,
 }
 
 impl Knobs {
+    /// Which knobs follow `auto`, given the file's: a chosen variant never does, a knob
+    /// set to auto always does, the others as the file says.
+    pub fn apply_auto(&self, file: crate::auto::AutoKnobs) -> crate::auto::AutoKnobs {
+        let pick = |chosen: bool, auto: bool, file: bool| !chosen && (auto || file);
+        crate::auto::AutoKnobs {
+            sphere: pick(self.sphere.is_some(), self.auto.sphere, file.sphere),
+            triangle: pick(self.triangle.is_some(), self.auto.triangle, file.triangle),
+            offset: pick(self.offset.is_some(), self.auto.offset, file.offset),
+            accel: pick(self.accel.is_some(), self.auto.accel, file.accel),
+        }
+    }
+
     /// The file's knobs with the user's chosen ones in their place.
     pub fn apply(&self, file: Accuracy) -> Accuracy {
         Accuracy {
@@ -304,6 +335,28 @@ impl Knobs {
             progressive: file.progressive,
             lens: file.lens,
         }
+    }
+
+    /// The panel moved knobs into or out of `auto` (`from` to `to`): one set to auto is
+    /// no longer chosen; one taken out of auto is chosen at its variant in `accuracy`.
+    pub fn choose_auto(
+        &mut self,
+        from: crate::auto::AutoKnobs,
+        to: crate::auto::AutoKnobs,
+        accuracy: Accuracy,
+    ) {
+        fn one<T>(chosen: &mut Option<T>, auto: &mut bool, from: bool, to: bool, variant: T) {
+            if to && !from {
+                *chosen = None;
+            } else if from && !to {
+                *chosen = Some(variant);
+            }
+            *auto = to;
+        }
+        one(&mut self.sphere, &mut self.auto.sphere, from.sphere, to.sphere, accuracy.sphere);
+        one(&mut self.triangle, &mut self.auto.triangle, from.triangle, to.triangle, accuracy.triangle);
+        one(&mut self.offset, &mut self.auto.offset, from.offset, to.offset, accuracy.offset);
+        one(&mut self.accel, &mut self.auto.accel, from.accel, to.accel, accuracy.accel);
     }
 
     /// Marks as chosen every knob in which `to` differs from `from` (an edit in the

@@ -53,15 +53,17 @@ struct ViewArgs {
 /// Accuracy knobs on the command line; each overrides the scene's `[render]` table.
 #[derive(clap::Args, Clone, Copy, Default)]
 struct Knobs {
-    /// Sphere intersection [default: the scene's, else lecture].
-    #[arg(long, value_enum)]
-    sphere: Option<SphereForm>,
-    /// Triangle intersection [default: the scene's, else cramer].
-    #[arg(long, value_enum)]
-    triangle: Option<TriangleForm>,
-    /// Shadow-ray origin offset [default: the scene's, else fixed].
-    #[arg(long, value_enum)]
-    offset: Option<OffsetMethod>,
+    /// Sphere intersection: auto, lecture or stable [default: the scene's, else auto].
+    #[arg(long, value_parser = choice::<SphereForm>)]
+    sphere: Option<Choice<SphereForm>>,
+    /// Triangle intersection: auto, cramer, moller-trumbore or watertight [default: the
+    /// scene's, else auto].
+    #[arg(long, value_parser = choice::<TriangleForm>)]
+    triangle: Option<Choice<TriangleForm>>,
+    /// Secondary-ray origin offset: auto, fixed or scale-aware [default: the scene's,
+    /// else auto].
+    #[arg(long, value_parser = choice::<OffsetMethod>)]
+    offset: Option<Choice<OffsetMethod>>,
     /// Camera rays per pixel, stratified and jittered: 1, 4, 9, 16, ... [default: the
     /// scene's, else 1].
     #[arg(long, value_parser = parse_samples)]
@@ -73,10 +75,47 @@ struct Knobs {
     /// Fresnel weights of glass [default: the scene's, else schlick].
     #[arg(long, value_enum)]
     fresnel: Option<Fresnel>,
-    /// How rays find objects: the BVH, or none (brute force, the lecture's loop)
-    /// [default: the scene's, else bvh].
-    #[arg(long, value_enum)]
-    accel: Option<Accel>,
+    /// How rays find objects: auto, bvh, or none (brute force, the lecture's loop)
+    /// [default: the scene's, else auto].
+    #[arg(long, value_parser = choice::<Accel>)]
+    accel: Option<Choice<Accel>>,
+}
+
+/// A knob's value on the command line: `auto`, or one of its variants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Choice<T> {
+    Auto,
+    Is(T),
+}
+
+impl<T: Copy> Choice<T> {
+    fn variant(choice: Option<Choice<T>>) -> Option<T> {
+        match choice {
+            Some(Choice::Is(v)) => Some(v),
+            _ => None,
+        }
+    }
+
+    fn unit(self) -> Choice<()> {
+        match self {
+            Choice::Auto => Choice::Auto,
+            Choice::Is(_) => Choice::Is(()),
+        }
+    }
+}
+
+fn choice<T: clap::ValueEnum>(text: &str) -> Result<Choice<T>, String> {
+    if text == "auto" {
+        return Ok(Choice::Auto);
+    }
+    T::from_str(text, false).map(Choice::Is).map_err(|_| {
+        let names: Vec<String> = T::value_variants()
+            .iter()
+            .filter_map(|v| v.to_possible_value())
+            .map(|p| p.get_name().to_string())
+            .collect();
+        format!("`{text}`: expected auto, {}", names.join(", "))
+    })
 }
 
 fn parse_samples(text: &str) -> Result<u32, String> {
@@ -89,19 +128,28 @@ fn parse_samples(text: &str) -> Result<u32, String> {
 impl Knobs {
     /// The knobs the user chose; the others follow the scene file.
     fn chosen(&self) -> raysandbox::accuracy::Knobs {
+        let auto = |c: Option<Choice<_>>| matches!(c, Some(Choice::<()>::Auto));
         raysandbox::accuracy::Knobs {
-            sphere: self.sphere,
-            triangle: self.triangle,
-            offset: self.offset,
+            sphere: Choice::variant(self.sphere),
+            triangle: Choice::variant(self.triangle),
+            offset: Choice::variant(self.offset),
             samples: self.samples,
             depth: self.depth,
             fresnel: self.fresnel,
-            accel: self.accel,
+            accel: Choice::variant(self.accel),
+            auto: raysandbox::auto::AutoKnobs {
+                sphere: auto(self.sphere.map(|c| c.unit())),
+                triangle: auto(self.triangle.map(|c| c.unit())),
+                offset: auto(self.offset.map(|c| c.unit())),
+                accel: auto(self.accel.map(|c| c.unit())),
+            },
         }
     }
 
-    fn apply(&self, scene: &mut Scene) {
-        scene.accuracy = self.chosen().apply(scene.accuracy);
+    /// The knobs over `scene`'s, with the decisions of `auto` for the rest.
+    fn apply(&self, scene: &mut Scene) -> Vec<raysandbox::auto::Decision> {
+        let geometry = raysandbox::auto::GeometryFacts::of(scene);
+        raysandbox::auto::apply_knobs(scene, &self.chosen(), &geometry)
     }
 }
 
@@ -162,7 +210,8 @@ enum Command {
         /// writes scale.md, scale.csv and scale.png (see --report).
         /// `specialise` times pipelines specialised for the scene against the generic one
         /// on three scenes and writes specialise.md (see --report).
-        #[arg(value_parser = ["viewer", "reload", "accuracy", "scale", "specialise"])]
+        /// `auto` runs the sweeps behind the `auto` knobs' thresholds and writes auto.md.
+        #[arg(value_parser = ["viewer", "reload", "accuracy", "scale", "specialise", "auto"])]
         what: Option<String>,
         /// Scene file (TOML); the built-in scene when omitted.
         #[arg(long)]
@@ -213,7 +262,6 @@ pub fn run() -> Result<()> {
     };
     match command {
         Command::Render { scene, shader, out, width, height, reference, knobs } => {
-            let scene_path = scene.clone();
             if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
                 bail!("--out {}: the output must be a .png file", out.display());
             }
@@ -221,13 +269,9 @@ pub fn run() -> Result<()> {
                 bail!("--reference renders the built-in ray tracer only; it cannot run --shader");
             }
             let mut scene = load_scene(scene.as_deref())?;
-            knobs.apply(&mut scene);
+            let decisions = knobs.apply(&mut scene);
             if shader.is_none() {
-                let source = match &scene_path {
-                    Some(path) => std::fs::read_to_string(path).ok(),
-                    None => Some(raysandbox::scene::DEFAULT_SCENE_SOURCE.to_string()),
-                };
-                for line in check_lines(&scene, source.as_deref(), &knobs) {
+                for line in check_lines(&scene, &decisions, &knobs) {
                     log::info!("{line}");
                 }
             }
@@ -257,9 +301,9 @@ pub fn run() -> Result<()> {
             let source = raysandbox::files::read_text(&path, raysandbox::scene::MAX_SCENE_FILE_BYTES)
                 .with_context(|| format!("cannot read {}", path.display()))?;
             let mut scene = Scene::from_toml(&source, &path.display().to_string())?;
-            knobs.apply(&mut scene);
+            let decisions = knobs.apply(&mut scene);
             println!("{}: valid", path.display());
-            for line in check_lines(&scene, Some(&source), &knobs) {
+            for line in check_lines(&scene, &decisions, &knobs) {
                 println!("{line}");
             }
             Ok(())
@@ -304,6 +348,18 @@ pub fn run() -> Result<()> {
                 std::fs::write(dir.join("scale.csv"), bench::scale_csv(&rows))?;
                 bench::scale_plot(&rows, &dir.join("scale.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
                 eprintln!("wrote scale.md, scale.csv and scale.png to {}", dir.display());
+            }
+            Ok(())
+        }
+        Command::Bench { what: Some(what), report, .. } if what == "auto" => {
+            let gpu = Gpu::headless()?;
+            let sweeps = bench::sweeps::sweeps(&gpu)?;
+            let markdown = bench::sweeps::sweeps_markdown(&sweeps, &gpu.adapter_summary());
+            println!("{markdown}");
+            if let Some(dir) = report {
+                std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+                std::fs::write(dir.join("auto.md"), &markdown)?;
+                eprintln!("wrote auto.md to {}", dir.display());
             }
             Ok(())
         }
@@ -354,29 +410,16 @@ pub fn run() -> Result<()> {
     }
 }
 
-/// `raysandbox check`'s lines for `scene` (read from `source`, the file's text, if any)
-/// after the command line's `knobs`.
-fn check_lines(scene: &Scene, source: Option<&str>, knobs: &Knobs) -> Vec<String> {
-    use raysandbox::check::Source;
-    let in_file = source.map(raysandbox::check::render_keys).unwrap_or_default();
+/// `raysandbox check`'s lines for `scene` after the command line's `knobs`.
+fn check_lines(scene: &Scene, decisions: &[raysandbox::auto::Decision], knobs: &Knobs) -> Vec<String> {
     let chosen = knobs.chosen();
-    let source_of = |knob: &str| {
-        let on_command_line = match knob {
-            "sphere" => chosen.sphere.is_some(),
-            "triangle" => chosen.triangle.is_some(),
-            "offset" => chosen.offset.is_some(),
-            "accel" => chosen.accel.is_some(),
-            _ => false,
-        };
-        if on_command_line {
-            Source::CommandLine
-        } else if in_file.iter().any(|k| k == knob) {
-            Source::File
-        } else {
-            Source::Default
-        }
-    };
-    raysandbox::check::check_lines(scene, source_of)
+    raysandbox::check::check_lines(scene, decisions, |knob| match knob {
+        "sphere" => chosen.sphere.is_some(),
+        "triangle" => chosen.triangle.is_some(),
+        "offset" => chosen.offset.is_some(),
+        "accel" => chosen.accel.is_some(),
+        _ => false,
+    })
 }
 
 fn load_scene(path: Option<&Path>) -> Result<Scene> {

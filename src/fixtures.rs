@@ -38,6 +38,7 @@ pub fn test_scene(camera: Camera, spheres: Vec<Sphere>, triangles: Vec<Triangle>
             intensity: 1.0,
         }],
         models: Vec::new(),
+        auto: crate::auto::AutoKnobs::NONE,
     }
 }
 

@@ -34,6 +34,7 @@
 
 pub mod accumulation;
 pub mod accuracy;
+pub mod auto;
 pub mod bench;
 pub mod bvh;
 pub mod camera;

@@ -9,7 +9,9 @@
 //! - [`bounces`]: the Whitted showcase's time and error against depth and Fresnel;
 //! - [`scale`]: frame time, build time and memory against the triangle count, brute
 //!   force against the BVH;
-//! - [`specialise`]: pipelines specialised for the scene against the generic one.
+//! - [`specialise`]: pipelines specialised for the scene against the generic one;
+//! - [`sweeps`]: each fast variant's error against the fact that drives it, behind
+//!   `auto`'s thresholds.
 //!
 //! The viewer's own benchmarks (`bench viewer`, `bench reload`) drive the window and
 //! live with it. Every benchmark takes its medians and percentiles from
@@ -22,6 +24,7 @@ pub mod convergence;
 pub mod frames;
 pub mod scale;
 pub mod specialise;
+pub mod sweeps;
 
 pub use accuracy::{AccuracyRow, REFERENCE_SAMPLES, SAMPLE_VARIANTS, accuracy_bench, all_variants};
 pub use accuracy_report::{accuracy_csv, accuracy_markdown, accuracy_plot, accuracy_targets};

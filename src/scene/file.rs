@@ -239,6 +239,7 @@ impl Validator<'_> {
             triangles,
             lights,
             models: std::mem::take(&mut self.models),
+            auto: crate::auto::AutoKnobs::NONE,
         })
     }
 

@@ -58,6 +58,9 @@ pub struct Scene {
     /// The OBJ models the file's meshes were read from, which the viewer watches with
     /// the file.
     pub models: Vec<PathBuf>,
+    /// The knobs of `accuracy` that follow `auto` (src/auto.rs): decided for the scene
+    /// and the view rather than given. None for a scene built in code.
+    pub auto: crate::auto::AutoKnobs,
 }
 
 /// A surface material (docs/design.md §7): what a hit shades with locally and which
@@ -379,7 +382,13 @@ impl Scene {
             _ => Path::new(""),
         };
         let mut checker = file::Validator { file, source, directory, models: Vec::new() };
-        checker.scene(parsed)
+        let mut scene = checker.scene(parsed)?;
+        // The knobs the file leaves open are decided for the scene and its camera.
+        scene.auto = crate::auto::AutoKnobs::of_file(source);
+        let camera = scene.camera;
+        let geometry = crate::auto::GeometryFacts::of(&scene);
+        crate::auto::apply(&mut scene, &camera, &geometry);
+        Ok(scene)
     }
 
     /// `true` when the scene has no objects at all (it renders as its background).

@@ -84,6 +84,15 @@ pub enum Event {
         /// "diffuse", "mirror" or "glass".
         kind: Option<&'static str>,
     },
+    /// `auto` picked another variant of a knob for the current view.
+    Auto {
+        /// "sphere", "triangle", "offset" or "accel".
+        knob: &'static str,
+        /// The variant now, as a scene file writes it.
+        variant: String,
+        /// Why, as `raysandbox check` says it.
+        reason: String,
+    },
     /// Something the user asked for failed (saving a PNG, saving the view).
     Failed { what: &'static str, message: String },
     /// The viewer is closing.

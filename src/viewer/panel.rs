@@ -5,6 +5,7 @@
 use std::time::{Duration, Instant};
 
 use raysandbox::accuracy::{Accel, Accuracy, Fresnel, MAX_DEPTH, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::auto::{AutoKnobs, Decision};
 use raysandbox::camera::Camera;
 use raysandbox::gpu::Gpu;
 use raysandbox::params::{ParamKind, ParamValues, ParamsLayout};
@@ -23,7 +24,7 @@ pub struct PanelActions {
     /// The camera or film was edited (or the aspect lock toggled).
     pub draft_changed: bool,
     pub params_changed: bool,
-    pub accuracy: Option<Accuracy>,
+    pub accuracy: Option<(Accuracy, AutoKnobs)>,
     /// The selected object's material was edited.
     pub material_changed: bool,
     pub accumulate_changed: bool,
@@ -54,6 +55,9 @@ pub struct Status<'a> {
     pub pipeline: raysandbox::renderer::PipelineBuild,
     /// The shader is the built-in ray tracer (it declares the `HAS_*` features).
     pub specialisable: bool,
+    /// The knobs that follow `auto`, and its decisions with their reasons.
+    pub auto: AutoKnobs,
+    pub decisions: &'a [Decision],
 }
 
 /// The colour of error text in the overlay.
@@ -178,7 +182,7 @@ fn panel_contents(
         ui.label(text);
     }
     ui.separator();
-    actions.accuracy = accuracy_ui(ui, status.accuracy);
+    actions.accuracy = accuracy_ui(ui, status.accuracy, status.auto, status.decisions);
     let accumulate = egui::Checkbox::new(&mut view.accumulate, "accumulate frames (progressive)");
     actions.accumulate_changed = ui
         .add_enabled(status.can_accumulate, accumulate)
@@ -259,26 +263,26 @@ fn lens_ui(ui: &mut egui::Ui, camera: &mut Camera, picking: bool, pick: &mut boo
 }
 
 /// Radio buttons for the accuracy knobs; the new knobs when one changed.
-fn accuracy_ui(ui: &mut egui::Ui, current: Accuracy) -> Option<Accuracy> {
+fn accuracy_ui(
+    ui: &mut egui::Ui,
+    current: Accuracy,
+    current_auto: AutoKnobs,
+    decisions: &[Decision],
+) -> Option<(Accuracy, AutoKnobs)> {
     let mut accuracy = current;
-    ui.horizontal_wrapped(|ui| {
-        ui.label("sphere");
-        for v in SphereForm::ALL {
-            ui.radio_value(&mut accuracy.sphere, v, v.to_string());
-        }
-    });
-    ui.horizontal_wrapped(|ui| {
-        ui.label("triangle");
-        for v in TriangleForm::ALL {
-            ui.radio_value(&mut accuracy.triangle, v, v.to_string());
-        }
-    });
-    ui.horizontal_wrapped(|ui| {
-        ui.label("offset");
-        for v in OffsetMethod::ALL {
-            ui.radio_value(&mut accuracy.offset, v, v.to_string());
-        }
-    });
+    let mut auto = current_auto;
+    let reason =
+        |knob: &str| decisions.iter().find(|d| d.knob == knob).map_or(String::new(), |d| d.reason.clone());
+    knob_row(ui, "sphere", &SphereForm::ALL, &mut accuracy.sphere, &mut auto.sphere, &reason("sphere"));
+    knob_row(
+        ui,
+        "triangle",
+        &TriangleForm::ALL,
+        &mut accuracy.triangle,
+        &mut auto.triangle,
+        &reason("triangle"),
+    );
+    knob_row(ui, "offset", &OffsetMethod::ALL, &mut accuracy.offset, &mut auto.offset, &reason("offset"));
     ui.horizontal_wrapped(|ui| {
         ui.label("samples/pixel");
         for n in [1, 4, 9, 16] {
@@ -293,17 +297,43 @@ fn accuracy_ui(ui: &mut egui::Ui, current: Accuracy) -> Option<Accuracy> {
             ui.radio_value(&mut accuracy.fresnel, v, v.to_string());
         }
     });
+    knob_row(ui, "accel", &Accel::ALL, &mut accuracy.accel, &mut auto.accel, &reason("accel"));
+    for d in decisions.iter().filter(|d| d.automatic) {
+        ui.label(
+            egui::RichText::new(format!("auto {}: {} — {}", d.knob, d.variant, d.reason)).small().weak(),
+        );
+    }
+    (accuracy != current || auto != current_auto).then_some((accuracy, auto))
+}
+
+/// One knob's radio buttons: `auto` (its reason on hover), then each variant; the
+/// variant `auto` picked is shown selected under it.
+fn knob_row<T: Copy + PartialEq + std::fmt::Display>(
+    ui: &mut egui::Ui,
+    label: &str,
+    variants: &[T],
+    value: &mut T,
+    auto: &mut bool,
+    reason: &str,
+) {
     ui.horizontal_wrapped(|ui| {
-        ui.label("accel");
-        for v in Accel::ALL {
-            ui.radio_value(&mut accuracy.accel, v, v.to_string());
+        ui.label(label);
+        if ui.radio(*auto, "auto").on_hover_text(reason).clicked() {
+            *auto = true;
         }
-    })
-    .response
-    .on_hover_text(
-        "bvh: a bounding volume hierarchy; none: every ray tests every object (the lecture's loop)",
-    );
-    (accuracy != current).then_some(accuracy)
+        for &v in variants {
+            let selected = *value == v;
+            let text = if *auto && selected {
+                egui::RichText::new(v.to_string()).weak()
+            } else {
+                v.to_string().into()
+            };
+            if ui.radio(!*auto && selected, text).clicked() {
+                *value = v;
+                *auto = false;
+            }
+        }
+    });
 }
 
 /// Shader and scene errors, in red, at the bottom left of the image area: the old

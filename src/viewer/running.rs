@@ -14,6 +14,7 @@ use winit::window::Window;
 
 use raysandbox::accumulation::{self, ACCUMULATION_FORMAT};
 use raysandbox::accuracy::{Accuracy, Knobs};
+use raysandbox::auto::{Decision, GeometryFacts};
 use raysandbox::gpu::Gpu;
 use raysandbox::params::{ParamValues, ParamsLayout};
 use raysandbox::renderer::{FrameParams, Renderer};
@@ -61,6 +62,12 @@ pub struct Running {
     scene_generation: u64,
     /// The knobs the user chose (command line, panel): they survive scene reloads.
     knobs: Knobs,
+    /// The scene's facts for `auto` that do not depend on the camera.
+    geometry: GeometryFacts,
+    /// `auto`'s last decisions, and the camera they were made for (`None`: decide
+    /// again at the next trace).
+    decisions: Vec<Decision>,
+    decided_for: Option<raysandbox::camera::Camera>,
     /// Values of the shader's declared parameters.
     params: Option<ParamValues>,
     /// The object clicked last, and the panel's edits of materials.
@@ -114,7 +121,8 @@ impl Running {
 
         let mut events = EventLog::new(options.events);
         let knobs = options.knobs;
-        scene.accuracy = knobs.apply(scene.accuracy);
+        let geometry = GeometryFacts::of(&scene);
+        let decisions = raysandbox::auto::apply_knobs(&mut scene, &knobs, &geometry);
         scene.accuracy.progressive = options.accumulate;
         let mut reload = Reload::new(ShaderOrigin::for_path(shader_path), proxy);
         let renderer = reload.first_renderer(&gpu, surface.trace_format, &scene, &mut events)?;
@@ -149,6 +157,9 @@ impl Running {
             source,
             scene_generation: 0,
             knobs,
+            geometry,
+            decisions,
+            decided_for: None,
             params,
             selection: None,
             material_edits: MaterialEdits::default(),
@@ -321,6 +332,8 @@ impl Running {
                 self.tell_failure("material", format!("{error}"));
             }
             self.selection = self.selection.filter(|s| s.material < scene.materials.len());
+            self.geometry = GeometryFacts::of(&scene);
+            self.decided_for = None;
             self.scene = scene;
             self.scene_generation += 1;
         }
@@ -449,6 +462,8 @@ impl Running {
             bvh: self.renderer.bvh(),
             pipeline: self.renderer.pipeline_build(),
             specialisable: self.renderer.declares_override("HAS_SPHERES"),
+            auto: self.scene.auto,
+            decisions: &self.decisions,
         };
         let mut params = self.renderer.params_layout().zip(self.params.as_mut());
         let selection = self.selection.filter(|s| s.material < self.scene.materials.len());
@@ -494,8 +509,11 @@ impl Running {
         if let Some(control) = actions.time {
             self.clock.control(control);
         }
-        if let Some(accuracy) = actions.accuracy {
+        if let Some((accuracy, auto)) = actions.accuracy {
             self.knobs.choose_changes(self.renderer.accuracy(), accuracy);
+            self.knobs.choose_auto(self.scene.auto, auto, accuracy);
+            self.scene.auto = auto;
+            self.decided_for = None;
             self.set_accuracy(accuracy);
         }
         if actions.accumulate_changed {
@@ -542,6 +560,33 @@ impl Running {
         });
     }
 
+    /// Decides the knobs left to `auto` for the current view, once per camera: a switch
+    /// takes its pipeline from the cache after the first time, so it does not stall.
+    fn decide_auto(&mut self) {
+        let camera = self.view.camera;
+        if self.decided_for == Some(camera) {
+            return;
+        }
+        self.decided_for = Some(camera);
+        let current = self.renderer.accuracy();
+        let (accuracy, decisions) =
+            raysandbox::auto::decide(&self.scene, &camera, current, self.scene.auto, &self.geometry);
+        if accuracy != current {
+            for d in decisions.iter().filter(|d| d.automatic) {
+                let before = self.decisions.iter().find(|p| p.knob == d.knob);
+                if before.is_none_or(|b| b.variant != d.variant) {
+                    self.events.emit(Event::Auto {
+                        knob: d.knob,
+                        variant: d.variant.clone(),
+                        reason: d.reason.clone(),
+                    });
+                }
+            }
+            self.set_accuracy(accuracy);
+        }
+        self.decisions = decisions;
+    }
+
     fn set_accuracy(&mut self, accuracy: Accuracy) {
         if let Err(error) = self.renderer.set_accuracy(&self.gpu.device, accuracy) {
             self.tell_failure("accuracy", format!("{error}"));
@@ -559,6 +604,7 @@ impl Running {
         if self.renderer.accuracy().lens != lens {
             self.set_accuracy(Accuracy { lens, ..self.renderer.accuracy() });
         }
+        self.decide_auto();
         let size = self.view.trace_size(self.gpu.device.limits().max_texture_dimension_2d);
         if self.compositor.ensure_targets(&self.gpu.device, &self.renderer, size) {
             self.traced = None; // New targets hold no image, and no running mean.

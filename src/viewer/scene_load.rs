@@ -49,7 +49,8 @@ impl SceneLoader {
             let started = Instant::now();
             let result =
                 Scene::load(&path).map_err(|e| (e.location().cloned(), e.to_string())).map(|mut scene| {
-                    scene.accuracy = knobs.apply(scene.accuracy);
+                    let geometry = raysandbox::auto::GeometryFacts::of(&scene);
+                    raysandbox::auto::apply_knobs(&mut scene, &knobs, &geometry);
                     // Accumulation is the viewer's setting, not the file's.
                     scene.accuracy.progressive = progressive;
                     let bvh = Bvh::build(&scene.spheres, &scene.triangles);

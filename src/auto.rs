@@ -1,0 +1,375 @@
+//! `auto`, the default of the sphere, triangle, offset and accel knobs: from the scene and
+//! the current camera, the cheapest variant whose error stays within [`BUDGET`], each
+//! with the reason it was picked. The thresholds come from the sweeps of `raysandbox
+//! bench auto` (`src/bench/sweeps.rs`, docs/auto.md), and `tests/suite/auto.rs` checks
+//! them against a sweep run in the test. Explicit choices (file, command line, panel)
+//! are never touched: only the knobs marked in [`AutoKnobs`] are decided.
+
+use std::collections::HashMap;
+
+use glam::DVec3;
+
+use crate::accuracy::{Accel, Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use crate::scene::Scene;
+
+/// The error budget: the share of an object's pixels (a sphere's, a triangle's, a
+/// surface's lit area) that a variant may get wrong, hit for miss, miss for hit, or
+/// shadowed for lit. 0.1%: one pixel in a thousand.
+pub const BUDGET: f64 = 1e-3;
+
+/// The lecture's sphere form stays within [`BUDGET`] up to this distance from the eye,
+/// in radii; past it the stable form is picked. Measured (docs/auto.md): the lecture
+/// form gets no pixel wrong up to 10^2.25 (178) radii, 2% at 10^2.5, 7.6% at 10^3 and
+/// every pixel at 10^4.
+pub const LECTURE_SPHERE_MAX_RATIO: f64 = 150.0;
+
+/// Möller–Trumbore's absolute determinant epsilon (1e-6) drops hits on triangles whose
+/// shortest edge is below this (docs/auto.md: none dropped at an edge of 2e-3, all at
+/// 6.3e-4: the determinant scales with the square of the edges, so the edge is sharp).
+pub const MOLLER_TRUMBORE_MIN_EDGE: f64 = 2e-3;
+
+/// The fixed offset (1e-4 along the normal) stays within [`BUDGET`] while the
+/// coordinates of the visible surfaces stay below this (docs/auto.md: no acne up to
+/// 10^2.5, 0.03% of the lit pixels at 10^3, 11% at 10^3.5, where an f32 ulp, 2.4e-4, is
+/// past the offset).
+pub const FIXED_OFFSET_MAX_COORDINATE: f64 = 1000.0;
+
+/// Below this many objects, brute force is faster than the BVH (docs/scale.md: the
+/// crossover was at 10 triangles).
+pub const BVH_MIN_OBJECTS: usize = 10;
+
+/// Which knobs follow `auto`: those the file, the command line and the panel left open.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct AutoKnobs {
+    pub sphere: bool,
+    pub triangle: bool,
+    pub offset: bool,
+    pub accel: bool,
+}
+
+impl AutoKnobs {
+    /// Every knob automatic: a scene file with no `[render]` choice.
+    pub const ALL: AutoKnobs = AutoKnobs { sphere: true, triangle: true, offset: true, accel: true };
+    /// None automatic: every knob as given (scenes built in code, the fixtures).
+    pub const NONE: AutoKnobs = AutoKnobs { sphere: false, triangle: false, offset: false, accel: false };
+
+    /// Whether any knob follows `auto`.
+    pub fn any(&self) -> bool {
+        self.sphere || self.triangle || self.offset || self.accel
+    }
+
+    /// The knobs a scene file leaves to `auto`: those its `[render]` table does not set
+    /// or sets to `"auto"`. `source` was validated before.
+    pub fn of_file(source: &str) -> AutoKnobs {
+        let render = source.parse::<toml::Table>().ok().and_then(|t| t.get("render").cloned());
+        let open = |knob: &str| match render.as_ref().and_then(|r| r.get(knob)) {
+            None => true,
+            Some(value) => value.as_str() == Some("auto"),
+        };
+        AutoKnobs {
+            sphere: open("sphere"),
+            triangle: open("triangle"),
+            offset: open("offset"),
+            accel: open("accel"),
+        }
+    }
+}
+
+/// `scene.accuracy` with the knobs of `scene.auto` decided for `camera` (the scene's
+/// own, or the viewer's current one); the decisions, one per knob.
+pub fn apply(scene: &mut Scene, camera: &crate::camera::Camera, geometry: &GeometryFacts) -> Vec<Decision> {
+    let (accuracy, decisions) = decide(scene, camera, scene.accuracy, scene.auto, geometry);
+    scene.accuracy = accuracy;
+    decisions
+}
+
+/// Applies the user's `knobs` over a loaded scene's: their variants, their `auto`s, and
+/// the decisions for the knobs left to `auto`.
+pub fn apply_knobs(
+    scene: &mut Scene,
+    knobs: &crate::accuracy::Knobs,
+    geometry: &GeometryFacts,
+) -> Vec<Decision> {
+    scene.accuracy = knobs.apply(scene.accuracy);
+    scene.auto = knobs.apply_auto(scene.auto);
+    let camera = scene.camera;
+    apply(scene, &camera, geometry)
+}
+
+/// The facts of a scene that do not depend on the camera, worked out once per scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeometryFacts {
+    /// Edges two or more triangles share (by exact vertex positions): where Cramer's
+    /// rule can let rays through.
+    pub shared_edges: usize,
+    /// The shortest triangle edge, if there are triangles.
+    pub shortest_edge: Option<f64>,
+    /// The largest absolute vertex coordinate of any triangle.
+    pub triangle_extent: f64,
+    /// Spheres and triangles.
+    pub objects: usize,
+}
+
+impl GeometryFacts {
+    /// Works the facts out: linear in the triangle count (a hash of the edges).
+    pub fn of(scene: &Scene) -> GeometryFacts {
+        let key = |p: DVec3| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+        let mut edges: HashMap<([u64; 3], [u64; 3]), u32> = HashMap::with_capacity(scene.triangles.len() * 3);
+        let mut shortest = f64::INFINITY;
+        let mut extent = 0.0f64;
+        for t in &scene.triangles {
+            let [a, b, c] = t.vertices;
+            shortest = shortest.min((b - a).length()).min((c - b).length()).min((a - c).length());
+            extent = extent.max(a.abs().max_element()).max(b.abs().max_element()).max(c.abs().max_element());
+            let v = t.vertices.map(key);
+            for (p, q) in [(v[0], v[1]), (v[1], v[2]), (v[2], v[0])] {
+                *edges.entry(if p < q { (p, q) } else { (q, p) }).or_default() += 1;
+            }
+        }
+        GeometryFacts {
+            shared_edges: edges.values().filter(|&&n| n > 1).count(),
+            shortest_edge: (!scene.triangles.is_empty()).then_some(shortest),
+            triangle_extent: extent,
+            objects: scene.spheres.len() + scene.triangles.len(),
+        }
+    }
+}
+
+/// The facts that depend on the camera too.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewFacts {
+    /// The sphere farthest from the eye in its own radii, and that ratio.
+    pub farthest_sphere: Option<(usize, f64)>,
+    /// A bound on the largest absolute coordinate of any point the camera can see (and
+    /// of the eye): where secondary rays start.
+    pub magnitude: f64,
+}
+
+impl ViewFacts {
+    /// Works the facts out for `camera`: linear in the sphere count.
+    pub fn of(scene: &Scene, camera: &crate::camera::Camera, geometry: &GeometryFacts) -> ViewFacts {
+        let eye = camera.from;
+        let farthest = scene
+            .spheres
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (i, (s.center - eye).length() / s.radius))
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        let spheres = scene.spheres.iter().map(|s| visible_extent(s.center, s.radius, eye));
+        let magnitude = spheres.fold(eye.abs().max_element().max(geometry.triangle_extent), f64::max);
+        ViewFacts { farthest_sphere: farthest, magnitude }
+    }
+}
+
+/// A bound on the coordinates of the points of a sphere seen from `eye`: every such
+/// point lies within the horizon distance sqrt(d² - r²) of the eye (d the distance to the
+/// centre), and on the sphere; the smaller of the two bounds. A ground sphere of radius
+/// 1000 seen from 3 above is seen out to about 77, not to 2000.
+fn visible_extent(center: DVec3, radius: f64, eye: DVec3) -> f64 {
+    let whole = center.abs().max_element() + radius;
+    let d = (center - eye).length();
+    if d <= radius {
+        // Inside: everything is visible.
+        return whole;
+    }
+    let horizon = (d * d - radius * radius).sqrt();
+    whole.min(eye.abs().max_element() + horizon)
+}
+
+/// One knob's decision.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Decision {
+    /// `sphere`, `triangle`, `offset` or `accel`.
+    pub knob: &'static str,
+    /// The variant, as the scene file writes it.
+    pub variant: String,
+    /// Whether `auto` picked it (else it was given and is kept).
+    pub automatic: bool,
+    /// The fact that decided it, with the threshold it was weighed against.
+    pub reason: String,
+}
+
+impl std::fmt::Display for Decision {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let how = if self.automatic { "auto" } else { "chosen" };
+        write!(f, "{}: {} ({how}) — {}", self.knob, self.variant, self.reason)
+    }
+}
+
+/// `accuracy` with every knob in `auto` decided for `scene`'s view, and one
+/// [`Decision`] per knob (sphere, triangle, offset, accel), chosen ones included with the
+/// facts that bear on them.
+pub fn decide(
+    scene: &Scene,
+    camera: &crate::camera::Camera,
+    accuracy: Accuracy,
+    auto: AutoKnobs,
+    geometry: &GeometryFacts,
+) -> (Accuracy, Vec<Decision>) {
+    let view = ViewFacts::of(scene, camera, geometry);
+    let mut out = accuracy;
+    let mut decisions = Vec::new();
+
+    // Sphere.
+    let (sphere, reason) = match view.farthest_sphere {
+        None => (SphereForm::Lecture, "no spheres: not compiled in".to_string()),
+        Some((i, ratio)) if ratio > LECTURE_SPHERE_MAX_RATIO => (
+            SphereForm::Stable,
+            format!(
+                "sphere {i} is {} radii from the eye (lecture form wrong beyond ~{})",
+                sci(ratio),
+                sci(LECTURE_SPHERE_MAX_RATIO)
+            ),
+        ),
+        Some((i, ratio)) => (
+            SphereForm::Lecture,
+            format!(
+                "the farthest sphere ({i}) is {} radii from the eye (lecture form within budget up to ~{})",
+                sci(ratio),
+                sci(LECTURE_SPHERE_MAX_RATIO)
+            ),
+        ),
+    };
+    if auto.sphere {
+        out.sphere = sphere;
+    }
+    decisions.push(Decision {
+        knob: "sphere",
+        variant: out.sphere.to_string(),
+        automatic: auto.sphere,
+        reason,
+    });
+
+    // Triangle.
+    let (triangle, reason) = match geometry.shortest_edge {
+        None => (TriangleForm::Cramer, "no triangles: not compiled in".to_string()),
+        Some(edge) if edge < MOLLER_TRUMBORE_MIN_EDGE => (
+            TriangleForm::Watertight,
+            format!(
+                "shortest edge {} (Moller-Trumbore drops hits below {}; watertight has no epsilon)",
+                sci(edge),
+                sci(MOLLER_TRUMBORE_MIN_EDGE)
+            ),
+        ),
+        Some(edge) if geometry.shared_edges > 0 => (
+            TriangleForm::MollerTrumbore,
+            format!(
+                "{} shared edge{} (Cramer's rule cracks along them), shortest edge {}",
+                geometry.shared_edges,
+                if geometry.shared_edges == 1 { "" } else { "s" },
+                sci(edge)
+            ),
+        ),
+        Some(edge) => (
+            TriangleForm::Cramer,
+            format!("no shared edges, shortest edge {}: no crack, no epsilon to fall under", sci(edge)),
+        ),
+    };
+    if auto.triangle {
+        out.triangle = triangle;
+    }
+    decisions.push(Decision {
+        knob: "triangle",
+        variant: out.triangle.to_string(),
+        automatic: auto.triangle,
+        reason,
+    });
+
+    // Offset.
+    let magnitude = view.magnitude;
+    let (offset, reason) = if magnitude > FIXED_OFFSET_MAX_COORDINATE {
+        (
+            OffsetMethod::ScaleAware,
+            format!(
+                "visible coordinates up to {} (the fixed offset shows acne beyond ~{})",
+                sci(magnitude),
+                sci(FIXED_OFFSET_MAX_COORDINATE)
+            ),
+        )
+    } else {
+        (
+            OffsetMethod::Fixed,
+            format!(
+                "visible coordinates up to {} (the fixed offset is free of acne up to ~{})",
+                sci(magnitude),
+                sci(FIXED_OFFSET_MAX_COORDINATE)
+            ),
+        )
+    };
+    if auto.offset {
+        out.offset = offset;
+    }
+    decisions.push(Decision {
+        knob: "offset",
+        variant: out.offset.to_string(),
+        automatic: auto.offset,
+        reason,
+    });
+
+    // Accel.
+    let objects = geometry.objects;
+    let accel = if objects >= BVH_MIN_OBJECTS { Accel::Bvh } else { Accel::None };
+    let reason = format!(
+        "{objects} objects (brute force is faster below {BVH_MIN_OBJECTS}, docs/scale.md; the image is the same)"
+    );
+    if auto.accel {
+        out.accel = accel;
+    }
+    decisions.push(Decision { knob: "accel", variant: out.accel.to_string(), automatic: auto.accel, reason });
+    (out, decisions)
+}
+
+/// `x` in scientific notation with two significant figures (1.2e4).
+pub(crate) fn sci(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    format!("{x:.1e}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::{acne_scene, far_sphere_scene, icosphere_scene, quad_scene};
+
+    fn auto(scene: &Scene) -> Accuracy {
+        decide(scene, &scene.camera, scene.accuracy, AutoKnobs::ALL, &GeometryFacts::of(scene)).0
+    }
+
+    #[test]
+    fn a_sphere_near_the_eye_keeps_the_lecture_form_and_a_far_one_gets_the_stable_form() {
+        assert_eq!(auto(&far_sphere_scene(10.0)).sphere, SphereForm::Lecture);
+        assert_eq!(auto(&far_sphere_scene(1e4)).sphere, SphereForm::Stable);
+    }
+
+    #[test]
+    fn shared_edges_get_moller_trumbore_and_a_closed_mesh_too() {
+        assert_eq!(auto(&quad_scene()).triangle, TriangleForm::MollerTrumbore);
+        let mesh = icosphere_scene();
+        assert!(GeometryFacts::of(&mesh).shared_edges > 7000);
+        assert_eq!(auto(&mesh).triangle, TriangleForm::MollerTrumbore);
+    }
+
+    #[test]
+    fn the_acne_scene_far_out_gets_the_scale_aware_offset() {
+        assert_eq!(auto(&acne_scene(1.0, DVec3::ZERO)).offset, OffsetMethod::Fixed);
+        assert_eq!(auto(&acne_scene(1e4, DVec3::new(1e5, 0.0, 0.0))).offset, OffsetMethod::ScaleAware);
+    }
+
+    #[test]
+    fn a_huge_ground_sphere_is_bounded_by_its_horizon() {
+        let bound = visible_extent(DVec3::new(0.0, -1000.0, 0.0), 1000.0, DVec3::new(0.0, 3.0, 7.0));
+        assert!(bound < 100.0, "{bound}");
+    }
+
+    #[test]
+    fn chosen_knobs_are_kept() {
+        let scene = far_sphere_scene(1e4);
+        let given = Accuracy { sphere: SphereForm::Lecture, ..scene.accuracy };
+        let (out, decisions) =
+            decide(&scene, &scene.camera, given, AutoKnobs::NONE, &GeometryFacts::of(&scene));
+        assert_eq!(out, given);
+        assert!(decisions.iter().all(|d| !d.automatic));
+        assert!(decisions[0].to_string().starts_with("sphere: lecture (chosen) — sphere 0 is 1.0e4 radii"));
+    }
+}
