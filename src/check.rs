@@ -91,7 +91,8 @@ mod tests {
         let mut scene = far_sphere_scene(1e4);
         scene.auto = AutoKnobs { sphere: true, ..AutoKnobs::NONE };
         let geometry = GeometryFacts::of(&scene);
-        let decisions = crate::auto::apply(&mut scene, &scene.camera.clone(), &geometry);
+        let camera = scene.camera;
+        let decisions = crate::auto::apply(&mut scene, &camera, &geometry);
         let lines = check_lines(&scene, &decisions, |knob| knob == "accel");
         assert!(lines[1].starts_with("shader: spheres, directional lights; BVH; no bounces"), "{lines:?}");
         assert!(lines[2].starts_with("sphere: stable (auto) — sphere 0 is 1.0e4 radii"), "{lines:?}");

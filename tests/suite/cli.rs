@@ -184,7 +184,8 @@ fn render_takes_depth_and_fresnel_from_the_command_line() {
 }
 
 /// `raysandbox check` on every example scene: valid, the shader line lists exactly what
-/// the scene uses, one line per knob with where it came from.
+/// the scene uses, one line per knob with where it came from (auto or the file; the
+/// command line over both, `auto` included).
 #[test]
 fn check_reports_every_example_scene() {
     use raysandbox::features::Features;
@@ -199,7 +200,7 @@ fn check_reports_every_example_scene() {
         assert!(shader.starts_with(&format!("shader: {};", features.names().join(", "))), "{name}: {shader}");
         for knob in ["sphere", "triangle", "offset", "accel"] {
             let line = stdout.lines().find(|l| l.starts_with(&format!("{knob}: "))).expect("a line per knob");
-            assert!(line.contains("(default)") || line.contains("(set in the file)"), "{name}: {line}");
+            assert!(line.contains("(auto)") || line.contains("(set in the file)"), "{name}: {line}");
         }
     }
     // meshes.toml sets its triangle form; the command line wins over the file.
@@ -207,7 +208,19 @@ fn check_reports_every_example_scene() {
     let output = raysandbox(&["check", meshes.to_str().unwrap(), "--triangle", "cramer"]);
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(stdout.contains("triangle: cramer (set on the command line)"), "{stdout}");
-    assert!(stdout.contains("Cramer's rule lets rays through shared edges"), "{stdout}");
+    assert!(stdout.contains("shared edges (Cramer's rule cracks along them)"), "{stdout}");
+    let output = raysandbox(&["check", meshes.to_str().unwrap(), "--sphere", "auto", "--accel", "none"]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.contains("sphere: lecture (auto)") && stdout.contains("accel: none (set on the command line)"),
+        "{stdout}"
+    );
+    let output = raysandbox(&["check", meshes.to_str().unwrap(), "--sphere", "round"]);
+    assert!(
+        !output.status.success() && stderr(&output).contains("expected auto, lecture, stable"),
+        "{}",
+        stderr(&output)
+    );
 }
 
 /// A broken scene is the same located error as everywhere else, and a failure exit.

@@ -67,6 +67,7 @@ fn sphere_up_and_right() -> Scene {
             intensity: 1.0,
         }],
         models: vec![],
+        auto: Default::default(),
     }
 }
 

@@ -32,6 +32,7 @@ fn bright_sphere(center: DVec3, radius: f64, lens: Lens, samples: u32) -> Scene 
         triangles: vec![],
         lights: vec![],
         models: vec![],
+        auto: Default::default(),
     };
     scene.accuracy.samples = samples;
     scene.accuracy.lens = !lens.is_pinhole();

@@ -7,6 +7,9 @@ mod common;
 
 /// Progressive accumulation in its f32 target: convergence, and the mean it holds.
 mod accumulation;
+/// `auto`: thresholds against the sweeps, the documented picks, the switch as the camera
+/// moves, explicit choices winning.
+mod auto;
 /// The BVH against brute force: same hits, degenerate inputs, the extremes, 100k
 /// triangles from an OBJ, the tree kept across reloads.
 mod bvh;

@@ -366,7 +366,16 @@ fn render_table_sets_the_accuracy_knobs() {
         (a.sphere, a.triangle, a.offset, a.samples),
         (SphereForm::Stable, TriangleForm::MollerTrumbore, OffsetMethod::ScaleAware, 9)
     );
-    assert_eq!(Scene::from_toml(HEADER, "test.toml").unwrap().accuracy, Default::default());
+    // Without a `[render]` table every knob but samples, depth and Fresnel is `auto`: the
+    // header's scene has no objects, so `auto` picks brute force and the lecture's forms.
+    let open = Scene::from_toml(HEADER, "test.toml").unwrap();
+    assert_eq!(open.auto, raysandbox::auto::AutoKnobs::ALL);
+    assert_eq!(
+        open.accuracy,
+        raysandbox::accuracy::Accuracy { accel: raysandbox::accuracy::Accel::None, ..Default::default() }
+    );
+    let e = error_of("[render]\nsphere = \"round\"\n");
+    assert!(e.to_string().contains("or `auto`"), "{e}");
 
     let e = error_of("[render]\nsamples = 8\n");
     assert!(e.to_string().contains("samples = 8"), "{e}");
