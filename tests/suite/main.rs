@@ -37,6 +37,8 @@ mod specialise;
 /// The interactive viewer under Xvfb: layout, orbit, screenshot key, reload, knobs,
 /// accumulation, clean exit.
 mod viewer;
+/// `auto` in the real viewer: the sphere form switches as the camera dollies away.
+mod viewer_auto;
 /// Whitted ray tracing: mirrors, glass, Fresnel, the depth cutoff, and their extremes.
 mod whitted;
 /// The viewer tests' harness: Xvfb, xdotool, screenshots and the event stream.
