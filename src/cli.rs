@@ -314,8 +314,9 @@ pub fn run() -> Result<()> {
             let convergence = bench::convergence_bench(&gpu, CONVERGENCE_SIZE)?;
             let bounces = bench::bounce_bench(&gpu, frames.min(20))?;
             let markdown = format!(
-                "{}\n{}\n{}",
+                "{}\n{}\n{}\n{}",
                 bench::accuracy_markdown(&rows, &gpu.adapter_summary()),
+                bench::auto_report::auto_markdown(&rows),
                 bench::convergence_markdown(&convergence, CONVERGENCE_SIZE),
                 bench::bounce_markdown(&bounces)
             );

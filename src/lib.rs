@@ -40,6 +40,7 @@ pub mod bvh;
 pub mod camera;
 pub mod check;
 pub mod compare;
+pub mod error_view;
 pub mod features;
 pub mod files;
 pub mod fixtures;

@@ -5,6 +5,7 @@
 //! - [`accuracy`]: every accuracy variant on the scenes of [`crate::fixtures`], time
 //!   and error against the f64 reference side by side;
 //! - [`accuracy_report`]: that benchmark's Markdown table, CSV and plot;
+//! - [`auto_report`]: `auto`'s pick per case against every explicit variant;
 //! - [`convergence`]: progressive accumulation's error against the number of frames;
 //! - [`bounces`]: the Whitted showcase's time and error against depth and Fresnel;
 //! - [`scale`]: frame time, build time and memory against the triangle count, brute
@@ -19,6 +20,7 @@
 
 pub mod accuracy;
 pub mod accuracy_report;
+pub mod auto_report;
 pub mod bounces;
 pub mod convergence;
 pub mod frames;

@@ -134,6 +134,21 @@ struct Frame<'a> {
 
 /// Renders `scene` from `frame`'s camera at `frame.resolution`, on all CPU cores.
 pub fn render(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
+    let never = std::sync::atomic::AtomicBool::new(false);
+    render_progressive(scene, frame, 1, &never, |_, _| {}).expect("never cancelled")
+}
+
+/// [`render`] in `bands` bands of rows from the top, each on all CPU cores: after each,
+/// `progress` gets the image so far (rows not rendered yet are black misses) and how many
+/// rows are done. `None` when `cancel` was set: checked between bands, so a cancelled
+/// render stops within one band's time.
+pub fn render_progressive(
+    scene: &Scene,
+    frame: &FrameParams,
+    bands: u32,
+    cancel: &std::sync::atomic::AtomicBool,
+    mut progress: impl FnMut(&ReferenceImage, u32),
+) -> Option<ReferenceImage> {
     let [width, height] = frame.resolution;
     // The same tree the GPU gets: `Bvh::build` is deterministic.
     let bvh = (scene.accuracy.accel == Accel::Bvh).then(|| Bvh::build(&scene.spheres, &scene.triangles));
@@ -149,25 +164,53 @@ pub fn render(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
         bvh: bvh.as_ref(),
     };
     let pixel_count = width as usize * height as usize;
-    let mut color = vec![DVec3::ZERO; pixel_count];
-    let mut hit = vec![false; pixel_count];
-    let mut t = vec![NO_HIT; pixel_count];
+    let mut image = ReferenceImage {
+        width,
+        height,
+        color: vec![DVec3::ZERO; pixel_count],
+        hit: vec![false; pixel_count],
+        t: vec![NO_HIT; pixel_count],
+        rays: 0,
+    };
+    let rows_per_band = height.div_ceil(bands.max(1)).max(1);
+    let mut row = 0;
+    while row < height {
+        if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+            return None;
+        }
+        let end = (row + rows_per_band).min(height);
+        let range = row as usize * width as usize..end as usize * width as usize;
+        image.rays += render_pixels(
+            &f,
+            range.start,
+            &mut image.color[range.clone()],
+            &mut image.hit[range.clone()],
+            &mut image.t[range],
+        );
+        row = end;
+        progress(&image, row);
+    }
+    Some(image)
+}
+
+/// Renders the pixels from index `first` on (row-major) into the slices, on all cores;
+/// returns the rays traced.
+fn render_pixels(f: &Frame, first: usize, color: &mut [DVec3], hit: &mut [bool], t: &mut [f64]) -> u64 {
+    let width = f.resolution[0] as usize;
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let rows_per_chunk = (height as usize).div_ceil(threads).max(1);
-    let chunk = rows_per_chunk * width as usize;
-    let rays: u64 = std::thread::scope(|s| {
+    let chunk = color.len().div_ceil(threads).max(1);
+    std::thread::scope(|s| {
         let workers: Vec<_> = color
             .chunks_mut(chunk)
             .zip(hit.chunks_mut(chunk))
             .zip(t.chunks_mut(chunk))
             .enumerate()
             .map(|(c, ((color, hit), t))| {
-                let f = &f;
                 s.spawn(move || {
                     let mut rays = 0u64;
                     for (k, ((color, hit), t)) in color.iter_mut().zip(hit).zip(t).enumerate() {
-                        let index = c * chunk + k;
-                        let (i, j) = ((index % width as usize) as f64, (index / width as usize) as f64);
+                        let index = first + c * chunk + k;
+                        let (i, j) = ((index % width) as f64, (index / width) as f64);
                         let result = fs_main(f, i + 0.5, j + 0.5, &mut rays);
                         *color = result.color;
                         *hit = result.hit.kind != HitKind::None;
@@ -178,8 +221,7 @@ pub fn render(scene: &Scene, frame: &FrameParams) -> ReferenceImage {
             })
             .collect();
         workers.into_iter().map(|w| w.join().expect("reference worker panicked")).sum()
-    });
-    ReferenceImage { width, height, color, hit, t, rays }
+    })
 }
 
 fn camera_ray(frame: &Frame, pixel_x: f64, pixel_y: f64) -> Ray {

@@ -84,6 +84,19 @@ pub enum Event {
         /// "diffuse", "mirror" or "glass".
         kind: Option<&'static str>,
     },
+    /// The error view finished the current image: its numbers, `compare`'s over the
+    /// GPU's image and the f64 reference's at `size`.
+    ErrorView {
+        size: [u32; 2],
+        /// Pixels where some channel differs by more than `ImageDiff::NOTICEABLE`.
+        noticeable_pixels: usize,
+        /// Pixels whose hit/miss differs (the GPU's f32 rays, by the f32 CPU mode).
+        hit_miss: usize,
+        /// Largest channel difference, 0..=255.
+        max: u8,
+        /// Mean absolute channel difference, 0..1.
+        mean: f64,
+    },
     /// `auto` picked another variant of a knob for the current view.
     Auto {
         /// "sphere", "triangle", "offset" or "accel".

@@ -14,6 +14,8 @@ pub enum Action {
     Quit,
     ResetCamera,
     TogglePanel,
+    /// Show or hide the error view.
+    ToggleErrorView,
     SavePng,
     /// Arm click-to-focus: the next left click on the image sets the lens's focus.
     PickFocus,
@@ -53,6 +55,7 @@ pub fn key_action(event: &KeyEvent) -> Option<Action> {
         _ if letter("n") => Action::Time(TimeControl::Step),
         _ if letter("t") => Action::Time(TimeControl::Reset),
         _ if letter("h") => Action::TogglePanel,
+        _ if letter("d") => Action::ToggleErrorView,
         _ if letter("p") => Action::SavePng,
         _ if letter("f") => Action::PickFocus,
         _ => return None,

@@ -26,6 +26,7 @@
 
 mod bench;
 mod compositor;
+mod error_view;
 mod events;
 mod input;
 mod panel;

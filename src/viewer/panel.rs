@@ -183,6 +183,9 @@ fn panel_contents(
     }
     ui.separator();
     actions.accuracy = accuracy_ui(ui, status.accuracy, status.auto, status.decisions);
+    ui.checkbox(&mut view.show_error, "show the error against the f64 reference (D)").on_hover_text(
+        "a heatmap of |GPU - reference| over the image; the reference renders in the background",
+    );
     let accumulate = egui::Checkbox::new(&mut view.accumulate, "accumulate frames (progressive)");
     actions.accumulate_changed = ui
         .add_enabled(status.can_accumulate, accumulate)

@@ -22,6 +22,7 @@ use raysandbox::scene::Scene;
 
 use super::bench::{FrameDone, Script};
 use super::compositor::{Compositor, Overlay};
+use super::error_view::{ErrorView, error_size};
 use super::events::{Event, EventLog};
 use super::input::{self, Action, Pointer};
 use super::panel::{self, PanelActions, Selected, Status};
@@ -64,6 +65,8 @@ pub struct Running {
     knobs: Knobs,
     /// The scene's facts for `auto` that do not depend on the camera.
     geometry: GeometryFacts,
+    /// The heatmap of the current view's error against the f64 reference.
+    error_view: ErrorView,
     /// `auto`'s last decisions, and the camera they were made for (`None`: decide
     /// again at the next trace).
     decisions: Vec<Decision>,
@@ -160,6 +163,7 @@ impl Running {
             geometry,
             decisions,
             decided_for: None,
+            error_view: ErrorView::default(),
             params,
             selection: None,
             material_edits: MaterialEdits::default(),
@@ -228,6 +232,7 @@ impl Running {
             Action::Quit => return Flow::Quit,
             Action::ResetCamera => self.view.reset_camera(),
             Action::TogglePanel => self.view.panel_visible = !self.view.panel_visible,
+            Action::ToggleErrorView => self.view.show_error = !self.view.show_error,
             Action::SavePng => self.save_png(),
             Action::PickFocus => self.view.picking_focus = true,
             Action::FocusAt(x, y) => {
@@ -403,6 +408,7 @@ impl Running {
         }
         let started = Instant::now();
         self.script.before_frame(&mut self.view, &self.egui_ctx);
+        self.update_error_view();
         let mut laps = Laps::start();
         let overlay = self.run_panel();
         laps.stages.panel = laps.lap();
@@ -477,6 +483,7 @@ impl Running {
                 material,
             });
             (actions, image_rect) = panel::side_panel(ui, &mut self.view, params, selected, &status);
+            self.error_view.paint(ui.ctx(), image_rect);
             if !errors.is_empty() {
                 panel::error_overlay(ui.ctx(), image_rect, &errors);
             }
@@ -558,6 +565,31 @@ impl Running {
             material: material.map(selection::material_label),
             kind: material.map(|m| m.kind.name()),
         });
+    }
+
+    /// Keeps the error view on the image drawn now: a new image starts the reference.
+    fn update_error_view(&mut self) {
+        self.error_view.enabled = self.view.show_error;
+        let key = self.image_key();
+        let (gpu, renderer, scene) = (&self.gpu, &self.renderer, &self.scene);
+        let event = self.error_view.update(&key, || {
+            if !renderer.declares_override("HAS_SPHERES") {
+                return Err(
+                    "the error view needs the built-in ray tracer: the reference cannot run a shader",
+                );
+            }
+            if renderer.target_format() == ACCUMULATION_FORMAT {
+                return Err("the error view compares single frames: turn accumulation off");
+            }
+            let frame = FrameParams::new(&key.camera, error_size(key.size))
+                .map_err(|_| "the camera is degenerate")?;
+            let image = raysandbox::gpu::render_image(gpu, renderer, &frame)
+                .map_err(|_| "the GPU image could not be read")?;
+            Ok((Scene { camera: key.camera, accuracy: renderer.accuracy(), ..scene.clone() }, frame, image))
+        });
+        if let Some(event) = event {
+            self.events.emit(event);
+        }
     }
 
     /// Decides the knobs left to `auto` for the current view, once per camera: a switch

@@ -43,6 +43,8 @@ pub struct ViewState {
     /// Progressive accumulation: keep tracing jittered frames into a running mean while
     /// nothing changes.
     pub accumulate: bool,
+    /// The error view is shown (D, or the panel): the heatmap against the f64 reference.
+    pub show_error: bool,
     /// Where the image is drawn in the window, in physical pixels: the window less the
     /// panel.
     pub image_area: ImageArea,
@@ -85,6 +87,7 @@ impl ViewState {
             render_scale: 1.0,
             panel_visible: true,
             accumulate,
+            show_error: false,
             image_area: ImageArea::default(),
             picking_focus: false,
         }

@@ -37,8 +37,9 @@ mod specialise;
 /// The interactive viewer under Xvfb: layout, orbit, screenshot key, reload, knobs,
 /// accumulation, clean exit.
 mod viewer;
-/// `auto` in the real viewer: the sphere form switches as the camera dollies away.
-mod viewer_auto;
+/// `auto` and the error view in the real viewer: the sphere form switches as the camera
+/// dollies away; the error view's numbers are `compare`'s.
+mod viewer_accuracy;
 /// Whitted ray tracing: mirrors, glass, Fresnel, the depth cutoff, and their extremes.
 mod whitted;
 /// The viewer tests' harness: Xvfb, xdotool, screenshots and the event stream.
