@@ -208,10 +208,30 @@ pub fn decide(
 ) -> (Accuracy, Vec<Decision>) {
     let view = ViewFacts::of(scene, camera, geometry);
     let mut out = accuracy;
-    let mut decisions = Vec::new();
+    let decisions = vec![
+        settle("sphere", &mut out.sphere, auto.sphere, sphere_pick(&view)),
+        settle("triangle", &mut out.triangle, auto.triangle, triangle_pick(geometry)),
+        settle("offset", &mut out.offset, auto.offset, offset_pick(&view)),
+        settle("accel", &mut out.accel, auto.accel, accel_pick(geometry)),
+    ];
+    (out, decisions)
+}
 
-    // Sphere.
-    let (sphere, reason) = match view.farthest_sphere {
+/// Puts `picked` in `slot` if the knob is `auto`; the decision either way.
+fn settle<T: Copy + std::fmt::Display>(
+    knob: &'static str,
+    slot: &mut T,
+    auto: bool,
+    (picked, reason): (T, String),
+) -> Decision {
+    if auto {
+        *slot = picked;
+    }
+    Decision { knob, variant: slot.to_string(), automatic: auto, reason }
+}
+
+fn sphere_pick(view: &ViewFacts) -> (SphereForm, String) {
+    match view.farthest_sphere {
         None => (SphereForm::Lecture, "no spheres: not compiled in".to_string()),
         Some((i, ratio)) if ratio > LECTURE_SPHERE_MAX_RATIO => (
             SphereForm::Stable,
@@ -229,19 +249,11 @@ pub fn decide(
                 sci(LECTURE_SPHERE_MAX_RATIO)
             ),
         ),
-    };
-    if auto.sphere {
-        out.sphere = sphere;
     }
-    decisions.push(Decision {
-        knob: "sphere",
-        variant: out.sphere.to_string(),
-        automatic: auto.sphere,
-        reason,
-    });
+}
 
-    // Triangle.
-    let (triangle, reason) = match geometry.shortest_edge {
+fn triangle_pick(geometry: &GeometryFacts) -> (TriangleForm, String) {
+    match geometry.shortest_edge {
         None => (TriangleForm::Cramer, "no triangles: not compiled in".to_string()),
         Some(edge) if edge < MOLLER_TRUMBORE_MIN_EDGE => (
             TriangleForm::Watertight,
@@ -264,59 +276,30 @@ pub fn decide(
             TriangleForm::Cramer,
             format!("no shared edges, shortest edge {}: no crack, no epsilon to fall under", sci(edge)),
         ),
-    };
-    if auto.triangle {
-        out.triangle = triangle;
     }
-    decisions.push(Decision {
-        knob: "triangle",
-        variant: out.triangle.to_string(),
-        automatic: auto.triangle,
-        reason,
-    });
+}
 
-    // Offset.
-    let magnitude = view.magnitude;
-    let (offset, reason) = if magnitude > FIXED_OFFSET_MAX_COORDINATE {
-        (
-            OffsetMethod::ScaleAware,
-            format!(
-                "visible coordinates up to {} (the fixed offset shows acne beyond ~{})",
-                sci(magnitude),
-                sci(FIXED_OFFSET_MAX_COORDINATE)
-            ),
-        )
+fn offset_pick(view: &ViewFacts) -> (OffsetMethod, String) {
+    let (offset, verdict) = if view.magnitude > FIXED_OFFSET_MAX_COORDINATE {
+        (OffsetMethod::ScaleAware, "the fixed offset shows acne beyond")
     } else {
-        (
-            OffsetMethod::Fixed,
-            format!(
-                "visible coordinates up to {} (the fixed offset is free of acne up to ~{})",
-                sci(magnitude),
-                sci(FIXED_OFFSET_MAX_COORDINATE)
-            ),
-        )
+        (OffsetMethod::Fixed, "the fixed offset is free of acne up to")
     };
-    if auto.offset {
-        out.offset = offset;
-    }
-    decisions.push(Decision {
-        knob: "offset",
-        variant: out.offset.to_string(),
-        automatic: auto.offset,
-        reason,
-    });
+    let reason = format!(
+        "visible coordinates up to {} ({verdict} ~{})",
+        sci(view.magnitude),
+        sci(FIXED_OFFSET_MAX_COORDINATE)
+    );
+    (offset, reason)
+}
 
-    // Accel.
+fn accel_pick(geometry: &GeometryFacts) -> (Accel, String) {
     let objects = geometry.objects;
     let accel = if objects >= BVH_MIN_OBJECTS { Accel::Bvh } else { Accel::None };
     let reason = format!(
         "{objects} objects (brute force is faster below {BVH_MIN_OBJECTS}, docs/scale.md; the image is the same)"
     );
-    if auto.accel {
-        out.accel = accel;
-    }
-    decisions.push(Decision { knob: "accel", variant: out.accel.to_string(), automatic: auto.accel, reason });
-    (out, decisions)
+    (accel, reason)
 }
 
 /// `x` in scientific notation with two significant figures (1.2e4).

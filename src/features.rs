@@ -27,8 +27,11 @@ pub struct Features {
     pub directional_lights: bool,
 }
 
-/// Each feature with its shader constant and its name in the panel and in `check`.
-const FEATURES: [(&str, &str, fn(&Features) -> bool); 8] = [
+/// A feature's shader constant, its name in the panel and in `check`, and its flag.
+type Feature = (&'static str, &'static str, fn(&Features) -> bool);
+
+/// Every feature.
+const FEATURES: [Feature; 8] = [
     ("HAS_SPHERES", "spheres", |f| f.spheres),
     ("HAS_TRIANGLES", "triangles", |f| f.triangles),
     ("HAS_MIRRORS", "mirrors", |f| f.mirrors),

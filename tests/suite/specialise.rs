@@ -56,7 +56,7 @@ fn specialised_pipelines_match_the_generic_one_on_scenes_without_spheres_or_poin
         color: DVec3::ONE,
         intensity: 1.0,
     };
-    let quad = Scene { lights: vec![sun.clone()], ..quad_scene() };
+    let quad = Scene { lights: vec![sun], ..quad_scene() };
     assert!(!Features::of(&quad).spheres && !Features::of(&quad).point_lights);
     assert_same_as_generic(gpu, &quad, "quad under the sun");
     let mesh = icosphere_scene();
