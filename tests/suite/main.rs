@@ -40,6 +40,8 @@ mod viewer;
 /// `auto` and the error view in the real viewer: the sphere form switches as the camera
 /// dollies away; the error view's numbers are `compare`'s.
 mod viewer_accuracy;
+/// The window's frame cost against paired offscreen renders (`bench viewer`).
+mod viewer_bench;
 /// Whitted ray tracing: mirrors, glass, Fresnel, the depth cutoff, and their extremes.
 mod whitted;
 /// The viewer tests' harness: Xvfb, xdotool, screenshots and the event stream.
