@@ -86,35 +86,6 @@ impl Gpu {
         Gpu::instance()
     }
 
-    /// The wgpu instance of the viewer's window: [`Gpu::instance`], with Mesa's on-disk
-    /// shader cache switched off for this process when the adapter will be lavapipe
-    /// (and `MESA_SHADER_CACHE_DISABLE` is not set already).
-    ///
-    /// Measured here (issue 12, README "Benchmarks"): in a process where lavapipe
-    /// (Mesa 22.3) builds a pipeline that its disk cache does not hold yet, every window
-    /// frame that traces costs 10 to 40 paired offscreen renders of the same frame with
-    /// the same pipeline, for the whole process, while with the cache warm or switched off
-    /// they cost 1.0 to 1.5. A new shader or a new scene feature set is a cache miss, so a
-    /// user met it after every change; with the cache off, 0 of 40 runs were slow, each
-    /// with a fresh cache directory. The cost is that lavapipe compiles every pipeline
-    /// anew in each process, as it does on a miss.
-    pub fn window_instance() -> wgpu::Instance {
-        if std::env::var_os("MESA_SHADER_CACHE_DISABLE").is_none() {
-            let probe = Gpu::headless_instance();
-            let lavapipe = pollster::block_on(pick_adapter(&probe, None))
-                .is_ok_and(|adapter| adapter.get_info().name.to_lowercase().contains("llvmpipe"));
-            drop(probe);
-            if lavapipe {
-                log::info!("lavapipe: Mesa's shader disk cache is off for this process (MESA_SHADER_CACHE_DISABLE=true)");
-                // SAFETY: no other thread reads the environment now: the viewer calls
-                // this before it creates its device, its file watcher or its loader
-                // thread, and a wgpu instance and an adapter start no threads in Mesa.
-                unsafe { std::env::set_var("MESA_SHADER_CACHE_DISABLE", "true") };
-            }
-        }
-        Gpu::instance()
-    }
-
     /// Opens a device on the default adapter of [`Gpu::headless_instance`], or the one
     /// `WGPU_ADAPTER_NAME` names (a case-insensitive substring of the adapter's name).
     pub fn headless() -> Result<Gpu, GpuError> {

@@ -112,7 +112,7 @@ impl Running {
             .with_inner_size(winit::dpi::LogicalSize::new(options.size[0], options.size[1]));
         let window = Arc::new(event_loop.create_window(attributes).context("cannot create the window")?);
 
-        let instance = Gpu::window_instance();
+        let instance = Gpu::instance();
         let surface = instance
             .create_surface(window.clone())
             .context("cannot create a drawing surface for the window")?;
