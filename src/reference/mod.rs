@@ -581,6 +581,40 @@ fn fs_main(frame: &Frame, pixel_x: f64, pixel_y: f64, rays: &mut u64) -> Traced 
 mod tests {
     use glam::Vec3;
 
+    /// The error view's reference: band by band from the top, the rows done growing to
+    /// the height, the finished image the one-shot render's; and a cancel between bands
+    /// ends it with nothing.
+    #[test]
+    fn a_progressive_render_grows_by_bands_equals_the_whole_and_cancels() {
+        use std::sync::atomic::{AtomicBool, Ordering};
+        let scene = crate::scene::Scene::diffuse();
+        let frame = crate::renderer::FrameParams::new(&scene.camera, [32, 18]).unwrap();
+        let never = AtomicBool::new(false);
+        let mut rows = Vec::new();
+        let whole = super::render_progressive(&scene, &frame, 4, &never, |image, done| {
+            let first_undone = done as usize * 32;
+            if first_undone < image.hit.len() {
+                assert!(
+                    image.color[first_undone..].iter().all(|c| *c == glam::DVec3::ZERO),
+                    "rows after {done} are not drawn yet"
+                );
+            }
+            rows.push(done);
+        })
+        .unwrap();
+        assert_eq!(rows, [5, 10, 15, 18]);
+        let once = super::render(&scene, &frame);
+        assert_eq!((whole.color, whole.hit, whole.t), (once.color, once.hit, once.t));
+        let cancel = AtomicBool::new(false);
+        let mut bands = 0;
+        let cancelled = super::render_progressive(&scene, &frame, 4, &cancel, |_, _| {
+            bands += 1;
+            cancel.store(true, Ordering::Relaxed);
+        });
+        assert!(cancelled.is_none());
+        assert_eq!(bands, 1, "the cancel is seen before the next band");
+    }
+
     /// Sample k's lens point must not be tied to its pixel stratum k: tied, every sample
     /// would see the part of the lens that matches its part of the pixel, and a
     /// defocused image would converge to the wrong blur. With the random shift per pixel,
