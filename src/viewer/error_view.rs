@@ -82,8 +82,7 @@ impl ErrorView {
         start: impl FnOnce() -> Result<(Scene, FrameParams, RgbaImage), &'static str>,
     ) -> Option<Event> {
         if !self.enabled {
-            self.job = None;
-            self.for_key = None;
+            self.off();
             return None;
         }
         if self.for_key.as_ref() != Some(key) {
@@ -120,6 +119,14 @@ impl ErrorView {
             self.job = None;
         }
         event
+    }
+
+    /// Stops the reference, if it runs, and forgets the map: the view is hidden.
+    pub fn off(&mut self) {
+        self.job = None;
+        self.for_key = None;
+        self.map = None;
+        self.texture = None;
     }
 
     /// Paints the heatmap over `image` (the image area, in points) and the legend with

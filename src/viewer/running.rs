@@ -570,6 +570,10 @@ impl Running {
     /// Keeps the error view on the image drawn now: a new image starts the reference.
     fn update_error_view(&mut self) {
         self.error_view.enabled = self.view.show_error;
+        if !self.error_view.enabled {
+            self.error_view.off();
+            return;
+        }
         let key = self.image_key();
         let (gpu, renderer, scene) = (&self.gpu, &self.renderer, &self.scene);
         let event = self.error_view.update(&key, || {
