@@ -61,9 +61,10 @@ override OFFSET_METHOD: u32 = OFFSET_FIXED;
 // What the scene uses (src/features.rs, docs/design.md §10): each `HAS_*` that is false
 // folds its code away when the pipeline is built, so that a scene's pipeline contains
 // only what the scene needs. All true is the generic pipeline, right for every scene.
+// Mirrors have none: their reflection is glass's too, and without mirrors or glass the
+// renderer builds DEPTH = 0, which folds the bounce code away.
 override HAS_SPHERES: bool = true;
 override HAS_TRIANGLES: bool = true;
-override HAS_MIRRORS: bool = true;
 override HAS_GLASS: bool = true;
 override HAS_CHECKER: bool = true;
 override HAS_HIGHLIGHTS: bool = true;

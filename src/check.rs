@@ -3,7 +3,7 @@
 //! on it: for a knob left to `auto` the reason it was picked (src/auto.rs), for a chosen
 //! one the same fact, so that a choice that costs accuracy shows. One line per item.
 
-use crate::accuracy::{Accel, Accuracy};
+use crate::accuracy::Accuracy;
 use crate::auto::Decision;
 use crate::features::Features;
 use crate::scene::Scene;
@@ -64,20 +64,7 @@ fn objects_line(scene: &Scene) -> String {
 }
 
 fn shader_line(features: Features, built: Accuracy) -> String {
-    let mut parts = features.names();
-    if parts.is_empty() {
-        parts.push("no objects");
-    }
-    let depth = if features.reflective() {
-        format!("depth {}", built.depth)
-    } else {
-        "no bounces (no mirrors or glass)".to_string()
-    };
-    let accel = match built.accel {
-        Accel::Bvh => "BVH",
-        Accel::None => "brute force",
-    };
-    format!("shader: {}; {accel}; {depth}; {} spp", parts.join(", "), built.samples)
+    format!("shader: {}; {} spp", features.describe(built), built.samples)
 }
 
 #[cfg(test)]

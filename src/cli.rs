@@ -96,11 +96,8 @@ impl<T: Copy> Choice<T> {
         }
     }
 
-    fn unit(self) -> Choice<()> {
-        match self {
-            Choice::Auto => Choice::Auto,
-            Choice::Is(_) => Choice::Is(()),
-        }
+    fn is_auto(choice: Option<Choice<T>>) -> bool {
+        matches!(choice, Some(Choice::Auto))
     }
 }
 
@@ -128,7 +125,6 @@ fn parse_samples(text: &str) -> Result<u32, String> {
 impl Knobs {
     /// The knobs the user chose; the others follow the scene file.
     fn chosen(&self) -> raysandbox::accuracy::Knobs {
-        let auto = |c: Option<Choice<_>>| matches!(c, Some(Choice::<()>::Auto));
         raysandbox::accuracy::Knobs {
             sphere: Choice::variant(self.sphere),
             triangle: Choice::variant(self.triangle),
@@ -138,10 +134,10 @@ impl Knobs {
             fresnel: self.fresnel,
             accel: Choice::variant(self.accel),
             auto: raysandbox::auto::AutoKnobs {
-                sphere: auto(self.sphere.map(|c| c.unit())),
-                triangle: auto(self.triangle.map(|c| c.unit())),
-                offset: auto(self.offset.map(|c| c.unit())),
-                accel: auto(self.accel.map(|c| c.unit())),
+                sphere: Choice::is_auto(self.sphere),
+                triangle: Choice::is_auto(self.triangle),
+                offset: Choice::is_auto(self.offset),
+                accel: Choice::is_auto(self.accel),
             },
         }
     }

@@ -27,19 +27,21 @@ pub struct Features {
     pub directional_lights: bool,
 }
 
-/// A feature's shader constant, its name in the panel and in `check`, and its flag.
-type Feature = (&'static str, &'static str, fn(&Features) -> bool);
+/// A feature's shader constant (none for mirrors: a mirror's reflection is code glass
+/// uses too, and without either the bounce code goes with depth 0), its name in the
+/// panel and in `check`, and its flag.
+type Feature = (Option<&'static str>, &'static str, fn(&Features) -> bool);
 
 /// Every feature.
 const FEATURES: [Feature; 8] = [
-    ("HAS_SPHERES", "spheres", |f| f.spheres),
-    ("HAS_TRIANGLES", "triangles", |f| f.triangles),
-    ("HAS_MIRRORS", "mirrors", |f| f.mirrors),
-    ("HAS_GLASS", "glass", |f| f.glass),
-    ("HAS_CHECKER", "checker", |f| f.checker),
-    ("HAS_HIGHLIGHTS", "highlights", |f| f.highlights),
-    ("HAS_POINT_LIGHTS", "point lights", |f| f.point_lights),
-    ("HAS_DIRECTIONAL_LIGHTS", "directional lights", |f| f.directional_lights),
+    (Some("HAS_SPHERES"), "spheres", |f| f.spheres),
+    (Some("HAS_TRIANGLES"), "triangles", |f| f.triangles),
+    (None, "mirrors", |f| f.mirrors),
+    (Some("HAS_GLASS"), "glass", |f| f.glass),
+    (Some("HAS_CHECKER"), "checker", |f| f.checker),
+    (Some("HAS_HIGHLIGHTS"), "highlights", |f| f.highlights),
+    (Some("HAS_POINT_LIGHTS"), "point lights", |f| f.point_lights),
+    (Some("HAS_DIRECTIONAL_LIGHTS"), "directional lights", |f| f.directional_lights),
 ];
 
 impl Features {
@@ -88,12 +90,34 @@ impl Features {
 
     /// The `HAS_*` override constants of shaders/raytrace.wgsl, 1 for a feature present.
     pub fn constants(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
-        FEATURES.iter().map(move |(constant, _, get)| (*constant, f64::from(u8::from(get(self)))))
+        FEATURES
+            .iter()
+            .filter_map(move |(constant, _, get)| Some(((*constant)?, f64::from(u8::from(get(self))))))
     }
 
     /// The names of the features present, in a fixed order.
     pub fn names(&self) -> Vec<&'static str> {
         FEATURES.iter().filter(|(_, _, get)| get(self)).map(|(_, name, _)| *name).collect()
+    }
+
+    /// What a pipeline for these features, built with `built` ([`Features::built_accuracy`]),
+    /// contains, as the panel and `raysandbox check` show it: "spheres, point lights; BVH;
+    /// no bounces (no mirrors or glass)".
+    pub fn describe(&self, built: Accuracy) -> String {
+        let mut parts = self.names();
+        if parts.is_empty() {
+            parts.push("no objects");
+        }
+        let accel = match built.accel {
+            crate::accuracy::Accel::Bvh => "BVH",
+            crate::accuracy::Accel::None => "brute force",
+        };
+        let depth = if self.reflective() {
+            format!("depth {}", built.depth)
+        } else {
+            "no bounces (no mirrors or glass)".to_string()
+        };
+        format!("{}; {accel}; {depth}", parts.join(", "))
     }
 
     /// The knobs a pipeline for these features is built with: `accuracy` with every knob
@@ -124,7 +148,7 @@ mod tests {
         assert_eq!(features.names(), ["spheres", "triangles", "point lights"]);
         assert!(!features.reflective());
         assert_eq!(features.constants().filter(|(_, on)| *on == 1.0).count(), 3);
-        assert_eq!(Features::ALL.constants().count(), FEATURES.len());
+        assert_eq!(Features::ALL.constants().count(), FEATURES.len() - 1, "mirrors have no constant");
         let showcase = Features::of(&Scene::builtin());
         assert!(showcase.mirrors && showcase.glass && showcase.checker);
     }

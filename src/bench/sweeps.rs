@@ -79,8 +79,7 @@ impl Sweep {
     }
 }
 
-/// Share of `truth`'s hits (or, for `over_union`, of the pixels either hits) where the
-/// masks differ.
+/// Share of the pixels either mask hits where the two differ.
 fn mask_error(gpu: &[bool], truth: &[bool]) -> f64 {
     let hits = truth.iter().zip(gpu).filter(|(t, g)| **t || **g).count().max(1);
     let wrong = truth.iter().zip(gpu).filter(|(t, g)| t != g).count();

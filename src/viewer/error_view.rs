@@ -58,7 +58,7 @@ pub struct ErrorView {
     map: Option<ErrorMap>,
     texture: Option<egui::TextureHandle>,
     /// Why there is no error view for this image (a user's shader, accumulation).
-    pub unavailable: Option<&'static str>,
+    unavailable: Option<&'static str>,
 }
 
 /// The size the error view compares for a trace of `size`: at most

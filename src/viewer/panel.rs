@@ -454,18 +454,5 @@ fn pipeline_summary(build: raysandbox::renderer::PipelineBuild, specialisable: b
     if !specialisable {
         return format!("pipeline: the shader as written, {how}");
     }
-    let mut parts = build.features.names();
-    if parts.is_empty() {
-        parts.push("no objects");
-    }
-    let depth = if build.features.reflective() {
-        format!("depth {}", build.accuracy.depth)
-    } else {
-        "no bounces".into()
-    };
-    let accel = match build.accuracy.accel {
-        raysandbox::accuracy::Accel::Bvh => "BVH",
-        raysandbox::accuracy::Accel::None => "brute force",
-    };
-    format!("compiled in: {}; {accel}, {depth}; {how}", parts.join(", "))
+    format!("compiled in: {}; {how}", build.features.describe(build.accuracy))
 }

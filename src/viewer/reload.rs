@@ -280,21 +280,21 @@ impl Reload {
         loaded: Loaded,
         current: &Scene,
         events: &mut EventLog,
-    ) -> Option<Scene> {
+    ) -> Option<(Scene, raysandbox::auto::GeometryFacts)> {
         if !self.loader.accept(&loaded) {
             log::debug!("an older scene load finished after a newer one started: dropped");
             return None;
         }
         let Loaded { started, path, result, .. } = loaded;
         let mut unchanged = false;
-        let loaded = result.and_then(|(scene, bvh)| {
+        let loaded = result.and_then(|(scene, bvh, geometry)| {
             unchanged = scene == *current;
             if !unchanged {
                 renderer.set_scene_with(&gpu.device, &scene, Some(bvh)).map_err(|e| (None, e.to_string()))?;
             }
-            Ok(scene)
+            Ok((scene, geometry))
         });
-        if let Ok(scene) = &loaded
+        if let Ok((scene, _)) = &loaded
             && scene.models != self.models
         {
             self.models = scene.models.clone();

@@ -318,7 +318,7 @@ impl Running {
             &self.scene,
             &mut self.events,
         );
-        if let Some(mut scene) = reloaded {
+        if let Some((mut scene, geometry)) = reloaded {
             // A camera edited in the file wins; otherwise the user's view stays.
             if scene.camera != self.scene.camera {
                 self.view.set_home(scene.camera);
@@ -337,7 +337,7 @@ impl Running {
                 self.tell_failure("material", format!("{error}"));
             }
             self.selection = self.selection.filter(|s| s.material < scene.materials.len());
-            self.geometry = GeometryFacts::of(&scene);
+            self.geometry = geometry;
             self.decided_for = None;
             self.scene = scene;
             self.scene_generation += 1;

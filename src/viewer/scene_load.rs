@@ -7,13 +7,15 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use raysandbox::accuracy::Knobs;
+use raysandbox::auto::GeometryFacts;
 use raysandbox::bvh::Bvh;
 use raysandbox::scene::{Location, Scene};
 
 use super::UserEvent;
 
-/// A finished load: the scene with the user's knobs applied and its tree, or the error
-/// (with its place in the file, where there is one).
+/// A finished load: the scene with the user's knobs applied, its tree and its facts for
+/// `auto` (all worked out on the loader thread), or the error (with its place in the
+/// file, where there is one).
 #[derive(Debug)]
 pub struct Loaded {
     generation: u64,
@@ -21,8 +23,8 @@ pub struct Loaded {
     pub started: Instant,
     /// The file loaded.
     pub path: PathBuf,
-    /// The scene and its BVH, or what is wrong.
-    pub result: Result<(Scene, Bvh), (Option<Location>, String)>,
+    /// The scene, its BVH and its facts for `auto`, or what is wrong.
+    pub result: Result<(Scene, Bvh, GeometryFacts), (Option<Location>, String)>,
 }
 
 /// Starts loads and tells the newest from older ones.
@@ -49,12 +51,12 @@ impl SceneLoader {
             let started = Instant::now();
             let result =
                 Scene::load(&path).map_err(|e| (e.location().cloned(), e.to_string())).map(|mut scene| {
-                    let geometry = raysandbox::auto::GeometryFacts::of(&scene);
+                    let geometry = GeometryFacts::of(&scene);
                     raysandbox::auto::apply_knobs(&mut scene, &knobs, &geometry);
                     // Accumulation is the viewer's setting, not the file's.
                     scene.accuracy.progressive = progressive;
                     let bvh = Bvh::build(&scene.spheres, &scene.triangles);
-                    (scene, bvh)
+                    (scene, bvh, geometry)
                 });
             // The event loop is gone when the window closed meanwhile: nothing to do.
             let _ = proxy.send_event(UserEvent::SceneLoaded(Box::new(Loaded {
