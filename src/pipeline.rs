@@ -67,7 +67,7 @@ impl Layouts {
         let scene = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("raytrace scene layout"),
             entries: &[
-                layout_entry(0, wgpu::BufferBindingType::Uniform),
+                layout_entry(0, UNIFORM_BLOCK),
                 layout_entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
                 layout_entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
                 layout_entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
@@ -78,7 +78,7 @@ impl Layouts {
         });
         let params = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("params layout"),
-            entries: &[layout_entry(0, wgpu::BufferBindingType::Uniform)],
+            entries: &[layout_entry(0, UNIFORM_BLOCK)],
         });
         Layouts {
             scene,
@@ -135,6 +135,33 @@ pub(crate) fn history_bind_group(
             wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(sampler) },
         ],
     })
+}
+
+/// How the shader's `var<uniform>` blocks (`frame`, `params`) are bound: as read-only
+/// storage buffers, the shader's module rewritten to match ([`bind_uniforms_as_storage`]).
+///
+/// Why: lavapipe (Mesa 22.3, the software Vulkan of our CI) inlines the values of a
+/// uniform buffer that feed branch and loop conditions into the shader each time the
+/// pipeline is bound, and compiles the result anew with LLVM; only its on-disk cache
+/// saves the compile, and only for values it has seen. A ray tracer's frames then cost
+/// a compile each, about 900 ms instead of 40 at 640x360, in every process whose values
+/// are new (README, "Viewer frame times"). Storage buffers are never inlined. Elsewhere
+/// the two cost the same here: the blocks are small and read uniformly.
+const UNIFORM_BLOCK: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: true };
+
+/// The buffer usage of a block bound as [`UNIFORM_BLOCK`], written from the CPU.
+pub(crate) const UNIFORM_BLOCK_USAGE: wgpu::BufferUsages =
+    wgpu::BufferUsages::STORAGE.union(wgpu::BufferUsages::COPY_DST);
+
+/// Rewrites `module`'s `var<uniform>` globals into `var<storage, read>` ones, as they are
+/// bound ([`UNIFORM_BLOCK`]). Nothing else changes: a uniform block's layout is valid
+/// for storage, and loads read the same bytes.
+pub(crate) fn bind_uniforms_as_storage(module: &mut naga::Module) {
+    for (_, global) in module.global_variables.iter_mut() {
+        if global.space == naga::AddressSpace::Uniform {
+            global.space = naga::AddressSpace::Storage { access: naga::StorageAccess::LOAD };
+        }
+    }
 }
 
 fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
@@ -237,13 +264,16 @@ pub(crate) fn build_pipeline(
     let started = Instant::now();
     let (module, _) = shader.validate()?;
     let params = ParamsLayout::reflect(&module, shader.user_source()).map_err(RenderError::Pipeline)?;
+    let overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
+    let constants = shader_constants(&module, shader, pipeline_constants(key.output, key.accuracy, key.features))?;
+    let mut bound = module;
+    bind_uniforms_as_storage(&mut bound);
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module_label = shader.files.first().map_or("shader".to_string(), |p| p.display().to_string());
     let gpu_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(&module_label),
-        source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(&shader.source)),
+        source: wgpu::ShaderSource::Naga(Cow::Owned(bound)),
     });
-    let overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
     // The running mean needs an f32 target; only a shader with the knob accumulates.
     let accumulating = key.accuracy.progressive && overrides.iter().any(|o| o == "PROGRESSIVE");
     let format = if accumulating { ACCUMULATION_FORMAT } else { key.format };
@@ -256,8 +286,6 @@ pub(crate) fn build_pipeline(
         ],
         immediate_size: 0,
     });
-    let constants =
-        shader_constants(&module, shader, pipeline_constants(key.output, key.accuracy, key.features))?;
     let pipeline = fullscreen_pipeline(device, "raytrace pipeline", &gpu_module, &layout, format, &constants);
     match pollster::block_on(scope.pop()) {
         None => Ok((
@@ -419,5 +447,35 @@ mod tests {
         let at = error.location().expect("located");
         let first_knob = RAYTRACE_WGSL.lines().position(|l| l.starts_with("override OUTPUT")).unwrap() + 1;
         assert_eq!((at.file.as_str(), at.line, at.column), ("raytrace.wgsl", first_knob, 1), "{message}");
+    }
+
+    /// lavapipe inlines uniform-buffer values and recompiles per bind (README, "The
+    /// viewer" under Benchmarks): the module wgpu gets has no uniform left, still
+    /// validates, and the blocks keep their bindings and types.
+    #[test]
+    fn the_module_given_to_wgpu_binds_no_uniform_buffer() {
+        let source = "struct Params {\n    bounces: u32,\n}\n@group(2) @binding(0) var<uniform> params: Params;\n\
+                      fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    var c = 0.0;\n\
+                      for (var i = 0u; i < params.bounces + frame.sphere_count; i += 1u) { c += 0.1; }\n\
+                      return vec4<f32>(c);\n}\n";
+        let shader = ComposedShader::compose(Path::new("user.wgsl"), &Files { main: source, intersect: "" })
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (mut module, _) = shader.validate().unwrap_or_else(|e| panic!("{e}"));
+        let uniforms = |m: &naga::Module| {
+            m.global_variables
+                .iter()
+                .filter(|(_, g)| g.space == naga::AddressSpace::Uniform)
+                .filter_map(|(_, g)| g.name.clone())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(uniforms(&module), ["frame", "params"], "the shader as written");
+        let before: Vec<_> = module.global_variables.iter().map(|(_, g)| (g.name.clone(), g.binding, g.ty)).collect();
+        bind_uniforms_as_storage(&mut module);
+        assert_eq!(uniforms(&module), Vec::<String>::new());
+        let after: Vec<_> = module.global_variables.iter().map(|(_, g)| (g.name.clone(), g.binding, g.ty)).collect();
+        assert_eq!(before, after);
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
+            .validate(&module)
+            .expect("the rewritten module validates");
     }
 }

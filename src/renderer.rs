@@ -25,7 +25,9 @@ use crate::accumulation::ACCUMULATION_FORMAT;
 use crate::accuracy::Accuracy;
 use crate::features::Features;
 use crate::params::{PARAMS_GROUP, ParamsLayout};
-use crate::pipeline::{Layouts, PipelineCache, PipelineKey, build_pipeline, history_bind_group};
+use crate::pipeline::{
+    Layouts, PipelineCache, PipelineKey, UNIFORM_BLOCK_USAGE, build_pipeline, history_bind_group,
+};
 pub use crate::pipeline::{fullscreen_pipeline, pipeline_constants, shader_constants};
 pub use crate::shader::RAYTRACE_WGSL;
 use crate::shader::{ComposedShader, ShaderError};
@@ -256,7 +258,7 @@ impl Renderer {
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame uniforms"),
             size: size_of::<FrameUniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            usage: UNIFORM_BLOCK_USAGE,
             mapped_at_creation: false,
         });
         let data = GpuSceneData::from_scene(scene);
@@ -532,7 +534,7 @@ fn params_buffer(
     let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("params"),
         contents: &bytes,
-        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        usage: UNIFORM_BLOCK_USAGE,
     });
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("params bind group"),

@@ -1,10 +1,10 @@
 //! The window's frame cost against the offscreen render of the same frame, in a short
 //! run of `raysandbox bench viewer` under Xvfb: a tracing window frame may cost at most
-//! `SLOW_RATIO` (3×) its paired offscreen render. The benchmark runs twice, each in a
-//! fresh process: the first fills Mesa's shader cache, because a process whose pipelines
-//! miss that cache draws every tracing window frame 10–40× slower on lavapipe (README
-//! "Benchmarks", issue 12, not fixed); the second is measured, so that any other
-//! regression of the window path cannot hide.
+//! `SLOW_RATIO` (3×) its paired offscreen render. It runs with Mesa's shader cache off,
+//! the state in which lavapipe's uniform inlining made every tracing frame an LLVM
+//! compile (about 900 ms instead of 50) before the viewer bound its uniform blocks as
+//! storage buffers (README "Benchmarks", src/pipeline.rs `UNIFORM_BLOCK`): a shader
+//! cache filled by earlier runs would hide that regression.
 
 use std::process::Command;
 
@@ -17,20 +17,12 @@ fn a_tracing_window_frame_costs_at_most_three_paired_offscreen_renders() {
         return;
     }
     let x = Xvfb::start();
-    let run = |frames: &str| {
-        Command::new(env!("CARGO_BIN_EXE_raysandbox"))
-            .args(["bench", "viewer", "--runs", "1", "--frames", frames, "--width", "320", "--height", "180"])
-            .env("DISPLAY", &x.display)
-            .output()
-            .expect("the benchmark runs")
-    };
-    // Fills the shader cache (its ratios are not asserted: see the module's comment).
-    let warm_up = run("12");
-    eprintln!(
-        "warm-up: {}",
-        String::from_utf8_lossy(&warm_up.stdout).lines().find(|l| l.contains("ratios")).unwrap_or("")
-    );
-    let output = run("12");
+    let output = Command::new(env!("CARGO_BIN_EXE_raysandbox"))
+        .args(["bench", "viewer", "--runs", "1", "--frames", "12", "--width", "320", "--height", "180"])
+        .env("DISPLAY", &x.display)
+        .env("MESA_SHADER_CACHE_DISABLE", "true")
+        .output()
+        .expect("the benchmark runs");
     let stdout = String::from_utf8_lossy(&output.stdout);
     let stderr = String::from_utf8_lossy(&output.stderr);
     let run = stdout
