@@ -5,6 +5,9 @@
 // textureLoad of an sRGB texture yields linear colour and the sRGB surface encodes it
 // again: when the image is as large as the area, every pixel is reproduced exactly.
 
+// A GLSL shader's image has GL's rows, bottom-up: the blit flips it (src/glsl/mod.rs).
+override FLIP_Y: bool = false;
+
 @group(0) @binding(0) var image: texture_2d<f32>;
 
 struct VertexOutput {
@@ -31,7 +34,8 @@ fn texel(p: vec2<i32>, size: vec2<i32>) -> vec4<f32> {
 fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
     let size = vec2<i32>(textureDimensions(image));
     // Texel centres sit at half-integers: at equal sizes `f` is 0 and the texel is exact.
-    let p = in.uv * vec2<f32>(size) - 0.5;
+    let uv = select(in.uv, vec2<f32>(in.uv.x, 1.0 - in.uv.y), FLIP_Y);
+    let p = uv * vec2<f32>(size) - 0.5;
     let base = floor(p);
     let f = p - base;
     let i = vec2<i32>(base);

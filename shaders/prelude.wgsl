@@ -40,6 +40,15 @@ struct Frame {
     accumulated: u32,
     aperture: f32,
     focus: f32,
+    // The local date: year, month (0-11), day (1-31), seconds since midnight (Shadertoy's iDate).
+    date: vec4<f32>,
+    // GLSL Sandbox's surface: centre (xy) and size (zw) in surface units.
+    surface: vec4<f32>,
+    // Shadertoy's iMouse: xy the position while the left button is held, zw where it
+    // was pressed (z negative once released, w negative after the frame of the press); pixels, y up.
+    clicks: vec4<f32>,
+    // Seconds since the previous frame.
+    time_delta: f32,
 }
 
 // Keep in sync with `GpuSphere` in src/gpu_scene.rs.

@@ -8,7 +8,8 @@ use clap::{Parser, Subcommand};
 
 use raysandbox::accuracy::{Accel, Fresnel, OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::bench;
-use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
+use raysandbox::dialect::Dialect;
+use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT};
 use raysandbox::renderer::{FrameParams, Output, Renderer};
 use raysandbox::scene::Scene;
 use raysandbox::shader::{ComposedShader, Disk};
@@ -28,10 +29,14 @@ struct Cli {
 struct ViewArgs {
     /// Scene file (TOML) to open; the built-in scene when omitted.
     scene: Option<PathBuf>,
-    /// A WGSL fragment shader written against the contract in shaders/prelude.wgsl;
-    /// the built-in ray tracer when omitted. Hot-reloads when saved.
+    /// A fragment shader: WGSL written against the contract in shaders/prelude.wgsl,
+    /// or GLSL from GLSL Sandbox or Shadertoy (.frag, .glsl); the built-in ray tracer
+    /// when omitted. Hot-reloads when saved.
     #[arg(long)]
     shader: Option<PathBuf>,
+    /// The shader's language, when its extension and text do not tell.
+    #[arg(long, value_enum)]
+    dialect: Option<Dialect>,
     /// Present without waiting for vertical sync (for measuring frame times).
     #[arg(long)]
     no_vsync: bool,
@@ -149,6 +154,17 @@ impl Knobs {
     }
 }
 
+fn parse_mouse(text: &str) -> Result<[f32; 2], String> {
+    let parse = |s: &str| s.trim().parse::<f32>().ok().filter(|v| v.is_finite());
+    match text.split_once(',') {
+        Some((x, y)) => match (parse(x), parse(y)) {
+            (Some(x), Some(y)) => Ok([x, y]),
+            _ => Err(format!("`{text}`: X and Y must be numbers")),
+        },
+        None => Err(format!("`{text}`: expected X,Y in pixels from the top-left, e.g. 120,40")),
+    }
+}
+
 fn parse_size(text: &str) -> Result<[u32; 2], String> {
     let parse = |s: &str| s.trim().parse::<u32>().ok().filter(|v| *v > 0);
     match text.split_once(['x', 'X']) {
@@ -170,8 +186,8 @@ enum Command {
         /// Where to write the PNG.
         #[arg(long)]
         out: PathBuf,
-        /// A WGSL fragment shader (see shaders/prelude.wgsl); the built-in ray tracer
-        /// when omitted.
+        /// A fragment shader, WGSL (see shaders/prelude.wgsl) or GLSL from GLSL Sandbox
+        /// or Shadertoy (.frag, .glsl); the built-in ray tracer when omitted.
         #[arg(long)]
         shader: Option<PathBuf>,
         /// Image width in pixels [default: 640, or derived from --height and the film's aspect].
@@ -183,6 +199,21 @@ enum Command {
         /// Render with the f64 CPU reference renderer instead of the GPU.
         #[arg(long)]
         reference: bool,
+        /// The shader's language, when its extension and text do not tell (.wgsl is
+        /// WGSL; .frag/.glsl are GLSL Sandbox or Shadertoy by what they define).
+        #[arg(long, value_enum)]
+        dialect: Option<Dialect>,
+        /// The clock, in seconds.
+        #[arg(long, default_value_t = 0.0)]
+        time: f32,
+        /// Draw this many frames, 1/60 s apart from --time, each reading the one before
+        /// as its previous frame (the back buffer); the last is written.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        frames: u32,
+        /// The mouse, in pixels from the top-left of the image, held down since the first
+        /// frame (each dialect sees it its own way: y up for GLSL).
+        #[arg(long, value_parser = parse_mouse)]
+        mouse: Option<[f32; 2]>,
         #[command(flatten)]
         knobs: Knobs,
     },
@@ -244,10 +275,11 @@ const CONVERGENCE_SIZE: [u32; 2] = [160, 90];
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
     let Some(command) = cli.command else {
-        let ViewArgs { scene, shader, no_vsync, size, knobs, accumulate, events } = cli.view;
+        let ViewArgs { scene, shader, dialect, no_vsync, size, knobs, accumulate, events } = cli.view;
         return crate::viewer::run(crate::viewer::ViewerOptions {
             scene_path: scene,
             shader_path: shader,
+            dialect,
             knobs: knobs.chosen(),
             vsync: !no_vsync,
             size,
@@ -257,7 +289,19 @@ pub fn run() -> Result<()> {
         });
     };
     match command {
-        Command::Render { scene, shader, out, width, height, reference, knobs } => {
+        Command::Render {
+            scene,
+            shader,
+            out,
+            width,
+            height,
+            reference,
+            dialect,
+            time,
+            frames,
+            mouse,
+            knobs,
+        } => {
             if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
                 bail!("--out {}: the output must be a .png file", out.display());
             }
@@ -271,21 +315,29 @@ pub fn run() -> Result<()> {
                     log::info!("{line}");
                 }
             }
-            let resolution = resolution(&scene, width, height);
-            let frame =
+            // Composed first: a bad shader fails before the GPU starts.
+            let shader = match &shader {
+                Some(path) => Some(ComposedShader::compose_as(path, &Disk, dialect)?),
+                None => None,
+            };
+            // A GLSL shader has no camera: the film's aspect says nothing about its pixels.
+            let camera = shader.as_ref().is_none_or(|s| !s.dialect.is_glsl());
+            let resolution = resolution(&scene, width, height, camera);
+            let mut frame =
                 FrameParams::new(&scene.camera, resolution).context("the scene's camera cannot be used")?;
+            frame.time = time;
+            if let Some([x, y]) = mouse {
+                frame.press_mouse(x, y);
+            }
             let image = if reference {
                 raysandbox::reference::render(&scene, &frame).to_rgba8()
             } else {
                 let gpu = Gpu::headless()?;
                 log::info!("rendering on {}", gpu.adapter_summary());
-                let shader = match &shader {
-                    Some(path) => ComposedShader::compose(path, &Disk)?,
-                    None => ComposedShader::builtin(),
-                };
+                let shader = shader.unwrap_or_else(ComposedShader::builtin);
                 let renderer =
                     Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader)?;
-                render_image(&gpu, &renderer, &frame)?
+                raysandbox::gpu::render_sequence(&gpu, &renderer, &frame, frames)?
             };
             image
                 .save_with_format(&out, image::ImageFormat::Png)
@@ -386,6 +438,7 @@ pub fn run() -> Result<()> {
             crate::viewer::run(crate::viewer::ViewerOptions {
                 scene_path: scene,
                 shader_path: None,
+                dialect: None,
                 knobs: Default::default(),
                 vsync: false,
                 size: [width, height],
@@ -427,8 +480,9 @@ fn load_scene(path: Option<&Path>) -> Result<Scene> {
 }
 
 /// The image size: what was asked for, with a missing side derived from the film's
-/// aspect ratio so that pixels are square.
-fn resolution(scene: &Scene, width: Option<u32>, height: Option<u32>) -> [u32; 2] {
+/// aspect ratio so that pixels are square; warns when they would not be (only when the
+/// shader uses the scene's `camera`).
+fn resolution(scene: &Scene, width: Option<u32>, height: Option<u32>, camera: bool) -> [u32; 2] {
     let aspect = scene.camera.film.width / scene.camera.film.height;
     let derive = |side: u32, ratio: f64| ((f64::from(side) * ratio).round() as u32).max(1);
     let [w, h] = match (width, height) {
@@ -438,7 +492,7 @@ fn resolution(scene: &Scene, width: Option<u32>, height: Option<u32>) -> [u32; 2
         (None, None) => [640, derive(640, 1.0 / aspect)],
     };
     let pixel_aspect = (f64::from(w) / f64::from(h)) / aspect;
-    if (pixel_aspect - 1.0).abs() > 0.01 {
+    if camera && (pixel_aspect - 1.0).abs() > 0.01 {
         log::warn!("{w}x{h} does not match the film's aspect ratio {aspect:.4}: pixels will not be square");
     }
     [w, h]

@@ -206,6 +206,15 @@ impl Offscreen {
         size: [u32; 2],
         format: wgpu::TextureFormat,
     ) -> Result<Offscreen, RenderError> {
+        Offscreen::with_usage(device, size, format, wgpu::TextureUsages::empty())
+    }
+
+    fn with_usage(
+        device: &wgpu::Device,
+        size: [u32; 2],
+        format: wgpu::TextureFormat,
+        usage: wgpu::TextureUsages,
+    ) -> Result<Offscreen, RenderError> {
         use wgpu::TextureFormat as F;
         if !matches!(format, F::Rgba8UnormSrgb | F::Rgba8Unorm | F::Bgra8UnormSrgb | F::Bgra8Unorm) {
             return Err(RenderError::Readback(format!(
@@ -224,7 +233,7 @@ impl Offscreen {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC | usage,
             view_formats: &[],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
@@ -287,13 +296,47 @@ impl Offscreen {
         renderer: &Renderer,
         frame: &FrameParams,
     ) -> Result<image::RgbaImage, RenderError> {
+        self.render_after(gpu, renderer, frame, None)?;
+        self.read_image(gpu, renderer)
+    }
+
+    /// A target that a later frame can also read as its previous frame
+    /// ([`Renderer::history_bind_group`] of [`Offscreen::view`]).
+    pub fn feedback(
+        device: &wgpu::Device,
+        size: [u32; 2],
+        format: wgpu::TextureFormat,
+    ) -> Result<Offscreen, RenderError> {
+        Offscreen::with_usage(device, size, format, wgpu::TextureUsages::TEXTURE_BINDING)
+    }
+
+    /// Renders one frame with `previous` as its previous frame (black when `None`) and
+    /// waits for the GPU.
+    pub fn render_after(
+        &self,
+        gpu: &Gpu,
+        renderer: &Renderer,
+        frame: &FrameParams,
+        previous: Option<&wgpu::BindGroup>,
+    ) -> Result<(), RenderError> {
         self.check_format(renderer)?;
         let frame = FrameParams { resolution: self.size, ..*frame };
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen frame") });
+        let extras = crate::renderer::RenderExtras { timestamps: None, history: previous };
+        renderer.render_with(&gpu.queue, &mut encoder, &self.view, &frame, extras);
+        gpu.queue.submit([encoder.finish()]);
+        Ok(())
+    }
+
+    /// Reads the target back as an RGBA image, top row first (a GLSL renderer's
+    /// bottom-up rows are flipped).
+    pub fn read_image(&self, gpu: &Gpu, renderer: &Renderer) -> Result<image::RgbaImage, RenderError> {
         let [width, height] = self.size;
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("offscreen frame and readback"),
-        });
-        renderer.render(&gpu.queue, &mut encoder, &self.view, &frame);
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen readback") });
         encoder.copy_texture_to_buffer(
             self.texture.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
@@ -335,7 +378,12 @@ impl Offscreen {
                 pixel.swap(0, 2);
             }
         }
-        Ok(image::RgbaImage::from_raw(width, height, pixels).expect("buffer holds width * height pixels"))
+        let mut image =
+            image::RgbaImage::from_raw(width, height, pixels).expect("buffer holds width * height pixels");
+        if renderer.rows_bottom_up() {
+            image::imageops::flip_vertical_in_place(&mut image);
+        }
+        Ok(image)
     }
 }
 
@@ -349,6 +397,41 @@ pub fn render_image(
 ) -> Result<image::RgbaImage, RenderError> {
     Offscreen::with_format(&gpu.device, frame.resolution, renderer.target_format())?
         .render_to_image(gpu, renderer, frame)
+}
+
+/// Renders `frames` frames (at least one) from `first`, 1/60 s apart, each reading the
+/// one before as its previous frame (the first reads black), and reads back the last:
+/// `render --frames`, for feedback shaders.
+pub fn render_sequence(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    first: &FrameParams,
+    frames: u32,
+) -> Result<image::RgbaImage, RenderError> {
+    let format = renderer.target_format();
+    let targets = [
+        Offscreen::feedback(&gpu.device, first.resolution, format)?,
+        Offscreen::feedback(&gpu.device, first.resolution, format)?,
+    ];
+    let histories = targets.each_ref().map(|t| renderer.history_bind_group(&gpu.device, t.view()));
+    let step = 1.0 / 60.0;
+    for k in 0..frames.max(1) {
+        let frame = FrameParams {
+            time: first.time + k as f32 * step,
+            time_delta: step,
+            frame_index: first.frame_index + k,
+            // Shadertoy's press is new on the first frame only.
+            clicks: if k == 0 {
+                first.clicks
+            } else {
+                [first.clicks[0], first.clicks[1], first.clicks[2], -first.clicks[3].abs()]
+            },
+            ..*first
+        };
+        let previous = (k > 0).then(|| &histories[((k - 1) % 2) as usize]);
+        targets[(k % 2) as usize].render_after(gpu, renderer, &frame, previous)?;
+    }
+    targets[((frames.max(1) - 1) % 2) as usize].read_image(gpu, renderer)
 }
 
 /// The camera ray's hit distance for every pixel (row-major; [`crate::reference::NO_HIT`]

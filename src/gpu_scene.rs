@@ -53,8 +53,17 @@ pub struct FrameUniforms {
     pub aperture: f32,
     /// Distance from the eye to the plane in focus.
     pub focus: f32,
+    /// Year, month (0-11), day (1-31), seconds since midnight.
+    pub date: [f32; 4],
+    /// GLSL Sandbox's surface: centre, then size.
+    pub surface: [f32; 4],
+    /// Shadertoy's `iMouse`.
+    pub clicks: [f32; 4],
+    /// Seconds since the previous frame.
+    pub time_delta: f32,
+    pub _padding: [u32; 3],
 }
-const _: () = assert!(size_of::<FrameUniforms>() == 144);
+const _: () = assert!(size_of::<FrameUniforms>() == 208);
 
 /// Mirrors `struct Sphere` in shaders/prelude.wgsl: keep in sync.
 #[repr(C)]
@@ -361,6 +370,11 @@ impl GpuSceneData {
             accumulated: frame.accumulated,
             aperture: frame.lens.aperture as f32,
             focus: frame.lens.focus.unwrap_or(1.0) as f32,
+            date: frame.date,
+            surface: frame.surface,
+            clicks: frame.clicks,
+            time_delta: frame.time_delta,
+            _padding: [0; 3],
         }
     }
 }

@@ -137,6 +137,11 @@ pub(crate) fn history_bind_group(
     })
 }
 
+/// The target of GLSL shaders: 8-bit RGBA stored as written, because the sites' colours
+/// are display values (WebGL writes them to the canvas unconverted). Shown through an
+/// sRGB view of the same texture, so that the window's sRGB surface gets the bytes back.
+pub const DISPLAY_ENCODED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
 /// How the shader's `var<uniform>` blocks (`frame`, `params`) are bound: as read-only
 /// storage buffers, the shader's module rewritten to match ([`bind_uniforms_as_storage`]).
 ///
@@ -192,6 +197,8 @@ pub(crate) struct Pipeline {
     pub pipeline: wgpu::RenderPipeline,
     /// It draws [`ACCUMULATION_FORMAT`] and reads the previous frame unfiltered.
     pub accumulating: bool,
+    /// A GLSL shader's: it draws [`DISPLAY_ENCODED_FORMAT`], rows bottom-up (src/glsl/mod.rs).
+    pub glsl: bool,
     /// How long it took to build: naga validation, wgpu and the driver's compile.
     pub build_time: Duration,
 }
@@ -265,7 +272,8 @@ pub(crate) fn build_pipeline(
     let (module, _) = shader.validate()?;
     let params = ParamsLayout::reflect(&module, shader.user_source()).map_err(RenderError::Pipeline)?;
     let overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
-    let constants = shader_constants(&module, shader, pipeline_constants(key.output, key.accuracy, key.features))?;
+    let constants =
+        shader_constants(&module, shader, pipeline_constants(key.output, key.accuracy, key.features))?;
     let mut bound = module;
     bind_uniforms_as_storage(&mut bound);
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -274,9 +282,24 @@ pub(crate) fn build_pipeline(
         label: Some(&module_label),
         source: wgpu::ShaderSource::Naga(Cow::Owned(bound)),
     });
+    let glsl = shader.dialect.is_glsl();
+    // A GLSL module has only its fragment entry point; the prelude's `vs_main` draws the
+    // triangle.
+    let vertex_module = glsl.then(|| {
+        device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("prelude.wgsl (vertex stage)"),
+            source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(crate::shader::PRELUDE_WGSL)),
+        })
+    });
     // The running mean needs an f32 target; only a shader with the knob accumulates.
     let accumulating = key.accuracy.progressive && overrides.iter().any(|o| o == "PROGRESSIVE");
-    let format = if accumulating { ACCUMULATION_FORMAT } else { key.format };
+    let format = if accumulating {
+        ACCUMULATION_FORMAT
+    } else if glsl {
+        DISPLAY_ENCODED_FORMAT
+    } else {
+        key.format
+    };
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("raytrace pipeline layout"),
         bind_group_layouts: &[
@@ -286,10 +309,14 @@ pub(crate) fn build_pipeline(
         ],
         immediate_size: 0,
     });
-    let pipeline = fullscreen_pipeline(device, "raytrace pipeline", &gpu_module, &layout, format, &constants);
+    let stages = match &vertex_module {
+        Some(vertex) => Stages { vertex, fragment: &gpu_module, fragment_entry: crate::glsl::ENTRY_POINT },
+        None => Stages::of(&gpu_module),
+    };
+    let pipeline = fullscreen_pipeline_with(device, "raytrace pipeline", stages, &layout, format, &constants);
     match pollster::block_on(scope.pop()) {
         None => Ok((
-            Pipeline { pipeline, accumulating, build_time: started.elapsed() },
+            Pipeline { pipeline, accumulating, glsl, build_time: started.elapsed() },
             Reflected { params, overrides },
         )),
         Some(error) => Err(RenderError::Pipeline(error.to_string())),
@@ -360,11 +387,38 @@ pub fn fullscreen_pipeline(
     format: wgpu::TextureFormat,
     constants: &[(&str, f64)],
 ) -> wgpu::RenderPipeline {
+    fullscreen_pipeline_with(device, label, Stages::of(module), layout, format, constants)
+}
+
+/// The shader stages of a fullscreen pipeline: `vs_main` of `vertex`, and
+/// `fragment_entry` of `fragment`.
+pub struct Stages<'a> {
+    pub vertex: &'a wgpu::ShaderModule,
+    pub fragment: &'a wgpu::ShaderModule,
+    pub fragment_entry: &'a str,
+}
+
+impl Stages<'_> {
+    /// `vs_main` and `fs_main` of one module.
+    pub fn of(module: &wgpu::ShaderModule) -> Stages<'_> {
+        Stages { vertex: module, fragment: module, fragment_entry: "fs_main" }
+    }
+}
+
+/// [`fullscreen_pipeline`] with its stages from different modules.
+pub fn fullscreen_pipeline_with(
+    device: &wgpu::Device,
+    label: &str,
+    stages: Stages<'_>,
+    layout: &wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+    constants: &[(&str, f64)],
+) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
         vertex: wgpu::VertexState {
-            module,
+            module: stages.vertex,
             entry_point: Some("vs_main"),
             compilation_options: Default::default(),
             buffers: &[],
@@ -373,8 +427,8 @@ pub fn fullscreen_pipeline(
         depth_stencil: None,
         multisample: wgpu::MultisampleState::default(),
         fragment: Some(wgpu::FragmentState {
-            module,
-            entry_point: Some("fs_main"),
+            module: stages.fragment,
+            entry_point: Some(stages.fragment_entry),
             compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             targets: &[Some(wgpu::ColorTargetState {
                 format,
@@ -469,13 +523,18 @@ mod tests {
                 .collect::<Vec<_>>()
         };
         assert_eq!(uniforms(&module), ["frame", "params"], "the shader as written");
-        let before: Vec<_> = module.global_variables.iter().map(|(_, g)| (g.name.clone(), g.binding, g.ty)).collect();
+        let before: Vec<_> =
+            module.global_variables.iter().map(|(_, g)| (g.name.clone(), g.binding, g.ty)).collect();
         bind_uniforms_as_storage(&mut module);
         assert_eq!(uniforms(&module), Vec::<String>::new());
-        let after: Vec<_> = module.global_variables.iter().map(|(_, g)| (g.name.clone(), g.binding, g.ty)).collect();
+        let after: Vec<_> =
+            module.global_variables.iter().map(|(_, g)| (g.name.clone(), g.binding, g.ty)).collect();
         assert_eq!(before, after);
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
-            .validate(&module)
-            .expect("the rewritten module validates");
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(&module)
+        .expect("the rewritten module validates");
     }
 }

@@ -26,7 +26,8 @@ use crate::accuracy::Accuracy;
 use crate::features::Features;
 use crate::params::{PARAMS_GROUP, ParamsLayout};
 use crate::pipeline::{
-    Layouts, PipelineCache, PipelineKey, UNIFORM_BLOCK_USAGE, build_pipeline, history_bind_group,
+    DISPLAY_ENCODED_FORMAT, Layouts, PipelineCache, PipelineKey, UNIFORM_BLOCK_USAGE, build_pipeline,
+    history_bind_group,
 };
 pub use crate::pipeline::{fullscreen_pipeline, pipeline_constants, shader_constants};
 pub use crate::shader::RAYTRACE_WGSL;
@@ -110,6 +111,14 @@ pub struct FrameParams {
     pub mouse_buttons: u32,
     /// Frames already averaged into the previous frame; 0 draws the frame on its own.
     pub accumulated: u32,
+    /// Seconds since the previous frame (1/60 unless a clock says otherwise).
+    pub time_delta: f32,
+    /// The date ([`crate::site::date`]).
+    pub date: [f32; 4],
+    /// GLSL Sandbox's surface ([`crate::site::Surface::uniform`]).
+    pub surface: [f32; 4],
+    /// Shadertoy's `iMouse` ([`crate::site::ShadertoyMouse`]).
+    pub clicks: [f32; 4],
 }
 
 impl FrameParams {
@@ -126,7 +135,23 @@ impl FrameParams {
             mouse: [0.0; 4],
             mouse_buttons: 0,
             accumulated: 0,
+            time_delta: 1.0 / 60.0,
+            date: crate::site::date(std::time::SystemTime::now()),
+            surface: crate::site::Surface::default().uniform(resolution),
+            clicks: [0.0; 4],
         })
+    }
+
+    /// The left button pressed at `(x, y)`, pixels from the top-left of the image, on
+    /// this frame and held: `frame.mouse` and the buttons for WGSL and GLSL Sandbox,
+    /// `iMouse` for Shadertoy (`render --mouse`).
+    pub fn press_mouse(&mut self, x: f32, y: f32) {
+        let [w, h] = self.resolution.map(|v| v.max(1) as f32);
+        self.mouse = [x, y, x / w, y / h];
+        self.mouse_buttons = 1;
+        let mut clicks = crate::site::ShadertoyMouse::default();
+        clicks.press(x / w, y / h);
+        self.clicks = clicks.uniform(self.resolution);
     }
 }
 
@@ -159,6 +184,8 @@ pub struct Renderer {
     base_format: wgpu::TextureFormat,
     /// Whether the pipeline accumulates (progressive, and the shader declares it).
     accumulating: bool,
+    /// The shader is GLSL: [`DISPLAY_ENCODED_FORMAT`], rows bottom-up.
+    glsl: bool,
     output: Output,
     accuracy: Accuracy,
     /// What the uploaded scene uses: the pipeline is specialised for it.
@@ -273,6 +300,7 @@ impl Renderer {
             params,
             base_format: target_format,
             accumulating: pipeline.accumulating,
+            glsl: pipeline.glsl,
             output,
             accuracy,
             features,
@@ -449,6 +477,7 @@ impl Renderer {
     fn swap_in(&mut self, key: PipelineKey, pipeline: crate::pipeline::Pipeline, cached: bool) {
         self.pipeline = pipeline.pipeline;
         self.accumulating = pipeline.accumulating;
+        self.glsl = pipeline.glsl;
         self.build = PipelineBuild {
             features: key.features,
             accuracy: key.accuracy,
@@ -458,9 +487,22 @@ impl Renderer {
     }
 
     /// The format of the views this renderer draws into now: [`ACCUMULATION_FORMAT`]
-    /// while it accumulates, else the format it was made for.
+    /// while it accumulates, [`DISPLAY_ENCODED_FORMAT`] for a GLSL shader, else the
+    /// format it was made for.
     pub fn target_format(&self) -> wgpu::TextureFormat {
-        if self.accumulating { ACCUMULATION_FORMAT } else { self.base_format }
+        if self.accumulating {
+            ACCUMULATION_FORMAT
+        } else if self.glsl {
+            DISPLAY_ENCODED_FORMAT
+        } else {
+            self.base_format
+        }
+    }
+
+    /// Whether the image is stored with GL's rows, bottom-up (a GLSL shader's): who
+    /// shows or reads it back flips it (src/glsl/mod.rs).
+    pub fn rows_bottom_up(&self) -> bool {
+        self.glsl
     }
 
     /// The scene as uploaded.

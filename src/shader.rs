@@ -15,6 +15,7 @@
 use std::hash::{Hash, Hasher};
 use std::path::{Path, PathBuf};
 
+use crate::dialect::Dialect;
 use crate::location::Location;
 
 /// The contract every fragment shader is written against.
@@ -60,8 +61,9 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
 enum Origin {
     /// A line of the prelude or the epilogue (1-based).
     Program { name: &'static str, line: usize },
-    /// A line of `files[file]` (1-based).
-    File { file: usize, line: usize },
+    /// A line of `files[file]` (1-based); `columns`, when the line was rewritten (GLSL),
+    /// maps each byte of the composed line to the byte of the user's line it came from.
+    File { file: usize, line: usize, columns: Option<Vec<usize>> },
 }
 
 /// A shader ready for naga and wgpu, with the map back to its files.
@@ -78,6 +80,10 @@ pub struct ComposedShader {
     lines: Vec<Origin>,
     /// The user's part alone (no prelude), for questions such as "does it use time".
     user_source: String,
+    /// The user's lines as written (GLSL's are rewritten in `source`), per file.
+    originals: Vec<Vec<String>>,
+    /// The language the user wrote it in.
+    pub dialect: Dialect,
 }
 
 /// Why a shader cannot be used.
@@ -101,13 +107,22 @@ pub enum ShaderError {
         /// What is wrong.
         message: String,
     },
+    /// An error naga reports without a position (some constant-evaluation errors of
+    /// GLSL): the file, and no invented place in it.
+    #[error("{file}: {message} (naga gives no position for this error)")]
+    Unplaced {
+        /// The main file's name.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 impl ShaderError {
     /// Where the error is, when it is inside a file.
     pub fn location(&self) -> Option<&Location> {
         match self {
-            ShaderError::Read { .. } => None,
+            ShaderError::Read { .. } | ShaderError::Unplaced { .. } => None,
             ShaderError::Invalid { location, .. } => Some(location),
         }
     }
@@ -174,39 +189,93 @@ impl ComposedShader {
     }
 
     /// Reads `main` and its includes through `files` and composes them with the
-    /// prelude and epilogue.
+    /// prelude and epilogue, in the dialect [`Dialect::detect`] tells.
     pub fn compose(main: &Path, files: &dyn SourceFiles) -> Result<ComposedShader, ShaderError> {
+        ComposedShader::compose_as(main, files, None)
+    }
+
+    /// [`ComposedShader::compose`] in `dialect` when given (`--dialect`), else the
+    /// detected one.
+    pub fn compose_as(
+        main: &Path,
+        files: &dyn SourceFiles,
+        dialect: Option<Dialect>,
+    ) -> Result<ComposedShader, ShaderError> {
         let text = files.read(main).map_err(|error| ShaderError::Read { path: main.to_path_buf(), error })?;
+        let name = main.display().to_string();
+        let first_line = text.lines().next().unwrap_or("").to_string();
+        let at_start = |message: String| ShaderError::Invalid {
+            location: Box::new(Location {
+                file: name.clone(),
+                line: 1,
+                column: 1,
+                source_line: first_line.clone(),
+                width: 1,
+            }),
+            message,
+        };
+        let dialect = match dialect {
+            Some(d) => d,
+            None => Dialect::detect(main, &text).map_err(at_start)?,
+        };
         let mut composed = ComposedShader {
             source: String::new(),
             files: Vec::new(),
             names: Vec::new(),
             lines: Vec::new(),
             user_source: String::new(),
+            originals: Vec::new(),
+            dialect,
         };
+        if dialect.is_glsl() {
+            composed.compose_glsl(main, &name, &text)?;
+            return Ok(composed);
+        }
         for (k, line) in PRELUDE_WGSL.lines().enumerate() {
             composed.push_line(line, Origin::Program { name: "prelude.wgsl", line: k + 1 });
         }
-        let first_line = text.lines().next().unwrap_or("").to_string();
         let mut stack = Vec::new();
-        composed.expand(main, &main.display().to_string(), text, files, &mut stack)?;
+        composed.expand(main, &name, text, files, &mut stack)?;
         for (k, line) in EPILOGUE_WGSL.lines().enumerate() {
             composed.push_line(line, Origin::Program { name: "epilogue", line: k + 1 });
         }
         if !composed.user_source.contains("fn main_image") {
-            return Err(ShaderError::Invalid {
-                location: Box::new(Location {
-                    file: composed.names[0].clone(),
-                    line: 1,
-                    column: 1,
-                    source_line: first_line,
-                    width: 1,
-                }),
-                message: "the shader must define `fn main_image(pixel: vec2<f32>) -> vec4<f32>` (see shaders/prelude.wgsl)"
+            return Err(at_start(
+                "the shader must define `fn main_image(pixel: vec2<f32>) -> vec4<f32>` (see shaders/prelude.wgsl)"
                     .to_string(),
-            });
+            ));
         }
         Ok(composed)
+    }
+
+    /// A GLSL shader: the site's header, the user's lines rewritten one for one, the
+    /// entry point (src/glsl/mod.rs). GLSL has no includes.
+    fn compose_glsl(&mut self, main: &Path, name: &str, text: &str) -> Result<(), ShaderError> {
+        self.files.push(main.to_path_buf());
+        self.names.push(name.to_string());
+        self.originals.push(text.lines().map(str::to_string).collect());
+        let pieces = crate::glsl::compose(text, self.dialect).map_err(|e| ShaderError::Invalid {
+            location: Box::new(Location {
+                file: name.to_string(),
+                ..Location::from_span(name, text, e.span)
+            }),
+            message: e.message,
+        })?;
+        for piece in pieces {
+            match piece {
+                crate::glsl::Piece::Program { name, line, text } => {
+                    self.push_line(&text, Origin::Program { name, line });
+                }
+                crate::glsl::Piece::User(line) => {
+                    self.push_line(
+                        &line.text,
+                        Origin::File { file: 0, line: line.origin + 1, columns: line.columns },
+                    );
+                }
+            }
+        }
+        self.user_source = text.to_string();
+        Ok(())
     }
 
     fn push_line(&mut self, line: &str, origin: Origin) {
@@ -231,6 +300,7 @@ impl ComposedShader {
         let index = self.files.len();
         self.files.push(path.to_path_buf());
         self.names.push(name.to_string());
+        self.originals.push(text.lines().map(str::to_string).collect());
         stack.push(key);
         for (k, line) in text.lines().enumerate() {
             let include_error = |column: usize, width: usize, message: String| ShaderError::Invalid {
@@ -244,7 +314,7 @@ impl ComposedShader {
                 message,
             };
             match parse_include(line) {
-                None => self.push_line(line, Origin::File { file: index, line: k + 1 }),
+                None => self.push_line(line, Origin::File { file: index, line: k + 1, columns: None }),
                 Some(Err(column)) => {
                     return Err(include_error(
                         column,
@@ -265,7 +335,7 @@ impl ComposedShader {
                     }
                     if self.files.iter().any(|f| normalize(f) == target_key) {
                         // Included before: at most once, like `#pragma once`.
-                        self.push_line("", Origin::File { file: index, line: k + 1 });
+                        self.push_line("", Origin::File { file: index, line: k + 1, columns: None });
                         continue;
                     }
                     let included = files.read(&target).map_err(|e| {
@@ -301,26 +371,63 @@ impl ComposedShader {
     /// that the viewer must keep drawing while the clock runs. A textual check of the
     /// user's part. (`frame.frame_index` and `previous_frame` alone do not count: the
     /// built-in ray tracer reads them for jitter and accumulation.)
+    ///
+    /// A GLSL shader is animated when it reads its site's clock, mouse, frame count or
+    /// date, or its back buffer (feedback needs every frame).
     pub fn is_animated(&self) -> bool {
-        ["frame.time", "frame.mouse"].iter().any(|k| self.user_source.contains(k))
+        let inputs: &[&str] = match self.dialect {
+            Dialect::Wgsl => {
+                return ["frame.time", "frame.mouse"].iter().any(|k| self.user_source.contains(k));
+            }
+            Dialect::GlslSandbox => &["time", "mouse", "texture2D", "texture", "texelFetch"],
+            Dialect::Shadertoy => &["iTime", "iTimeDelta", "iFrame", "iMouse", "iDate", "iChannel0"],
+        };
+        let code = crate::glsl::scan::code_only(&self.user_source);
+        inputs.iter().any(|name| crate::glsl::scan::has_identifier(&code, name))
     }
 
     /// Maps a byte span of the composed source to the user's file, line and column.
     pub fn locate(&self, span: std::ops::Range<usize>) -> Location {
         let start = span.start.min(self.source.len());
         let composed = Location::from_span("composed", &self.source, start..span.end.max(start));
-        let (file, line) = match self.lines.get(composed.line - 1) {
-            Some(Origin::File { file, line }) => (self.names[*file].clone(), *line),
-            Some(Origin::Program { name, line }) => (name.to_string(), *line),
-            None => (self.names[0].clone(), 1),
-        };
-        Location { file, line, ..composed }
+        match self.lines.get(composed.line - 1) {
+            Some(Origin::File { file, line, columns }) => {
+                let original = self.originals[*file].get(line - 1).cloned().unwrap_or_default();
+                let Some(columns) = columns else {
+                    return Location { file: self.names[*file].clone(), line: *line, ..composed };
+                };
+                // Byte offsets within the composed line, mapped to the user's line.
+                let line_start = self.source[..start].rfind('\n').map_or(0, |i| i + 1);
+                let end = (span.end.max(start) - line_start).min(columns.len());
+                let from = columns.get(start - line_start).or(columns.last()).copied().unwrap_or(0);
+                let to = columns.get(end.saturating_sub(1)).copied().unwrap_or(from).max(from) + 1;
+                let at = Location::from_span(
+                    &self.names[*file],
+                    &original,
+                    from.min(original.len())..to.min(original.len()),
+                );
+                Location { line: *line, ..at }
+            }
+            Some(Origin::Program { name, line }) => {
+                Location { file: name.to_string(), line: *line, ..composed }
+            }
+            None => Location { file: self.names[0].clone(), line: 1, ..composed },
+        }
     }
 
     /// Parses and validates the composed source with naga; errors are located in the
     /// user's files.
     pub fn validate(&self) -> Result<(naga::Module, naga::valid::ModuleInfo), ShaderError> {
-        let module = naga::front::wgsl::parse_str(&self.source).map_err(|error| {
+        let module = if self.dialect.is_glsl() {
+            crate::glsl::parse(&self.source).map_err(|(span, message)| self.glsl_error_at(span, message))?
+        } else {
+            self.parse_wgsl()?
+        };
+        self.validate_module(module)
+    }
+
+    fn parse_wgsl(&self) -> Result<naga::Module, ShaderError> {
+        naga::front::wgsl::parse_str(&self.source).map_err(|error| {
             let mut message = error.message().to_string();
             let mut labels = error.labels();
             let span = labels.next().and_then(|(span, label)| {
@@ -330,7 +437,13 @@ impl ComposedShader {
                 span.to_range()
             });
             self.error_at(span, message)
-        })?;
+        })
+    }
+
+    fn validate_module(
+        &self,
+        module: naga::Module,
+    ) -> Result<(naga::Module, naga::valid::ModuleInfo), ShaderError> {
         let info = naga::valid::Validator::new(
             naga::valid::ValidationFlags::all(),
             naga::valid::Capabilities::default(),
@@ -344,9 +457,23 @@ impl ComposedShader {
                 source = cause.source();
             }
             let span = error.spans().next().and_then(|(span, _)| span.to_range());
-            self.error_at(span, message)
+            if self.dialect.is_glsl() {
+                self.glsl_error_at(span, message)
+            } else {
+                self.error_at(span, message)
+            }
         })?;
         Ok((module, info))
+    }
+
+    /// A GLSL error: located in the user's file when naga gives a span, else unplaced.
+    /// The rewrite's names are the user's again in the message.
+    fn glsl_error_at(&self, span: Option<std::ops::Range<usize>>, message: String) -> ShaderError {
+        let message = message.replace("rs_user_main", "main").replace("rs_FragColor", "gl_FragColor");
+        match span {
+            Some(span) => ShaderError::Invalid { location: Box::new(self.locate(span)), message },
+            None => ShaderError::Unplaced { file: self.names[0].clone(), message },
+        }
     }
 
     /// An error at `span` of the composed source (the start of the user's file when

@@ -9,6 +9,7 @@
 use std::borrow::Cow;
 
 use raysandbox::gpu::Gpu;
+use raysandbox::pipeline::DISPLAY_ENCODED_FORMAT;
 use raysandbox::renderer::{FrameParams, RenderExtras, Renderer};
 
 use super::view::ImageArea;
@@ -31,11 +32,15 @@ struct TracePair {
     shown: usize,
     size: [u32; 2],
     format: wgpu::TextureFormat,
+    /// The image has GL's rows, bottom-up (a GLSL shader's).
+    bottom_up: bool,
 }
 
 /// The GPU objects of compositing.
 pub struct Compositor {
     blit_pipeline: wgpu::RenderPipeline,
+    /// The blit that flips a bottom-up image.
+    flipping_blit_pipeline: wgpu::RenderPipeline,
     blit_layout: wgpu::BindGroupLayout,
     egui: egui_wgpu::Renderer,
     /// egui textures to free after the next submitted frame.
@@ -75,25 +80,45 @@ impl Compositor {
             bind_group_layouts: &[Some(&blit_layout)],
             immediate_size: 0,
         });
-        let blit_pipeline = raysandbox::renderer::fullscreen_pipeline(
-            device,
-            "blit pipeline",
-            &module,
-            &pipeline_layout,
-            format,
-            &[],
-        );
+        let blit = |label, flip: bool| {
+            let constants = [("FLIP_Y", f64::from(u8::from(flip)))];
+            raysandbox::renderer::fullscreen_pipeline(
+                device,
+                label,
+                &module,
+                &pipeline_layout,
+                format,
+                &constants,
+            )
+        };
+        let blit_pipeline = blit("blit pipeline", false);
+        let flipping_blit_pipeline = blit("flipping blit pipeline", true);
         let egui = egui_wgpu::Renderer::new(device, format, egui_wgpu::RendererOptions::default());
-        Compositor { blit_pipeline, blit_layout, egui, textures_to_free: Vec::new(), trace: None }
+        Compositor {
+            blit_pipeline,
+            flipping_blit_pipeline,
+            blit_layout,
+            egui,
+            textures_to_free: Vec::new(),
+            trace: None,
+        }
     }
 
     /// Makes the trace targets `size` in the renderer's format; true when they were
     /// made anew (then they hold no image yet).
     pub fn ensure_targets(&mut self, device: &wgpu::Device, renderer: &Renderer, size: [u32; 2]) -> bool {
         let format = renderer.target_format();
-        if self.trace.as_ref().is_some_and(|t| t.size == size && t.format == format) {
+        let bottom_up = renderer.rows_bottom_up();
+        if self
+            .trace
+            .as_ref()
+            .is_some_and(|t| t.size == size && t.format == format && t.bottom_up == bottom_up)
+        {
             return false;
         }
+        // Display values (a GLSL shader's) are shown through an sRGB view, which decodes
+        // them for the sRGB surface to encode again: the bytes reach the screen as written.
+        let shown_as = (format == DISPLAY_ENCODED_FORMAT).then_some(wgpu::TextureFormat::Rgba8UnormSrgb);
         let target = |label| {
             let texture = device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
@@ -105,22 +130,24 @@ impl Compositor {
                 usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                     | wgpu::TextureUsages::TEXTURE_BINDING
                     | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
+                view_formats: shown_as.as_slice(),
             });
             let view = texture.create_view(&Default::default());
+            let blit_view =
+                texture.create_view(&wgpu::TextureViewDescriptor { format: shown_as, ..Default::default() });
             let blit = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("blit bind group"),
                 layout: &self.blit_layout,
                 entries: &[wgpu::BindGroupEntry {
                     binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&view),
+                    resource: wgpu::BindingResource::TextureView(&blit_view),
                 }],
             });
             let history = renderer.history_bind_group(device, &view);
             TraceTarget { texture, view, blit, history }
         };
         let targets = [target("trace target A"), target("trace target B")];
-        self.trace = Some(TracePair { targets, shown: 0, size, format });
+        self.trace = Some(TracePair { targets, shown: 0, size, format, bottom_up });
         true
     }
 
@@ -175,6 +202,7 @@ impl Compositor {
         let copied = match image {
             Some((pair, shown))
                 if copy_allowed
+                    && !pair.bottom_up
                     && pair.format == target.format()
                     && pair.size == surface_size
                     && area == (ImageArea { origin: [0, 0], size: surface_size }) =>
@@ -220,11 +248,15 @@ impl Compositor {
                 multiview_mask: None,
             })
             .forget_lifetime();
-        if let (false, Some((_, shown))) = (copied, image) {
+        if let (false, Some((pair, shown))) = (copied, image) {
             let [x, y] = area.origin.map(|v| v as f32);
             let [w, h] = area.size.map(|v| v as f32);
             pass.set_viewport(x, y, w, h, 0.0, 1.0);
-            pass.set_pipeline(&self.blit_pipeline);
+            pass.set_pipeline(if pair.bottom_up {
+                &self.flipping_blit_pipeline
+            } else {
+                &self.blit_pipeline
+            });
             pass.set_bind_group(0, &shown.blit, &[]);
             pass.draw(0..3, 0..1);
         }

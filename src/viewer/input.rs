@@ -141,6 +141,12 @@ impl Pointer {
         area.contains(self.cursor.x, self.cursor.y)
     }
 
+    /// The cursor as fractions of the image area from its top-left corner.
+    pub fn in_image(&self, area: &ImageArea) -> [f64; 2] {
+        let [x, y] = self.in_area(area);
+        [x / f64::from(area.size[0].max(1)), y / f64::from(area.size[1].max(1))]
+    }
+
     /// The cursor relative to the image area's top-left corner.
     pub fn in_area(&self, area: &ImageArea) -> [f64; 2] {
         [self.cursor.x - f64::from(area.origin[0]), self.cursor.y - f64::from(area.origin[1])]

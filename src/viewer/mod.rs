@@ -35,6 +35,7 @@ mod running;
 mod save;
 mod scene_load;
 mod selection;
+mod site_input;
 mod stats;
 mod surface;
 mod view;
@@ -61,6 +62,8 @@ pub struct ViewerOptions {
     pub vsync: bool,
     /// The fragment shader; the built-in ray tracer when `None`.
     pub shader_path: Option<PathBuf>,
+    /// The shader's dialect from `--dialect`; detected when `None`.
+    pub dialect: Option<raysandbox::dialect::Dialect>,
     /// The accuracy knobs given on the command line: they win over the scene file's
     /// `[render]` table, also when the file reloads.
     pub knobs: Knobs,

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use raysandbox::accuracy::Knobs;
+use raysandbox::dialect::Dialect;
 use raysandbox::gpu::Gpu;
 use raysandbox::params::ParamValues;
 use raysandbox::renderer::{RenderError, Renderer};
@@ -35,19 +36,20 @@ pub const WATCH_DEBOUNCE: Duration = Duration::from_millis(30);
 pub enum ShaderOrigin {
     /// The copy compiled into the binary.
     Embedded,
-    /// A file on disk (the built-in shader in the source tree, or the user's).
-    File(PathBuf),
+    /// A file on disk (the built-in shader in the source tree, or the user's), in the
+    /// dialect `--dialect` gave (else detected at each compose).
+    File(PathBuf, Option<Dialect>),
 }
 
 impl ShaderOrigin {
     /// The user's shader, or the built-in one from the source tree when it is there (so
     /// that editing `shaders/raytrace.wgsl` reloads), else the embedded copy.
-    pub fn for_path(path: Option<&Path>) -> ShaderOrigin {
+    pub fn for_path(path: Option<&Path>, dialect: Option<Dialect>) -> ShaderOrigin {
         match path {
-            Some(path) => ShaderOrigin::File(path.to_path_buf()),
+            Some(path) => ShaderOrigin::File(path.to_path_buf(), dialect),
             None => {
                 let in_tree = Path::new(raysandbox::shader::SHADER_DIR).join("raytrace.wgsl");
-                if in_tree.exists() { ShaderOrigin::File(in_tree) } else { ShaderOrigin::Embedded }
+                if in_tree.exists() { ShaderOrigin::File(in_tree, None) } else { ShaderOrigin::Embedded }
             }
         }
     }
@@ -55,7 +57,7 @@ impl ShaderOrigin {
     pub fn compose(&self) -> Result<ComposedShader, ShaderError> {
         match self {
             ShaderOrigin::Embedded => Ok(ComposedShader::builtin()),
-            ShaderOrigin::File(path) => ComposedShader::compose(path, &Disk),
+            ShaderOrigin::File(path, dialect) => ComposedShader::compose_as(path, &Disk, *dialect),
         }
     }
 }
@@ -141,7 +143,7 @@ impl Reload {
     /// Points the watcher at the shader's files and the scene file.
     pub fn watch(&mut self, scene: &SceneSource) {
         let mut files = match &self.origin {
-            ShaderOrigin::File(main) => {
+            ShaderOrigin::File(main, _) => {
                 let mut files = self.files.clone();
                 if !files.contains(main) {
                     files.push(main.clone());

@@ -8,7 +8,6 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context as _, Result};
-use winit::event::WindowEvent;
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
@@ -24,11 +23,14 @@ use super::bench::{FrameDone, Script};
 use super::compositor::{Compositor, Overlay};
 use super::error_view::{ErrorView, error_size};
 use super::events::{Event, EventLog};
-use super::input::{self, Action, Pointer};
+mod window_events;
+
+use super::input::Pointer;
 use super::panel::{self, PanelActions, Selected, Status};
 use super::reload::{Reload, SceneSource, ShaderOrigin};
 use super::save;
 use super::selection::{self, MaterialEdits, Selection};
+use super::site_input::SiteInput;
 use super::stats::{FrameStages, GpuTimer, Laps, Stats};
 use super::surface::{Acquired, WindowSurface};
 use super::view::{Clock, ImageArea, ImageKey, MAX_ACCUMULATED, ViewState};
@@ -55,6 +57,8 @@ pub struct Running {
     egui_state: egui_winit::State,
     view: ViewState,
     pointer: Pointer,
+    /// The sites' mouse (GLSL Sandbox's surface, Shadertoy's iMouse) and iTimeDelta.
+    site: SiteInput,
     clock: Clock,
     /// The scene as last loaded, and where from.
     scene: Scene,
@@ -127,7 +131,7 @@ impl Running {
         let geometry = GeometryFacts::of(&scene);
         let decisions = raysandbox::auto::apply_knobs(&mut scene, &knobs, &geometry);
         scene.accuracy.progressive = options.accumulate;
-        let mut reload = Reload::new(ShaderOrigin::for_path(shader_path), proxy);
+        let mut reload = Reload::new(ShaderOrigin::for_path(shader_path, options.dialect), proxy);
         let renderer = reload.first_renderer(&gpu, surface.trace_format, &scene, &mut events)?;
         reload.set_models(&scene.models, &source);
 
@@ -155,6 +159,7 @@ impl Running {
             egui_ctx,
             egui_state,
             pointer: Pointer::default(),
+            site: SiteInput::default(),
             clock: Clock::new(),
             scene,
             source,
@@ -178,78 +183,6 @@ impl Running {
             blocked_until: None,
             first_frame_done: false,
         })
-    }
-
-    /// Routes a window event: egui first, then what it left becomes an [`Action`].
-    pub fn window_event(&mut self, event: WindowEvent) -> Result<Flow> {
-        let response = self.egui_state.on_window_event(&self.window, &event);
-        // egui-winit asks for a repaint on every RedrawRequested too; honouring that
-        // would redraw forever.
-        if response.repaint && !matches!(event, WindowEvent::RedrawRequested) {
-            self.repaint_now();
-        }
-        let free = !response.consumed;
-        let on_image =
-            free && !self.egui_ctx.is_pointer_over_egui() && self.pointer.over(&self.view.image_area);
-        let action = match event {
-            WindowEvent::RedrawRequested => return self.redraw(),
-            WindowEvent::CloseRequested => Some(Action::Quit),
-            WindowEvent::Resized(size) => {
-                self.surface.resize(&self.gpu, [size.width, size.height]);
-                self.repaint_now();
-                None
-            }
-            WindowEvent::CursorMoved { position, .. } => self.pointer.moved(position),
-            WindowEvent::MouseInput { state, button, .. } => {
-                let pick = self.view.picking_focus
-                    && on_image
-                    && state == winit::event::ElementState::Pressed
-                    && button == winit::event::MouseButton::Left;
-                // A click that picks the focus does not start an orbit.
-                let clicked = self.pointer.button(state, button, on_image && !pick);
-                let [x, y] = self.pointer.in_area(&self.view.image_area);
-                if pick { Some(Action::FocusAt(x, y)) } else { clicked.then_some(Action::SelectAt(x, y)) }
-            }
-            WindowEvent::MouseWheel { delta, .. } if on_image => {
-                Some(Action::Dolly(input::wheel_lines(delta)))
-            }
-            WindowEvent::KeyboardInput { event, .. }
-                if free && !self.egui_ctx.egui_wants_keyboard_input() =>
-            {
-                input::key_action(&event)
-            }
-            _ => None,
-        };
-        Ok(match action {
-            Some(action) => self.perform(action),
-            None => Flow::Continue,
-        })
-    }
-
-    /// Does what the user asked for with a key or the mouse.
-    fn perform(&mut self, action: Action) -> Flow {
-        match action {
-            Action::Quit => return Flow::Quit,
-            Action::ResetCamera => self.view.reset_camera(),
-            Action::TogglePanel => self.view.panel_visible = !self.view.panel_visible,
-            Action::ToggleErrorView => self.view.show_error = !self.view.show_error,
-            Action::SavePng => self.save_png(),
-            Action::PickFocus => self.view.picking_focus = true,
-            Action::FocusAt(x, y) => {
-                self.view.picking_focus = false;
-                if !self.view.focus_at(&self.scene, x, y) {
-                    self.message = Some(("no surface there to focus on".to_string(), Instant::now()));
-                }
-            }
-            Action::SelectAt(x, y) => self.select_at(x, y),
-            Action::Time(control) => self.clock.control(control),
-            Action::Orbit(dx, dy) => self.view.orbit_by(dx, dy),
-            Action::Pan(dx, dy) => self.view.pan_by(dx, dy),
-            Action::Dolly(lines) => self.view.dolly_by(lines),
-        }
-        // The panel shows the result (and the image, if it changed, is stale).
-        self.repaint_now();
-        Flow::Continue
     }
 
     fn repaint_now(&mut self) {
@@ -345,6 +278,11 @@ impl Running {
         self.repaint_now();
     }
 
+    /// The running shader's dialect.
+    fn dialect(&self) -> raysandbox::dialect::Dialect {
+        self.renderer.shader().dialect
+    }
+
     /// Whether the shader can accumulate frames.
     fn can_accumulate(&self) -> bool {
         self.renderer.declares_override("PROGRESSIVE")
@@ -376,6 +314,7 @@ impl Running {
                 (Some(layout), Some(values)) => layout.bytes(values),
                 _ => Vec::new(),
             },
+            site: self.site.key(size),
             inputs: if animated {
                 let [x, y, u, v] = mouse.map(f32::to_bits);
                 [time.to_bits(), x, y, u, v, buttons]
@@ -653,6 +592,7 @@ impl Running {
         let mut frame = FrameParams::new(&self.view.camera, size)?;
         (frame.time, frame.mouse, frame.mouse_buttons) = self.shader_inputs(size);
         frame.frame_index = self.clock.frame;
+        self.site.fill(&mut frame, self.clock.seconds());
         // Accumulate onto the previous frame only if it showed the same image.
         frame.accumulated = if same { self.accumulated } else { 0 };
         let timestamps = self.timer.as_mut().and_then(GpuTimer::begin);

@@ -207,6 +207,8 @@ pub struct ImageKey {
     /// Counts scene loads: a reloaded scene is a new image even if it compares equal.
     pub scene: u64,
     pub params: Vec<u8>,
+    /// GLSL Sandbox's surface and Shadertoy's iMouse ([`super::site_input::SiteInput::key`]).
+    pub site: [u32; 8],
     /// The clock, the mouse and its buttons as f32/u32 bits, for shaders that read them
     /// (else zero): while the clock runs they change every frame, so such a shader
     /// keeps drawing.

@@ -234,3 +234,52 @@ fn check_locates_a_broken_scene() {
     let message = stderr(&output);
     assert!(message.contains("broken.toml:2:"), "{message}");
 }
+
+/// `render` runs GLSL as users give it: the dialect from the file, `--frames` feeding the
+/// back buffer, `--mouse` per dialect, `--dialect` overriding; a GLSL error is located
+/// and no image is written; a malformed `--mouse` is a usage error.
+#[test]
+fn render_runs_glsl_shaders_with_time_frames_and_mouse() {
+    if gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let glsl = root().join("examples/shaders/glsl");
+    let out = dir.path().join("out.png");
+    let run = |args: &[&str]| {
+        let mut all = vec!["render", "--out", out.to_str().unwrap(), "--width", "32", "--height", "16"];
+        all.extend_from_slice(args);
+        raysandbox(&all)
+    };
+    let feedback = glsl.join("feedback.frag");
+    let result = run(&["--shader", feedback.to_str().unwrap(), "--frames", "3"]);
+    assert!(result.status.success(), "{}", stderr(&result));
+    assert!(!stderr(&result).contains("aspect"), "no film warning for GLSL: {}", stderr(&result));
+    assert_eq!(load_png(&out).get_pixel(5, 5).0, [3, 3, 3, 255]);
+
+    let mouse = glsl.join("shadertoy_mouse.glsl");
+    let result = run(&["--shader", mouse.to_str().unwrap(), "--mouse", "7.5,3.5"]);
+    assert!(result.status.success(), "{}", stderr(&result));
+    let image = load_png(&out);
+    assert_eq!(image.get_pixel(7, 3).0, [255, 255, 255, 255]);
+    assert_eq!(image.pixels().filter(|p| p.0[0] == 255).count(), 1);
+
+    // A GLSL Sandbox shader saved as .txt runs when told its dialect.
+    let txt = dir.path().join("clock.txt");
+    std::fs::copy(glsl.join("clock.frag"), &txt).unwrap();
+    let result = run(&["--shader", txt.to_str().unwrap(), "--dialect", "glslsandbox", "--time", "3.5"]);
+    assert!(result.status.success(), "{}", stderr(&result));
+    assert_eq!(load_png(&out).get_pixel(1, 1).0, [0, 0, 255, 255]);
+
+    let broken = dir.path().join("broken.frag");
+    std::fs::write(&broken, "void main() {\n  gl_FragColor = vec4(1.0) * ;\n}\n").unwrap();
+    std::fs::remove_file(&out).unwrap();
+    let result = run(&["--shader", broken.to_str().unwrap()]);
+    assert_eq!(result.status.code(), Some(1));
+    assert!(stderr(&result).contains("broken.frag:2:"), "{}", stderr(&result));
+    assert!(!out.exists(), "no image for a broken shader");
+
+    let bad = run(&["--shader", feedback.to_str().unwrap(), "--mouse", "3"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("X,Y"), "{}", stderr(&bad));
+}

@@ -17,6 +17,9 @@ mod bvh;
 mod cli;
 /// Numerical stability at the extremes, per accuracy variant.
 mod extremes;
+/// GLSL Sandbox and Shadertoy shaders: the sites' conventions pixel by pixel, goldens,
+/// located errors, `--dialect`.
+mod glsl;
 /// Renders of every example scene against checked-in golden PNGs.
 mod golden;
 /// The GPU renderer against the f64 CPU reference.
@@ -42,6 +45,8 @@ mod viewer;
 mod viewer_accuracy;
 /// The window's frame cost against paired offscreen renders (`bench viewer`).
 mod viewer_bench;
+/// GLSL shaders in the viewer: orientation, reload, GLSL Sandbox's surface, iMouse.
+mod viewer_glsl;
 /// Whitted ray tracing: mirrors, glass, Fresnel, the depth cutoff, and their extremes.
 mod whitted;
 /// The viewer tests' harness: Xvfb, xdotool, screenshots and the event stream.

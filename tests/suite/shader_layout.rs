@@ -63,6 +63,10 @@ fn gpu_structs_match_the_shader() {
             ("accumulated", offset_of!(FrameUniforms, accumulated)),
             ("aperture", offset_of!(FrameUniforms, aperture)),
             ("focus", offset_of!(FrameUniforms, focus)),
+            ("date", offset_of!(FrameUniforms, date)),
+            ("surface", offset_of!(FrameUniforms, surface)),
+            ("clicks", offset_of!(FrameUniforms, clicks)),
+            ("time_delta", offset_of!(FrameUniforms, time_delta)),
         ],
     );
     assert_layout(

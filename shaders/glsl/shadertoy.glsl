@@ -1,0 +1,31 @@
+// Shadertoy's inputs, set by rs_setup at the start of every invocation. iChannel0 is
+// the previous frame; iChannel1..3 are black.
+vec3 iResolution;
+float iTime;
+float iTimeDelta;
+int iFrame;
+float iFrameRate;
+vec4 iMouse;
+vec4 iDate;
+float iSampleRate;
+vec3 iChannelResolution[4];
+const int iChannel0 = 0;
+const int iChannel1 = 1;
+const int iChannel2 = 2;
+const int iChannel3 = 3;
+
+void rs_setup() {
+    rs_zero = 0.0;
+    iResolution = vec3(rs_resolution, 1.0);
+    iTime = rs_time;
+    iTimeDelta = rs_time_delta;
+    iFrame = int(rs_frame_index);
+    iFrameRate = rs_time_delta > 0.0 ? 1.0 / rs_time_delta : 60.0;
+    iMouse = rs_clicks;
+    iDate = rs_date;
+    iSampleRate = 44100.0;
+    iChannelResolution[0] = vec3(vec2(rs_back_size()), 1.0);
+    iChannelResolution[1] = vec3(1.0);
+    iChannelResolution[2] = vec3(1.0);
+    iChannelResolution[3] = vec3(1.0);
+}

@@ -1,0 +1,105 @@
+//! Which language a shader file is written in: WGSL against the prelude, or GLSL as
+//! GLSL Sandbox or Shadertoy run it. The file's extension decides between WGSL and
+//! GLSL; a GLSL file's own text decides between the two sites, and `--dialect` overrides
+//! both.
+
+use std::path::Path;
+
+/// A shader dialect.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum)]
+pub enum Dialect {
+    /// WGSL that defines `fn main_image(pixel: vec2<f32>) -> vec4<f32>` (shaders/prelude.wgsl).
+    Wgsl,
+    /// GLSL Sandbox: `void main()` writing `gl_FragColor`, with `time`, `mouse`,
+    /// `resolution`, a `sampler2D` back buffer and `surfacePosition`.
+    #[value(name = "glslsandbox")]
+    GlslSandbox,
+    /// Shadertoy's Image pass: `void mainImage(out vec4 fragColor, in vec2 fragCoord)`
+    /// with `iTime`, `iResolution`, `iMouse`, `iFrame`, `iDate`, `iChannel0..3`.
+    Shadertoy,
+}
+
+impl Dialect {
+    /// Whether the dialect is GLSL (either site).
+    pub fn is_glsl(self) -> bool {
+        self != Dialect::Wgsl
+    }
+
+    /// The name `--dialect` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Dialect::Wgsl => "wgsl",
+            Dialect::GlslSandbox => "glslsandbox",
+            Dialect::Shadertoy => "shadertoy",
+        }
+    }
+
+    /// The dialect of `path` with contents `text`: `.wgsl` (or any extension but
+    /// `.frag`/`.glsl`) is WGSL; a GLSL file that defines `mainImage` is Shadertoy, one
+    /// that defines `main` or writes `gl_FragColor` is GLSL Sandbox. `Err` says why a
+    /// GLSL file is neither or both.
+    pub fn detect(path: &Path, text: &str) -> Result<Dialect, String> {
+        let glsl = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("frag") || e.eq_ignore_ascii_case("glsl"));
+        if !glsl {
+            return Ok(Dialect::Wgsl);
+        }
+        let code = crate::glsl::scan::code_only(text);
+        let defines = |name: &str| crate::glsl::scan::defines_function(&code, name);
+        let shadertoy = defines("mainImage");
+        let sandbox = defines("main") || crate::glsl::scan::has_identifier(&code, "gl_FragColor");
+        match (shadertoy, sandbox) {
+            (true, false) => Ok(Dialect::Shadertoy),
+            (false, true) => Ok(Dialect::GlslSandbox),
+            (true, true) => {
+                Err("the file defines both `mainImage` (Shadertoy) and `main` or `gl_FragColor` \
+                 (GLSL Sandbox): choose one with --dialect shadertoy or --dialect glslsandbox"
+                    .to_string())
+            }
+            (false, false) => Err("neither `void main()` writing `gl_FragColor` (GLSL Sandbox) nor \
+                 `void mainImage(out vec4 fragColor, in vec2 fragCoord)` (Shadertoy) is defined"
+                .to_string()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn detect(name: &str, text: &str) -> Result<Dialect, String> {
+        Dialect::detect(Path::new(name), text)
+    }
+
+    #[test]
+    fn the_extension_decides_wgsl_against_glsl() {
+        assert_eq!(detect("a.wgsl", "void main() { gl_FragColor = vec4(1.0); }"), Ok(Dialect::Wgsl));
+        assert_eq!(detect("a.frag", "void main() { gl_FragColor = vec4(1.0); }"), Ok(Dialect::GlslSandbox));
+        assert_eq!(detect("a.GLSL", "void main() { gl_FragColor = vec4(1.0); }"), Ok(Dialect::GlslSandbox));
+    }
+
+    #[test]
+    fn a_glsl_file_tells_its_site() {
+        let toy = "void mainImage(out vec4 fragColor, in vec2 fragCoord) { fragColor = vec4(1.0); }";
+        assert_eq!(detect("a.glsl", toy), Ok(Dialect::Shadertoy));
+        // `main` in a comment or as part of a longer name says nothing.
+        let toy_with_words =
+            format!("// void main() would be GLSL Sandbox\nfloat mainly(float x) {{ return x; }}\n{toy}");
+        assert_eq!(detect("a.glsl", &toy_with_words), Ok(Dialect::Shadertoy));
+        // gl_FragColor alone (main spelled with a space before the parenthesis).
+        assert_eq!(
+            detect("a.frag", "void main (void) { gl_FragColor = vec4(0.); }"),
+            Ok(Dialect::GlslSandbox)
+        );
+    }
+
+    #[test]
+    fn ambiguous_and_empty_files_say_what_to_do() {
+        let both = "void mainImage(out vec4 c, in vec2 p) { c = vec4(1.); }\nvoid main() { gl_FragColor = vec4(1.); }";
+        assert!(detect("a.frag", both).unwrap_err().contains("--dialect"));
+        let neither = "float f(float x) { return x; }";
+        assert!(detect("a.frag", neither).unwrap_err().contains("mainImage"));
+    }
+}
