@@ -9,10 +9,8 @@ use clap::{Parser, Subcommand};
 use raysandbox::accuracy::{Accel, Fresnel, OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::bench;
 use raysandbox::dialect::Dialect;
-use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT};
-use raysandbox::renderer::{FrameParams, Output, Renderer};
+use raysandbox::gpu::Gpu;
 use raysandbox::scene::Scene;
-use raysandbox::shader::{ComposedShader, Disk};
 
 /// A shader sandbox for ray tracing in WGSL. Without a subcommand, opens the viewer.
 #[derive(Parser)]
@@ -217,6 +215,21 @@ enum Command {
         #[command(flatten)]
         knobs: Knobs,
     },
+    /// Screenshot tests: render every case of DIR/snapshots.toml headless and compare it
+    /// with DIR/golden/<case>.png; exits non-zero if any case fails or has no golden.
+    Snapshot {
+        /// The directory holding snapshots.toml and golden/.
+        dir: PathBuf,
+        /// Write the goldens of failing and new cases (and say which).
+        #[arg(long)]
+        bless: bool,
+        /// Run only the cases whose name contains this.
+        #[arg(long)]
+        filter: Option<String>,
+        /// Also write a JUnit XML report here, for CI systems.
+        #[arg(long)]
+        junit: Option<PathBuf>,
+    },
     /// Validate a scene file and print what its shader will contain, each accuracy knob
     /// with where it came from, and the facts of the scene that bear on it.
     Check {
@@ -308,41 +321,62 @@ pub fn run() -> Result<()> {
             if reference && shader.is_some() {
                 bail!("--reference renders the built-in ray tracer only; it cannot run --shader");
             }
-            let mut scene = load_scene(scene.as_deref())?;
-            let decisions = knobs.apply(&mut scene);
-            if shader.is_none() {
-                for line in check_lines(&scene, &decisions, &knobs) {
+            let setup = raysandbox::snapshot::Setup {
+                shader,
+                dialect,
+                scene,
+                width,
+                height,
+                time,
+                frames,
+                mouse,
+                knobs: knobs.chosen(),
+            };
+            // Composed first: a bad scene or shader fails before the GPU starts.
+            let prepared = setup.prepare()?;
+            if prepared.shader.is_none() {
+                for line in check_lines(&prepared.scene, &prepared.decisions, &knobs) {
                     log::info!("{line}");
                 }
             }
-            // Composed first: a bad shader fails before the GPU starts.
-            let shader = match &shader {
-                Some(path) => Some(ComposedShader::compose_as(path, &Disk, dialect)?),
-                None => None,
-            };
             // A GLSL shader has no camera: the film's aspect says nothing about its pixels.
-            let camera = shader.as_ref().is_none_or(|s| !s.dialect.is_glsl());
-            let resolution = resolution(&scene, width, height, camera);
-            let mut frame =
-                FrameParams::new(&scene.camera, resolution).context("the scene's camera cannot be used")?;
-            frame.time = time;
-            if let Some([x, y]) = mouse {
-                frame.press_mouse(x, y);
+            if prepared.shader.as_ref().is_none_or(|s| !s.dialect.is_glsl()) {
+                warn_unless_square(&prepared.scene, prepared.frame.resolution);
             }
+            let resolution = prepared.frame.resolution;
             let image = if reference {
-                raysandbox::reference::render(&scene, &frame).to_rgba8()
+                raysandbox::reference::render(&prepared.scene, &prepared.frame).to_rgba8()
             } else {
                 let gpu = Gpu::headless()?;
                 log::info!("rendering on {}", gpu.adapter_summary());
-                let shader = shader.unwrap_or_else(ComposedShader::builtin);
-                let renderer =
-                    Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader)?;
-                raysandbox::gpu::render_sequence(&gpu, &renderer, &frame, frames)?
+                prepared.render_frames(&gpu, frames)?
             };
             image
                 .save_with_format(&out, image::ImageFormat::Png)
                 .with_context(|| format!("cannot write {}", out.display()))?;
             eprintln!("wrote {} ({}x{})", out.display(), resolution[0], resolution[1]);
+            Ok(())
+        }
+        Command::Snapshot { dir, bless, filter, junit } => {
+            let gpu = Gpu::headless()?;
+            println!("raysandbox snapshot {}: rendering on {}", dir.display(), gpu.adapter_summary());
+            let options = raysandbox::snapshot::Options { bless, filter };
+            let report = raysandbox::snapshot::run(&gpu, &dir, &options)?;
+            println!("{}", report.summary());
+            if let Some(path) = junit {
+                std::fs::write(&path, raysandbox::snapshot::junit::to_xml(&report))
+                    .with_context(|| format!("cannot write {}", path.display()))?;
+            }
+            if report.results.is_empty() {
+                bail!(
+                    "no case ran{}",
+                    options.filter.map(|f| format!(" (--filter {f})")).unwrap_or_default()
+                );
+            }
+            let failures = report.failures();
+            if failures > 0 {
+                bail!("{failures} of {} cases failed", report.results.len());
+            }
             Ok(())
         }
         Command::Check { scene: path, knobs } => {
@@ -479,21 +513,12 @@ fn load_scene(path: Option<&Path>) -> Result<Scene> {
     })
 }
 
-/// The image size: what was asked for, with a missing side derived from the film's
-/// aspect ratio so that pixels are square; warns when they would not be (only when the
-/// shader uses the scene's `camera`).
-fn resolution(scene: &Scene, width: Option<u32>, height: Option<u32>, camera: bool) -> [u32; 2] {
+/// Warns when `resolution` does not match the film's aspect ratio: pixels will not be
+/// square.
+fn warn_unless_square(scene: &Scene, [w, h]: [u32; 2]) {
     let aspect = scene.camera.film.width / scene.camera.film.height;
-    let derive = |side: u32, ratio: f64| ((f64::from(side) * ratio).round() as u32).max(1);
-    let [w, h] = match (width, height) {
-        (Some(w), Some(h)) => [w, h],
-        (Some(w), None) => [w, derive(w, 1.0 / aspect)],
-        (None, Some(h)) => [derive(h, aspect), h],
-        (None, None) => [640, derive(640, 1.0 / aspect)],
-    };
     let pixel_aspect = (f64::from(w) / f64::from(h)) / aspect;
-    if camera && (pixel_aspect - 1.0).abs() > 0.01 {
+    if (pixel_aspect - 1.0).abs() > 0.01 {
         log::warn!("{w}x{h} does not match the film's aspect ratio {aspect:.4}: pixels will not be square");
     }
-    [w, h]
 }

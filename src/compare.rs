@@ -50,16 +50,6 @@ pub fn compare(a: &RgbaImage, b: &RgbaImage) -> ImageDiff {
     ImageDiff { mean: sum as f64 / (pixels.max(1) * 3 * 255) as f64, max, noticeable_pixels, pixels }
 }
 
-/// `|a - b|` per channel, scaled by 4 so small differences are visible; opaque.
-pub fn difference_image(a: &RgbaImage, b: &RgbaImage) -> RgbaImage {
-    assert_eq!(a.dimensions(), b.dimensions(), "compared images differ in size");
-    RgbaImage::from_fn(a.width(), a.height(), |x, y| {
-        let (pa, pb) = (a.get_pixel(x, y).0, b.get_pixel(x, y).0);
-        let d = |c: usize| pa[c].abs_diff(pb[c]).saturating_mul(4);
-        image::Rgba([d(0), d(1), d(2), 255])
-    })
-}
-
 /// Share of positions where two masks agree, in [0, 1].
 pub fn mask_agreement(a: &[bool], b: &[bool]) -> f64 {
     assert_eq!(a.len(), b.len(), "compared masks differ in size");

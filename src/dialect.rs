@@ -6,7 +6,8 @@
 use std::path::Path;
 
 /// A shader dialect.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Dialect {
     /// WGSL that defines `fn main_image(pixel: vec2<f32>) -> vec4<f32>` (shaders/prelude.wgsl).
     Wgsl,

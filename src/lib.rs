@@ -56,4 +56,5 @@ pub mod renderer;
 pub mod scene;
 pub mod shader;
 pub mod site;
+pub mod snapshot;
 pub mod stats;

@@ -4,10 +4,11 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use image::RgbaImage;
-use raysandbox::compare::{compare, difference_image};
+use raysandbox::compare::ImageDiff;
 use raysandbox::gpu::{Gpu, OFFSCREEN_FORMAT, render_image};
 use raysandbox::renderer::{FrameParams, Output, Renderer};
 use raysandbox::scene::Scene;
+use raysandbox::snapshot::{Tolerance, assert_golden};
 
 /// The example scenes every image test covers.
 pub const EXAMPLE_SCENES: &[&str] = &["default", "spheres", "box", "focus", "whitted", "meshes"];
@@ -64,53 +65,30 @@ pub fn gpu_render(gpu: &Gpu, scene: &Scene, resolution: [u32; 2], output: Output
     render_image(gpu, &renderer, &frame).expect("render succeeds")
 }
 
-/// Compares `actual` with `tests/golden/<name>.png`. With `RAYSANDBOX_BLESS=1` the golden
-/// is (re)written instead. On failure `<name>-actual.png` and `<name>-difference.png` are
-/// written next to the golden, and the test panics with the numbers.
+/// Compares `actual` with `tests/golden/<name>.png` through the same code as
+/// `raysandbox snapshot` (`raysandbox::snapshot::assert_golden`): on failure
+/// `<name>.actual.png` and FLIP's heatmap `<name>.diff.png` are written beside the
+/// golden; `RAYSANDBOX_BLESS=1` (re)writes it instead, refused under `CI`.
+///
+/// The goldens are rendered on lavapipe, which reproduces them exactly: in CI on
+/// lavapipe (which `.ci/run` pins) no channel may move by more than 1/255, where the
+/// tolerance for other drivers (`max_mean`, and `max_noticeable_fraction` of pixels off
+/// by more than `ImageDiff::NOTICEABLE`) would let a real change through.
 pub fn check_golden(name: &str, actual: &RgbaImage, max_mean: f64, max_noticeable_fraction: f64) {
-    let dir = root().join("tests/golden");
-    let golden_path = dir.join(format!("{name}.png"));
+    let golden = root().join("tests/golden").join(format!("{name}.png"));
     let ci = std::env::var_os("CI").is_some();
-    if std::env::var_os("RAYSANDBOX_BLESS").is_some() {
-        // A golden is checked in only after a person has looked at it: never from CI.
-        assert!(!ci, "RAYSANDBOX_BLESS is refused under CI: bless goldens locally and look at them");
-        actual.save(&golden_path).expect("write golden");
-        eprintln!("blessed {}", golden_path.display());
-        return;
-    }
-    let golden = load_png(&golden_path);
-    let fail = |why: String| -> ! {
-        let actual_path = dir.join(format!("{name}-actual.png"));
-        actual.save(&actual_path).expect("write actual");
-        if golden.dimensions() == actual.dimensions() {
-            difference_image(&golden, actual)
-                .save(dir.join(format!("{name}-difference.png")))
-                .expect("write diff");
-        }
-        panic!("{name}: {why}; wrote {} (RAYSANDBOX_BLESS=1 regenerates the golden)", actual_path.display());
-    };
-    if golden.dimensions() != actual.dimensions() {
-        fail(format!("size {:?} differs from the golden's {:?}", actual.dimensions(), golden.dimensions()));
-    }
-    let diff = compare(&golden, actual);
-    // The goldens are rendered on lavapipe, which reproduces them exactly: in CI on
-    // lavapipe (which `.ci/run` pins) no channel may move by more than 1/255, where the
-    // tolerance below, meant for other drivers, would let a real change through.
     let lavapipe = gpu().is_some_and(|gpu| gpu.adapter.get_info().name.contains("llvmpipe"));
-    if ci && lavapipe && diff.max > 1 {
-        fail(format!(
-            "a channel differs by {}/255 on lavapipe, which reproduces its goldens exactly",
-            diff.max
-        ));
-    }
-    if diff.mean > max_mean || diff.noticeable_fraction() > max_noticeable_fraction {
-        fail(format!(
-            "mean error {:.5} (limit {max_mean}), {:.3}% noticeably different pixels (limit {:.3}%)",
-            diff.mean,
-            100.0 * diff.noticeable_fraction(),
-            100.0 * max_noticeable_fraction
-        ));
-    }
+    let tolerance = if ci && lavapipe {
+        Tolerance::max_channel(1)
+    } else {
+        Tolerance {
+            mean: Some(max_mean),
+            over: Some(ImageDiff::NOTICEABLE),
+            fraction: Some(max_noticeable_fraction),
+            ..Tolerance::default()
+        }
+    };
+    assert_golden(&golden, actual, &tolerance);
 }
 
 /// Reads a PNG as RGBA8.

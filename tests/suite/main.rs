@@ -35,6 +35,8 @@ mod scene_files;
 mod shader_layout;
 /// User shaders on the GPU: example shaders, broken shaders keep the old pipeline.
 mod shaders;
+/// `raysandbox snapshot`: goldens, bless, tolerances, JUnit, the examples' cases.
+mod snapshot;
 /// Scene-specialised pipelines: the same image as the generic one, and the cache.
 mod specialise;
 /// The interactive viewer under Xvfb: layout, orbit, screenshot key, reload, knobs,
