@@ -251,7 +251,9 @@ enum Command {
         /// `specialise` times pipelines specialised for the scene against the generic one
         /// on three scenes and writes specialise.md (see --report).
         /// `auto` runs the sweeps behind the `auto` knobs' thresholds and writes auto.md.
-        #[arg(value_parser = ["viewer", "reload", "accuracy", "scale", "specialise", "auto"])]
+        /// `editor` measures the in-window editor on a 500-line shader: frames idle and
+        /// while typing, and a keystroke and pause to new pixels.
+        #[arg(value_parser = ["viewer", "reload", "editor", "accuracy", "scale", "specialise", "auto"])]
         what: Option<String>,
         /// Scene file (TOML); the built-in scene when omitted.
         #[arg(long)]
@@ -480,6 +482,7 @@ pub fn run() -> Result<()> {
                 events: false,
                 bench: Some(match what.as_deref() {
                     Some("reload") => crate::viewer::BenchKind::Reload(frames.clamp(20, 200)),
+                    Some("editor") => crate::viewer::BenchKind::Editor,
                     _ => crate::viewer::BenchKind::Frames(frames),
                 }),
             })

@@ -27,6 +27,9 @@ pub enum BenchKind {
     Frames(usize),
     /// Save-to-new-pixels latency over this many saves (`raysandbox bench reload`).
     Reload(usize),
+    /// The in-window editor: frames idle and typing, pause-to-pixels latency
+    /// (`raysandbox bench editor`).
+    Editor,
 }
 
 /// What a frame did, for the script.
@@ -57,6 +60,10 @@ pub trait Script {
     fn keeps_drawing(&self) -> bool {
         false
     }
+    /// Input events for egui this frame, as if typed (the editor benchmark's keys).
+    fn input(&mut self) -> Vec<egui::Event> {
+        Vec::new()
+    }
 }
 
 /// The viewer as the user drives it.
@@ -78,6 +85,11 @@ pub fn setup(kind: Option<BenchKind>) -> Result<Setup> {
         Some(BenchKind::Frames(frames)) => Setup { script: Box::new(ViewerBench::new(frames)), shader: None },
         Some(BenchKind::Reload(saves)) => {
             let bench = ReloadBench::start(saves)?;
+            let shader = Some(bench.path.clone());
+            Setup { script: Box::new(bench), shader }
+        }
+        Some(BenchKind::Editor) => {
+            let bench = super::bench_editor::EditorBench::start()?;
             let shader = Some(bench.path.clone());
             Setup { script: Box::new(bench), shader }
         }

@@ -110,6 +110,10 @@ pub enum Event {
     Failed { what: &'static str, message: String },
     /// The viewer is closing.
     Exit,
+    /// The code editor: "opened", "closed", "compiled" (the typed text was built, or
+    /// `line` has its error), "saved", "conflict" (the file changed on disk under unsaved
+    /// edits), "quit_asked" (quitting waits for the unsaved-changes answer).
+    Editor { what: &'static str, file: Option<String>, line: Option<usize>, ok: bool },
 }
 
 impl Event {

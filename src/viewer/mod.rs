@@ -25,7 +25,9 @@
 //! window draws nothing at all.
 
 mod bench;
+mod bench_editor;
 mod compositor;
+mod editor;
 mod error_view;
 mod events;
 mod input;

@@ -34,6 +34,8 @@ pub struct PanelActions {
     pub pick_focus: bool,
     pub save_png: bool,
     pub save_view: bool,
+    /// Show or hide the code editor.
+    pub toggle_editor: bool,
 }
 
 /// What the status section shows.
@@ -145,6 +147,7 @@ fn panel_contents(
         actions.reset = ui.button("reset (R)").clicked();
         actions.save_png = ui.button("save PNG (P)").clicked();
         actions.save_view = ui.button("save view to scene").clicked();
+        actions.toggle_editor = ui.button("edit shader (Ctrl+E)").clicked();
     });
     ui.separator();
     let info = gpu.adapter.get_info();

@@ -55,10 +55,32 @@ impl ShaderOrigin {
     }
 
     pub fn compose(&self) -> Result<ComposedShader, ShaderError> {
-        match self {
-            ShaderOrigin::Embedded => Ok(ComposedShader::builtin()),
-            ShaderOrigin::File(path, dialect) => ComposedShader::compose_as(path, &Disk, *dialect),
+        self.compose_with(None)
+    }
+
+    /// [`ShaderOrigin::compose`] with `text` in place of the main file's contents (the
+    /// editor's unsaved text); includes are read from disk as always.
+    pub fn compose_with(&self, text: Option<&str>) -> Result<ComposedShader, ShaderError> {
+        match (self, text) {
+            (ShaderOrigin::Embedded, _) => Ok(ComposedShader::builtin()),
+            (ShaderOrigin::File(path, dialect), None) => ComposedShader::compose_as(path, &Disk, *dialect),
+            (ShaderOrigin::File(path, dialect), Some(text)) => {
+                ComposedShader::compose_as(path, &MainText { main: path, text }, *dialect)
+            }
         }
+    }
+}
+
+/// The files of a shader whose main file is being edited: `text` for it, the disk for
+/// the others.
+struct MainText<'a> {
+    main: &'a Path,
+    text: &'a str,
+}
+
+impl raysandbox::shader::SourceFiles for MainText<'_> {
+    fn read(&self, path: &Path) -> std::io::Result<String> {
+        if path == self.main { Ok(self.text.to_string()) } else { Disk.read(path) }
     }
 }
 
@@ -81,6 +103,8 @@ pub struct Reload {
     watcher: Option<Watcher>,
     pub origin: ShaderOrigin,
     pub shader_error: Option<String>,
+    /// Where the shader error is, when it has a place.
+    pub shader_error_at: Option<raysandbox::location::Location>,
     pub scene_error: Option<String>,
     /// When a vanished shader file is looked for again.
     pub retry_at: Option<Instant>,
@@ -107,6 +131,7 @@ impl Reload {
             watcher,
             origin,
             shader_error: None,
+            shader_error_at: None,
             scene_error: None,
             retry_at: None,
             missing_since: None,
@@ -196,9 +221,10 @@ impl Reload {
         params: &mut Option<ParamValues>,
         scene: &SceneSource,
         events: &mut EventLog,
+        text: Option<&str>,
     ) -> bool {
         self.retry_at = None;
-        let composed = match self.origin.compose() {
+        let composed = match self.origin.compose_with(text) {
             Ok(composed) => composed,
             // Editors that delete and recreate, or rename over, leave a moment without
             // the file: look again shortly, and only complain if it stays gone.
@@ -225,6 +251,7 @@ impl Reload {
         if composed.content_hash() == renderer.shader().content_hash() {
             // The text that is drawing (a save without changes, or an error undone).
             self.shader_error = None;
+            self.shader_error_at = None;
             log::debug!("shader unchanged: no rebuild");
             return false;
         }
@@ -237,6 +264,7 @@ impl Reload {
         }
         let done = Instant::now();
         self.shader_error = None;
+        self.shader_error_at = None;
         *params = renderer
             .params_layout()
             .map(|layout| layout.carry_over(old_params.as_ref().map(|(l, v)| (l, v))));
@@ -260,6 +288,7 @@ impl Reload {
         let message = error.to_string();
         events.emit(Event::reload_failed("shader", location, message.clone()));
         self.shader_error = Some(message);
+        self.shader_error_at = location.cloned();
     }
 
     /// Starts reloading the scene file with `knobs` (the user's) over its `[render]`

@@ -23,8 +23,10 @@ use super::bench::{FrameDone, Script};
 use super::compositor::{Compositor, Overlay};
 use super::error_view::{ErrorView, error_size};
 use super::events::{Event, EventLog};
+mod editing;
 mod window_events;
 
+use super::editor::Editor;
 use super::input::Pointer;
 use super::panel::{self, PanelActions, Selected, Status};
 use super::reload::{Reload, SceneSource, ShaderOrigin};
@@ -59,6 +61,10 @@ pub struct Running {
     pointer: Pointer,
     /// The sites' mouse (GLSL Sandbox's surface, Shadertoy's iMouse) and iTimeDelta.
     site: SiteInput,
+    /// The code editor (Ctrl+E).
+    editor: Editor,
+    /// The editor's unsaved-changes question was answered with quit.
+    quit_now: bool,
     clock: Clock,
     /// The scene as last loaded, and where from.
     scene: Scene,
@@ -134,6 +140,12 @@ impl Running {
         let mut reload = Reload::new(ShaderOrigin::for_path(shader_path, options.dialect), proxy);
         let renderer = reload.first_renderer(&gpu, surface.trace_format, &scene, &mut events)?;
         reload.set_models(&scene.models, &source);
+        let editor = match &reload.origin {
+            ShaderOrigin::File(path, _) => Editor::new(Some(path.clone()), renderer.shader().dialect, ""),
+            ShaderOrigin::Embedded => {
+                Editor::new(None, renderer.shader().dialect, raysandbox::shader::RAYTRACE_WGSL)
+            }
+        };
 
         let egui_ctx = egui::Context::default();
         panel::lean_style(&egui_ctx);
@@ -160,6 +172,8 @@ impl Running {
             egui_state,
             pointer: Pointer::default(),
             site: SiteInput::default(),
+            editor,
+            quit_now: false,
             clock: Clock::new(),
             scene,
             source,
@@ -203,20 +217,22 @@ impl Running {
             self.window.request_redraw();
             return None;
         }
-        [self.repaint_at, self.reload.retry_at].into_iter().flatten().min()
+        [self.repaint_at, self.reload.retry_at, self.editor.due_at()].into_iter().flatten().min()
     }
 
-    /// A wake-up time was reached: look again for a shader file that was missing.
+    /// A wake-up time was reached: look again for a shader file that was missing, and
+    /// compile the editor's text once typing paused.
     pub fn wake_up(&mut self, now: Instant) {
         if self.reload.retry_at.is_some_and(|at| at <= now) {
             self.reload_shader();
         }
+        self.compile_editor_if_due(now);
     }
 
     /// The watcher reports changed paths: reload what they belong to.
     pub fn files_changed(&mut self, paths: &[PathBuf]) {
         let touched = self.reload.touched(paths, &self.source);
-        if touched.shader {
+        if touched.shader && self.editor_follows_disk() {
             self.reload_shader();
         }
         if touched.scene {
@@ -225,12 +241,19 @@ impl Running {
     }
 
     fn reload_shader(&mut self) {
+        self.reload_shader_text(None);
+    }
+
+    /// Rebuilds the shader from its files, with `text` for the main one when given (the
+    /// editor's unsaved text).
+    fn reload_shader_text(&mut self, text: Option<&str>) {
         self.reload.reload_shader(
             &self.gpu,
             &mut self.renderer,
             &mut self.params,
             &self.source,
             &mut self.events,
+            text,
         );
         // A new shader is a new image key; an error (or its end) changes the overlay.
         self.repaint_now();
@@ -350,7 +373,12 @@ impl Running {
         self.update_error_view();
         let mut laps = Laps::start();
         let overlay = self.run_panel();
+        // After this frame's keystrokes: a pause is measured from the last one handled.
+        self.compile_editor_if_due(Instant::now());
         laps.stages.panel = laps.lap();
+        if self.quit_now {
+            return Ok(Flow::Quit);
+        }
         let Acquired::Frame(frame) = self.surface.acquire(&self.gpu)? else {
             self.blocked_until = Some(Instant::now() + SKIPPED_FRAME_RETRY);
             return Ok(Flow::Continue);
@@ -390,7 +418,8 @@ impl Running {
     /// Runs egui: the panel and the overlay. Applies what the panel asked for and lays
     /// out the image area; returns what egui paints.
     fn run_panel(&mut self) -> Overlay {
-        let raw_input = self.egui_state.take_egui_input(&self.window);
+        let mut raw_input = self.egui_state.take_egui_input(&self.window);
+        raw_input.events.extend(self.script.input());
         let mut actions = PanelActions::default();
         let mut image_rect = egui::Rect::NOTHING;
         let errors = self.reload.errors();
@@ -414,7 +443,9 @@ impl Running {
         let selection = self.selection.filter(|s| s.material < self.scene.materials.len());
         let mut material = selection.map(|s| self.scene.materials[s.material].clone());
         let scene = &self.scene;
+        let mut editor_actions = Default::default();
         let mut output = self.egui_ctx.run_ui(raw_input, |ui| {
+            editor_actions = self.editor.ui(ui);
             let params = params.as_mut().map(|(layout, values)| (*layout, &mut **values));
             let selected = selection.zip(material.as_mut()).map(|(selection, material)| Selected {
                 scene,
@@ -441,7 +472,11 @@ impl Running {
         {
             self.edit_material(selection.material, material);
         }
+        if actions.toggle_editor {
+            self.toggle_editor();
+        }
         self.apply_panel(actions);
+        self.apply_editor(editor_actions);
         Overlay { paint_jobs: self.egui_ctx.tessellate(output.shapes, ppp), pixels_per_point: ppp }
     }
 
@@ -686,6 +721,7 @@ impl Running {
                 self.source = SceneSource::File(path.clone());
                 self.view.home = self.view.camera;
                 self.window.set_title(&window_title(&self.source));
+                self.editor.title_marked = false; // The editor's mark goes back on next frame.
                 self.reload.watch(&self.source);
                 self.tell_saved("view", &path, format!("saved the view to {}", path.display()));
             }

@@ -47,6 +47,8 @@ mod viewer;
 mod viewer_accuracy;
 /// The window's frame cost against paired offscreen renders (`bench viewer`).
 mod viewer_bench;
+/// The in-window editor: compile as you type, errors, undo, saving, conflicts, quitting.
+mod viewer_editor;
 /// GLSL shaders in the viewer: orientation, reload, GLSL Sandbox's surface, iMouse.
 mod viewer_glsl;
 /// Whitted ray tracing: mirrors, glass, Fresnel, the depth cutoff, and their extremes.

@@ -85,6 +85,7 @@ fn viewer_pans_zooms_and_resets_glsl_sandboxs_surface() {
     let first = x.wait_for_still(&viewer.window, &shot, Duration::from_secs(5));
     let drag = |button: &str, to: [u32; 2]| {
         x.run("xdotool", &["mousemove", "--window", &viewer.window, "100", "90"]);
+        std::thread::sleep(Duration::from_millis(200));
         x.run("xdotool", &["mousedown", button]);
         for k in 1..=4u32 {
             let p = [100 + (to[0] - 100) * k / 4, 90 + (to[1] - 90) * k / 4].map(|v| v.to_string());
@@ -110,7 +111,9 @@ fn viewer_pans_zooms_and_resets_glsl_sandboxs_surface() {
     });
     x.run("xdotool", &["keydown", "Shift_L"]);
     std::thread::sleep(Duration::from_millis(200));
-    x.run("xdotool", &["mousemove", "--window", &viewer.window, "100", "90", "click", "1"]);
+    x.run("xdotool", &["mousemove", "--window", &viewer.window, "100", "90"]);
+    std::thread::sleep(Duration::from_millis(200));
+    x.run("xdotool", &["click", "1"]);
     std::thread::sleep(Duration::from_millis(200));
     x.run("xdotool", &["keyup", "Shift_L"]);
     x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "reset", |img| {
@@ -130,13 +133,26 @@ fn viewer_feeds_shadertoys_imouse_from_clicks() {
     copy_example(dir, "shadertoy_mouse.glsl");
     let (viewer, area) = start(&x, dir, "shadertoy_mouse.glsl");
     let shot = dir.join("shot.png");
-    x.run("xdotool", &["mousemove", "--window", &viewer.window, "200", "50", "mousedown", "1"]);
-    let img = x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "a white pixel", |img| {
-        img.pixels().any(|p| p.0[0] == 255)
-    });
-    x.run("xdotool", &["mouseup", "1"]);
-    let white: Vec<(u32, u32)> =
-        img.enumerate_pixels().filter(|(_, _, p)| p.0[0] == 255).map(|(x, y, _)| (x, y)).collect();
+    // Move in steps and let the window see the pointer arrive, then press. Under load
+    // on a shared machine Xvfb has delivered a press before the motion that led to it;
+    // the press is then tried again (at most three times), each time from a release.
+    let mut white = Vec::new();
+    for _ in 0..3 {
+        for (px, py) in [(180, 40), (195, 48), (200, 50)] {
+            x.run("xdotool", &["mousemove", "--window", &viewer.window, &px.to_string(), &py.to_string()]);
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        std::thread::sleep(Duration::from_millis(200));
+        x.run("xdotool", &["mousedown", "1"]);
+        let img = x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "a white pixel", |img| {
+            img.pixels().any(|p| p.0[0] == 255)
+        });
+        x.run("xdotool", &["mouseup", "1"]);
+        white = img.enumerate_pixels().filter(|(_, _, p)| p.0[0] == 255).map(|(x, y, _)| (x, y)).collect();
+        if white.len() == 1 && white[0].0.abs_diff(area[0] + 200) <= 1 {
+            break;
+        }
+    }
     assert_eq!(white.len(), 1, "{white:?}");
     let (wx, wy) = white[0];
     // The pointer's pixel, give or take the half pixel between the cursor's position

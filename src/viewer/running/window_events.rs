@@ -77,7 +77,8 @@ impl Running {
     /// Does what the user asked for with a key or the mouse.
     fn perform(&mut self, action: Action) -> Flow {
         match action {
-            Action::Quit => return Flow::Quit,
+            Action::Quit if self.may_quit() => return Flow::Quit,
+            Action::Quit => {}
             Action::ResetCamera => {
                 self.view.reset_camera();
                 self.site.surface = Default::default();

@@ -1,0 +1,401 @@
+//! The code editor over the image (Ctrl+E), as on GLSL Sandbox: the running shader's
+//! main file with syntax highlighting and line numbers, compiled as you type after a
+//! pause, errors marked at their line, and saves that never lose an edit. The file on
+//! disk stays the source of truth: saving writes it atomically, and a change on disk
+//! while there are unsaved edits is the user's choice, never a silent overwrite.
+
+pub mod highlight;
+pub mod save;
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use raysandbox::dialect::Dialect;
+
+/// The pause in typing after which the text is compiled (GLSL Sandbox's 500 ms).
+pub const COMPILE_PAUSE: Duration = Duration::from_millis(500);
+
+/// The id of the editor's text field (the editor benchmark focuses it).
+pub fn text_id() -> egui::Id {
+    egui::Id::unique("raysandbox editor text")
+}
+
+/// An error the last compile of the editor's text gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EditorError {
+    /// The file it is in: the edited one, or an include.
+    pub file: String,
+    /// 1-based line in that file, when located.
+    pub line: Option<usize>,
+    pub message: String,
+}
+
+/// What the user asked the editor for this frame.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct EditorActions {
+    /// Write the text to disk.
+    pub save: bool,
+    /// Quit (answered the unsaved-changes question): after saving when `save` is set.
+    pub quit: bool,
+    /// The text changed.
+    pub edited: bool,
+    /// The conflict was decided: the disk's text was taken.
+    pub took_disk: bool,
+    /// Ctrl+E: show or hide the editor.
+    pub toggle: bool,
+}
+
+/// The editor's state.
+pub struct Editor {
+    /// Shown.
+    pub open: bool,
+    /// The file edited; `None` for the embedded built-in shader.
+    path: Option<PathBuf>,
+    name: String,
+    read_only: bool,
+    dialect: Dialect,
+    /// The text being edited (`\n` line breaks).
+    pub text: String,
+    /// The file's text as last read or written (its own line breaks).
+    disk: String,
+    /// `disk` with `\n` line breaks, to compare with `text`.
+    disk_lf: String,
+    /// The window title shows the unsaved-changes mark.
+    pub title_marked: bool,
+    crlf: bool,
+    /// The last edit, while a compile is pending.
+    edited_at: Option<Instant>,
+    /// How long typing must pause before a compile.
+    pub pause: Duration,
+    /// The last compile's error.
+    pub error: Option<EditorError>,
+    /// The disk's text, when it changed while there were unsaved edits.
+    pub conflict: Option<String>,
+    /// Quitting waits for the user's answer about unsaved changes.
+    pub asking_to_quit: bool,
+    /// The find bar's text, while it is open.
+    find: Option<String>,
+    /// The find bar was just opened: its field takes the keyboard.
+    focus_find: bool,
+    /// A message for the status line (saved, cannot save).
+    pub status: Option<String>,
+    loaded: bool,
+}
+
+impl Editor {
+    /// An editor for `path` (the running shader's main file), read-only when it is the
+    /// embedded built-in shader (`path` is `None`: `text` is its source).
+    pub fn new(path: Option<PathBuf>, dialect: Dialect, embedded_text: &str) -> Editor {
+        let name =
+            path.as_ref().map_or("built-in shader (read-only)".to_string(), |p| p.display().to_string());
+        Editor {
+            open: false,
+            read_only: path.is_none(),
+            path,
+            name,
+            dialect,
+            text: embedded_text.to_string(),
+            disk: embedded_text.to_string(),
+            disk_lf: embedded_text.to_string(),
+            title_marked: false,
+            crlf: false,
+            edited_at: None,
+            pause: COMPILE_PAUSE,
+            error: None,
+            conflict: None,
+            asking_to_quit: false,
+            find: None,
+            focus_find: false,
+            status: None,
+            loaded: false,
+        }
+    }
+
+    /// The edited file.
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    /// Shows or hides it; the first show reads the file.
+    pub fn toggle(&mut self) {
+        self.open = !self.open;
+        if self.open && !self.loaded {
+            self.reload_from_disk();
+        }
+    }
+
+    /// Whether the text differs from the file.
+    pub fn is_dirty(&self) -> bool {
+        self.loaded && !self.read_only && self.text != self.disk_lf
+    }
+
+    /// Reads the file into the editor (losing unsaved edits: callers ask first).
+    fn reload_from_disk(&mut self) {
+        let Some(path) = &self.path else {
+            self.loaded = true;
+            return;
+        };
+        match raysandbox::files::read_text(path, raysandbox::shader::MAX_SHADER_FILE_BYTES) {
+            Ok(text) => {
+                self.crlf = save::uses_crlf(&text);
+                self.text = text.replace("\r\n", "\n");
+                self.disk_lf = self.text.clone();
+                self.disk = text;
+                self.loaded = true;
+                self.conflict = None;
+            }
+            Err(e) => self.status = Some(format!("cannot read {}: {e}", path.display())),
+        }
+    }
+
+    /// The file changed on disk (a save elsewhere, or ours). Without unsaved edits the
+    /// editor follows it; with them the user chooses. True when the editor took the
+    /// disk's text.
+    pub fn disk_changed(&mut self) -> bool {
+        let Some(path) = &self.path else { return false };
+        if !self.loaded {
+            return false;
+        }
+        let Ok(now) = raysandbox::files::read_text(path, raysandbox::shader::MAX_SHADER_FILE_BYTES) else {
+            return false; // Gone for a moment (a save by rename); the next event tells.
+        };
+        if now == self.disk {
+            return false; // Our own save, or nothing new.
+        }
+        if self.is_dirty() {
+            self.conflict = Some(now);
+            false
+        } else {
+            self.reload_from_disk();
+            true
+        }
+    }
+
+    /// The text to compile, once typing paused for [`Editor::pause`].
+    pub fn due(&mut self, now: Instant) -> Option<String> {
+        let at = self.edited_at?;
+        if now.duration_since(at) < self.pause {
+            return None;
+        }
+        self.edited_at = None;
+        Some(self.text.clone())
+    }
+
+    /// When the pending compile is due, to wake the event loop then.
+    pub fn due_at(&self) -> Option<Instant> {
+        self.edited_at.map(|at| at + self.pause)
+    }
+
+    /// Writes the text to the file atomically, in its line endings.
+    pub fn save(&mut self) -> Result<PathBuf, String> {
+        let path = self.path.clone().filter(|_| !self.read_only).ok_or("the built-in shader is read-only")?;
+        let contents = save::with_line_endings(&self.text, self.crlf);
+        save::write_atomically(&path, &contents)
+            .map_err(|e| format!("cannot save {}: {e}", path.display()))?;
+        self.disk = contents;
+        self.disk_lf = self.text.clone();
+        self.conflict = None;
+        self.status = Some(format!("saved {}", path.display()));
+        Ok(path)
+    }
+
+    /// The window title's mark of unsaved changes.
+    pub fn title_mark(&self) -> &'static str {
+        if self.is_dirty() { " — unsaved changes" } else { "" }
+    }
+
+    /// Draws the editor beside the image (a right panel), the conflict and quit
+    /// questions, and handles its shortcuts (Ctrl+S, Ctrl+F).
+    pub fn ui(&mut self, ui: &mut egui::Ui) -> EditorActions {
+        let mut actions = EditorActions::default();
+        let shortcut = |key| egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, key);
+        actions.toggle = ui.input_mut(|i| i.consume_shortcut(&shortcut(egui::Key::E)));
+        if ui.input_mut(|i| i.consume_shortcut(&shortcut(egui::Key::S))) {
+            actions.save = true;
+        }
+        if ui.input_mut(|i| i.consume_shortcut(&shortcut(egui::Key::F))) && self.open {
+            // A new search: the field starts empty, with the keyboard.
+            self.find = Some(String::new());
+            self.focus_find = true;
+        }
+        self.questions(ui.ctx(), &mut actions);
+        if !self.open {
+            return actions;
+        }
+        let max_width = (ui.available_width() * 0.6).max(200.0);
+        egui::Panel::right("raysandbox editor")
+            .resizable(true)
+            .default_size((ui.available_width() * 0.45).min(max_width))
+            .size_range(200.0..=max_width)
+            .show(ui, |ui| self.contents(ui, &mut actions));
+        actions
+    }
+
+    fn contents(&mut self, ui: &mut egui::Ui, actions: &mut EditorActions) {
+        ui.horizontal(|ui| {
+            let dirty = if self.is_dirty() { " •" } else { "" };
+            ui.strong(format!("{}{dirty}", self.name));
+            if !self.read_only && ui.button("save (Ctrl+S)").clicked() {
+                actions.save = true;
+            }
+            if ui.button("find (Ctrl+F)").clicked() {
+                self.find = Some(self.find.take().unwrap_or_default());
+                self.focus_find = true;
+            }
+        });
+        let editor_id = text_id();
+        if let Some(query) = &mut self.find {
+            let mut next = false;
+            ui.horizontal(|ui| {
+                ui.label("find");
+                // Focused before it runs, so that keys typed in the frame of Ctrl+F land in it.
+                let find_id = egui::Id::unique("raysandbox editor find");
+                if std::mem::take(&mut self.focus_find) {
+                    ui.memory_mut(|m| m.request_focus(find_id));
+                }
+                let field = ui.add(egui::TextEdit::singleline(query).id(find_id));
+                next |= field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                next |= ui.button("next").clicked();
+            });
+            if next && !query.is_empty() {
+                // The Enter that asked for it must not reach the editor it focuses.
+                ui.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Enter));
+                find_next(ui.ctx(), editor_id, &self.text, query);
+            }
+        }
+        let status_height = 2.5 * ui.text_style_height(&egui::TextStyle::Body);
+        egui::ScrollArea::both()
+            .auto_shrink([false, false])
+            .max_height(ui.available_height() - status_height)
+            .show(ui, |ui| {
+                ui.horizontal_top(|ui| {
+                    self.gutter(ui);
+                    let language = highlight::language(self.dialect);
+                    let mut layouter = |ui: &egui::Ui, text: &dyn egui::TextBuffer, _wrap: f32| {
+                        // Highlighting reads egui's memory: not inside the fonts' lock.
+                        let job = highlight::layout(ui, text.as_str(), language);
+                        ui.fonts_mut(|f| f.layout_job(job))
+                    };
+                    let response = ui.add(
+                        egui::TextEdit::multiline(&mut self.text)
+                            .id(editor_id)
+                            .code_editor()
+                            .lock_focus(true)
+                            .interactive(!self.read_only)
+                            .desired_width(f32::INFINITY)
+                            .desired_rows(40)
+                            .layouter(&mut layouter),
+                    );
+                    if response.changed() {
+                        self.edited_at = Some(Instant::now());
+                        self.status = None;
+                        actions.edited = true;
+                    }
+                });
+            });
+        ui.separator();
+        match (&self.error, &self.status) {
+            (Some(e), _) => {
+                let at = e.line.map(|l| format!(":{l}")).unwrap_or_default();
+                let first = e.message.lines().next().unwrap_or("");
+                ui.colored_label(egui::Color32::from_rgb(255, 120, 100), format!("{}{at}: {first}", e.file))
+                    .on_hover_text(&e.message);
+            }
+            (None, Some(status)) => {
+                ui.label(status);
+            }
+            (None, None) if self.read_only => {
+                ui.label("read-only: run from the source tree to edit shaders/raytrace.wgsl");
+            }
+            (None, None) => {
+                ui.label(if self.is_dirty() { "unsaved changes (compiled as you type)" } else { "saved" });
+            }
+        }
+    }
+
+    /// Line numbers, the error's line in red with the message on hover.
+    fn gutter(&self, ui: &mut egui::Ui) {
+        let lines = self.text.split('\n').count().max(1);
+        let width = lines.to_string().len();
+        let font = egui::TextStyle::Monospace.resolve(ui.style());
+        let dim = ui.visuals().weak_text_color();
+        let error_line = self.error.as_ref().filter(|e| self.is_own_file(&e.file)).and_then(|e| e.line);
+        let mut job = egui::text::LayoutJob::default();
+        for n in 1..=lines {
+            let colour = if Some(n) == error_line { egui::Color32::from_rgb(255, 80, 60) } else { dim };
+            let mark = if Some(n) == error_line { "●" } else { " " };
+            job.append(&format!("{mark}{n:>width$}\n"), 0.0, egui::TextFormat::simple(font.clone(), colour));
+        }
+        let response = ui.add(egui::Label::new(job).selectable(false));
+        if let Some(error) = self.error.as_ref().filter(|_| error_line.is_some()) {
+            response.on_hover_text(&error.message);
+        }
+    }
+
+    /// Whether an error's file name is the edited file.
+    fn is_own_file(&self, file: &str) -> bool {
+        self.path.as_ref().is_some_and(|p| Path::new(file) == p.as_path() || p.ends_with(file))
+    }
+
+    /// The conflict and the unsaved-changes question, as modal windows.
+    fn questions(&mut self, ctx: &egui::Context, actions: &mut EditorActions) {
+        if self.conflict.is_some() {
+            egui::Window::new("the file changed on disk")
+                .collapsible(false)
+                .resizable(false)
+                .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+                .show(ctx, |ui| {
+                    ui.label(format!("{} changed on disk while the editor has unsaved changes.", self.name));
+                    ui.horizontal(|ui| {
+                        if ui.button("keep my text").clicked() {
+                            // The disk's version is what a save will replace.
+                            self.disk = self.conflict.take().unwrap_or_default();
+                            self.disk_lf = self.disk.replace("\r\n", "\n");
+                        }
+                        if ui.button("take the disk's text").clicked() {
+                            self.reload_from_disk();
+                            actions.took_disk = true;
+                        }
+                    });
+                });
+        }
+        if self.asking_to_quit {
+            egui::Window::new("unsaved changes")
+                .collapsible(false)
+                .resizable(false)
+                .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+                .show(ctx, |ui| {
+                    ui.label(format!("{} has unsaved changes.", self.name));
+                    ui.horizontal(|ui| {
+                        if ui.button("save and quit").clicked() {
+                            actions.save = true;
+                            actions.quit = true;
+                        }
+                        if ui.button("quit without saving").clicked() {
+                            actions.quit = true;
+                        }
+                        if ui.button("cancel").clicked() {
+                            self.asking_to_quit = false;
+                        }
+                    });
+                });
+        }
+    }
+}
+
+/// Selects the next occurrence of `query` after the cursor (wrapping around).
+fn find_next(ctx: &egui::Context, id: egui::Id, text: &str, query: &str) {
+    let mut state = egui::text_edit::TextEditState::load(ctx, id).unwrap_or_default();
+    let from: usize = state.cursor.char_range().map_or(0, |r| r.primary.index.max(r.secondary.index).into());
+    let byte_from = text.char_indices().nth(from).map_or(text.len(), |(b, _)| b);
+    let found = text[byte_from..].find(query).map(|b| b + byte_from).or_else(|| text.find(query));
+    if let Some(byte) = found {
+        let start = text[..byte].chars().count();
+        let end = start + query.chars().count();
+        let range =
+            egui::text::CCursorRange::two(egui::text::CCursor::new(start), egui::text::CCursor::new(end));
+        state.cursor.set_char_range(Some(range));
+        state.store(ctx, id);
+        ctx.memory_mut(|m| m.request_focus(id));
+    }
+}
