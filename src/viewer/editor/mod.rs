@@ -189,6 +189,10 @@ impl Editor {
     /// Writes the text to the file atomically, in its line endings.
     pub fn save(&mut self) -> Result<PathBuf, String> {
         let path = self.path.clone().filter(|_| !self.read_only).ok_or("the built-in shader is read-only")?;
+        if !self.loaded {
+            // The file was never read into the editor: its text is not the file's.
+            return Err(format!("{} is not open in the editor", path.display()));
+        }
         let contents = save::with_line_endings(&self.text, self.crlf);
         save::write_atomically(&path, &contents)
             .map_err(|e| format!("cannot save {}: {e}", path.display()))?;
@@ -210,7 +214,8 @@ impl Editor {
         let mut actions = EditorActions::default();
         let shortcut = |key| egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, key);
         actions.toggle = ui.input_mut(|i| i.consume_shortcut(&shortcut(egui::Key::E)));
-        if ui.input_mut(|i| i.consume_shortcut(&shortcut(egui::Key::S))) {
+        // Only what the editor shows is saved: Ctrl+S with it closed is left to others.
+        if self.open && ui.input_mut(|i| i.consume_shortcut(&shortcut(egui::Key::S))) {
             actions.save = true;
         }
         if ui.input_mut(|i| i.consume_shortcut(&shortcut(egui::Key::F))) && self.open {
@@ -397,5 +402,55 @@ fn find_next(ctx: &egui::Context, id: egui::Id, text: &str, query: &str) {
         state.cursor.set_char_range(Some(range));
         state.store(ctx, id);
         ctx.memory_mut(|m| m.request_focus(id));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn editor_on(text: &str) -> (tempfile::TempDir, PathBuf, Editor) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.frag");
+        std::fs::write(&path, text).unwrap();
+        let editor = Editor::new(Some(path.clone()), Dialect::GlslSandbox, "");
+        (dir, path, editor)
+    }
+
+    /// An editor that never showed the file cannot write it: its text is not the file's.
+    #[test]
+    fn saving_before_the_file_was_read_writes_nothing() {
+        let (_dir, path, mut editor) = editor_on("void main() {}\n");
+        assert!(editor.save().is_err());
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "void main() {}\n");
+        assert!(!editor.is_dirty());
+    }
+
+    #[test]
+    fn the_disk_is_followed_without_edits_and_asked_about_with_them() {
+        let (_dir, path, mut editor) = editor_on("a\r\nb\r\n");
+        editor.toggle();
+        assert_eq!(editor.text, "a\nb\n");
+        std::fs::write(&path, "c\r\n").unwrap();
+        assert!(editor.disk_changed(), "no edits: follows the disk");
+        assert_eq!(editor.text, "c\n");
+        editor.text.push_str("mine\n");
+        assert!(editor.is_dirty());
+        std::fs::write(&path, "theirs\r\n").unwrap();
+        assert!(!editor.disk_changed());
+        assert_eq!(editor.conflict.as_deref(), Some("theirs\r\n"));
+        assert_eq!(editor.text, "c\nmine\n", "the edits stay");
+        editor.save().unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "c\r\nmine\r\n", "CRLF kept");
+        assert!(!editor.is_dirty() && editor.conflict.is_none());
+    }
+
+    #[test]
+    fn the_embedded_shader_is_read_only() {
+        let mut editor = Editor::new(None, Dialect::Wgsl, "fn main_image() {}");
+        editor.toggle();
+        editor.text.push('x');
+        assert!(!editor.is_dirty(), "nothing to save");
+        assert!(editor.save().is_err());
     }
 }
