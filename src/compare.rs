@@ -103,6 +103,53 @@ mod tests {
         assert!((d.mean - 1.0 / 12.0).abs() < 1e-12);
     }
 
+    /// A pixel is noticeable from one step over [`ImageDiff::NOTICEABLE`], and the share
+    /// counts all pixels.
+    #[test]
+    fn noticeable_starts_just_over_the_threshold() {
+        let a = RgbaImage::from_pixel(2, 2, image::Rgba([100, 100, 100, 255]));
+        let mut b = a.clone();
+        b.put_pixel(0, 0, image::Rgba([100 + ImageDiff::NOTICEABLE, 100, 100, 255]));
+        b.put_pixel(1, 0, image::Rgba([100, 100 + ImageDiff::NOTICEABLE + 1, 100, 255]));
+        let d = compare(&a, &b);
+        assert_eq!(d.noticeable_pixels, 1);
+        assert_eq!(d.noticeable_fraction(), 0.25);
+    }
+
+    #[test]
+    fn masks_agree_where_they_are_equal() {
+        assert_eq!(mask_agreement(&[true, false, true, true], &[true, true, true, false]), 0.5);
+        assert_eq!(mask_agreement(&[false, true, false], &[false, true, false]), 1.0);
+    }
+
+    #[test]
+    fn a_mask_is_read_at_half_brightness() {
+        let mut image = RgbaImage::new(4, 1);
+        for (x, r) in [0u8, 127, 128, 255].into_iter().enumerate() {
+            image.put_pixel(x as u32, 0, image::Rgba([r, 0, 0, 255]));
+        }
+        assert_eq!(mask_from_image(&image), [false, false, true, true]);
+    }
+
+    /// Each block is averaged on its own, rounding to nearest.
+    #[test]
+    fn downsample_rounds_and_keeps_blocks_apart() {
+        let mut a = RgbaImage::from_pixel(4, 4, image::Rgba([0, 0, 0, 255]));
+        a.put_pixel(1, 1, image::Rgba([2, 0, 0, 255])); // top left: 2 / 4 rounds to 1
+        for (x, y) in [(2, 0), (3, 0), (2, 1), (3, 1)] {
+            a.put_pixel(x, y, image::Rgba([0, 200, 0, 255])); // top right
+        }
+        for (x, y) in [(0, 2), (1, 2), (0, 3), (1, 3)] {
+            a.put_pixel(x, y, image::Rgba([0, 0, 90, 255])); // bottom left
+        }
+        let small = downsample(&a, 2);
+        assert_eq!(small.dimensions(), (2, 2));
+        assert_eq!(small.get_pixel(0, 0).0, [1, 0, 0, 255]);
+        assert_eq!(small.get_pixel(1, 0).0, [0, 200, 0, 255]);
+        assert_eq!(small.get_pixel(0, 1).0, [0, 0, 90, 255]);
+        assert_eq!(small.get_pixel(1, 1).0, [0, 0, 0, 255]);
+    }
+
     #[test]
     fn downsample_averages_blocks() {
         let mut a = RgbaImage::from_pixel(2, 2, image::Rgba([0, 0, 0, 255]));

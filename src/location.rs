@@ -78,4 +78,11 @@ mod tests {
         assert_eq!(at.width, 6);
         assert_eq!(at.render("oops"), "f.toml:2:6: oops\n  |\n2 | bé = [1, 2]\n  |      ^^^^^^");
     }
+
+    /// A span starting inside a character (byte 1 of `é`) starts at that character.
+    #[test]
+    fn a_span_inside_a_character_starts_at_it() {
+        let at = Location::from_span("f", "é = 1", 1..2);
+        assert_eq!((at.line, at.column, at.width), (1, 1, 1));
+    }
 }
