@@ -44,6 +44,10 @@ struct ViewArgs {
     accumulate: bool,
     #[command(flatten)]
     knobs: Knobs,
+    /// The editor (Ctrl+E) compiles the text this many milliseconds after the last
+    /// keystroke.
+    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(0..=60_000))]
+    compile_pause: u64,
     /// Write the viewer's events to standard output as JSON lines (first frame,
     /// traces, reloads and their errors, saves, exit): see the README's "Event stream".
     #[arg(long)]
@@ -290,11 +294,13 @@ const CONVERGENCE_SIZE: [u32; 2] = [160, 90];
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
     let Some(command) = cli.command else {
-        let ViewArgs { scene, shader, dialect, no_vsync, size, knobs, accumulate, events } = cli.view;
+        let ViewArgs { scene, shader, dialect, no_vsync, size, knobs, accumulate, events, compile_pause } =
+            cli.view;
         return crate::viewer::run(crate::viewer::ViewerOptions {
             scene_path: scene,
             shader_path: shader,
             dialect,
+            compile_pause: std::time::Duration::from_millis(compile_pause),
             knobs: knobs.chosen(),
             vsync: !no_vsync,
             size,
@@ -475,6 +481,7 @@ pub fn run() -> Result<()> {
                 scene_path: scene,
                 shader_path: None,
                 dialect: None,
+                compile_pause: std::time::Duration::from_millis(500),
                 knobs: Default::default(),
                 vsync: false,
                 size: [width, height],

@@ -150,6 +150,14 @@ mod tests {
         assert_eq!(small.get_pixel(1, 1).0, [0, 0, 0, 255]);
     }
 
+    /// A 3 x 3 block divides by 9 (where 2 x 2 could not tell `f * f` from `f + f`).
+    #[test]
+    fn downsample_divides_by_the_blocks_area() {
+        let mut a = RgbaImage::from_pixel(3, 3, image::Rgba([0, 0, 0, 255]));
+        a.put_pixel(2, 2, image::Rgba([9, 0, 0, 255]));
+        assert_eq!(downsample(&a, 3).get_pixel(0, 0).0, [1, 0, 0, 255]);
+    }
+
     #[test]
     fn downsample_averages_blocks() {
         let mut a = RgbaImage::from_pixel(2, 2, image::Rgba([0, 0, 0, 255]));

@@ -66,6 +66,8 @@ pub struct ViewerOptions {
     pub shader_path: Option<PathBuf>,
     /// The shader's dialect from `--dialect`; detected when `None`.
     pub dialect: Option<raysandbox::dialect::Dialect>,
+    /// The editor compiles its text this long after the last keystroke.
+    pub compile_pause: std::time::Duration,
     /// The accuracy knobs given on the command line: they win over the scene file's
     /// `[render]` table, also when the file reloads.
     pub knobs: Knobs,

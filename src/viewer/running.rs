@@ -140,12 +140,13 @@ impl Running {
         let mut reload = Reload::new(ShaderOrigin::for_path(shader_path, options.dialect), proxy);
         let renderer = reload.first_renderer(&gpu, surface.trace_format, &scene, &mut events)?;
         reload.set_models(&scene.models, &source);
-        let editor = match &reload.origin {
+        let mut editor = match &reload.origin {
             ShaderOrigin::File(path, _) => Editor::new(Some(path.clone()), renderer.shader().dialect, ""),
             ShaderOrigin::Embedded => {
                 Editor::new(None, renderer.shader().dialect, raysandbox::shader::RAYTRACE_WGSL)
             }
         };
+        editor.pause = options.compile_pause;
 
         let egui_ctx = egui::Context::default();
         panel::lean_style(&egui_ctx);

@@ -59,7 +59,9 @@ fn the_editor_compiles_as_you_type_saves_and_never_loses_an_edit() {
     let dir = work.path();
     let file = dir.join("one.frag");
     std::fs::write(&file, shader("1.0, 0.0, 0.0")).unwrap();
-    let mut viewer = Viewer::start(&x, dir, &["--size", "640x360", "--shader", "one.frag"]);
+    // A pause of 800 ms instead of 500: the option is honoured (checked below).
+    let mut viewer =
+        Viewer::start(&x, dir, &["--size", "640x360", "--shader", "one.frag", "--compile-pause", "800"]);
     // The panel hidden: the image is the whole 640-pixel width.
     viewer.press_until(&x, "h", "the panel hidden", |e| {
         e["event"] == "trace" && e["size"].as_array().is_some_and(|s| s[0] == 640)
@@ -73,7 +75,11 @@ fn the_editor_compiles_as_you_type_saves_and_never_loses_an_edit() {
     // A change typed into the constant shows without saving.
     select(&x, &viewer, "1.0, 0.0, 0.0");
     type_text(&x, "0.0, 1.0, 0.0");
+    let typed = std::time::Instant::now();
     viewer.wait_for(Duration::from_secs(5), "compiled", compiled(true));
+    // Not before the pause has passed since the last keystroke (handled no earlier
+    // than `type` returned).
+    assert!(typed.elapsed() >= Duration::from_millis(800), "compiled {:?} after typing", typed.elapsed());
     x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "green", shows([0, 255, 0]));
     assert_eq!(std::fs::read_to_string(&file).unwrap(), shader("1.0, 0.0, 0.0"), "nothing saved yet");
 
