@@ -26,15 +26,6 @@ impl Dialect {
         self != Dialect::Wgsl
     }
 
-    /// The name `--dialect` takes.
-    pub fn name(self) -> &'static str {
-        match self {
-            Dialect::Wgsl => "wgsl",
-            Dialect::GlslSandbox => "glslsandbox",
-            Dialect::Shadertoy => "shadertoy",
-        }
-    }
-
     /// The dialect of `path` with contents `text`: `.wgsl` (or any extension but
     /// `.frag`/`.glsl`) is WGSL; a GLSL file that defines `mainImage` is Shadertoy, one
     /// that defines `main` or writes `gl_FragColor` is GLSL Sandbox. `Err` says why a
@@ -94,6 +85,18 @@ mod tests {
             detect("a.frag", "void main (void) { gl_FragColor = vec4(0.); }"),
             Ok(Dialect::GlslSandbox)
         );
+    }
+
+    /// `main` alone (a GLSL 3 style output, no `gl_FragColor`) is GLSL Sandbox too.
+    #[test]
+    fn main_without_gl_frag_color_is_glsl_sandbox() {
+        assert_eq!(detect("a.frag", "out vec4 c;\nvoid main() { c = vec4(1.0); }"), Ok(Dialect::GlslSandbox));
+    }
+
+    #[test]
+    fn both_sites_are_glsl() {
+        assert!(!Dialect::Wgsl.is_glsl());
+        assert!(Dialect::GlslSandbox.is_glsl() && Dialect::Shadertoy.is_glsl());
     }
 
     #[test]

@@ -132,6 +132,9 @@ mod tests {
         assert_eq!(date(UNIX_EPOCH), [1970.0, 0.0, 1.0, 0.0]);
         // A leap day.
         assert_eq!(date(UNIX_EPOCH + Duration::from_secs(951_782_400)), [2000.0, 1.0, 29.0, 0.0]);
+        // A century into the 400-year cycle, and its last day (the cycle's other terms).
+        assert_eq!(date(UNIX_EPOCH + Duration::from_secs(4_107_542_400)), [2100.0, 2.0, 1.0, 0.0]);
+        assert_eq!(date(UNIX_EPOCH + Duration::from_secs(13_574_563_200)), [2400.0, 1.0, 29.0, 0.0]);
     }
 
     #[test]
@@ -143,8 +146,8 @@ mod tests {
         assert_eq!(s.center, [-0.5, 0.0]);
         s.pan(0.0, 50.0, 100.0);
         assert_eq!(s.center, [-0.5, 0.5]);
-        s.zoom(10.0, 0.0);
-        assert!((s.height - 0.997_f32.powi(10)).abs() < 1e-6);
+        s.zoom(3.0, 7.0);
+        assert!((s.height - 0.997_f32.powi(10)).abs() < 1e-6, "by dx + dy: {}", s.height);
     }
 
     #[test]
