@@ -119,11 +119,6 @@ pub fn measure(golden: &RgbaImage, actual: &RgbaImage, over: u8) -> (Metrics, nv
     (metrics, error_map)
 }
 
-/// The metrics of `actual` against `golden` under `tolerance` (its `over` threshold).
-pub fn metrics(golden: &RgbaImage, actual: &RgbaImage, tolerance: &Tolerance) -> Metrics {
-    measure(golden, actual, tolerance.effective().over.unwrap_or(0)).0
-}
-
 /// FLIP's error map as a heatmap (its magma colour map: black where equal).
 pub fn heatmap(error_map: &nv_flip::FlipImageFloat) -> RgbaImage {
     let colours = error_map.apply_color_lut(&nv_flip::magma_lut()).to_vec();

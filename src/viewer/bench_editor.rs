@@ -88,9 +88,7 @@ impl EditorBench {
 
     fn report(&self) {
         let p = |values: &[f64], q: f64| {
-            let mut v = values.to_vec();
-            v.sort_by(f64::total_cmp);
-            v.get(((v.len() as f64 - 1.0) * q).round() as usize).copied().unwrap_or(f64::NAN)
+            raysandbox::stats::percentile(values.iter().copied(), q).unwrap_or(f64::NAN)
         };
         let lines = shader(500).lines().count();
         println!("Editor on a {lines}-line WGSL shader, vsync off (ms).\n");
