@@ -442,4 +442,172 @@ mod tests {
         assert_eq!(reloaded.samples, 4);
         assert_eq!(reloaded.triangle, TriangleForm::Cramer);
     }
+
+    #[test]
+    fn every_variant_prints_the_name_the_command_line_and_files_take() {
+        let names: Vec<String> = SphereForm::ALL
+            .iter()
+            .map(ToString::to_string)
+            .chain(TriangleForm::ALL.iter().map(ToString::to_string))
+            .chain(OffsetMethod::ALL.iter().map(ToString::to_string))
+            .chain(Fresnel::ALL.iter().map(ToString::to_string))
+            .chain(Accel::ALL.iter().map(ToString::to_string))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "lecture",
+                "stable",
+                "cramer",
+                "moller-trumbore",
+                "watertight",
+                "fixed",
+                "scale-aware",
+                "schlick",
+                "exact",
+                "none",
+                "bvh"
+            ]
+        );
+        assert_eq!(
+            Accuracy { samples: 4, depth: 3, ..Accuracy::default() }.to_string(),
+            "sphere lecture, triangle cramer, offset fixed, 4 spp, depth 3, fresnel schlick, accel bvh"
+        );
+    }
+
+    /// `[render]` parsed alone, as a scene file's table is.
+    fn parse(text: &str) -> Result<Accuracy, String> {
+        toml::from_str::<Accuracy>(text).map_err(|e| e.message().to_string())
+    }
+
+    #[test]
+    fn a_render_table_defaults_to_one_sample_and_five_bounces_and_bounds_depth() {
+        let empty = parse("").unwrap();
+        assert_eq!((empty.samples, empty.depth), (1, DEFAULT_DEPTH));
+        assert_eq!(parse("depth = 0").unwrap().depth, 0);
+        assert_eq!(parse("depth = 16").unwrap().depth, MAX_DEPTH);
+        assert_eq!(parse("depth = 2").unwrap().depth, 2);
+        for bad in ["depth = 17", "depth = -1"] {
+            let message = parse(bad).unwrap_err();
+            assert!(message.contains("out of range: 0 (direct lighting only) to 16"), "{bad}: {message}");
+        }
+    }
+
+    #[test]
+    fn auto_takes_the_default_variant_and_other_names_are_refused_with_auto_offered() {
+        let a = parse("sphere = \"auto\"\ntriangle = \"auto\"\naccel = \"auto\"").unwrap();
+        assert_eq!((a.sphere, a.triangle, a.accel), (SphereForm::Lecture, TriangleForm::Cramer, Accel::Bvh));
+        let chosen = parse("sphere = \"stable\"\naccel = \"none\"\noffset = \"scale-aware\"").unwrap();
+        assert_eq!(
+            (chosen.sphere, chosen.accel, chosen.offset),
+            (SphereForm::Stable, Accel::None, OffsetMethod::ScaleAware)
+        );
+        let message = parse("sphere = \"round\"").unwrap_err();
+        assert!(message.contains("round") && message.ends_with(", or `auto`"), "{message}");
+    }
+
+    #[test]
+    fn samples_must_be_perfect_squares_up_to_the_limit() {
+        for n in [1, 4, 9, 16, 25, 36, 1024] {
+            assert!(valid_samples(n), "{n}");
+        }
+        for n in [0, 2, 3, 5, 8, 15, 24, 1025, 1089] {
+            assert!(!valid_samples(n), "{n}");
+        }
+        assert_eq!([0, 1, 4, 9, 1024].map(samples_per_axis), [1, 1, 2, 3, 32]);
+    }
+
+    #[test]
+    fn auto_follows_the_file_unless_chosen_and_a_knob_set_to_auto_follows_it_always() {
+        use crate::auto::AutoKnobs;
+        let none = Knobs::default();
+        assert_eq!(none.apply_auto(AutoKnobs::ALL), AutoKnobs::ALL);
+        assert_eq!(none.apply_auto(AutoKnobs::NONE), AutoKnobs::NONE);
+        let chosen = Knobs {
+            sphere: Some(SphereForm::Stable),
+            triangle: Some(TriangleForm::Watertight),
+            offset: Some(OffsetMethod::Fixed),
+            accel: Some(Accel::None),
+            ..Knobs::default()
+        };
+        assert_eq!(chosen.apply_auto(AutoKnobs::ALL), AutoKnobs::NONE);
+        let set_to_auto =
+            Knobs { auto: AutoKnobs { sphere: true, accel: true, ..AutoKnobs::NONE }, ..Knobs::default() };
+        assert_eq!(
+            set_to_auto.apply_auto(AutoKnobs { offset: true, ..AutoKnobs::NONE }),
+            AutoKnobs { sphere: true, offset: true, accel: true, triangle: false }
+        );
+    }
+
+    #[test]
+    fn moving_a_knob_into_auto_unchooses_it_and_out_of_auto_chooses_the_variant_shown() {
+        use crate::auto::AutoKnobs;
+        let shown = Accuracy {
+            sphere: SphereForm::Stable,
+            triangle: TriangleForm::MollerTrumbore,
+            offset: OffsetMethod::ScaleAware,
+            accel: Accel::None,
+            ..Accuracy::default()
+        };
+        let mut knobs = Knobs {
+            sphere: Some(SphereForm::Lecture),
+            triangle: Some(TriangleForm::Cramer),
+            ..Knobs::default()
+        };
+        knobs.choose_auto(AutoKnobs::NONE, AutoKnobs { sphere: true, ..AutoKnobs::NONE }, shown);
+        assert_eq!(knobs.sphere, None);
+        assert_eq!(knobs.triangle, Some(TriangleForm::Cramer), "an unmoved knob keeps its choice");
+        assert_eq!(knobs.auto, AutoKnobs { sphere: true, ..AutoKnobs::NONE });
+        knobs.choose_auto(AutoKnobs::ALL, AutoKnobs::NONE, shown);
+        assert_eq!(
+            (knobs.sphere, knobs.triangle, knobs.offset, knobs.accel),
+            (
+                Some(SphereForm::Stable),
+                Some(TriangleForm::MollerTrumbore),
+                Some(OffsetMethod::ScaleAware),
+                Some(Accel::None)
+            )
+        );
+        assert_eq!(knobs.auto, AutoKnobs::NONE);
+        // Staying in auto (or out of it) changes no choice.
+        let mut kept = Knobs { offset: Some(OffsetMethod::Fixed), ..Knobs::default() };
+        kept.choose_auto(AutoKnobs::ALL, AutoKnobs::ALL, shown);
+        assert_eq!((kept.sphere, kept.offset), (None, Some(OffsetMethod::Fixed)));
+        kept.choose_auto(AutoKnobs::NONE, AutoKnobs::NONE, shown);
+        assert_eq!((kept.sphere, kept.offset), (None, Some(OffsetMethod::Fixed)));
+    }
+
+    #[test]
+    fn a_panel_edit_chooses_exactly_the_knobs_it_changed() {
+        let from = Accuracy::default();
+        let every = Accuracy {
+            sphere: SphereForm::Stable,
+            triangle: TriangleForm::Watertight,
+            offset: OffsetMethod::ScaleAware,
+            samples: 4,
+            depth: 2,
+            fresnel: Fresnel::Exact,
+            accel: Accel::None,
+            ..from
+        };
+        let mut knobs = Knobs::default();
+        knobs.choose_changes(from, every);
+        assert_eq!(
+            knobs,
+            Knobs {
+                sphere: Some(SphereForm::Stable),
+                triangle: Some(TriangleForm::Watertight),
+                offset: Some(OffsetMethod::ScaleAware),
+                samples: Some(4),
+                depth: Some(2),
+                fresnel: Some(Fresnel::Exact),
+                accel: Some(Accel::None),
+                ..Knobs::default()
+            }
+        );
+        assert_eq!(knobs.apply(from), every);
+        let mut untouched = Knobs::default();
+        untouched.choose_changes(every, every);
+        assert_eq!(untouched, Knobs::default());
+    }
 }

@@ -332,4 +332,95 @@ fn main_image(pixel: vec2<f32>) -> vec4<f32> { return vec4<f32>(params.speed + p
     fn shader_without_params_has_none() {
         assert_eq!(layout("fn main_image(pixel: vec2<f32>) -> vec4<f32> { return vec4<f32>(1.0); }\n"), None);
     }
+
+    fn refusal(source: &'static str) -> String {
+        let shader = ComposedShader::compose(Path::new("p.wgsl"), &One(source)).unwrap();
+        let (module, _) = shader.validate().unwrap();
+        ParamsLayout::reflect(&module, shader.user_source()).unwrap_err()
+    }
+
+    #[test]
+    fn kinds_follow_the_type_and_only_the_annotation_that_fits_it() {
+        let l = layout(
+            "struct Params {
+    count: u32,          // a plain u32
+    dir: vec3<f32>,      // a direction
+    flat: vec2<f32>,     // @color (a colour needs three components)
+    rgba: vec4<f32>,     // @color
+}
+@group(2) @binding(0) var<uniform> params: Params;
+fn main_image(pixel: vec2<f32>) -> vec4<f32> { return params.rgba + vec4<f32>(params.dir, f32(params.count)) + params.flat.xyxy; }
+",
+        )
+        .unwrap();
+        let kinds: Vec<_> = l.fields.iter().map(|f| f.kind).collect();
+        assert_eq!(kinds, [ParamKind::Uint, ParamKind::Vector(3), ParamKind::Vector(2), ParamKind::Color(4)]);
+        assert_eq!(l.fields.iter().map(|f| f.range).collect::<Vec<_>>(), [None; 4]);
+    }
+
+    #[test]
+    fn a_colour_without_default_is_white_and_a_short_default_repeats_its_last_value() {
+        let l = layout(
+            "struct Params {
+    tint: vec3<f32>,   // @color
+    dir: vec3<f32>,    // @default 0.5
+    pair: vec2<f32>,   // @range 3 -2
+}
+@group(2) @binding(0) var<uniform> params: Params;
+fn main_image(pixel: vec2<f32>) -> vec4<f32> { return vec4<f32>(params.tint + params.dir + params.pair.x, 1.0); }
+",
+        )
+        .unwrap();
+        let d = l.defaults();
+        assert_eq!(&d.0[0][..3], &[1.0; 3]);
+        assert_eq!(&d.0[1][..3], &[0.5; 3]);
+        assert_eq!(l.fields[2].range, Some((-2.0, 3.0)), "a reversed range is put in order");
+        assert_eq!(&d.0[2][..2], &[-2.0; 2]);
+    }
+
+    #[test]
+    fn bytes_write_every_component_and_clamp_unsigned_values_at_zero() {
+        let l = layout(SHADER).unwrap();
+        let mut v = l.defaults();
+        v.0[1] = [0.125, 0.25, 0.75, 9.0];
+        v.0[3][0] = -3.0;
+        v.0[4] = [1.5, -2.5, 7.0, 7.0];
+        let b = l.bytes(&v);
+        let f = |at: usize| f32::from_le_bytes(b[at..at + 4].try_into().unwrap());
+        assert_eq!([f(16), f(20), f(24)], [0.125, 0.25, 0.75]);
+        assert_eq!(u32::from_le_bytes(b[32..36].try_into().unwrap()), 0);
+        assert_eq!([f(40), f(44)], [1.5, -2.5]);
+        assert_eq!(&b[36..40], &[0; 4], "padding stays zero");
+    }
+
+    #[test]
+    fn params_the_panel_cannot_edit_are_refused_with_the_declaration_it_needs() {
+        let wrong_group = refusal(
+            "struct Params { speed: f32 }
+@group(3) @binding(0) var<uniform> params: Params;
+fn main_image(pixel: vec2<f32>) -> vec4<f32> { return vec4<f32>(params.speed); }
+",
+        );
+        assert!(wrong_group.contains("@group(2) @binding(0) var<uniform> params: Params;"), "{wrong_group}");
+        let storage = refusal(
+            "struct Params { speed: f32 }
+@group(2) @binding(0) var<storage, read> params: Params;
+fn main_image(pixel: vec2<f32>) -> vec4<f32> { return vec4<f32>(params.speed); }
+",
+        );
+        assert!(storage.contains("var<uniform> params"), "{storage}");
+        let not_struct = refusal(
+            "@group(2) @binding(0) var<uniform> params: vec4<f32>;
+fn main_image(pixel: vec2<f32>) -> vec4<f32> { return params; }
+",
+        );
+        assert_eq!(not_struct, "`params` must be a struct");
+        let int_vector = refusal(
+            "struct Params { steps: vec3<i32> }
+@group(2) @binding(0) var<uniform> params: Params;
+fn main_image(pixel: vec2<f32>) -> vec4<f32> { return vec4<f32>(vec3<f32>(params.steps), 1.0); }
+",
+        );
+        assert_eq!(int_vector, "parameter `steps`: use f32, i32, u32 or vecN<f32>");
+    }
 }
