@@ -604,4 +604,123 @@ mod tests {
         assert!((moved_from - (0.7 * basis.u - 0.3 * basis.v)).length() < 1e-12);
         assert_eq!(cam.basis().unwrap().w, basis.w, "the view direction is unchanged");
     }
+
+    #[test]
+    fn concentric_disc_maps_the_squares_centre_edges_and_corners_in_closed_form() {
+        use std::f64::consts::FRAC_PI_4;
+        let close = |got: (f64, f64), want: (f64, f64)| {
+            assert!((got.0 - want.0).abs() < 1e-15 && (got.1 - want.1).abs() < 1e-15, "{got:?} vs {want:?}")
+        };
+        assert_eq!(concentric_disc((0.5, 0.5)), (0.0, 0.0));
+        close(concentric_disc((1.0, 0.5)), (1.0, 0.0));
+        close(concentric_disc((0.5, 0.0)), (0.0, -1.0));
+        close(concentric_disc((1.0, 1.0)), (FRAC_PI_4.cos(), FRAC_PI_4.sin()));
+        // Inside the right-hand wedge, r = a and phi = pi/4 * b / a.
+        close(concentric_disc((0.75, 0.625)), (0.5 * (FRAC_PI_4 / 2.0).cos(), 0.5 * (FRAC_PI_4 / 2.0).sin()));
+        // Inside the upper wedge, r = b and phi = pi/2 - pi/4 * a / b.
+        let phi = 2.0 * FRAC_PI_4 - FRAC_PI_4 * 0.25;
+        close(concentric_disc((0.625, 1.0)), (phi.cos(), phi.sin()));
+        for u in [(0.1, 0.9), (0.3, 0.2), (0.99, 0.01), (0.5, 0.75)] {
+            let (x, y) = concentric_disc(u);
+            let square_radius = (2.0 * u.0 - 1.0).abs().max((2.0 * u.1 - 1.0).abs());
+            assert!((x.hypot(y) - square_radius).abs() < 1e-15, "{u:?}");
+        }
+    }
+
+    #[test]
+    fn focus_and_fields_of_view_follow_lens_and_film() {
+        let mut cam = camera(DVec3::new(0.0, 3.0, 4.0), DVec3::ZERO, DVec3::Y);
+        assert!((cam.focus_distance() - 5.0).abs() < 1e-15, "no focus given: |to - from|");
+        cam.lens = Lens { aperture: 0.1, focus: Some(2.5) };
+        assert_eq!(cam.focus_distance(), 2.5);
+        cam.film = Film { width: 2.0, height: 1.0, distance: 0.5 };
+        assert!((cam.horizontal_fov() - 2.0 * 2.0f64.atan()).abs() < 1e-15);
+        assert!((cam.vertical_fov() - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert!(Lens::default().is_pinhole() && Lens { aperture: -1.0, focus: None }.is_pinhole());
+        assert!(!cam.lens.is_pinhole());
+    }
+
+    #[test]
+    fn lens_rays_start_on_the_lens_and_meet_in_the_focus_plane() {
+        let cam = view_camera();
+        let basis = cam.basis().unwrap();
+        let res = [64, 36];
+        let (aperture, focus) = (0.25, 3.0);
+        for pixel in [(32.0, 18.0), (5.5, 30.5)] {
+            let pinhole = basis.ray_through(&cam.film, pixel.0, pixel.1, res);
+            let no_aperture = basis.ray_through_lens(&cam.film, 0.0, focus, pixel, res, (0.9, 0.1));
+            assert_eq!(no_aperture, pinhole, "a zero aperture is the pinhole ray exactly");
+            let centre = basis.ray_through_lens(&cam.film, aperture, focus, pixel, res, (0.5, 0.5));
+            assert!((centre.direction - pinhole.direction).length() < 1e-15 && centre.origin == basis.e);
+            let in_focus = |ray: Ray| {
+                let t = focus / ray.direction.dot(-basis.w);
+                ray.origin + t * ray.direction
+            };
+            for sample in [(1.0, 0.5), (0.1, 0.8), (0.7, 0.05)] {
+                let ray = basis.ray_through_lens(&cam.film, aperture, focus, pixel, res, sample);
+                let disc = concentric_disc(sample);
+                let lens_point = basis.e + aperture * (disc.0 * basis.u + disc.1 * basis.v);
+                assert!((ray.origin - lens_point).length() < 1e-14, "{sample:?}");
+                assert!((ray.direction.length() - 1.0).abs() < 1e-14);
+                assert!((in_focus(ray) - in_focus(pinhole)).length() < 1e-13, "{pixel:?} {sample:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn units_per_pixel_at_the_target_scale_with_distance_and_film() {
+        let mut cam = camera(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y);
+        cam.film = Film { width: 2.0, height: 1.0, distance: 4.0 };
+        assert!((cam.units_per_pixel_at_target(50.0) - 10.0 * 2.0 / 4.0 / 50.0).abs() < 1e-15);
+        assert!(
+            (cam.units_per_pixel_at_target(0.0) - 5.0).abs() < 1e-15,
+            "a zero-width view counts as one pixel"
+        );
+    }
+
+    #[test]
+    fn points_at_or_behind_the_eye_do_not_project() {
+        let cam = view_camera();
+        let basis = cam.basis().unwrap();
+        assert_eq!(basis.project(&cam.film, basis.e, [64, 36]), None);
+        assert_eq!(basis.project(&cam.film, basis.e + basis.w, [64, 36]), None);
+        assert_eq!(basis.project(&cam.film, basis.e + basis.u, [64, 36]), None, "beside the eye: depth 0");
+        let ahead = basis.project(&cam.film, cam.to, [64, 36]).unwrap();
+        assert!((ahead.0 - 32.0).abs() < 1e-9 && (ahead.1 - 18.0).abs() < 1e-9, "{ahead:?}");
+    }
+
+    #[test]
+    fn from_and_to_a_few_ulps_apart_are_the_same_point_but_a_short_view_is_not() {
+        let from = DVec3::new(1e8, 0.0, 0.0);
+        let one_ulp = camera(from, DVec3::new(f64::from_bits(1e8f64.to_bits() + 1), 0.0, 0.0), DVec3::Y);
+        assert!(matches!(one_ulp.basis(), Err(CameraError::FromEqualsTo(_))));
+        let thousand_ulps =
+            camera(from, DVec3::new(f64::from_bits(1e8f64.to_bits() + 1000), 0.0, 0.0), DVec3::Y);
+        assert!(thousand_ulps.basis().is_ok());
+        let short = camera(DVec3::new(0.0, 0.0, 1e-3), DVec3::ZERO, DVec3::Y);
+        assert!(short.basis().is_ok());
+    }
+
+    #[test]
+    fn moves_leave_a_camera_they_cannot_move_unchanged() {
+        let mut stuck = camera(DVec3::ONE, DVec3::ONE, DVec3::Y);
+        let before = stuck;
+        stuck.orbit(0.3, 0.2);
+        stuck.dolly(0.5);
+        stuck.pan(1.0, 1.0);
+        assert_eq!(stuck, before);
+        let mut no_up = camera(DVec3::Z, DVec3::ZERO, DVec3::ZERO);
+        no_up.orbit(0.3, 0.2);
+        assert_eq!(no_up.from, DVec3::Z);
+        let mut cam = view_camera();
+        let before = cam;
+        cam.pan(f64::INFINITY, 0.0);
+        assert_eq!(cam, before);
+        // Below the minimum distance a dolly closer keeps the distance; one away grows it.
+        let mut close = camera(DVec3::new(0.0, 0.0, 1e-7), DVec3::ZERO, DVec3::Y);
+        close.dolly(0.5);
+        assert_eq!(close.from.z, 1e-7);
+        close.dolly(2.0);
+        assert!((close.from.z - 1e-6).abs() < 1e-18, "{}", close.from.z);
+    }
 }
