@@ -423,4 +423,19 @@ fn main_image(pixel: vec2<f32>) -> vec4<f32> { return vec4<f32>(vec3<f32>(params
         );
         assert_eq!(int_vector, "parameter `steps`: use f32, i32, u32 or vecN<f32>");
     }
+
+    #[test]
+    fn a_64_bit_scalar_is_refused_even_where_validation_would_let_it_through() {
+        // The validator the project uses refuses f64 (no FLOAT64 capability), so this
+        // builds the module with the parser alone: `reflect` must not take an f64 for
+        // the panel's f32.
+        let module = naga::front::wgsl::parse_str(
+            "struct Params { x: f64 }\n@group(2) @binding(0) var<uniform> params: Params;\n",
+        )
+        .unwrap();
+        assert_eq!(
+            ParamsLayout::reflect(&module, "").unwrap_err(),
+            "parameter `x`: use f32, i32, u32 or vecN<f32>"
+        );
+    }
 }
