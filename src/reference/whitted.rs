@@ -180,3 +180,72 @@ fn bounces(frame: &Frame, first: Children, rays: &mut u64) -> DVec3 {
     }
     color
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f64, b: f64, what: &str) {
+        assert!((a - b).abs() < 1e-12, "{what}: {a} vs {b}");
+    }
+
+    #[test]
+    fn reflection_mirrors_the_direction_about_the_normal() {
+        let d = DVec3::new(1.0, -1.0, 0.0).normalize();
+        let r = reflect_direction(d, DVec3::Y);
+        assert!((r - DVec3::new(1.0, 1.0, 0.0).normalize()).length() < 1e-15, "{r:?}");
+        assert_eq!(reflect_direction(-DVec3::Y, DVec3::Y), DVec3::Y);
+    }
+
+    /// Snell's law in its own form, `sin t = eta sin i`, in the plane of incidence.
+    #[test]
+    fn refraction_obeys_snells_law_and_stops_at_the_critical_angle() {
+        for (angle, eta) in [(0.3f64, 1.0 / 1.5), (0.7, 1.0 / 1.33), (0.2, 1.5), (0.0, 1.5), (0.6, 1.0)] {
+            let d = DVec3::new(angle.sin(), -angle.cos(), 0.0);
+            let refraction = refract_direction(d, DVec3::Y, eta).unwrap();
+            let t = refraction.direction;
+            close(t.length(), 1.0, "unit");
+            close(t.x, eta * angle.sin(), "sin t = eta sin i");
+            assert!(t.y < 0.0 && t.z == 0.0, "onwards, in the plane: {t:?}");
+            close(refraction.cos_t, -t.y, "cos t");
+        }
+        // sin i = 0.7 from glass: sin t = 1.05, beyond the critical angle.
+        let steep = DVec3::new(0.7, -(1.0f64 - 0.49).sqrt(), 0.0);
+        assert_eq!(refract_direction(steep, DVec3::Y, 1.5), None);
+        let grazing = DVec3::new(1.0, 0.0, 0.0);
+        assert_eq!(refract_direction(grazing, DVec3::Y, 1.0 / 1.5).map(|r| r.cos_t > 0.0), Some(true));
+    }
+
+    /// The Fresnel equations in their sine and tangent form (Born & Wolf), which shares
+    /// no code with `fresnel_exact`'s cosine form.
+    #[test]
+    fn exact_fresnel_agrees_with_the_sine_and_tangent_forms() {
+        for (theta_i, n1, n2) in [(0.3f64, 1.0, 1.5), (0.785, 1.0, 1.5), (1.2, 1.0, 1.33), (0.5, 1.5, 1.0)] {
+            let theta_t = (n1 / n2 * theta_i.sin()).asin();
+            let r_s = ((theta_i - theta_t).sin() / (theta_i + theta_t).sin()).powi(2);
+            let r_p = ((theta_i - theta_t).tan() / (theta_i + theta_t).tan()).powi(2);
+            let got = fresnel_exact(theta_i.cos(), theta_t.cos(), n1 / n2);
+            close(got, 0.5 * (r_s + r_p), "unpolarised mean");
+            close(
+                fresnel_reflectance(Fresnel::Exact, theta_i.cos(), theta_t.cos(), n1 / n2),
+                got,
+                "dispatch",
+            );
+        }
+        close(fresnel_exact(1.0, 1.0, 1.0 / 1.5), 0.04, "normal incidence: ((n1 - n2) / (n1 + n2))^2");
+        close(fresnel_exact(1.0, 1.0, 1.0), 0.0, "matched indices");
+        close(fresnel_exact(0.0, 0.9, 1.0 / 1.5), 1.0, "grazing");
+    }
+
+    #[test]
+    fn schlick_takes_the_cosine_on_the_lower_index_side() {
+        let r0 = 0.04;
+        let from_air = fresnel_schlick(0.9, 0.5, 1.0 / 1.5);
+        close(from_air, r0 + (1.0 - r0) * 0.1f64.powi(5), "from air: cos i");
+        let from_glass = fresnel_schlick(0.9, 0.5, 1.5);
+        close(from_glass, r0 + (1.0 - r0) * 0.5f64.powi(5), "from glass: cos t");
+        close(fresnel_reflectance(Fresnel::Schlick, 0.9, 0.5, 1.5), from_glass, "dispatch");
+        close(fresnel_schlick(1.0, 1.0, 1.0), 0.0, "matched, head on");
+        close(fresnel_schlick(0.0, 0.0, 1.0 / 1.5), 1.0, "grazing");
+    }
+}
