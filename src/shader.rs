@@ -635,6 +635,33 @@ mod tests {
         assert!(e.to_string().contains("not a regular file"), "{e}");
     }
 
+    #[cfg(unix)]
+    #[test]
+    fn only_a_vanished_main_file_counts_as_missing() {
+        let gone =
+            ComposedShader::compose(Path::new("/nonexistent/raysandbox/main.wgsl"), &Disk).unwrap_err();
+        assert!(gone.is_missing_file(), "{gone}");
+        let device = ComposedShader::compose(Path::new("/dev/zero"), &Disk).unwrap_err();
+        assert!(!device.is_missing_file(), "{device}");
+        let fs = files(&[("/s/main.wgsl", "fn other() {}\n")]);
+        let invalid = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap_err();
+        assert!(!invalid.is_missing_file(), "{invalid}");
+    }
+
+    #[test]
+    fn include_paths_and_errors_are_placed_at_their_columns() {
+        assert_eq!(parse_include("#include   \"a.wgsl\""), Some(Ok((12, "a.wgsl"))));
+        assert_eq!(parse_include("  #include \"b/c.wgsl\"  // why"), Some(Ok((12, "b/c.wgsl"))));
+        assert_eq!(parse_include("#include    nope"), Some(Err(12)), "no quote: at the path");
+        assert_eq!(parse_include("#include \"open"), Some(Err(9)), "unterminated: at the quote");
+        assert_eq!(
+            parse_include("#include \"a.wgsl\" x"),
+            Some(Err(17)),
+            "trailing text: just after the closing quote"
+        );
+        assert_eq!(parse_include("let x = 1;"), None);
+    }
+
     #[test]
     fn malformed_include_is_an_error() {
         let fs = files(&[("/s/main.wgsl", &format!("#include nope.wgsl\n{MAIN}"))]);
