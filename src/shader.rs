@@ -724,4 +724,75 @@ mod tests {
         assert!(!shader.is_animated());
         assert_ne!(shader.content_hash(), 0);
     }
+
+    /// The byte span of composed line `index` (0-based).
+    fn composed_line_span(shader: &ComposedShader, index: usize) -> std::ops::Range<usize> {
+        let start: usize = shader.source.split_inclusive('\n').take(index).map(str::len).sum();
+        start..start + 1
+    }
+
+    #[test]
+    fn prelude_and_epilogue_lines_are_located_in_them_one_based() {
+        let fs = files(&[(
+            "/s/main.wgsl",
+            &format!("fn tint() -> vec3<f32> {{ return vec3<f32>(1.0); }}\n{MAIN}"),
+        )]);
+        let shader = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap();
+        let third = shader.locate(composed_line_span(&shader, 2));
+        assert_eq!((third.file.as_str(), third.line), ("prelude.wgsl", 3));
+        let last_line = shader.source.lines().count() - 1;
+        let last = shader.locate(composed_line_span(&shader, last_line));
+        assert_eq!((last.file.as_str(), last.line), ("epilogue", EPILOGUE_WGSL.lines().count()));
+    }
+
+    #[test]
+    fn a_repeated_include_keeps_the_line_of_the_include_it_replaces() {
+        let fs = files(&[
+            ("/s/main.wgsl", &format!("#include \"a.wgsl\"\n#include \"a.wgsl\"\n{MAIN}")),
+            ("/s/a.wgsl", "fn tint() -> vec3<f32> {\n    return vec3<f32>(1.0);\n}\n"),
+        ]);
+        let shader = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap();
+        // The first line the main file itself contributes is the blank one standing for
+        // its second, repeated include.
+        let index = shader.lines.iter().position(|o| matches!(o, Origin::File { file: 0, .. })).unwrap();
+        let at = shader.locate(composed_line_span(&shader, index));
+        assert_eq!((at.file.as_str(), at.line), ("/s/main.wgsl", 2));
+    }
+
+    #[test]
+    fn a_glsl_shader_is_composed_and_located_line_for_line() {
+        let text = "uniform vec2 resolution;\n\nvoid main(void) {\n    vec2 marker = gl_FragCoord.xy / resolution;\n    gl_FragColor = vec4(marker, 0.0, 1.0);\n}\n";
+        let fs = files(&[("/s/art.frag", text)]);
+        let shader = ComposedShader::compose(Path::new("/s/art.frag"), &fs).unwrap();
+        assert_eq!(shader.dialect, Dialect::GlslSandbox);
+        assert_eq!(shader.user_source(), text);
+        shader.validate().unwrap();
+        let at = shader.source.find("vec2 marker").unwrap();
+        let located = shader.locate(at..at + 4);
+        assert_eq!((located.file.as_str(), located.line, located.column), ("/s/art.frag", 4, 5));
+        let broken =
+            files(&[("/s/art.frag", "void main(void) {\n    gl_FragColor = vec4(1.0);\n    int x = ;\n}\n")]);
+        let e = ComposedShader::compose(Path::new("/s/art.frag"), &broken).unwrap().validate().unwrap_err();
+        assert_eq!(
+            (e.location().unwrap().file.as_str(), e.location().unwrap().line),
+            ("/s/art.frag", 3),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_content_hash_tells_shaders_apart() {
+        let one = files(&[(
+            "/s/main.wgsl",
+            &format!("fn tint() -> vec3<f32> {{ return vec3<f32>(1.0); }}\n{MAIN}"),
+        )]);
+        let two = files(&[(
+            "/s/main.wgsl",
+            &format!("fn tint() -> vec3<f32> {{ return vec3<f32>(0.5); }}\n{MAIN}"),
+        )]);
+        let hash =
+            |fs: &Memory| ComposedShader::compose(Path::new("/s/main.wgsl"), fs).unwrap().content_hash();
+        assert_eq!(hash(&one), hash(&one));
+        assert_ne!(hash(&one), hash(&two));
+    }
 }
