@@ -517,12 +517,9 @@ pub fn icosphere(levels: u32, material: u32) -> Vec<Triangle> {
         triangles = triangles
             .iter()
             .flat_map(|&[a, b, c]| {
-                // Midpoints computed from the same two endpoints in the same order on both
-                // sides of an edge, so neighbouring faces share exactly the same vertex.
-                let mid = |p: DVec3, q: DVec3| {
-                    let (p, q) = if p.to_array() < q.to_array() { (p, q) } else { (q, p) };
-                    ((p + q) * 0.5).normalize()
-                };
+                // Both faces of an edge compute its midpoint from the same two endpoints;
+                // IEEE addition is commutative, so they get the same vertex bit for bit.
+                let mid = |p: DVec3, q: DVec3| ((p + q) * 0.5).normalize();
                 let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
                 [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
             })
@@ -595,5 +592,46 @@ mod tests {
         let camera = Scene::builtin().camera;
         let e = write_view("[camera\nfrom = [", "bad.toml", &camera).unwrap_err();
         assert_eq!(e.location().unwrap().line, 1, "{e}");
+    }
+
+    #[test]
+    fn the_icosphere_is_closed_outward_facing_and_on_the_unit_sphere() {
+        use std::collections::HashMap;
+        let mut previous = f64::NAN;
+        for levels in 0..3u32 {
+            let triangles = icosphere(levels, 7);
+            assert_eq!(triangles.len(), 20 * 4usize.pow(levels));
+            let mut edges: HashMap<[[u64; 3]; 2], u32> = HashMap::new();
+            let mut shortest = f64::INFINITY;
+            for t in &triangles {
+                assert_eq!((t.material, t.normals), (7, None));
+                let [a, b, c] = t.vertices;
+                for p in t.vertices {
+                    assert!((p.length() - 1.0).abs() < 1e-15, "{p:?}");
+                }
+                let centroid = (a + b + c) / 3.0;
+                assert!((b - a).cross(c - a).dot(centroid) > 0.0, "counter-clockwise seen from outside");
+                for (p, q) in [(a, b), (b, c), (c, a)] {
+                    shortest = shortest.min((p - q).length());
+                    let key = |v: DVec3| v.to_array().map(f64::to_bits);
+                    let (p, q) = (key(p), key(q));
+                    *edges.entry(if p < q { [p, q] } else { [q, p] }).or_default() += 1;
+                }
+            }
+            assert!(
+                edges.values().all(|&n| n == 2),
+                "level {levels}: every edge shared bit for bit by two faces"
+            );
+            // Each level splits every edge in two (the projection lengthens the halves a little).
+            if levels == 0 {
+                assert!((shortest - 1.0515).abs() < 1e-4, "the icosahedron's edge: {shortest}");
+            } else {
+                assert!(
+                    shortest > 0.45 * previous && shortest < 0.6 * previous,
+                    "{shortest} after {previous}"
+                );
+            }
+            previous = shortest;
+        }
     }
 }
