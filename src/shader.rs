@@ -770,6 +770,30 @@ mod tests {
         let at = shader.source.find("vec2 marker").unwrap();
         let located = shader.locate(at..at + 4);
         assert_eq!((located.file.as_str(), located.line, located.column), ("/s/art.frag", 4, 5));
+        // A span after a lengthened call maps back to the user's columns, width and all.
+        let line = "    gl_FragColor = texture2D(back, marker) + vec4(marker, 0.0, 1.0);";
+        let text = format!(
+            "uniform sampler2D back;\nuniform vec2 resolution;\nvoid main(void) {{\n    vec2 marker = gl_FragCoord.xy / resolution;\n{line}\n}}\n"
+        );
+        let fs = files(&[("/s/art.frag", &text)]);
+        let shader = ComposedShader::compose(Path::new("/s/art.frag"), &fs).unwrap();
+        let at = shader.source.find("+ vec4(marker").unwrap() + 7;
+        assert_ne!(
+            at - shader.source[..at].rfind('\n').unwrap() - 1,
+            line.find("+ vec4(marker").unwrap() + 7,
+            "the line was rewritten"
+        );
+        let located = shader.locate(at..at + 6);
+        assert_eq!(
+            (located.file.as_str(), located.line, located.column, located.width),
+            ("/s/art.frag", 5, line.find("+ vec4(marker").unwrap() + 8, 6)
+        );
+        let beyond = shader.locate(shader.source.len() + 10..shader.source.len() + 20);
+        assert_eq!(
+            (beyond.file.as_str(), beyond.line),
+            ("/s/art.frag", 1),
+            "past the end: the main file's start"
+        );
         let broken =
             files(&[("/s/art.frag", "void main(void) {\n    gl_FragColor = vec4(1.0);\n    int x = ;\n}\n")]);
         let e = ComposedShader::compose(Path::new("/s/art.frag"), &broken).unwrap().validate().unwrap_err();
