@@ -373,7 +373,8 @@ impl ComposedShader {
     /// built-in ray tracer reads them for jitter and accumulation.)
     ///
     /// A GLSL shader is animated when it reads its site's clock, mouse, frame count or
-    /// date, or its back buffer (feedback needs every frame).
+    /// date, or its back buffer (feedback needs every frame); declaring the site's
+    /// uniforms is not reading them.
     pub fn is_animated(&self) -> bool {
         let inputs: &[&str] = match self.dialect {
             Dialect::Wgsl => {
@@ -382,7 +383,13 @@ impl ComposedShader {
             Dialect::GlslSandbox => &["time", "mouse", "texture2D", "texture", "texelFetch"],
             Dialect::Shadertoy => &["iTime", "iTimeDelta", "iFrame", "iMouse", "iDate", "iChannel0"],
         };
-        let code = crate::glsl::scan::code_only(&self.user_source);
+        // A declaration is not a read: GLSL Sandbox's template declares `time` and
+        // `mouse` in shaders that never look at them, which then need no redraws.
+        let code: String = crate::glsl::scan::code_only(&self.user_source)
+            .lines()
+            .filter(|line| !line.trim_start().starts_with("uniform "))
+            .collect::<Vec<_>>()
+            .join("\n");
         inputs.iter().any(|name| crate::glsl::scan::has_identifier(&code, name))
     }
 
@@ -818,5 +825,48 @@ mod tests {
             |fs: &Memory| ComposedShader::compose(Path::new("/s/main.wgsl"), fs).unwrap().content_hash();
         assert_eq!(hash(&one), hash(&one));
         assert_ne!(hash(&one), hash(&two));
+    }
+
+    #[test]
+    fn a_parse_errors_label_is_added_once_and_only_when_it_says_more() {
+        let parse_error = |body: &str| {
+            let fs = files(&[("/s/main.wgsl", &format!("fn tint() -> vec3<f32> {{\n{body}\n}}\n{MAIN}"))]);
+            let e = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap().validate().unwrap_err();
+            match e {
+                ShaderError::Invalid { message, .. } => message,
+                other => panic!("{other}"),
+            }
+        };
+        // naga's label "unknown identifier" says what its message does not.
+        let unknown = parse_error("    return vec3<f32>(nowhere);");
+        assert_eq!(unknown, "no definition in scope for identifier: `nowhere` (unknown identifier)");
+        // Its label "expected expression" is already in the message.
+        let expected = parse_error("    let x = 1.0 +;\n    return vec3<f32>(x);");
+        assert_eq!(expected, "expected expression, found \";\"");
+    }
+
+    #[test]
+    fn a_shader_reading_the_clock_or_mouse_is_animated() {
+        let animated = |name: &str, text: &str| {
+            let fs = files(&[(name, text)]);
+            ComposedShader::compose(Path::new(name), &fs).unwrap().is_animated()
+        };
+        let wgsl = |body: &str| {
+            format!("fn main_image(pixel: vec2<f32>) -> vec4<f32> {{\n    return vec4<f32>({body});\n}}\n")
+        };
+        assert!(animated("/s/a.wgsl", &wgsl("sin(frame.time)")));
+        assert!(animated("/s/a.wgsl", &wgsl("frame.mouse.x")));
+        assert!(!animated("/s/a.wgsl", &wgsl("pixel.x")));
+        let sandbox = |body: &str| {
+            format!(
+                "uniform float time;\nuniform vec2 mouse;\nvoid main(void) {{\n    gl_FragColor = vec4({body});\n}}\n"
+            )
+        };
+        assert!(animated("/s/a.frag", &sandbox("sin(time)")));
+        assert!(!animated("/s/a.frag", &sandbox("1.0")), "declared, not read: the uniforms are blanked");
+        let shadertoy =
+            |body: &str| format!("void mainImage(out vec4 c, in vec2 p) {{\n    c = vec4({body});\n}}\n");
+        assert!(animated("/s/a.glsl", &shadertoy("float(iFrame)")));
+        assert!(!animated("/s/a.glsl", &shadertoy("p.x")));
     }
 }
