@@ -618,8 +618,8 @@ mod tests {
         // Inside the right-hand wedge, r = a and phi = pi/4 * b / a.
         close(concentric_disc((0.75, 0.625)), (0.5 * (FRAC_PI_4 / 2.0).cos(), 0.5 * (FRAC_PI_4 / 2.0).sin()));
         // Inside the upper wedge, r = b and phi = pi/2 - pi/4 * a / b.
-        let phi = 2.0 * FRAC_PI_4 - FRAC_PI_4 * 0.25;
-        close(concentric_disc((0.625, 1.0)), (phi.cos(), phi.sin()));
+        let phi = 2.0 * FRAC_PI_4 - FRAC_PI_4 * 0.5;
+        close(concentric_disc((0.625, 0.75)), (0.5 * phi.cos(), 0.5 * phi.sin()));
         for u in [(0.1, 0.9), (0.3, 0.2), (0.99, 0.01), (0.5, 0.75)] {
             let (x, y) = concentric_disc(u);
             let square_radius = (2.0 * u.0 - 1.0).abs().max((2.0 * u.1 - 1.0).abs());
@@ -629,13 +629,13 @@ mod tests {
 
     #[test]
     fn focus_and_fields_of_view_follow_lens_and_film() {
-        let mut cam = camera(DVec3::new(0.0, 3.0, 4.0), DVec3::ZERO, DVec3::Y);
+        let mut cam = camera(DVec3::new(1.0, 4.0, 6.0), DVec3::new(1.0, 1.0, 2.0), DVec3::Y);
         assert!((cam.focus_distance() - 5.0).abs() < 1e-15, "no focus given: |to - from|");
         cam.lens = Lens { aperture: 0.1, focus: Some(2.5) };
         assert_eq!(cam.focus_distance(), 2.5);
-        cam.film = Film { width: 2.0, height: 1.0, distance: 0.5 };
-        assert!((cam.horizontal_fov() - 2.0 * 2.0f64.atan()).abs() < 1e-15);
-        assert!((cam.vertical_fov() - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        cam.film = Film { width: 2.0, height: 1.0, distance: 0.25 };
+        assert!((cam.horizontal_fov() - 2.0 * 4.0f64.atan()).abs() < 1e-15);
+        assert!((cam.vertical_fov() - 2.0 * 2.0f64.atan()).abs() < 1e-15);
         assert!(Lens::default().is_pinhole() && Lens { aperture: -1.0, focus: None }.is_pinhole());
         assert!(!cam.lens.is_pinhole());
     }
@@ -722,5 +722,19 @@ mod tests {
         assert_eq!(close.from.z, 1e-7);
         close.dolly(2.0);
         assert!((close.from.z - 1e-6).abs() < 1e-18, "{}", close.from.z);
+    }
+
+    #[test]
+    fn up_is_a_direction_whatever_its_length() {
+        for scale in [1e-7, 1e7] {
+            let cam = camera(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::new(0.0, scale, 0.0));
+            let basis = cam.basis().unwrap_or_else(|e| panic!("up of length {scale}: {e}"));
+            assert!((basis.v - DVec3::Y).length() < 1e-15);
+        }
+        // Parallel to the view within 1e-15 rad is degenerate however long `up` is.
+        let view = DVec3::new(0.0, 0.0, -1.0);
+        let nearly = (view + DVec3::new(1e-15, 0.0, 0.0)) * 1e7;
+        let cam = camera(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, nearly);
+        assert_eq!(cam.basis(), Err(CameraError::UpParallelToView { up: nearly, view }));
     }
 }
