@@ -83,6 +83,35 @@ pub fn render_accumulated(
     read_linear(gpu, &targets[(frames.max(1) as usize - 1) % 2].0)
 }
 
+/// Frame `n` of the progressive sequence (its jitter, its weight in the mean) drawn over
+/// a black history instead of the mean of frames `0..n`: the shader writes `w * frame`
+/// where over the mean it writes `(1 - w) * mean + w * frame`, so the two tell the
+/// weight `w` apart from the frame (tests/suite/accumulation.rs).
+pub fn render_over_black(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    frame: &FrameParams,
+    n: u32,
+) -> Result<LinearImage, RenderError> {
+    if renderer.target_format() != ACCUMULATION_FORMAT {
+        return Err(RenderError::Pipeline(format!(
+            "a progressive frame needs a renderer built with progressive accumulation (it draws {:?})",
+            renderer.target_format()
+        )));
+    }
+    // wgpu zero-initialises textures: the history target is black.
+    let targets = [0, 1].map(|k| accumulation_target(&gpu.device, frame.resolution, k));
+    let history = renderer.history_bind_group(&gpu.device, &targets[1].1);
+    let params = FrameParams { accumulated: n, frame_index: n, ..*frame };
+    let mut encoder = gpu
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame over black") });
+    let extras = RenderExtras { history: Some(&history), ..Default::default() };
+    renderer.render_with(&gpu.queue, &mut encoder, &targets[0].1, &params, extras);
+    gpu.queue.submit([encoder.finish()]);
+    read_linear(gpu, &targets[0].0)
+}
+
 fn accumulation_target(
     device: &wgpu::Device,
     size: [u32; 2],

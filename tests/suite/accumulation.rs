@@ -1,7 +1,7 @@
 //! Progressive accumulation in its f32 target: the running mean keeps converging past
 //! the 64 frames an 8-bit target could resolve, and it is the mean of the frames.
 
-use raysandbox::accumulation::{ACCUMULATION_FORMAT, render_accumulated};
+use raysandbox::accumulation::{ACCUMULATION_FORMAT, render_accumulated, render_over_black};
 use raysandbox::accuracy::Accuracy;
 use raysandbox::bench::convergence::{convergence, convergence_reference};
 use raysandbox::fixtures::REFERENCE_ACCURACY;
@@ -103,4 +103,33 @@ fn accumulation_switches_the_target_format() {
     assert!(render_accumulated(gpu, &renderer, &frame, 4).is_ok());
     renderer.set_accuracy(&gpu.device, scene.accuracy).unwrap();
     assert_eq!(renderer.target_format(), OFFSCREEN_FORMAT);
+}
+
+/// The running mean of frames 0..=n is their mean: frame n enters with weight
+/// 1 / (n + 1), so the mean of n + 1 frames, less frame n drawn over black, is n / (n + 1)
+/// times the mean of the first n. (Converging is not enough: a mean weighted 1 / (n + 2)
+/// converges too; `.ci/mutate-wgsl`'s M27.) f32 rounding of the update costs a few ulps
+/// of values below 1: 1e-5 is far below the 1/(n+1) - 1/(n+2) the wrong weight moves.
+#[test]
+fn the_running_mean_is_the_mean_of_its_frames() {
+    let gpu = require_gpu!();
+    let (scene, frame) = small_view([24, 16]);
+    let progressive =
+        Scene { accuracy: Accuracy { samples: 1, progressive: true, ..scene.accuracy }, ..scene };
+    let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &progressive, Output::Shaded).unwrap();
+    let means: Vec<_> = (1..=4).map(|n| render_accumulated(gpu, &renderer, &frame, n).unwrap()).collect();
+    for n in 1..=3usize {
+        let over_black = render_over_black(gpu, &renderer, &frame, n as u32).unwrap();
+        let (mean, before) = (&means[n], &means[n - 1]);
+        let brightest = over_black.pixels.iter().map(|p| p[0].max(p[1]).max(p[2])).fold(0.0, f32::max);
+        assert!(brightest > 0.1, "frame {n} over black is not black: {brightest}");
+        let worst = (0..mean.pixels.len())
+            .flat_map(|p| (0..3).map(move |c| (p, c)))
+            .map(|(p, c)| {
+                let expected = n as f64 / (n + 1) as f64 * f64::from(before.pixels[p][c]);
+                (f64::from(mean.pixels[p][c]) - f64::from(over_black.pixels[p][c]) - expected).abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-5, "frame {n}: the running mean is off its frames' mean by {worst}");
+    }
 }
