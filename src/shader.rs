@@ -170,10 +170,19 @@ fn parse_include(line: &str) -> Option<Result<(usize, &str), usize>> {
 }
 
 /// A directory with a `raytrace.wgsl` (and the `intersect.wgsl` it includes) to use as
-/// the built-in shader instead of the embedded copy. For the WGSL mutation run
-/// (`.ci/mutate-wgsl`), which changes the shader and reruns the tests without a rebuild;
-/// nothing else sets it.
+/// the built-in shader instead of the embedded copy, and optionally a `prelude.wgsl` to
+/// compose every shader with instead of [`PRELUDE_WGSL`]. For the WGSL mutation run
+/// (`.ci/mutate-wgsl`), which changes the shaders and reruns the tests without a
+/// rebuild; nothing else sets it.
 pub const BUILTIN_SHADERS_ENV: &str = "RAYSANDBOX_BUILTIN_SHADERS";
+
+/// The prelude shaders are composed with: [`PRELUDE_WGSL`], or the `prelude.wgsl` of
+/// [`BUILTIN_SHADERS_ENV`]'s directory when it has one.
+fn prelude() -> std::borrow::Cow<'static, str> {
+    std::env::var_os(BUILTIN_SHADERS_ENV)
+        .and_then(|dir| std::fs::read_to_string(Path::new(&dir).join("prelude.wgsl")).ok())
+        .map_or(std::borrow::Cow::Borrowed(PRELUDE_WGSL), std::borrow::Cow::Owned)
+}
 
 impl ComposedShader {
     /// The built-in ray tracer, from the copy compiled into the binary (or from
@@ -231,7 +240,7 @@ impl ComposedShader {
             composed.compose_glsl(main, &name, &text)?;
             return Ok(composed);
         }
-        for (k, line) in PRELUDE_WGSL.lines().enumerate() {
+        for (k, line) in prelude().lines().enumerate() {
             composed.push_line(line, Origin::Program { name: "prelude.wgsl", line: k + 1 });
         }
         let mut stack = Vec::new();
