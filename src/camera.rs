@@ -737,4 +737,20 @@ mod tests {
         let cam = camera(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, nearly);
         assert_eq!(cam.basis(), Err(CameraError::UpParallelToView { up: nearly, view }));
     }
+
+    #[test]
+    fn pixel_rays_go_through_pixel_centres_and_project_back_on_any_film() {
+        let mut cam = view_camera();
+        cam.film = Film { width: 2.0, height: 1.5, distance: 0.7 };
+        let basis = cam.basis().unwrap();
+        let res = [40, 30];
+        for (i, j) in [(0, 0), (3, 5), (39, 29)] {
+            let ray = basis.ray_for_pixel(&cam.film, i, j, res);
+            let centre = (f64::from(i) + 0.5, f64::from(j) + 0.5);
+            assert_eq!(ray, basis.ray_through(&cam.film, centre.0, centre.1, res));
+            let point = ray.origin + 3.7 * ray.direction;
+            let (x, y) = basis.project(&cam.film, point, res).unwrap();
+            assert!((x - centre.0).abs() < 1e-9 && (y - centre.1).abs() < 1e-9, "{i},{j}: {x},{y}");
+        }
+    }
 }
