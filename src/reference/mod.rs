@@ -578,6 +578,8 @@ fn fs_main(frame: &Frame, pixel_x: f64, pixel_y: f64, rays: &mut u64) -> Traced 
 }
 
 #[cfg(test)]
+mod closed_form_tests;
+#[cfg(test)]
 mod sampling_tests;
 
 #[cfg(test)]
