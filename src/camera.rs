@@ -753,4 +753,26 @@ mod tests {
             assert!((x - centre.0).abs() < 1e-9 && (y - centre.1).abs() < 1e-9, "{i},{j}: {x},{y}");
         }
     }
+
+    #[test]
+    fn orbit_pitch_moves_the_eye_up_and_keeps_its_side_at_the_poles() {
+        let mut still = view_camera();
+        still.orbit(0.0, 0.0);
+        assert!((still.from - view_camera().from).length() < 1e-12, "no turn, no move: {:?}", still.from);
+        let mut up = view_camera();
+        up.orbit(0.0, 0.1);
+        assert!(up.from.y > view_camera().from.y, "positive pitch raises the eye");
+        let horizontal = |c: &Camera| {
+            let o = c.from - c.to;
+            DVec3::new(o.x, 0.0, o.z).normalize()
+        };
+        for pitch in [10.0, -10.0] {
+            let mut pole = view_camera();
+            pole.orbit(0.0, pitch);
+            assert!(
+                horizontal(&pole).dot(horizontal(&view_camera())) > 0.99,
+                "pitch {pitch}: the eye stays on its side of the pole"
+            );
+        }
+    }
 }
