@@ -315,8 +315,9 @@ impl Camera {
         }
         let scale = self.to.abs().max_element().max(1.0);
         let wanted = (distance * factor).max(MIN_DOLLY_DISTANCE * scale);
-        // Never move away when asked to come closer (already below the minimum).
-        let new_distance = if factor < 1.0 { wanted.min(distance) } else { wanted };
+        // Never move away unless asked to (a camera from a file may start below the
+        // minimum).
+        let new_distance = if factor <= 1.0 { wanted.min(distance) } else { wanted };
         self.from = self.to + offset * (new_distance / distance);
     }
 
@@ -774,5 +775,18 @@ mod tests {
                 "pitch {pitch}: the eye stays on its side of the pole"
             );
         }
+    }
+
+    #[test]
+    fn the_closest_dolly_scales_with_the_target_and_factor_one_never_moves() {
+        let mut far = camera(DVec3::new(100.0, 0.0, 1.0), DVec3::new(100.0, 0.0, 0.0), DVec3::Y);
+        for _ in 0..100 {
+            far.dolly(0.5);
+        }
+        let near = (far.from - far.to).length();
+        assert!((near - MIN_DOLLY_DISTANCE * 100.0).abs() < 1e-12, "{near}");
+        let mut below = camera(DVec3::new(0.0, 0.0, 1e-7), DVec3::ZERO, DVec3::Y);
+        below.dolly(1.0);
+        assert_eq!(below.from.z, 1e-7, "a factor of 1 asks for no move");
     }
 }

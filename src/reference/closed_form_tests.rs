@@ -5,14 +5,25 @@
 
 use glam::DVec3;
 
+use crate::accuracy::{OffsetMethod, SphereForm, TriangleForm};
+use crate::camera::Ray;
 use crate::renderer::FrameParams;
-use crate::scene::Scene;
+use crate::scene::{Scene, Sphere, Triangle};
 
-/// The centre pixel's linear colour of `source` (a scene file) in the reference.
+/// The centre pixel's linear colour of `source` (a scene file) in the reference, the
+/// same with either offset method (the scale-aware one recomputes the hit point from
+/// the surface: it must be the same point).
 fn centre(source: &str) -> DVec3 {
-    let scene = Scene::from_toml(source, "closed-form.toml").unwrap_or_else(|e| panic!("{e}"));
+    let mut scene = Scene::from_toml(source, "closed-form.toml").unwrap_or_else(|e| panic!("{e}"));
     let frame = FrameParams::new(&scene.camera, [33, 33]).unwrap();
-    super::render(&scene, &frame).color[16 * 33 + 16]
+    let fixed = super::render(&scene, &frame).color[16 * 33 + 16];
+    scene.accuracy.offset = OffsetMethod::ScaleAware;
+    let scale_aware = super::render(&scene, &frame).color[16 * 33 + 16];
+    assert!(
+        (fixed - scale_aware).abs().max_element() < 1e-12,
+        "fixed {fixed} against scale-aware {scale_aware}"
+    );
+    fixed
 }
 
 fn assert_close(got: DVec3, want: DVec3, what: &str) {
@@ -125,4 +136,91 @@ fn index_matched_glass_passes_the_scene_behind_it_unchanged() {
     assert_close(centre(&scene(false, "exact")), behind, "no glass");
     assert_close(centre(&scene(true, "exact")), behind, "through glass, exact Fresnel");
     assert_close(centre(&scene(true, "schlick")), behind, "through glass, Schlick");
+}
+
+#[test]
+fn every_sphere_form_gives_the_analytic_hits() {
+    let sphere = Sphere { center: DVec3::new(1.0, 2.0, 3.0), radius: 2.0, material: 0 };
+    let ray = |o: DVec3, d: DVec3| Ray { origin: sphere.center + o, direction: d.normalize() };
+    for form in SphereForm::ALL {
+        let hit = |r: Ray| super::intersect_sphere(form, &r, &sphere, 0.0, super::NO_HIT);
+        assert!((hit(ray(DVec3::new(0.0, 0.0, 7.0), -DVec3::Z)) - 5.0).abs() < 1e-12, "{form}: outside");
+        assert!((hit(ray(DVec3::new(0.0, 0.0, 1.0), -DVec3::Z)) - 3.0).abs() < 1e-12, "{form}: inside");
+        // Off-axis by 1.2: the chord's half is 1.6, so t = 7 - 1.6.
+        assert!((hit(ray(DVec3::new(1.2, 0.0, 7.0), -DVec3::Z)) - 5.4).abs() < 1e-12, "{form}: off axis");
+        assert_eq!(hit(ray(DVec3::new(2.5, 0.0, 7.0), -DVec3::Z)), super::NO_HIT, "{form}: beside");
+        assert_eq!(hit(ray(DVec3::new(0.0, 0.0, 7.0), DVec3::Z)), super::NO_HIT, "{form}: behind");
+        let near =
+            super::intersect_sphere(form, &ray(DVec3::new(0.0, 0.0, 7.0), -DVec3::Z), &sphere, 0.0, 4.0);
+        assert_eq!(near, super::NO_HIT, "{form}: beyond t_max");
+    }
+}
+
+#[test]
+fn every_triangle_form_gives_the_hits_distance_and_barycentrics() {
+    let triangle = Triangle {
+        vertices: [DVec3::new(1.0, 1.0, 1.0), DVec3::new(3.0, 1.0, 1.0), DVec3::new(1.0, 5.0, 1.0)],
+        normals: None,
+        material: 0,
+    };
+    // The point a + 0.25 (b - a) + 0.5 (c - a) = (1.5, 3, 1), from 4 units above.
+    let down = Ray { origin: DVec3::new(1.5, 3.0, 5.0), direction: -DVec3::Z };
+    let beside = Ray { origin: DVec3::new(2.6, 4.0, 5.0), direction: -DVec3::Z };
+    for form in TriangleForm::ALL {
+        let tbg = super::intersect_triangle(form, &down, &triangle, 0.0, super::NO_HIT);
+        assert!((tbg - DVec3::new(4.0, 0.25, 0.5)).length() < 1e-12, "{form}: {tbg}");
+        let up = Ray { direction: DVec3::Z, ..down };
+        assert_eq!(
+            super::intersect_triangle(form, &up, &triangle, 0.0, super::NO_HIT).x,
+            super::NO_HIT,
+            "{form}"
+        );
+        assert_eq!(
+            super::intersect_triangle(form, &beside, &triangle, 0.0, super::NO_HIT).x,
+            super::NO_HIT,
+            "{form}"
+        );
+        assert_eq!(
+            super::intersect_triangle(form, &down, &triangle, 0.0, 3.0).x,
+            super::NO_HIT,
+            "{form}: t_max"
+        );
+    }
+}
+
+/// Every pixel of the image is the pixel its index says: a lopsided scene's hit mask
+/// is the camera ray of each pixel, cast on its own.
+#[test]
+fn each_pixel_is_traced_through_its_own_centre() {
+    let source = "[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n[film]\nwidth = 1.0\nheight = 0.6\ndistance = 2.0\n\
+                  [[spheres]]\ncenter = [1.2, 0.7, 0]\nradius = 0.9\n\
+                  [[triangles]]\nvertices = [[-2.5, -1.5, 0], [-0.5, -1.5, 0], [-2.5, 1.0, 0]]\n";
+    let scene = Scene::from_toml(source, "lopsided.toml").unwrap();
+    let resolution = [20, 12];
+    let frame = FrameParams::new(&scene.camera, resolution).unwrap();
+    let image = super::render(&scene, &frame);
+    let basis = scene.camera.basis().unwrap();
+    let mut hits = 0;
+    for j in 0..12 {
+        for i in 0..20 {
+            let ray = basis.ray_for_pixel(&scene.camera.film, i, j, resolution);
+            let expected = super::hit_distance(&scene, &ray).is_some();
+            assert_eq!(image.hit[(j * 20 + i) as usize], expected, "pixel {i},{j}");
+            hits += usize::from(expected);
+        }
+    }
+    assert!(hits > 20 && hits < 200, "a lopsided mask: {hits} of 240");
+    // One camera ray per pixel, and one shadow ray per lit hit at most (no lights: none).
+    assert_eq!(image.rays, 240);
+    let banded =
+        super::render_progressive(&scene, &frame, 3, &std::sync::atomic::AtomicBool::new(false), |_, _| {})
+            .unwrap();
+    assert_eq!(banded.rays, 240, "the bands' rays add up");
+    let rgba = image.to_rgba8();
+    assert_eq!(rgba.dimensions(), (20, 12));
+    for (k, c) in image.color.iter().enumerate() {
+        let want =
+            [super::linear_to_srgb8(c.x), super::linear_to_srgb8(c.y), super::linear_to_srgb8(c.z), 255];
+        assert_eq!(rgba.as_raw()[4 * k..4 * k + 4], want, "pixel {k}");
+    }
 }
