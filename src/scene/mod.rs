@@ -634,4 +634,27 @@ mod tests {
             previous = shortest;
         }
     }
+
+    #[test]
+    fn material_kinds_are_named_as_files_write_them_and_constructors_keep_their_values() {
+        for kind in MaterialKind::ALL {
+            let source = format!(
+                "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n[materials.m]\ntype = \"{}\"\n\
+                 [[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\nmaterial = \"m\"\n",
+                kind.name()
+            );
+            let scene = Scene::from_toml(&source, "kinds.toml").unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(scene.materials[scene.spheres[0].material as usize].kind, kind);
+        }
+        let tint = DVec3::new(0.9, 0.8, 0.7);
+        let glass = Material::glass(1.33, tint);
+        assert_eq!((glass.kind, glass.ior, glass.color), (MaterialKind::Glass, 1.33, tint));
+        let mirror = Material::mirror(tint);
+        assert_eq!((mirror.kind, mirror.color, mirror.ior), (MaterialKind::Mirror, tint, DEFAULT_IOR));
+        let diffuse = Material::diffuse(tint);
+        assert_eq!(
+            (diffuse.kind, diffuse.specular, diffuse.shininess),
+            (MaterialKind::Diffuse, 0.0, DEFAULT_SHININESS)
+        );
+    }
 }
