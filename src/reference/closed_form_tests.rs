@@ -224,3 +224,23 @@ fn each_pixel_is_traced_through_its_own_centre() {
         assert_eq!(rgba.as_raw()[4 * k..4 * k + 4], want, "pixel {k}");
     }
 }
+
+/// A triangle's hit point and its interpolated shading normal: the point
+/// a + 0.25 (b - a) + 0.5 (c - a) seen straight down, a point light 2 above it, and vertex
+/// normals whose barycentric mean (0.25, 0.25, 0.5 of them) tilts the shading normal.
+#[test]
+fn a_triangles_point_and_interpolated_normal_have_their_closed_form() {
+    let s = 0.5f64.sqrt();
+    let (na, nb, nc) = (DVec3::Y, DVec3::new(s, s, 0.0), DVec3::new(0.0, s, s));
+    let mesh = |normals: &str| {
+        format!(
+            "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [0.5, 5, 1.0]\nto = [0.5, 0, 1.0]\nup = [0, 0, -1]\n\
+             [[meshes]]\nvertices = [[0, 0, 2], [2, 0, 2], [0, 0, 0]]\nindices = [[0, 1, 2]]\n{normals}\
+             [[lights]]\ntype = \"point\"\nposition = [0.5, 2, 1.0]\nintensity = 4.0\n"
+        )
+    };
+    assert_close(centre(&mesh("")), DVec3::splat(0.8 * (0.1 + 1.0)), "flat: cos 1 at distance 2");
+    let normals = format!("normals = [{:?}, {:?}, {:?}]\n", na.to_array(), nb.to_array(), nc.to_array());
+    let shading = (0.25 * na + 0.25 * nb + 0.5 * nc).normalize();
+    assert_close(centre(&mesh(&normals)), DVec3::splat(0.8 * (0.1 + shading.y)), "interpolated normal");
+}
