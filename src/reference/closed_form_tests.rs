@@ -244,3 +244,36 @@ fn a_triangles_point_and_interpolated_normal_have_their_closed_form() {
     let shading = (0.25 * na + 0.25 * nb + 0.5 * nc).normalize();
     assert_close(centre(&mesh(&normals)), DVec3::splat(0.8 * (0.1 + shading.y)), "interpolated normal");
 }
+
+/// A light the surface faces but its shading normal turns from adds nothing (and
+/// subtracts nothing): only the ambient.
+#[test]
+fn a_light_behind_the_shading_normal_adds_nothing() {
+    let s = 0.5f64.sqrt();
+    let normals = format!("normals = [{:?}, {:?}, {:?}]\n", [0.0, 1.0, 0.0], [s, s, 0.0], [0.0, s, s]);
+    // Above the plane (geometric normal +y) but against the tilted shading normal.
+    let to_light = DVec3::new(-1.0, 0.1, -0.5).normalize();
+    let shading = (0.25 * DVec3::Y + 0.25 * DVec3::new(s, s, 0.0) + 0.5 * DVec3::new(0.0, s, s)).normalize();
+    assert!(to_light.y > 0.0 && shading.dot(to_light) < 0.0);
+    let source = format!(
+        "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [0.5, 5, 1.0]\nto = [0.5, 0, 1.0]\nup = [0, 0, -1]\n\
+         [[meshes]]\nvertices = [[0, 0, 2], [2, 0, 2], [0, 0, 0]]\nindices = [[0, 1, 2]]\n{normals}\
+         [[lights]]\ntype = \"directional\"\ndirection = {:?}\nintensity = 1.0\n",
+        (-to_light).to_array()
+    );
+    assert_close(centre(&source), DVec3::splat(0.8 * 0.1), "ambient only");
+}
+
+/// A mirror's own highlight adds to what it reflects.
+#[test]
+fn a_mirror_with_a_highlight_adds_it_to_the_reflection() {
+    let source = "background = [0.2, 0.4, 0.6]\n[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
+                  [materials.mirror]\ntype = \"mirror\"\ncolor = [0.5, 0.5, 0.5]\nspecular = 0.25\n\
+                  [[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\nmaterial = \"mirror\"\n\
+                  [[lights]]\ntype = \"directional\"\ndirection = [0, 0, -1]\nintensity = 0.6\n";
+    assert_close(
+        centre(source),
+        DVec3::new(0.1, 0.2, 0.3) + DVec3::splat(0.25 * 0.6),
+        "reflection + highlight",
+    );
+}
