@@ -323,7 +323,7 @@ fn lens_rays_start_on_the_lens_and_meet_in_the_focus_plane() {
 
 #[test]
 fn units_per_pixel_at_the_target_scale_with_distance_and_film() {
-    let mut cam = camera(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y);
+    let mut cam = camera(DVec3::new(1.0, 2.0, 13.0), DVec3::new(1.0, 2.0, 3.0), DVec3::Y);
     cam.film = Film { width: 2.0, height: 1.0, distance: 4.0 };
     assert!((cam.units_per_pixel_at_target(50.0) - 10.0 * 2.0 / 4.0 / 50.0).abs() < 1e-15);
     assert!(
