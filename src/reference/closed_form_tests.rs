@@ -277,3 +277,32 @@ fn a_mirror_with_a_highlight_adds_it_to_the_reflection() {
         "reflection + highlight",
     );
 }
+
+/// A light exactly in the surface's plane does not light it, even where the shading
+/// normal leans towards it.
+#[test]
+fn a_light_in_the_surfaces_plane_adds_nothing() {
+    let s = 0.5f64.sqrt();
+    let normals = format!("normals = [{:?}, {:?}, {:?}]\n", [0.0, 1.0, 0.0], [s, s, 0.0], [0.0, s, s]);
+    let source = format!(
+        "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [0.5, 5, 1.0]\nto = [0.5, 0, 1.0]\nup = [0, 0, -1]\n\
+         [[meshes]]\nvertices = [[0, 0, 2], [2, 0, 2], [0, 0, 0]]\nindices = [[0, 1, 2]]\n{normals}\
+         [[lights]]\ntype = \"directional\"\ndirection = [-1, 0, 0]\nintensity = 1.0\n"
+    );
+    assert_close(centre(&source), DVec3::splat(0.8 * 0.1), "ambient only");
+}
+
+/// One camera ray per pixel and one shadow ray per hit the light faces.
+#[test]
+fn the_ray_count_is_camera_rays_plus_shadow_rays() {
+    let source = "[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
+                  [[spheres]]\ncenter = [1.2, 0.7, 0]\nradius = 0.9\n\
+                  [[triangles]]\nvertices = [[-2.5, -1.5, 0], [-0.5, -1.5, 0], [-2.5, 1.0, 0]]\n\
+                  [[lights]]\ntype = \"directional\"\ndirection = [0, 0, -1]\nintensity = 1.0\n";
+    let scene = Scene::from_toml(source, "lit.toml").unwrap();
+    let frame = FrameParams::new(&scene.camera, [20, 12]).unwrap();
+    let image = super::render(&scene, &frame);
+    let hits = image.hit.iter().filter(|h| **h).count() as u64;
+    assert!(hits > 0);
+    assert_eq!(image.rays, 240 + hits, "the light is behind the camera: every hit faces it");
+}

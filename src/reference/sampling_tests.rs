@@ -69,9 +69,12 @@ fn each_sample_jitters_inside_its_own_stratum_of_the_pixel() {
             assert!((row / nf - 0.5..(row + 1.0) / nf - 0.5).contains(&y), "n {n} k {k}: y {y}");
         }
     }
-    // The x and y jitters are different hashes.
+    // The x and y jitters are different hashes of the sample's seed: y's is the seed
+    // xor JITTER_Y_SEED, as in the shader (tests/suite/shader_layout.rs checks the
+    // constant).
     let (x, y) = sample_offset(1, 10.5, 4.5, 0);
-    assert_ne!(x, y);
+    let seed = sample_seed(10.5, 4.5, 0);
+    assert_eq!((x, y), (random01(seed) - 0.5, random01(seed ^ JITTER_Y_SEED) - 0.5));
 }
 
 #[test]

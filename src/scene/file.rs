@@ -317,7 +317,8 @@ impl Validator<'_> {
         span: Range<usize>,
         what: &'static str,
     ) -> Result<f64, SceneError> {
-        if value.abs() < f64::from(f32::MAX) {
+        // f32::MAX itself fits.
+        if value.abs() <= f64::from(f32::MAX) {
             Ok(value)
         } else {
             Err(self.error(span, SceneErrorKind::OutOfRange { what, value }))

@@ -518,8 +518,9 @@ pub fn icosphere(levels: u32, material: u32) -> Vec<Triangle> {
             .iter()
             .flat_map(|&[a, b, c]| {
                 // Both faces of an edge compute its midpoint from the same two endpoints;
-                // IEEE addition is commutative, so they get the same vertex bit for bit.
-                let mid = |p: DVec3, q: DVec3| ((p + q) * 0.5).normalize();
+                // IEEE addition is commutative, so they get the same vertex bit for bit
+                // (halving the sum first would change nothing: `normalize` scales it).
+                let mid = |p: DVec3, q: DVec3| (p + q).normalize();
                 let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
                 [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
             })

@@ -164,6 +164,13 @@ fn coordinates_beyond_f32_are_rejected() {
     let e = error_of("[[spheres]]\ncenter = [1e39, 0, 0]\nradius = 1\n");
     assert!(matches!(e.kind(), Some(SceneErrorKind::OutOfRange { .. })), "{e}");
     assert_eq!(located(&e), (5, 10));
+    // The largest f32 fits; the next f64 above it does not.
+    let largest = f64::from(f32::MAX);
+    let fits = format!("{HEADER}[[spheres]]\ncenter = [{largest:e}, 0, 0]\nradius = 1\n");
+    assert!(Scene::from_toml(&fits, "s.toml").is_ok(), "{fits}");
+    let above = f64::from_bits(largest.to_bits() + 1);
+    let e = error_of(&format!("[[spheres]]\ncenter = [{above:e}, 0, 0]\nradius = 1\n"));
+    assert!(matches!(e.kind(), Some(SceneErrorKind::OutOfRange { .. })), "{e}");
 }
 
 #[test]
