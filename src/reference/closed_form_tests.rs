@@ -306,3 +306,13 @@ fn the_ray_count_is_camera_rays_plus_shadow_rays() {
     assert!(hits > 0);
     assert_eq!(image.rays, 240 + hits, "the light is behind the camera: every hit faces it");
 }
+
+/// With 9 samples a pixel inside one flat, evenly lit surface averages 9 equal colours:
+/// the closed form.
+#[test]
+fn supersampling_a_uniform_region_gives_its_colour() {
+    let source = "ambient = [0.1, 0.1, 0.1]\n[render]\nsamples = 9\n[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
+                  [[triangles]]\nvertices = [[-5, -5, 0], [5, -5, 0], [0, 5, 0]]\n\
+                  [[lights]]\ntype = \"directional\"\ndirection = [0, 0, -1]\nintensity = 0.5\n";
+    assert_close(centre(source), DVec3::splat(0.8 * 0.6), "9 samples of cos 1");
+}

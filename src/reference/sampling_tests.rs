@@ -87,8 +87,16 @@ fn a_pixels_lens_samples_visit_every_lens_stratum_once() {
             let stratum = (v * f64::from(n)) as usize * n as usize + (u * f64::from(n)) as usize;
             assert!(!seen[stratum], "n {n}: stratum {stratum} twice");
             seen[stratum] = true;
-            let (jx, jy) = sample_offset(n, pixel.0, pixel.1, k);
-            assert!((u, v) != (jx + 0.5, jy + 0.5), "lens and pixel jitter are different hashes");
+            // Within its stratum, the lens jitter hashes the sample's seed xor LENS_X_SEED
+            // and LENS_Y_SEED, as the shader does.
+            let seed = sample_seed(pixel.0, pixel.1, k);
+            let nf = f64::from(n);
+            let within = ((u * nf).fract(), (v * nf).fract());
+            let want = (random01(seed ^ LENS_X_SEED), random01(seed ^ LENS_Y_SEED));
+            assert!(
+                (within.0 - want.0).abs() < 1e-9 && (within.1 - want.1).abs() < 1e-9,
+                "{within:?} vs {want:?}"
+            );
         }
     }
 }

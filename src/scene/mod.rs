@@ -652,6 +652,11 @@ mod tests {
         assert_eq!((glass.kind, glass.ior, glass.color), (MaterialKind::Glass, 1.33, tint));
         let mirror = Material::mirror(tint);
         assert_eq!((mirror.kind, mirror.color, mirror.ior), (MaterialKind::Mirror, tint, DEFAULT_IOR));
+        // Zero is a non-negative value: a highlight of strength 0 and exponent 0 parse.
+        let zero = "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n[materials.m]\nspecular = 0.0\nshininess = 0.0\n\
+                    [[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\nmaterial = \"m\"\n";
+        let m = Scene::from_toml(zero, "zero.toml").unwrap_or_else(|e| panic!("{e}")).materials.remove(0);
+        assert_eq!((m.specular, m.shininess), (0.0, 0.0));
         let diffuse = Material::diffuse(tint);
         assert_eq!(
             (diffuse.kind, diffuse.specular, diffuse.shininess),
