@@ -31,7 +31,8 @@ fn assert_close(got: DVec3, want: DVec3, what: &str) {
 }
 
 /// A unit sphere at the origin seen from +z: the centre pixel sees (0, 0, 1), normal +z.
-const HEAD_ON: &str = "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
+/// The background is not black, so that a diffuse surface that reflected it would show.
+const HEAD_ON: &str = "ambient = [0.1, 0.1, 0.1]\nbackground = [0.3, 0.5, 0.7]\n[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
                        [[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n";
 
 #[test]
