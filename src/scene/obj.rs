@@ -324,6 +324,8 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let cases = [
             ("v 0 0 0\nv 1 0 0\nv 0 1 x\nf 1 2 3\n", 3, "position"),
+            // The last line, without a newline after it.
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 a", 4, "face"),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 a\n", 5, "face"),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 5\nv 5 5 5\n", 5, "out of bounds"),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 -4 3\n", 4, "out of bounds"),
