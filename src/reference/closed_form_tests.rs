@@ -317,3 +317,49 @@ fn supersampling_a_uniform_region_gives_its_colour() {
                   [[lights]]\ntype = \"directional\"\ndirection = [0, 0, -1]\nintensity = 0.5\n";
     assert_close(centre(source), DVec3::splat(0.8 * 0.6), "9 samples of cos 1");
 }
+
+/// Through the BVH every pixel finds what brute force finds: the same hit, distance and
+/// colour, for a grid of spheres and triangles seen at an angle and straight down an
+/// axis (whose rays have zero direction components: the box test's guarded case).
+#[test]
+fn the_bvh_finds_what_brute_force_finds() {
+    let mut source = String::from("ambient = [0.1, 0.1, 0.1]\n");
+    for (camera, name) in [
+        ("[camera]\nfrom = [7, 5, 9]\nto = [0, 0, 0]\n", "angled"),
+        ("[camera]\nfrom = [0, 0, 12]\nto = [0, 0, 0]\n", "down the axis"),
+    ] {
+        source.truncate("ambient = [0.1, 0.1, 0.1]\n".len());
+        source.push_str(camera);
+        for (k, (x, y, z)) in
+            (0..4).flat_map(|x| (0..4).flat_map(move |y| (0..3).map(move |z| (x, y, z)))).enumerate()
+        {
+            let c = [f64::from(x) * 1.5 - 2.25, f64::from(y) * 1.5 - 2.25, f64::from(z) * 1.5 - 1.5];
+            if k % 3 == 0 {
+                let t = |dx: f64, dy: f64| format!("[{}, {}, {}]", c[0] + dx, c[1] + dy, c[2]);
+                source.push_str(&format!(
+                    "[[triangles]]\nvertices = [{}, {}, {}]\n",
+                    t(-0.5, -0.5),
+                    t(0.5, -0.4),
+                    t(0.0, 0.6)
+                ));
+            } else {
+                source.push_str(&format!(
+                    "[[spheres]]\ncenter = {c:?}\nradius = {}\n",
+                    0.3 + 0.05 * f64::from(z)
+                ));
+            }
+        }
+        source.push_str("[[lights]]\ntype = \"point\"\nposition = [3, 6, 8]\nintensity = 60.0\n");
+        let mut scene = Scene::from_toml(&source, "grid.toml").unwrap_or_else(|e| panic!("{e}"));
+        let frame = FrameParams::new(&scene.camera, [40, 30]).unwrap();
+        scene.accuracy.accel = crate::accuracy::Accel::Bvh;
+        let bvh = super::render(&scene, &frame);
+        scene.accuracy.accel = crate::accuracy::Accel::None;
+        let brute = super::render(&scene, &frame);
+        let hits = bvh.hit.iter().filter(|h| **h).count();
+        assert!(hits > 200 && hits < 1100, "{name}: {hits} of 1200 pixels hit");
+        assert_eq!(bvh.hit, brute.hit, "{name}");
+        assert_eq!(bvh.t, brute.t, "{name}");
+        assert_eq!(bvh.color, brute.color, "{name}");
+    }
+}
