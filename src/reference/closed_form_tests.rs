@@ -363,3 +363,31 @@ fn the_bvh_finds_what_brute_force_finds() {
         assert_eq!(bvh.color, brute.color, "{name}");
     }
 }
+
+/// The f32 CPU mode (the GPU's arithmetic, on the CPU) finds the f64 reference's hits on
+/// a well-conditioned view: the same mask but for pixels within f32 rounding of a
+/// silhouette, and the same distances to f32 precision.
+#[test]
+fn the_f32_cpu_mode_finds_the_f64_hits() {
+    let source = "[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
+                  [[spheres]]\ncenter = [1.2, 0.7, 0]\nradius = 0.9\n\
+                  [[triangles]]\nvertices = [[-2.5, -1.5, 0], [-0.5, -1.5, 0], [-2.5, 1.0, 0]]\n";
+    let mut scene = Scene::from_toml(source, "f32.toml").unwrap();
+    for accel in crate::accuracy::Accel::ALL {
+        scene.accuracy.accel = accel;
+        let frame = FrameParams::new(&scene.camera, [40, 24]).unwrap();
+        let f64_image = super::render(&scene, &frame);
+        let (hit, t) = super::hits_f32(&scene, &frame);
+        assert_eq!((hit.len(), t.len()), (960, 960), "{accel}");
+        let differ = hit.iter().zip(&f64_image.hit).filter(|(a, b)| a != b).count();
+        assert!(differ <= 2, "{accel}: {differ} pixels differ");
+        let hits = hit.iter().filter(|h| **h).count();
+        assert!(hits > 50, "{accel}: {hits} hits");
+        for k in 0..960 {
+            if hit[k] && f64_image.hit[k] {
+                let rel = (f64::from(t[k]) - f64_image.t[k]).abs() / f64_image.t[k];
+                assert!(rel < 1e-5, "{accel}: pixel {k}: t {} against {}", t[k], f64_image.t[k]);
+            }
+        }
+    }
+}
