@@ -344,4 +344,19 @@ mod tests {
         let e = load(dir.path()).unwrap_err();
         assert!(e.message.contains("not a regular file"), "{e}");
     }
+
+    #[test]
+    fn normals_on_some_vertices_only_are_a_warning_and_shade_flat() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = write(
+            dir.path(),
+            "m.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 2 4 3\n",
+        );
+        let model = load(&path).unwrap();
+        assert_eq!(model.triangles.len(), 2);
+        assert!(model.triangles.iter().all(|t| t.normals.is_none()), "{:?}", model.triangles);
+        assert_eq!(model.warnings.len(), 1, "{:?}", model.warnings);
+        assert!(model.warnings[0].contains("normals for some vertices only"), "{:?}", model.warnings);
+    }
 }
