@@ -264,10 +264,7 @@ impl ComposedShader {
         self.names.push(name.to_string());
         self.originals.push(text.lines().map(str::to_string).collect());
         let pieces = crate::glsl::compose(text, self.dialect).map_err(|e| ShaderError::Invalid {
-            location: Box::new(Location {
-                file: name.to_string(),
-                ..Location::from_span(name, text, e.span)
-            }),
+            location: Box::new(Location::from_span(name, text, e.span)),
             message: e.message,
         })?;
         for piece in pieces {
