@@ -227,7 +227,8 @@ fn each_pixel_is_traced_through_its_own_centre() {
 }
 
 /// A triangle's hit point and its interpolated shading normal: the point
-/// a + 0.25 (b - a) + 0.5 (c - a) seen straight down, a point light 2 above it, and vertex
+/// a + 0.25 (b - a) + 0.5 (c - a) (no corner at the origin, so that every corner's share
+/// counts) seen straight down, a point light 2 above it, and vertex
 /// normals whose barycentric mean (0.25, 0.25, 0.5 of them) tilts the shading normal.
 #[test]
 fn a_triangles_point_and_interpolated_normal_have_their_closed_form() {
@@ -235,9 +236,9 @@ fn a_triangles_point_and_interpolated_normal_have_their_closed_form() {
     let (na, nb, nc) = (DVec3::Y, DVec3::new(s, s, 0.0), DVec3::new(0.0, s, s));
     let mesh = |normals: &str| {
         format!(
-            "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [0.5, 5, 1.0]\nto = [0.5, 0, 1.0]\nup = [0, 0, -1]\n\
-             [[meshes]]\nvertices = [[0, 0, 2], [2, 0, 2], [0, 0, 0]]\nindices = [[0, 1, 2]]\n{normals}\
-             [[lights]]\ntype = \"point\"\nposition = [0.5, 2, 1.0]\nintensity = 4.0\n"
+            "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [1.5, 5, 2.0]\nto = [1.5, 0, 2.0]\nup = [0, 0, -1]\n\
+             [[meshes]]\nvertices = [[1, 0, 3], [3, 0, 3], [1, 0, 1]]\nindices = [[0, 1, 2]]\n{normals}\
+             [[lights]]\ntype = \"point\"\nposition = [1.5, 2, 2.0]\nintensity = 4.0\n"
         )
     };
     assert_close(centre(&mesh("")), DVec3::splat(0.8 * (0.1 + 1.0)), "flat: cos 1 at distance 2");
@@ -257,8 +258,8 @@ fn a_light_behind_the_shading_normal_adds_nothing() {
     let shading = (0.25 * DVec3::Y + 0.25 * DVec3::new(s, s, 0.0) + 0.5 * DVec3::new(0.0, s, s)).normalize();
     assert!(to_light.y > 0.0 && shading.dot(to_light) < 0.0);
     let source = format!(
-        "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [0.5, 5, 1.0]\nto = [0.5, 0, 1.0]\nup = [0, 0, -1]\n\
-         [[meshes]]\nvertices = [[0, 0, 2], [2, 0, 2], [0, 0, 0]]\nindices = [[0, 1, 2]]\n{normals}\
+        "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [1.5, 5, 2.0]\nto = [1.5, 0, 2.0]\nup = [0, 0, -1]\n\
+         [[meshes]]\nvertices = [[1, 0, 3], [3, 0, 3], [1, 0, 1]]\nindices = [[0, 1, 2]]\n{normals}\
          [[lights]]\ntype = \"directional\"\ndirection = {:?}\nintensity = 1.0\n",
         (-to_light).to_array()
     );
@@ -286,8 +287,8 @@ fn a_light_in_the_surfaces_plane_adds_nothing() {
     let s = 0.5f64.sqrt();
     let normals = format!("normals = [{:?}, {:?}, {:?}]\n", [0.0, 1.0, 0.0], [s, s, 0.0], [0.0, s, s]);
     let source = format!(
-        "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [0.5, 5, 1.0]\nto = [0.5, 0, 1.0]\nup = [0, 0, -1]\n\
-         [[meshes]]\nvertices = [[0, 0, 2], [2, 0, 2], [0, 0, 0]]\nindices = [[0, 1, 2]]\n{normals}\
+        "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [1.5, 5, 2.0]\nto = [1.5, 0, 2.0]\nup = [0, 0, -1]\n\
+         [[meshes]]\nvertices = [[1, 0, 3], [3, 0, 3], [1, 0, 1]]\nindices = [[0, 1, 2]]\n{normals}\
          [[lights]]\ntype = \"directional\"\ndirection = [-1, 0, 0]\nintensity = 1.0\n"
     );
     assert_close(centre(&source), DVec3::splat(0.8 * 0.1), "ambient only");
