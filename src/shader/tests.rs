@@ -338,3 +338,13 @@ fn a_shader_reading_the_clock_or_mouse_is_animated() {
     assert!(animated("/s/a.glsl", &shadertoy("float(iFrame)")));
     assert!(!animated("/s/a.glsl", &shadertoy("p.x")));
 }
+
+#[test]
+fn an_error_without_a_span_points_at_the_start_of_the_users_file() {
+    let fs =
+        files(&[("/s/main.wgsl", &format!("fn tint() -> vec3<f32> {{ return vec3<f32>(1.0); }}\n{MAIN}"))]);
+    let shader = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap();
+    let e = shader.error_at(None, "somewhere".to_string());
+    let at = e.location().unwrap();
+    assert_eq!((at.file.as_str(), at.line, at.column), ("/s/main.wgsl", 1, 1), "{e}");
+}
