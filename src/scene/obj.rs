@@ -329,6 +329,8 @@ mod tests {
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 a\n", 5, "face"),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 5\nv 5 5 5\n", 5, "out of bounds"),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 -4 3\n", 4, "out of bounds"),
+            // A bad face after a good one with negative indices (counted back from it).
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nf 1 2 5\n", 5, "out of bounds"),
             // A normal index past the normals, after a good face.
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 2//2 3//1\n", 6, "out of bounds"),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2", 4, "out of bounds"),
