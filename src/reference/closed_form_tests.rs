@@ -392,3 +392,18 @@ fn the_f32_cpu_mode_finds_the_f64_hits() {
         }
     }
 }
+
+/// Through index-matched glass with the exact Fresnel weights (0 here) no reflected ray
+/// is spawned at all: one pixel traces the camera ray, the ray through the glass, the ray
+/// out of it and the shadow ray of the diffuse sphere behind: 4.
+#[test]
+fn glass_that_reflects_nothing_spawns_no_reflected_rays() {
+    let source = "[render]\nfresnel = \"exact\"\n[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
+                  [materials.glass]\ntype = \"glass\"\nior = 1.0\ncolor = [1, 1, 1]\n\
+                  [[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\nmaterial = \"glass\"\n\
+                  [[spheres]]\ncenter = [0, 0, -5]\nradius = 1.0\n\
+                  [[lights]]\ntype = \"directional\"\ndirection = [-0.7071067811865476, 0, -0.7071067811865476]\nintensity = 0.5\n";
+    let scene = Scene::from_toml(source, "glass.toml").unwrap();
+    let frame = FrameParams::new(&scene.camera, [1, 1]).unwrap();
+    assert_eq!(super::render(&scene, &frame).rays, 4);
+}
