@@ -61,26 +61,7 @@ pub fn render_accumulated(
     frame: &FrameParams,
     frames: u32,
 ) -> Result<LinearImage, RenderError> {
-    if renderer.target_format() != ACCUMULATION_FORMAT {
-        return Err(RenderError::Pipeline(format!(
-            "accumulation needs a renderer built with progressive accumulation (it draws {:?})",
-            renderer.target_format()
-        )));
-    }
-    let targets = [0, 1].map(|k| accumulation_target(&gpu.device, frame.resolution, k));
-    let history = targets.each_ref().map(|(_, view)| renderer.history_bind_group(&gpu.device, view));
-    for k in 0..frames.max(1) {
-        let (read, write) = ((k as usize + 1) % 2, k as usize % 2);
-        let params = FrameParams { accumulated: k, frame_index: k, ..*frame };
-        let mut encoder = gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("accumulated frame") });
-        let extras = RenderExtras { history: Some(&history[read]), ..Default::default() };
-        renderer.render_with(&gpu.queue, &mut encoder, &targets[write].1, &params, extras);
-        // One submit per frame: each frame's uniforms take effect at its submit.
-        gpu.queue.submit([encoder.finish()]);
-    }
-    read_linear(gpu, &targets[(frames.max(1) as usize - 1) % 2].0)
+    draw_frames(gpu, renderer, frame, 0..frames.max(1))
 }
 
 /// Frame `n` of the progressive sequence (its jitter, its weight in the mean) drawn over
@@ -93,23 +74,39 @@ pub fn render_over_black(
     frame: &FrameParams,
     n: u32,
 ) -> Result<LinearImage, RenderError> {
+    draw_frames(gpu, renderer, frame, n..n + 1)
+}
+
+/// Draws progressive frames `frames` in turn, each over the one before; the first over
+/// a black history (wgpu zero-initialises the targets). Reads back the last.
+fn draw_frames(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    frame: &FrameParams,
+    frames: std::ops::Range<u32>,
+) -> Result<LinearImage, RenderError> {
     if renderer.target_format() != ACCUMULATION_FORMAT {
         return Err(RenderError::Pipeline(format!(
-            "a progressive frame needs a renderer built with progressive accumulation (it draws {:?})",
+            "accumulation needs a renderer built with progressive accumulation (it draws {:?})",
             renderer.target_format()
         )));
     }
-    // wgpu zero-initialises textures: the history target is black.
     let targets = [0, 1].map(|k| accumulation_target(&gpu.device, frame.resolution, k));
-    let history = renderer.history_bind_group(&gpu.device, &targets[1].1);
-    let params = FrameParams { accumulated: n, frame_index: n, ..*frame };
-    let mut encoder = gpu
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame over black") });
-    let extras = RenderExtras { history: Some(&history), ..Default::default() };
-    renderer.render_with(&gpu.queue, &mut encoder, &targets[0].1, &params, extras);
-    gpu.queue.submit([encoder.finish()]);
-    read_linear(gpu, &targets[0].0)
+    let history = targets.each_ref().map(|(_, view)| renderer.history_bind_group(&gpu.device, view));
+    let mut last = 0;
+    for k in frames {
+        let (read, write) = ((k as usize + 1) % 2, k as usize % 2);
+        let params = FrameParams { accumulated: k, frame_index: k, ..*frame };
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("accumulated frame") });
+        let extras = RenderExtras { history: Some(&history[read]), ..Default::default() };
+        renderer.render_with(&gpu.queue, &mut encoder, &targets[write].1, &params, extras);
+        // One submit per frame: each frame's uniforms take effect at its submit.
+        gpu.queue.submit([encoder.finish()]);
+        last = write;
+    }
+    read_linear(gpu, &targets[last].0)
 }
 
 fn accumulation_target(
