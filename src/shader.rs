@@ -393,7 +393,13 @@ impl ComposedShader {
         // `mouse` in shaders that never look at them, which then need no redraws.
         let code: String = crate::glsl::scan::code_only(&self.user_source)
             .lines()
-            .filter(|line| !line.trim_start().starts_with("uniform "))
+            .map(|line| {
+                if line.trim_start().starts_with("uniform ") {
+                    line.split_once(';').map_or("", |(_, rest)| rest)
+                } else {
+                    line
+                }
+            })
             .collect::<Vec<_>>()
             .join("\n");
         inputs.iter().any(|name| crate::glsl::scan::has_identifier(&code, name))

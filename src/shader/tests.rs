@@ -332,7 +332,9 @@ fn a_shader_reading_the_clock_or_mouse_is_animated() {
         )
     };
     assert!(animated("/s/a.frag", &sandbox("sin(time)")));
-    assert!(!animated("/s/a.frag", &sandbox("1.0")), "declared, not read: the uniforms are blanked");
+    assert!(!animated("/s/a.frag", &sandbox("1.0")), "declared, not read");
+    let same_line = "uniform float time; float t() { return time; }\nvoid main(void) {\n    gl_FragColor = vec4(t());\n}\n";
+    assert!(animated("/s/a.frag", same_line), "read after its declaration on the same line");
     let shadertoy =
         |body: &str| format!("void mainImage(out vec4 c, in vec2 p) {{\n    c = vec4({body});\n}}\n");
     assert!(animated("/s/a.glsl", &shadertoy("float(iFrame)")));
