@@ -20,6 +20,11 @@ fn files(entries: &[(&str, &str)]) -> Memory {
 
 const MAIN: &str = "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(tint(), 1.0);\n}\n";
 
+/// `/s/main.wgsl` alone: [`MAIN`] with a `tint` of `value` in every channel.
+fn one_main(value: f32) -> Memory {
+    files(&[("/s/main.wgsl", &format!("fn tint() -> vec3<f32> {{ return vec3<f32>({value:?}); }}\n{MAIN}"))])
+}
+
 #[test]
 fn includes_resolve_relative_to_the_including_file() {
     let fs = files(&[
@@ -220,8 +225,7 @@ fn composed_line_span(shader: &ComposedShader, index: usize) -> std::ops::Range<
 
 #[test]
 fn prelude_and_epilogue_lines_are_located_in_them_one_based() {
-    let fs =
-        files(&[("/s/main.wgsl", &format!("fn tint() -> vec3<f32> {{ return vec3<f32>(1.0); }}\n{MAIN}"))]);
+    let fs = one_main(1.0);
     let shader = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap();
     let third = shader.locate(composed_line_span(&shader, 2));
     assert_eq!((third.file.as_str(), third.line), ("prelude.wgsl", 3));
@@ -287,10 +291,8 @@ fn a_glsl_shader_is_composed_and_located_line_for_line() {
 
 #[test]
 fn the_content_hash_tells_shaders_apart() {
-    let one =
-        files(&[("/s/main.wgsl", &format!("fn tint() -> vec3<f32> {{ return vec3<f32>(1.0); }}\n{MAIN}"))]);
-    let two =
-        files(&[("/s/main.wgsl", &format!("fn tint() -> vec3<f32> {{ return vec3<f32>(0.5); }}\n{MAIN}"))]);
+    let one = one_main(1.0);
+    let two = one_main(0.5);
     let hash = |fs: &Memory| ComposedShader::compose(Path::new("/s/main.wgsl"), fs).unwrap().content_hash();
     assert_eq!(hash(&one), hash(&one));
     assert_ne!(hash(&one), hash(&two));
@@ -343,8 +345,7 @@ fn a_shader_reading_the_clock_or_mouse_is_animated() {
 
 #[test]
 fn an_error_without_a_span_points_at_the_start_of_the_users_file() {
-    let fs =
-        files(&[("/s/main.wgsl", &format!("fn tint() -> vec3<f32> {{ return vec3<f32>(1.0); }}\n{MAIN}"))]);
+    let fs = one_main(1.0);
     let shader = ComposedShader::compose(Path::new("/s/main.wgsl"), &fs).unwrap();
     let e = shader.error_at(None, "somewhere".to_string());
     let at = e.location().unwrap();
