@@ -89,16 +89,41 @@ fn the_checker_colours_cells_by_the_parity_of_the_cell_behind_the_surface() {
     // A floor at y = 0 facing up, seen straight down; the point is nudged below the
     // floor (cell y = -1), so the cell (0, -1, 0) is odd (the checker's colour) and
     // (1, -1, 0) even (the material's).
-    let floor = |x: f64| {
-        format!(
-            "ambient = [0.0, 0.0, 0.0]\n[camera]\nfrom = [{x}, 5, 0.5]\nto = [{x}, 0, 0.5]\nup = [0, 0, -1]\n\
-             [materials.floor]\ncolor = [0.9, 0.8, 0.7]\nchecker = {{ color = [0.2, 0.3, 0.4], size = 1.0 }}\n\
-             [[triangles]]\nvertices = [[-10, 0, 10], [10, 0, 10], [0, 0, -10]]\nmaterial = \"floor\"\n\
-             [[lights]]\ntype = \"directional\"\ndirection = [0, -1, 0]\nintensity = 1.0\n"
-        )
-    };
-    assert_close(centre(&floor(0.5)), DVec3::new(0.2, 0.3, 0.4), "odd cell");
-    assert_close(centre(&floor(1.5)), DVec3::new(0.9, 0.8, 0.7), "even cell");
+    let (odd, even) = (DVec3::new(0.2, 0.3, 0.4), DVec3::new(0.9, 0.8, 0.7));
+    assert_close(centre(&checker_floor(0.5, 0.0, 1.0)), odd, "odd cell");
+    assert_close(centre(&checker_floor(1.5, 0.0, 1.0)), even, "even cell");
+    // Squares of 2: x = 2.5, z = 0.5 is the cell (1, -1, 0), even; (5, -1, 1) if the
+    // point were multiplied by the size instead of divided.
+    assert_close(centre(&checker_floor(2.5, 0.0, 2.0)), even, "squares of 2");
+    // The nudge is a thousandth of a square: with squares of 0.5 a floor at y = 0.001
+    // is evaluated at y = 0.0005, still in the cell y = 0 (even); a nudge of 0.002
+    // (a thousandth divided by the size) would reach the cell y = -1.
+    assert_close(centre(&checker_floor(0.25, 0.001, 0.5)), even, "nudge in squares");
+    // Seen from below, the cell behind the floor's outward face is still (0, -1, 0).
+    let below = checker_floor(0.5, 0.0, 1.0).replace("from = [0.5, 5, 0.5]", "from = [0.5, -5, 0.5]");
+    let ambient_only = below.replace("ambient = [0.0, 0.0, 0.0]", "ambient = [1.0, 1.0, 1.0]");
+    assert_close(centre(&ambient_only), odd, "from below");
+}
+
+/// A floor at height `y` facing up with a checker of squares of `size`, seen straight
+/// down at (`x`, 0.25 (`size` below 1) or 0.5), lit head on at full intensity.
+fn checker_floor(x: f64, y: f64, size: f64) -> String {
+    let z = if size < 1.0 { 0.25 * size } else { 0.5 };
+    format!(
+        "ambient = [0.0, 0.0, 0.0]\n[camera]\nfrom = [{x}, 5, {z}]\nto = [{x}, {y}, {z}]\nup = [0, 0, -1]\n\
+         [materials.floor]\ncolor = [0.9, 0.8, 0.7]\nchecker = {{ color = [0.2, 0.3, 0.4], size = {size} }}\n\
+         [[triangles]]\nvertices = [[-10, {y}, 10], [10, {y}, 10], [0, {y}, -10]]\nmaterial = \"floor\"\n\
+         [[lights]]\ntype = \"directional\"\ndirection = [0, -1, 0]\nintensity = 1.0\n"
+    )
+}
+
+/// Cells far past the range of an integer saturate, as the shader's `i32` conversion
+/// does, and their parity sum wraps as WGSL's integers do: a checker of tiny squares
+/// seen at large coordinates is shaded, not a panic on overflow.
+#[test]
+fn a_checker_of_cells_past_the_integer_range_shades_without_overflow() {
+    let colour = centre(&checker_floor(3.0, 0.0, 1.0e-30));
+    assert!(colour.is_finite() && colour.min_element() > 0.0, "{colour}");
 }
 
 #[test]
@@ -113,6 +138,26 @@ fn a_head_on_mirror_shows_the_background_tinted_and_depth_zero_cuts_it_off() {
     // The reflected ray goes straight back past the camera into the background.
     assert_close(centre(&mirror(1)), DVec3::new(0.1, 0.2, 0.3), "depth 1");
     assert_close(centre(&mirror(0)), DVec3::ZERO, "depth 0: the mirror's ray is cut off");
+}
+
+/// Between two facing mirrors the centre ray bounces for ever; at depth `d` it sees
+/// `d + 1` surfaces, each through one more tint: e (1 + c + ... + c^d) of glowing
+/// mirrors of tint c.
+#[test]
+fn facing_mirrors_show_one_more_reflection_per_level_of_depth() {
+    let (e, c) = (0.1f64, 0.5f64);
+    let mirrors = |depth: u32| {
+        format!(
+            "[render]\ndepth = {depth}\n[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
+             [materials.mirror]\ntype = \"mirror\"\ncolor = [{c}, {c}, {c}]\nemission = [{e}, {e}, {e}]\n\
+             [[triangles]]\nvertices = [[-50, -50, -5], [50, -50, -5], [0, 50, -5]]\nmaterial = \"mirror\"\n\
+             [[triangles]]\nvertices = [[-50, -50, 15], [50, -50, 15], [0, 50, 15]]\nmaterial = \"mirror\"\n"
+        )
+    };
+    for depth in [0, 1, 2, 5] {
+        let want = e * (0..=depth).map(|i| c.powi(i as i32)).sum::<f64>();
+        assert_close(centre(&mirrors(depth)), DVec3::splat(want), &format!("depth {depth}"));
+    }
 }
 
 #[test]
@@ -319,6 +364,37 @@ fn supersampling_a_uniform_region_gives_its_colour() {
     assert_close(centre(source), DVec3::splat(0.8 * 0.6), "9 samples of cos 1");
 }
 
+/// Every sample of a pixel falls inside the pixel: a glowing ring around the centre
+/// pixel's footprint (a film of 33 at distance 10 from a plane at distance 10 makes a
+/// pixel one unit wide there; the ring leaves a hole of 2 units) is not seen by it,
+/// while each neighbour, half of which the ring covers, sees both (3 to 6 of its 9
+/// stratified samples: a column of 3 on either side of the edge, and one across it).
+#[test]
+fn supersampling_samples_only_the_pixels_own_footprint() {
+    let quad = |x0: f64, x1: f64, y0: f64, y1: f64| {
+        format!(
+            "[[meshes]]\nvertices = [[{x0}, {y0}, 0], [{x1}, {y0}, 0], [{x1}, {y1}, 0], [{x0}, {y1}, 0]]\n\
+             indices = [[0, 1, 2], [0, 2, 3]]\nmaterial = \"glow\"\n"
+        )
+    };
+    let source = format!(
+        "ambient = [0, 0, 0]\n[render]\nsamples = 9\n[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
+         [film]\nwidth = 33.0\nheight = 33.0\ndistance = 10.0\n\
+         [materials.glow]\ncolor = [0, 0, 0]\nemission = [1, 1, 1]\n{}{}{}{}",
+        quad(-20.0, -1.0, -20.0, 20.0),
+        quad(1.0, 20.0, -20.0, 20.0),
+        quad(-1.0, 1.0, 1.0, 20.0),
+        quad(-1.0, 1.0, -20.0, -1.0),
+    );
+    assert_close(centre(&source), DVec3::ZERO, "the hole");
+    let scene = Scene::from_toml(&source, "ring.toml").unwrap_or_else(|e| panic!("{e}"));
+    let image = super::render(&scene, &FrameParams::new(&scene.camera, [33, 33]).unwrap());
+    for neighbour in [16 * 33 + 15, 16 * 33 + 17, 15 * 33 + 16, 17 * 33 + 16] {
+        let c = image.color[neighbour].x;
+        assert!(c > 0.0 && c < 1.0, "pixel {neighbour} sees the edge: {c}");
+    }
+}
+
 /// Through the BVH every pixel finds what brute force finds: the same hit, distance and
 /// colour, for a grid of spheres and triangles seen at an angle and straight down an
 /// axis (whose rays have zero direction components: the box test's guarded case).
@@ -406,4 +482,43 @@ fn glass_that_reflects_nothing_spawns_no_reflected_rays() {
     let scene = Scene::from_toml(source, "glass.toml").unwrap();
     let frame = FrameParams::new(&scene.camera, [1, 1]).unwrap();
     assert_eq!(super::render(&scene, &frame).rays, 4);
+}
+
+/// `surface_at` on its own, for a sphere of radius 2 and a triangle in a plane, neither
+/// through the origin (so that a normal scaled by the radius, or a corner's position
+/// added for subtracted, shows), each hit from outside and from inside or behind: the
+/// hit point, the unit normal facing the ray, and which side the ray came from.
+#[test]
+fn a_surface_has_its_point_a_unit_normal_facing_the_ray_and_its_side() {
+    let source = "[camera]\nfrom = [0, 0, 20]\nto = [0, 0, 0]\n\
+                  [[spheres]]\ncenter = [1, 2, 3]\nradius = 2.0\n\
+                  [[triangles]]\nvertices = [[10, 1, 0], [12, 1, 0], [10, 1, -2]]\n";
+    let mut scene = Scene::from_toml(source, "surfaces.toml").unwrap_or_else(|e| panic!("{e}"));
+    let s3 = 3.0f64.sqrt();
+    // (origin, direction, point, outward normal, entering)
+    let cases = [
+        // Off-axis onto the sphere from +z: (2, 2, 3 + √3), normal (1, 0, √3) / 2.
+        (DVec3::new(2.0, 2.0, 10.0), -DVec3::Z, DVec3::new(2.0, 2.0, 3.0 + s3), DVec3::new(0.5, 0.0, s3 / 2.0), true),
+        // From the sphere's centre out along +x.
+        (DVec3::new(1.0, 2.0, 3.0), DVec3::X, DVec3::new(3.0, 2.0, 3.0), DVec3::X, false),
+        // Down onto the triangle at a + 0.25 (b - a) + 0.5 (c - a); its normal is +y.
+        (DVec3::new(10.5, 5.0, -1.0), -DVec3::Y, DVec3::new(10.5, 1.0, -1.0), DVec3::Y, true),
+        // Up onto its back.
+        (DVec3::new(10.5, -5.0, -1.0), DVec3::Y, DVec3::new(10.5, 1.0, -1.0), DVec3::Y, false),
+    ];
+    for offset in [OffsetMethod::Fixed, OffsetMethod::ScaleAware] {
+        scene.accuracy.offset = offset;
+        let frame = super::Frame::for_rays(&scene).unwrap();
+        for (origin, direction, point, outward, entering) in cases {
+            let ray = Ray { origin, direction };
+            let hit = super::closest_hit(&frame, &ray, 0.0, super::NO_HIT);
+            let surface = super::surface_at(&frame, &ray, &hit);
+            let what = format!("{offset:?} from {origin} along {direction}");
+            assert_close(surface.position, point, &format!("{what}: point"));
+            let facing = if entering { outward } else { -outward };
+            assert_close(surface.geometric_normal, facing, &format!("{what}: geometric normal"));
+            assert_close(surface.shading_normal, facing, &format!("{what}: shading normal"));
+            assert_eq!(surface.entering, entering, "{what}: entering");
+        }
+    }
 }

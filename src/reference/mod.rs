@@ -99,16 +99,6 @@ impl ReferenceImage {
         }
         RgbaImage::from_raw(self.width, self.height, pixels).expect("width * height pixels")
     }
-
-    /// The hit mask as a black-and-white image, like the GPU's `Output::HitMask`.
-    pub fn mask_to_rgba8(&self) -> RgbaImage {
-        let mut pixels = Vec::with_capacity(self.hit.len() * 4);
-        for &h in &self.hit {
-            let v = if h { 255 } else { 0 };
-            pixels.extend_from_slice(&[v, v, v, 255]);
-        }
-        RgbaImage::from_raw(self.width, self.height, pixels).expect("width * height pixels")
-    }
 }
 
 /// The sRGB transfer function, then 8-bit quantisation, as the GPU's `*UnormSrgb` store.
@@ -130,6 +120,23 @@ struct Frame<'a> {
     scene: &'a Scene,
     /// The tree the rays traverse (`accel = "bvh"`); `None` is brute force.
     bvh: Option<&'a Bvh>,
+}
+
+impl<'a> Frame<'a> {
+    /// A frame for single rays into `scene`, by brute force (no image, no tree); `None`
+    /// for a degenerate camera.
+    fn for_rays(scene: &'a Scene) -> Option<Frame<'a>> {
+        Some(Frame {
+            accuracy: scene.accuracy,
+            basis: scene.camera.basis().ok()?,
+            film: scene.camera.film,
+            aperture: scene.camera.lens.aperture,
+            focus: scene.camera.focus_distance(),
+            resolution: [1, 1],
+            scene,
+            bvh: None,
+        })
+    }
 }
 
 /// Renders `scene` from `frame`'s camera at `frame.resolution`, on all CPU cores.
@@ -374,7 +381,8 @@ fn albedo_at(material: &Material, surface: &Surface) -> DVec3 {
     };
     let outward = if surface.entering { surface.geometric_normal } else { -surface.geometric_normal };
     let cell = ((surface.position - CHECKER_NUDGE * checker.size * outward) / checker.size).floor();
-    let parity = cell.x as i64 + cell.y as i64 + cell.z as i64;
+    // As the shader's `i32(cell.x) + ...`: the conversion saturates, the sum wraps.
+    let parity = (cell.x as i32).wrapping_add(cell.y as i32).wrapping_add(cell.z as i32);
     if parity & 1 != 0 { checker.color } else { material.color }
 }
 
@@ -474,16 +482,7 @@ pub fn hit_distance(scene: &Scene, ray: &Ray) -> Option<f64> {
 /// every `accel`: for one ray that is quicker than building a tree, and it finds the
 /// same hit.
 pub fn closest_object(scene: &Scene, ray: &Ray) -> Option<Hit> {
-    let frame = Frame {
-        accuracy: scene.accuracy,
-        basis: scene.camera.basis().ok()?,
-        film: scene.camera.film,
-        aperture: scene.camera.lens.aperture,
-        focus: scene.camera.focus_distance(),
-        resolution: [1, 1],
-        scene,
-        bvh: None,
-    };
+    let frame = Frame::for_rays(scene)?;
     let hit = closest_hit(&frame, ray, 0.0, NO_HIT);
     (hit.kind != HitKind::None).then_some(hit)
 }

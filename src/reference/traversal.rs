@@ -395,3 +395,75 @@ pub fn hits_f32(scene: &Scene, frame: &FrameParams) -> (Vec<bool>, Vec<f32>) {
     }
     (hit, t_out)
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    use super::{BOX_MISS_F32, box_entry, box_entry_f32, walk_closest};
+    use crate::bvh::Aabb;
+    use crate::gpu_scene::GpuBvhNode;
+
+    /// Rays into the unit cube [0, 1]³ and past it, with where each enters, or `None`.
+    /// The slanted one leaves the y slab (at 2√2) before it reaches the x slab (2.5√2):
+    /// it misses by less than one unit of distance.
+    fn cube_rays() -> [(DVec3, DVec3, f64, Option<f64>); 5] {
+        let slant = DVec3::new(1.0, 1.0, 0.0).normalize();
+        [
+            (DVec3::new(-5.0, 0.5, 0.5), DVec3::X, 100.0, Some(5.0)),
+            (DVec3::new(-5.0, 2.0, 0.5), DVec3::X, 100.0, None),
+            (DVec3::new(-5.0, 0.5, 0.5), DVec3::X, 4.0, None),
+            (DVec3::new(0.5, 0.5, 0.5), -DVec3::Z, 100.0, Some(0.0)),
+            (DVec3::new(-2.5, -1.0, 0.5), slant, 100.0, None),
+        ]
+    }
+
+    fn inverse(d: DVec3) -> DVec3 {
+        // As `prepare_ray`: no zero components.
+        1.0 / d.map(|c| if c == 0.0 { super::MIN_DIRECTION_COMPONENT } else { c })
+    }
+
+    #[test]
+    fn a_box_is_entered_where_the_ray_crosses_its_first_face_within_the_interval() {
+        let cube = Aabb { min: DVec3::ZERO, max: DVec3::ONE };
+        for (origin, direction, t_max, want) in cube_rays() {
+            let got = box_entry(&cube, origin, inverse(direction), 0.0, t_max);
+            assert_eq!(got, want, "from {origin} along {direction} before {t_max}");
+        }
+    }
+
+    #[test]
+    fn the_f32_box_test_gives_the_same_entries_and_box_miss_for_a_miss() {
+        let node = GpuBvhNode { min: [0.0; 3], left_or_first: 0, max: [1.0; 3], count: 1 };
+        for (origin, direction, t_max, want) in cube_rays() {
+            let got =
+                box_entry_f32(&node, origin.as_vec3(), inverse(direction).as_vec3(), 0.0, t_max as f32);
+            assert_eq!(got, want.map_or(BOX_MISS_F32, |t| t as f32), "from {origin} along {direction}");
+        }
+    }
+
+    /// A root with two leaves: the walk visits the leaf the ray enters first first,
+    /// whichever side it is on, and keeps the nearest hit.
+    #[test]
+    fn the_walk_visits_the_nearer_child_first() {
+        // Node 0: interior, right child 2; node 1: leaf of primitive 10; node 2: leaf of 20.
+        let nodes = [(2u32, 0u32), (0, 1), (1, 1)];
+        let primitives = [10u32, 20];
+        for (left_entry, right_entry, first) in [(1.0, 2.0, 10), (2.0, 1.0, 20)] {
+            let mut order = Vec::new();
+            let entries = [0.0, left_entry, right_entry];
+            let t = walk_closest(
+                |k| nodes[k],
+                &primitives,
+                100.0,
+                |k, t| (entries[k] < t).then_some(entries[k]),
+                |p, t: f64| {
+                    order.push(p);
+                    t.min(f64::from(p))
+                },
+            );
+            assert_eq!(order[0], first, "entries {left_entry}, {right_entry}: visited {order:?}");
+            assert_eq!(t, 10.0);
+        }
+    }
+}

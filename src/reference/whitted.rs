@@ -248,4 +248,53 @@ mod tests {
         close(fresnel_schlick(1.0, 1.0, 1.0), 0.0, "matched, head on");
         close(fresnel_schlick(0.0, 0.0, 1.0 / 1.5), 1.0, "grazing");
     }
+
+    /// Glass splits a ray by the Fresnel reflectance into a refracted branch (followed
+    /// next) and a reflected one (deferred), each one level deeper and tinted; the index
+    /// ratio is 1 / ior going in and ior coming out; past the critical angle all of it
+    /// reflects. A mirror reflects all of it.
+    #[test]
+    fn glass_splits_a_ray_by_its_reflectance_and_a_mirror_reflects_it_whole() {
+        let scene = crate::scene::Scene::from_toml("[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n", "glass.toml")
+            .unwrap_or_else(|e| panic!("{e}"));
+        let frame = crate::reference::Frame::for_rays(&scene).unwrap();
+        let tint = DVec3::new(0.9, 0.8, 0.7);
+        let glass = Material::glass(1.5, tint);
+        let at = |angle: f64| Branch {
+            ray: Ray { origin: DVec3::Y, direction: DVec3::new(angle.sin(), -angle.cos(), 0.0) },
+            weight: DVec3::splat(0.5),
+            depth: 2,
+        };
+        let surface = |entering| Surface {
+            position: DVec3::ZERO,
+            geometric_normal: DVec3::Y,
+            shading_normal: DVec3::Y,
+            entering,
+            material: 0,
+        };
+        let weight = 0.5 * tint;
+        let reflected = |angle: f64| DVec3::new(angle.sin(), angle.cos(), 0.0);
+        for (entering, eta) in [(true, 1.0 / 1.5), (false, 1.5)] {
+            let angle = 0.4;
+            let split = children(&frame, &at(angle), &surface(entering), &glass);
+            let refracted = split.next.ray.direction;
+            close(refracted.x, eta * angle.sin(), "Snell: sin t = eta sin i");
+            let r = fresnel_reflectance(frame.accuracy.fresnel, angle.cos(), -refracted.y, eta);
+            assert!(r > 0.0 && r < 1.0, "{r}");
+            let deferred = split.deferred.expect("a reflected branch");
+            assert!((split.next.weight - weight * (1.0 - r)).abs().max_element() < 1e-12, "refracted weight");
+            assert!((deferred.weight - weight * r).abs().max_element() < 1e-12, "reflected weight");
+            assert!((deferred.ray.direction - reflected(angle)).length() < 1e-12, "reflected direction");
+            assert_eq!((split.next.depth, deferred.depth), (3, 3), "one level deeper");
+        }
+        // From inside at 0.9 rad: sin t = 1.5 sin 0.9 > 1.
+        let total = children(&frame, &at(0.9), &surface(false), &glass);
+        assert!(total.deferred.is_none(), "one branch");
+        assert!((total.next.ray.direction - reflected(0.9)).length() < 1e-12, "reflected");
+        assert_eq!((total.next.weight, total.next.depth), (weight, 3), "all of it");
+        let mirror = Material { kind: MaterialKind::Mirror, ..Material::diffuse(tint) };
+        let whole = children(&frame, &at(0.4), &surface(true), &mirror);
+        assert!(whole.deferred.is_none() && (whole.next.ray.direction - reflected(0.4)).length() < 1e-12);
+        assert_eq!((whole.next.weight, whole.next.depth), (weight, 3), "mirror");
+    }
 }
