@@ -20,6 +20,11 @@ fn the_scale_aware_offset_moves_by_ulps_away_from_zero_and_by_a_fixed_step_near_
         offset_scale_aware(DVec3::splat(OFFSET_ORIGIN), DVec3::X).x,
         f64::from_bits(OFFSET_ORIGIN.to_bits() + 256)
     );
+    // Ulps from 1/32 up, a fixed step below it.
+    let around = offset_scale_aware(DVec3::new(0.5, 0.04, 0.03), DVec3::ONE);
+    assert_eq!(around.x, 0.5 + 128.0 * f64::EPSILON, "256 ulps of 0.5");
+    assert_eq!(around.y, 0.04 + 256.0 * f64::EPSILON / 32.0, "256 ulps of 0.04 (ulps of 1/32 to 1/16)");
+    assert_eq!(around.z, 0.03 + 1.0 / 65536.0, "0.03 is below 1/32");
     let fixed = offset_origin(OffsetMethod::Fixed, DVec3::new(5.0, 0.0, 0.0), DVec3::Y);
     assert_eq!(fixed, DVec3::new(5.0, 1e-4, 0.0));
     assert_eq!(
