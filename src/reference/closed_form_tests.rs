@@ -84,6 +84,23 @@ fn a_highlight_seen_along_the_mirror_direction_adds_specular_times_radiance() {
     assert_close(centre(source), DVec3::splat(0.5 * (0.1 + 0.6) + 0.25 * 0.6), "Blinn-Phong at n . h = 1");
 }
 
+/// A light 0.6 rad off the normal of a floor seen straight down: the half vector is
+/// 0.3 rad off it, so the highlight is specular x cos(0.3)^shininess x radiance, and
+/// Lambert's term cos(0.6) x radiance.
+#[test]
+fn a_highlight_off_the_mirror_direction_falls_off_as_the_half_angles_cosine_to_the_shininess() {
+    let to_light = DVec3::new(0.6f64.sin(), 0.6f64.cos(), 0.0);
+    let source = format!(
+        "ambient = [0.1, 0.1, 0.1]\n[camera]\nfrom = [0, 5, 0]\nto = [0, 0, 0]\nup = [0, 0, -1]\n\
+         [materials.shiny]\ncolor = [0.5, 0.5, 0.5]\nspecular = 0.25\nshininess = 8.0\n\
+         [[triangles]]\nvertices = [[-10, 0, 10], [10, 0, 10], [0, 0, -10]]\nmaterial = \"shiny\"\n\
+         [[lights]]\ntype = \"directional\"\ndirection = {:?}\nintensity = 0.6\n",
+        (-to_light).to_array()
+    );
+    let want = 0.5 * (0.1 + 0.6 * 0.6f64.cos()) + 0.25 * 0.3f64.cos().powi(8) * 0.6;
+    assert_close(centre(&source), DVec3::splat(want), "Blinn-Phong at n . h = cos 0.3");
+}
+
 #[test]
 fn the_checker_colours_cells_by_the_parity_of_the_cell_behind_the_surface() {
     // A floor at y = 0 facing up, seen straight down; the point is nudged below the
