@@ -391,10 +391,6 @@ impl Scene {
         Ok(scene)
     }
 
-    /// `true` when the scene has no objects at all (it renders as its background).
-    pub fn is_empty(&self) -> bool {
-        self.spheres.is_empty() && self.triangles.is_empty()
-    }
 }
 
 /// Writes `camera` (`from`, `to`, `up`, the lens and the film) into the scene file text `source`,
@@ -532,6 +528,18 @@ pub fn icosphere(levels: u32, material: u32) -> Vec<Triangle> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A scene file's models are found next to it; a name in angle brackets is no path,
+    /// even with a slash in it, and its models are found in the working directory.
+    #[test]
+    fn models_are_found_beside_the_file_but_a_bracketed_name_is_no_directory() {
+        let source = "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n[[meshes]]\nobj = \"missing-model.obj\"\n";
+        let message = |file: &str| Scene::from_toml(source, file).unwrap_err().to_string();
+        let beside = message("some/dir/scene.toml");
+        assert!(beside.contains("some/dir/missing-model.obj"), "{beside}");
+        let bracketed = message("<built-in some/dir/scene.toml>");
+        assert!(bracketed.contains("missing-model.obj") && !bracketed.contains("dir/missing"), "{bracketed}");
+    }
 
     #[test]
     fn builtin_scene_parses() {
