@@ -69,7 +69,7 @@ impl Validator<'_> {
                 SceneErrorKind::MeshSource("give either `obj` or inline `vertices` and `indices`, not both"),
             )),
             Some(obj) => self.obj_mesh(m, obj, &placement, table, triangles),
-            None if m.vertices.is_empty() && m.indices.is_empty() => Err(self.error(
+            None if m.vertices.is_empty() || m.indices.is_empty() => Err(self.error(
                 mesh.span(),
                 SceneErrorKind::MeshSource("a mesh needs `obj = \"model.obj\"`, or `vertices` and `indices`"),
             )),

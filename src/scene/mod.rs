@@ -391,6 +391,10 @@ impl Scene {
         Ok(scene)
     }
 
+    /// `true` when the scene has no objects at all (it renders as its background).
+    pub fn is_empty(&self) -> bool {
+        self.spheres.is_empty() && self.triangles.is_empty()
+    }
 }
 
 /// Writes `camera` (`from`, `to`, `up`, the lens and the film) into the scene file text `source`,
@@ -539,6 +543,16 @@ mod tests {
         assert!(beside.contains("some/dir/missing-model.obj"), "{beside}");
         let bracketed = message("<built-in some/dir/scene.toml>");
         assert!(bracketed.contains("missing-model.obj") && !bracketed.contains("dir/missing"), "{bracketed}");
+    }
+
+    #[test]
+    fn a_scene_without_spheres_or_triangles_is_empty() {
+        let camera = "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n";
+        let scene = |body: &str| Scene::from_toml(&format!("{camera}{body}"), "t.toml").unwrap();
+        let light = "[[lights]]\ntype = \"directional\"\ndirection = [0, -1, 0]\n";
+        assert!(scene(light).is_empty(), "a light is no object");
+        assert!(!scene("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n").is_empty());
+        assert!(!scene("[[triangles]]\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\n").is_empty());
     }
 
     #[test]

@@ -89,6 +89,21 @@ fn the_scene_colour_wins_over_the_mtl_and_grey_is_the_last_resort() {
     assert!(bare.triangles[0].normals.is_none(), "no normals in the file: flat shading");
 }
 
+/// A `.mtl` colour below zero is refused, at the scene's `obj` key.
+#[test]
+fn a_negative_kd_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("neg.obj"), "mtllib neg.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl neg\nf 1 2 3\n")
+        .unwrap();
+    std::fs::write(dir.path().join("neg.mtl"), "newmtl neg\nKd 0.5 -0.25 0.5\n").unwrap();
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"neg.obj\"\n")).unwrap();
+    let e = Scene::load(&path).unwrap_err();
+    assert!(e.to_string().contains("model Kd colour"), "{e}");
+    assert!(matches!(e.kind(), Some(SceneErrorKind::NegativeColor { value, .. }) if *value == -0.25), "{e:?}");
+    assert_eq!(e.location().unwrap().line, 6, "{e}");
+}
+
 /// The scene file's line and column of the `obj` key, and the OBJ's own path and line.
 #[test]
 fn obj_errors_name_the_scene_line_and_the_obj_line() {
@@ -117,8 +132,21 @@ fn a_mesh_gives_obj_or_inline_triangles_and_a_usable_scale() {
     let e = scene_in(dir.path(), both).unwrap_err();
     assert_eq!(e.location().unwrap().line, 6, "{e}");
     assert!(e.to_string().contains("either `obj` or inline"), "{e}");
+    // Any inline key with `obj` is both: indices alone, normals alone.
+    for inline_key in ["indices = [[0, 1, 2]]\n", "normals = [[0.0, 0.0, 1.0]]\n"] {
+        let e = scene_in(dir.path(), &format!("[[meshes]]\nobj = \"quad.obj\"\n{inline_key}")).unwrap_err();
+        assert!(e.to_string().contains("either `obj` or inline"), "{inline_key}: {e}");
+    }
+    // Neither, or half of an inline mesh (vertices without indices would be no triangles
+    // at all; indices without vertices, indices into nothing).
     let neither = "[[meshes]]\ncolor = [1.0, 1.0, 1.0]\n";
-    assert!(scene_in(dir.path(), neither).unwrap_err().to_string().contains("a mesh needs"));
+    let vertices_only = "[[meshes]]\nvertices = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]\n";
+    let indices_only = "[[meshes]]\nindices = [[0, 1, 2]]\n";
+    for half in [neither, vertices_only, indices_only] {
+        let e = scene_in(dir.path(), half).unwrap_err();
+        assert!(e.to_string().contains("a mesh needs"), "{half}: {e}");
+        assert_eq!(e.location().unwrap().line, 5, "at the mesh's table: {e}");
+    }
     let flat = "[[meshes]]\nobj = \"quad.obj\"\nscale = [1.0, 0.0, 1.0]\n";
     let e = scene_in(dir.path(), flat).unwrap_err();
     assert_eq!(e.location().unwrap().line, 7, "{e}");

@@ -224,6 +224,18 @@ fn light_fields_must_fit_the_light_type() {
 }
 
 #[test]
+fn a_light_intensity_may_be_zero_but_not_negative() {
+    let light = |intensity: &str| {
+        format!("[[lights]]\ntype = \"directional\"\ndirection = [0, -1, 0]\nintensity = {intensity}\n")
+    };
+    let e = error_of(&light("-0.5"));
+    assert!(matches!(e.kind(), Some(SceneErrorKind::NegativeColor { what: "light intensity", .. })), "{e}");
+    assert_eq!(located(&e), (7, 13));
+    let dark = Scene::from_toml(&format!("{HEADER}{}", light("0.0")), "test.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(dark.lights[0].intensity, 0.0);
+}
+
+#[test]
 fn degenerate_cameras_are_load_time_errors() {
     let camera = |from: &str, up: &str| format!("[camera]\nfrom = {from}\nto = [0, 0, 0]\nup = {up}\n");
     let cases = [
@@ -404,6 +416,7 @@ fn whitted_materials_are_read_with_their_meanings() {
          emission = [0.5, 0.0, 0.0]\n\
          [materials.chrome]\ntype = \"mirror\"\ncolor = [0.95, 0.95, 0.95]\n\
          [materials.glass]\ntype = \"glass\"\nior = 1.33\n\
+         [materials.plain]\ntype = \"diffuse\"\n[materials.bare]\ntype = \"mirror\"\n\
          [[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"glass\"\n"
     );
     let scene = Scene::from_toml(&source, "test.toml").unwrap_or_else(|e| panic!("{e}"));
@@ -418,6 +431,8 @@ fn whitted_materials_are_read_with_their_meanings() {
     let glass = by_name("glass");
     assert_eq!((glass.kind, glass.ior), (MaterialKind::Glass, 1.33));
     assert_eq!(glass.color, glam::DVec3::ONE, "glass without a colour is clear");
+    assert_eq!(by_name("bare").color, glam::DVec3::ONE, "a mirror without a colour reflects all");
+    assert_eq!(by_name("plain").color, raysandbox::scene::DEFAULT_COLOR, "diffuse without a colour is grey");
     // Without a [render] table: depth 5, Schlick.
     let plain = Scene::from_toml(HEADER, "test.toml").unwrap();
     assert_eq!((plain.accuracy.depth, plain.accuracy.fresnel), (5, Fresnel::Schlick));
