@@ -307,6 +307,17 @@ mod tests {
         assert_eq!(model.triangles[0].material, Some(0));
     }
 
+    /// Each corner takes its own normal (normalised).
+    #[test]
+    fn each_vertex_has_its_own_normal() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 3 0 0\nvn 0 3 0\nvn 0 0 3\nvn 0 -1 0\n\
+                    f 1//1 2//2 3//3\nf 2//2 4//4 3//3\n";
+        let model = load(&write(dir.path(), "n.obj", text)).unwrap();
+        assert_eq!(model.triangles[0].normals, Some([DVec3::X, DVec3::Y, DVec3::Z]));
+        assert_eq!(model.triangles[1].normals, Some([DVec3::Y, -DVec3::Y, DVec3::Z]));
+    }
+
     #[test]
     fn a_missing_mtl_is_a_warning_not_an_error() {
         let dir = tempfile::tempdir().unwrap();
@@ -334,6 +345,8 @@ mod tests {
             // A normal index past the normals, after a good face.
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 2//2 3//1\n", 6, "out of bounds"),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2", 4, "out of bounds"),
+            // A texture index past the texture coordinates, after a good face with them.
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\nf 1/1 2/2 3/1\n", 6, "out of bounds"),
         ];
         for (text, line, words) in cases {
             let path = write(dir.path(), "bad.obj", text);
