@@ -515,7 +515,13 @@ fn a_surface_has_its_point_a_unit_normal_facing_the_ray_and_its_side() {
     // (origin, direction, point, outward normal, entering)
     let cases = [
         // Off-axis onto the sphere from +z: (2, 2, 3 + √3), normal (1, 0, √3) / 2.
-        (DVec3::new(2.0, 2.0, 10.0), -DVec3::Z, DVec3::new(2.0, 2.0, 3.0 + s3), DVec3::new(0.5, 0.0, s3 / 2.0), true),
+        (
+            DVec3::new(2.0, 2.0, 10.0),
+            -DVec3::Z,
+            DVec3::new(2.0, 2.0, 3.0 + s3),
+            DVec3::new(0.5, 0.0, s3 / 2.0),
+            true,
+        ),
         // From the sphere's centre out along +x.
         (DVec3::new(1.0, 2.0, 3.0), DVec3::X, DVec3::new(3.0, 2.0, 3.0), DVec3::X, false),
         // Down onto the triangle at a + 0.25 (b - a) + 0.5 (c - a); its normal is +y.

@@ -436,8 +436,7 @@ mod tests {
     fn the_f32_box_test_gives_the_same_entries_and_box_miss_for_a_miss() {
         let node = GpuBvhNode { min: [0.0; 3], left_or_first: 0, max: [1.0; 3], count: 1 };
         for (origin, direction, t_max, want) in cube_rays() {
-            let got =
-                box_entry_f32(&node, origin.as_vec3(), inverse(direction).as_vec3(), 0.0, t_max as f32);
+            let got = box_entry_f32(&node, origin.as_vec3(), inverse(direction).as_vec3(), 0.0, t_max as f32);
             assert_eq!(got, want.map_or(BOX_MISS_F32, |t| t as f32), "from {origin} along {direction}");
         }
     }

@@ -93,14 +93,20 @@ fn the_scene_colour_wins_over_the_mtl_and_grey_is_the_last_resort() {
 #[test]
 fn a_negative_kd_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("neg.obj"), "mtllib neg.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl neg\nf 1 2 3\n")
-        .unwrap();
+    std::fs::write(
+        dir.path().join("neg.obj"),
+        "mtllib neg.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl neg\nf 1 2 3\n",
+    )
+    .unwrap();
     std::fs::write(dir.path().join("neg.mtl"), "newmtl neg\nKd 0.5 -0.25 0.5\n").unwrap();
     let path = dir.path().join("scene.toml");
     std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"neg.obj\"\n")).unwrap();
     let e = Scene::load(&path).unwrap_err();
     assert!(e.to_string().contains("model Kd colour"), "{e}");
-    assert!(matches!(e.kind(), Some(SceneErrorKind::NegativeColor { value, .. }) if *value == -0.25), "{e:?}");
+    assert!(
+        matches!(e.kind(), Some(SceneErrorKind::NegativeColor { value, .. }) if *value == -0.25),
+        "{e:?}"
+    );
     assert_eq!(e.location().unwrap().line, 6, "{e}");
 }
 

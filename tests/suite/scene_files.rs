@@ -231,7 +231,8 @@ fn a_light_intensity_may_be_zero_but_not_negative() {
     let e = error_of(&light("-0.5"));
     assert!(matches!(e.kind(), Some(SceneErrorKind::NegativeColor { what: "light intensity", .. })), "{e}");
     assert_eq!(located(&e), (7, 13));
-    let dark = Scene::from_toml(&format!("{HEADER}{}", light("0.0")), "test.toml").unwrap_or_else(|e| panic!("{e}"));
+    let dark =
+        Scene::from_toml(&format!("{HEADER}{}", light("0.0")), "test.toml").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(dark.lights[0].intensity, 0.0);
 }
 
