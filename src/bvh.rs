@@ -361,6 +361,72 @@ mod tests {
     }
 
     #[test]
+    fn a_box_has_its_half_area_centre_and_inside() {
+        let b = Aabb { min: DVec3::new(1.0, 2.0, 3.0), max: DVec3::new(2.0, 4.0, 6.0) };
+        assert_eq!(b.half_area(), 1.0 * 2.0 + 2.0 * 3.0 + 3.0 * 1.0);
+        assert_eq!(Aabb::EMPTY.half_area(), 0.0);
+        assert_eq!(b.center(), DVec3::new(1.5, 3.0, 4.5));
+        assert!(b.contains(b.min) && b.contains(b.max) && b.contains(b.center()));
+        for axis in 0..3 {
+            let mut outside = b.center();
+            outside[axis] = b.max[axis] + 0.5;
+            assert!(!b.contains(outside), "past the max on axis {axis}");
+            outside[axis] = b.min[axis] - 0.5;
+            assert!(!b.contains(outside), "before the min on axis {axis}");
+        }
+    }
+
+    fn sphere_at(x: f64) -> Sphere {
+        Sphere { center: DVec3::new(x, 0.0, 0.0), radius: 0.5, material: 0 }
+    }
+
+    /// Two spheres near the origin and three near x = 10, in a row: the SAH splits the
+    /// row in the gap (the first bin boundary past the two: the centroids' extent of
+    /// 10.4 in 16 bins puts them in bin 0 and the three in bin 15), at the cost of each
+    /// side's half area times its count.
+    #[test]
+    fn the_sah_splits_in_the_gap_at_the_cost_of_both_sides() {
+        let spheres: Vec<Sphere> = [0.0, 0.2, 10.0, 10.2, 10.4].map(sphere_at).to_vec();
+        let items: Vec<Item> = spheres
+            .iter()
+            .enumerate()
+            .map(|(i, s)| Item { bounds: sphere_bounds(s), centroid: s.center, reference: i as u32 })
+            .collect();
+        let centroids = items.iter().fold(Aabb::EMPTY, |b, i| b.with(i.centroid));
+        let near = sphere_bounds(&spheres[0]).union(sphere_bounds(&spheres[1]));
+        let far = sphere_bounds(&spheres[2]).union(sphere_bounds(&spheres[4]));
+        let cost = near.half_area() * 2.0 + far.half_area() * 3.0;
+        let (axis, boundary, got) = best_split(&items, centroids).expect("a split");
+        assert_eq!((axis, boundary), (0, 1));
+        assert!((got - cost).abs() < 1e-9 * cost, "{got} vs {cost}");
+        // The built tree: the root's children are the two groups.
+        let bvh = Bvh::build(&spheres, &[]);
+        check_invariants(&bvh, spheres.len());
+        let root = bvh.nodes[0];
+        let children = [bvh.nodes[1].bounds, bvh.nodes[root.left_or_first as usize].bounds];
+        assert!(children.contains(&near) && children.contains(&far), "{children:?}");
+    }
+
+    /// One sphere apart from five: the SAH peels it off where the object median would
+    /// split three and three. Every tree has one leaf more than interior nodes.
+    #[test]
+    fn the_sah_isolates_an_outlier_and_a_binary_tree_has_one_more_leaf_than_inner_nodes() {
+        let spheres: Vec<Sphere> = [0.0, 10.0, 10.1, 10.2, 10.3, 10.4].map(sphere_at).to_vec();
+        let bvh = Bvh::build(&spheres, &[]);
+        check_invariants(&bvh, spheres.len());
+        let root = bvh.nodes[0];
+        let (left, right) = (bvh.nodes[1], bvh.nodes[root.left_or_first as usize]);
+        assert!(
+            [left, right].iter().any(|n| n.count == 1 && n.bounds == sphere_bounds(&spheres[0])),
+            "{bvh:?}"
+        );
+        let inner = bvh.nodes.iter().filter(|n| n.count == 0).count();
+        assert_eq!(bvh.leaf_count(), inner + 1);
+        assert!(bvh.leaf_count() >= 2);
+        assert_eq!(Bvh::build(&spheres[..1], &[]).leaf_count(), 1);
+    }
+
+    #[test]
     fn ceil_log2_values() {
         assert_eq!([1, 2, 3, 4, 5, 1024, 1025].map(ceil_log2), [0, 1, 2, 2, 3, 10, 11]);
     }
