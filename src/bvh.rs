@@ -426,6 +426,22 @@ mod tests {
         assert_eq!(Bvh::build(&spheres[..1], &[]).leaf_count(), 1);
     }
 
+    /// A few primitives stay one leaf unless a split pays for its extra node visit:
+    /// four overlapping spheres stay together (each half's box is nearly the whole
+    /// box), two far pairs split (each half's box is a sliver of the whole), and three
+    /// identical spheres, which no split separates, stay a leaf too.
+    #[test]
+    fn a_small_node_splits_only_where_the_sah_says_it_pays() {
+        let overlapping = Bvh::build(&[0.0, 0.1, 0.2, 0.3].map(sphere_at), &[]);
+        assert_eq!((overlapping.nodes.len(), overlapping.nodes[0].count), (1, 4), "{overlapping:?}");
+        let pairs = Bvh::build(&[0.0, 0.2, 10.0, 10.2].map(sphere_at), &[]);
+        check_invariants(&pairs, 4);
+        assert_eq!(pairs.nodes.len(), 3, "{pairs:?}");
+        assert_eq!((pairs.nodes[0].count, pairs.nodes[1].count, pairs.nodes[2].count), (0, 2, 2));
+        let identical = Bvh::build(&[1.0, 1.0, 1.0].map(sphere_at), &[]);
+        assert_eq!((identical.nodes.len(), identical.nodes[0].count), (1, 3), "{identical:?}");
+    }
+
     #[test]
     fn ceil_log2_values() {
         assert_eq!([1, 2, 3, 4, 5, 1024, 1025].map(ceil_log2), [0, 1, 2, 2, 3, 10, 11]);
