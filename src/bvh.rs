@@ -240,14 +240,7 @@ impl Builder {
             None => {
                 // Centroids all equal (or the depth bound): halve by position along the
                 // widest centroid axis.
-                let extent = centroids.max - centroids.min;
-                let axis = if extent.x >= extent.y && extent.x >= extent.z {
-                    0
-                } else if extent.y >= extent.z {
-                    1
-                } else {
-                    2
-                };
+                let axis = widest_axis(centroids.max - centroids.min);
                 let mid = n / 2;
                 items.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
                 mid
@@ -258,6 +251,17 @@ impl Builder {
         self.node(left, offset, depth + 1);
         self.nodes[index].left_or_first = self.nodes.len() as u32;
         self.node(right, offset + mid, depth + 1);
+    }
+}
+
+/// The axis of `extent`'s largest component, the first of equals.
+fn widest_axis(extent: DVec3) -> usize {
+    if extent.x >= extent.y && extent.x >= extent.z {
+        0
+    } else if extent.y >= extent.z {
+        1
+    } else {
+        2
     }
 }
 
@@ -387,11 +391,7 @@ mod tests {
     #[test]
     fn the_sah_splits_in_the_gap_at_the_cost_of_both_sides() {
         let spheres: Vec<Sphere> = [0.0, 0.2, 10.0, 10.2, 10.4].map(sphere_at).to_vec();
-        let items: Vec<Item> = spheres
-            .iter()
-            .enumerate()
-            .map(|(i, s)| Item { bounds: sphere_bounds(s), centroid: s.center, reference: i as u32 })
-            .collect();
+        let items = items_of(&spheres);
         let centroids = items.iter().fold(Aabb::EMPTY, |b, i| b.with(i.centroid));
         let near = sphere_bounds(&spheres[0]).union(sphere_bounds(&spheres[1]));
         let far = sphere_bounds(&spheres[2]).union(sphere_bounds(&spheres[4]));
@@ -440,6 +440,53 @@ mod tests {
         assert_eq!((pairs.nodes[0].count, pairs.nodes[1].count, pairs.nodes[2].count), (0, 2, 2));
         let identical = Bvh::build(&[1.0, 1.0, 1.0].map(sphere_at), &[]);
         assert_eq!((identical.nodes.len(), identical.nodes[0].count), (1, 3), "{identical:?}");
+    }
+
+    fn items_of(spheres: &[Sphere]) -> Vec<Item> {
+        let item = |(i, s): (usize, &Sphere)| Item {
+            bounds: sphere_bounds(s),
+            centroid: s.center,
+            reference: i as u32,
+        };
+        spheres.iter().enumerate().map(item).collect()
+    }
+
+    /// Sixteen unit spheres in a row from x = 100: 16 bins over the centroids' extent
+    /// of 15 put sphere k in bin k (the last in bin 15), and the cheapest split is the
+    /// middle, boundary 8: k spheres on the left cost (2k + 1) k, the rest likewise, and
+    /// 8 + 8 gives 272 against 276 for 7 + 9.
+    #[test]
+    fn the_sah_bins_by_position_from_the_lowest_centroid() {
+        let spheres: Vec<Sphere> = (0..16).map(|k| sphere_at(100.0 + f64::from(k))).collect();
+        let items = items_of(&spheres);
+        let centroids = items.iter().fold(Aabb::EMPTY, |b, i| b.with(i.centroid));
+        assert_eq!(best_split(&items, centroids), Some((0, 8, 272.0)));
+    }
+
+    /// Degenerate triangles on one line have boxes of no area: no split can pay for
+    /// itself, so a few of them stay one leaf.
+    #[test]
+    fn primitives_without_area_stay_one_leaf() {
+        let on_the_line = |x: f64| Triangle {
+            vertices: [DVec3::new(x, 0.0, 0.0), DVec3::new(x + 0.5, 0.0, 0.0), DVec3::new(x + 1.0, 0.0, 0.0)],
+            normals: None,
+            material: 0,
+        };
+        let bvh = Bvh::build(&[], &[0.0, 3.0, 6.0].map(on_the_line));
+        assert_eq!((bvh.nodes.len(), bvh.nodes[0].count), (1, 3), "{bvh:?}");
+    }
+
+    #[test]
+    fn the_widest_axis_is_the_first_of_the_largest() {
+        let axes = [
+            (1.0, 2.0, 3.0),
+            (3.0, 2.0, 1.0),
+            (1.0, 3.0, 2.0),
+            (2.0, 2.0, 1.0),
+            (1.0, 2.0, 2.0),
+            (0.0, 0.0, 0.0),
+        ];
+        assert_eq!(axes.map(|(x, y, z)| widest_axis(DVec3::new(x, y, z))), [2, 0, 1, 0, 1, 0]);
     }
 
     #[test]
