@@ -486,7 +486,7 @@ mod tests {
             (1.0, 2.0, 2.0),
             (0.0, 0.0, 0.0),
         ];
-        assert_eq!(axes.map(|(x, y, z)| widest_axis(DVec3::new(x, y, z))), [2, 0, 1, 0, 1, 0]);
+        assert_eq!(axes.map(|(x, y, z)| widest_axis(DVec3::new(x, y, z))), [2, 0, 1, 0, 1, 0, 2]);
     }
 
     #[test]
