@@ -77,9 +77,11 @@ fn the_editor_compiles_as_you_type_saves_and_never_loses_an_edit() {
     type_text(&x, "0.0, 1.0, 0.0");
     let typed = std::time::Instant::now();
     viewer.wait_for(Duration::from_secs(5), "compiled", compiled(true));
-    // Not before the pause has passed since the last keystroke (handled no earlier
-    // than `type` returned).
-    assert!(typed.elapsed() >= Duration::from_millis(800), "compiled {:?} after typing", typed.elapsed());
+    // Not before the pause has passed since the last keystroke. `type` returns just
+    // after the X server has the last key, which the viewer may read a moment before
+    // `typed` is taken (799.9 ms was seen once on two busy cores): 50 ms of slack, which
+    // still tells the 800 ms asked for from the default 500.
+    assert!(typed.elapsed() >= Duration::from_millis(750), "compiled {:?} after typing", typed.elapsed());
     x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "green", shows([0, 255, 0]));
     assert_eq!(std::fs::read_to_string(&file).unwrap(), shader("1.0, 0.0, 0.0"), "nothing saved yet");
 
