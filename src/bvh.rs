@@ -451,7 +451,7 @@ mod tests {
         spheres.iter().enumerate().map(item).collect()
     }
 
-    /// Sixteen unit spheres in a row from x = 100: 16 bins over the centroids' extent
+    /// Sixteen spheres of diameter 1 in a row from x = 100: 16 bins over the centroids' extent
     /// of 15 put sphere k in bin k (the last in bin 15), and the cheapest split is the
     /// middle, boundary 8: k spheres on the left cost (2k + 1) k, the rest likewise, and
     /// 8 + 8 gives 272 against 276 for 7 + 9.
