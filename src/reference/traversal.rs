@@ -418,9 +418,9 @@ mod tests {
         ]
     }
 
-    fn inverse(d: DVec3) -> DVec3 {
-        // As `prepare_ray`: no zero components.
-        1.0 / d.map(|c| if c == 0.0 { super::MIN_DIRECTION_COMPONENT } else { c })
+    /// The guarded reciprocal direction the walks use.
+    fn inverse(direction: DVec3) -> DVec3 {
+        super::prepare_ray(&crate::camera::Ray { origin: DVec3::ZERO, direction }).inverse_direction
     }
 
     #[test]

@@ -21,6 +21,15 @@ fn scene_in(dir: &Path, body: &str) -> Result<Scene, SceneError> {
     Scene::load(&path)
 }
 
+/// Writes `obj_text` as `obj_name` and a scene of one mesh of it (plus `extra` keys)
+/// in `dir`, and loads the scene.
+fn obj_scene(dir: &Path, obj_name: &str, obj_text: &str, extra: &str) -> Result<Scene, SceneError> {
+    std::fs::write(dir.join(obj_name), obj_text).unwrap();
+    let path = dir.join("one-mesh.toml");
+    std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"{obj_name}\"\n{extra}")).unwrap();
+    Scene::load(&path)
+}
+
 fn close(a: DVec3, b: DVec3) -> bool {
     (a - b).length() < 1e-12
 }
@@ -50,15 +59,9 @@ fn an_obj_mesh_is_scaled_then_rotated_then_translated() {
 #[test]
 fn normals_follow_a_non_uniform_scale_by_the_inverse_transpose() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("slope.obj"),
-        "v 0 0 0\nv 1 0 0\nv 0 1 1\nvn 0 -0.70710678 0.70710678\nf 1//1 2//1 3//1\n",
-    )
-    .unwrap();
-    let path = dir.path().join("s.toml");
-    std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"slope.obj\"\nscale = [1.0, 1.0, 2.0]\n"))
-        .unwrap();
-    let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let slope = "v 0 0 0\nv 1 0 0\nv 0 1 1\nvn 0 -0.70710678 0.70710678\nf 1//1 2//1 3//1\n";
+    let scene = obj_scene(dir.path(), "slope.obj", slope, "scale = [1.0, 1.0, 2.0]\n")
+        .unwrap_or_else(|e| panic!("{e}"));
     let t = scene.triangles[0];
     let geometric = (t.vertices[1] - t.vertices[0]).cross(t.vertices[2] - t.vertices[0]).normalize();
     let shading = t.normals.unwrap()[0];
@@ -77,14 +80,8 @@ fn the_scene_colour_wins_over_the_mtl_and_grey_is_the_last_resort() {
     .unwrap();
     assert_eq!(named.materials[named.triangles[1].material as usize].name.as_deref(), Some("steel"));
     // A missing .mtl is no error: the faces take the default grey.
-    std::fs::write(
-        dir.path().join("bare.obj"),
-        "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl x\nf 1 2 3\n",
-    )
-    .unwrap();
-    let path = dir.path().join("bare.toml");
-    std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"bare.obj\"\n")).unwrap();
-    let bare = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let bare_obj = "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl x\nf 1 2 3\n";
+    let bare = obj_scene(dir.path(), "bare.obj", bare_obj, "").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(bare.materials[bare.triangles[0].material as usize].color, DEFAULT_COLOR);
     assert!(bare.triangles[0].normals.is_none(), "no normals in the file: flat shading");
 }
@@ -93,15 +90,9 @@ fn the_scene_colour_wins_over_the_mtl_and_grey_is_the_last_resort() {
 #[test]
 fn a_negative_kd_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("neg.obj"),
-        "mtllib neg.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl neg\nf 1 2 3\n",
-    )
-    .unwrap();
     std::fs::write(dir.path().join("neg.mtl"), "newmtl neg\nKd 0.5 -0.25 0.5\n").unwrap();
-    let path = dir.path().join("scene.toml");
-    std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"neg.obj\"\n")).unwrap();
-    let e = Scene::load(&path).unwrap_err();
+    let neg = "mtllib neg.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl neg\nf 1 2 3\n";
+    let e = obj_scene(dir.path(), "neg.obj", neg, "").unwrap_err();
     assert!(e.to_string().contains("model Kd colour"), "{e}");
     assert!(
         matches!(e.kind(), Some(SceneErrorKind::NegativeColor { value, .. }) if *value == -0.25),
