@@ -216,6 +216,10 @@ enum Command {
         /// frame (each dialect sees it its own way: y up for GLSL).
         #[arg(long, value_parser = parse_mouse)]
         mouse: Option<[f32; 2]>,
+        /// Keep the alpha the shader returns in the PNG; without it the PNG is opaque,
+        /// as the window (and GLSL Sandbox and Shadertoy) show the image.
+        #[arg(long)]
+        alpha: bool,
         #[command(flatten)]
         knobs: Knobs,
     },
@@ -321,6 +325,7 @@ pub fn run() -> Result<()> {
             time,
             frames,
             mouse,
+            alpha,
             knobs,
         } => {
             if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
@@ -339,6 +344,7 @@ pub fn run() -> Result<()> {
                 frames,
                 mouse,
                 knobs: knobs.chosen(),
+                alpha,
             };
             // Composed first: a bad scene or shader fails before the GPU starts.
             let prepared = setup.prepare()?;
@@ -357,7 +363,7 @@ pub fn run() -> Result<()> {
             } else {
                 let gpu = Gpu::headless()?;
                 log::info!("rendering on {}", gpu.adapter_summary());
-                prepared.render_frames(&gpu, frames)?
+                prepared.render_frames(&gpu, frames, alpha)?
             };
             image
                 .save_with_format(&out, image::ImageFormat::Png)

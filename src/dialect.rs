@@ -27,9 +27,12 @@ impl Dialect {
     }
 
     /// The dialect of `path` with contents `text`: `.wgsl` (or any extension but
-    /// `.frag`/`.glsl`) is WGSL; a GLSL file that defines `mainImage` is Shadertoy, one
-    /// that defines `main` or writes `gl_FragColor` is GLSL Sandbox. `Err` says why a
-    /// GLSL file is neither or both.
+    /// `.frag`/`.glsl`) is WGSL. A GLSL file is GLSL Sandbox when it defines `main`,
+    /// whatever else it defines, as GLSL Sandbox runs every file by its `main` (Shadertoy
+    /// ports posted there define `mainImage` and a `main` that calls it); without `main`,
+    /// one that defines `mainImage` is Shadertoy, and one that writes `gl_FragColor`
+    /// (from a `main` the scan did not see, in a macro say) is GLSL Sandbox. `Err` says
+    /// why a GLSL file is neither.
     pub fn detect(path: &Path, text: &str) -> Result<Dialect, String> {
         let glsl = path
             .extension()
@@ -40,19 +43,16 @@ impl Dialect {
         }
         let code = crate::glsl::scan::code_only(text);
         let defines = |name: &str| crate::glsl::scan::defines_function(&code, name);
-        let shadertoy = defines("mainImage");
-        let sandbox = defines("main") || crate::glsl::scan::has_identifier(&code, "gl_FragColor");
-        match (shadertoy, sandbox) {
-            (true, false) => Ok(Dialect::Shadertoy),
-            (false, true) => Ok(Dialect::GlslSandbox),
-            (true, true) => {
-                Err("the file defines both `mainImage` (Shadertoy) and `main` or `gl_FragColor` \
-                 (GLSL Sandbox): choose one with --dialect shadertoy or --dialect glslsandbox"
-                    .to_string())
-            }
-            (false, false) => Err("neither `void main()` writing `gl_FragColor` (GLSL Sandbox) nor \
+        if defines("main") {
+            Ok(Dialect::GlslSandbox)
+        } else if defines("mainImage") {
+            Ok(Dialect::Shadertoy)
+        } else if crate::glsl::scan::has_identifier(&code, "gl_FragColor") {
+            Ok(Dialect::GlslSandbox)
+        } else {
+            Err("neither `void main()` writing `gl_FragColor` (GLSL Sandbox) nor \
                  `void mainImage(out vec4 fragColor, in vec2 fragCoord)` (Shadertoy) is defined"
-                .to_string()),
+                .to_string())
         }
     }
 }
@@ -99,10 +99,21 @@ mod tests {
         assert!(Dialect::GlslSandbox.is_glsl() && Dialect::Shadertoy.is_glsl());
     }
 
+    /// GLSL Sandbox's rule: a file with `main` runs by its `main`, `mainImage` beside it
+    /// or not (how Shadertoy ports are posted there); only `mainImage` without `main` is
+    /// Shadertoy, `gl_FragColor` in a `mainImage` file included.
     #[test]
-    fn ambiguous_and_empty_files_say_what_to_do() {
-        let both = "void mainImage(out vec4 c, in vec2 p) { c = vec4(1.); }\nvoid main() { gl_FragColor = vec4(1.); }";
-        assert!(detect("a.frag", both).unwrap_err().contains("--dialect"));
+    fn main_decides_even_beside_main_image() {
+        let port = "void mainImage(out vec4 c, in vec2 p) { c = vec4(1.); }\nvoid main() { mainImage(gl_FragColor, gl_FragCoord.xy); }";
+        assert_eq!(detect("a.frag", port), Ok(Dialect::GlslSandbox));
+        let main_first = "void main() { mainImage(gl_FragColor, gl_FragCoord.xy); }\nvoid mainImage(out vec4 c, in vec2 p) { c = vec4(1.); }";
+        assert_eq!(detect("a.glsl", main_first), Ok(Dialect::GlslSandbox));
+        let toy_writing_frag_color = "void mainImage(out vec4 c, in vec2 p) { gl_FragColor = vec4(1.); }";
+        assert_eq!(detect("a.glsl", toy_writing_frag_color), Ok(Dialect::Shadertoy));
+    }
+
+    #[test]
+    fn an_empty_file_says_what_to_define() {
         let neither = "float f(float x) { return x; }";
         assert!(detect("a.frag", neither).unwrap_err().contains("mainImage"));
     }

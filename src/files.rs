@@ -9,9 +9,26 @@ use std::fs::{File, Metadata};
 use std::io::{self, Read};
 use std::path::Path;
 
+/// The UTF-8 byte-order mark, which editors on Windows (and Shadertoy's exports) put at
+/// the start of a file. It is no character of the text: naga refuses it, and an editor
+/// counts columns after it.
+pub const BOM: char = '\u{feff}';
+
 /// The text of the regular file at `path`, which must hold at most `limit` bytes of
-/// UTF-8. Anything else is an error saying why (the path is the caller's to add).
+/// UTF-8, without a byte-order mark at its start ([`BOM`]): what parsers read, with
+/// lines and columns as an editor shows them. Anything else is an error saying why (the
+/// path is the caller's to add).
 pub fn read_text(path: &Path, limit: u64) -> io::Result<String> {
+    let text = read_text_as_stored(path, limit)?;
+    Ok(match text.strip_prefix(BOM) {
+        Some(rest) => rest.to_string(),
+        None => text,
+    })
+}
+
+/// [`read_text`] with the byte-order mark kept: for code that writes the file back and
+/// must keep it as it was (the editor, "save view to scene").
+pub fn read_text_as_stored(path: &Path, limit: u64) -> io::Result<String> {
     // Checked before opening: opening a FIFO would block.
     check(&std::fs::metadata(path)?, limit)?;
     let file = File::open(path)?;
@@ -88,6 +105,19 @@ mod tests {
         let e = read_text(&path, 9).unwrap_err();
         assert_eq!(e.kind(), io::ErrorKind::FileTooLarge);
         assert_eq!(e.to_string(), "the file is 10 bytes, over the limit of 9 bytes");
+    }
+
+    /// A byte-order mark is not part of the text parsers read, and stays for writers.
+    #[test]
+    fn a_byte_order_mark_is_dropped_for_readers_and_kept_as_stored() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bom.frag");
+        std::fs::write(&path, "\u{feff}void main() {}\r\n").unwrap();
+        assert_eq!(read_text(&path, 100).unwrap(), "void main() {}\r\n");
+        assert_eq!(read_text_as_stored(&path, 100).unwrap(), "\u{feff}void main() {}\r\n");
+        // Only at the start: one later in the text is the user's character.
+        std::fs::write(&path, "a\u{feff}").unwrap();
+        assert_eq!(read_text(&path, 100).unwrap(), "a\u{feff}");
     }
 
     #[test]

@@ -47,6 +47,7 @@ pub mod files;
 pub mod fixtures;
 pub mod glsl;
 pub mod gpu;
+pub mod guard;
 pub mod gpu_scene;
 pub mod location;
 pub mod params;

@@ -276,6 +276,72 @@ pub(crate) fn build_pipeline(
         shader_constants(&module, shader, pipeline_constants(key.output, key.accuracy, key.features))?;
     let mut bound = module;
     bind_uniforms_as_storage(&mut bound);
+    let glsl = shader.dialect.is_glsl();
+    let fragment_entry = if glsl { crate::glsl::ENTRY_POINT } else { "fs_main" };
+    shader.guarded("translating the shader to SPIR-V", || check_spirv(&bound, fragment_entry, &constants))?
+        .map_err(RenderError::Pipeline)?;
+    // wgpu runs the same translation again (its own options) and the driver's compile:
+    // guarded too, for the panic the check above did not meet.
+    crate::guard::guarded("wgpu", "building the pipeline", || {
+        build_wgpu_pipeline(device, layouts, shader, bound, key, &overrides, &constants)
+    })
+    .map_err(|error| RenderError::Shader(shader.internal(error)))?
+    .map(|(pipeline, accumulating)| {
+        (
+            Pipeline { pipeline, accumulating, glsl, build_time: started.elapsed() },
+            Reflected { params, overrides },
+        )
+    })
+}
+
+/// Translates `module`'s fragment entry point `entry` to SPIR-V with naga, as wgpu's
+/// Vulkan back end does when it builds the pipeline, and throws the words away: naga's
+/// SPIR-V writer panics on some modules that passed validation (an expression used
+/// outside the block that emitted it, "Expression [N] is not cached!"), and inside wgpu
+/// that panic would unwind through its device. Here it is met first, under the guard.
+/// An `Err` is a writer error (not a panic): the shader needs what SPIR-V cannot say.
+fn check_spirv(module: &naga::Module, entry: &str, constants: &[(&str, f64)]) -> Result<(), String> {
+    // The rebound module validated before its uniforms became storage; should it not
+    // now, wgpu's own validation says why, with its words.
+    let Ok(info) =
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(module)
+    else {
+        return Ok(());
+    };
+    let constants: naga::back::PipelineConstants = constants.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+    let stage = (naga::ShaderStage::Fragment, entry);
+    let (module, info) = naga::back::pipeline_constants::process_overrides(module, &info, Some(stage), &constants)
+        .map_err(|e| format!("pipeline constants: {e}"))?;
+    // wgpu's Vulkan options where they change the code written: bounds checks that
+    // clamp indices, loops bounded.
+    let policy = naga::proc::BoundsCheckPolicy::Restrict;
+    let options = naga::back::spv::Options {
+        bounds_check_policies: naga::proc::BoundsCheckPolicies {
+            index: policy,
+            buffer: policy,
+            image_load: policy,
+            binding_array: naga::proc::BoundsCheckPolicy::Unchecked,
+        },
+        ..Default::default()
+    };
+    let pipeline = naga::back::spv::PipelineOptions { shader_stage: stage.0, entry_point: entry.to_string() };
+    naga::back::spv::write_vec(&module, &info, &options, Some(&pipeline))
+        .map(drop)
+        .map_err(|e| format!("naga cannot translate the shader to SPIR-V: {e}"))
+}
+
+/// The wgpu half of [`build_pipeline`]: shader modules, layout and pipeline inside a
+/// validation error scope. Returns the pipeline and whether it accumulates.
+fn build_wgpu_pipeline(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+    shader: &ComposedShader,
+    bound: naga::Module,
+    key: PipelineKey,
+    overrides: &[String],
+    constants: &[(&str, f64)],
+) -> Result<(wgpu::RenderPipeline, bool), RenderError> {
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module_label = shader.files.first().map_or("shader".to_string(), |p| p.display().to_string());
     let gpu_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -313,12 +379,9 @@ pub(crate) fn build_pipeline(
         Some(vertex) => Stages { vertex, fragment: &gpu_module, fragment_entry: crate::glsl::ENTRY_POINT },
         None => Stages::of(&gpu_module),
     };
-    let pipeline = fullscreen_pipeline_with(device, "raytrace pipeline", stages, &layout, format, &constants);
+    let pipeline = fullscreen_pipeline_with(device, "raytrace pipeline", stages, &layout, format, constants);
     match pollster::block_on(scope.pop()) {
-        None => Ok((
-            Pipeline { pipeline, accumulating, glsl, build_time: started.elapsed() },
-            Reflected { params, overrides },
-        )),
+        None => Ok((pipeline, accumulating)),
         Some(error) => Err(RenderError::Pipeline(error.to_string())),
     }
 }

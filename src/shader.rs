@@ -116,13 +116,22 @@ pub enum ShaderError {
         /// What is wrong.
         message: String,
     },
+    /// A dependency panicked on this shader (src/guard.rs): no place in the file, and a
+    /// bug to report upstream.
+    #[error("{file}: {error}")]
+    Internal {
+        /// The main file's name.
+        file: String,
+        /// What panicked, while doing what.
+        error: crate::guard::InternalError,
+    },
 }
 
 impl ShaderError {
     /// Where the error is, when it is inside a file.
     pub fn location(&self) -> Option<&Location> {
         match self {
-            ShaderError::Read { .. } | ShaderError::Unplaced { .. } => None,
+            ShaderError::Read { .. } | ShaderError::Unplaced { .. } | ShaderError::Internal { .. } => None,
             ShaderError::Invalid { location, .. } => Some(location),
         }
     }
@@ -436,13 +445,25 @@ impl ComposedShader {
 
     /// Parses and validates the composed source with naga; errors are located in the
     /// user's files.
+    /// A panic inside naga is an error too ([`ShaderError::Internal`]), not a crash.
     pub fn validate(&self) -> Result<(naga::Module, naga::valid::ModuleInfo), ShaderError> {
         let module = if self.dialect.is_glsl() {
-            crate::glsl::parse(&self.source).map_err(|(span, message)| self.glsl_error_at(span, message))?
+            let parsed = self.guarded("parsing the GLSL", || crate::glsl::parse(&self.source))?;
+            parsed.map_err(|(span, message)| self.glsl_error_at(span, message))?
         } else {
-            self.parse_wgsl()?
+            self.guarded("parsing the WGSL", || self.parse_wgsl())??
         };
-        self.validate_module(module)
+        self.guarded("validating the shader", || self.validate_module(module))?
+    }
+
+    /// `f`, with a panic inside it (naga's) as [`ShaderError::Internal`] while `stage`.
+    pub(crate) fn guarded<T>(&self, stage: &'static str, f: impl FnOnce() -> T) -> Result<T, ShaderError> {
+        crate::guard::guarded("naga", stage, f).map_err(|error| self.internal(error))
+    }
+
+    /// `error` as this shader's [`ShaderError::Internal`].
+    pub(crate) fn internal(&self, error: crate::guard::InternalError) -> ShaderError {
+        ShaderError::Internal { file: self.names.first().cloned().unwrap_or_default(), error }
     }
 
     fn parse_wgsl(&self) -> Result<naga::Module, ShaderError> {
@@ -488,7 +509,12 @@ impl ComposedShader {
     /// A GLSL error: located in the user's file when naga gives a span, else unplaced.
     /// The rewrite's names are the user's again in the message.
     fn glsl_error_at(&self, span: Option<std::ops::Range<usize>>, message: String) -> ShaderError {
-        let message = message.replace("rs_user_main", "main").replace("rs_FragColor", "gl_FragColor");
+        let mut message = message.replace("rs_user_main", "main").replace("rs_FragColor", "gl_FragColor");
+        // naga's GLSL errors are text (a semantic error's message): the one gap the
+        // rewrite cannot close is recognised by its words, to say what to write instead.
+        if let Some(hint) = crate::glsl::naga_gaps::composing_hint(&message) {
+            message = format!("{message}: {hint}");
+        }
         match span {
             Some(span) => ShaderError::Invalid { location: Box::new(self.locate(span)), message },
             None => ShaderError::Unplaced { file: self.names[0].clone(), message },

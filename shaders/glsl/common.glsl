@@ -53,3 +53,31 @@ vec4 rs_textureLod(int unit, vec2 uv, float lod) {
 ivec2 rs_textureSize(int unit, int lod) {
     return unit == 0 ? rs_back_size() : ivec2(1);
 }
+
+// Single-argument matrix constructors, which naga builds wrongly from a vector
+// (src/glsl/naga_gaps.rs): what GLSL allows there.
+mat2 rs_mat2(float s) { return mat2(s); }
+mat2 rs_mat2(int s) { return mat2(float(s)); }
+mat2 rs_mat2(vec4 v) { return mat2(v.xy, v.zw); }
+mat2 rs_mat2(mat2 m) { return m; }
+mat2 rs_mat2(mat3 m) { return mat2(m); }
+mat2 rs_mat2(mat4 m) { return mat2(m); }
+mat3 rs_mat3(float s) { return mat3(s); }
+mat3 rs_mat3(int s) { return mat3(float(s)); }
+mat3 rs_mat3(mat2 m) { return mat3(m); }
+mat3 rs_mat3(mat3 m) { return m; }
+mat3 rs_mat3(mat4 m) { return mat3(m); }
+mat4 rs_mat4(float s) { return mat4(s); }
+mat4 rs_mat4(int s) { return mat4(float(s)); }
+mat4 rs_mat4(mat2 m) { return mat4(m); }
+mat4 rs_mat4(mat3 m) { return mat4(m); }
+mat4 rs_mat4(mat4 m) { return m; }
+
+// Built-ins naga's GLSL front end does not know.
+mat2 rs_matrixCompMult(mat2 a, mat2 b) { return mat2(a[0] * b[0], a[1] * b[1]); }
+mat3 rs_matrixCompMult(mat3 a, mat3 b) { return mat3(a[0] * b[0], a[1] * b[1], a[2] * b[2]); }
+mat4 rs_matrixCompMult(mat4 a, mat4 b) { return mat4(a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]); }
+float rs_modf(float x, out float i) { i = trunc(x); return x - i; }
+vec2 rs_modf(vec2 x, out vec2 i) { i = trunc(x); return x - i; }
+vec3 rs_modf(vec3 x, out vec3 i) { i = trunc(x); return x - i; }
+vec4 rs_modf(vec4 x, out vec4 i) { i = trunc(x); return x - i; }

@@ -1,5 +1,8 @@
 // Shadertoy's inputs, set by rs_setup at the start of every invocation. iChannel0 is
 // the previous frame; iChannel1..3 are black.
+// Shadertoy's own macro: 1 on a desktop machine, 0 on a phone. Shaders test it with
+// `#if HW_PERFORMANCE == 0` to choose cheaper settings.
+#define HW_PERFORMANCE 1
 vec3 iResolution;
 float iTime;
 float iTimeDelta;

@@ -13,6 +13,8 @@
 //! or read back. Its target is 8-bit RGBA without sRGB encoding: the sites' colours are
 //! display values, stored as written ([`crate::pipeline::DISPLAY_ENCODED_FORMAT`]).
 
+pub mod naga_gaps;
+pub mod out_arguments;
 pub mod rewrite;
 pub mod scan;
 
@@ -82,31 +84,20 @@ void main() {
 /// The name of the fragment entry point of a composed GLSL shader.
 pub const ENTRY_POINT: &str = "main";
 
-/// Parses composed GLSL with naga's front end. An error carries its byte span in
-/// `source` when naga gives one. A panic inside naga is an error too, not a crash.
+/// Parses composed GLSL with naga's front end, then copies `out` arguments as GLSL
+/// does ([`out_arguments`]). An error carries its byte span in `source` when naga gives
+/// one. Callers guard it against naga's panics
+/// ([`crate::shader::ComposedShader::validate`]).
 pub fn parse(source: &str) -> Result<naga::Module, (Option<Range<usize>>, String)> {
-    let parsed = std::panic::catch_unwind(|| {
-        let options = naga::front::glsl::Options::from(naga::ShaderStage::Fragment);
-        naga::front::glsl::Frontend::default().parse(&options, source)
-    });
-    match parsed {
-        Ok(Ok(module)) => Ok(module),
-        Ok(Err(errors)) => {
-            let first = errors.errors.into_iter().next();
-            Err(match first {
-                Some(error) => (error.meta.to_range(), error.kind.to_string()),
-                None => (None, "naga's GLSL front end failed without saying why".to_string()),
-            })
+    let options = naga::front::glsl::Options::from(naga::ShaderStage::Fragment);
+    let mut module = naga::front::glsl::Frontend::default().parse(&options, source).map_err(|errors| {
+        match errors.errors.into_iter().next() {
+            Some(error) => (error.meta.to_range(), error.kind.to_string()),
+            None => (None, "naga's GLSL front end failed without saying why".to_string()),
         }
-        Err(panic) => {
-            let why = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
-            Err((None, format!("naga's GLSL front end crashed on this shader (a bug in naga): {why}")))
-        }
-    }
+    })?;
+    out_arguments::copy_out_arguments(&mut module);
+    Ok(module)
 }
 
 #[cfg(test)]

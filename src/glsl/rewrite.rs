@@ -25,6 +25,10 @@
 //! - File-scope declarations whose initialiser is not `const` are split: the declaration
 //!   stays, the assignment moves into the entry point, in order (naga accepts such
 //!   initialisers but reads them as 0).
+//! - The rules for naga's front-end gaps, in src/glsl/naga_gaps.rs: declarators after
+//!   an array split off, unsized arrays sized from their initialisers, literal
+//!   arguments outside a built-in's domain hidden from constant evaluation,
+//!   single-argument matrix constructors and built-ins naga lacks calling the header.
 
 use std::ops::Range;
 
@@ -65,6 +69,12 @@ struct Edit {
     end: usize,
     /// `None`: blank the range (spaces, newlines kept).
     text: Option<String>,
+}
+
+impl From<super::naga_gaps::Insert> for Edit {
+    fn from(insert: super::naga_gaps::Insert) -> Edit {
+        Edit { start: insert.start, end: insert.end, text: Some(insert.text) }
+    }
 }
 
 /// A moved initialiser: `name` gets the expression at `expr`.
@@ -145,6 +155,9 @@ pub fn rewrite(text: &str, dialect: Dialect) -> Result<Rewritten, RewriteError> 
                 statement_const = None;
             }
             Kind::Punct if word == ";" => {
+                let mut inserts = Vec::new();
+                super::naga_gaps::declaration(text, &toks[statement..=i], &mut inserts);
+                edits.extend(inserts.into_iter().map(Edit::from));
                 if depth == 0 {
                     file_scope_statement(
                         text,
@@ -181,6 +194,12 @@ pub fn rewrite(text: &str, dialect: Dialect) -> Result<Rewritten, RewriteError> 
                     i = end + 1;
                     statement = i;
                     continue;
+                }
+                if let Some(insert) = super::naga_gaps::out_of_domain_call(text, &toks, i) {
+                    edits.push(Edit::from(insert));
+                    if let Some(c) = statement_const.take() {
+                        edits.push(blank(toks[c]));
+                    }
                 }
                 if word == "const" && next.is_some_and(|n| n.is_ident(text, "in")) {
                     edits.push(blank(t));
@@ -275,6 +294,9 @@ fn rename(text: &str, toks: &[Token], i: usize) -> Option<Option<String>> {
     }
     if called && let Some((_, to)) = TEXTURE_CALLS.iter().find(|(from, _)| *from == word) {
         return Some(Some((*to).into()));
+    }
+    if called && let Some(to) = super::naga_gaps::renamed_call(text, toks, i) {
+        return Some(Some(to.into()));
     }
     None
 }

@@ -10,6 +10,7 @@
 //! mouse = [40.5, 20.5]              # pixels from the top-left, held from the first frame
 //! render = { samples = 4 }          # a scene's [render] knobs
 //! tolerance = { flip = 0.01 }       # or max_channel, mean, over + fraction; exact if none
+//! alpha = true                      # keep the shader's alpha (the image is opaque otherwise)
 //! ```
 
 use std::ops::Range;
@@ -64,6 +65,9 @@ struct CaseFile {
     render: RenderKnobs,
     #[serde(default)]
     tolerance: Tolerance,
+    /// Keep the shader's alpha in the image (and the golden); opaque otherwise.
+    #[serde(default)]
+    alpha: bool,
 }
 
 /// The knobs of a scene's `[render]` table.
@@ -146,6 +150,7 @@ pub fn parse(source: &str, file: &str, dir: &Path) -> Result<Vec<Case>, CasesErr
                 accel: r.accel,
                 ..Knobs::default()
             },
+            alpha: c.alpha,
         };
         cases.push(Case { name: name.clone(), setup, tolerance: c.tolerance });
     }

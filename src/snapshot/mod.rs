@@ -35,7 +35,7 @@ use std::time::Instant;
 use image::RgbaImage;
 
 pub use compare::{Metrics, Tolerance};
-pub use setup::{Setup, SetupError};
+pub use setup::{Setup, SetupError, make_opaque};
 
 use crate::gpu::Gpu;
 

@@ -34,6 +34,10 @@ pub struct Setup {
     pub mouse: Option<[f32; 2]>,
     /// Accuracy knobs over the scene's.
     pub knobs: Knobs,
+    /// Keep the alpha the shader returned; otherwise the image is opaque, as both sites
+    /// and the window show it (a Shadertoy shader whose `mainImage` never sets alpha
+    /// returns 0 there, and a PNG with alpha 0 looks empty in every image viewer).
+    pub alpha: bool,
 }
 
 impl Default for Setup {
@@ -48,6 +52,7 @@ impl Default for Setup {
             frames: 1,
             mouse: None,
             knobs: Knobs::default(),
+            alpha: false,
         }
     }
 }
@@ -136,16 +141,28 @@ impl Setup {
 
     /// Renders on `gpu`: [`Setup::frames`] frames, the last read back.
     pub fn render(&self, gpu: &Gpu) -> Result<RgbaImage, SetupError> {
-        self.prepare()?.render_frames(gpu, self.frames)
+        self.prepare()?.render_frames(gpu, self.frames, self.alpha)
     }
 }
 
 impl Prepared {
-    /// Draws `frames` frames (at least one) and reads back the last.
-    pub fn render_frames(self, gpu: &Gpu, frames: u32) -> Result<RgbaImage, SetupError> {
+    /// Draws `frames` frames (at least one) and reads back the last, opaque unless
+    /// `alpha` ([`Setup::alpha`]).
+    pub fn render_frames(self, gpu: &Gpu, frames: u32, alpha: bool) -> Result<RgbaImage, SetupError> {
         let shader = self.shader.unwrap_or_else(ComposedShader::builtin);
         let renderer =
             Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &self.scene, Output::Shaded, shader)?;
-        Ok(render_sequence(gpu, &renderer, &self.frame, frames)?)
+        let mut image = render_sequence(gpu, &renderer, &self.frame, frames)?;
+        if !alpha {
+            make_opaque(&mut image);
+        }
+        Ok(image)
+    }
+}
+
+/// Sets every pixel's alpha to 255: the image as the window shows it.
+pub fn make_opaque(image: &mut RgbaImage) {
+    for pixel in image.pixels_mut() {
+        pixel.0[3] = 255;
     }
 }

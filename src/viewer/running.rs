@@ -147,6 +147,10 @@ impl Running {
             }
         };
         editor.pause = options.compile_pause;
+        if options.bench.is_some() {
+            // A benchmark's edits are scripted into a temporary file: nothing to recover.
+            editor.without_recovery();
+        }
 
         let egui_ctx = egui::Context::default();
         panel::lean_style(&egui_ctx);
@@ -161,7 +165,7 @@ impl Running {
         );
         log::info!("viewer on {}", gpu.adapter_summary());
         let params = renderer.params_layout().map(ParamsLayout::defaults);
-        Ok(Running {
+        let mut running = Running {
             compositor: Compositor::new(&gpu.device, surface.format()),
             timer: GpuTimer::new(&gpu),
             view: ViewState::new(scene.camera, options.accumulate),
@@ -197,7 +201,13 @@ impl Running {
             repaint_at: Some(Instant::now()),
             blocked_until: None,
             first_frame_done: false,
-        })
+        };
+        // Unsaved text of an earlier run that did not end cleanly: shown at once, in
+        // the editor, as unsaved edits.
+        if running.editor.has_recovery() {
+            running.toggle_editor();
+        }
+        Ok(running)
     }
 
     fn repaint_now(&mut self) {
@@ -228,6 +238,7 @@ impl Running {
             self.reload_shader();
         }
         self.compile_editor_if_due(now);
+        self.editor.write_recovery_if_due(now);
     }
 
     /// The watcher reports changed paths: reload what they belong to.
@@ -376,6 +387,7 @@ impl Running {
         let overlay = self.run_panel();
         // After this frame's keystrokes: a pause is measured from the last one handled.
         self.compile_editor_if_due(Instant::now());
+        self.editor.write_recovery_if_due(Instant::now());
         laps.stages.panel = laps.lap();
         if self.quit_now {
             return Ok(Flow::Quit);
@@ -445,8 +457,10 @@ impl Running {
         let mut material = selection.map(|s| self.scene.materials[s.material].clone());
         let scene = &self.scene;
         let mut editor_actions = Default::default();
+        // The side panel's width, from the last frame's layout: where the image began.
+        let panel_width = self.view.image_area.origin[0] as f32 / self.window.scale_factor() as f32;
         let mut output = self.egui_ctx.run_ui(raw_input, |ui| {
-            editor_actions = self.editor.ui(ui);
+            editor_actions = self.editor.ui(ui, panel_width);
             let params = params.as_mut().map(|(layout, values)| (*layout, &mut **values));
             let selected = selection.zip(material.as_mut()).map(|(selection, material)| Selected {
                 scene,

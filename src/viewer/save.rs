@@ -20,9 +20,12 @@ pub fn render_view(gpu: &Gpu, renderer: &Renderer, camera: &Camera, size: [u32; 
     Ok(render_image(gpu, renderer, &frame)?)
 }
 
-/// Writes `image` to the first free `raysandbox-N.png` in the working directory.
+/// Writes `image` to the first free `raysandbox-N.png` in the working directory,
+/// opaque, as the window shows it.
 pub fn write_png(image: &RgbaImage) -> Result<PathBuf> {
     let path = free_path("raysandbox", "png");
+    let mut image = image.clone();
+    raysandbox::snapshot::make_opaque(&mut image);
     image.save(&path).with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path)
 }
@@ -34,13 +37,19 @@ pub fn save_view(source: &SceneSource, camera: &Camera) -> Result<PathBuf> {
     let (path, text) = match source {
         SceneSource::File(path) => {
             // Re-read: the file may have been edited since it was loaded.
-            let text = raysandbox::files::read_text(path, scene::MAX_SCENE_FILE_BYTES)
+            let text = raysandbox::files::read_text_as_stored(path, scene::MAX_SCENE_FILE_BYTES)
                 .with_context(|| format!("cannot read {}", path.display()))?;
             (path.clone(), text)
         }
         SceneSource::Builtin => (free_path("scene", "toml"), DEFAULT_SCENE_SOURCE.to_string()),
     };
-    let updated = scene::write_view(&text, &path.display().to_string(), camera)?;
+    // A byte-order mark stays where it was, outside what TOML reads.
+    let bom = text.starts_with(raysandbox::files::BOM);
+    let body = text.strip_prefix(raysandbox::files::BOM).unwrap_or(&text);
+    let mut updated = scene::write_view(body, &path.display().to_string(), camera)?;
+    if bom {
+        updated.insert(0, raysandbox::files::BOM);
+    }
     write_atomically(&path, &updated)?;
     Ok(path)
 }

@@ -247,8 +247,8 @@ fn unsupported_glsl_is_a_located_error() {
     assert_eq!(at(&error).0, 1, "{error}");
 }
 
-/// `--dialect` overrides the guess: a file that defines both entry points is refused
-/// until told, then runs as the one named.
+/// A file that defines both entry points runs by its `main`, as GLSL Sandbox runs it;
+/// `--dialect` overrides the guess and runs it as the one named.
 #[test]
 fn the_dialect_can_be_given() {
     require_gpu!();
@@ -257,13 +257,13 @@ fn the_dialect_can_be_given() {
     let text = "void mainImage(out vec4 c, in vec2 p) { c = vec4(0.0, 1.0, 0.0, 1.0); }\n\
                 void main() { gl_FragColor = vec4(1.0, 0.0, 0.0, 1.0); }\n";
     std::fs::write(&path, text).unwrap();
-    assert!(ComposedShader::compose(&path, &Disk).unwrap_err().to_string().contains("--dialect"));
     let gpu = the_gpu();
     let scene = Scene::builtin();
-    for (dialect, want) in [(Dialect::GlslSandbox, [255, 0, 0]), (Dialect::Shadertoy, [0, 255, 0])] {
-        let shader =
-            ComposedShader::compose_as(&path, &Disk, Some(dialect)).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(shader.dialect, dialect);
+    for (dialect, want) in
+        [(None, [255, 0, 0]), (Some(Dialect::GlslSandbox), [255, 0, 0]), (Some(Dialect::Shadertoy), [0, 255, 0])]
+    {
+        let shader = ComposedShader::compose_as(&path, &Disk, dialect).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(shader.dialect, dialect.unwrap_or(Dialect::GlslSandbox));
         let renderer =
             Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader).unwrap();
         let frame = FrameParams::new(&scene.camera, [8, 8]).unwrap();

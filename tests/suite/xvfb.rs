@@ -128,17 +128,30 @@ pub struct Viewer {
     events: mpsc::Receiver<Value>,
     /// Events received and not yet looked at by [`Viewer::wait_for`].
     seen: Vec<Value>,
+    /// The viewer's own state directory (`XDG_STATE_HOME`: the editor's recovery
+    /// files), unless the test gave one.
+    _state: Option<tempfile::TempDir>,
 }
 
 impl Viewer {
     /// Starts the viewer with `args` (and `--events`) in `cwd` and waits for its first
-    /// frame.
+    /// frame. Its state directory is its own, so that tests never share recovery files.
     pub fn start(x: &Xvfb, cwd: &Path, args: &[&str]) -> Viewer {
+        let state = tempfile::tempdir().unwrap();
+        let mut viewer = Viewer::start_with_state(x, cwd, args, state.path());
+        viewer._state = Some(state);
+        viewer
+    }
+
+    /// [`Viewer::start`] with `XDG_STATE_HOME` at `state`: a test that restarts the
+    /// viewer on what the last one left.
+    pub fn start_with_state(x: &Xvfb, cwd: &Path, args: &[&str], state: &Path) -> Viewer {
         let mut child = Command::new(env!("CARGO_BIN_EXE_raysandbox"))
             .args(args)
             .arg("--events")
             .current_dir(cwd)
             .env("DISPLAY", &x.display)
+            .env("XDG_STATE_HOME", state)
             .env("RUST_LOG", "raysandbox=info")
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -164,6 +177,7 @@ impl Viewer {
             first_frame: Value::Null,
             events,
             seen: Vec::new(),
+            _state: None,
         };
         viewer.first_frame =
             viewer.wait_for(Duration::from_secs(60), "the first frame", |e| e["event"] == "first_frame");

@@ -2,9 +2,12 @@
 //! main file with syntax highlighting and line numbers, compiled as you type after a
 //! pause, errors marked at their line, and saves that never lose an edit. The file on
 //! disk stays the source of truth: saving writes it atomically, and a change on disk
-//! while there are unsaved edits is the user's choice, never a silent overwrite.
+//! while there are unsaved edits is the user's choice, never a silent overwrite. Unsaved
+//! text is also kept in a recovery file ([`recovery`]) until it is saved or discarded,
+//! so that not even the process dying loses it.
 
 pub mod highlight;
+pub mod recovery;
 pub mod save;
 
 use std::path::{Path, PathBuf};
@@ -63,6 +66,8 @@ pub struct Editor {
     /// The window title shows the unsaved-changes mark.
     pub title_marked: bool,
     crlf: bool,
+    /// The file starts with a byte-order mark: kept on save, never shown.
+    bom: bool,
     /// The last edit, while a compile is pending.
     edited_at: Option<Instant>,
     /// How long typing must pause before a compile.
@@ -80,6 +85,14 @@ pub struct Editor {
     /// A message for the status line (saved, cannot save).
     pub status: Option<String>,
     loaded: bool,
+    /// Where recovery files are kept; `None` without a home directory (no recovery).
+    recovery_dir: Option<PathBuf>,
+    /// When the buffer is next written to (or removed from) its recovery file.
+    recovery_due: Option<Instant>,
+    /// The text came back from a recovery file: the notice above the text says so.
+    pub recovered: Option<String>,
+    /// The keyboard goes to the text on the next frame (Ctrl+E).
+    focus_text: bool,
 }
 
 impl Editor {
@@ -99,6 +112,7 @@ impl Editor {
             disk_lf: embedded_text.to_string(),
             title_marked: false,
             crlf: false,
+            bom: false,
             edited_at: None,
             pause: COMPILE_PAUSE,
             error: None,
@@ -108,6 +122,29 @@ impl Editor {
             focus_find: false,
             status: None,
             loaded: false,
+            recovery_dir: recovery::directory(),
+            recovery_due: None,
+            recovered: None,
+            focus_text: false,
+        }
+    }
+
+    /// This editor with its recovery files in `dir` (tests).
+    #[cfg(test)]
+    fn with_recovery_dir(self, dir: &Path) -> Editor {
+        Editor { recovery_dir: Some(dir.to_path_buf()), ..self }
+    }
+
+    /// Keeps no recovery file (a benchmark's scripted edits).
+    pub fn without_recovery(&mut self) {
+        self.recovery_dir = None;
+    }
+
+    /// Whether the edited file has unsaved text from an earlier run in its recovery file.
+    pub fn has_recovery(&self) -> bool {
+        match (&self.recovery_dir, &self.path) {
+            (Some(dir), Some(path)) if !self.read_only => recovery::read(dir, path).is_some(),
+            _ => false,
         }
     }
 
@@ -116,11 +153,64 @@ impl Editor {
         self.path.as_deref()
     }
 
-    /// Shows or hides it; the first show reads the file.
+    /// Shows it with the keyboard in the text, or hides it; the first show reads the
+    /// file and takes back the text of a recovery file.
     pub fn toggle(&mut self) {
         self.open = !self.open;
+        self.focus_text = self.open;
         if self.open && !self.loaded {
             self.reload_from_disk();
+            self.take_recovery();
+        }
+    }
+
+    /// Puts the recovery file's text, if there is one and it differs from the file's,
+    /// into the editor as unsaved edits (compiled at once); a recovery that matches the
+    /// file is stale and goes.
+    fn take_recovery(&mut self) {
+        let (Some(dir), Some(path)) = (self.recovery_dir.clone(), self.path.clone()) else { return };
+        if !self.loaded || self.read_only {
+            return;
+        }
+        let Some(found) = recovery::read(&dir, &path) else { return };
+        if found.text == self.disk_lf {
+            let _ = recovery::remove(&dir, &path);
+            return;
+        }
+        let changed = recovery::text_hash(self.disk.as_bytes()) != found.base_hash;
+        self.recovered = Some(format!(
+            "Unsaved text from {} was recovered: the viewer did not close cleanly.{} Save to keep it.",
+            found.age(),
+            if changed { " The file has changed on disk since." } else { "" }
+        ));
+        self.text = found.text;
+        self.edited_at = Some(Instant::now() - self.pause);
+    }
+
+    /// Writes the unsaved text to its recovery file once [`recovery::RECOVERY_DELAY`]
+    /// has passed since the last change, or removes the file when nothing is unsaved.
+    pub fn write_recovery_if_due(&mut self, now: Instant) {
+        if self.recovery_due.is_none_or(|at| now < at) {
+            return;
+        }
+        self.recovery_due = None;
+        let (Some(dir), Some(path)) = (&self.recovery_dir, &self.path) else { return };
+        let result = if self.is_dirty() {
+            recovery::write(dir, path, recovery::text_hash(self.disk.as_bytes()), &self.text)
+        } else {
+            recovery::remove(dir, path)
+        };
+        if let Err(e) = result {
+            self.status = Some(format!("cannot write the recovery file in {}: {e}", dir.display()));
+        }
+    }
+
+    /// Forgets the recovery file: the text was saved, or its loss was chosen.
+    pub fn discard_recovery(&mut self) {
+        self.recovery_due = None;
+        self.recovered = None;
+        if let (Some(dir), Some(path)) = (&self.recovery_dir, &self.path) {
+            let _ = recovery::remove(dir, path);
         }
     }
 
@@ -135,10 +225,12 @@ impl Editor {
             self.loaded = true;
             return;
         };
-        match raysandbox::files::read_text(path, raysandbox::shader::MAX_SHADER_FILE_BYTES) {
+        match raysandbox::files::read_text_as_stored(path, raysandbox::shader::MAX_SHADER_FILE_BYTES) {
             Ok(text) => {
                 self.crlf = save::uses_crlf(&text);
-                self.text = text.replace("\r\n", "\n");
+                self.bom = text.starts_with(raysandbox::files::BOM);
+                let shown = text.strip_prefix(raysandbox::files::BOM).unwrap_or(&text);
+                self.text = shown.replace("\r\n", "\n");
                 self.disk_lf = self.text.clone();
                 self.disk = text;
                 self.loaded = true;
@@ -156,7 +248,8 @@ impl Editor {
         if !self.loaded {
             return false;
         }
-        let Ok(now) = raysandbox::files::read_text(path, raysandbox::shader::MAX_SHADER_FILE_BYTES) else {
+        let Ok(now) = raysandbox::files::read_text_as_stored(path, raysandbox::shader::MAX_SHADER_FILE_BYTES)
+        else {
             return false; // Gone for a moment (a save by rename); the next event tells.
         };
         if now == self.disk {
@@ -181,9 +274,9 @@ impl Editor {
         Some(self.text.clone())
     }
 
-    /// When the pending compile is due, to wake the event loop then.
+    /// When the pending compile or recovery write is due, to wake the event loop then.
     pub fn due_at(&self) -> Option<Instant> {
-        self.edited_at.map(|at| at + self.pause)
+        [self.edited_at.map(|at| at + self.pause), self.recovery_due].into_iter().flatten().min()
     }
 
     /// Writes the text to the file atomically, in its line endings.
@@ -193,12 +286,16 @@ impl Editor {
             // The file was never read into the editor: its text is not the file's.
             return Err(format!("{} is not open in the editor", path.display()));
         }
-        let contents = save::with_line_endings(&self.text, self.crlf);
+        let mut contents = save::with_line_endings(&self.text, self.crlf);
+        if self.bom {
+            contents.insert(0, raysandbox::files::BOM);
+        }
         save::write_atomically(&path, &contents)
             .map_err(|e| format!("cannot save {}: {e}", path.display()))?;
         self.disk = contents;
         self.disk_lf = self.text.clone();
         self.conflict = None;
+        self.discard_recovery();
         self.status = Some(format!("saved {}", path.display()));
         Ok(path)
     }
@@ -208,12 +305,22 @@ impl Editor {
         if self.is_dirty() { " — unsaved changes" } else { "" }
     }
 
-    /// Draws the editor beside the image (a right panel), the conflict and quit
-    /// questions, and handles its shortcuts (Ctrl+S, Ctrl+F).
-    pub fn ui(&mut self, ui: &mut egui::Ui) -> EditorActions {
+    /// Draws the editor beside the image (a right panel), or over it, translucent, when
+    /// beside it would leave the image less than half the window (GLSL Sandbox's
+    /// layout); the conflict and quit questions; and its shortcuts (Ctrl+E, Ctrl+S,
+    /// Ctrl+F). `panel_width` is the side panel's width in points (0 when hidden).
+    pub fn ui(&mut self, ui: &mut egui::Ui, panel_width: f32) -> EditorActions {
         let mut actions = EditorActions::default();
         let shortcut = |key| egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, key);
-        actions.toggle = ui.input_mut(|i| i.consume_shortcut(&shortcut(egui::Key::E)));
+        if ui.input_mut(|i| i.consume_shortcut(&shortcut(egui::Key::E))) {
+            // Open but with the keyboard on the view (after Esc, or a click on the
+            // image): the keyboard goes back to the text. Otherwise show or hide.
+            if self.open && !ui.memory(|m| m.has_focus(text_id())) {
+                self.focus_text = true;
+            } else {
+                actions.toggle = true;
+            }
+        }
         // Only what the editor shows is saved: Ctrl+S with it closed is left to others.
         if self.open && ui.input_mut(|i| i.consume_shortcut(&shortcut(egui::Key::S))) {
             actions.save = true;
@@ -227,16 +334,50 @@ impl Editor {
         if !self.open {
             return actions;
         }
-        let max_width = (ui.available_width() * 0.6).max(200.0);
-        egui::Panel::right("raysandbox editor")
-            .resizable(true)
-            .default_size((ui.available_width() * 0.45).min(max_width))
-            .size_range(200.0..=max_width)
-            .show(ui, |ui| self.contents(ui, &mut actions));
+        let window = ui.available_width();
+        let max_width = (window * 0.6).max(200.0);
+        let width = (window * 0.45).clamp(200.0, max_width);
+        if window - panel_width - width >= 0.5 * window {
+            egui::Panel::right("raysandbox editor")
+                .resizable(true)
+                .default_size(width)
+                .size_range(200.0..=max_width)
+                .show(ui, |ui| self.contents(ui, &mut actions, false));
+        } else {
+            // Over the image: the editor's own area, so the image keeps its size.
+            let rect = ui.available_rect_before_wrap();
+            let width = (window * 0.5).clamp(200.0, window - panel_width).max(120.0);
+            let area = egui::Rect::from_min_max(egui::pos2(rect.right() - width, rect.top()), rect.max);
+            egui::Area::new(egui::Id::unique("raysandbox editor over the image"))
+                .fixed_pos(area.min)
+                .order(egui::Order::Middle)
+                .show(ui.ctx(), |ui| {
+                    egui::Frame::new()
+                        .fill(egui::Color32::from_black_alpha(170))
+                        .inner_margin(6.0)
+                        .show(ui, |ui| {
+                            ui.set_min_size(area.size() - egui::vec2(12.0, 12.0));
+                            ui.set_max_size(area.size() - egui::vec2(12.0, 12.0));
+                            self.contents(ui, &mut actions, true);
+                        });
+                });
+        }
         actions
     }
 
-    fn contents(&mut self, ui: &mut egui::Ui, actions: &mut EditorActions) {
+    /// The editor's contents; `over_image`: drawn over the image, the text without its
+    /// own opaque background.
+    fn contents(&mut self, ui: &mut egui::Ui, actions: &mut EditorActions, over_image: bool) {
+        if let Some(notice) = self.recovered.clone() {
+            ui.horizontal_wrapped(|ui| {
+                ui.colored_label(egui::Color32::from_rgb(255, 200, 90), notice);
+                if ui.button("discard it").clicked() {
+                    self.discard_recovery();
+                    self.reload_from_disk();
+                    actions.took_disk = true;
+                }
+            });
+        }
         ui.horizontal(|ui| {
             let dirty = if self.is_dirty() { " •" } else { "" };
             ui.strong(format!("{}{dirty}", self.name));
@@ -281,10 +422,16 @@ impl Editor {
                         let job = highlight::layout(ui, text.as_str(), language);
                         ui.fonts_mut(|f| f.layout_job(job))
                     };
+                    if std::mem::take(&mut self.focus_text) {
+                        ui.memory_mut(|m| m.request_focus(editor_id));
+                    }
+                    let mut edit = egui::TextEdit::multiline(&mut self.text).id(editor_id).code_editor();
+                    if over_image {
+                        // The area's translucent fill shows through.
+                        edit = edit.background_color(egui::Color32::TRANSPARENT);
+                    }
                     let response = ui.add(
-                        egui::TextEdit::multiline(&mut self.text)
-                            .id(editor_id)
-                            .code_editor()
+                        edit
                             .lock_focus(true)
                             .interactive(!self.read_only)
                             .desired_width(f32::INFINITY)
@@ -293,6 +440,7 @@ impl Editor {
                     );
                     if response.changed() {
                         self.edited_at = Some(Instant::now());
+                        self.recovery_due = Some(Instant::now() + recovery::RECOVERY_DELAY);
                         self.status = None;
                         actions.edited = true;
                     }
@@ -355,10 +503,12 @@ impl Editor {
                         if ui.button("keep my text").clicked() {
                             // The disk's version is what a save will replace.
                             self.disk = self.conflict.take().unwrap_or_default();
-                            self.disk_lf = self.disk.replace("\r\n", "\n");
+                            let shown = self.disk.strip_prefix(raysandbox::files::BOM).unwrap_or(&self.disk);
+                            self.disk_lf = shown.replace("\r\n", "\n");
                         }
                         if ui.button("take the disk's text").clicked() {
                             self.reload_from_disk();
+                            self.discard_recovery();
                             actions.took_disk = true;
                         }
                     });
@@ -377,6 +527,7 @@ impl Editor {
                             actions.quit = true;
                         }
                         if ui.button("quit without saving").clicked() {
+                            self.discard_recovery();
                             actions.quit = true;
                         }
                         if ui.button("cancel").clicked() {
@@ -413,7 +564,9 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("s.frag");
         std::fs::write(&path, text).unwrap();
-        let editor = Editor::new(Some(path.clone()), Dialect::GlslSandbox, "");
+        // Recovery files in the test's own directory, never the user's.
+        let editor =
+            Editor::new(Some(path.clone()), Dialect::GlslSandbox, "").with_recovery_dir(&dir.path().join("state"));
         (dir, path, editor)
     }
 
@@ -443,6 +596,69 @@ mod tests {
         editor.save().unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "c\r\nmine\r\n", "CRLF kept");
         assert!(!editor.is_dirty() && editor.conflict.is_none());
+    }
+
+    /// A byte-order mark is not shown, is no unsaved change, and is written back.
+    #[test]
+    fn a_byte_order_mark_is_kept_on_save_and_never_shown() {
+        let (_dir, path, mut editor) = editor_on("\u{feff}void main() {}\r\n");
+        editor.toggle();
+        assert_eq!(editor.text, "void main() {}\n");
+        assert!(!editor.is_dirty());
+        editor.text.insert_str(0, "// mine\n");
+        editor.save().unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "\u{feff}// mine\r\nvoid main() {}\r\n");
+        assert!(!editor.disk_changed(), "our own save is no change on disk");
+        assert!(!editor.is_dirty());
+    }
+
+    /// Unsaved text reaches the recovery file after the delay, comes back in a new
+    /// editor on the same file (unsaved, to compile), and goes on save.
+    #[test]
+    fn unsaved_text_is_recovered_by_the_next_editor_and_saving_removes_it() {
+        let (dir, path, mut editor) = editor_on("void main() {}\n");
+        let store = dir.path().join("state");
+        editor.toggle();
+        editor.text.push_str("// typed\n");
+        let changed = Instant::now();
+        editor.recovery_due = Some(changed + recovery::RECOVERY_DELAY);
+        editor.write_recovery_if_due(changed);
+        assert!(recovery::read(&store, &path).is_none(), "not before the delay");
+        editor.write_recovery_if_due(changed + recovery::RECOVERY_DELAY);
+        assert_eq!(recovery::read(&store, &path).unwrap().text, "void main() {}\n// typed\n");
+        // The process dies here; a new viewer opens the file.
+        let mut next = Editor::new(Some(path.clone()), Dialect::GlslSandbox, "").with_recovery_dir(&store);
+        assert!(next.has_recovery());
+        next.toggle();
+        assert_eq!(next.text, "void main() {}\n// typed\n");
+        assert!(next.is_dirty() && next.recovered.is_some());
+        assert!(next.due(Instant::now()).is_some(), "the recovered text compiles at once");
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "void main() {}\n", "the file is untouched");
+        next.save().unwrap();
+        assert!(!next.has_recovery() && next.recovered.is_none());
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "void main() {}\n// typed\n");
+    }
+
+    /// Undoing back to the file's text removes the recovery at the next write; one that
+    /// equals the file is stale and not offered.
+    #[test]
+    fn a_recovery_equal_to_the_file_is_not_offered() {
+        let (dir, path, mut editor) = editor_on("same\n");
+        let store = dir.path().join("state");
+        editor.toggle();
+        recovery::write(&store, &path, 0, "same\n").unwrap();
+        let mut next = Editor::new(Some(path.clone()), Dialect::GlslSandbox, "").with_recovery_dir(&store);
+        next.toggle();
+        assert!(next.recovered.is_none() && !next.is_dirty());
+        assert!(!next.has_recovery(), "the stale file is gone");
+        editor.text.push('x');
+        editor.recovery_due = Some(Instant::now());
+        editor.write_recovery_if_due(Instant::now());
+        assert!(editor.has_recovery());
+        editor.text.pop();
+        editor.recovery_due = Some(Instant::now());
+        editor.write_recovery_if_due(Instant::now());
+        assert!(!editor.has_recovery(), "nothing unsaved: nothing kept");
     }
 
     #[test]

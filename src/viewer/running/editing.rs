@@ -13,7 +13,10 @@ impl Running {
         self.editor.toggle();
         let what = if self.editor.open { "opened" } else { "closed" };
         let file = self.editor.path().map(|p| p.display().to_string());
-        self.emit_editor(what, file, true);
+        self.emit_editor(what, file.clone(), true);
+        if self.editor.open && self.editor.recovered.is_some() {
+            self.emit_editor("recovered", file, true);
+        }
         self.repaint_now();
     }
 
