@@ -50,6 +50,7 @@ pub mod gpu;
 pub mod guard;
 pub mod gpu_scene;
 pub mod location;
+pub mod out_arguments;
 pub mod params;
 pub mod pipeline;
 pub mod reference;

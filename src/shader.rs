@@ -447,12 +447,13 @@ impl ComposedShader {
     /// user's files.
     /// A panic inside naga is an error too ([`ShaderError::Internal`]), not a crash.
     pub fn validate(&self) -> Result<(naga::Module, naga::valid::ModuleInfo), ShaderError> {
-        let module = if self.dialect.is_glsl() {
+        let mut module = if self.dialect.is_glsl() {
             let parsed = self.guarded("parsing the GLSL", || crate::glsl::parse(&self.source))?;
             parsed.map_err(|(span, message)| self.glsl_error_at(span, message))?
         } else {
             self.guarded("parsing the WGSL", || self.parse_wgsl())??
         };
+        crate::out_arguments::copy_out_arguments(&mut module);
         self.guarded("validating the shader", || self.validate_module(module))?
     }
 

@@ -14,7 +14,6 @@
 //! display values, stored as written ([`crate::pipeline::DISPLAY_ENCODED_FORMAT`]).
 
 pub mod naga_gaps;
-pub mod out_arguments;
 pub mod rewrite;
 pub mod scan;
 
@@ -84,20 +83,17 @@ void main() {
 /// The name of the fragment entry point of a composed GLSL shader.
 pub const ENTRY_POINT: &str = "main";
 
-/// Parses composed GLSL with naga's front end, then copies `out` arguments as GLSL
-/// does ([`out_arguments`]). An error carries its byte span in `source` when naga gives
-/// one. Callers guard it against naga's panics
+/// Parses composed GLSL with naga's front end. An error carries its byte span in
+/// `source` when naga gives one. Callers guard it against naga's panics
 /// ([`crate::shader::ComposedShader::validate`]).
 pub fn parse(source: &str) -> Result<naga::Module, (Option<Range<usize>>, String)> {
     let options = naga::front::glsl::Options::from(naga::ShaderStage::Fragment);
-    let mut module = naga::front::glsl::Frontend::default().parse(&options, source).map_err(|errors| {
+    naga::front::glsl::Frontend::default().parse(&options, source).map_err(|errors| {
         match errors.errors.into_iter().next() {
             Some(error) => (error.meta.to_range(), error.kind.to_string()),
             None => (None, "naga's GLSL front end failed without saying why".to_string()),
         }
-    })?;
-    out_arguments::copy_out_arguments(&mut module);
-    Ok(module)
+    })
 }
 
 #[cfg(test)]

@@ -1,27 +1,39 @@
-//! `out` and `inout` arguments that are part of a variable, made whole: a pass over the
-//! module naga's GLSL front end returns, before it is validated.
+//! Pointer arguments into part of a variable, made whole: a pass over the module a
+//! front end returns, before it is validated.
 //!
 //! GLSL passes `out`/`inout` arguments by copy: the callee writes a value that is
-//! copied back into the argument when it returns. naga 30's front end instead passes a
-//! vector component, an array element, a matrix column or a struct field (`f(c.x)`,
-//! `f(a[1])`, `f(s.field)`) as a pointer into the variable (an access chain). Its
-//! SPIR-V writer gives access chains no id of their own, so such a call panics there
-//! ("Expression [N] is not cached!", naga's src/back/spv/block.rs), after validation
-//! passed. Whole variables and swizzles of several components are copied already.
+//! copied back into the argument when it returns. naga 30's GLSL front end instead
+//! passes a vector component, an array element, a matrix column or a struct field
+//! (`f(c.x)`, `f(a[1])`, `f(s.field)`) as a pointer into the variable (an access chain),
+//! as WGSL does for `f(&a[1])`. naga's SPIR-V writer gives access chains no id of their
+//! own, so such a call panics there ("Expression [N] is not cached!", naga's
+//! src/back/spv/block.rs), after validation passed. Whole variables and swizzles of
+//! several components are passed whole already.
 //!
 //! This pass does the copy GLSL describes: each such argument gets a temporary local,
 //! loaded from the access chain before the call and stored back after it, and the call
 //! takes the temporary. The chain is one expression, evaluated once, so an index with a
-//! side effect (`f(a[i++])`) still runs once. tests/suite/glsl.rs runs shaders that
-//! need it.
+//! side effect (`f(a[i++])`) still runs once. For WGSL it changes nothing either: a
+//! function-space pointer parameter can reach only what its argument points at, and
+//! WGSL forbids two arguments aliasing memory one of them writes. tests/suite/glsl.rs
+//! and tests/suite/shaders.rs run shaders that need it.
+//!
+//! [`UNPATCHED_ENV`] turns the pass off: naga's own behaviour, to report the bug
+//! upstream with, and to test the panic guard (src/guard.rs) on a real panic.
 
 use std::collections::HashMap;
 
 use naga::{Arena, Block, Expression, Function, Handle, LocalVariable, Span, Statement, Type, TypeInner};
 
-/// Gives every `out`/`inout` argument that is an access chain a temporary of its own,
-/// in every function and entry point of `module`.
+/// Set (to anything), shaders are given to naga's back ends as its front ends made them.
+pub const UNPATCHED_ENV: &str = "RAYSANDBOX_NAGA_UNPATCHED";
+
+/// Gives every pointer argument that is an access chain a temporary of its own, in every
+/// function and entry point of `module`, unless [`UNPATCHED_ENV`] is set.
 pub fn copy_out_arguments(module: &mut naga::Module) {
+    if std::env::var_os(UNPATCHED_ENV).is_some() {
+        return;
+    }
     // For each function, the pointee type of each pointer (`out`/`inout`) parameter.
     let pointer_parameters: HashMap<Handle<Function>, Vec<Option<Handle<Type>>>> = module
         .functions
