@@ -237,6 +237,11 @@ enum Command {
         /// Also write a JUnit XML report here, for CI systems.
         #[arg(long)]
         junit: Option<PathBuf>,
+        /// Every case must match its golden byte for byte, whatever its tolerance: for
+        /// goldens made on the machine that checks them (other CPUs and GPUs round
+        /// differently; see the README's "Determinism and adapters").
+        #[arg(long)]
+        exact: bool,
     },
     /// Validate a scene file and print what its shader will contain, each accuracy knob
     /// with where it came from, and the facts of the scene that bear on it.
@@ -371,10 +376,10 @@ pub fn run() -> Result<()> {
             eprintln!("wrote {} ({}x{})", out.display(), resolution[0], resolution[1]);
             Ok(())
         }
-        Command::Snapshot { dir, bless, filter, junit } => {
+        Command::Snapshot { dir, bless, filter, junit, exact } => {
             let gpu = Gpu::headless()?;
             println!("raysandbox snapshot {}: rendering on {}", dir.display(), gpu.adapter_summary());
-            let options = raysandbox::snapshot::Options { bless, filter };
+            let options = raysandbox::snapshot::Options { bless, filter, exact };
             let report = raysandbox::snapshot::run(&gpu, &dir, &options)?;
             println!("{}", report.summary());
             if let Some(path) = junit {

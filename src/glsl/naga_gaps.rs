@@ -29,7 +29,8 @@
 //! last one is only partly used (`mat2(v.xyz, v.xy)`, allowed by GLSL) fails in naga
 //! ("Composing expects 2 components but 1 were given") because it chunks every
 //! component given; without the arguments' types a text rewrite cannot trim it. The
-//! error is located at the constructor with a hint ([`composing_hint`]).
+//! error, at the function naga names (it gives the constructor no position), says what
+//! to write instead ([`composing_hint`]).
 
 use super::scan::{Kind, Token};
 
@@ -267,7 +268,7 @@ pub(super) fn renamed_call(text: &str, toks: &[Token], i: usize) -> Option<&'sta
 /// A hint for naga's "Composing expects N components but M were given": the one gap
 /// left to the user (see the module's documentation).
 pub fn composing_hint(message: &str) -> Option<&'static str> {
-    message.starts_with("Composing expects").then_some(
+    message.contains("Composing expects").then_some(
         "naga cannot build a matrix from arguments whose last one is only partly used \
          (mat2(v.xyz, v.xy)); give it exactly the components it takes (mat2(v.xyz, v.x))",
     )

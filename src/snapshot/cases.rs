@@ -9,7 +9,8 @@
 //! time = 3.5                        # seconds; `frames = N` draws N frames from here
 //! mouse = [40.5, 20.5]              # pixels from the top-left, held from the first frame
 //! render = { samples = 4 }          # a scene's [render] knobs
-//! tolerance = { flip = 0.01 }       # or max_channel, mean, over + fraction; exact if none
+//! tolerance = { flip = 0.01 }       # or max_channel, mean, over + fraction, or "exact";
+//!                                   # Tolerance::PORTABLE if none
 //! alpha = true                      # keep the shader's alpha (the image is opaque otherwise)
 //! ```
 
@@ -187,6 +188,9 @@ mod tests {
         assert_eq!(cases[1].setup.scene.as_deref(), Some(Path::new("dir/b.toml")));
         assert_eq!(cases[1].setup.knobs.samples, Some(4));
         assert_eq!(cases[1].tolerance, Tolerance::default());
+        assert_eq!(cases[1].tolerance.effective(), Tolerance::PORTABLE);
+        let exact = parse("[[case]]\nname = \"a\"\nshader = \"x\"\ntolerance = \"exact\"\n", "s.toml", Path::new("d"));
+        assert_eq!(exact.unwrap()[0].tolerance, Tolerance::EXACT);
     }
 
     #[test]
@@ -205,5 +209,7 @@ mod tests {
         assert_eq!(line, 1, "{message}");
         assert_eq!(error("[[case]]\nname = \"a\"\nshader = \"x\"\nframes = 0\n").0, 4);
         assert_eq!(error("[[case]]\nname = \"a\"\nshader = \"x\"\ntolerance = { flop = 1 }\n").0, 4);
+        let (line, _, message) = error("[[case]]\nname = \"a\"\nshader = \"x\"\ntolerance = \"close\"\n");
+        assert_eq!(line, 4, "{message}");
     }
 }

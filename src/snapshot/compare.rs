@@ -19,10 +19,11 @@ pub struct Metrics {
     pub over_fraction: f64,
 }
 
-/// What a comparison allows: every limit given must hold; none given means the image
-/// must equal its golden exactly. In `snapshots.toml`, a case's `tolerance` table.
+/// What a comparison allows: every limit given must hold; none given means
+/// [`Tolerance::PORTABLE`]. In `snapshots.toml`, a case's `tolerance`: a table of limits,
+/// or `"exact"` ([`Tolerance::EXACT`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "ToleranceSpec")]
 pub struct Tolerance {
     /// Largest mean FLIP error.
     pub flip: Option<f64>,
@@ -37,19 +38,64 @@ pub struct Tolerance {
     pub fraction: Option<f64>,
 }
 
+/// A `tolerance` as written: `"exact"` or a table of limits.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum ToleranceSpec {
+    Word(String),
+    Limits(Limits),
+}
+
+/// [`Tolerance`]'s table.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Limits {
+    flip: Option<f64>,
+    max_channel: Option<u8>,
+    mean: Option<f64>,
+    over: Option<u8>,
+    fraction: Option<f64>,
+}
+
+impl TryFrom<ToleranceSpec> for Tolerance {
+    type Error = String;
+
+    fn try_from(spec: ToleranceSpec) -> Result<Tolerance, String> {
+        match spec {
+            ToleranceSpec::Word(word) if word == "exact" => Ok(Tolerance::EXACT),
+            ToleranceSpec::Word(word) => {
+                Err(format!("`tolerance = \"{word}\"`: the one word is \"exact\"; limits go in a table"))
+            }
+            ToleranceSpec::Limits(Limits { flip, max_channel, mean, over, fraction }) => {
+                Ok(Tolerance { flip, max_channel, mean, over, fraction })
+            }
+        }
+    }
+}
+
 impl Tolerance {
-    /// Nothing may differ.
+    /// Nothing may differ: for a golden made on the machine that checks it.
     pub const EXACT: Tolerance =
         Tolerance { flip: None, max_channel: Some(0), mean: None, over: None, fraction: None };
+
+    /// The default: any channel of any pixel may differ by one level, and at most 0.5%
+    /// of the pixels by more. Measured (README, "Determinism and adapters"): lavapipe on
+    /// two x86-64 machines differs by one level on up to 8.3% of the pixels of an
+    /// sRGB-encoded image (the rounding of the 8-bit store), and lavapipe against the f64
+    /// reference, a stand-in for a second implementation of the same maths, by one level
+    /// at most. Two levels anywhere but a few edge pixels is a real change. A change of
+    /// one level passes: `tolerance = "exact"` or `--exact` catches it on one machine.
+    pub const PORTABLE: Tolerance =
+        Tolerance { flip: None, max_channel: None, mean: None, over: Some(1), fraction: Some(0.005) };
 
     /// At most `max` in any channel of any pixel.
     pub fn max_channel(max: u8) -> Tolerance {
         Tolerance { max_channel: Some(max), ..Tolerance::default() }
     }
 
-    /// No limit given: exact.
-    fn effective(&self) -> Tolerance {
-        if *self == Tolerance::default() { Tolerance::EXACT } else { *self }
+    /// The limits that apply: [`Tolerance::PORTABLE`] when none is given.
+    pub fn effective(&self) -> Tolerance {
+        if *self == Tolerance::default() { Tolerance::PORTABLE } else { *self }
     }
 
     /// Why `metrics` is outside the tolerance, or `None` when it is within.
@@ -150,7 +196,12 @@ mod tests {
         assert_eq!((m.max_channel, m.over_fraction), (3, 1.0));
         // FLIP is sensitive on flat areas: 3/255 of grey everywhere measures 0.066.
         assert!(m.flip > 0.0 && m.flip < 0.1, "a small flat change is a small FLIP: {}", m.flip);
-        assert!(Tolerance::default().violations(&m).is_some(), "exact by default");
+        assert!(Tolerance::default().violations(&m).is_some(), "3 levels everywhere fail the default");
+        assert!(Tolerance::EXACT.violations(&measure(&flat(100), &flat(101), 0).0).is_some());
+        let one_level = measure(&flat(100), &flat(101), 1).0;
+        assert_eq!(Tolerance::default().violations(&one_level), None, "one level passes the default");
+        let two_levels = measure(&flat(100), &flat(102), 1).0;
+        assert!(Tolerance::default().violations(&two_levels).is_some());
         assert_eq!(Tolerance::max_channel(3).violations(&m), None);
         assert!(Tolerance::max_channel(2).violations(&m).is_some());
         let over =

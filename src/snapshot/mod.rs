@@ -95,7 +95,7 @@ pub fn check(golden: &Path, actual: &RgbaImage, tolerance: &Tolerance) -> Outcom
         let why = format!("size {:?}, the golden's {:?}", actual.dimensions(), expected.dimensions());
         return Outcome::Fail { metrics: None, why, files };
     }
-    let over = tolerance.over.unwrap_or(0);
+    let over = tolerance.effective().over.unwrap_or(0);
     let (metrics, error_map) = compare::measure(&expected, actual, over);
     match tolerance.violations(&metrics) {
         None => {
@@ -166,6 +166,8 @@ pub struct Options {
     pub bless: bool,
     /// Run only the cases whose name contains this.
     pub filter: Option<String>,
+    /// Every case must match its golden exactly, whatever its tolerance says.
+    pub exact: bool,
 }
 
 /// One case's result.
@@ -254,7 +256,8 @@ pub fn run(gpu: &Gpu, dir: &Path, options: &Options) -> Result<Report, cases::Ca
         let outcome = match case.setup.render(gpu) {
             Err(e) => Outcome::Error(e.to_string().replace('\n', "\n       ")),
             Ok(image) => {
-                let outcome = check(&golden, &image, &case.tolerance);
+                let tolerance = if options.exact { Tolerance::EXACT } else { case.tolerance };
+                let outcome = check(&golden, &image, &tolerance);
                 match (&outcome, options.bless) {
                     (Outcome::Fail { why, .. }, true) => {
                         blessed(&golden, &image, format!("was failing: {why}"))

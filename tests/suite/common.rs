@@ -65,28 +65,50 @@ pub fn gpu_render(gpu: &Gpu, scene: &Scene, resolution: [u32; 2], output: Output
     render_image(gpu, &renderer, &frame).expect("render succeeds")
 }
 
+/// How a golden's image was stored, which decides what lavapipe on another CPU may
+/// change in it (measured on the goldens themselves, README "Determinism and adapters").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stored {
+    /// An sRGB-encoded target (WGSL, the ray tracer): llvmpipe's encoding at the 8-bit
+    /// store rounds differently on different CPUs, by one level, on up to 8.3% of the
+    /// pixels of the goldens here (one AMD EPYC against the machine that made them; the
+    /// same machine with SSE2, SSE4.1, AVX and 128-bit vectors forced differs by one
+    /// level on at most 0.007%).
+    Srgb,
+    /// GLSL's 8-bit target, values stored as written: byte for byte the same on every
+    /// CPU and instruction set measured.
+    Unorm,
+}
+
+/// A [`Stored::Srgb`] golden's tolerance on lavapipe: see [`check_golden`].
+pub const SRGB_ON_LAVAPIPE: Tolerance =
+    Tolerance { flip: None, max_channel: Some(1), mean: None, over: Some(0), fraction: Some(0.2) };
+
 /// Compares `actual` with `tests/golden/<name>.png` through the same code as
 /// `raysandbox snapshot` (`raysandbox::snapshot::assert_golden`): on failure
 /// `<name>.actual.png` and FLIP's heatmap `<name>.diff.png` are written beside the
 /// golden; `RAYSANDBOX_BLESS=1` (re)writes it instead, refused under `CI`.
 ///
-/// The goldens are rendered on lavapipe, which reproduces them exactly: in CI on
-/// lavapipe (which `.ci/run` pins) no channel may move by more than 1/255, where the
-/// tolerance for other drivers (`max_mean`, and `max_noticeable_fraction` of pixels off
-/// by more than `ImageDiff::NOTICEABLE`) would let a real change through.
-pub fn check_golden(name: &str, actual: &RgbaImage, max_mean: f64, max_noticeable_fraction: f64) {
+/// The goldens are rendered on lavapipe. In CI on lavapipe (which `.ci/run` pins), a
+/// [`Stored::Unorm`] golden must match exactly, and in a [`Stored::Srgb`] one a channel
+/// may move by one level on at most a fifth of the pixels: more than twice the 8.3%
+/// measured across CPUs, and less than a one-level change of a large surface (the
+/// floor of every example scene covers more than a fifth) or any two-level change.
+/// Elsewhere the tolerance for other drivers (`max_mean`, and `max_noticeable_fraction`
+/// of pixels off by more than `ImageDiff::NOTICEABLE`) applies.
+pub fn check_golden(name: &str, stored: Stored, actual: &RgbaImage, max_mean: f64, max_noticeable_fraction: f64) {
     let golden = root().join("tests/golden").join(format!("{name}.png"));
     let ci = std::env::var_os("CI").is_some();
     let lavapipe = gpu().is_some_and(|gpu| gpu.adapter.get_info().name.contains("llvmpipe"));
-    let tolerance = if ci && lavapipe {
-        Tolerance::max_channel(1)
-    } else {
-        Tolerance {
+    let tolerance = match (ci && lavapipe, stored) {
+        (true, Stored::Unorm) => Tolerance::EXACT,
+        (true, Stored::Srgb) => SRGB_ON_LAVAPIPE,
+        (false, _) => Tolerance {
             mean: Some(max_mean),
             over: Some(ImageDiff::NOTICEABLE),
             fraction: Some(max_noticeable_fraction),
             ..Tolerance::default()
-        }
+        },
     };
     assert_golden(&golden, actual, &tolerance);
 }

@@ -12,7 +12,7 @@ use raysandbox::renderer::{FrameParams, Output, Renderer};
 use raysandbox::scene::Scene;
 use raysandbox::shader::{ComposedShader, Disk, ShaderError};
 
-use crate::common::{check_golden, require_gpu, root};
+use crate::common::{Stored, check_golden, require_gpu, root};
 
 /// How a test drives a shader: the clock, a held mouse, the frames drawn.
 #[derive(Clone, Copy)]
@@ -152,14 +152,15 @@ fn file_scope_initialisers_run_before_main() {
 }
 
 /// The two ray tracers (GLSL Sandbox's with spheres and a plane, Shadertoy's ray
-/// marcher) against goldens looked at when checked in. Exact on lavapipe; the
-/// tolerance is the example scenes' (tests/suite/golden.rs).
+/// marcher) against goldens looked at when checked in. Exact on lavapipe, on any CPU
+/// (GLSL stores its colours as written); elsewhere the tolerance is the example
+/// scenes' (tests/suite/golden.rs).
 #[test]
 fn glsl_ray_tracers_match_their_goldens() {
     require_gpu!();
     let run = Run { size: [240, 135], time: 1.0, ..RUN };
-    check_golden("glsl-raytracer", &render("raytracer.frag", run), 0.003, 0.005);
-    check_golden("shadertoy-raymarch", &render("raymarch.glsl", run), 0.003, 0.005);
+    check_golden("glsl-raytracer", Stored::Unorm, &render("raytracer.frag", run), 0.003, 0.005);
+    check_golden("shadertoy-raymarch", Stored::Unorm, &render("raymarch.glsl", run), 0.003, 0.005);
 }
 
 fn compose_error(name: &str, text: &str) -> ShaderError {

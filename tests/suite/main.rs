@@ -29,6 +29,9 @@ mod gpu_vs_reference;
 mod lens;
 /// OBJ meshes in scene files: placement, colours, located errors.
 mod meshes;
+/// Shaders as people bring them: naga 30's gaps rewritten, byte-order marks, GLSL
+/// Sandbox's dialect rule, naga's SPIR-V panic as an error.
+mod real_shaders;
 /// Scene-file errors: each class names file, line and column.
 mod scene_files;
 /// The Rust twins of the WGSL structs against the shader, reflected with naga.

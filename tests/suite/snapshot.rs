@@ -29,7 +29,7 @@ fn flat(red: u8) -> String {
     format!("void main() {{\n  gl_FragColor = vec4({red}.0 / 255.0, 0.2, 0.3, 1.0);\n}}\n")
 }
 
-const CASES: &str = "[[case]]\nname = \"flat\"\nshader = \"flat.frag\"\nsize = [32, 16]\n\n\
+const CASES: &str = "[[case]]\nname = \"flat\"\nshader = \"flat.frag\"\nsize = [32, 16]\ntolerance = \"exact\"\n\n\
                      [[case]]\nname = \"flat-loose\"\nshader = \"flat.frag\"\nsize = [32, 16]\ntolerance = { max_channel = 1 }\n\n\
                      [[case]]\nname = \"clock\"\nshader = \"clock.frag\"\nsize = [16, 8]\ntime = 3.5\n";
 
@@ -118,6 +118,70 @@ fn snapshot_passes_fails_blesses_and_reports() {
     let run = snapshot(dir, &[]);
     assert_eq!(run.status.code(), Some(1));
     assert!(text(&run).lines().any(|l| l.starts_with("NEW") && l.contains("clock")), "{}", text(&run));
+}
+
+/// The default tolerance is portable: one level anywhere passes (another CPU's
+/// rounding), two fail; `--exact` holds every case to the byte.
+#[test]
+fn the_default_tolerance_allows_one_level_and_exact_none() {
+    if gpu().is_none() {
+        return;
+    }
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    std::fs::write(dir.join("snapshots.toml"), "[[case]]\nname = \"flat\"\nshader = \"flat.frag\"\nsize = [32, 16]\n")
+        .unwrap();
+    std::fs::write(dir.join("flat.frag"), flat(128)).unwrap();
+    assert!(snapshot(dir, &["--bless"]).status.success());
+    std::fs::write(dir.join("flat.frag"), flat(129)).unwrap();
+    let run = snapshot(dir, &[]);
+    assert!(run.status.success(), "one level passes the default: {}", text(&run));
+    let run = snapshot(dir, &["--exact"]);
+    assert_eq!(run.status.code(), Some(1), "{}", text(&run));
+    assert!(text(&run).contains("a channel differs by 1 > 0"), "{}", text(&run));
+    std::fs::write(dir.join("flat.frag"), flat(130)).unwrap();
+    let run = snapshot(dir, &[]);
+    assert_eq!(run.status.code(), Some(1), "two levels fail the default: {}", text(&run));
+    assert!(text(&run).contains("100.000% of pixels differ by more than 1"), "{}", text(&run));
+}
+
+/// A case whose shader makes naga panic is an ERROR with the internal error, and the
+/// cases after it still run (naga's own behaviour, `RAYSANDBOX_NAGA_UNPATCHED`, makes
+/// tests/shaders/glsl/out_arguments.glsl panic in its SPIR-V writer).
+#[test]
+fn a_panicking_case_is_an_error_and_the_rest_run() {
+    if gpu().is_none() {
+        return;
+    }
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    let panics = root().join("tests/shaders/glsl/out_arguments.glsl");
+    std::fs::write(
+        dir.join("snapshots.toml"),
+        format!(
+            "[[case]]\nname = \"panics\"\nshader = {:?}\nsize = [8, 4]\n\n\
+             [[case]]\nname = \"flat\"\nshader = \"flat.frag\"\nsize = [8, 4]\n",
+            panics.display().to_string()
+        ),
+    )
+    .unwrap();
+    std::fs::write(dir.join("flat.frag"), flat(128)).unwrap();
+    assert!(snapshot(dir, &["--bless"]).status.success(), "both render with the copy on");
+    let run = Command::new(env!("CARGO_BIN_EXE_raysandbox"))
+        .arg("snapshot")
+        .arg(dir)
+        .env(raysandbox::out_arguments::UNPATCHED_ENV, "1")
+        .output()
+        .unwrap();
+    let out = text(&run);
+    assert_eq!(run.status.code(), Some(1), "{out}");
+    assert!(
+        out.lines().any(|l| l.starts_with("ERROR") && l.contains("panics") && l.contains("internal error in naga")),
+        "{out}"
+    );
+    assert!(out.lines().any(|l| l.starts_with("PASS") && l.contains("flat")), "{out}");
+    assert!(out.contains("1 passed, 0 failed, 0 without a golden, 1 errors"), "{out}");
+    assert!(!out.contains("panicked at"), "{out}");
 }
 
 /// A malformed snapshots.toml is an error at its line and column; a filter that matches

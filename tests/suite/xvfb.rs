@@ -137,21 +137,23 @@ impl Viewer {
     /// Starts the viewer with `args` (and `--events`) in `cwd` and waits for its first
     /// frame. Its state directory is its own, so that tests never share recovery files.
     pub fn start(x: &Xvfb, cwd: &Path, args: &[&str]) -> Viewer {
-        let state = tempfile::tempdir().unwrap();
-        let mut viewer = Viewer::start_with_state(x, cwd, args, state.path());
-        viewer._state = Some(state);
-        viewer
+        Viewer::start_with(x, cwd, args, &[])
     }
 
-    /// [`Viewer::start`] with `XDG_STATE_HOME` at `state`: a test that restarts the
-    /// viewer on what the last one left.
-    pub fn start_with_state(x: &Xvfb, cwd: &Path, args: &[&str], state: &Path) -> Viewer {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_raysandbox"))
+    /// [`Viewer::start`] with environment variables set: `XDG_STATE_HOME` among them
+    /// for a test that restarts the viewer on what the last one left.
+    pub fn start_with(x: &Xvfb, cwd: &Path, args: &[&str], env: &[(&str, &std::ffi::OsStr)]) -> Viewer {
+        let own_state = env.iter().all(|(k, _)| *k != "XDG_STATE_HOME").then(|| tempfile::tempdir().unwrap());
+        let mut command = Command::new(env!("CARGO_BIN_EXE_raysandbox"));
+        if let Some(state) = &own_state {
+            command.env("XDG_STATE_HOME", state.path());
+        }
+        let mut child = command
+            .envs(env.iter().copied())
             .args(args)
             .arg("--events")
             .current_dir(cwd)
             .env("DISPLAY", &x.display)
-            .env("XDG_STATE_HOME", state)
             .env("RUST_LOG", "raysandbox=info")
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -177,7 +179,7 @@ impl Viewer {
             first_frame: Value::Null,
             events,
             seen: Vec::new(),
-            _state: None,
+            _state: own_state,
         };
         viewer.first_frame =
             viewer.wait_for(Duration::from_secs(60), "the first frame", |e| e["event"] == "first_frame");
