@@ -78,7 +78,31 @@ impl Gpu {
             let backends = wgpu::Backends::PRIMARY.with_env();
             if backends.contains(wgpu::Backends::VULKAN)
                 && !backends.contains(wgpu::Backends::GL)
-                && let Some(instance) = vulkan_without_window_system()
+                && let Some(instance) = vulkan_without(&WINDOW_SYSTEMS, "raysandbox headless")
+            {
+                return instance;
+            }
+        }
+        Gpu::instance()
+    }
+
+    /// The wgpu instance of a window on an X11 display: [`Gpu::instance`], but where the
+    /// backends are Vulkan's alone, without the Wayland surface extension, for the reason
+    /// [`Gpu::headless_instance`] gives: with it, Mesa's device-select layer connects to
+    /// a Wayland compositor that an X11 session does not have, and libwayland prints
+    /// "error: XDG_RUNTIME_DIR is invalid or not set" twice at every start.
+    pub fn x11_window_instance() -> wgpu::Instance {
+        #[cfg(all(
+            unix,
+            not(target_vendor = "apple"),
+            not(target_os = "android"),
+            not(target_os = "netbsd")
+        ))]
+        {
+            let backends = wgpu::Backends::PRIMARY.with_env();
+            if backends.contains(wgpu::Backends::VULKAN)
+                && !backends.contains(wgpu::Backends::GL)
+                && let Some(instance) = vulkan_without(&[c"VK_KHR_wayland_surface"], "raysandbox")
             {
                 return instance;
             }
@@ -120,17 +144,20 @@ impl Gpu {
     }
 }
 
-/// A Vulkan instance like the one wgpu makes, with wgpu's usual instance extensions
-/// except the X11 and Wayland surface ones; `None` where Vulkan is unavailable (the
-/// caller then falls back to wgpu's own instance, and its error if that fails too).
+/// The window-system surface extensions of Vulkan on these systems.
 #[cfg(all(unix, not(target_vendor = "apple"), not(target_os = "android"), not(target_os = "netbsd")))]
-fn vulkan_without_window_system() -> Option<wgpu::Instance> {
+const WINDOW_SYSTEMS: [&std::ffi::CStr; 3] =
+    [c"VK_KHR_xlib_surface", c"VK_KHR_xcb_surface", c"VK_KHR_wayland_surface"];
+
+/// A Vulkan instance like the one wgpu makes, with wgpu's usual instance extensions
+/// except `left_out`; `None` where Vulkan is unavailable (the caller then falls back to
+/// wgpu's own instance, and its error if that fails too).
+#[cfg(all(unix, not(target_vendor = "apple"), not(target_os = "android"), not(target_os = "netbsd")))]
+fn vulkan_without(left_out: &[&std::ffi::CStr], name: &'static str) -> Option<wgpu::Instance> {
     use wgpu::hal;
-    const WINDOW_SYSTEMS: [&std::ffi::CStr; 3] =
-        [c"VK_KHR_xlib_surface", c"VK_KHR_xcb_surface", c"VK_KHR_wayland_surface"];
     let descriptor = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
     let hal_descriptor = hal::InstanceDescriptor {
-        name: "raysandbox headless",
+        name,
         flags: descriptor.flags,
         memory_budget_thresholds: descriptor.memory_budget_thresholds,
         backend_options: descriptor.backend_options,
@@ -139,13 +166,13 @@ fn vulkan_without_window_system() -> Option<wgpu::Instance> {
     };
     let leave_out_window_systems: Box<hal::vulkan::CreateInstanceCallback<'_>> =
         Box::new(|args: hal::vulkan::CreateInstanceCallbackArgs<'_, '_, '_>| {
-            args.extensions.retain(|extension| !WINDOW_SYSTEMS.contains(extension));
+            args.extensions.retain(|extension| !left_out.contains(extension));
         });
     // SAFETY: the descriptor is the one `wgpu::Instance::new` would pass to wgpu-hal.
     // wgpu-hal asks callbacks not to remove extensions, because it may take an extension
     // that the driver offers to be enabled. It does not for these: it records the list
     // the instance was created with and checks that list before it makes an X11 or
-    // Wayland surface (and this instance makes no surfaces at all).
+    // Wayland surface (and the instances made here make none of the kinds left out).
     let instance =
         unsafe { hal::vulkan::Instance::init_with_callback(&hal_descriptor, Some(leave_out_window_systems)) };
     match instance {

@@ -15,9 +15,9 @@ use std::sync::Once;
 /// A panic caught inside a dependency: which one, what it was doing, and what it said.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "internal error in {component} while {stage}: {message}{} \
-     (a bug in {component}, not an error in the shader: please report it upstream to the \
-     wgpu project's issues, with this shader attached)",
+    "internal error in {component} while {stage}: {message}{}\n\
+     This is a bug in {component}, not an error in the shader: please report it upstream \
+     to the wgpu project's issues, with this shader attached.",
     place.as_ref().map(|p| format!(" (at {p})")).unwrap_or_default()
 )]
 pub struct InternalError {

@@ -7,7 +7,11 @@ mod viewer;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    // Warnings, but not winit's about an X server without XSETTINGS or a screen size
+    // (Xvfb, remote displays) nor egui-wgpu's preference of a non-sRGB surface, which
+    // raysandbox chooses on purpose: noise at every start that asks nothing of the user.
+    let filter = "warn,winit=error,egui_wgpu=error";
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(filter)).init();
     match cli::run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {

@@ -122,7 +122,7 @@ impl Running {
             .with_inner_size(winit::dpi::LogicalSize::new(options.size[0], options.size[1]));
         let window = Arc::new(event_loop.create_window(attributes).context("cannot create the window")?);
 
-        let instance = Gpu::instance();
+        let instance = if is_x11(&window) { Gpu::x11_window_instance() } else { Gpu::instance() };
         let surface = instance
             .create_surface(window.clone())
             .context("cannot create a drawing surface for the window")?;
@@ -776,4 +776,12 @@ fn physical_area(rect: egui::Rect, pixels_per_point: f32, surface: [u32; 2]) -> 
     let (x0, y0) = (px(rect.min.x, surface[0]), px(rect.min.y, surface[1]));
     let (x1, y1) = (px(rect.max.x, surface[0]), px(rect.max.y, surface[1]));
     ImageArea { origin: [x0, y0], size: [x1.saturating_sub(x0), y1.saturating_sub(y0)] }
+}
+
+/// Whether `window` is on an X11 display (Xlib or XCB), not Wayland or another system.
+fn is_x11(window: &Window) -> bool {
+    use winit::raw_window_handle::{HasDisplayHandle as _, RawDisplayHandle};
+    window
+        .display_handle()
+        .is_ok_and(|handle| matches!(handle.as_raw(), RawDisplayHandle::Xlib(_) | RawDisplayHandle::Xcb(_)))
 }

@@ -54,6 +54,9 @@ mod viewer_bench;
 mod viewer_editor;
 /// GLSL shaders in the viewer: orientation, reload, GLSL Sandbox's surface, iMouse.
 mod viewer_glsl;
+/// The viewer against what nobody here wrote: naga's panics, kill -9 with unsaved text,
+/// the editor's keyboard and layout, a quiet start.
+mod viewer_robust;
 /// Whitted ray tracing: mirrors, glass, Fresnel, the depth cutoff, and their extremes.
 mod whitted;
 /// The viewer tests' harness: Xvfb, xdotool, screenshots and the event stream.

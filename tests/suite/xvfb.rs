@@ -131,6 +131,8 @@ pub struct Viewer {
     /// The viewer's own state directory (`XDG_STATE_HOME`: the editor's recovery
     /// files), unless the test gave one.
     _state: Option<tempfile::TempDir>,
+    /// Every line the viewer wrote to standard error so far.
+    stderr: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
 }
 
 impl Viewer {
@@ -154,15 +156,20 @@ impl Viewer {
             .arg("--events")
             .current_dir(cwd)
             .env("DISPLAY", &x.display)
+            // An X11 session need not have one: the viewer must not ask for it.
+            .env_remove("XDG_RUNTIME_DIR")
             .env("RUST_LOG", "raysandbox=info")
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
             .expect("viewer starts");
         let (stdout, stderr) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
+        let stderr_lines = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let kept = stderr_lines.clone();
         std::thread::spawn(move || {
             for line in BufReader::new(stderr).lines().map_while(Result::ok) {
                 eprintln!("viewer: {line}");
+                kept.lock().unwrap().push(line);
             }
         });
         let (tx, events) = mpsc::channel();
@@ -180,6 +187,7 @@ impl Viewer {
             events,
             seen: Vec::new(),
             _state: own_state,
+            stderr: stderr_lines,
         };
         viewer.first_frame =
             viewer.wait_for(Duration::from_secs(60), "the first frame", |e| e["event"] == "first_frame");
@@ -257,6 +265,11 @@ impl Viewer {
     pub fn key(&self, x: &Xvfb, key: &str) {
         x.run("xdotool", &["windowfocus", "--sync", &self.window]);
         x.run("xdotool", &["key", key]);
+    }
+
+    /// What the viewer wrote to standard error so far, a line each.
+    pub fn stderr(&self) -> String {
+        self.stderr.lock().unwrap().join("\n")
     }
 
     /// Waits for the process to end and returns whether it succeeded.

@@ -422,9 +422,6 @@ impl Editor {
                         let job = highlight::layout(ui, text.as_str(), language);
                         ui.fonts_mut(|f| f.layout_job(job))
                     };
-                    if std::mem::take(&mut self.focus_text) {
-                        ui.memory_mut(|m| m.request_focus(editor_id));
-                    }
                     let mut edit = egui::TextEdit::multiline(&mut self.text).id(editor_id).code_editor();
                     if over_image {
                         // The area's translucent fill shows through.
@@ -438,6 +435,11 @@ impl Editor {
                             .desired_rows(40)
                             .layouter(&mut layouter),
                     );
+                    // Asked for once the widget is in this frame: a request made before
+                    // `ui.add` was dropped again inside it (seen with egui 0.37).
+                    if std::mem::take(&mut self.focus_text) {
+                        response.request_focus();
+                    }
                     if response.changed() {
                         self.edited_at = Some(Instant::now());
                         self.recovery_due = Some(Instant::now() + recovery::RECOVERY_DELAY);

@@ -1,0 +1,223 @@
+//! The viewer against what nobody here wrote, under Xvfb: a shader that makes naga panic
+//! (on load, on a save and typed into the editor) is an error and the last image keeps
+//! drawing; typed text survives `kill -9`; Ctrl+E gives the text the keyboard and Esc
+//! gives it back; the editor lies over the image when beside it the image would be
+//! narrow; and the start prints nothing about XDG_RUNTIME_DIR.
+
+use std::ffi::OsStr;
+use std::time::{Duration, Instant};
+
+use image::RgbaImage;
+use serde_json::Value;
+
+use crate::common::{gpu, root};
+use crate::xvfb::{Viewer, Xvfb, require_tools};
+
+/// A GLSL Sandbox shader of one colour, with no `out` arguments.
+fn solid(rgb: &str) -> String {
+    format!("// one colour\nvoid main() {{\n  gl_FragColor = vec4({rgb}, 1.0);\n}}\n")
+}
+
+fn is_editor(what: &'static str) -> impl Fn(&Value) -> bool {
+    move |e| e["event"] == "editor" && e["what"] == what
+}
+
+fn pixel(img: &RgbaImage, x: u32, y: u32) -> [u8; 3] {
+    let p = img.get_pixel(x, y).0;
+    [p[0], p[1], p[2]]
+}
+
+/// Quits with Q (the editor not holding the keyboard) and checks the exit: status 0,
+/// and nothing in standard error that a user should not see.
+fn quit_cleanly(x: &Xvfb, viewer: &mut Viewer) {
+    viewer.press_until(x, "q", "the exit event", |e| e["event"] == "exit");
+    assert!(viewer.wait_exit(Duration::from_secs(10)), "a clean exit");
+    let stderr = viewer.stderr();
+    assert!(!stderr.contains("panicked at"), "{stderr}");
+    assert!(!stderr.contains("XDG_RUNTIME_DIR"), "noise at start: {stderr}");
+}
+
+/// naga's own behaviour (`RAYSANDBOX_NAGA_UNPATCHED`) panics in its SPIR-V writer on
+/// tests/shaders/glsl/out_arguments.glsl. Saved over a running shader it is a
+/// `reload_failed` with the internal error, the green image stays; opened at start, the
+/// viewer runs with the error shown; and the process lives on to a clean exit.
+#[test]
+fn a_naga_panic_never_ends_the_viewer() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    std::fs::write(dir.join("s.frag"), solid("0.0, 1.0, 0.0")).unwrap();
+    let env: [(&str, &OsStr); 1] = [(raysandbox::out_arguments::UNPATCHED_ENV, OsStr::new("1"))];
+    let mut viewer = Viewer::start_with(&x, dir, &["--size", "320x180", "--shader", "s.frag"], &env);
+    viewer.press_until(&x, "h", "the panel hidden", |e| {
+        e["event"] == "trace" && e["size"].as_array().is_some_and(|s| s[0] == 320)
+    });
+    let shot = dir.join("shot.png");
+    x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "green", |img| {
+        pixel(img, 160, 90) == [0, 255, 0]
+    });
+    let panics = std::fs::read_to_string(root().join("tests/shaders/glsl/out_arguments.glsl")).unwrap();
+    std::fs::write(dir.join("s.glsl"), &panics).unwrap();
+    std::fs::rename(dir.join("s.glsl"), dir.join("s.frag")).unwrap();
+    let failed = viewer.wait_for(Duration::from_secs(10), "reload_failed", |e| e["event"] == "reload_failed");
+    let message = failed["message"].as_str().unwrap();
+    assert!(message.contains("internal error in naga while translating the shader to SPIR-V"), "{failed}");
+    assert!(failed["line"].is_null(), "naga's panic has no place in the file: {failed}");
+    std::thread::sleep(Duration::from_millis(300));
+    // Above the error overlay, which takes the bottom of the image.
+    assert_eq!(pixel(&x.screenshot(&viewer.window, &shot), 160, 40), [0, 255, 0], "the last good image stays");
+    assert!(viewer.process.0.try_wait().unwrap().is_none(), "still running");
+    quit_cleanly(&x, &mut viewer);
+
+    // Opened at start: the built-in scene draws under the error, and quits cleanly.
+    // (Its reload_failed comes before the first frame, among the events already seen.)
+    let mut viewer = Viewer::start_with(&x, dir, &["--size", "320x180", "--shader", "s.frag"], &env);
+    let internal = |e: &Value| {
+        e["event"] == "reload_failed" && e["message"].as_str().is_some_and(|m| m.contains("internal error in naga"))
+    };
+    assert_eq!(viewer.count(internal), 1);
+    quit_cleanly(&x, &mut viewer);
+}
+
+/// Ctrl+E opens the editor with the keyboard in the text: typing right away edits it
+/// (a compile follows) without a click. Esc gives the keyboard back to the view (H
+/// hides the panel again, nothing is typed); Ctrl+E then gives it to the text again
+/// without closing the editor, and once more closes it.
+#[test]
+fn ctrl_e_gives_the_text_the_keyboard_and_esc_gives_it_back() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    std::fs::write(dir.join("s.frag"), solid("0.0, 1.0, 0.0")).unwrap();
+    let mut viewer = Viewer::start(&x, dir, &["--size", "900x400", "--shader", "s.frag"]);
+    viewer.press_until(&x, "ctrl+e", "the editor opened", is_editor("opened"));
+    std::thread::sleep(Duration::from_millis(300));
+    x.run("xdotool", &["type", "--delay", "15", "// typed at once"]);
+    viewer.wait_for(Duration::from_secs(5), "a compile of the typed text", is_editor("compiled"));
+
+    viewer.key(&x, "Escape");
+    std::thread::sleep(Duration::from_millis(300));
+    viewer.count(|_| true);
+    // The panel hides: the image grows, so a trace of another width follows.
+    viewer.key(&x, "h");
+    viewer.wait_for(Duration::from_secs(5), "the panel hidden by H", |e| {
+        e["event"] == "trace" && e["size"].as_array().is_some_and(|s| s[0].as_u64() > Some(500))
+    });
+    std::thread::sleep(Duration::from_millis(800));
+    assert_eq!(viewer.count(is_editor("compiled")), 0, "h went to the view, not into the text");
+
+    viewer.key(&x, "ctrl+e");
+    std::thread::sleep(Duration::from_millis(300));
+    x.run("xdotool", &["type", "--delay", "15", " again"]);
+    viewer.wait_for(Duration::from_secs(5), "a compile after Ctrl+E", is_editor("compiled"));
+    assert_eq!(viewer.count(is_editor("closed")), 0, "Ctrl+E on the view focuses, it does not close");
+    let saved = viewer.press_until(&x, "ctrl+s", "saved", is_editor("saved"));
+    assert_eq!(saved["ok"], true, "{saved}");
+    assert!(std::fs::read_to_string(dir.join("s.frag")).unwrap().contains("typed at once again"));
+    viewer.press_until(&x, "ctrl+e", "the editor closed", is_editor("closed"));
+    quit_cleanly(&x, &mut viewer);
+}
+
+/// Panel and editor beside the image would leave it less than half of a 640-pixel
+/// window: the editor lies over the image, which keeps its size.
+#[test]
+fn a_narrow_window_puts_the_editor_over_the_image() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    std::fs::write(dir.join("s.frag"), solid("0.0, 1.0, 0.0")).unwrap();
+    let mut viewer = Viewer::start(&x, dir, &["--size", "640x400", "--shader", "s.frag"]);
+    let [left, _, width, _] = viewer.image_area();
+    let shot = dir.join("shot.png");
+    x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "green", |img| {
+        pixel(img, left + width / 2, 200) == [0, 255, 0]
+    });
+    viewer.press_until(&x, "ctrl+e", "the editor opened", is_editor("opened"));
+    std::thread::sleep(Duration::from_millis(500));
+    assert_eq!(
+        viewer.count(|e| e["event"] == "trace" && e["size"][0].as_u64() != Some(u64::from(width))),
+        0,
+        "the image kept its width"
+    );
+    let img = x.wait_for_still(&viewer.window, &shot, Duration::from_secs(5));
+    // Over the image, translucent: the green shows through, darkened.
+    let under = pixel(&img, 630, 390);
+    assert!(under[1] > 40 && under[1] < 200 && under[0] < 40, "the editor's corner over green: {under:?}");
+    // The image's left part is not covered.
+    assert_eq!(pixel(&img, left + 5, 390), [0, 255, 0]);
+    viewer.press_until(&x, "ctrl+e", "the editor closed", is_editor("closed"));
+    quit_cleanly(&x, &mut viewer);
+}
+
+/// Typed text is in the recovery file shortly after it is typed; `kill -9` the viewer,
+/// start it again on the same file and the text is back in the editor, unsaved (the
+/// file untouched) and drawing; Ctrl+S saves it and removes the recovery file.
+#[test]
+fn typed_text_survives_kill_9() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    let state = tempfile::tempdir().unwrap();
+    let env: [(&str, &OsStr); 1] = [("XDG_STATE_HOME", state.path().as_os_str())];
+    let file = dir.join("s.frag");
+    std::fs::write(&file, solid("1.0, 0.0, 0.0")).unwrap();
+    let args = ["--size", "640x360", "--shader", "s.frag"];
+    let mut viewer = Viewer::start_with(&x, dir, &args, &env);
+    viewer.press_until(&x, "h", "the panel hidden", |e| {
+        e["event"] == "trace" && e["size"].as_array().is_some_and(|s| s[0] == 640)
+    });
+    viewer.press_until(&x, "ctrl+e", "the editor opened", is_editor("opened"));
+    // The find bar selects the colour; typing replaces it.
+    viewer.key(&x, "ctrl+f");
+    std::thread::sleep(Duration::from_millis(300));
+    x.run("xdotool", &["type", "--delay", "15", "1.0, 0.0, 0.0"]);
+    x.run("xdotool", &["key", "Return"]);
+    std::thread::sleep(Duration::from_millis(300));
+    x.run("xdotool", &["type", "--delay", "15", "0.0, 0.0, 1.0"]);
+    let recovery = state.path().join("raysandbox/recovery");
+    let started = Instant::now();
+    let recovered_text = loop {
+        let text = std::fs::read_dir(&recovery)
+            .into_iter()
+            .flatten()
+            .filter_map(|e| std::fs::read_to_string(e.ok()?.path()).ok())
+            .find(|t| t.contains("0.0, 0.0, 1.0"));
+        if let Some(text) = text {
+            break text;
+        }
+        assert!(started.elapsed() < Duration::from_secs(5), "no recovery file in {}", recovery.display());
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    assert!(recovered_text.contains("s.frag"), "it names its file: {recovered_text}");
+    viewer.process.0.kill().unwrap();
+    let _ = viewer.process.0.wait();
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), solid("1.0, 0.0, 0.0"), "nothing was saved");
+
+    let mut viewer = Viewer::start_with(&x, dir, &args, &env);
+    let shot = dir.join("shot.png");
+    let [left, _, _, _] = viewer.image_area();
+    x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "the recovered blue", |img| {
+        pixel(img, left + 20, 180) == [0, 0, 255]
+    });
+    assert_eq!(viewer.count(is_editor("recovered")), 1, "the editor opened on the recovered text at start");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), solid("1.0, 0.0, 0.0"), "recovered, not saved");
+    let saved = viewer.press_until(&x, "ctrl+s", "saved", is_editor("saved"));
+    assert_eq!(saved["ok"], true, "{saved}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), solid("0.0, 0.0, 1.0"));
+    assert_eq!(std::fs::read_dir(&recovery).unwrap().count(), 0, "saving removes the recovery file");
+    // Back to the view (Esc), then Q: nothing unsaved, so it quits.
+    viewer.key(&x, "Escape");
+    quit_cleanly(&x, &mut viewer);
+}
