@@ -348,19 +348,16 @@ impl Editor {
             let rect = ui.available_rect_before_wrap();
             let width = (window * 0.5).clamp(200.0, window - panel_width).max(120.0);
             let area = egui::Rect::from_min_max(egui::pos2(rect.right() - width, rect.top()), rect.max);
-            egui::Area::new(egui::Id::unique("raysandbox editor over the image"))
-                .fixed_pos(area.min)
-                .order(egui::Order::Middle)
-                .show(ui.ctx(), |ui| {
-                    egui::Frame::new()
-                        .fill(egui::Color32::from_black_alpha(170))
-                        .inner_margin(6.0)
-                        .show(ui, |ui| {
-                            ui.set_min_size(area.size() - egui::vec2(12.0, 12.0));
-                            ui.set_max_size(area.size() - egui::vec2(12.0, 12.0));
-                            self.contents(ui, &mut actions, true);
-                        });
-                });
+            // A window without a title bar, fixed to that rectangle: its contents scroll
+            // inside it instead of widening it over the panel.
+            egui::Window::new("editor over the image")
+                .id(egui::Id::unique("raysandbox editor over the image"))
+                .title_bar(false)
+                .resizable(false)
+                .collapsible(false)
+                .fixed_rect(area)
+                .frame(egui::Frame::new().fill(egui::Color32::from_black_alpha(170)).inner_margin(6.0))
+                .show(ui.ctx(), |ui| self.contents(ui, &mut actions, true));
         }
         actions
     }
@@ -379,8 +376,6 @@ impl Editor {
             });
         }
         ui.horizontal(|ui| {
-            let dirty = if self.is_dirty() { " •" } else { "" };
-            ui.strong(format!("{}{dirty}", self.name));
             if !self.read_only && ui.button("save (Ctrl+S)").clicked() {
                 actions.save = true;
             }
@@ -388,6 +383,10 @@ impl Editor {
                 self.find = Some(self.find.take().unwrap_or_default());
                 self.focus_find = true;
             }
+            // The name last, cut to the width left: a long path must not widen the editor.
+            let dirty = if self.is_dirty() { " •" } else { "" };
+            ui.add(egui::Label::new(egui::RichText::new(format!("{}{dirty}", self.name)).strong()).truncate())
+                .on_hover_text(&self.name);
         });
         let editor_id = text_id();
         if let Some(query) = &mut self.find {
