@@ -4,7 +4,7 @@
 //     fn main_image(pixel: vec2<f32>) -> vec4<f32>
 //
 // which is called for every pixel with its centre in pixels from the top-left corner,
-// and returns the colour (linear RGB, alpha ignored). Everything below is in scope.
+// and returns the colour (linear RGB; PNGs opaque unless --alpha). All below is in scope.
 // Line numbers in error messages refer to the user's own files, not to this prelude.
 
 // Per-frame values. Keep in sync with `FrameUniforms` in src/gpu_scene.rs (the layout is

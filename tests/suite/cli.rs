@@ -283,3 +283,51 @@ fn render_runs_glsl_shaders_with_time_frames_and_mouse() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("X,Y"), "{}", stderr(&bad));
 }
+
+/// PNGs people can see: a Shadertoy shader that never sets alpha, and shaders of every
+/// dialect that return alpha below 1, are written opaque, as the window and both sites
+/// show them; `--alpha` keeps what the shader returned, and so does a snapshot case's
+/// `alpha = true`.
+#[test]
+fn pngs_are_opaque_unless_alpha_is_asked_for() {
+    if gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let shaders = [
+        ("unset.glsl", "void mainImage(out vec4 c, in vec2 p) {\n    c.rgb = vec3(0.0, 1.0, 0.0);\n}\n", None),
+        ("quarter.glsl", "void mainImage(out vec4 c, in vec2 p) {\n    c = vec4(0.0, 1.0, 0.0, 0.25);\n}\n", Some(64)),
+        ("quarter.frag", "void main() {\n    gl_FragColor = vec4(0.0, 1.0, 0.0, 0.25);\n}\n", Some(64)),
+        (
+            "half.wgsl",
+            "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(0.0, 1.0, 0.0, 0.5);\n}\n",
+            Some(128),
+        ),
+    ];
+    for (name, text, kept) in shaders {
+        let shader = dir.path().join(name);
+        std::fs::write(&shader, text).unwrap();
+        let out = dir.path().join("out.png");
+        let args = ["render", "--width", "8", "--height", "4", "--shader", shader.to_str().unwrap()];
+        let opaque = raysandbox(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
+        assert!(opaque.status.success(), "{name}: {}", stderr(&opaque));
+        let image = load_png(&out);
+        assert!(image.pixels().all(|p| p.0[3] == 255 && p.0[1] == 255), "{name}: {:?}", image.get_pixel(0, 0));
+        let Some(kept) = kept else { continue };
+        let with_alpha = raysandbox(&[&args[..], &["--alpha", "--out", out.to_str().unwrap()]].concat());
+        assert!(with_alpha.status.success(), "{name}: {}", stderr(&with_alpha));
+        let alpha = load_png(&out).get_pixel(3, 2).0[3];
+        assert!(alpha.abs_diff(kept) <= 1, "{name}: --alpha kept {alpha}, the shader returned {kept}/255");
+    }
+    // snapshot: a blessed golden is what `render` writes, opaque unless the case keeps alpha.
+    std::fs::write(
+        dir.path().join("snapshots.toml"),
+        "[[case]]\nname = \"opaque\"\nshader = \"quarter.glsl\"\nsize = [8, 4]\n\n\
+         [[case]]\nname = \"kept\"\nshader = \"quarter.glsl\"\nsize = [8, 4]\nalpha = true\n",
+    )
+    .unwrap();
+    let run = raysandbox(&["snapshot", dir.path().to_str().unwrap(), "--bless"]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(load_png(&dir.path().join("golden/opaque.png")).get_pixel(0, 0).0[3], 255);
+    assert_eq!(load_png(&dir.path().join("golden/kept.png")).get_pixel(0, 0).0[3], 64);
+}

@@ -148,10 +148,20 @@ fn a_narrow_window_puts_the_editor_over_the_image() {
         0,
         "the image kept its width"
     );
-    let img = x.wait_for_still(&viewer.window, &shot, Duration::from_secs(5));
-    // Over the image, translucent: the green shows through, darkened.
-    let under = pixel(&img, 630, 390);
-    assert!(under[1] > 40 && under[1] < 200 && under[0] < 40, "the editor's corner over green: {under:?}");
+    // Over the image, translucent: the green shows through, darkened, on the image's
+    // right half (the text's pixels aside: the mean of the region).
+    let darkened = |img: &RgbaImage| {
+        let (mut green, mut n) = (0u64, 0u64);
+        for y in 60..380 {
+            for x in 340..630 {
+                green += u64::from(img.get_pixel(x, y).0[1]);
+                n += 1;
+            }
+        }
+        let mean = green / n;
+        (40..200).contains(&mean)
+    };
+    let img = x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "the editor over green", darkened);
     // The image's left part is not covered.
     assert_eq!(pixel(&img, left + 5, 390), [0, 255, 0]);
     viewer.press_until(&x, "ctrl+e", "the editor closed", is_editor("closed"));
@@ -179,13 +189,11 @@ fn typed_text_survives_kill_9() {
         e["event"] == "trace" && e["size"].as_array().is_some_and(|s| s[0] == 640)
     });
     viewer.press_until(&x, "ctrl+e", "the editor opened", is_editor("opened"));
-    // The find bar selects the colour; typing replaces it.
-    viewer.key(&x, "ctrl+f");
+    // The keyboard is in the text: select all of it and type a blue shader over it.
     std::thread::sleep(Duration::from_millis(300));
-    x.run("xdotool", &["type", "--delay", "15", "1.0, 0.0, 0.0"]);
-    x.run("xdotool", &["key", "Return"]);
-    std::thread::sleep(Duration::from_millis(300));
-    x.run("xdotool", &["type", "--delay", "15", "0.0, 0.0, 1.0"]);
+    x.run("xdotool", &["key", "ctrl+a"]);
+    let typed = "void main() { gl_FragColor = vec4(0.0, 0.0, 1.0, 1.0); }";
+    x.run("xdotool", &["type", "--delay", "15", typed]);
     let recovery = state.path().join("raysandbox/recovery");
     let started = Instant::now();
     let recovered_text = loop {
@@ -215,7 +223,7 @@ fn typed_text_survives_kill_9() {
     assert_eq!(std::fs::read_to_string(&file).unwrap(), solid("1.0, 0.0, 0.0"), "recovered, not saved");
     let saved = viewer.press_until(&x, "ctrl+s", "saved", is_editor("saved"));
     assert_eq!(saved["ok"], true, "{saved}");
-    assert_eq!(std::fs::read_to_string(&file).unwrap(), solid("0.0, 0.0, 1.0"));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), typed);
     assert_eq!(std::fs::read_dir(&recovery).unwrap().count(), 0, "saving removes the recovery file");
     // Back to the view (Esc), then Q: nothing unsaved, so it quits.
     viewer.key(&x, "Escape");
