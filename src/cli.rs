@@ -49,7 +49,7 @@ struct ViewArgs {
     #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(0..=60_000))]
     compile_pause: u64,
     /// Write the viewer's events to standard output as JSON lines (first frame,
-    /// traces, reloads and their errors, saves, exit): see the README's "Event stream".
+    /// traces, reloads and their errors, saves, exit): see docs/viewer.md, "Event stream".
     #[arg(long)]
     events: bool,
     /// Initial window size in logical pixels, WIDTHxHEIGHT.
@@ -239,7 +239,7 @@ enum Command {
         junit: Option<PathBuf>,
         /// Every case must match its golden byte for byte, whatever its tolerance: for
         /// goldens made on the machine that checks them (other CPUs and GPUs round
-        /// differently; see the README's "Determinism and adapters").
+        /// differently; see docs/headless.md, "Determinism and adapters").
         #[arg(long)]
         exact: bool,
     },

@@ -150,7 +150,7 @@ pub const DISPLAY_ENCODED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgb
 /// pipeline is bound, and compiles the result anew with LLVM; only its on-disk cache
 /// saves the compile, and only for values it has seen. A ray tracer's frames then cost
 /// a compile each, about 900 ms instead of 40 at 640x360, in every process whose values
-/// are new (README, "Viewer frame times"). Storage buffers are never inlined. Elsewhere
+/// are new (docs/benchmarks.md, "The viewer"). Storage buffers are never inlined. Elsewhere
 /// the two cost the same here: the blocks are small and read uniformly.
 const UNIFORM_BLOCK: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: true };
 
@@ -566,7 +566,7 @@ mod tests {
         assert_eq!((at.file.as_str(), at.line, at.column), ("raytrace.wgsl", first_knob, 1), "{message}");
     }
 
-    /// lavapipe inlines uniform-buffer values and recompiles per bind (README, "The
+    /// lavapipe inlines uniform-buffer values and recompiles per bind (docs/benchmarks.md, "The
     /// viewer" under Benchmarks): the module wgpu gets has no uniform left, still
     /// validates, and the blocks keep their bindings and types.
     #[test]

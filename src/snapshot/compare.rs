@@ -79,7 +79,7 @@ impl Tolerance {
         Tolerance { flip: None, max_channel: Some(0), mean: None, over: None, fraction: None };
 
     /// The default: any channel of any pixel may differ by one level, and at most 0.5%
-    /// of the pixels by more. Measured (README, "Determinism and adapters"): lavapipe on
+    /// of the pixels by more. Measured (docs/headless.md, "Determinism and adapters"): lavapipe on
     /// two x86-64 machines differs by one level on up to 8.3% of the pixels of an
     /// sRGB-encoded image (the rounding of the 8-bit store), and lavapipe against the f64
     /// reference, a stand-in for a second implementation of the same maths, by one level

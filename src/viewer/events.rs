@@ -1,6 +1,6 @@
 //! The viewer's event stream: what happened, as one JSON object per line on standard
 //! output (`raysandbox --events`), for scripts and end-to-end tests. The format is an
-//! interface, documented in the README ("Event stream"): add fields and events, never
+//! interface, documented in docs/viewer.md ("Event stream"): add fields and events, never
 //! rename them.
 //!
 //! Every event is also logged (errors at `error`, the per-frame `frame` and `trace` at

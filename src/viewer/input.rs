@@ -37,7 +37,7 @@ pub enum Action {
 /// a click (select) rather than a drag (orbit), in physical pixels.
 const CLICK_SLOP: f64 = 3.0;
 
-/// The key bindings (README's table): a key press that egui did not take.
+/// The key bindings (docs/viewer.md's table): a key press that egui did not take.
 pub fn key_action(event: &KeyEvent) -> Option<Action> {
     if event.state != ElementState::Pressed {
         return None;

@@ -141,7 +141,7 @@ fn unreadable_files_are_reported_with_their_cause_once() {
     }
 }
 
-/// The examples directory holds the scenes the README promises.
+/// The examples directory holds the scenes the documentation promises.
 #[test]
 fn example_scene_files_exist() {
     for name in crate::common::EXAMPLE_SCENES {

@@ -66,7 +66,7 @@ pub fn gpu_render(gpu: &Gpu, scene: &Scene, resolution: [u32; 2], output: Output
 }
 
 /// How a golden's image was stored, which decides what lavapipe on another CPU may
-/// change in it (measured on the goldens themselves, README "Determinism and adapters").
+/// change in it (measured on the goldens themselves, docs/headless.md, "Determinism and adapters").
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stored {
     /// An sRGB-encoded target (WGSL, the ray tracer): llvmpipe's encoding at the 8-bit

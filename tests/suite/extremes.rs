@@ -92,7 +92,7 @@ fn disagreement(a: &[bool], b: &[bool], within: &[bool]) -> (usize, usize) {
 /// The yardstick's knobs, also what "stable" means in these tests.
 const STABLE: Accuracy = REFERENCE_ACCURACY;
 
-/// Whether the adapter is lavapipe (Mesa llvmpipe), on which the README's figures were
+/// Whether the adapter is lavapipe (Mesa llvmpipe), on which the figures of docs/accuracy.md were
 /// measured and which reproduces them exactly, run after run: there the tests below
 /// assert those figures to the pixel; on other drivers f32 rounding (fused multiply-adds,
 /// division) moves the failures of the lecture's forms, and they assert the failure with
@@ -128,7 +128,7 @@ fn far_sphere_silhouette_is_stable_with_the_stable_form() {
                 );
             } else if distance >= 1e4 {
                 // The positive control (without it the stable form's 0 proves nothing),
-                // and the README's figure: the lecture form is wrong on 54% of the image
+                // and docs/accuracy.md's figure: the lecture form is wrong on 54% of the image
                 // at 1e4 (8,920 of 16,384 pixels on lavapipe). Elsewhere: 40-70%, the
                 // cancellation being f32's whatever the driver.
                 let share = wrong_all as f64 / mask.len() as f64;
@@ -234,7 +234,7 @@ fn shared_edges_and_vertices_have_no_cracks_when_watertight() {
         let watertight = counts.iter().find(|(f, _)| *f == TriangleForm::Watertight).unwrap().1;
         assert_eq!(watertight, 0, "{name}: watertight lets rays through");
         if name == "quad diagonal" {
-            // The positive control and the README's figure: Cramer's strict inequalities
+            // The positive control and docs/accuracy.md's figure: Cramer's strict inequalities
             // open the diagonal, 78 of its 101 pixels on lavapipe; which ones crack
             // follows the f32 rounding of the determinants, so elsewhere at least 20.
             let cramer = counts[0].1;
@@ -345,7 +345,7 @@ fn tiny_grazing_and_degenerate_triangles() {
         if form != TriangleForm::MollerTrumbore {
             assert!((wrong as f64) < 0.01 * hits as f64, "{form}: {wrong} wrong");
         } else {
-            // The README's figure (896 of 4,096): the determinant of a triangle with 1e-4
+            // docs/accuracy.md's figure (896 of 4,096): the determinant of a triangle with 1e-4
             // edges is below Moller-Trumbore's absolute 1e-6, so every one of its pixels
             // is dropped, on any driver.
             assert_eq!(wrong, hits, "Moller-Trumbore drops the whole 1e-4 triangle");
@@ -483,7 +483,7 @@ fn scale_aware_offsets_have_no_shadow_acne() {
             if offset == OffsetMethod::ScaleAware {
                 assert_eq!(acne, 0, "{name}: scale-aware offsets still shadow themselves");
             } else if name.starts_with("scale 1e4") {
-                // The positive control and the README's "over a thousand pixels" (1,014
+                // The positive control and docs/accuracy.md's "over a thousand pixels" (1,014
                 // on lavapipe): at 1e5 the f32 spacing (0.008) dwarfs the fixed 1e-4.
                 if on_lavapipe(gpu) {
                     assert_eq!(acne, 1014, "{name}: fixed offsets' acne");
@@ -572,7 +572,7 @@ fn f32_cpu_mode_reproduces_the_gpus_f32_behaviour() {
             SphereForm::Lecture => {
                 assert!(cpu_wrong > band_size / 4 && gpu_wrong > band_size / 4, "both fail");
                 if on_lavapipe(gpu) {
-                    // The README's "pixel for pixel": lavapipe's f32 is exactly rounded
+                    // docs/accuracy.md's "pixel for pixel": lavapipe's f32 is exactly rounded
                     // and unfused here, as the CPU's is.
                     assert_eq!(gpu_mask(gpu, &variant, resolution), cpu32, "GPU and f32 CPU masks");
                 } else {

@@ -268,8 +268,9 @@ fn mutate(text: &str, rng: &mut Rng) -> String {
 /// Typing mimicked on every shader of the repository (examples and these tests): each
 /// mutation composes, validates and builds its pipeline on the GPU, or fails with an
 /// error; nothing panics past the guard. `RAYSANDBOX_FUZZ=N` runs N mutations per
-/// shader instead of 12 (1,200 in all were run when this was written: no panic, no
-/// internal error once the out-argument copy was in).
+/// shader instead of 12. With 500 (11,500 mutations) no mutation panicked or gave an
+/// internal error; with `RAYSANDBOX_NAGA_UNPATCHED` the default run already meets
+/// naga's SPIR-V panic, twice.
 #[test]
 fn typing_mutations_of_real_shaders_never_crash() {
     let gpu = require_gpu!();

@@ -360,17 +360,27 @@ fn truncated_and_mangled_scenes_never_panic() {
     }
 }
 
-/// The complete example in the README's "Scene files" section is a valid scene.
-#[test]
-fn readme_scene_example_parses() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let section = &readme[readme.find("## Scene files").expect("README has a Scene files section")..];
+/// The first TOML block of `doc` after `heading`.
+fn toml_block(doc: &str, heading: &str) -> String {
+    let text = std::fs::read_to_string(root().join(doc)).unwrap();
+    let section = &text[text.find(heading).unwrap_or_else(|| panic!("{doc} has {heading}"))..];
     let start = section.find("```toml\n").expect("with a toml block") + "```toml\n".len();
-    let block = &section[start..start + section[start..].find("```").unwrap()];
+    section[start..start + section[start..].find("```").unwrap()].to_string()
+}
+
+/// The complete example of docs/scene-files.md is a valid scene, and so is the README's
+/// short one.
+#[test]
+fn documented_scene_examples_parse() {
+    let block = toml_block("docs/scene-files.md", "# Scene files");
     // As a file at the top of the repository, whose `obj` path then names the example model.
-    let scene = Scene::from_toml(block, "README.md").unwrap_or_else(|e| panic!("{e}"));
+    let scene = Scene::from_toml(&block, "README.md").unwrap_or_else(|e| panic!("{e}"));
     let knot = 2 * raysandbox::fixtures::TORUS_KNOT_SIZE.0 * raysandbox::fixtures::TORUS_KNOT_SIZE.1;
     assert_eq!((scene.spheres.len(), scene.triangles.len(), scene.lights.len()), (1, 3 + knot, 2));
+    // The README's, as a file beside the example scenes (its model is ../models/knot.obj).
+    let block = toml_block("README.md", "**A scene file.**");
+    let scene = Scene::from_toml(&block, "examples/scenes/tour.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((scene.spheres.len(), scene.triangles.len(), scene.lights.len()), (1, knot, 1));
 }
 
 #[test]
@@ -463,4 +473,19 @@ fn bad_material_values_are_located_errors() {
         assert_eq!(located(&e), (line, column), "{body}: {e}");
         assert!(e.to_string().contains(words), "{body}: {e}");
     }
+}
+
+/// A scene file with a UTF-8 byte-order mark (and CRLF) loads, and an error in it is
+/// at the column an editor shows, the mark not counted.
+#[test]
+fn a_byte_order_mark_is_no_character_of_a_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bom.toml");
+    let whitted = std::fs::read_to_string(root().join("examples/scenes/whitted.toml")).unwrap();
+    std::fs::write(&path, format!("\u{feff}{}", whitted.replace('\n', "\r\n"))).unwrap();
+    assert_eq!(Scene::load(&path).unwrap_or_else(|e| panic!("{e}")), example_scene("whitted"));
+    std::fs::write(&path, "\u{feff}background = [0.1, 0.2]\n").unwrap();
+    let error = Scene::load(&path).unwrap_err();
+    let at = error.location().expect("located");
+    assert_eq!((at.line, at.column), (1, 14), "{error}");
 }

@@ -224,7 +224,7 @@ fn snapshots_are_deterministic() {
     }
 }
 
-/// The examples' snapshot list passes against its checked-in goldens: what the README's
+/// The examples' snapshot list passes against its checked-in goldens: what docs/headless.md's
 /// CI section runs.
 #[test]
 fn the_example_snapshots_pass() {

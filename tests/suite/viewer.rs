@@ -565,7 +565,7 @@ fn viewer_keys_and_wheel_do_what_the_table_says() {
     assert!(viewer.wait_exit(Duration::from_secs(10)), "Q exits with success");
 }
 
-/// Reload semantics the README states, through the event stream: a save that leaves the
+/// Reload semantics docs/editing.md states, through the event stream: a save that leaves the
 /// text unchanged rebuilds nothing; an edit of the camera in the file moves the view
 /// there (the next trace's focus distance is the new `|from - to|`) after exactly one
 /// reload, within a second; deleting the file and recreating it at once (inside the

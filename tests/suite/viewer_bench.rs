@@ -3,7 +3,7 @@
 //! `SLOW_RATIO` (3×) its paired offscreen render. It runs with Mesa's shader cache off,
 //! the state in which lavapipe's uniform inlining made every tracing frame an LLVM
 //! compile (about 900 ms instead of 50) before the viewer bound its uniform blocks as
-//! storage buffers (README "Benchmarks", src/pipeline.rs `UNIFORM_BLOCK`): a shader
+//! storage buffers (docs/benchmarks.md, src/pipeline.rs `UNIFORM_BLOCK`): a shader
 //! cache filled by earlier runs would hide that regression.
 
 use std::process::Command;

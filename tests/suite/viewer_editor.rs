@@ -157,7 +157,7 @@ fn sed(dir: &Path, script: &str, file: &str) {
 
 /// `bench editor`: frames where only the editor's text changes (and idle ones) trace
 /// nothing; a pause after a keystroke brings the new shader's pixels. Counts, not
-/// timings (those are in the README's benchmark section).
+/// timings (those are in docs/benchmarks.md).
 #[test]
 fn typing_in_the_editor_traces_nothing_until_the_pause() {
     if gpu().is_none() || !require_tools() {

@@ -1,6 +1,6 @@
 //! The harness of the viewer tests: an X server (Xvfb), xdotool and ImageMagick, and
 //! the viewer binary driven through its event stream (`--events`: one JSON object per
-//! line on standard output; see the README's "Event stream").
+//! line on standard output; see docs/viewer.md, "Event stream").
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;
