@@ -12,9 +12,8 @@ use crate::gpu::Gpu;
 use crate::reference::{ReferenceImage, linear_to_srgb8};
 use crate::renderer::{FrameParams, RenderError, RenderExtras, Renderer};
 
-/// The format of accumulating targets: an f32 mean, whose 24-bit significand resolves a
-/// 1/4096 share of any colour.
-pub const ACCUMULATION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// The format of accumulating targets, defined beside the pipelines that draw into it.
+pub use crate::pipeline::ACCUMULATION_FORMAT;
 
 /// Linear RGBA in f32, as an accumulating target holds it.
 #[derive(Clone, Debug)]

@@ -306,15 +306,15 @@ pub struct Knobs {
     pub accel: Option<Accel>,
     /// The knobs set back to `auto` (`--sphere auto`, the panel's auto button): they are
     /// decided for the scene and view even where the file chose a variant.
-    pub auto: crate::auto::AutoKnobs,
+    pub auto: AutoKnobs,
 }
 
 impl Knobs {
     /// Which knobs follow `auto`, given the file's: a chosen variant never does, a knob
     /// set to auto always does, the others as the file says.
-    pub fn apply_auto(&self, file: crate::auto::AutoKnobs) -> crate::auto::AutoKnobs {
+    pub fn apply_auto(&self, file: AutoKnobs) -> AutoKnobs {
         let pick = |chosen: bool, auto: bool, file: bool| !chosen && (auto || file);
-        crate::auto::AutoKnobs {
+        AutoKnobs {
             sphere: pick(self.sphere.is_some(), self.auto.sphere, file.sphere),
             triangle: pick(self.triangle.is_some(), self.auto.triangle, file.triangle),
             offset: pick(self.offset.is_some(), self.auto.offset, file.offset),
@@ -341,8 +341,8 @@ impl Knobs {
     /// no longer chosen; one taken out of auto is chosen at its variant in `accuracy`.
     pub fn choose_auto(
         &mut self,
-        from: crate::auto::AutoKnobs,
-        to: crate::auto::AutoKnobs,
+        from: AutoKnobs,
+        to: AutoKnobs,
         accuracy: Accuracy,
     ) {
         fn one<T>(chosen: &mut Option<T>, auto: &mut bool, from: bool, to: bool, variant: T) {
@@ -382,6 +382,43 @@ impl Knobs {
         }
         if to.accel != from.accel {
             self.accel = Some(to.accel);
+        }
+    }
+}
+
+/// Which knobs follow `auto`: those the file, the command line and the panel left open.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct AutoKnobs {
+    pub sphere: bool,
+    pub triangle: bool,
+    pub offset: bool,
+    pub accel: bool,
+}
+
+impl AutoKnobs {
+    /// Every knob automatic: a scene file with no `[render]` choice.
+    pub const ALL: AutoKnobs = AutoKnobs { sphere: true, triangle: true, offset: true, accel: true };
+    /// None automatic: every knob as given (scenes built in code, the fixtures).
+    pub const NONE: AutoKnobs = AutoKnobs { sphere: false, triangle: false, offset: false, accel: false };
+
+    /// Whether any knob follows `auto`.
+    pub fn any(&self) -> bool {
+        self.sphere || self.triangle || self.offset || self.accel
+    }
+
+    /// The knobs a scene file leaves to `auto`: those its `[render]` table does not set
+    /// or sets to `"auto"`. `source` was validated before.
+    pub fn of_file(source: &str) -> AutoKnobs {
+        let render = source.parse::<toml::Table>().ok().and_then(|t| t.get("render").cloned());
+        let open = |knob: &str| match render.as_ref().and_then(|r| r.get(knob)) {
+            None => true,
+            Some(value) => value.as_str() == Some("auto"),
+        };
+        AutoKnobs {
+            sphere: open("sphere"),
+            triangle: open("triangle"),
+            offset: open("offset"),
+            accel: open("accel"),
         }
     }
 }
@@ -519,7 +556,7 @@ mod tests {
 
     #[test]
     fn auto_follows_the_file_unless_chosen_and_a_knob_set_to_auto_follows_it_always() {
-        use crate::auto::AutoKnobs;
+        use AutoKnobs;
         let none = Knobs::default();
         assert_eq!(none.apply_auto(AutoKnobs::ALL), AutoKnobs::ALL);
         assert_eq!(none.apply_auto(AutoKnobs::NONE), AutoKnobs::NONE);
@@ -541,7 +578,7 @@ mod tests {
 
     #[test]
     fn moving_a_knob_into_auto_unchooses_it_and_out_of_auto_chooses_the_variant_shown() {
-        use crate::auto::AutoKnobs;
+        use AutoKnobs;
         let shown = Accuracy {
             sphere: SphereForm::Stable,
             triangle: TriangleForm::MollerTrumbore,

@@ -38,42 +38,7 @@ pub const FIXED_OFFSET_MAX_COORDINATE: f64 = 1000.0;
 /// crossover was at 10 triangles).
 pub const BVH_MIN_OBJECTS: usize = 10;
 
-/// Which knobs follow `auto`: those the file, the command line and the panel left open.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct AutoKnobs {
-    pub sphere: bool,
-    pub triangle: bool,
-    pub offset: bool,
-    pub accel: bool,
-}
-
-impl AutoKnobs {
-    /// Every knob automatic: a scene file with no `[render]` choice.
-    pub const ALL: AutoKnobs = AutoKnobs { sphere: true, triangle: true, offset: true, accel: true };
-    /// None automatic: every knob as given (scenes built in code, the fixtures).
-    pub const NONE: AutoKnobs = AutoKnobs { sphere: false, triangle: false, offset: false, accel: false };
-
-    /// Whether any knob follows `auto`.
-    pub fn any(&self) -> bool {
-        self.sphere || self.triangle || self.offset || self.accel
-    }
-
-    /// The knobs a scene file leaves to `auto`: those its `[render]` table does not set
-    /// or sets to `"auto"`. `source` was validated before.
-    pub fn of_file(source: &str) -> AutoKnobs {
-        let render = source.parse::<toml::Table>().ok().and_then(|t| t.get("render").cloned());
-        let open = |knob: &str| match render.as_ref().and_then(|r| r.get(knob)) {
-            None => true,
-            Some(value) => value.as_str() == Some("auto"),
-        };
-        AutoKnobs {
-            sphere: open("sphere"),
-            triangle: open("triangle"),
-            offset: open("offset"),
-            accel: open("accel"),
-        }
-    }
-}
+pub use crate::accuracy::AutoKnobs;
 
 /// `scene.accuracy` with the knobs of `scene.auto` decided for `camera` (the scene's
 /// own, or the viewer's current one); the decisions, one per knob.

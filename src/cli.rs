@@ -401,7 +401,7 @@ pub fn run() -> Result<()> {
         Command::Check { scene: path, knobs } => {
             let source = raysandbox::files::read_text(&path, raysandbox::scene::MAX_SCENE_FILE_BYTES)
                 .with_context(|| format!("cannot read {}", path.display()))?;
-            let mut scene = Scene::from_toml(&source, &path.display().to_string())?;
+            let mut scene = raysandbox::loader::from_toml(&source, &path.display().to_string())?;
             let decisions = knobs.apply(&mut scene);
             println!("{}: valid", path.display());
             for line in check_lines(&scene, &decisions, &knobs) {
@@ -529,8 +529,8 @@ fn check_lines(scene: &Scene, decisions: &[raysandbox::auto::Decision], knobs: &
 
 fn load_scene(path: Option<&Path>) -> Result<Scene> {
     Ok(match path {
-        Some(path) => Scene::load(path)?,
-        None => Scene::builtin(),
+        Some(path) => raysandbox::loader::load(path)?,
+        None => raysandbox::loader::builtin(),
     })
 }
 

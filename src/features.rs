@@ -144,12 +144,12 @@ mod tests {
 
     #[test]
     fn the_diffuse_scene_has_spheres_a_mesh_and_a_point_light_only() {
-        let features = Features::of(&Scene::diffuse());
+        let features = Features::of(&crate::loader::diffuse());
         assert_eq!(features.names(), ["spheres", "triangles", "point lights"]);
         assert!(!features.reflective());
         assert_eq!(features.constants().filter(|(_, on)| *on == 1.0).count(), 3);
         assert_eq!(Features::ALL.constants().count(), FEATURES.len() - 1, "mirrors have no constant");
-        let showcase = Features::of(&Scene::builtin());
+        let showcase = Features::of(&crate::loader::builtin());
         assert!(showcase.mirrors && showcase.glass && showcase.checker);
     }
 

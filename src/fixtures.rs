@@ -100,7 +100,7 @@ pub fn acne_scene(scale: f64, origin: DVec3) -> Scene {
 
 /// The Whitted showcase, `examples/scenes/whitted.toml`: the built-in scene.
 pub fn whitted_scene() -> Scene {
-    Scene::builtin()
+    crate::loader::builtin()
 }
 
 /// One scene the accuracy benchmark measures.
@@ -116,7 +116,7 @@ pub struct AccuracyCase {
 /// The accuracy benchmark's scenes: the built-in one and the extremes.
 pub fn accuracy_cases() -> Vec<AccuracyCase> {
     vec![
-        AccuracyCase { name: "default", scene: Scene::diffuse(), resolution: [320, 180] },
+        AccuracyCase { name: "default", scene: crate::loader::diffuse(), resolution: [320, 180] },
         AccuracyCase { name: "sphere at 1e3", scene: far_sphere_scene(1e3), resolution: [128, 128] },
         AccuracyCase { name: "sphere at 1e4", scene: far_sphere_scene(1e4), resolution: [128, 128] },
         AccuracyCase { name: "quad diagonal", scene: quad_scene(), resolution: [101, 101] },

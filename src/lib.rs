@@ -26,7 +26,7 @@
 //! ```
 //! use raysandbox::{reference, renderer::FrameParams, scene::Scene};
 //!
-//! let scene = Scene::builtin();
+//! let scene = raysandbox::loader::builtin();
 //! let frame = FrameParams::new(&scene.camera, [64, 36]).expect("the built-in camera is valid");
 //! let image = reference::render(&scene, &frame).to_rgba8();
 //! assert_eq!(image.dimensions(), (64, 36));
@@ -45,10 +45,12 @@ pub mod error_view;
 pub mod features;
 pub mod files;
 pub mod fixtures;
+pub mod frame;
 pub mod glsl;
 pub mod gpu;
 pub mod guard;
 pub mod gpu_scene;
+pub mod loader;
 pub mod location;
 pub mod out_arguments;
 pub mod params;
@@ -56,6 +58,7 @@ pub mod pipeline;
 pub mod reference;
 pub mod renderer;
 pub mod scene;
+pub mod scene_buffers;
 pub mod shader;
 pub mod site;
 pub mod snapshot;

@@ -9,11 +9,10 @@ use std::borrow::Cow;
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
-use crate::accumulation::ACCUMULATION_FORMAT;
 use crate::accuracy::Accuracy;
 use crate::features::Features;
 use crate::params::ParamsLayout;
-use crate::renderer::{Output, RenderError};
+use crate::frame::{Output, RenderError};
 use crate::shader::{ComposedShader, ShaderError};
 
 /// How a previous frame is shown to the shader (group 1): its layout, its sampler, and a
@@ -136,6 +135,10 @@ pub(crate) fn history_bind_group(
         ],
     })
 }
+
+/// The format of accumulating targets (src/accumulation.rs): an f32 mean, whose 24-bit
+/// significand resolves a 1/4096 share of any colour.
+pub const ACCUMULATION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
 /// The target of GLSL shaders: 8-bit RGBA stored as written, because the sites' colours
 /// are display values (WebGL writes them to the canvas unconverted). Shown through an

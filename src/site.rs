@@ -1,7 +1,7 @@
 //! The inputs GLSL Sandbox and Shadertoy give their shaders beyond the clock and the
 //! resolution, kept on the CPU: the date, GLSL Sandbox's pannable and zoomable surface,
 //! and Shadertoy's `iMouse` with its click semantics. The viewer and `render` feed them
-//! into [`crate::renderer::FrameParams`]; WGSL shaders see them as `frame.date`,
+//! into [`crate::frame::FrameParams`]; WGSL shaders see them as `frame.date`,
 //! `frame.surface` and `frame.clicks`.
 
 use std::time::{SystemTime, UNIX_EPOCH};

@@ -81,7 +81,7 @@ pub struct ConvergenceSeries {
 /// The benchmark: the built-in scene at `size` with the reference's knobs, through the
 /// pinhole and through a thin lens focused on `to` (the green sphere).
 pub fn convergence_bench(gpu: &Gpu, size: [u32; 2]) -> Result<Vec<ConvergenceSeries>, RenderError> {
-    let mut pinhole = Scene { accuracy: REFERENCE_ACCURACY, ..Scene::diffuse() };
+    let mut pinhole = Scene { accuracy: REFERENCE_ACCURACY, ..crate::loader::diffuse() };
     pinhole.camera.film.height = pinhole.camera.film.width * f64::from(size[1]) / f64::from(size[0]);
     let mut lens = pinhole.clone();
     lens.camera.lens = Lens { aperture: CONVERGENCE_APERTURE, focus: None };

@@ -7,14 +7,14 @@ use glam::DVec3;
 
 use crate::accuracy::{OffsetMethod, SphereForm, TriangleForm};
 use crate::camera::Ray;
-use crate::renderer::FrameParams;
-use crate::scene::{Scene, Sphere, Triangle};
+use crate::frame::FrameParams;
+use crate::scene::{Sphere, Triangle};
 
 /// The centre pixel's linear colour of `source` (a scene file) in the reference, the
 /// same with either offset method (the scale-aware one recomputes the hit point from
 /// the surface: it must be the same point).
 fn centre(source: &str) -> DVec3 {
-    let mut scene = Scene::from_toml(source, "closed-form.toml").unwrap_or_else(|e| panic!("{e}"));
+    let mut scene = crate::loader::from_toml(source, "closed-form.toml").unwrap_or_else(|e| panic!("{e}"));
     let frame = FrameParams::new(&scene.camera, [33, 33]).unwrap();
     let fixed = super::render(&scene, &frame).color[16 * 33 + 16];
     scene.accuracy.offset = OffsetMethod::ScaleAware;
@@ -258,7 +258,7 @@ fn each_pixel_is_traced_through_its_own_centre() {
     let source = "[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n[film]\nwidth = 1.0\nheight = 0.6\ndistance = 2.0\n\
                   [[spheres]]\ncenter = [1.2, 0.7, 0]\nradius = 0.9\n\
                   [[triangles]]\nvertices = [[-2.5, -1.5, 0], [-0.5, -1.5, 0], [-2.5, 1.0, 0]]\n";
-    let scene = Scene::from_toml(source, "lopsided.toml").unwrap();
+    let scene = crate::loader::from_toml(source, "lopsided.toml").unwrap();
     let resolution = [20, 12];
     let frame = FrameParams::new(&scene.camera, resolution).unwrap();
     let image = super::render(&scene, &frame);
@@ -363,7 +363,7 @@ fn the_ray_count_is_camera_rays_plus_shadow_rays() {
                   [[spheres]]\ncenter = [1.2, 0.7, 0]\nradius = 0.9\n\
                   [[triangles]]\nvertices = [[-2.5, -1.5, 0], [-0.5, -1.5, 0], [-2.5, 1.0, 0]]\n\
                   [[lights]]\ntype = \"directional\"\ndirection = [0, 0, -1]\nintensity = 1.0\n";
-    let scene = Scene::from_toml(source, "lit.toml").unwrap();
+    let scene = crate::loader::from_toml(source, "lit.toml").unwrap();
     let frame = FrameParams::new(&scene.camera, [20, 12]).unwrap();
     let image = super::render(&scene, &frame);
     let hits = image.hit.iter().filter(|h| **h).count() as u64;
@@ -404,7 +404,7 @@ fn supersampling_samples_only_the_pixels_own_footprint() {
         quad(-1.0, 1.0, -20.0, -1.0),
     );
     assert_close(centre(&source), DVec3::ZERO, "the hole");
-    let scene = Scene::from_toml(&source, "ring.toml").unwrap_or_else(|e| panic!("{e}"));
+    let scene = crate::loader::from_toml(&source, "ring.toml").unwrap_or_else(|e| panic!("{e}"));
     let image = super::render(&scene, &FrameParams::new(&scene.camera, [33, 33]).unwrap());
     for neighbour in [16 * 33 + 15, 16 * 33 + 17, 15 * 33 + 16, 17 * 33 + 16] {
         let c = image.color[neighbour].x;
@@ -444,7 +444,7 @@ fn the_bvh_finds_what_brute_force_finds() {
             }
         }
         source.push_str("[[lights]]\ntype = \"point\"\nposition = [3, 6, 8]\nintensity = 60.0\n");
-        let mut scene = Scene::from_toml(&source, "grid.toml").unwrap_or_else(|e| panic!("{e}"));
+        let mut scene = crate::loader::from_toml(&source, "grid.toml").unwrap_or_else(|e| panic!("{e}"));
         let frame = FrameParams::new(&scene.camera, [40, 30]).unwrap();
         scene.accuracy.accel = crate::accuracy::Accel::Bvh;
         let bvh = super::render(&scene, &frame);
@@ -466,7 +466,7 @@ fn the_f32_cpu_mode_finds_the_f64_hits() {
     let source = "[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
                   [[spheres]]\ncenter = [1.2, 0.7, 0]\nradius = 0.9\n\
                   [[triangles]]\nvertices = [[-2.5, -1.5, 0], [-0.5, -1.5, 0], [-2.5, 1.0, 0]]\n";
-    let mut scene = Scene::from_toml(source, "f32.toml").unwrap();
+    let mut scene = crate::loader::from_toml(source, "f32.toml").unwrap();
     for accel in crate::accuracy::Accel::ALL {
         scene.accuracy.accel = accel;
         let frame = FrameParams::new(&scene.camera, [40, 24]).unwrap();
@@ -496,7 +496,7 @@ fn glass_that_reflects_nothing_spawns_no_reflected_rays() {
                   [[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\nmaterial = \"glass\"\n\
                   [[spheres]]\ncenter = [0, 0, -5]\nradius = 1.0\n\
                   [[lights]]\ntype = \"directional\"\ndirection = [-0.7071067811865476, 0, -0.7071067811865476]\nintensity = 0.5\n";
-    let scene = Scene::from_toml(source, "glass.toml").unwrap();
+    let scene = crate::loader::from_toml(source, "glass.toml").unwrap();
     let frame = FrameParams::new(&scene.camera, [1, 1]).unwrap();
     assert_eq!(super::render(&scene, &frame).rays, 4);
 }
@@ -510,7 +510,7 @@ fn a_surface_has_its_point_a_unit_normal_facing_the_ray_and_its_side() {
     let source = "[camera]\nfrom = [0, 0, 20]\nto = [0, 0, 0]\n\
                   [[spheres]]\ncenter = [1, 2, 3]\nradius = 2.0\n\
                   [[triangles]]\nvertices = [[10, 1, 0], [12, 1, 0], [10, 1, -2]]\n";
-    let mut scene = Scene::from_toml(source, "surfaces.toml").unwrap_or_else(|e| panic!("{e}"));
+    let mut scene = crate::loader::from_toml(source, "surfaces.toml").unwrap_or_else(|e| panic!("{e}"));
     let s3 = 3.0f64.sqrt();
     // (origin, direction, point, outward normal, entering)
     let cases = [

@@ -17,7 +17,7 @@ use image::RgbaImage;
 use crate::accuracy::{Accel, Accuracy, OffsetMethod, SphereForm, TriangleForm};
 use crate::bvh::Bvh;
 use crate::camera::{Basis, Film, Ray};
-use crate::renderer::FrameParams;
+use crate::frame::FrameParams;
 use crate::scene::{LightKind, Material, MaterialKind, Scene, Sphere, Triangle};
 
 /// "No hit", as in the shader (there it must be finite; here it matches for symmetry).
@@ -591,8 +591,8 @@ mod tests {
     #[test]
     fn a_progressive_render_grows_by_bands_equals_the_whole_and_cancels() {
         use std::sync::atomic::{AtomicBool, Ordering};
-        let scene = crate::scene::Scene::diffuse();
-        let frame = crate::renderer::FrameParams::new(&scene.camera, [32, 18]).unwrap();
+        let scene = crate::loader::diffuse();
+        let frame = crate::frame::FrameParams::new(&scene.camera, [32, 18]).unwrap();
         let never = AtomicBool::new(false);
         let mut rows = Vec::new();
         let whole = super::render_progressive(&scene, &frame, 4, &never, |image, done| {

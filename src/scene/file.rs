@@ -32,7 +32,7 @@ pub(super) struct SceneFile {
     #[serde(default)]
     triangles: Vec<Spanned<TriangleFile>>,
     #[serde(default)]
-    meshes: Vec<Spanned<super::mesh::MeshFile>>,
+    meshes: Vec<Spanned<MeshFile>>,
     #[serde(default)]
     lights: Vec<Spanned<LightFile>>,
 }
@@ -239,7 +239,7 @@ impl Validator<'_> {
             triangles,
             lights,
             models: std::mem::take(&mut self.models),
-            auto: crate::auto::AutoKnobs::NONE,
+            auto: crate::accuracy::AutoKnobs::NONE,
         })
     }
 
@@ -493,4 +493,31 @@ impl Validator<'_> {
         };
         Ok(Light { kind, color, intensity })
     }
+}
+
+/// A `[[meshes]]` entry as written (validated into triangles by src/scene/mesh.rs).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct MeshFile {
+    #[serde(default)]
+    pub(super) vertices: Vec<Vec3File>,
+    #[serde(default)]
+    pub(super) indices: Vec<[Spanned<i64>; 3]>,
+    pub(super) normals: Option<Spanned<Vec<Vec3File>>>,
+    /// An OBJ model, relative to the scene file.
+    pub(super) obj: Option<Spanned<String>>,
+    pub(super) translate: Option<Vec3File>,
+    /// Degrees about x, then y, then z.
+    pub(super) rotate: Option<Vec3File>,
+    pub(super) scale: Option<Spanned<ScaleFile>>,
+    pub(super) color: Option<Vec3File>,
+    pub(super) material: Option<Spanned<String>>,
+}
+
+/// `scale = 2.0` or `scale = [1.0, 2.0, 1.0]`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+pub(super) enum ScaleFile {
+    Uniform(f64),
+    Axes([f64; 3]),
 }

@@ -3,37 +3,10 @@
 //! validated into the scene's triangles with every error located at its value.
 
 use glam::{DMat3, DVec3};
-use serde::Deserialize;
 use toml::Spanned;
 
-use super::file::{MaterialTable, Validator, Vec3File};
+use super::file::{MaterialTable, MeshFile, ScaleFile, Validator};
 use super::*;
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct MeshFile {
-    #[serde(default)]
-    vertices: Vec<Vec3File>,
-    #[serde(default)]
-    indices: Vec<[Spanned<i64>; 3]>,
-    normals: Option<Spanned<Vec<Vec3File>>>,
-    /// An OBJ model, relative to the scene file.
-    obj: Option<Spanned<String>>,
-    translate: Option<Vec3File>,
-    /// Degrees about x, then y, then z.
-    rotate: Option<Vec3File>,
-    scale: Option<Spanned<ScaleFile>>,
-    color: Option<Vec3File>,
-    material: Option<Spanned<String>>,
-}
-
-/// `scale = 2.0` or `scale = [1.0, 2.0, 1.0]`.
-#[derive(Deserialize)]
-#[serde(untagged)]
-enum ScaleFile {
-    Uniform(f64),
-    Axes([f64; 3]),
-}
 
 /// Where a mesh goes: `p -> linear p + translate`, normals by the inverse transpose.
 struct Placement {

@@ -60,7 +60,7 @@ pub struct Scene {
     pub models: Vec<PathBuf>,
     /// The knobs of `accuracy` that follow `auto` (src/auto.rs): decided for the scene
     /// and the view rather than given. None for a scene built in code.
-    pub auto: crate::auto::AutoKnobs,
+    pub auto: crate::accuracy::AutoKnobs,
 }
 
 /// A surface material (docs/design.md §7): what a hit shades with locally and which
@@ -383,11 +383,8 @@ impl Scene {
         };
         let mut checker = file::Validator { file, source, directory, models: Vec::new() };
         let mut scene = checker.scene(parsed)?;
-        // The knobs the file leaves open are decided for the scene and its camera.
-        scene.auto = crate::auto::AutoKnobs::of_file(source);
-        let camera = scene.camera;
-        let geometry = crate::auto::GeometryFacts::of(&scene);
-        crate::auto::apply(&mut scene, &camera, &geometry);
+        // The knobs the file leaves open, as written: src/loader.rs decides them.
+        scene.auto = crate::accuracy::AutoKnobs::of_file(source);
         Ok(scene)
     }
 

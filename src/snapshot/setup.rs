@@ -110,8 +110,8 @@ impl Setup {
     /// any GPU work.
     pub fn prepare(&self) -> Result<Prepared, SetupError> {
         let mut scene = match &self.scene {
-            Some(path) => Scene::load(path)?,
-            None => Scene::builtin(),
+            Some(path) => crate::loader::load(path)?,
+            None => crate::loader::builtin(),
         };
         let geometry = crate::auto::GeometryFacts::of(&scene);
         let decisions = crate::auto::apply_knobs(&mut scene, &self.knobs, &geometry);

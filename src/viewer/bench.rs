@@ -1,7 +1,7 @@
 //! The viewer's benchmarks, `raysandbox bench viewer` and `raysandbox bench reload`,
-//! and the one hook they drive the app through: [`Script`]. The app calls the script
-//! around every frame, whether or not a benchmark runs (interactively it is
-//! [`Interactive`], which does nothing).
+//! driving the app through its one hook, [`Script`] (src/viewer/script.rs), and
+//! `setup`, which picks the script of a benchmark (the editor's is in
+//! src/viewer/bench_editor.rs).
 
 use std::ops::ControlFlow;
 use std::path::PathBuf;
@@ -10,12 +10,12 @@ use std::time::{Duration, Instant};
 
 use anyhow::Result;
 
-use raysandbox::camera::Camera;
 use raysandbox::gpu::{Gpu, Offscreen};
-use raysandbox::renderer::{FrameParams, Renderer};
+use raysandbox::renderer::FrameParams;
 
 use super::events::Event;
 use super::panel::lean_style;
+use super::script::{FrameDone, Interactive, Script};
 use super::reload::WATCH_DEBOUNCE;
 use super::stats::FrameStages;
 use super::view::ViewState;
@@ -31,45 +31,6 @@ pub enum BenchKind {
     /// (`raysandbox bench editor`).
     Editor,
 }
-
-/// What a frame did, for the script.
-pub struct FrameDone<'a> {
-    /// When the frame started (before egui ran).
-    pub started: Instant,
-    /// Whether it traced the scene, and at what size.
-    pub traced: bool,
-    pub trace_size: [u32; 2],
-    /// Where its CPU time went.
-    pub stages: FrameStages,
-    pub camera: &'a Camera,
-    pub gpu: &'a Gpu,
-    pub renderer: &'a Renderer,
-    /// The viewer's events since the last frame, with when they happened.
-    pub events: &'a [(Instant, Event)],
-}
-
-/// Drives the viewer: the one hook benchmarks get.
-pub trait Script {
-    /// Before a frame is laid out: may change the view and egui's style.
-    fn before_frame(&mut self, _view: &mut ViewState, _egui: &egui::Context) {}
-    /// After a frame was presented; `Break` closes the viewer.
-    fn after_frame(&mut self, _frame: &FrameDone<'_>) -> ControlFlow<()> {
-        ControlFlow::Continue(())
-    }
-    /// Whether the viewer should draw another frame even when nothing changed.
-    fn keeps_drawing(&self) -> bool {
-        false
-    }
-    /// Input events for egui this frame, as if typed (the editor benchmark's keys).
-    fn input(&mut self) -> Vec<egui::Event> {
-        Vec::new()
-    }
-}
-
-/// The viewer as the user drives it.
-pub struct Interactive;
-
-impl Script for Interactive {}
 
 /// What a benchmark needs set up before the window opens.
 pub struct Setup {

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use super::bench::{FrameDone, Script};
+use super::script::{FrameDone, Script};
 use super::editor::text_id;
 use super::events::Event;
 use super::view::ViewState;

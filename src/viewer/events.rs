@@ -5,7 +5,7 @@
 //!
 //! Every event is also logged (errors at `error`, the per-frame `frame` and `trace` at
 //! `debug`, the rest at `info`), and handed to the running
-//! [`super::bench::Script`] with the time it happened.
+//! [`super::script::Script`] with the time it happened.
 
 use std::io::Write as _;
 use std::time::Instant;

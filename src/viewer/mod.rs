@@ -18,7 +18,7 @@
 //! - `events.rs`: the machine-readable event stream (`--events`);
 //! - `save.rs`: the PNG and "save view to scene";
 //! - `bench.rs`: `raysandbox bench viewer` and `bench reload`, which drive the app
-//!   through one hook, [`bench::Script`].
+//!   through one hook, [`script::Script`] (`script.rs`).
 //!
 //! The scene is traced into an offscreen texture only when the image is stale (see
 //! [`view::ImageKey`]); otherwise a frame is that texture plus the panel, and a still
@@ -26,6 +26,7 @@
 
 mod bench;
 mod bench_editor;
+mod script;
 mod compositor;
 mod editor;
 mod error_view;
@@ -84,8 +85,8 @@ pub struct ViewerOptions {
 /// Opens the window and runs until it is closed.
 pub fn run(options: ViewerOptions) -> Result<()> {
     let scene = match &options.scene_path {
-        Some(path) => Scene::load(path)?,
-        None => Scene::builtin(),
+        Some(path) => raysandbox::loader::load(path)?,
+        None => raysandbox::loader::builtin(),
     };
     let setup = bench::setup(options.bench)?;
     let shader_path = setup.shader.or_else(|| options.shader_path.clone());
@@ -117,7 +118,7 @@ enum UserEvent {
 /// What the window opens with.
 struct Start {
     scene: Scene,
-    script: Box<dyn bench::Script>,
+    script: Box<dyn script::Script>,
     shader_path: Option<PathBuf>,
 }
 

@@ -19,7 +19,7 @@ use raysandbox::params::{ParamValues, ParamsLayout};
 use raysandbox::renderer::{FrameParams, Renderer};
 use raysandbox::scene::Scene;
 
-use super::bench::{FrameDone, Script};
+use super::script::{FrameDone, Script};
 use super::compositor::{Compositor, Overlay};
 use super::error_view::{ErrorView, error_size};
 use super::events::{Event, EventLog};

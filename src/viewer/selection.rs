@@ -183,13 +183,13 @@ mod tests {
 
     #[test]
     fn an_edit_survives_a_reload_unless_the_file_changed_that_material() {
-        let mut scene = Scene::builtin();
+        let mut scene = raysandbox::loader::builtin();
         let base = scene.materials[0].clone();
         let edited = Material { kind: MaterialKind::Mirror, ..base.clone() };
         let mut edits = MaterialEdits::default();
         edits.record(0, &base, &edited);
         // The file did not touch material 0: the edit is applied again.
-        let mut reloaded = Scene::builtin();
+        let mut reloaded = raysandbox::loader::builtin();
         assert!(edits.reapply(&mut reloaded).is_empty());
         assert_eq!(reloaded.materials[0], edited);
         // The file changed it: the file wins, and says so.
@@ -197,14 +197,14 @@ mod tests {
         let replaced = edits.reapply(&mut scene);
         assert_eq!(replaced.len(), 1, "{replaced:?}");
         assert_ne!(scene.materials[0], edited);
-        let mut again = Scene::builtin();
+        let mut again = raysandbox::loader::builtin();
         assert!(edits.reapply(&mut again).is_empty());
         assert_eq!(again.materials[0], base, "a dropped edit stays dropped");
     }
 
     #[test]
     fn a_click_on_a_sphere_selects_it() {
-        let scene = Scene::builtin();
+        let scene = raysandbox::loader::builtin();
         let size = [320, 180];
         let camera = scene.camera;
         let basis = camera.basis().unwrap();

@@ -109,7 +109,7 @@ mod tests {
     fn a_shadertoy_press_is_new_for_one_frame() {
         let mut site = SiteInput::default();
         assert!(site.left_button(Dialect::Shadertoy, true, true, [0.25, 0.5]));
-        let mut frame = FrameParams::new(&raysandbox::scene::Scene::builtin().camera, [100, 40]).unwrap();
+        let mut frame = FrameParams::new(&raysandbox::loader::builtin().camera, [100, 40]).unwrap();
         site.fill(&mut frame, 1.0);
         assert_eq!(frame.clicks, [25.0, 20.0, 25.0, 20.0]);
         site.fill(&mut frame, 1.5);

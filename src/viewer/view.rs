@@ -281,7 +281,7 @@ mod tests {
     use super::*;
 
     fn view() -> ViewState {
-        let mut view = ViewState::new(raysandbox::scene::Scene::builtin().camera, false);
+        let mut view = ViewState::new(raysandbox::loader::builtin().camera, false);
         view.set_image_area(ImageArea { origin: [300, 0], size: [660, 540] });
         view
     }
@@ -316,7 +316,7 @@ mod tests {
     /// closed form here, not by the reference that the viewer asks.
     #[test]
     fn clicking_the_image_focuses_on_the_surface_under_the_cursor() {
-        let scene = raysandbox::scene::Scene::diffuse();
+        let scene = raysandbox::loader::diffuse();
         let mut view = ViewState::new(scene.camera, false);
         view.set_image_area(ImageArea { origin: [0, 0], size: [101, 101] });
         assert!(view.focus_at(&scene, 50.5, 50.5));

@@ -13,7 +13,7 @@ use crate::common::require_gpu;
 
 /// A small view of the built-in scene with square pixels.
 fn small_view(size: [u32; 2]) -> (Scene, FrameParams) {
-    let mut scene = Scene { accuracy: REFERENCE_ACCURACY, ..Scene::diffuse() };
+    let mut scene = Scene { accuracy: REFERENCE_ACCURACY, ..raysandbox::loader::diffuse() };
     scene.camera.film.height = scene.camera.film.width * f64::from(size[1]) / f64::from(size[0]);
     let frame = FrameParams::new(&scene.camera, size).expect("the built-in camera is valid");
     (scene, frame)

@@ -88,7 +88,7 @@ fn explicit_choices_win_over_auto() {
                   [render]\nsphere = \"lecture\"\ntriangle = \"auto\"\n\
                   [[spheres]]\ncenter = [0.0, 0.0, -10000.0]\nradius = 1.0\n";
     std::fs::write(&path, source).unwrap();
-    let mut scene = Scene::load(&path).unwrap();
+    let mut scene = raysandbox::loader::load(&path).unwrap();
     assert_eq!(scene.accuracy.sphere, SphereForm::Lecture, "the file's lecture stays at 1e4 radii");
     assert_eq!(scene.auto, AutoKnobs { sphere: false, ..AutoKnobs::ALL });
     let geometry = GeometryFacts::of(&scene);

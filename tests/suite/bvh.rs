@@ -214,7 +214,7 @@ fn a_generated_100k_triangle_obj_loads_and_renders() {
                 [[lights]]\ntype = \"point\"\nposition = [2.0, 4.0, 3.0]\nintensity = 25.0\n";
     let path = dir.path().join("torus.toml");
     std::fs::write(&path, toml).unwrap();
-    let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let scene = raysandbox::loader::load(&path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.triangles.len(), 100_000);
     assert_eq!(scene.accuracy.accel, Accel::Bvh, "the BVH is the default");
     assert_eq!(scene.models, vec![dir.path().join("torus.obj")]);

@@ -49,7 +49,7 @@ pub fn root() -> PathBuf {
 /// Loads `examples/scenes/<name>.toml`.
 pub fn example_scene(name: &str) -> Scene {
     let path = root().join("examples/scenes").join(format!("{name}.toml"));
-    Scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
+    raysandbox::loader::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// A test image size with the film's aspect ratio, `width` pixels wide.

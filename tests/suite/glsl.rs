@@ -9,7 +9,6 @@ use image::RgbaImage;
 use raysandbox::dialect::Dialect;
 use raysandbox::gpu::{OFFSCREEN_FORMAT, render_sequence};
 use raysandbox::renderer::{FrameParams, Output, Renderer};
-use raysandbox::scene::Scene;
 use raysandbox::shader::{ComposedShader, Disk, ShaderError};
 
 use crate::common::{Stored, check_golden, require_gpu, root};
@@ -33,7 +32,7 @@ fn the_gpu() -> &'static raysandbox::gpu::Gpu {
 
 fn render_file(path: &Path, run: Run) -> RgbaImage {
     let gpu = the_gpu();
-    let scene = Scene::builtin();
+    let scene = raysandbox::loader::builtin();
     let shader = ComposedShader::compose(path, &Disk).unwrap_or_else(|e| panic!("{e}"));
     let renderer = Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader)
         .unwrap_or_else(|e| panic!("{e}"));
@@ -171,7 +170,7 @@ fn compose_error(name: &str, text: &str) -> ShaderError {
     match ComposedShader::compose(&path, &Disk) {
         Err(e) => e,
         Ok(shader) => {
-            let scene = Scene::builtin();
+            let scene = raysandbox::loader::builtin();
             match Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader) {
                 Err(raysandbox::renderer::RenderError::Shader(e)) => e,
                 Err(e) => panic!("not a shader error: {e}"),
@@ -259,7 +258,7 @@ fn the_dialect_can_be_given() {
                 void main() { gl_FragColor = vec4(1.0, 0.0, 0.0, 1.0); }\n";
     std::fs::write(&path, text).unwrap();
     let gpu = the_gpu();
-    let scene = Scene::builtin();
+    let scene = raysandbox::loader::builtin();
     for (dialect, want) in
         [(None, [255, 0, 0]), (Some(Dialect::GlslSandbox), [255, 0, 0]), (Some(Dialect::Shadertoy), [0, 255, 0])]
     {

@@ -182,12 +182,12 @@ fn lambert_default_grey_and_two_sided_surfaces_have_their_closed_form() {
     let source = "ambient = [0.05, 0.1, 0.15]\n[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n\
                   [[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n\
                   [[lights]]\ntype = \"directional\"\ndirection = [0, 0, -1]\nintensity = 0.5\n";
-    let sphere = Scene::from_toml(source, "lambert.toml").unwrap();
+    let sphere = raysandbox::loader::from_toml(source, "lambert.toml").unwrap();
     assert_eq!(sphere.materials[0].color, raysandbox::scene::DEFAULT_COLOR);
     // The triangle faces away from the camera ((b - a) x (c - a) points to -z).
     let back = "[[triangles]]\nvertices = [[-2, -2, 0], [0, 2, 0], [2, -2, 0]]\n";
     let triangle =
-        Scene::from_toml(&source.replace("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n", back), "t.toml")
+        raysandbox::loader::from_toml(&source.replace("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n", back), "t.toml")
             .unwrap();
     let resolution = [33, 33];
     let centre = 16 * 33 + 16;
@@ -241,7 +241,7 @@ fn an_occluder_near_a_point_light_casts_its_shadow() {
                   [[triangles]]\nvertices = [[-6, 0, -6], [6, 0, 6], [6, 0, -6]]\n\
                   [[triangles]]\nvertices = [[-0.5, 3, -0.5], [0.5, 3, -0.5], [0, 3, 0.5]]\ncolor = [0.8, 0.8, 0.8]\n\
                   [[lights]]\ntype = \"point\"\nposition = [0, 4, 0]\nintensity = 16.0\n";
-    let scene = Scene::from_toml(source, "shadow.toml").unwrap();
+    let scene = raysandbox::loader::from_toml(source, "shadow.toml").unwrap();
     let resolution = [33, 33];
     let frame = FrameParams::new(&scene.camera, resolution).unwrap();
     let cpu = reference::render(&scene, &frame);

@@ -18,7 +18,7 @@ fn scene_in(dir: &Path, body: &str) -> Result<Scene, SceneError> {
     std::fs::write(dir.join("quad.mtl"), "newmtl red\nKd 0.9 0.1 0.1\n").unwrap();
     let path = dir.join("scene.toml");
     std::fs::write(&path, format!("{CAMERA}{body}")).unwrap();
-    Scene::load(&path)
+    raysandbox::loader::load(&path)
 }
 
 /// Writes `obj_text` as `obj_name` and a scene of one mesh of it (plus `extra` keys)
@@ -27,7 +27,7 @@ fn obj_scene(dir: &Path, obj_name: &str, obj_text: &str, extra: &str) -> Result<
     std::fs::write(dir.join(obj_name), obj_text).unwrap();
     let path = dir.join("one-mesh.toml");
     std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"{obj_name}\"\n{extra}")).unwrap();
-    Scene::load(&path)
+    raysandbox::loader::load(&path)
 }
 
 fn close(a: DVec3, b: DVec3) -> bool {
@@ -108,7 +108,7 @@ fn obj_errors_name_the_scene_line_and_the_obj_line() {
     std::fs::write(dir.path().join("broken.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 zero\nf 1 2 3\n").unwrap();
     let path = dir.path().join("scene.toml");
     std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"broken.obj\"\n")).unwrap();
-    let e = Scene::load(&path).unwrap_err();
+    let e = raysandbox::loader::load(&path).unwrap_err();
     let at = e.location().expect("located in the scene file");
     assert_eq!((at.line, at.column), (6, 7), "{e}");
     let message = e.to_string();
@@ -117,7 +117,7 @@ fn obj_errors_name_the_scene_line_and_the_obj_line() {
     assert!(matches!(e.kind(), Some(SceneErrorKind::Obj(o)) if o.line == Some(3)), "{e:?}");
 
     std::fs::write(&path, format!("{CAMERA}[[meshes]]\nobj = \"missing.obj\"\n")).unwrap();
-    let e = Scene::load(&path).unwrap_err();
+    let e = raysandbox::loader::load(&path).unwrap_err();
     assert_eq!(e.location().unwrap().line, 6, "{e}");
     assert!(e.to_string().contains("missing.obj: cannot read model"), "{e}");
 }

@@ -9,7 +9,6 @@ use std::process::Command;
 use image::RgbaImage;
 use raysandbox::gpu::{OFFSCREEN_FORMAT, render_sequence};
 use raysandbox::renderer::{FrameParams, Output, Renderer};
-use raysandbox::scene::Scene;
 use raysandbox::shader::{ComposedShader, Disk};
 
 use crate::common::{gpu, require_gpu, root};
@@ -21,7 +20,7 @@ fn test_shader(name: &str) -> PathBuf {
 /// `path` rendered at 8×4 (RGBA as the shader wrote it).
 fn render(path: &Path) -> RgbaImage {
     let gpu = gpu().expect("the test checked for a GPU");
-    let scene = Scene::builtin();
+    let scene = raysandbox::loader::builtin();
     let shader = ComposedShader::compose(path, &Disk).unwrap_or_else(|e| panic!("{e}"));
     let renderer = Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -120,7 +119,7 @@ fn an_overfull_matrix_constructor_is_a_located_error_with_a_hint() {
     let gpu = gpu().unwrap();
     let shader = ComposedShader::compose(&path, &Disk).unwrap();
     let Err(raysandbox::renderer::RenderError::Shader(error)) =
-        Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &Scene::builtin(), Output::Shaded, shader)
+        Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &raysandbox::loader::builtin(), Output::Shaded, shader)
     else {
         panic!("the constructor compiled: naga has closed the gap, and this rule can go");
     };
@@ -286,7 +285,7 @@ fn typing_mutations_of_real_shaders_never_crash() {
     }
     sources.sort();
     let dir = tempfile::tempdir().unwrap();
-    let scene = Scene::builtin();
+    let scene = raysandbox::loader::builtin();
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let (mut built, mut refused, mut internal) = (0, 0, Vec::new());
     for source in &sources {

@@ -1,5 +1,5 @@
 use raysandbox::camera::CameraError;
-use raysandbox::scene::{DEFAULT_SCENE_SOURCE, Scene, SceneError, SceneErrorKind};
+use raysandbox::scene::{DEFAULT_SCENE_SOURCE, SceneError, SceneErrorKind};
 
 use crate::common::{EXAMPLE_SCENES, example_scene, root};
 
@@ -8,7 +8,7 @@ const HEADER: &str = "[camera]\nfrom = [0.0, 0.0, 10.0]\nto = [0.0, 0.0, 0.0]\n"
 /// Parses `HEADER` + `body` and returns the error, which must exist.
 fn error_of(body: &str) -> SceneError {
     let source = format!("{HEADER}{body}");
-    match Scene::from_toml(&source, "test.toml") {
+    match raysandbox::loader::from_toml(&source, "test.toml") {
         Ok(_) => panic!("expected an error for:\n{source}"),
         Err(e) => e,
     }
@@ -36,8 +36,8 @@ fn every_example_scene_parses() {
 fn builtin_scene_is_the_shipped_whitted_toml() {
     let shipped = std::fs::read_to_string(root().join("examples/scenes/whitted.toml")).unwrap();
     assert_eq!(shipped, DEFAULT_SCENE_SOURCE);
-    assert_eq!(Scene::builtin(), example_scene("whitted"));
-    assert_eq!(Scene::diffuse(), example_scene("default"));
+    assert_eq!(raysandbox::loader::builtin(), example_scene("whitted"));
+    assert_eq!(raysandbox::loader::diffuse(), example_scene("default"));
 }
 
 #[test]
@@ -65,7 +65,7 @@ vertices = [[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]]
 normals  = [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]
 color = [1.0, 0.5, 0.2]
 "#;
-    let scene = Scene::from_toml(source, "issue.toml").unwrap();
+    let scene = raysandbox::loader::from_toml(source, "issue.toml").unwrap();
     assert_eq!(scene.background.to_array(), [0.0, 1.0, 0.0]);
     assert_eq!(scene.camera.film.height, 0.5625);
     assert_eq!(scene.spheres[0].radius, 1.0);
@@ -78,7 +78,7 @@ color = [1.0, 0.5, 0.2]
 
 #[test]
 fn mesh_indices_become_triangles() {
-    let scene = Scene::from_toml(
+    let scene = raysandbox::loader::from_toml(
         &format!(
             "{HEADER}[[meshes]]\nvertices = [[0,0,0],[1,0,0],[1,1,0],[0,1,0]]\nindices = [[0,1,2],[0,2,3]]\n\
              normals = [[0,0,2],[0,0,1],[0,0,1],[0,0,1]]\ncolor = [0.5, 0.5, 0.5]\n"
@@ -126,7 +126,7 @@ fn missing_field_is_located_at_its_table() {
 
 #[test]
 fn missing_camera_is_an_error() {
-    let e = Scene::from_toml("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\n", "test.toml").unwrap_err();
+    let e = raysandbox::loader::from_toml("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\n", "test.toml").unwrap_err();
     assert!(e.to_string().contains("camera"), "{e}");
     located(&e);
 }
@@ -167,7 +167,7 @@ fn coordinates_beyond_f32_are_rejected() {
     // The largest f32 fits; the next f64 above it does not.
     let largest = f64::from(f32::MAX);
     let fits = format!("{HEADER}[[spheres]]\ncenter = [{largest:e}, 0, 0]\nradius = 1\n");
-    assert!(Scene::from_toml(&fits, "s.toml").is_ok(), "{fits}");
+    assert!(raysandbox::loader::from_toml(&fits, "s.toml").is_ok(), "{fits}");
     let above = f64::from_bits(largest.to_bits() + 1);
     let e = error_of(&format!("[[spheres]]\ncenter = [{above:e}, 0, 0]\nradius = 1\n"));
     assert!(matches!(e.kind(), Some(SceneErrorKind::OutOfRange { .. })), "{e}");
@@ -232,7 +232,7 @@ fn a_light_intensity_may_be_zero_but_not_negative() {
     assert!(matches!(e.kind(), Some(SceneErrorKind::NegativeColor { what: "light intensity", .. })), "{e}");
     assert_eq!(located(&e), (7, 13));
     let dark =
-        Scene::from_toml(&format!("{HEADER}{}", light("0.0")), "test.toml").unwrap_or_else(|e| panic!("{e}"));
+        raysandbox::loader::from_toml(&format!("{HEADER}{}", light("0.0")), "test.toml").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(dark.lights[0].intensity, 0.0);
 }
 
@@ -246,17 +246,17 @@ fn degenerate_cameras_are_load_time_errors() {
         (camera("[0, 5, 0]", "[0, -3, 0]"), 4, "parallel"),
     ];
     for (source, line, word) in cases {
-        let e = Scene::from_toml(&source, "test.toml").unwrap_err();
+        let e = raysandbox::loader::from_toml(&source, "test.toml").unwrap_err();
         assert!(matches!(e.kind(), Some(SceneErrorKind::Camera(_))), "{e}");
         assert_eq!(located(&e).0, line, "{e}");
         assert!(e.to_string().contains(word), "{e}");
     }
-    let e = Scene::from_toml(&format!("{HEADER}[film]\nwidth = 0\nheight = 1\ndistance = 1\n"), "test.toml")
+    let e = raysandbox::loader::from_toml(&format!("{HEADER}[film]\nwidth = 0\nheight = 1\ndistance = 1\n"), "test.toml")
         .unwrap_err();
     assert!(matches!(e.kind(), Some(SceneErrorKind::NotPositive { .. })), "{e}");
     assert_eq!(located(&e), (5, 9));
     assert!(matches!(
-        Scene::from_toml(&camera("[0, 0, 0]", "[0, 1, 0]"), "t").unwrap_err().kind(),
+        raysandbox::loader::from_toml(&camera("[0, 0, 0]", "[0, 1, 0]"), "t").unwrap_err().kind(),
         Some(SceneErrorKind::Camera(CameraError::FromEqualsTo(_)))
     ));
 }
@@ -291,18 +291,18 @@ fn bad_lens_values_are_located_at_the_value() {
         assert!(e.to_string().contains(word), "{e}");
     }
     // Valid lenses load, and only an aperture compiles the lens code in.
-    let lens = Scene::from_toml(&format!("{HEADER}aperture = 0.05\nfocus = 6.0\n"), "t").unwrap();
+    let lens = raysandbox::loader::from_toml(&format!("{HEADER}aperture = 0.05\nfocus = 6.0\n"), "t").unwrap();
     assert_eq!(lens.camera.lens, raysandbox::camera::Lens { aperture: 0.05, focus: Some(6.0) });
     assert!(lens.accuracy.lens);
-    let pinhole = Scene::from_toml(&format!("{HEADER}aperture = 0\nfocus = 6.0\n"), "t").unwrap();
+    let pinhole = raysandbox::loader::from_toml(&format!("{HEADER}aperture = 0\nfocus = 6.0\n"), "t").unwrap();
     assert!(!pinhole.accuracy.lens && pinhole.camera.lens.is_pinhole());
-    assert_eq!(Scene::from_toml(HEADER, "t").unwrap().camera.focus_distance(), 10.0);
+    assert_eq!(raysandbox::loader::from_toml(HEADER, "t").unwrap().camera.focus_distance(), 10.0);
 }
 
 #[test]
 fn unreadable_file_names_the_path() {
     let path = root().join("examples/scenes/does-not-exist.toml");
-    let e = Scene::load(&path).unwrap_err();
+    let e = raysandbox::loader::load(&path).unwrap_err();
     assert!(matches!(e, SceneError::Read { .. }));
     assert!(e.to_string().contains("does-not-exist.toml"), "{e}");
 }
@@ -315,7 +315,7 @@ fn scene_files_must_be_regular_files_under_the_size_limit() {
     use raysandbox::scene::MAX_SCENE_FILE_BYTES;
     let dir = tempfile::tempdir().unwrap();
     let refused = |path: &std::path::Path, why: &str| {
-        let e = Scene::load(path).unwrap_err();
+        let e = raysandbox::loader::load(path).unwrap_err();
         assert!(matches!(e, SceneError::Read { .. }), "{e}");
         let message = e.to_string();
         assert!(message.starts_with(&format!("{}: cannot read scene file: ", path.display())), "{message}");
@@ -332,7 +332,7 @@ fn scene_files_must_be_regular_files_under_the_size_limit() {
     let mut text = DEFAULT_SCENE_SOURCE.to_string();
     text.push_str(&"#".repeat(MAX_SCENE_FILE_BYTES as usize - text.len()));
     std::fs::write(&just_fits, text).unwrap();
-    Scene::load(&just_fits).unwrap_or_else(|e| panic!("a file of exactly the limit loads: {e}"));
+    raysandbox::loader::load(&just_fits).unwrap_or_else(|e| panic!("a file of exactly the limit loads: {e}"));
 }
 
 /// No input makes the parser panic: every prefix of the default scene, and copies with
@@ -343,7 +343,7 @@ fn truncated_and_mangled_scenes_never_panic() {
     let source = DEFAULT_SCENE_SOURCE;
     let lines = source.lines().count() + 1;
     let check = |text: &str| {
-        if let Err(e) = Scene::from_toml(text, "fuzz.toml") {
+        if let Err(e) = raysandbox::loader::from_toml(text, "fuzz.toml") {
             let at = e.location().expect("located");
             assert!(at.line >= 1 && at.line <= lines && at.column >= 1, "{e}");
         }
@@ -374,19 +374,19 @@ fn toml_block(doc: &str, heading: &str) -> String {
 fn documented_scene_examples_parse() {
     let block = toml_block("docs/scene-files.md", "# Scene files");
     // As a file at the top of the repository, whose `obj` path then names the example model.
-    let scene = Scene::from_toml(&block, "README.md").unwrap_or_else(|e| panic!("{e}"));
+    let scene = raysandbox::loader::from_toml(&block, "README.md").unwrap_or_else(|e| panic!("{e}"));
     let knot = 2 * raysandbox::fixtures::TORUS_KNOT_SIZE.0 * raysandbox::fixtures::TORUS_KNOT_SIZE.1;
     assert_eq!((scene.spheres.len(), scene.triangles.len(), scene.lights.len()), (1, 3 + knot, 2));
     // The README's, as a file beside the example scenes (its model is ../models/knot.obj).
     let block = toml_block("README.md", "**A scene file.**");
-    let scene = Scene::from_toml(&block, "examples/scenes/tour.toml").unwrap_or_else(|e| panic!("{e}"));
+    let scene = raysandbox::loader::from_toml(&block, "examples/scenes/tour.toml").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((scene.spheres.len(), scene.triangles.len(), scene.lights.len()), (1, knot, 1));
 }
 
 #[test]
 fn render_table_sets_the_accuracy_knobs() {
     use raysandbox::accuracy::{OffsetMethod, SphereForm, TriangleForm};
-    let scene = Scene::from_toml(
+    let scene = raysandbox::loader::from_toml(
         &format!("{HEADER}[render]\nsphere = \"stable\"\ntriangle = \"moller-trumbore\"\noffset = \"scale-aware\"\nsamples = 9\n"),
         "test.toml",
     )
@@ -398,7 +398,7 @@ fn render_table_sets_the_accuracy_knobs() {
     );
     // Without a `[render]` table every knob but samples, depth and Fresnel is `auto`: the
     // header's scene has no objects, so `auto` picks brute force and the lecture's forms.
-    let open = Scene::from_toml(HEADER, "test.toml").unwrap();
+    let open = raysandbox::loader::from_toml(HEADER, "test.toml").unwrap();
     assert_eq!(open.auto, raysandbox::auto::AutoKnobs::ALL);
     assert_eq!(
         open.accuracy,
@@ -430,7 +430,7 @@ fn whitted_materials_are_read_with_their_meanings() {
          [materials.plain]\ntype = \"diffuse\"\n[materials.bare]\ntype = \"mirror\"\n\
          [[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"glass\"\n"
     );
-    let scene = Scene::from_toml(&source, "test.toml").unwrap_or_else(|e| panic!("{e}"));
+    let scene = raysandbox::loader::from_toml(&source, "test.toml").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((scene.accuracy.depth, scene.accuracy.fresnel), (7, Fresnel::Exact));
     let by_name = |n: &str| scene.materials.iter().find(|m| m.name.as_deref() == Some(n)).unwrap();
     let floor = by_name("floor");
@@ -445,7 +445,7 @@ fn whitted_materials_are_read_with_their_meanings() {
     assert_eq!(by_name("bare").color, glam::DVec3::ONE, "a mirror without a colour reflects all");
     assert_eq!(by_name("plain").color, raysandbox::scene::DEFAULT_COLOR, "diffuse without a colour is grey");
     // Without a [render] table: depth 5, Schlick.
-    let plain = Scene::from_toml(HEADER, "test.toml").unwrap();
+    let plain = raysandbox::loader::from_toml(HEADER, "test.toml").unwrap();
     assert_eq!((plain.accuracy.depth, plain.accuracy.fresnel), (5, Fresnel::Schlick));
 }
 
@@ -483,9 +483,9 @@ fn a_byte_order_mark_is_no_character_of_a_scene() {
     let path = dir.path().join("bom.toml");
     let whitted = std::fs::read_to_string(root().join("examples/scenes/whitted.toml")).unwrap();
     std::fs::write(&path, format!("\u{feff}{}", whitted.replace('\n', "\r\n"))).unwrap();
-    assert_eq!(Scene::load(&path).unwrap_or_else(|e| panic!("{e}")), example_scene("whitted"));
+    assert_eq!(raysandbox::loader::load(&path).unwrap_or_else(|e| panic!("{e}")), example_scene("whitted"));
     std::fs::write(&path, "\u{feff}background = [0.1, 0.2]\n").unwrap();
-    let error = Scene::load(&path).unwrap_err();
+    let error = raysandbox::loader::load(&path).unwrap_err();
     let at = error.location().expect("located");
     assert_eq!((at.line, at.column), (1, 14), "{error}");
 }

@@ -64,7 +64,7 @@ fn specialised_pipelines_match_the_generic_one_on_scenes_without_spheres_or_poin
     assert_same_as_generic(gpu, &mesh, "icosphere");
     let acne = acne_scene(1.0, DVec3::ZERO);
     assert_same_as_generic(gpu, &acne, "acne scene at the origin");
-    let empty = Scene { spheres: vec![], triangles: vec![], ..Scene::builtin() };
+    let empty = Scene { spheres: vec![], triangles: vec![], ..raysandbox::loader::builtin() };
     assert_same_as_generic(gpu, &empty, "no objects");
 }
 

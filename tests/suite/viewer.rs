@@ -472,7 +472,7 @@ fn viewer_accumulates_a_still_view() {
     });
     let shot = x.screenshot(&viewer.window, &work.path().join("accumulated.png"));
     let accumulated = image::imageops::crop_imm(&shot, left, top, width, height).to_image();
-    let mut scene = raysandbox::scene::Scene::diffuse();
+    let mut scene = raysandbox::loader::diffuse();
     let film = &mut scene.camera.film;
     film.height = film.width * f64::from(height) / f64::from(width);
     let single =
@@ -499,7 +499,7 @@ fn viewer_selects_the_clicked_object() {
     let mut viewer = Viewer::start(&x, work.path(), &["--size", "480x270", scene_path.to_str().unwrap()]);
     viewer.wait_for(Duration::from_secs(20), "a trace", is_event("trace"));
     let [left, top, width, height] = viewer.image_area();
-    let mut scene = raysandbox::scene::Scene::load(&scene_path).unwrap();
+    let mut scene = raysandbox::loader::load(&scene_path).unwrap();
     let film = &mut scene.camera.film;
     film.height = film.width * f64::from(height) / f64::from(width);
     let basis = scene.camera.basis().unwrap();

@@ -10,7 +10,6 @@ use serde_json::Value;
 use raysandbox::error_view::error_map;
 use raysandbox::gpu::{OFFSCREEN_FORMAT, render_image};
 use raysandbox::renderer::{FrameParams, Output, Renderer};
-use raysandbox::scene::Scene;
 
 use crate::common::gpu;
 use crate::xvfb::{Viewer, Xvfb, require_tools};
@@ -75,7 +74,7 @@ fn the_error_views_numbers_are_compares_on_the_same_images() {
     let shown = viewer.press_until(&x, "d", "the error view's numbers", |e| e["event"] == "error_view");
     // The same view rendered here: the viewer's camera is the file's, its film height
     // locked to the image's aspect (the panel's default).
-    let mut scene = Scene::load(&path).unwrap();
+    let mut scene = raysandbox::loader::load(&path).unwrap();
     let size = [shown["size"][0].as_u64().unwrap() as u32, shown["size"][1].as_u64().unwrap() as u32];
     scene.camera.film.height = scene.camera.film.width * f64::from(size[1]) / f64::from(size[0]);
     let frame = FrameParams::new(&scene.camera, size).unwrap();

@@ -529,7 +529,7 @@ fn rays_grazing_a_glass_silhouette() {
 #[test]
 fn a_material_edit_draws_what_a_fresh_renderer_draws() {
     let gpu = require_gpu!();
-    let mut scene = Scene::diffuse();
+    let mut scene = raysandbox::loader::diffuse();
     let resolution = [160, 90];
     let frame = FrameParams::new(&scene.camera, resolution).unwrap();
     let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded).unwrap();
