@@ -339,12 +339,7 @@ impl Knobs {
 
     /// The panel moved knobs into or out of `auto` (`from` to `to`): one set to auto is
     /// no longer chosen; one taken out of auto is chosen at its variant in `accuracy`.
-    pub fn choose_auto(
-        &mut self,
-        from: AutoKnobs,
-        to: AutoKnobs,
-        accuracy: Accuracy,
-    ) {
+    pub fn choose_auto(&mut self, from: AutoKnobs, to: AutoKnobs, accuracy: Accuracy) {
         fn one<T>(chosen: &mut Option<T>, auto: &mut bool, from: bool, to: bool, variant: T) {
             if to && !from {
                 *chosen = None;

@@ -1,7 +1,7 @@
 //! `auto`, the default of the sphere, triangle, offset and accel knobs: from the scene and
 //! the current camera, the cheapest variant whose error stays within [`BUDGET`], each
 //! with the reason it was picked. The thresholds come from the sweeps of `raysandbox
-//! bench auto` (`src/bench/sweeps.rs`, docs/auto.md), and `tests/suite/auto.rs` checks
+//! bench auto` (`src/bench/sweeps.rs`, docs/reports/auto.md), and `tests/suite/auto.rs` checks
 //! them against a sweep run in the test. Explicit choices (file, command line, panel)
 //! are never touched: only the knobs marked in [`AutoKnobs`] are decided.
 
@@ -18,23 +18,23 @@ use crate::scene::Scene;
 pub const BUDGET: f64 = 1e-3;
 
 /// The lecture's sphere form stays within [`BUDGET`] up to this distance from the eye,
-/// in radii; past it the stable form is picked. Measured (docs/auto.md): the lecture
+/// in radii; past it the stable form is picked. Measured (docs/reports/auto.md): the lecture
 /// form gets no pixel wrong up to 10^2.25 (178) radii, 2% at 10^2.5, 7.6% at 10^3 and
 /// every pixel at 10^4.
 pub const LECTURE_SPHERE_MAX_RATIO: f64 = 150.0;
 
 /// Möller–Trumbore's absolute determinant epsilon (1e-6) drops hits on triangles whose
-/// shortest edge is below this (docs/auto.md: none dropped at an edge of 2e-3, all at
+/// shortest edge is below this (docs/reports/auto.md: none dropped at an edge of 2e-3, all at
 /// 6.3e-4: the determinant scales with the square of the edges, so the edge is sharp).
 pub const MOLLER_TRUMBORE_MIN_EDGE: f64 = 2e-3;
 
 /// The fixed offset (1e-4 along the normal) stays within [`BUDGET`] while the
-/// coordinates of the visible surfaces stay below this (docs/auto.md: no acne up to
+/// coordinates of the visible surfaces stay below this (docs/reports/auto.md: no acne up to
 /// 10^2.5, 0.03% of the lit pixels at 10^3, 11% at 10^3.5, where an f32 ulp, 2.4e-4, is
 /// past the offset).
 pub const FIXED_OFFSET_MAX_COORDINATE: f64 = 1000.0;
 
-/// Below this many objects, brute force is faster than the BVH (docs/scale.md: the
+/// Below this many objects, brute force is faster than the BVH (docs/reports/scale.md: the
 /// crossover was at 10 triangles).
 pub const BVH_MIN_OBJECTS: usize = 10;
 
@@ -262,7 +262,7 @@ fn accel_pick(geometry: &GeometryFacts) -> (Accel, String) {
     let objects = geometry.objects;
     let accel = if objects >= BVH_MIN_OBJECTS { Accel::Bvh } else { Accel::None };
     let reason = format!(
-        "{objects} objects (brute force is faster below {BVH_MIN_OBJECTS}, docs/scale.md; the image is the same)"
+        "{objects} objects (brute force is faster below {BVH_MIN_OBJECTS}, docs/reports/scale.md; the image is the same)"
     );
     (accel, reason)
 }

@@ -423,8 +423,7 @@ pub fn run() -> Result<()> {
             );
             println!("{markdown}");
             if let Some(dir) = report {
-                std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-                std::fs::write(dir.join("accuracy.md"), &markdown)?;
+                write_report(&dir, "accuracy.md", "Accuracy against cost", &markdown)?;
                 std::fs::write(dir.join("accuracy.csv"), bench::accuracy_csv(&rows))?;
                 bench::accuracy_plot(&rows, &dir.join("accuracy.png"))
                     .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
@@ -445,8 +444,7 @@ pub fn run() -> Result<()> {
             let markdown = bench::scale_markdown(&rows, &gpu.adapter_summary());
             println!("{markdown}");
             if let Some(dir) = report {
-                std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-                std::fs::write(dir.join("scale.md"), &markdown)?;
+                write_report(&dir, "scale.md", "Growth with the triangle count", &markdown)?;
                 std::fs::write(dir.join("scale.csv"), bench::scale_csv(&rows))?;
                 bench::scale_plot(&rows, &dir.join("scale.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
                 eprintln!("wrote scale.md, scale.csv and scale.png to {}", dir.display());
@@ -459,8 +457,7 @@ pub fn run() -> Result<()> {
             let markdown = bench::sweeps::sweeps_markdown(&sweeps, &gpu.adapter_summary());
             println!("{markdown}");
             if let Some(dir) = report {
-                std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-                std::fs::write(dir.join("auto.md"), &markdown)?;
+                write_report(&dir, "auto.md", "The sweeps behind auto", &markdown)?;
                 eprintln!("wrote auto.md to {}", dir.display());
             }
             Ok(())
@@ -471,8 +468,7 @@ pub fn run() -> Result<()> {
             let markdown = bench::specialise_markdown(&rows, &gpu.adapter_summary());
             println!("{markdown}");
             if let Some(dir) = report {
-                std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-                std::fs::write(dir.join("specialise.md"), &markdown)?;
+                write_report(&dir, "specialise.md", "Specialised pipelines", &markdown)?;
                 eprintln!("wrote specialise.md to {}", dir.display());
             }
             Ok(())
@@ -542,4 +538,15 @@ fn warn_unless_square(scene: &Scene, [w, h]: [u32; 2]) {
     if (pixel_aspect - 1.0).abs() > 0.01 {
         log::warn!("{w}x{h} does not match the film's aspect ratio {aspect:.4}: pixels will not be square");
     }
+}
+
+/// Writes a benchmark's Markdown report `name` into `dir` (created if need be), headed by
+/// `title` and the command that made it, so that a checked-in report says how to make it
+/// again.
+fn write_report(dir: &Path, name: &str, title: &str, markdown: &str) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let command: Vec<String> =
+        std::iter::once("raysandbox".to_string()).chain(std::env::args().skip(1)).collect();
+    let text = format!("# {title}\n\nMade by `{}`.\n\n{markdown}", command.join(" "));
+    std::fs::write(dir.join(name), text).with_context(|| format!("cannot write {}", dir.join(name).display()))
 }

@@ -48,7 +48,8 @@ fn install_hook() {
         let previous = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info: &PanicHookInfo<'_>| {
             if DEPTH.with(Cell::get) > 0 {
-                let place = info.location().map(|l| format!("{}:{}:{}", short_path(l.file()), l.line(), l.column()));
+                let place =
+                    info.location().map(|l| format!("{}:{}:{}", short_path(l.file()), l.line(), l.column()));
                 CAUGHT.with(|c| *c.borrow_mut() = Some((payload_text(info.payload()), place)));
             } else {
                 previous(info);
@@ -78,7 +79,11 @@ fn short_path(file: &str) -> String {
 
 /// Runs `f`; a panic inside it is returned as an [`InternalError`] of `component` while
 /// `stage`, and is not printed.
-pub fn guarded<T>(component: &'static str, stage: &'static str, f: impl FnOnce() -> T) -> Result<T, InternalError> {
+pub fn guarded<T>(
+    component: &'static str,
+    stage: &'static str,
+    f: impl FnOnce() -> T,
+) -> Result<T, InternalError> {
     install_hook();
     DEPTH.with(|d| d.set(d.get() + 1));
     // The closures given here build values from user text and shared GPU handles; after
@@ -87,9 +92,8 @@ pub fn guarded<T>(component: &'static str, stage: &'static str, f: impl FnOnce()
     let result = std::panic::catch_unwind(AssertUnwindSafe(f));
     DEPTH.with(|d| d.set(d.get() - 1));
     result.map_err(|payload| {
-        let (message, place) = CAUGHT
-            .with(|c| c.borrow_mut().take())
-            .unwrap_or_else(|| (payload_text(payload.as_ref()), None));
+        let (message, place) =
+            CAUGHT.with(|c| c.borrow_mut().take()).unwrap_or_else(|| (payload_text(payload.as_ref()), None));
         InternalError { component, stage, message, place }
     })
 }
@@ -122,7 +126,9 @@ mod tests {
     #[test]
     fn registry_paths_are_shortened_to_the_crate() {
         assert_eq!(
-            short_path("/root/.cargo/registry/src/index.crates.io-1949cf8c6b5b557f/naga-30.0.2/src/back/spv/block.rs"),
+            short_path(
+                "/root/.cargo/registry/src/index.crates.io-1949cf8c6b5b557f/naga-30.0.2/src/back/spv/block.rs"
+            ),
             "naga-30.0.2/src/back/spv/block.rs"
         );
         assert_eq!(short_path("src/guard.rs"), "src/guard.rs");

@@ -1,22 +1,23 @@
 //! raysandbox: a desktop shader sandbox for ray tracing in WGSL.
 //!
-//! Where things are:
-//! - [`camera`]: the lecture's pinhole camera and its basis (docs/design.md §1);
-//! - [`scene`]: the scene model and the TOML scene format, with located errors;
-//! - `shaders/raytrace.wgsl`: the ray tracer that runs on the GPU (intersections,
-//!   shading);
-//! - [`renderer`]: the one render path, [`renderer::Renderer::render`], its layouts and
-//!   pipelines;
-//! - [`gpu_scene`]: the GPU twins of the scene and frame structs, and their buffers;
-//! - [`gpu`]: adapter selection and offscreen rendering with readback;
+//! The modules, by layer from the bottom (docs/architecture.md has the rules, the way
+//! from a scene file to pixels, and where to add things; `tests/suite/structure.rs`
+//! checks the layers):
+//!
+//! - foundations: [`accuracy`] (the knobs), [`camera`], [`compare`] (image
+//!   differences), [`files`] (reading users' files), [`guard`] (panics in dependencies
+//!   as errors), [`location`] (located errors), [`out_arguments`] (an IR pass for
+//!   naga), [`site`] (GLSL Sandbox's and Shadertoy's inputs), [`stats`];
+//! - descriptions, no GPU: [`scene`] (the model and the TOML format), [`bvh`],
+//!   [`auto`] and [`loader`] (knobs decided per scene), [`features`], [`check`],
+//!   [`fixtures`], [`frame`] (`FrameParams`, `Output`, `RenderError`), [`gpu_scene`]
+//!   (the shader's data layout), [`shader`] (composition and validation), [`dialect`],
+//!   [`glsl`], [`params`], [`error_view`];
 //! - [`reference`]: the f64 CPU copy of the shader, the yardstick for accuracy;
-//! - [`accumulation`]: progressive accumulation into an f32 target, headless;
-//! - [`compare`]: image differences for tests and reports;
-//! - [`files`]: reading the user's scene and shader files, bounded;
-//! - [`fixtures`]: the scenes the tests and the benchmarks share;
-//! - [`bench`]: the frame-time, accuracy and convergence benchmarks behind
-//!   `raysandbox bench`;
-//! - [`stats`]: the median and percentiles every benchmark reports.
+//! - the GPU path: [`pipeline`], [`scene_buffers`], [`renderer`] (the one render path,
+//!   [`renderer::Renderer::render`]), [`gpu`] (adapters, offscreen targets, readback);
+//! - tools: [`accumulation`], [`snapshot`] (headless renders and screenshot tests),
+//!   [`bench`].
 
 //! # Example
 //!
@@ -24,9 +25,9 @@
 //! shape: [`renderer::Renderer::new`], then [`gpu::render_image`]):
 //!
 //! ```
-//! use raysandbox::{reference, renderer::FrameParams, scene::Scene};
+//! use raysandbox::{frame::FrameParams, loader, reference};
 //!
-//! let scene = raysandbox::loader::builtin();
+//! let scene = loader::builtin();
 //! let frame = FrameParams::new(&scene.camera, [64, 36]).expect("the built-in camera is valid");
 //! let image = reference::render(&scene, &frame).to_rgba8();
 //! assert_eq!(image.dimensions(), (64, 36));
@@ -48,8 +49,8 @@ pub mod fixtures;
 pub mod frame;
 pub mod glsl;
 pub mod gpu;
-pub mod guard;
 pub mod gpu_scene;
+pub mod guard;
 pub mod loader;
 pub mod location;
 pub mod out_arguments;

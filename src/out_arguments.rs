@@ -6,8 +6,8 @@
 //! passes a vector component, an array element, a matrix column or a struct field
 //! (`f(c.x)`, `f(a[1])`, `f(s.field)`) as a pointer into the variable (an access chain),
 //! as WGSL does for `f(&a[1])`. naga's SPIR-V writer gives access chains no id of their
-//! own, so such a call panics there ("Expression [N] is not cached!", naga's
-//! src/back/spv/block.rs), after validation passed. Whole variables and swizzles of
+//! own, so such a call panics there ("Expression [N] is not cached!", in
+//! naga's back/spv/block.rs), after validation passed. Whole variables and swizzles of
 //! several components are passed whole already.
 //!
 //! This pass does the copy GLSL describes: each such argument gets a temporary local,

@@ -11,8 +11,8 @@ use std::time::{Duration, Instant};
 
 use crate::accuracy::Accuracy;
 use crate::features::Features;
-use crate::params::ParamsLayout;
 use crate::frame::{Output, RenderError};
+use crate::params::ParamsLayout;
 use crate::shader::{ComposedShader, ShaderError};
 
 /// How a previous frame is shown to the shader (group 1): its layout, its sampler, and a
@@ -281,7 +281,8 @@ pub(crate) fn build_pipeline(
     bind_uniforms_as_storage(&mut bound);
     let glsl = shader.dialect.is_glsl();
     let fragment_entry = if glsl { crate::glsl::ENTRY_POINT } else { "fs_main" };
-    shader.guarded("translating the shader to SPIR-V", || check_spirv(&bound, fragment_entry, &constants))?
+    shader
+        .guarded("translating the shader to SPIR-V", || check_spirv(&bound, fragment_entry, &constants))?
         .map_err(RenderError::Pipeline)?;
     // wgpu runs the same translation again (its own options) and the driver's compile:
     // guarded too, for the panic the check above did not meet.
@@ -312,10 +313,12 @@ fn check_spirv(module: &naga::Module, entry: &str, constants: &[(&str, f64)]) ->
     else {
         return Ok(());
     };
-    let constants: naga::back::PipelineConstants = constants.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+    let constants: naga::back::PipelineConstants =
+        constants.iter().map(|(k, v)| (k.to_string(), *v)).collect();
     let stage = (naga::ShaderStage::Fragment, entry);
-    let (module, info) = naga::back::pipeline_constants::process_overrides(module, &info, Some(stage), &constants)
-        .map_err(|e| format!("pipeline constants: {e}"))?;
+    let (module, info) =
+        naga::back::pipeline_constants::process_overrides(module, &info, Some(stage), &constants)
+            .map_err(|e| format!("pipeline constants: {e}"))?;
     // wgpu's Vulkan options where they change the code written: bounds checks that
     // clamp indices, loops bounded.
     let policy = naga::proc::BoundsCheckPolicy::Restrict;

@@ -14,24 +14,24 @@ use std::time::Duration;
 use wgpu::util::DeviceExt;
 
 pub use crate::frame::{FrameParams, Output, RenderError};
+use crate::gpu_scene::GpuBvh;
 pub use crate::gpu_scene::{
     FrameUniforms, GpuLight, GpuMaterial, GpuSceneData, GpuSphere, GpuTriangle, LIGHT_DIRECTIONAL,
     LIGHT_POINT,
 };
-use crate::gpu_scene::GpuBvh;
-use crate::scene_buffers::{SceneBuffers, upload_scene};
 use crate::scene::Scene;
+use crate::scene_buffers::{SceneBuffers, upload_scene};
 
 use crate::accuracy::Accuracy;
 use crate::features::Features;
 use crate::params::{PARAMS_GROUP, ParamsLayout};
 use crate::pipeline::{
-    ACCUMULATION_FORMAT, DISPLAY_ENCODED_FORMAT, Layouts, PipelineCache, PipelineKey, UNIFORM_BLOCK_USAGE, build_pipeline,
-    history_bind_group,
+    ACCUMULATION_FORMAT, DISPLAY_ENCODED_FORMAT, Layouts, PipelineCache, PipelineKey, UNIFORM_BLOCK_USAGE,
+    build_pipeline, history_bind_group,
 };
 pub use crate::pipeline::{fullscreen_pipeline, pipeline_constants, shader_constants};
-pub use crate::shader::RAYTRACE_WGSL;
 use crate::shader::ComposedShader;
+pub use crate::shader::RAYTRACE_WGSL;
 
 /// The `params` uniform buffer of the current shader.
 struct ParamsBuffer {

@@ -49,8 +49,9 @@ fn variant_features(variant: usize, scene: Features) -> Option<Features> {
 
 /// The scenes measured: one with spheres only, the showcase with every material, a mesh.
 pub fn specialise_scenes() -> Vec<(String, Scene)> {
-    let spheres = crate::loader::from_toml(include_str!("../../examples/scenes/spheres.toml"), "spheres.toml")
-        .expect("the spheres example is valid (tests/suite/golden.rs renders it)");
+    let spheres =
+        crate::loader::from_toml(include_str!("../../examples/scenes/spheres.toml"), "spheres.toml")
+            .expect("the spheres example is valid (tests/suite/golden.rs renders it)");
     vec![
         ("spheres (examples/scenes/spheres.toml)".into(), spheres),
         ("showcase (examples/scenes/whitted.toml)".into(), whitted_scene()),

@@ -42,8 +42,10 @@ pub(super) struct Insert {
 }
 
 /// Words that start statements but are not types.
-const KEYWORDS: [&str; 13] =
-    ["return", "else", "case", "default", "if", "while", "for", "do", "switch", "break", "continue", "discard", "struct"];
+const KEYWORDS: [&str; 13] = [
+    "return", "else", "case", "default", "if", "while", "for", "do", "switch", "break", "continue",
+    "discard", "struct",
+];
 
 /// Qualifiers that may stand before a declaration's type; precision ones are blanked by
 /// the rewrite and left out of a repeated type.
@@ -71,15 +73,14 @@ pub(super) fn declaration(text: &str, toks: &[Token], edits: &mut Vec<Insert>) {
         None
     };
     // A name, not `(` (a prototype or a call) or an operator (an expression statement).
-    if !toks.get(q).is_some_and(|t| t.kind == Kind::Ident) || toks.get(q + 1).is_some_and(|t| t.is_punct(text, '(')) {
+    if !toks.get(q).is_some_and(|t| t.kind == Kind::Ident)
+        || toks.get(q + 1).is_some_and(|t| t.is_punct(text, '('))
+    {
         return;
     }
     // The repeated type: qualifiers (but precision), the type and its brackets.
-    let repeated: Vec<&str> = toks[..q]
-        .iter()
-        .map(word)
-        .filter(|w| !matches!(*w, "highp" | "mediump" | "lowp"))
-        .collect();
+    let repeated: Vec<&str> =
+        toks[..q].iter().map(word).filter(|w| !matches!(*w, "highp" | "mediump" | "lowp")).collect();
     let repeated = repeated.join(" ").replace(" [ ", "[").replace(" ]", "]").replace("[ ", "[");
     let declarators = split_top_level(text, &toks[q..toks.len() - 1]);
     for (k, range) in declarators.iter().enumerate() {
@@ -87,7 +88,8 @@ pub(super) fn declaration(text: &str, toks: &[Token], edits: &mut Vec<Insert>) {
         let eq = d.iter().position(|t| t.is_punct(text, '='));
         let init = eq.map(|e| &d[e + 1..]);
         // The declarator's own brackets, right after its name.
-        let own = d.get(1).filter(|t| t.is_punct(text, '[')).and_then(|_| matching(text, d, 1).map(|c| (1, c)));
+        let own =
+            d.get(1).filter(|t| t.is_punct(text, '[')).and_then(|_| matching(text, d, 1).map(|c| (1, c)));
         if let (Some((open, close)), Some(init)) = (own, init)
             && close == open + 1
             && let Some(size) = constructor_size(text, init)
@@ -104,7 +106,11 @@ pub(super) fn declaration(text: &str, toks: &[Token], edits: &mut Vec<Insert>) {
         // The comma after an array declarator ends the declaration here.
         let comma = q + range.end;
         if own.is_some() && k + 1 < declarators.len() && toks[comma].is_punct(text, ',') {
-            edits.push(Insert { start: toks[comma].start, end: toks[comma].end, text: format!("; {repeated}") });
+            edits.push(Insert {
+                start: toks[comma].start,
+                end: toks[comma].end,
+                text: format!("; {repeated}"),
+            });
         }
     }
 }
@@ -294,9 +300,14 @@ mod tests {
     #[test]
     fn declarators_after_an_array_are_their_own_declarations() {
         assert_eq!(declared("mat3 birdMat[2], bdMat;"), "mat3 birdMat[2]; mat3 bdMat;");
-        assert_eq!(declared("const highp vec3 a[2] = vec3[2](x, y), b = x;"), "const highp vec3 a[2] = vec3[2](x, y); const vec3 b = x;");
+        assert_eq!(
+            declared("const highp vec3 a[2] = vec3[2](x, y), b = x;"),
+            "const highp vec3 a[2] = vec3[2](x, y); const vec3 b = x;"
+        );
         // Nothing to split: no array, an array last, or an array type for all.
-        for same in ["vec3 a, b;", "vec3 a, b[2];", "float[2] a, b;", "return a, b;", "void f(float a[2], float b);"] {
+        for same in
+            ["vec3 a, b;", "vec3 a, b[2];", "float[2] a, b;", "return a, b;", "void f(float a[2], float b);"]
+        {
             assert_eq!(declared(same), same);
         }
     }
@@ -304,7 +315,10 @@ mod tests {
     #[test]
     fn unsized_arrays_take_their_initialisers_size() {
         assert_eq!(declared("uint[] c = uint[151](1u, 2u);"), "uint[151] c = uint[151](1u, 2u);");
-        assert_eq!(declared("float a[] = float[](1., f(2., 3.), 4.);"), "float a[3] = float[](1., f(2., 3.), 4.);");
+        assert_eq!(
+            declared("float a[] = float[](1., f(2., 3.), 4.);"),
+            "float a[3] = float[](1., f(2., 3.), 4.);"
+        );
         assert_eq!(declared("float a[] = b;"), "float a[] = b;", "no constructor: left to naga's error");
     }
 

@@ -14,8 +14,8 @@ use super::{
 use crate::accuracy::{Accel, SphereForm, TriangleForm};
 use crate::bvh::{Aabb, Bvh, TRIANGLE_BIT};
 use crate::camera::Ray;
-use crate::gpu_scene::{GpuBvh, GpuBvhNode, GpuSceneData};
 use crate::frame::FrameParams;
+use crate::gpu_scene::{GpuBvh, GpuBvhNode, GpuSceneData};
 use crate::scene::{Scene, Triangle};
 
 /// Twin of `PreparedRay` in the shader: what the tests need of the ray alone.

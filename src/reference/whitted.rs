@@ -255,9 +255,8 @@ mod tests {
     /// reflects. A mirror reflects all of it.
     #[test]
     fn glass_splits_a_ray_by_its_reflectance_and_a_mirror_reflects_it_whole() {
-        let scene =
-            crate::loader::from_toml("[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n", "glass.toml")
-                .unwrap_or_else(|e| panic!("{e}"));
+        let scene = crate::loader::from_toml("[camera]\nfrom = [0, 0, 10]\nto = [0, 0, 0]\n", "glass.toml")
+            .unwrap_or_else(|e| panic!("{e}"));
         let frame = crate::reference::Frame::for_rays(&scene).unwrap();
         let tint = DVec3::new(0.9, 0.8, 0.7);
         let glass = Material::glass(1.5, tint);

@@ -189,7 +189,11 @@ mod tests {
         assert_eq!(cases[1].setup.knobs.samples, Some(4));
         assert_eq!(cases[1].tolerance, Tolerance::default());
         assert_eq!(cases[1].tolerance.effective(), Tolerance::PORTABLE);
-        let exact = parse("[[case]]\nname = \"a\"\nshader = \"x\"\ntolerance = \"exact\"\n", "s.toml", Path::new("d"));
+        let exact = parse(
+            "[[case]]\nname = \"a\"\nshader = \"x\"\ntolerance = \"exact\"\n",
+            "s.toml",
+            Path::new("d"),
+        );
         assert_eq!(exact.unwrap()[0].tolerance, Tolerance::EXACT);
     }
 

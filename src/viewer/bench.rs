@@ -15,8 +15,8 @@ use raysandbox::renderer::FrameParams;
 
 use super::events::Event;
 use super::panel::lean_style;
-use super::script::{FrameDone, Interactive, Script};
 use super::reload::WATCH_DEBOUNCE;
+use super::script::{FrameDone, Interactive, Script};
 use super::stats::FrameStages;
 use super::view::ViewState;
 

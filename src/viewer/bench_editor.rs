@@ -11,9 +11,9 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use super::script::{FrameDone, Script};
 use super::editor::text_id;
 use super::events::Event;
+use super::script::{FrameDone, Script};
 use super::view::ViewState;
 
 /// Frames per measured phase.

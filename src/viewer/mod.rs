@@ -26,7 +26,6 @@
 
 mod bench;
 mod bench_editor;
-mod script;
 mod compositor;
 mod editor;
 mod error_view;
@@ -37,6 +36,7 @@ mod reload;
 mod running;
 mod save;
 mod scene_load;
+mod script;
 mod selection;
 mod site_input;
 mod stats;

@@ -19,10 +19,10 @@ use raysandbox::params::{ParamValues, ParamsLayout};
 use raysandbox::renderer::{FrameParams, Renderer};
 use raysandbox::scene::Scene;
 
-use super::script::{FrameDone, Script};
 use super::compositor::{Compositor, Overlay};
 use super::error_view::{ErrorView, error_size};
 use super::events::{Event, EventLog};
+use super::script::{FrameDone, Script};
 mod editing;
 mod window_events;
 

@@ -49,8 +49,9 @@ impl SceneLoader {
         let proxy = self.proxy.clone();
         let spawned = std::thread::Builder::new().name("scene loader".into()).spawn(move || {
             let started = Instant::now();
-            let result =
-                raysandbox::loader::load(&path).map_err(|e| (e.location().cloned(), e.to_string())).map(|mut scene| {
+            let result = raysandbox::loader::load(&path)
+                .map_err(|e| (e.location().cloned(), e.to_string()))
+                .map(|mut scene| {
                     let geometry = GeometryFacts::of(&scene);
                     raysandbox::auto::apply_knobs(&mut scene, &knobs, &geometry);
                     // Accumulation is the viewer's setting, not the file's.

@@ -295,8 +295,16 @@ fn pngs_are_opaque_unless_alpha_is_asked_for() {
     }
     let dir = tempfile::tempdir().unwrap();
     let shaders = [
-        ("unset.glsl", "void mainImage(out vec4 c, in vec2 p) {\n    c.rgb = vec3(0.0, 1.0, 0.0);\n}\n", None),
-        ("quarter.glsl", "void mainImage(out vec4 c, in vec2 p) {\n    c = vec4(0.0, 1.0, 0.0, 0.25);\n}\n", Some(64)),
+        (
+            "unset.glsl",
+            "void mainImage(out vec4 c, in vec2 p) {\n    c.rgb = vec3(0.0, 1.0, 0.0);\n}\n",
+            None,
+        ),
+        (
+            "quarter.glsl",
+            "void mainImage(out vec4 c, in vec2 p) {\n    c = vec4(0.0, 1.0, 0.0, 0.25);\n}\n",
+            Some(64),
+        ),
         ("quarter.frag", "void main() {\n    gl_FragColor = vec4(0.0, 1.0, 0.0, 0.25);\n}\n", Some(64)),
         (
             "half.wgsl",
@@ -312,7 +320,11 @@ fn pngs_are_opaque_unless_alpha_is_asked_for() {
         let opaque = raysandbox(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
         assert!(opaque.status.success(), "{name}: {}", stderr(&opaque));
         let image = load_png(&out);
-        assert!(image.pixels().all(|p| p.0[3] == 255 && p.0[1] == 255), "{name}: {:?}", image.get_pixel(0, 0));
+        assert!(
+            image.pixels().all(|p| p.0[3] == 255 && p.0[1] == 255),
+            "{name}: {:?}",
+            image.get_pixel(0, 0)
+        );
         let Some(kept) = kept else { continue };
         let with_alpha = raysandbox(&[&args[..], &["--alpha", "--out", out.to_str().unwrap()]].concat());
         assert!(with_alpha.status.success(), "{name}: {}", stderr(&with_alpha));

@@ -96,7 +96,13 @@ pub const SRGB_ON_LAVAPIPE: Tolerance =
 /// floor of every example scene covers more than a fifth) or any two-level change.
 /// Elsewhere the tolerance for other drivers (`max_mean`, and `max_noticeable_fraction`
 /// of pixels off by more than `ImageDiff::NOTICEABLE`) applies.
-pub fn check_golden(name: &str, stored: Stored, actual: &RgbaImage, max_mean: f64, max_noticeable_fraction: f64) {
+pub fn check_golden(
+    name: &str,
+    stored: Stored,
+    actual: &RgbaImage,
+    max_mean: f64,
+    max_noticeable_fraction: f64,
+) {
     let golden = root().join("tests/golden").join(format!("{name}.png"));
     let ci = std::env::var_os("CI").is_some();
     let lavapipe = gpu().is_some_and(|gpu| gpu.adapter.get_info().name.contains("llvmpipe"));

@@ -259,9 +259,11 @@ fn the_dialect_can_be_given() {
     std::fs::write(&path, text).unwrap();
     let gpu = the_gpu();
     let scene = raysandbox::loader::builtin();
-    for (dialect, want) in
-        [(None, [255, 0, 0]), (Some(Dialect::GlslSandbox), [255, 0, 0]), (Some(Dialect::Shadertoy), [0, 255, 0])]
-    {
+    for (dialect, want) in [
+        (None, [255, 0, 0]),
+        (Some(Dialect::GlslSandbox), [255, 0, 0]),
+        (Some(Dialect::Shadertoy), [0, 255, 0]),
+    ] {
         let shader = ComposedShader::compose_as(&path, &Disk, dialect).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(shader.dialect, dialect.unwrap_or(Dialect::GlslSandbox));
         let renderer =

@@ -1,4 +1,7 @@
-use crate::common::{EXAMPLE_SCENES, SRGB_ON_LAVAPIPE, Stored, check_golden, example_scene, gpu_render, require_gpu, resolution_for};
+use crate::common::{
+    EXAMPLE_SCENES, SRGB_ON_LAVAPIPE, Stored, check_golden, example_scene, gpu_render, require_gpu,
+    resolution_for,
+};
 use raysandbox::renderer::Output;
 
 /// Each example scene at 320 pixels wide matches `tests/golden/<scene>.png`.

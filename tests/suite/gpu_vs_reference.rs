@@ -186,9 +186,11 @@ fn lambert_default_grey_and_two_sided_surfaces_have_their_closed_form() {
     assert_eq!(sphere.materials[0].color, raysandbox::scene::DEFAULT_COLOR);
     // The triangle faces away from the camera ((b - a) x (c - a) points to -z).
     let back = "[[triangles]]\nvertices = [[-2, -2, 0], [0, 2, 0], [2, -2, 0]]\n";
-    let triangle =
-        raysandbox::loader::from_toml(&source.replace("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n", back), "t.toml")
-            .unwrap();
+    let triangle = raysandbox::loader::from_toml(
+        &source.replace("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n", back),
+        "t.toml",
+    )
+    .unwrap();
     let resolution = [33, 33];
     let centre = 16 * 33 + 16;
     for (what, scene) in [("sphere", sphere), ("back of a triangle", triangle)] {

@@ -13,6 +13,8 @@ mod auto;
 /// The BVH against brute force: same hits, degenerate inputs, the extremes, 100k
 /// triangles from an OBJ, the tree kept across reloads.
 mod bvh;
+/// Paths, `path:symbol`s and links cited in docs and comments exist.
+mod citations;
 /// The CLI binary, run as a user would.
 mod cli;
 /// Numerical stability at the extremes, per accuracy variant.
@@ -42,6 +44,8 @@ mod shaders;
 mod snapshot;
 /// Scene-specialised pipelines: the same image as the generic one, and the cache.
 mod specialise;
+/// The code's layers and circles against docs/architecture.md.
+mod structure;
 /// The interactive viewer under Xvfb: layout, orbit, screenshot key, reload, knobs,
 /// accumulation, clean exit.
 mod viewer;

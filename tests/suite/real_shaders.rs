@@ -64,7 +64,10 @@ fn declarators_after_an_array_keep_their_own_type() {
 fn a_constructed_array_is_indexed_at_run_time() {
     require_gpu!();
     let image = render(&test_shader("constructed_index.glsl"));
-    assert_eq!([rgb(&image, 0, 0), rgb(&image, 1, 0), rgb(&image, 2, 0)], [[64, 0, 0], [0, 128, 0], [0, 0, 255]]);
+    assert_eq!(
+        [rgb(&image, 0, 0), rgb(&image, 1, 0), rgb(&image, 2, 0)],
+        [[64, 0, 0], [0, 128, 0], [0, 0, 255]]
+    );
     assert_eq!(rgb(&image, 3, 3), [64, 0, 0], "x = 3 is index 0 again");
 }
 
@@ -118,9 +121,13 @@ fn an_overfull_matrix_constructor_is_a_located_error_with_a_hint() {
     .unwrap();
     let gpu = gpu().unwrap();
     let shader = ComposedShader::compose(&path, &Disk).unwrap();
-    let Err(raysandbox::renderer::RenderError::Shader(error)) =
-        Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &raysandbox::loader::builtin(), Output::Shaded, shader)
-    else {
+    let Err(raysandbox::renderer::RenderError::Shader(error)) = Renderer::with_shader(
+        &gpu.device,
+        OFFSCREEN_FORMAT,
+        &raysandbox::loader::builtin(),
+        Output::Shaded,
+        shader,
+    ) else {
         panic!("the constructor compiled: naga has closed the gap, and this rule can go");
     };
     assert_eq!(error.location().map(|l| l.line), Some(2), "{error}");
@@ -185,7 +192,11 @@ fn naga_panics_are_errors_and_the_copy_avoids_them() {
         let out = dir.path().join("out.png");
         let run = |unpatched: bool| {
             let mut command = Command::new(env!("CARGO_BIN_EXE_raysandbox"));
-            command.args(["render", "--width", "8", "--height", "4", "--shader"]).arg(&shader).arg("--out").arg(&out);
+            command
+                .args(["render", "--width", "8", "--height", "4", "--shader"])
+                .arg(&shader)
+                .arg("--out")
+                .arg(&out);
             if unpatched {
                 command.env(raysandbox::out_arguments::UNPATCHED_ENV, "1");
             }
@@ -294,15 +305,16 @@ fn typing_mutations_of_real_shaders_never_crash() {
         for _ in 0..per_shader {
             let mutated = mutate(&text, &mut rng);
             std::fs::write(&path, &mutated).unwrap();
-            let result = ComposedShader::compose(&path, &Disk).map_err(raysandbox::renderer::RenderError::from).and_then(
-                |shader| Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader),
-            );
+            let result = ComposedShader::compose(&path, &Disk)
+                .map_err(raysandbox::renderer::RenderError::from)
+                .and_then(|shader| {
+                    Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader)
+                });
             match result {
                 Ok(_) => built += 1,
-                Err(raysandbox::renderer::RenderError::Shader(raysandbox::shader::ShaderError::Internal {
-                    error,
-                    ..
-                })) => internal.push(format!("{}: {error}\n{mutated}", source.display())),
+                Err(raysandbox::renderer::RenderError::Shader(
+                    raysandbox::shader::ShaderError::Internal { error, .. },
+                )) => internal.push(format!("{}: {error}\n{mutated}", source.display())),
                 Err(_) => refused += 1,
             }
         }

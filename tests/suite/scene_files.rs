@@ -126,7 +126,8 @@ fn missing_field_is_located_at_its_table() {
 
 #[test]
 fn missing_camera_is_an_error() {
-    let e = raysandbox::loader::from_toml("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\n", "test.toml").unwrap_err();
+    let e = raysandbox::loader::from_toml("[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\n", "test.toml")
+        .unwrap_err();
     assert!(e.to_string().contains("camera"), "{e}");
     located(&e);
 }
@@ -231,8 +232,8 @@ fn a_light_intensity_may_be_zero_but_not_negative() {
     let e = error_of(&light("-0.5"));
     assert!(matches!(e.kind(), Some(SceneErrorKind::NegativeColor { what: "light intensity", .. })), "{e}");
     assert_eq!(located(&e), (7, 13));
-    let dark =
-        raysandbox::loader::from_toml(&format!("{HEADER}{}", light("0.0")), "test.toml").unwrap_or_else(|e| panic!("{e}"));
+    let dark = raysandbox::loader::from_toml(&format!("{HEADER}{}", light("0.0")), "test.toml")
+        .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(dark.lights[0].intensity, 0.0);
 }
 
@@ -251,8 +252,11 @@ fn degenerate_cameras_are_load_time_errors() {
         assert_eq!(located(&e).0, line, "{e}");
         assert!(e.to_string().contains(word), "{e}");
     }
-    let e = raysandbox::loader::from_toml(&format!("{HEADER}[film]\nwidth = 0\nheight = 1\ndistance = 1\n"), "test.toml")
-        .unwrap_err();
+    let e = raysandbox::loader::from_toml(
+        &format!("{HEADER}[film]\nwidth = 0\nheight = 1\ndistance = 1\n"),
+        "test.toml",
+    )
+    .unwrap_err();
     assert!(matches!(e.kind(), Some(SceneErrorKind::NotPositive { .. })), "{e}");
     assert_eq!(located(&e), (5, 9));
     assert!(matches!(
@@ -291,10 +295,12 @@ fn bad_lens_values_are_located_at_the_value() {
         assert!(e.to_string().contains(word), "{e}");
     }
     // Valid lenses load, and only an aperture compiles the lens code in.
-    let lens = raysandbox::loader::from_toml(&format!("{HEADER}aperture = 0.05\nfocus = 6.0\n"), "t").unwrap();
+    let lens =
+        raysandbox::loader::from_toml(&format!("{HEADER}aperture = 0.05\nfocus = 6.0\n"), "t").unwrap();
     assert_eq!(lens.camera.lens, raysandbox::camera::Lens { aperture: 0.05, focus: Some(6.0) });
     assert!(lens.accuracy.lens);
-    let pinhole = raysandbox::loader::from_toml(&format!("{HEADER}aperture = 0\nfocus = 6.0\n"), "t").unwrap();
+    let pinhole =
+        raysandbox::loader::from_toml(&format!("{HEADER}aperture = 0\nfocus = 6.0\n"), "t").unwrap();
     assert!(!pinhole.accuracy.lens && pinhole.camera.lens.is_pinhole());
     assert_eq!(raysandbox::loader::from_toml(HEADER, "t").unwrap().camera.focus_distance(), 10.0);
 }
@@ -379,7 +385,8 @@ fn documented_scene_examples_parse() {
     assert_eq!((scene.spheres.len(), scene.triangles.len(), scene.lights.len()), (1, 3 + knot, 2));
     // The README's, as a file beside the example scenes (its model is ../models/knot.obj).
     let block = toml_block("README.md", "**A scene file.**");
-    let scene = raysandbox::loader::from_toml(&block, "examples/scenes/tour.toml").unwrap_or_else(|e| panic!("{e}"));
+    let scene =
+        raysandbox::loader::from_toml(&block, "examples/scenes/tour.toml").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((scene.spheres.len(), scene.triangles.len(), scene.lights.len()), (1, knot, 1));
 }
 

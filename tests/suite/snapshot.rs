@@ -129,8 +129,11 @@ fn the_default_tolerance_allows_one_level_and_exact_none() {
     }
     let work = tempfile::tempdir().unwrap();
     let dir = work.path();
-    std::fs::write(dir.join("snapshots.toml"), "[[case]]\nname = \"flat\"\nshader = \"flat.frag\"\nsize = [32, 16]\n")
-        .unwrap();
+    std::fs::write(
+        dir.join("snapshots.toml"),
+        "[[case]]\nname = \"flat\"\nshader = \"flat.frag\"\nsize = [32, 16]\n",
+    )
+    .unwrap();
     std::fs::write(dir.join("flat.frag"), flat(128)).unwrap();
     assert!(snapshot(dir, &["--bless"]).status.success());
     std::fs::write(dir.join("flat.frag"), flat(129)).unwrap();
@@ -176,7 +179,8 @@ fn a_panicking_case_is_an_error_and_the_rest_run() {
     let out = text(&run);
     assert_eq!(run.status.code(), Some(1), "{out}");
     assert!(
-        out.lines().any(|l| l.starts_with("ERROR") && l.contains("panics") && l.contains("internal error in naga")),
+        out.lines()
+            .any(|l| l.starts_with("ERROR") && l.contains("panics") && l.contains("internal error in naga")),
         "{out}"
     );
     assert!(out.lines().any(|l| l.starts_with("PASS") && l.contains("flat")), "{out}");

@@ -68,7 +68,11 @@ fn a_naga_panic_never_ends_the_viewer() {
     assert!(failed["line"].is_null(), "naga's panic has no place in the file: {failed}");
     std::thread::sleep(Duration::from_millis(300));
     // Above the error overlay, which takes the bottom of the image.
-    assert_eq!(pixel(&x.screenshot(&viewer.window, &shot), 160, 40), [0, 255, 0], "the last good image stays");
+    assert_eq!(
+        pixel(&x.screenshot(&viewer.window, &shot), 160, 40),
+        [0, 255, 0],
+        "the last good image stays"
+    );
     assert!(viewer.process.0.try_wait().unwrap().is_none(), "still running");
     quit_cleanly(&x, &mut viewer);
 
@@ -76,7 +80,8 @@ fn a_naga_panic_never_ends_the_viewer() {
     // (Its reload_failed comes before the first frame, among the events already seen.)
     let mut viewer = Viewer::start_with(&x, dir, &["--size", "320x180", "--shader", "s.frag"], &env);
     let internal = |e: &Value| {
-        e["event"] == "reload_failed" && e["message"].as_str().is_some_and(|m| m.contains("internal error in naga"))
+        e["event"] == "reload_failed"
+            && e["message"].as_str().is_some_and(|m| m.contains("internal error in naga"))
     };
     assert_eq!(viewer.count(internal), 1);
     quit_cleanly(&x, &mut viewer);
@@ -161,7 +166,8 @@ fn a_narrow_window_puts_the_editor_over_the_image() {
         let mean = green / n;
         (40..200).contains(&mean)
     };
-    let img = x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "the editor over green", darkened);
+    let img =
+        x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "the editor over green", darkened);
     // The image's left part is not covered.
     assert_eq!(pixel(&img, left + 5, 390), [0, 255, 0]);
     viewer.press_until(&x, "ctrl+e", "the editor closed", is_editor("closed"));

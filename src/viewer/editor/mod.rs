@@ -385,8 +385,10 @@ impl Editor {
             }
             // The name last, cut to the width left: a long path must not widen the editor.
             let dirty = if self.is_dirty() { " •" } else { "" };
-            ui.add(egui::Label::new(egui::RichText::new(format!("{}{dirty}", self.name)).strong()).truncate())
-                .on_hover_text(&self.name);
+            ui.add(
+                egui::Label::new(egui::RichText::new(format!("{}{dirty}", self.name)).strong()).truncate(),
+            )
+            .on_hover_text(&self.name);
         });
         let editor_id = text_id();
         if let Some(query) = &mut self.find {
@@ -427,8 +429,7 @@ impl Editor {
                         edit = edit.background_color(egui::Color32::TRANSPARENT);
                     }
                     let response = ui.add(
-                        edit
-                            .lock_focus(true)
+                        edit.lock_focus(true)
                             .interactive(!self.read_only)
                             .desired_width(f32::INFINITY)
                             .desired_rows(40)
@@ -566,8 +567,8 @@ mod tests {
         let path = dir.path().join("s.frag");
         std::fs::write(&path, text).unwrap();
         // Recovery files in the test's own directory, never the user's.
-        let editor =
-            Editor::new(Some(path.clone()), Dialect::GlslSandbox, "").with_recovery_dir(&dir.path().join("state"));
+        let editor = Editor::new(Some(path.clone()), Dialect::GlslSandbox, "")
+            .with_recovery_dir(&dir.path().join("state"));
         (dir, path, editor)
     }
 

@@ -66,9 +66,7 @@ pub fn text_hash(bytes: &[u8]) -> u64 {
 
 /// The absolute form of `file`, as recovery files name it.
 fn absolute(file: &Path) -> PathBuf {
-    std::fs::canonicalize(file)
-        .or_else(|_| std::path::absolute(file))
-        .unwrap_or_else(|_| file.to_path_buf())
+    std::fs::canonicalize(file).or_else(|_| std::path::absolute(file)).unwrap_or_else(|_| file.to_path_buf())
 }
 
 /// The recovery file of `file` in `dir`.
@@ -76,7 +74,12 @@ pub fn path_in(dir: &Path, file: &Path) -> PathBuf {
     let file = absolute(file);
     let name: String = file
         .file_name()
-        .map(|n| n.to_string_lossy().chars().filter(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_')).collect())
+        .map(|n| {
+            n.to_string_lossy()
+                .chars()
+                .filter(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_'))
+                .collect()
+        })
         .unwrap_or_default();
     dir.join(format!("{name}-{:016x}.recovery.json", text_hash(file.as_os_str().as_encoded_bytes())))
 }

@@ -1,7 +1,7 @@
 // `out` and `inout` arguments that are a component, an element or a field of a
 // variable. naga 30's GLSL front end passes them as pointers into the variable, and its
 // SPIR-V writer panics on that ("Expression [N] is not cached!"): the regression shader
-// of the guard and of src/glsl/out_arguments.rs. Green when GLSL's copy-in, copy-out
+// of the guard and of src/out_arguments.rs. Green when GLSL's copy-in, copy-out
 // happened for each.
 struct Pair { float a; vec2 b; };
 
