@@ -181,118 +181,147 @@ fn parse_size(text: &str) -> Result<[u32; 2], String> {
 #[derive(Subcommand)]
 enum Command {
     /// Render a scene to a PNG file on the GPU.
-    Render {
-        /// Scene file (TOML); the built-in scene when omitted.
-        #[arg(long)]
-        scene: Option<PathBuf>,
-        /// Where to write the PNG.
-        #[arg(long)]
-        out: PathBuf,
-        /// A fragment shader, WGSL (see shaders/prelude.wgsl) or GLSL from GLSL Sandbox
-        /// or Shadertoy (.frag, .glsl); the built-in ray tracer when omitted.
-        #[arg(long)]
-        shader: Option<PathBuf>,
-        /// Image width in pixels [default: 640, or derived from --height and the film's aspect].
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
-        width: Option<u32>,
-        /// Image height in pixels [default: derived from the width and the film's aspect].
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
-        height: Option<u32>,
-        /// Render with the f64 CPU reference renderer instead of the GPU.
-        #[arg(long)]
-        reference: bool,
-        /// The shader's language, when its extension and text do not tell (.wgsl is
-        /// WGSL; .frag/.glsl are GLSL Sandbox or Shadertoy by what they define).
-        #[arg(long, value_enum)]
-        dialect: Option<Dialect>,
-        /// The clock, in seconds.
-        #[arg(long, default_value_t = 0.0)]
-        time: f32,
-        /// Draw this many frames, 1/60 s apart from --time, each reading the one before
-        /// as its previous frame (the back buffer); the last is written.
-        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
-        frames: u32,
-        /// The mouse, in pixels from the top-left of the image, held down since the first
-        /// frame (each dialect sees it its own way: y up for GLSL).
-        #[arg(long, value_parser = parse_mouse)]
-        mouse: Option<[f32; 2]>,
-        /// Keep the alpha the shader returns in the PNG; without it the PNG is opaque,
-        /// as the window (and GLSL Sandbox and Shadertoy) show the image.
-        #[arg(long)]
-        alpha: bool,
-        #[command(flatten)]
-        knobs: Knobs,
-    },
+    Render(RenderArgs),
     /// Screenshot tests: render every case of DIR/snapshots.toml headless and compare it
     /// with DIR/golden/<case>.png; exits non-zero if any case fails or has no golden.
-    Snapshot {
-        /// The directory holding snapshots.toml and golden/.
-        dir: PathBuf,
-        /// Write the goldens of failing and new cases (and say which).
-        #[arg(long)]
-        bless: bool,
-        /// Run only the cases whose name contains this.
-        #[arg(long)]
-        filter: Option<String>,
-        /// Also write a JUnit XML report here, for CI systems.
-        #[arg(long)]
-        junit: Option<PathBuf>,
-        /// Every case must match its golden byte for byte, whatever its tolerance: for
-        /// goldens made on the machine that checks them (other CPUs and GPUs round
-        /// differently; see docs/headless.md, "Determinism and adapters").
-        #[arg(long)]
-        exact: bool,
-    },
+    Snapshot(SnapshotArgs),
     /// Validate a scene file and print what its shader will contain, each accuracy knob
     /// with where it came from, and the facts of the scene that bear on it.
-    Check {
-        /// Scene file (TOML).
-        scene: PathBuf,
-        #[command(flatten)]
-        knobs: Knobs,
-    },
+    Check(CheckArgs),
     /// Measure ms/frame and rays/s of the GPU renderer and the CPU reference.
-    Bench {
-        /// `viewer` measures the window instead: frame times with the panel hidden and
-        /// shown against a bare offscreen render, and frames where only the panel changes.
-        /// `reload` measures save-to-new-pixels latency of hot reload over --frames saves
-        /// (at least 20).
-        /// `accuracy` runs every accuracy variant on scenes with the extremes and writes a
-        /// Markdown report, a CSV and a PNG plot (see --report).
-        /// `scale` times tori of 1 to 1M triangles at 640x360, BVH against brute force, and
-        /// writes scale.md, scale.csv and scale.png (see --report).
-        /// `specialise` times pipelines specialised for the scene against the generic one
-        /// on three scenes and writes specialise.md (see --report).
-        /// `auto` runs the sweeps behind the `auto` knobs' thresholds and writes auto.md.
-        /// `editor` measures the in-window editor on a 500-line shader: frames idle and
-        /// while typing, and a keystroke and pause to new pixels.
-        #[arg(value_parser = ["viewer", "reload", "editor", "accuracy", "scale", "specialise", "auto"])]
-        what: Option<String>,
-        /// Scene file (TOML); the built-in scene when omitted.
-        #[arg(long)]
-        scene: Option<PathBuf>,
-        /// Image width in pixels.
-        #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..))]
-        width: u32,
-        /// Image height in pixels.
-        #[arg(long, default_value_t = 360, value_parser = clap::value_parser!(u32).range(1..))]
-        height: u32,
-        /// GPU frames to time.
-        #[arg(long, default_value_t = 50)]
-        frames: usize,
-        /// CPU reference frames to time.
-        #[arg(long, default_value_t = 5)]
-        cpu_frames: usize,
-        /// For `bench accuracy`: a directory to write accuracy.md, accuracy.csv and
-        /// accuracy.png into.
-        #[arg(long)]
-        report: Option<PathBuf>,
-        /// For `bench viewer`: run it this many times, each in a fresh process, and
-        /// count the runs whose window frames are slow against their paired offscreen
-        /// renders (fails if any is).
-        #[arg(long)]
-        runs: Option<usize>,
-    },
+    Bench(BenchArgs),
+}
+
+/// The options of `raysandbox render`.
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// Scene file (TOML); the built-in scene when omitted.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// Where to write the PNG.
+    #[arg(long)]
+    out: PathBuf,
+    /// A fragment shader, WGSL (see shaders/prelude.wgsl) or GLSL from GLSL Sandbox
+    /// or Shadertoy (.frag, .glsl); the built-in ray tracer when omitted.
+    #[arg(long)]
+    shader: Option<PathBuf>,
+    /// Image width in pixels [default: 640, or derived from --height and the film's aspect].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    width: Option<u32>,
+    /// Image height in pixels [default: derived from the width and the film's aspect].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    height: Option<u32>,
+    /// Render with the f64 CPU reference renderer instead of the GPU.
+    #[arg(long)]
+    reference: bool,
+    /// The shader's language, when its extension and text do not tell (.wgsl is
+    /// WGSL; .frag/.glsl are GLSL Sandbox or Shadertoy by what they define).
+    #[arg(long, value_enum)]
+    dialect: Option<Dialect>,
+    /// The clock, in seconds.
+    #[arg(long, default_value_t = 0.0)]
+    time: f32,
+    /// Draw this many frames, 1/60 s apart from --time, each reading the one before
+    /// as its previous frame (the back buffer); the last is written.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    frames: u32,
+    /// The mouse, in pixels from the top-left of the image, held down since the first
+    /// frame (each dialect sees it its own way: y up for GLSL).
+    #[arg(long, value_parser = parse_mouse)]
+    mouse: Option<[f32; 2]>,
+    /// Keep the alpha the shader returns in the PNG; without it the PNG is opaque,
+    /// as the window (and GLSL Sandbox and Shadertoy) show the image.
+    #[arg(long)]
+    alpha: bool,
+    #[command(flatten)]
+    knobs: Knobs,
+}
+
+/// The options of `raysandbox snapshot`.
+#[derive(clap::Args)]
+struct SnapshotArgs {
+    /// The directory holding snapshots.toml and golden/.
+    dir: PathBuf,
+    /// Write the goldens of failing and new cases (and say which).
+    #[arg(long)]
+    bless: bool,
+    /// Run only the cases whose name contains this.
+    #[arg(long)]
+    filter: Option<String>,
+    /// Also write a JUnit XML report here, for CI systems.
+    #[arg(long)]
+    junit: Option<PathBuf>,
+    /// Every case must match its golden byte for byte, whatever its tolerance: for
+    /// goldens made on the machine that checks them (other CPUs and GPUs round
+    /// differently; see docs/headless.md, "Determinism and adapters").
+    #[arg(long)]
+    exact: bool,
+}
+
+/// The options of `raysandbox check`.
+#[derive(clap::Args)]
+struct CheckArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    #[command(flatten)]
+    knobs: Knobs,
+}
+
+/// The benchmarks of `raysandbox bench` (without one: the GPU renderer against the CPU
+/// reference).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum BenchName {
+    Viewer,
+    Reload,
+    Editor,
+    Accuracy,
+    Scale,
+    Specialise,
+    Auto,
+}
+
+/// The options of `raysandbox bench`.
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// `viewer` measures the window instead: frame times with the panel hidden and
+    /// shown against a bare offscreen render, and frames where only the panel changes.
+    /// `reload` measures save-to-new-pixels latency of hot reload over --frames saves
+    /// (at least 20).
+    /// `accuracy` runs every accuracy variant on scenes with the extremes and writes a
+    /// Markdown report, a CSV and a PNG plot (see --report).
+    /// `scale` times tori of 1 to 1M triangles at 640x360, BVH against brute force, and
+    /// writes scale.md, scale.csv and scale.png (see --report).
+    /// `specialise` times pipelines specialised for the scene against the generic one
+    /// on three scenes and writes specialise.md (see --report).
+    /// `auto` runs the sweeps behind the `auto` knobs' thresholds and writes auto.md.
+    /// `editor` measures the in-window editor on a 500-line shader: frames idle and
+    /// while typing, and a keystroke and pause to new pixels.
+    #[arg(value_enum)]
+    what: Option<BenchName>,
+    /// Scene file (TOML); the built-in scene when omitted.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..))]
+    width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 360, value_parser = clap::value_parser!(u32).range(1..))]
+    height: u32,
+    /// GPU frames to time.
+    #[arg(long, default_value_t = 50)]
+    frames: usize,
+    /// CPU reference frames to time.
+    #[arg(long, default_value_t = 5)]
+    cpu_frames: usize,
+    /// For `bench accuracy`: a directory to write accuracy.md, accuracy.csv and
+    /// accuracy.png into.
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// For `bench viewer`: run it this many times, each in a fresh process, and
+    /// count the runs whose window frames are slow against their paired offscreen
+    /// renders (fails if any is).
+    #[arg(long)]
+    runs: Option<usize>,
 }
 
 /// The image size of the accumulation rows of `bench accuracy`: the f64 reference
@@ -319,163 +348,118 @@ pub fn run() -> Result<()> {
         });
     };
     match command {
-        Command::Render {
-            scene,
-            shader,
-            out,
-            width,
-            height,
-            reference,
-            dialect,
-            time,
-            frames,
-            mouse,
-            alpha,
-            knobs,
-        } => {
-            if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
-                bail!("--out {}: the output must be a .png file", out.display());
-            }
-            if reference && shader.is_some() {
-                bail!("--reference renders the built-in ray tracer only; it cannot run --shader");
-            }
-            let setup = raysandbox::snapshot::Setup {
-                shader,
-                dialect,
-                scene,
-                width,
-                height,
-                time,
-                frames,
-                mouse,
-                knobs: knobs.chosen(),
-                alpha,
-            };
-            // Composed first: a bad scene or shader fails before the GPU starts.
-            let prepared = setup.prepare()?;
-            if prepared.shader.is_none() {
-                for line in check_lines(&prepared.scene, &prepared.decisions, &knobs) {
-                    log::info!("{line}");
-                }
-            }
-            // A GLSL shader has no camera: the film's aspect says nothing about its pixels.
-            if prepared.shader.as_ref().is_none_or(|s| !s.dialect.is_glsl()) {
-                warn_unless_square(&prepared.scene, prepared.frame.resolution);
-            }
-            let resolution = prepared.frame.resolution;
-            let image = if reference {
-                raysandbox::reference::render(&prepared.scene, &prepared.frame).to_rgba8()
-            } else {
-                let gpu = Gpu::headless()?;
-                log::info!("rendering on {}", gpu.adapter_summary());
-                prepared.render_frames(&gpu, frames, alpha)?
-            };
-            image
-                .save_with_format(&out, image::ImageFormat::Png)
-                .with_context(|| format!("cannot write {}", out.display()))?;
-            eprintln!("wrote {} ({}x{})", out.display(), resolution[0], resolution[1]);
-            Ok(())
+        Command::Render(args) => render(args),
+        Command::Snapshot(args) => snapshot(args),
+        Command::Check(args) => check(args),
+        Command::Bench(args) => run_bench(args),
+    }
+}
+
+/// `raysandbox render`: one image of a scene or a shader, on the GPU or the reference.
+fn render(args: RenderArgs) -> Result<()> {
+    let RenderArgs {
+        scene,
+        shader,
+        out,
+        width,
+        height,
+        reference,
+        dialect,
+        time,
+        frames,
+        mouse,
+        alpha,
+        knobs,
+    } = args;
+    if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
+        bail!("--out {}: the output must be a .png file", out.display());
+    }
+    if reference && shader.is_some() {
+        bail!("--reference renders the built-in ray tracer only; it cannot run --shader");
+    }
+    let setup = raysandbox::snapshot::Setup {
+        shader,
+        dialect,
+        scene,
+        width,
+        height,
+        time,
+        frames,
+        mouse,
+        knobs: knobs.chosen(),
+        alpha,
+    };
+    // Composed first: a bad scene or shader fails before the GPU starts.
+    let prepared = setup.prepare()?;
+    if prepared.shader.is_none() {
+        for line in check_lines(&prepared.scene, &prepared.decisions, &knobs) {
+            log::info!("{line}");
         }
-        Command::Snapshot { dir, bless, filter, junit, exact } => {
-            let gpu = Gpu::headless()?;
-            println!("raysandbox snapshot {}: rendering on {}", dir.display(), gpu.adapter_summary());
-            let options = raysandbox::snapshot::Options { bless, filter, exact };
-            let report = raysandbox::snapshot::run(&gpu, &dir, &options)?;
-            println!("{}", report.summary());
-            if let Some(path) = junit {
-                std::fs::write(&path, raysandbox::snapshot::junit::to_xml(&report))
-                    .with_context(|| format!("cannot write {}", path.display()))?;
-            }
-            if report.results.is_empty() {
-                bail!(
-                    "no case ran{}",
-                    options.filter.map(|f| format!(" (--filter {f})")).unwrap_or_default()
-                );
-            }
-            let failures = report.failures();
-            if failures > 0 {
-                bail!("{failures} of {} cases failed", report.results.len());
-            }
-            Ok(())
-        }
-        Command::Check { scene: path, knobs } => {
-            let source = raysandbox::files::read_text(&path, raysandbox::scene::MAX_SCENE_FILE_BYTES)
-                .with_context(|| format!("cannot read {}", path.display()))?;
-            let mut scene = raysandbox::loader::from_toml(&source, &path.display().to_string())?;
-            let decisions = knobs.apply(&mut scene);
-            println!("{}: valid", path.display());
-            for line in check_lines(&scene, &decisions, &knobs) {
-                println!("{line}");
-            }
-            Ok(())
-        }
-        Command::Bench { what: Some(what), frames, report, .. } if what == "accuracy" => {
-            let gpu = Gpu::headless()?;
-            let rows = bench::accuracy_bench(&gpu, frames.min(20))?;
-            let convergence = bench::convergence_bench(&gpu, CONVERGENCE_SIZE)?;
-            let bounces = bench::bounce_bench(&gpu, frames.min(20))?;
-            let markdown = format!(
-                "{}\n{}\n{}\n{}",
-                bench::accuracy_markdown(&rows, &gpu.adapter_summary()),
-                bench::auto_report::auto_markdown(&rows),
-                bench::convergence_markdown(&convergence, CONVERGENCE_SIZE),
-                bench::bounce_markdown(&bounces)
-            );
-            println!("{markdown}");
-            if let Some(dir) = report {
-                write_report(&dir, "accuracy.md", "Accuracy against cost", &markdown)?;
-                std::fs::write(dir.join("accuracy.csv"), bench::accuracy_csv(&rows))?;
-                bench::accuracy_plot(&rows, &dir.join("accuracy.png"))
-                    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-                bench::convergence_plot(&convergence, &dir.join("accumulation.png"))
-                    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-                bench::bounce_plot(&bounces, &dir.join("bounces.png"))
-                    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-                eprintln!(
-                    "wrote accuracy.md, accuracy.csv, accuracy.png, accumulation.png and bounces.png to {}",
-                    dir.display()
-                );
-            }
-            Ok(())
-        }
-        Command::Bench { what: Some(what), frames, report, .. } if what == "scale" => {
-            let gpu = Gpu::headless()?;
-            let rows = bench::scale_bench(&gpu, frames.clamp(1, 10), &bench::scale::SCALE_COUNTS)?;
-            let markdown = bench::scale_markdown(&rows, &gpu.adapter_summary());
-            println!("{markdown}");
-            if let Some(dir) = report {
-                write_report(&dir, "scale.md", "Growth with the triangle count", &markdown)?;
-                std::fs::write(dir.join("scale.csv"), bench::scale_csv(&rows))?;
-                bench::scale_plot(&rows, &dir.join("scale.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-                eprintln!("wrote scale.md, scale.csv and scale.png to {}", dir.display());
-            }
-            Ok(())
-        }
-        Command::Bench { what: Some(what), report, .. } if what == "auto" => {
-            let gpu = Gpu::headless()?;
-            let sweeps = bench::sweeps::sweeps(&gpu)?;
-            let markdown = bench::sweeps::sweeps_markdown(&sweeps, &gpu.adapter_summary());
-            println!("{markdown}");
-            if let Some(dir) = report {
-                write_report(&dir, "auto.md", "The sweeps behind auto", &markdown)?;
-                eprintln!("wrote auto.md to {}", dir.display());
-            }
-            Ok(())
-        }
-        Command::Bench { what: Some(what), frames, report, .. } if what == "specialise" => {
-            let gpu = Gpu::headless()?;
-            let rows = bench::specialise_bench(&gpu, frames.clamp(1, 50))?;
-            let markdown = bench::specialise_markdown(&rows, &gpu.adapter_summary());
-            println!("{markdown}");
-            if let Some(dir) = report {
-                write_report(&dir, "specialise.md", "Specialised pipelines", &markdown)?;
-                eprintln!("wrote specialise.md to {}", dir.display());
-            }
-            Ok(())
-        }
-        Command::Bench { what: Some(what), runs: Some(runs), scene, width, height, frames, .. }
-            if what == "viewer" =>
-        {
+    }
+    // A GLSL shader has no camera: the film's aspect says nothing about its pixels.
+    if prepared.shader.as_ref().is_none_or(|s| !s.dialect.is_glsl()) {
+        warn_unless_square(&prepared.scene, prepared.frame.resolution);
+    }
+    let resolution = prepared.frame.resolution;
+    let image = if reference {
+        raysandbox::reference::render(&prepared.scene, &prepared.frame).to_rgba8()
+    } else {
+        let gpu = Gpu::headless()?;
+        log::info!("rendering on {}", gpu.adapter_summary());
+        prepared.render_frames(&gpu, frames, alpha)?
+    };
+    image
+        .save_with_format(&out, image::ImageFormat::Png)
+        .with_context(|| format!("cannot write {}", out.display()))?;
+    eprintln!("wrote {} ({}x{})", out.display(), resolution[0], resolution[1]);
+    Ok(())
+}
+
+/// `raysandbox snapshot`: every case of a snapshot list against its golden.
+fn snapshot(args: SnapshotArgs) -> Result<()> {
+    let SnapshotArgs { dir, bless, filter, junit, exact } = args;
+    let gpu = Gpu::headless()?;
+    println!("raysandbox snapshot {}: rendering on {}", dir.display(), gpu.adapter_summary());
+    let options = raysandbox::snapshot::Options { bless, filter, exact };
+    let report = raysandbox::snapshot::run(&gpu, &dir, &options)?;
+    println!("{}", report.summary());
+    if let Some(path) = junit {
+        std::fs::write(&path, raysandbox::snapshot::junit::to_xml(&report))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if report.results.is_empty() {
+        bail!("no case ran{}", options.filter.map(|f| format!(" (--filter {f})")).unwrap_or_default());
+    }
+    let failures = report.failures();
+    if failures > 0 {
+        bail!("{failures} of {} cases failed", report.results.len());
+    }
+    Ok(())
+}
+
+/// `raysandbox check`: a scene file validated, and what its shader will contain.
+fn check(args: CheckArgs) -> Result<()> {
+    let CheckArgs { scene: path, knobs } = args;
+    let source = raysandbox::files::read_text(&path, raysandbox::scene::MAX_SCENE_FILE_BYTES)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let mut scene = raysandbox::loader::from_toml(&source, &path.display().to_string())?;
+    let decisions = knobs.apply(&mut scene);
+    println!("{}: valid", path.display());
+    for line in check_lines(&scene, &decisions, &knobs) {
+        println!("{line}");
+    }
+    Ok(())
+}
+
+/// `raysandbox bench`: the benchmark named, or the GPU renderer against the reference.
+fn run_bench(args: BenchArgs) -> Result<()> {
+    let BenchArgs { what, scene, width, height, frames, cpu_frames, report, runs } = args;
+    match (what, runs) {
+        (Some(BenchName::Accuracy), _) => bench_accuracy(frames, report),
+        (Some(BenchName::Scale), _) => bench_scale(frames, report),
+        (Some(BenchName::Auto), _) => bench_auto(report),
+        (Some(BenchName::Specialise), _) => bench_specialise(frames, report),
+        (Some(BenchName::Viewer), Some(runs)) => {
             let mut args =
                 vec![format!("--width={width}"), format!("--height={height}"), format!("--frames={frames}")];
             if let Some(scene) = scene {
@@ -483,7 +467,7 @@ pub fn run() -> Result<()> {
             }
             crate::repeat_bench::repeat_viewer_bench(runs, &args)
         }
-        Command::Bench { what: what @ Some(_), scene, width, height, frames, .. } => {
+        (Some(window @ (BenchName::Viewer | BenchName::Reload | BenchName::Editor)), _) => {
             crate::viewer::run(crate::viewer::ViewerOptions {
                 scene_path: scene,
                 shader_path: None,
@@ -494,14 +478,14 @@ pub fn run() -> Result<()> {
                 size: [width, height],
                 accumulate: false,
                 events: false,
-                bench: Some(match what.as_deref() {
-                    Some("reload") => crate::viewer::BenchKind::Reload(frames.clamp(20, 200)),
-                    Some("editor") => crate::viewer::BenchKind::Editor,
+                bench: Some(match window {
+                    BenchName::Reload => crate::viewer::BenchKind::Reload(frames.clamp(20, 200)),
+                    BenchName::Editor => crate::viewer::BenchKind::Editor,
                     _ => crate::viewer::BenchKind::Frames(frames),
                 }),
             })
         }
-        Command::Bench { what: None, scene, width, height, frames, cpu_frames, .. } => {
+        (None, _) => {
             let scene = load_scene(scene.as_deref())?;
             let gpu = Gpu::headless()?;
             let report = bench::frame_bench(&gpu, &scene, [width, height], frames, cpu_frames)?;
@@ -509,6 +493,76 @@ pub fn run() -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// `bench accuracy`: every accuracy variant, accumulation and bounces, with their report.
+fn bench_accuracy(frames: usize, report: Option<PathBuf>) -> Result<()> {
+    let gpu = Gpu::headless()?;
+    let rows = bench::accuracy_bench(&gpu, frames.min(20))?;
+    let convergence = bench::convergence_bench(&gpu, CONVERGENCE_SIZE)?;
+    let bounces = bench::bounce_bench(&gpu, frames.min(20))?;
+    let markdown = format!(
+        "{}\n{}\n{}\n{}",
+        bench::accuracy_markdown(&rows, &gpu.adapter_summary()),
+        bench::auto_report::auto_markdown(&rows),
+        bench::convergence_markdown(&convergence, CONVERGENCE_SIZE),
+        bench::bounce_markdown(&bounces)
+    );
+    println!("{markdown}");
+    if let Some(dir) = report {
+        write_report(&dir, "accuracy.md", "Accuracy against cost", &markdown)?;
+        std::fs::write(dir.join("accuracy.csv"), bench::accuracy_csv(&rows))?;
+        bench::accuracy_plot(&rows, &dir.join("accuracy.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+        bench::convergence_plot(&convergence, &dir.join("accumulation.png"))
+            .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+        bench::bounce_plot(&bounces, &dir.join("bounces.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+        eprintln!(
+            "wrote accuracy.md, accuracy.csv, accuracy.png, accumulation.png and bounces.png to {}",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// `bench scale`: tori of 1 to 1M triangles, BVH against brute force.
+fn bench_scale(frames: usize, report: Option<PathBuf>) -> Result<()> {
+    let gpu = Gpu::headless()?;
+    let rows = bench::scale_bench(&gpu, frames.clamp(1, 10), &bench::scale::SCALE_COUNTS)?;
+    let markdown = bench::scale_markdown(&rows, &gpu.adapter_summary());
+    println!("{markdown}");
+    if let Some(dir) = report {
+        write_report(&dir, "scale.md", "Growth with the triangle count", &markdown)?;
+        std::fs::write(dir.join("scale.csv"), bench::scale_csv(&rows))?;
+        bench::scale_plot(&rows, &dir.join("scale.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+        eprintln!("wrote scale.md, scale.csv and scale.png to {}", dir.display());
+    }
+    Ok(())
+}
+
+/// `bench auto`: the sweeps behind `auto`'s thresholds.
+fn bench_auto(report: Option<PathBuf>) -> Result<()> {
+    let gpu = Gpu::headless()?;
+    let sweeps = bench::sweeps::sweeps(&gpu)?;
+    let markdown = bench::sweeps::sweeps_markdown(&sweeps, &gpu.adapter_summary());
+    println!("{markdown}");
+    if let Some(dir) = report {
+        write_report(&dir, "auto.md", "The sweeps behind auto", &markdown)?;
+        eprintln!("wrote auto.md to {}", dir.display());
+    }
+    Ok(())
+}
+
+/// `bench specialise`: specialised pipelines against the generic one.
+fn bench_specialise(frames: usize, report: Option<PathBuf>) -> Result<()> {
+    let gpu = Gpu::headless()?;
+    let rows = bench::specialise_bench(&gpu, frames.clamp(1, 50))?;
+    let markdown = bench::specialise_markdown(&rows, &gpu.adapter_summary());
+    println!("{markdown}");
+    if let Some(dir) = report {
+        write_report(&dir, "specialise.md", "Specialised pipelines", &markdown)?;
+        eprintln!("wrote specialise.md to {}", dir.display());
+    }
+    Ok(())
 }
 
 /// `raysandbox check`'s lines for `scene` after the command line's `knobs`.

@@ -217,6 +217,12 @@ pub fn rewrite(text: &str, dialect: Dialect) -> Result<Rewritten, RewriteError> 
             edits.push(Edit { start: t.start, end: t.end, text: Some("rs_FragColor".into()) });
         }
     }
+    Ok(assemble(text, edits, &moves))
+}
+
+/// The rewritten lines of `text` under `edits`, and the moved initialisers, each with
+/// the edits inside it.
+fn assemble(text: &str, mut edits: Vec<Edit>, moves: &[Move]) -> Rewritten {
     edits.sort_by_key(|e| (e.start, e.end));
     // A moved initialiser's blanking covers the edits inside it; those apply to the
     // moved copy instead.
@@ -224,7 +230,7 @@ pub fn rewrite(text: &str, dialect: Dialect) -> Result<Rewritten, RewriteError> 
     let (out, map) = apply(text, 0..text.len(), &main_edits);
     let lines = split_lines(text, &out, &map);
     let mut moved = Vec::new();
-    for m in &moves {
+    for m in moves {
         let inner: Vec<Edit> = edits
             .iter()
             .filter(|e| e.start >= m.expr.start && e.end <= m.expr.end && e.text.is_some())
@@ -240,7 +246,7 @@ pub fn rewrite(text: &str, dialect: Dialect) -> Result<Rewritten, RewriteError> 
         assignment_map.push(m.expr.end.saturating_sub(1).max(m.expr.start));
         moved.extend(split_lines(text, &assignment, &assignment_map));
     }
-    Ok(Rewritten { lines, moved })
+    Rewritten { lines, moved }
 }
 
 /// The rule for a directive: blank `#version`/`#extension`, trim `#endif NAME`, and

@@ -126,15 +126,7 @@ pub fn load(path: &Path) -> Result<ObjModel, ObjError> {
         ));
     }
     let file = std::fs::File::open(path).map_err(|e| error(None, format!("cannot read model: {e}")))?;
-    let progress = (metadata.len() >= PROGRESS_BAR_BYTES).then(|| {
-        // Drawn on stderr when it is a terminal; hidden otherwise (indicatif's default).
-        let bar = indicatif::ProgressBar::new(metadata.len()).with_message(path.display().to_string());
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{msg} {wide_bar} {bytes}/{total_bytes} {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar
-    });
+    let progress = (metadata.len() >= PROGRESS_BAR_BYTES).then(|| progress_bar(path, metadata.len()));
     let mut reader =
         CountingReader { inner: BufReader::new(file), lines: 0, bytes: 0, last_was_newline: true, progress };
     let directory = path.parent().unwrap_or(Path::new(".")).to_path_buf();
@@ -214,6 +206,17 @@ pub fn load(path: &Path) -> Result<ObjModel, ObjError> {
         }
     }
     Ok(model)
+}
+
+/// The progress bar of reading a large model of `bytes`: drawn on stderr when it is a
+/// terminal, hidden otherwise (indicatif's default).
+fn progress_bar(path: &Path, bytes: u64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(bytes).with_message(path.display().to_string());
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} {wide_bar} {bytes}/{total_bytes} {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
 }
 
 fn describe(e: &tobj::LoadError) -> String {

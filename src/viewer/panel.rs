@@ -119,7 +119,7 @@ fn panel_contents(
     selected: Option<Selected<'_>>,
     status: &Status<'_>,
 ) -> PanelActions {
-    let Status { stats, timer, gpu, message, clock, .. } = *status;
+    let clock = status.clock;
     let mut actions = PanelActions::default();
     ui.heading("raysandbox");
     let draft = &mut view.draft;
@@ -150,6 +150,49 @@ fn panel_contents(
         actions.toggle_editor = ui.button("edit shader (Ctrl+E)").clicked();
     });
     ui.separator();
+    status_ui(ui, status);
+    ui.separator();
+    actions.accuracy = accuracy_ui(ui, status.accuracy, status.auto, status.decisions);
+    ui.checkbox(&mut view.show_error, "show the error against the f64 reference (D)").on_hover_text(
+        "a heatmap of |GPU - reference| over the image; the reference renders in the background",
+    );
+    let accumulate = egui::Checkbox::new(&mut view.accumulate, "accumulate frames (progressive)");
+    actions.accumulate_changed = ui
+        .add_enabled(status.can_accumulate, accumulate)
+        .on_disabled_hover_text("this shader has no PROGRESSIVE constant")
+        .changed();
+    if view.accumulate && status.can_accumulate {
+        let samples = status.accuracy.samples;
+        ui.label(format!(
+            "{} frames x {samples} spp = {} samples per pixel",
+            status.accumulated,
+            u64::from(status.accumulated) * u64::from(samples)
+        ));
+    }
+    ui.separator();
+    match selected {
+        Some(Selected { scene, selection, material }) => {
+            actions.material_changed = selection::selection_ui(ui, scene, &selection, material);
+        }
+        None => {
+            ui.weak("click an object in the image to edit its material");
+        }
+    }
+    if let Some((layout, values)) = params {
+        ui.separator();
+        ui.label("shader parameters");
+        actions.params_changed = params_ui(ui, layout, values);
+    }
+    ui.separator();
+    actions.time = clock_ui(ui, clock);
+    ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · F: click to focus · H hides the panel");
+    actions
+}
+
+/// The status lines: frame rate and times, the trace, the adapter, the BVH, the
+/// pipeline, a scene loading, and the last message.
+fn status_ui(ui: &mut egui::Ui, status: &Status<'_>) {
+    let Status { stats, timer, gpu, message, .. } = *status;
     let info = gpu.adapter.get_info();
     let gpu_ms = match timer {
         Some(timer) => timer.ms().map_or("pending".to_string(), |ms| format!("{ms:.2} ms")),
@@ -184,54 +227,25 @@ fn panel_contents(
     {
         ui.label(text);
     }
-    ui.separator();
-    actions.accuracy = accuracy_ui(ui, status.accuracy, status.auto, status.decisions);
-    ui.checkbox(&mut view.show_error, "show the error against the f64 reference (D)").on_hover_text(
-        "a heatmap of |GPU - reference| over the image; the reference renders in the background",
-    );
-    let accumulate = egui::Checkbox::new(&mut view.accumulate, "accumulate frames (progressive)");
-    actions.accumulate_changed = ui
-        .add_enabled(status.can_accumulate, accumulate)
-        .on_disabled_hover_text("this shader has no PROGRESSIVE constant")
-        .changed();
-    if view.accumulate && status.can_accumulate {
-        let samples = status.accuracy.samples;
-        ui.label(format!(
-            "{} frames x {samples} spp = {} samples per pixel",
-            status.accumulated,
-            u64::from(status.accumulated) * u64::from(samples)
-        ));
-    }
-    ui.separator();
-    match selected {
-        Some(Selected { scene, selection, material }) => {
-            actions.material_changed = selection::selection_ui(ui, scene, &selection, material);
-        }
-        None => {
-            ui.weak("click an object in the image to edit its material");
-        }
-    }
-    if let Some((layout, values)) = params {
-        ui.separator();
-        ui.label("shader parameters");
-        actions.params_changed = params_ui(ui, layout, values);
-    }
-    ui.separator();
+}
+
+/// The clock: its time and frame, and pause, step and reset; what was asked of it.
+fn clock_ui(ui: &mut egui::Ui, clock: &Clock) -> Option<TimeControl> {
+    let mut time = None;
     ui.label(format!("time {:.2} s, frame {}", clock.seconds(), clock.frame));
     ui.horizontal_wrapped(|ui| {
         let pause = if clock.running() { "pause (Space)" } else { "resume (Space)" };
         if ui.button(pause).clicked() {
-            actions.time = Some(TimeControl::PauseResume);
+            time = Some(TimeControl::PauseResume);
         }
         if ui.button("step (N)").clicked() {
-            actions.time = Some(TimeControl::Step);
+            time = Some(TimeControl::Step);
         }
         if ui.button("reset (T)").clicked() {
-            actions.time = Some(TimeControl::Reset);
+            time = Some(TimeControl::Reset);
         }
     });
-    ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · F: click to focus · H hides the panel");
-    actions
+    time
 }
 
 /// The thin lens: aperture (0 is the pinhole), focus distance (automatic: `|to - from|`),

@@ -140,17 +140,7 @@ impl Running {
         let mut reload = Reload::new(ShaderOrigin::for_path(shader_path, options.dialect), proxy);
         let renderer = reload.first_renderer(&gpu, surface.trace_format, &scene, &mut events)?;
         reload.set_models(&scene.models, &source);
-        let mut editor = match &reload.origin {
-            ShaderOrigin::File(path, _) => Editor::new(Some(path.clone()), renderer.shader().dialect, ""),
-            ShaderOrigin::Embedded => {
-                Editor::new(None, renderer.shader().dialect, raysandbox::shader::RAYTRACE_WGSL)
-            }
-        };
-        editor.pause = options.compile_pause;
-        if options.bench.is_some() {
-            // A benchmark's edits are scripted into a temporary file: nothing to recover.
-            editor.without_recovery();
-        }
+        let editor = editor_for(&reload.origin, renderer.shader().dialect, options);
 
         let egui_ctx = egui::Context::default();
         panel::lean_style(&egui_ctx);
@@ -784,4 +774,22 @@ fn is_x11(window: &Window) -> bool {
     window
         .display_handle()
         .is_ok_and(|handle| matches!(handle.as_raw(), RawDisplayHandle::Xlib(_) | RawDisplayHandle::Xcb(_)))
+}
+
+/// The editor of the shader `origin` names, set up as `options` say.
+fn editor_for(
+    origin: &ShaderOrigin,
+    dialect: raysandbox::dialect::Dialect,
+    options: &ViewerOptions,
+) -> Editor {
+    let mut editor = match origin {
+        ShaderOrigin::File(path, _) => Editor::new(Some(path.clone()), dialect, ""),
+        ShaderOrigin::Embedded => Editor::new(None, dialect, raysandbox::shader::RAYTRACE_WGSL),
+    };
+    editor.pause = options.compile_pause;
+    if options.bench.is_some() {
+        // A benchmark's edits are scripted into a temporary file: nothing to recover.
+        editor.without_recovery();
+    }
+    editor
 }

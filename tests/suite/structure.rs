@@ -215,3 +215,56 @@ fn the_import_reader_sees_crate_super_and_library_paths() {
     assert_eq!(module_file(&src, &names(&["scene", "file", "MeshFile"])).as_deref(), Some("scene/file.rs"));
     assert!(uses("a.rs", "// use crate::b::c;\n#[cfg(test)]\nuse crate::d;\n").is_empty());
 }
+
+/// No function outside test code is longer than 100 lines: a longer one does several
+/// things, and each deserves a name. (Counted from its `fn` line to its closing brace.)
+#[test]
+fn no_function_outside_tests_is_over_100_lines() {
+    let src = root().join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let mut long = Vec::new();
+    for file in files {
+        let relative = file.strip_prefix(&src).unwrap().to_string_lossy().replace('\\', "/");
+        if relative.ends_with("tests.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&file).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        let mut i = 0;
+        while i < lines.len() {
+            let line = lines[i].trim_start();
+            if line.starts_with("#[cfg(test)]") {
+                break;
+            }
+            let signature = ["fn ", "pub fn ", "pub(crate) fn ", "pub(super) fn ", "async fn "]
+                .iter()
+                .any(|p| line.starts_with(p));
+            if signature && !line.trim_end().ends_with(';') {
+                let (mut depth, mut opened, mut j) = (0i64, false, i);
+                while j < lines.len() {
+                    let code = lines[j].split("//").next().unwrap_or("");
+                    depth += code.matches('{').count() as i64 - code.matches('}').count() as i64;
+                    opened |= code.contains('{');
+                    if opened && depth <= 0 {
+                        break;
+                    }
+                    j += 1;
+                }
+                if j - i + 1 > 100 {
+                    let name: String = line
+                        .split("fn ")
+                        .nth(1)
+                        .unwrap_or("")
+                        .chars()
+                        .take_while(|c| c.is_alphanumeric() || *c == '_')
+                        .collect();
+                    long.push(format!("src/{relative}: {name} is {} lines", j - i + 1));
+                }
+                i = j;
+            }
+            i += 1;
+        }
+    }
+    assert!(long.is_empty(), "{}", long.join("\n"));
+}
