@@ -310,6 +310,33 @@ pub struct Knobs {
 }
 
 impl Knobs {
+    /// The knobs a `[render]`-style table sets, read exactly as a scene file's `[render]`
+    /// table is ([`Accuracy`]'s names, variants, bounds and `"auto"`): scene files and
+    /// snapshot cases share this one reading. A key set to `"auto"` follows `auto`;
+    /// keys not given follow the scene.
+    pub fn from_table(table: &toml::Table) -> Result<Knobs, String> {
+        let accuracy: Accuracy =
+            toml::Value::Table(table.clone()).try_into().map_err(|e: toml::de::Error| e.message().to_string())?;
+        if !valid_samples(accuracy.samples) {
+            return Err(format!(
+                "`samples = {}`: give a square number of samples per pixel, 1..={MAX_SAMPLES} (1, 4, 9, 16, ...)",
+                accuracy.samples
+            ));
+        }
+        let auto = |key: &str| table.get(key).is_some_and(|v| v.as_str() == Some("auto"));
+        let chosen = |key: &str| table.contains_key(key) && !auto(key);
+        Ok(Knobs {
+            sphere: chosen("sphere").then_some(accuracy.sphere),
+            triangle: chosen("triangle").then_some(accuracy.triangle),
+            offset: chosen("offset").then_some(accuracy.offset),
+            samples: chosen("samples").then_some(accuracy.samples),
+            depth: chosen("depth").then_some(accuracy.depth),
+            fresnel: chosen("fresnel").then_some(accuracy.fresnel),
+            accel: chosen("accel").then_some(accuracy.accel),
+            auto: AutoKnobs { sphere: auto("sphere"), triangle: auto("triangle"), offset: auto("offset"), accel: auto("accel") },
+        })
+    }
+
     /// Which knobs follow `auto`, given the file's: a chosen variant never does, a knob
     /// set to auto always does, the others as the file says.
     pub fn apply_auto(&self, file: AutoKnobs) -> AutoKnobs {
@@ -421,6 +448,23 @@ impl AutoKnobs {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A `[render]`-style table as snapshot cases give it: chosen variants, `"auto"`,
+    /// keys left to the scene, and the scene file's own errors.
+    #[test]
+    fn knobs_read_from_a_table_as_render_is() {
+        let table = |text: &str| text.parse::<toml::Table>().unwrap();
+        let knobs = Knobs::from_table(&table("sphere = \"auto\"\ntriangle = \"watertight\"\nsamples = 4\n")).unwrap();
+        assert_eq!(
+            (knobs.sphere, knobs.triangle, knobs.samples, knobs.offset),
+            (None, Some(TriangleForm::Watertight), Some(4), None)
+        );
+        assert!(knobs.auto.sphere && !knobs.auto.triangle && !knobs.auto.offset);
+        assert_eq!(Knobs::from_table(&toml::Table::new()).unwrap(), Knobs::default());
+        assert!(Knobs::from_table(&table("samples = 3\n")).unwrap_err().contains("square"));
+        assert!(Knobs::from_table(&table("spere = \"stable\"\n")).unwrap_err().contains("spere"));
+        assert!(Knobs::from_table(&table("depth = 99\n")).is_err());
+    }
 
     #[test]
     fn constants_number_the_variants_as_the_shader_does() {

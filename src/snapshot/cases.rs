@@ -8,7 +8,7 @@
 //! size = [160, 90]
 //! time = 3.5                        # seconds; `frames = N` draws N frames from here
 //! mouse = [40.5, 20.5]              # pixels from the top-left, held from the first frame
-//! render = { samples = 4 }          # a scene's [render] knobs
+//! render = { samples = 4 }          # read as a scene's [render] table, "auto" included
 //! tolerance = { flip = 0.01 }       # or max_channel, mean, over + fraction, or "exact";
 //!                                   # Tolerance::PORTABLE if none
 //! alpha = true                      # keep the shader's alpha (the image is opaque otherwise)
@@ -22,7 +22,7 @@ use toml::Spanned;
 
 use super::Tolerance;
 use super::setup::Setup;
-use crate::accuracy::{Accel, Fresnel, Knobs, OffsetMethod, SphereForm, TriangleForm};
+use crate::accuracy::Knobs;
 use crate::dialect::Dialect;
 use crate::location::Location;
 
@@ -62,26 +62,13 @@ struct CaseFile {
     time: f32,
     frames: Option<Spanned<u32>>,
     mouse: Option<[f32; 2]>,
-    #[serde(default)]
-    render: RenderKnobs,
+    /// The knobs, read as a scene file's `[render]` table is ([`Knobs::from_table`]).
+    render: Option<Spanned<toml::Table>>,
     #[serde(default)]
     tolerance: Tolerance,
     /// Keep the shader's alpha in the image (and the golden); opaque otherwise.
     #[serde(default)]
     alpha: bool,
-}
-
-/// The knobs of a scene's `[render]` table.
-#[derive(Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RenderKnobs {
-    sphere: Option<SphereForm>,
-    triangle: Option<TriangleForm>,
-    offset: Option<OffsetMethod>,
-    samples: Option<u32>,
-    depth: Option<u32>,
-    fresnel: Option<Fresnel>,
-    accel: Option<Accel>,
 }
 
 /// The name of a snapshot list in a directory.
@@ -131,7 +118,10 @@ pub fn parse(source: &str, file: &str, dir: &Path) -> Result<Vec<Case>, CasesErr
         {
             return Err(invalid(frames.span(), "`frames` must be at least 1".to_string()));
         }
-        let r = c.render;
+        let knobs = match &c.render {
+            Some(render) => Knobs::from_table(render.get_ref()).map_err(|m| invalid(render.span(), m))?,
+            None => Knobs::default(),
+        };
         let setup = Setup {
             shader: c.shader.map(|s| dir.join(s)),
             dialect: c.dialect,
@@ -141,16 +131,7 @@ pub fn parse(source: &str, file: &str, dir: &Path) -> Result<Vec<Case>, CasesErr
             time: c.time,
             frames: c.frames.map_or(1, |f| f.into_inner()),
             mouse: c.mouse,
-            knobs: Knobs {
-                sphere: r.sphere,
-                triangle: r.triangle,
-                offset: r.offset,
-                samples: r.samples,
-                depth: r.depth,
-                fresnel: r.fresnel,
-                accel: r.accel,
-                ..Knobs::default()
-            },
+            knobs,
             alpha: c.alpha,
         };
         cases.push(Case { name: name.clone(), setup, tolerance: c.tolerance });

@@ -207,25 +207,30 @@ fn typed_text_survives_kill_9() {
             .into_iter()
             .flatten()
             .filter_map(|e| std::fs::read_to_string(e.ok()?.path()).ok())
-            .find(|t| t.contains("0.0, 0.0, 1.0"));
+            // All of it: a slow machine may pause mid-typing long enough for a write.
+            .find(|t| t.contains(typed));
         if let Some(text) = text {
             break text;
         }
-        assert!(started.elapsed() < Duration::from_secs(5), "no recovery file in {}", recovery.display());
+        assert!(started.elapsed() < Duration::from_secs(10), "no recovery file in {}", recovery.display());
         std::thread::sleep(Duration::from_millis(50));
     };
     assert!(recovered_text.contains("s.frag"), "it names its file: {recovered_text}");
+    eprintln!("recovery file: {recovered_text}");
     viewer.process.0.kill().unwrap();
     let _ = viewer.process.0.wait();
     assert_eq!(std::fs::read_to_string(&file).unwrap(), solid("1.0, 0.0, 0.0"), "nothing was saved");
 
     let mut viewer = Viewer::start_with(&x, dir, &args, &env);
+    // The editor opens on the recovered text before the first frame (among the events
+    // already seen), and compiles it.
+    assert_eq!(viewer.count(is_editor("recovered")), 1, "the editor opened on the recovered text at start");
     let shot = dir.join("shot.png");
     let [left, _, _, _] = viewer.image_area();
-    x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "the recovered blue", |img| {
+    // Generous: with the suite's other viewers on two cores, a frame can take seconds.
+    x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(20), "the recovered blue", |img| {
         pixel(img, left + 20, 180) == [0, 0, 255]
     });
-    assert_eq!(viewer.count(is_editor("recovered")), 1, "the editor opened on the recovered text at start");
     assert_eq!(std::fs::read_to_string(&file).unwrap(), solid("1.0, 0.0, 0.0"), "recovered, not saved");
     let saved = viewer.press_until(&x, "ctrl+s", "saved", is_editor("saved"));
     assert_eq!(saved["ok"], true, "{saved}");
