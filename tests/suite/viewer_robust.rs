@@ -206,7 +206,11 @@ fn typed_text_survives_kill_9() {
         let text = std::fs::read_dir(&recovery)
             .into_iter()
             .flatten()
-            .filter_map(|e| std::fs::read_to_string(e.ok()?.path()).ok())
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            // The recovery file itself, not the temporary it is written through (a kill
+            // between its write and its rename leaves the last recovery file as it was).
+            .filter(|p| p.to_string_lossy().ends_with(".recovery.json"))
+            .filter_map(|p| std::fs::read_to_string(p).ok())
             // All of it: a slow machine may pause mid-typing long enough for a write.
             .find(|t| t.contains(typed));
         if let Some(text) = text {
@@ -216,7 +220,6 @@ fn typed_text_survives_kill_9() {
         std::thread::sleep(Duration::from_millis(50));
     };
     assert!(recovered_text.contains("s.frag"), "it names its file: {recovered_text}");
-    eprintln!("recovery file: {recovered_text}");
     viewer.process.0.kill().unwrap();
     let _ = viewer.process.0.wait();
     assert_eq!(std::fs::read_to_string(&file).unwrap(), solid("1.0, 0.0, 0.0"), "nothing was saved");
@@ -229,7 +232,7 @@ fn typed_text_survives_kill_9() {
     let [left, _, _, _] = viewer.image_area();
     // Generous: with the suite's other viewers on two cores, a frame can take seconds.
     x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(20), "the recovered blue", |img| {
-        pixel(img, left + 20, 180) == [0, 0, 255]
+        pixel(img, left + 5, 180) == [0, 0, 255]
     });
     assert_eq!(std::fs::read_to_string(&file).unwrap(), solid("1.0, 0.0, 0.0"), "recovered, not saved");
     let saved = viewer.press_until(&x, "ctrl+s", "saved", is_editor("saved"));
