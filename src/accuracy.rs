@@ -315,8 +315,9 @@ impl Knobs {
     /// snapshot cases share this one reading. A key set to `"auto"` follows `auto`;
     /// keys not given follow the scene.
     pub fn from_table(table: &toml::Table) -> Result<Knobs, String> {
-        let accuracy: Accuracy =
-            toml::Value::Table(table.clone()).try_into().map_err(|e: toml::de::Error| e.message().to_string())?;
+        let accuracy: Accuracy = toml::Value::Table(table.clone())
+            .try_into()
+            .map_err(|e: toml::de::Error| e.message().to_string())?;
         if !valid_samples(accuracy.samples) {
             return Err(format!(
                 "`samples = {}`: give a square number of samples per pixel, 1..={MAX_SAMPLES} (1, 4, 9, 16, ...)",
@@ -333,7 +334,12 @@ impl Knobs {
             depth: chosen("depth").then_some(accuracy.depth),
             fresnel: chosen("fresnel").then_some(accuracy.fresnel),
             accel: chosen("accel").then_some(accuracy.accel),
-            auto: AutoKnobs { sphere: auto("sphere"), triangle: auto("triangle"), offset: auto("offset"), accel: auto("accel") },
+            auto: AutoKnobs {
+                sphere: auto("sphere"),
+                triangle: auto("triangle"),
+                offset: auto("offset"),
+                accel: auto("accel"),
+            },
         })
     }
 
@@ -454,7 +460,8 @@ mod tests {
     #[test]
     fn knobs_read_from_a_table_as_render_is() {
         let table = |text: &str| text.parse::<toml::Table>().unwrap();
-        let knobs = Knobs::from_table(&table("sphere = \"auto\"\ntriangle = \"watertight\"\nsamples = 4\n")).unwrap();
+        let knobs =
+            Knobs::from_table(&table("sphere = \"auto\"\ntriangle = \"watertight\"\nsamples = 4\n")).unwrap();
         assert_eq!(
             (knobs.sphere, knobs.triangle, knobs.samples, knobs.offset),
             (None, Some(TriangleForm::Watertight), Some(4), None)

@@ -3,8 +3,6 @@
 //! its error against the f64 reference side by side. [`super::accuracy_report`] turns
 //! the rows into a table, a CSV and a plot.
 
-use std::time::Instant;
-
 use crate::accuracy::{Accuracy, OffsetMethod, SphereForm, TriangleForm};
 use crate::compare::{compare, mask_from_image};
 use crate::fixtures::{AccuracyCase, REFERENCE_ACCURACY, accuracy_cases};
@@ -94,14 +92,7 @@ pub fn accuracy_bench(gpu: &Gpu, frames: usize) -> Result<Vec<AccuracyRow>, Rend
         for renderer in &renderers {
             target.render(gpu, renderer, &frame)?;
         }
-        let mut samples = vec![Vec::new(); variants.len()];
-        for _ in 0..frames.max(1) {
-            for (renderer, samples) in renderers.iter().zip(&mut samples) {
-                let start = Instant::now();
-                target.render(gpu, renderer, &frame)?;
-                samples.push(start.elapsed());
-            }
-        }
+        let samples = super::shared::frame_times(gpu, &target, &renderers, &frame, frames)?;
         for (k, (scene, renderer)) in scenes.iter().zip(&renderers).enumerate() {
             let ms = median(samples[k].iter().copied()).unwrap_or_default().as_secs_f64() * 1e3;
             let image = render_image(gpu, renderer, &frame)?;

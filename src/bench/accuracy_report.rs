@@ -119,7 +119,6 @@ pub fn accuracy_csv(rows: &[AccuracyRow]) -> String {
 /// every knob moves, hit/miss mistakes, cracks and acne as well as sampling.
 pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(), String> {
     use plotters::prelude::*;
-    register_font();
     let mut variants = all_variants();
     variants.extend(SAMPLE_VARIANTS.map(|samples| Accuracy { samples, ..REFERENCE_ACCURACY }));
     let points: Vec<(f64, f64, String)> = variants
@@ -143,11 +142,7 @@ pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(),
             Some((ms, error.max(1e-5), label))
         })
         .collect();
-    let (w, h) = (1040u32, 640u32);
-    let mut buffer = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+    super::shared::png(path, (1040, 640), |root| {
         // Points carry numbers, the legend on the right their variants: variants of
         // nearly equal time and error sit on top of each other, where names would not
         // be readable.
@@ -189,21 +184,8 @@ pub fn accuracy_plot(rows: &[AccuracyRow], path: &std::path::Path) -> Result<(),
                 ))
                 .map_err(|e| e.to_string())?;
         }
-        root.present().map_err(|e| e.to_string())?;
-    }
-    image::RgbImage::from_raw(w, h, buffer).expect("w * h * 3 bytes").save(path).map_err(|e| e.to_string())
-}
-
-/// Registers the plots' font (the one egui ships) as plotters' "sans-serif", once.
-pub(super) fn register_font() {
-    static FONT: std::sync::Once = std::sync::Once::new();
-    FONT.call_once(|| {
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            plotters::style::FontStyle::Normal,
-            epaint_default_fonts::UBUNTU_LIGHT,
-        );
-    });
+        Ok(())
+    })
 }
 
 fn short(t: TriangleForm) -> &'static str {

@@ -4,8 +4,6 @@
 //! accuracy`. Every row uses the robust intersection forms and offsets, so that depth
 //! and Fresnel are the only knobs that move.
 
-use std::time::Instant;
-
 use crate::accuracy::{Accuracy, Fresnel, MAX_DEPTH};
 use crate::compare::compare;
 use crate::fixtures::{REFERENCE_ACCURACY, whitted_scene};
@@ -56,14 +54,7 @@ pub fn bounce_bench(gpu: &Gpu, frames: usize) -> Result<Vec<BounceRow>, RenderEr
     for renderer in &renderers {
         target.render(gpu, renderer, &frame)?;
     }
-    let mut samples = vec![Vec::new(); renderers.len()];
-    for _ in 0..frames.max(1) {
-        for (renderer, samples) in renderers.iter().zip(&mut samples) {
-            let start = Instant::now();
-            target.render(gpu, renderer, &frame)?;
-            samples.push(start.elapsed());
-        }
-    }
+    let samples = super::shared::frame_times(gpu, &target, &renderers, &frame, frames)?;
     variants
         .iter()
         .zip(&renderers)
@@ -111,12 +102,7 @@ pub fn bounce_markdown(rows: &[BounceRow]) -> String {
 /// one line per Fresnel method.
 pub fn bounce_plot(rows: &[BounceRow], path: &std::path::Path) -> Result<(), String> {
     use plotters::prelude::*;
-    super::accuracy_report::register_font();
-    let (w, h) = (1040u32, 440u32);
-    let mut buffer = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+    super::shared::png(path, (1040, 440), |root| {
         let (left, right) = root.split_horizontally(520);
         let x_range = -0.5..(f64::from(MAX_DEPTH) + 0.5);
         let series = |f: Fresnel, value: fn(&BounceRow) -> f64| -> Vec<(f64, f64)> {
@@ -192,7 +178,6 @@ pub fn bounce_plot(rows: &[BounceRow], path: &std::path::Path) -> Result<(), Str
             .border_style(BLACK.mix(0.3))
             .draw()
             .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
-    }
-    image::RgbImage::from_raw(w, h, buffer).expect("w * h * 3 bytes").save(path).map_err(|e| e.to_string())
+        Ok(())
+    })
 }

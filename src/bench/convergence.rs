@@ -144,12 +144,7 @@ pub fn convergence_markdown(series: &[ConvergenceSeries], size: [u32; 2]) -> Str
 /// the 1/sqrt(frames) line through the first series' 64-frame point (or its middle one).
 pub fn convergence_plot(series: &[ConvergenceSeries], path: &std::path::Path) -> Result<(), String> {
     use plotters::prelude::*;
-    super::accuracy_report::register_font();
-    let (w, h) = (720u32, 480u32);
-    let mut buffer = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+    super::shared::png(path, (720, 480), |root| {
         let rows = &series.first().ok_or("no series")?.rows;
         let all = || series.iter().flat_map(|s| s.rows.iter());
         let first = rows.first().ok_or("no rows")?;
@@ -205,7 +200,6 @@ pub fn convergence_plot(series: &[ConvergenceSeries], path: &std::path::Path) ->
             .border_style(BLACK.mix(0.3))
             .draw()
             .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
-    }
-    image::RgbImage::from_raw(w, h, buffer).expect("w * h * 3 bytes").save(path).map_err(|e| e.to_string())
+        Ok(())
+    })
 }

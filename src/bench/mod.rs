@@ -12,7 +12,9 @@
 //!   force against the BVH;
 //! - [`specialise`]: pipelines specialised for the scene against the generic one;
 //! - [`sweeps`]: each fast variant's error against the fact that drives it, behind
-//!   `auto`'s thresholds.
+//!   `auto`'s thresholds;
+//! - `shared`: what they share: the PNG canvas of every plot and frame times taken in
+//!   turns. (The Markdown reports are written by `src/cli.rs`'s `write_report`.)
 //!
 //! The viewer's own benchmarks (`bench viewer`, `bench reload`) drive the window and
 //! live with it. Every benchmark takes its medians and percentiles from
@@ -25,6 +27,7 @@ pub mod bounces;
 pub mod convergence;
 pub mod frames;
 pub mod scale;
+mod shared;
 pub mod specialise;
 pub mod sweeps;
 

@@ -180,12 +180,7 @@ pub fn scale_csv(rows: &[ScaleRow]) -> String {
 /// GPU bytes per triangle against N on the right.
 pub fn scale_plot(rows: &[ScaleRow], path: &std::path::Path) -> Result<(), String> {
     use plotters::prelude::*;
-    super::accuracy_report::register_font();
-    let (w, h) = (1040u32, 440u32);
-    let mut buffer = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+    super::shared::png(path, (1040, 440), |root| {
         let (left, right) = root.split_horizontally(620);
         let n_max = rows.iter().map(|r| r.triangles as f64).fold(1.0, f64::max) * 2.0;
         let values = rows.iter().flat_map(|r| [Some(r.bvh_ms), r.brute_ms, Some(r.build_ms)]).flatten();
@@ -261,9 +256,8 @@ pub fn scale_plot(rows: &[ScaleRow], path: &std::path::Path) -> Result<(), Strin
         bytes
             .draw_series(points.iter().map(|p| Circle::new(*p, 4, BLUE.filled())))
             .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
-    }
-    image::RgbImage::from_raw(w, h, buffer).expect("w * h * 3 bytes").save(path).map_err(|e| e.to_string())
+        Ok(())
+    })
 }
 
 #[cfg(test)]

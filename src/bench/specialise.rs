@@ -78,14 +78,7 @@ pub fn specialise_bench(gpu: &Gpu, frames: usize) -> Result<Vec<SpecialiseRow>, 
         for renderer in &renderers {
             target.render(gpu, renderer, &frame)?;
         }
-        let mut samples = vec![Vec::new(); VARIANTS.len()];
-        for _ in 0..frames.max(1) {
-            for (renderer, samples) in renderers.iter().zip(&mut samples) {
-                let start = Instant::now();
-                target.render(gpu, renderer, &frame)?;
-                samples.push(start.elapsed());
-            }
-        }
+        let samples = super::shared::frame_times(gpu, &target, &renderers, &frame, frames)?;
         // A build is the pipeline's own build time plus its first frame: lavapipe
         // compiles a fragment shader to machine code when it first draws with it.
         let mut builds = vec![Vec::new(); VARIANTS.len()];
