@@ -85,6 +85,7 @@ fn viewer_lays_the_panel_beside_the_image() {
             let (_, _, leftmost) = blob(&shot, channel);
             assert!(leftmost > left, "{size}: sphere {channel} lies inside the image area");
         }
+        viewer.quit(&x);
     }
 }
 
@@ -385,6 +386,7 @@ fn viewer_reloads_the_scene() {
     x.wait_for_screen(&window, &shot, Duration::from_secs(5), "blue, no overlay", |img| {
         corner(img) == [0, 0, 255] && error_pixels(img) == 0
     });
+    viewer.quit(&x);
 }
 
 /// Knobs given on the command line survive a reload of the scene file, while a knob the
@@ -414,6 +416,7 @@ fn viewer_keeps_chosen_knobs_when_the_scene_reloads() {
     viewer.wait_for(Duration::from_secs(5), "the scene reload", is_reload("scene"));
     let after = viewer.wait_for(Duration::from_secs(10), "a trace after the reload", is_event("trace"));
     assert_eq!(accuracy(&after), ("stable".into(), "watertight".into()), "{after}");
+    viewer.quit(&x);
 }
 
 /// Click-to-focus: with a lens, F then a click on the image focuses on the surface under
@@ -445,6 +448,7 @@ fn viewer_focuses_where_clicked() {
     });
     let focus = focused["focus"].as_f64().unwrap();
     assert!((focus - 9.0).abs() < 0.01, "focus {focus}, the sphere's near surface is at depth 9");
+    viewer.quit(&x);
 }
 
 /// `--accumulate`: while the view is still, jittered frames are averaged into a float
@@ -483,6 +487,7 @@ fn viewer_accumulates_a_still_view() {
     let (a, s) = (compare(&accumulated, &converged).mean, compare(&single, &converged).mean);
     eprintln!("error against the converged image: accumulated {a:.5}, one sample {s:.5}");
     assert!(a < 0.5 * s, "accumulated error {a} is not far below one sample's {s}");
+    viewer.quit(&x);
 }
 
 /// Click-to-select: a left click that does not drag selects the object under the cursor
@@ -519,6 +524,7 @@ fn viewer_selects_the_clicked_object() {
     }
     let sky = click(f64::from(width) - 5.0, 5.0);
     assert!(sky["object"].is_null() && sky["material"].is_null(), "{sky}");
+    viewer.quit(&x);
 }
 
 /// The key table, followed through the event stream: the wheel dollies towards `to` (the
@@ -614,6 +620,7 @@ fn viewer_follows_scene_saves_as_documented() {
     });
     std::thread::sleep(Duration::from_millis(800));
     assert_eq!(viewer.count(is_event("reload_failed")), 0, "a vanished-and-recreated file is not an error");
+    viewer.quit(&x);
 }
 
 /// A shader that reads the clock draws continuously while the clock runs (and Space
@@ -656,7 +663,7 @@ fn animated_shaders_run_and_accumulation_restarts_on_change() {
             "after {pressed} presses of Space the shader still traces ({still} frames a second)"
         );
     }
-    drop(viewer);
+    viewer.quit(&x);
 
     let diffuse = root().join("examples/scenes/default.toml");
     let mut viewer =
@@ -672,6 +679,7 @@ fn animated_shaders_run_and_accumulation_restarts_on_change() {
         e["event"] == "trace" && e["accumulated"] == 1
     });
     assert!(restarted["focus"].as_f64().unwrap() > 6.0, "the wheel moved the camera back: {restarted}");
+    viewer.quit(&x);
 }
 
 /// A drag that starts on the panel (here on its heading) and moves over the image never
@@ -708,6 +716,7 @@ fn a_drag_from_the_panel_never_moves_the_camera() {
     assert_eq!(viewer.count(is_event("trace")), 0, "a drag from the panel moved the camera");
     drag(left + 100, left + 200);
     viewer.wait_for(Duration::from_secs(10), "a trace after a drag on the image", is_event("trace"));
+    viewer.quit(&x);
 }
 
 /// The window shows the scene upright and not mirrored, vertically too: a red sphere
@@ -755,6 +764,7 @@ fn the_window_shows_up_as_up_and_left_as_left() {
     let (cx, cy) = (f64::from(width) / 2.0, f64::from(height) / 2.0);
     assert!(rx < cx && ry < cy, "the red sphere is up and left: ({rx}, {ry}) in {width}x{height}");
     assert!(bx > cx && by > cy, "the blue sphere is down and right: ({bx}, {by}) in {width}x{height}");
+    viewer.quit(&x);
 }
 
 /// The scene's OBJ model is watched with the scene file (loaded on the loader thread):
@@ -792,4 +802,5 @@ fn viewer_reloads_the_scene_when_its_obj_model_is_saved() {
     viewer.wait_for(Duration::from_secs(5), "the reload after the fix", is_reload("scene"));
     std::thread::sleep(Duration::from_millis(500));
     assert_eq!(viewer.count(is_reload("scene")), 0, "one reload per save, not more");
+    viewer.quit(&x);
 }

@@ -49,7 +49,7 @@ fn auto_switches_the_sphere_form_as_the_viewer_dollies_away() {
     viewer.wait_for(Duration::from_secs(20), "a stable-form trace", traced_with("stable"));
     // Back home: the lecture form again.
     viewer.press_until(&x, "r", "a lecture-form trace after the reset", traced_with("lecture"));
-    viewer.press_until(&x, "q", "the exit event", |e| e["event"] == "exit");
+    viewer.quit(&x);
 }
 
 /// The sphere at 1e3 radii with the lecture form chosen: rings of wrong shading and a
@@ -92,5 +92,5 @@ fn the_error_views_numbers_are_compares_on_the_same_images() {
         map.hit_miss > 0 && map.diff.noticeable_pixels > 1000,
         "the lecture form at 1e3 is visibly wrong: {shown}"
     );
-    viewer.press_until(&x, "q", "the exit event", |e| e["event"] == "exit");
+    viewer.quit(&x);
 }

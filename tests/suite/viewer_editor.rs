@@ -36,7 +36,7 @@ fn image_colour(img: &RgbaImage) -> [u8; 3] {
 
 /// Types `text` into the window with the editor's find bar: Ctrl+F, the text, Enter
 /// (which selects the next match in the editor and gives it the keyboard).
-fn select(x: &Xvfb, viewer: &Viewer, text: &str) {
+fn select(x: &Xvfb, viewer: &mut Viewer, text: &str) {
     viewer.key(x, "ctrl+f");
     std::thread::sleep(Duration::from_millis(300));
     x.run("xdotool", &["type", "--delay", "15", text]);
@@ -73,7 +73,7 @@ fn the_editor_compiles_as_you_type_saves_and_never_loses_an_edit() {
     x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "red", shows([255, 0, 0]));
 
     // A change typed into the constant shows without saving.
-    select(&x, &viewer, "1.0, 0.0, 0.0");
+    select(&x, &mut viewer, "1.0, 0.0, 0.0");
     type_text(&x, "0.0, 1.0, 0.0");
     let typed = std::time::Instant::now();
     viewer.wait_for(Duration::from_secs(5), "compiled", compiled(true));
@@ -86,14 +86,14 @@ fn the_editor_compiles_as_you_type_saves_and_never_loses_an_edit() {
     assert_eq!(std::fs::read_to_string(&file).unwrap(), shader("1.0, 0.0, 0.0"), "nothing saved yet");
 
     // An error: the old image stays, the error is at its line; fixing it compiles.
-    select(&x, &viewer, "vec4(");
+    select(&x, &mut viewer, "vec4(");
     type_text(&x, "vec4(nope + ");
     let failed = viewer.wait_for(Duration::from_secs(5), "a failed compile", compiled(false));
     assert_eq!((failed["ok"].as_bool(), failed["line"].as_u64()), (Some(false), Some(3)), "{failed}");
     assert!(failed["file"].as_str().unwrap().ends_with("one.frag"), "{failed}");
     std::thread::sleep(Duration::from_millis(300));
     assert_eq!(image_colour(&x.screenshot(&viewer.window, &shot)), [0, 255, 0], "the last good shader draws");
-    select(&x, &viewer, "nope + ");
+    select(&x, &mut viewer, "nope + ");
     x.run("xdotool", &["key", "BackSpace"]);
     viewer.wait_for(Duration::from_secs(5), "the fixed compile", compiled(true));
 
@@ -107,7 +107,7 @@ fn the_editor_compiles_as_you_type_saves_and_never_loses_an_edit() {
 
     // The viewer's keys do nothing while the editor has the keyboard: q, h, r, d, p,
     // t, n typed into the comment.
-    select(&x, &viewer, "one colour");
+    select(&x, &mut viewer, "one colour");
     type_text(&x, "the quick drawn path");
     viewer.wait_for(Duration::from_secs(5), "the comment compiled", compiled(true));
     assert_eq!(
@@ -124,7 +124,7 @@ fn the_editor_compiles_as_you_type_saves_and_never_loses_an_edit() {
 
     // Unsaved edits, then the file changes on disk: the user is asked; the disk keeps
     // its text, the editor (and the image) keep the user's.
-    select(&x, &viewer, "0.0, 1.0, 0.0");
+    select(&x, &mut viewer, "0.0, 1.0, 0.0");
     type_text(&x, "0.0, 0.0, 1.0");
     x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "blue", shows([0, 0, 255]));
     sed(dir, "s/0.0, 1.0, 0.0/1.0, 1.0, 0.0/", "one.frag");
@@ -147,6 +147,7 @@ fn the_editor_compiles_as_you_type_saves_and_never_loses_an_edit() {
     std::thread::sleep(Duration::from_millis(300));
     assert_eq!(viewer.count(|e| e["event"] == "exit"), 0, "it asked, it did not quit");
     assert!(viewer.process.0.try_wait().unwrap().is_none(), "still running");
+    viewer.kill_because("it is asking what to do with the unsaved edits: the state under test");
 }
 
 fn sed(dir: &Path, script: &str, file: &str) {

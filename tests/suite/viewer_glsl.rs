@@ -67,6 +67,7 @@ fn viewer_runs_and_reloads_a_glsl_sandbox_shader_the_right_way_up() {
     assert!(failed["file"].as_str().unwrap().ends_with("gradient.frag"), "{failed}");
     let img = x.screenshot(&viewer.window, &shot);
     assert_eq!(at(&img, area, 160, 20), [0, 0, 255], "the last good shader keeps drawing");
+    viewer.quit(&x);
 }
 
 /// GLSL Sandbox's surface: a left drag pans the checker, a right drag zooms it, and a
@@ -119,6 +120,7 @@ fn viewer_pans_zooms_and_resets_glsl_sandboxs_surface() {
     x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "reset", |img| {
         differs(img, &first) == 0
     });
+    viewer.quit(&x);
 }
 
 /// Shadertoy's iMouse: a click puts the shader's white pixel under the pointer.
@@ -158,4 +160,5 @@ fn viewer_feeds_shadertoys_imouse_from_clicks() {
     // The pointer's pixel, give or take the half pixel between the cursor's position
     // and the pixel's centre.
     assert!(wx.abs_diff(area[0] + 200) <= 1 && wy.abs_diff(area[1] + 50) <= 1, "white at {white:?}");
+    viewer.quit(&x);
 }

@@ -222,6 +222,7 @@ fn typed_text_survives_kill_9() {
     assert!(recovered_text.contains("s.frag"), "it names its file: {recovered_text}");
     viewer.process.0.kill().unwrap();
     let _ = viewer.process.0.wait();
+    viewer.kill_because("kill -9 is what this test does");
     assert_eq!(std::fs::read_to_string(&file).unwrap(), solid("1.0, 0.0, 0.0"), "nothing was saved");
 
     let mut viewer = Viewer::start_with(&x, dir, &args, &env);
@@ -242,4 +243,23 @@ fn typed_text_survives_kill_9() {
     // Back to the view (Esc), then Q: nothing unsaved, so it quits.
     viewer.key(&x, "Escape");
     quit_cleanly(&x, &mut viewer);
+}
+
+/// The harness cannot pass a dead viewer: counting the events of one that was killed
+/// fails, where before it counted nothing and "0 errors" passed.
+#[test]
+fn counting_the_events_of_a_dead_viewer_fails() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    std::fs::write(work.path().join("s.frag"), solid("0.0, 1.0, 0.0")).unwrap();
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "160x90", "--shader", "s.frag"]);
+    assert_eq!(viewer.count(|e| e["event"] == "reload_failed"), 0, "alive: counting works");
+    viewer.process.0.kill().unwrap();
+    let _ = viewer.process.0.wait();
+    let counted = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| viewer.count(|_| true)));
+    assert!(counted.is_err(), "a dead viewer's events were counted");
+    viewer.kill_because("the test killed it");
 }

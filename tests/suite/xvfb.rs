@@ -118,16 +118,29 @@ impl Xvfb {
     }
 }
 
-/// The viewer, running on an [`Xvfb`], with its event stream.
+/// A line of the viewer's standard output: an event, or something that is not JSON.
+enum Line {
+    Event(Value),
+    NotJson(String),
+}
+
+/// The viewer, running on an [`Xvfb`], with its event stream. Every wait and count first
+/// checks that it is alive, its event stream connected and valid, and its standard error
+/// free of panics; a test ends it with [`Viewer::quit`] (a clean exit) or says why not.
 pub struct Viewer {
     pub process: Killed,
     /// The X window id.
     pub window: String,
     /// The `first_frame` event.
     pub first_frame: Value,
-    events: mpsc::Receiver<Value>,
+    events: mpsc::Receiver<Line>,
     /// Events received and not yet looked at by [`Viewer::wait_for`].
     seen: Vec<Value>,
+    /// The test ended the viewer: [`Viewer::quit`], a successful [`Viewer::wait_exit`],
+    /// or [`Viewer::kill_because`]. Dropped without, the test fails.
+    ended: bool,
+    /// Keys sent so far (see [`Viewer::press_until`]).
+    keys_sent: usize,
     /// The viewer's own state directory (`XDG_STATE_HOME`: the editor's recovery
     /// files), unless the test gave one.
     _state: Option<tempfile::TempDir>,
@@ -176,8 +189,8 @@ impl Viewer {
         std::thread::spawn(move || {
             for line in BufReader::new(stdout).lines().map_while(Result::ok) {
                 eprintln!("viewer event: {line}");
-                let event: Value = serde_json::from_str(&line).expect("every line of --events is JSON");
-                let _ = tx.send(event);
+                let parsed = serde_json::from_str(&line).map_or(Line::NotJson(line), Line::Event);
+                let _ = tx.send(parsed);
             }
         });
         let mut viewer = Viewer {
@@ -186,6 +199,8 @@ impl Viewer {
             first_frame: Value::Null,
             events,
             seen: Vec::new(),
+            ended: false,
+            keys_sent: 0,
             _state: own_state,
             stderr: stderr_lines,
         };
@@ -196,18 +211,38 @@ impl Viewer {
         viewer
     }
 
+    /// Fails the test if the viewer's standard error shows a panic (in any of its
+    /// threads: the scene loader's and the error view's too).
+    fn check_no_panic(&self) {
+        let stderr = self.stderr();
+        assert!(!stderr.contains("panicked at"), "the viewer panicked:\n{stderr}");
+    }
+
+    /// The next line of the event stream within `timeout`: `None` on a timeout; a line
+    /// that is not JSON, or the stream's end (the viewer exited), fails the test.
+    fn next_event(&mut self, timeout: Duration, what: &str) -> Option<Value> {
+        self.check_no_panic();
+        match self.events.recv_timeout(timeout) {
+            Ok(Line::Event(event)) => Some(event),
+            Ok(Line::NotJson(line)) => panic!("the viewer wrote a line that is not JSON: {line}"),
+            Err(mpsc::RecvTimeoutError::Timeout) => None,
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                std::thread::sleep(Duration::from_millis(200)); // the last of its stderr
+                self.check_no_panic();
+                let status = self.process.0.wait().map(|s| s.to_string()).unwrap_or_default();
+                panic!("the viewer exited ({status}) before the event: {what} (its stderr is above)")
+            }
+        }
+    }
+
     /// Waits for an event that satisfies `condition` and returns it; the events before it
     /// are kept for [`Viewer::count`].
     pub fn wait_for(&mut self, timeout: Duration, what: &str, condition: impl Fn(&Value) -> bool) -> Value {
         let deadline = Instant::now() + timeout;
         loop {
-            let event = match self.events.recv_timeout(deadline.saturating_duration_since(Instant::now())) {
-                Ok(event) => event,
-                Err(mpsc::RecvTimeoutError::Timeout) => panic!("timed out waiting for the event: {what}"),
-                Err(mpsc::RecvTimeoutError::Disconnected) => {
-                    let status = self.process.0.wait().map(|s| s.to_string()).unwrap_or_default();
-                    panic!("the viewer exited ({status}) before the event: {what} (its stderr is above)")
-                }
+            let left = deadline.saturating_duration_since(Instant::now());
+            let Some(event) = self.next_event(left, what) else {
+                panic!("timed out waiting for the event: {what}")
             };
             if condition(&event) {
                 return event;
@@ -216,10 +251,11 @@ impl Viewer {
         }
     }
 
-    /// Presses `key` and waits for an event that satisfies `condition`, pressing again
-    /// (at most three times in all) when none came within 3 s: a key sent while Xvfb,
-    /// which has no window manager, has not given the window focus yet is lost. For keys
-    /// whose effect shows as an event; pressing twice must be harmless.
+    /// Presses `key` and waits for an event that satisfies `condition`. A key that has
+    /// to be pressed again fails the test, with one exception, the reason for which is
+    /// Xvfb's: the first key sent to a new window may arrive before the X server (which
+    /// has no window manager) has given it the focus, and is then lost before the
+    /// viewer sees it; that one is pressed again, at most twice.
     pub fn press_until(
         &mut self,
         x: &Xvfb,
@@ -227,24 +263,41 @@ impl Viewer {
         what: &str,
         condition: impl Fn(&Value) -> bool,
     ) -> Value {
-        for _ in 0..2 {
+        let first_key = self.keys_sent == 0;
+        let presses = if first_key { 3 } else { 1 };
+        for press in 1..=presses {
             self.key(x, key);
-            let deadline = Instant::now() + Duration::from_secs(3);
-            while let Ok(event) = self.events.recv_timeout(deadline.saturating_duration_since(Instant::now()))
-            {
-                if condition(&event) {
-                    return event;
+            let wait = if press < presses { Duration::from_secs(3) } else { Duration::from_secs(10) };
+            let deadline = Instant::now() + wait;
+            loop {
+                let left = deadline.saturating_duration_since(Instant::now());
+                match self.next_event(left, what) {
+                    Some(event) if condition(&event) => return event,
+                    Some(event) => self.seen.push(event),
+                    None => break,
                 }
-                self.seen.push(event);
             }
         }
-        self.key(x, key);
-        self.wait_for(Duration::from_secs(10), what, condition)
+        panic!("timed out waiting for the event: {what} ({presses} press(es) of {key})")
     }
 
     /// How many events received so far satisfy `condition` (and forgets them all).
+    /// The viewer must be alive: a dead one counts nothing, which proves nothing.
     pub fn count(&mut self, condition: impl Fn(&Value) -> bool) -> usize {
-        self.seen.extend(self.events.try_iter());
+        loop {
+            match self.events.try_recv() {
+                Ok(Line::Event(event)) => self.seen.push(event),
+                Ok(Line::NotJson(line)) => panic!("the viewer wrote a line that is not JSON: {line}"),
+                Err(mpsc::TryRecvError::Empty) => break,
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    panic!("counting the events of a viewer that has exited")
+                }
+            }
+        }
+        self.check_no_panic();
+        if let Some(status) = self.process.0.try_wait().unwrap() {
+            panic!("counting the events of a viewer that has exited ({status})");
+        }
         let n = self.seen.iter().filter(|e| condition(e)).count();
         self.seen.clear();
         n
@@ -262,7 +315,8 @@ impl Viewer {
     }
 
     /// Focuses the window (Xvfb has no window manager) and presses `key`.
-    pub fn key(&self, x: &Xvfb, key: &str) {
+    pub fn key(&mut self, x: &Xvfb, key: &str) {
+        self.keys_sent += 1;
         x.run("xdotool", &["windowfocus", "--sync", &self.window]);
         x.run("xdotool", &["key", key]);
     }
@@ -272,15 +326,41 @@ impl Viewer {
         self.stderr.lock().unwrap().join("\n")
     }
 
-    /// Waits for the process to end and returns whether it succeeded.
+    /// Waits for the process to end and returns whether it succeeded (a success ends
+    /// the test's duty to quit it).
     pub fn wait_exit(&mut self, timeout: Duration) -> bool {
         let start = Instant::now();
         loop {
             if let Some(status) = self.process.0.try_wait().unwrap() {
+                self.check_no_panic();
+                self.ended |= status.success();
                 return status.success();
             }
             assert!(start.elapsed() < timeout, "the viewer did not exit");
             std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    /// Quits with Q, as a user does, and checks the exit: the `exit` event, status 0,
+    /// and no panic. Every viewer test ends this way unless it says why not.
+    pub fn quit(mut self, x: &Xvfb) {
+        self.press_until(x, "q", "the exit event", |e| e["event"] == "exit");
+        assert!(self.wait_exit(Duration::from_secs(10)), "Q exits with success");
+    }
+
+    /// Ends the viewer without a clean exit, for `reason` (the test leaves it asking a
+    /// question, say); a panic in it still fails the test.
+    pub fn kill_because(mut self, reason: &str) {
+        assert!(!reason.is_empty());
+        self.check_no_panic();
+        self.ended = true;
+    }
+}
+
+impl Drop for Viewer {
+    fn drop(&mut self) {
+        if !std::thread::panicking() && !self.ended {
+            panic!("a viewer test ended without quitting the viewer (Viewer::quit) or saying why not");
         }
     }
 }

@@ -319,6 +319,9 @@ impl Editor {
                 self.focus_text = true;
             } else {
                 actions.toggle = true;
+                // Hidden, the text gives the keyboard back at once: egui would keep it
+                // focused to the end of the next frame, and swallow the next key.
+                ui.memory_mut(|m| m.surrender_focus(text_id()));
             }
         }
         // Only what the editor shows is saved: Ctrl+S with it closed is left to others.
