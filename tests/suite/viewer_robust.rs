@@ -263,3 +263,24 @@ fn counting_the_events_of_a_dead_viewer_fails() {
     assert!(counted.is_err(), "a dead viewer's events were counted");
     viewer.kill_because("the test killed it");
 }
+
+/// P saves what the window shows: opaque, also for a shader that returns alpha 0.25.
+#[test]
+fn p_saves_an_opaque_png_of_a_translucent_shader() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    std::fs::write(
+        work.path().join("s.frag"),
+        "void main() {\n  gl_FragColor = vec4(0.0, 1.0, 0.0, 0.25);\n}\n",
+    )
+    .unwrap();
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "320x180", "--shader", "s.frag"]);
+    let saved = viewer.press_until(&x, "p", "the PNG", |e| e["event"] == "saved" && e["what"] == "png");
+    let png = work.path().join(saved["path"].as_str().unwrap());
+    let image = image::open(&png).unwrap().to_rgba8();
+    assert!(image.pixels().all(|p| p.0[3] == 255 && p.0[1] == 255), "{:?}", image.get_pixel(0, 0));
+    viewer.quit(&x);
+}
