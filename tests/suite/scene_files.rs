@@ -1,5 +1,5 @@
 use raysandbox::camera::CameraError;
-use raysandbox::scene::{DEFAULT_SCENE_SOURCE, SceneError, SceneErrorKind};
+use raysandbox::scene::{DEFAULT_SCENE_SOURCE, MaterialKind, SceneError, SceneErrorKind};
 
 use crate::common::{EXAMPLE_SCENES, example_scene, root};
 
@@ -32,12 +32,22 @@ fn every_example_scene_parses() {
     }
 }
 
+/// The built-in scene is Whitted's image, as the README says: a glass sphere and a
+/// mirror sphere over a checkered floor, the scene of examples/scenes/whitted.toml
+/// (embedded, and the same as the file on disk); the diffuse scene is default.toml's.
 #[test]
-fn builtin_scene_is_the_shipped_whitted_toml() {
+fn builtin_scene_is_whitteds_image() {
+    let scene = raysandbox::loader::builtin();
+    let kind = |m: u32| scene.materials[m as usize].kind;
+    let kinds: Vec<MaterialKind> = scene.spheres.iter().map(|s| kind(s.material)).collect();
+    assert!(kinds.contains(&MaterialKind::Glass) && kinds.contains(&MaterialKind::Mirror), "{kinds:?}");
+    assert!(scene.materials.iter().any(|m| m.checker.is_some()), "a checkered floor");
+    assert_eq!(scene, example_scene("whitted"));
     let shipped = std::fs::read_to_string(root().join("examples/scenes/whitted.toml")).unwrap();
-    assert_eq!(shipped, DEFAULT_SCENE_SOURCE);
-    assert_eq!(raysandbox::loader::builtin(), example_scene("whitted"));
-    assert_eq!(raysandbox::loader::diffuse(), example_scene("default"));
+    assert_eq!(shipped, DEFAULT_SCENE_SOURCE, "the embedded text is the file's");
+    let diffuse = raysandbox::loader::diffuse();
+    assert!(diffuse.materials.iter().all(|m| m.kind == MaterialKind::Diffuse), "no mirrors or glass");
+    assert_eq!(diffuse, example_scene("default"));
 }
 
 #[test]

@@ -62,9 +62,10 @@ fn snapshot_passes_fails_blesses_and_reports() {
     let run = snapshot(dir, &[]);
     assert!(run.status.success(), "{}", text(&run));
     assert_eq!(text(&run).matches("PASS").count(), 3, "{}", text(&run));
+    let adapter = gpu().unwrap().adapter.get_info().name;
     assert!(
-        text(&run).contains("llvmpipe") || text(&run).contains("on "),
-        "the adapter is named: {}",
+        text(&run).contains(&format!("3 cases on {adapter}")),
+        "the summary names the adapter, {adapter}: {}",
         text(&run)
     );
 
@@ -102,6 +103,22 @@ fn snapshot_passes_fails_blesses_and_reports() {
         .map(|c| c.attribute("name").unwrap())
         .collect();
     assert_eq!(failing, ["flat", "flat-loose"], "{xml}");
+
+    // A pass removes the failure's files left by an earlier run: flat is back at 128.
+    std::fs::write(dir.join("flat.frag"), flat(128)).unwrap();
+    assert!(golden.join("flat.actual.png").exists(), "the failure above left its image");
+    let run = snapshot(dir, &["--filter", "flat"]);
+    assert!(run.status.success(), "{}", text(&run));
+    assert!(!golden.join("flat.actual.png").exists() && !golden.join("flat.diff.png").exists());
+    std::fs::write(dir.join("flat.frag"), flat(130)).unwrap();
+
+    // A golden of another size fails, saying so, with the actual image beside it.
+    std::fs::write(dir.join("snapshots.toml"), CASES.replace("size = [16, 8]", "size = [18, 8]")).unwrap();
+    let run = snapshot(dir, &["--filter", "clock"]);
+    assert_eq!(run.status.code(), Some(1), "{}", text(&run));
+    assert!(text(&run).contains("size (18, 8), the golden's (16, 8)"), "{}", text(&run));
+    assert_eq!(load_png(&golden.join("clock.actual.png")).dimensions(), (18, 8));
+    std::fs::write(dir.join("snapshots.toml"), CASES).unwrap();
 
     // --filter runs a subset; --bless then fixes the failing ones only.
     let run = snapshot(dir, &["--filter", "clock"]);

@@ -61,4 +61,31 @@ mod tests {
         assert_eq!(names, [std::ffi::OsString::from("s.frag")]);
         assert!(write_atomically(&dir.path().join("missing/x.frag"), "x").is_err());
     }
+
+    /// A save is a new file renamed over the old (the inode changes: no moment of half a
+    /// file), with the old one's permissions; when the rename fails, what was there is
+    /// left as it was and no temporary stays behind.
+    #[cfg(unix)]
+    #[test]
+    fn a_save_replaces_by_rename_keeps_the_mode_and_a_failed_rename_changes_nothing() {
+        use std::os::unix::fs::{MetadataExt, PermissionsExt};
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.frag");
+        std::fs::write(&path, "old").unwrap();
+        std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o640)).unwrap();
+        let before = std::fs::metadata(&path).unwrap();
+        write_atomically(&path, "new").unwrap();
+        let after = std::fs::metadata(&path).unwrap();
+        assert_ne!(before.ino(), after.ino(), "written in place, not renamed over");
+        assert_eq!(after.permissions().mode() & 0o777, 0o640);
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
+        // A non-empty directory where the file should be: the rename fails.
+        let blocked = dir.path().join("blocked.frag");
+        std::fs::create_dir(&blocked).unwrap();
+        std::fs::write(blocked.join("inside"), "kept").unwrap();
+        assert!(write_atomically(&blocked, "text").is_err());
+        assert_eq!(std::fs::read_to_string(blocked.join("inside")).unwrap(), "kept");
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names.len(), 2, "no temporary left: {names:?}");
+    }
 }
