@@ -486,7 +486,11 @@ fn viewer_accumulates_a_still_view() {
     let converged = raysandbox::reference::render(&scene, &frame).to_rgba8();
     let (a, s) = (compare(&accumulated, &converged).mean, compare(&single, &converged).mean);
     eprintln!("error against the converged image: accumulated {a:.5}, one sample {s:.5}");
-    assert!(a < 0.5 * s, "accumulated error {a} is not far below one sample's {s}");
+    // 1/sqrt(n): 64 frames against a 64-spp reference, both noisy, predict
+    // sqrt(1/64 + 1/64) = 0.18 of one sample's error; 8-bit rounding of both images
+    // adds a floor (0.26 measured on lavapipe). A mean that stalled by 8 frames would
+    // be at least sqrt(1/8 + 1/64) = 0.375 of it: the bound, 0.35, fails that.
+    assert!(a < 0.35 * s, "accumulated error {a} is not 1/sqrt(64)-like below one sample's {s}");
     viewer.quit(&x);
 }
 
