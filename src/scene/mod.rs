@@ -328,6 +328,12 @@ pub enum SceneError {
 }
 
 impl SceneError {
+    /// Whether the file is not there (which, during an editor's save, it may be for a
+    /// moment).
+    pub fn is_missing_file(&self) -> bool {
+        matches!(self, SceneError::Read { error, .. } if error.kind() == std::io::ErrorKind::NotFound)
+    }
+
     /// Where the problem is, for errors inside the file.
     pub fn location(&self) -> Option<&Location> {
         match self {

@@ -4,7 +4,7 @@
 //! counts, so a file saved twice in a row never lands its older version last.
 
 use std::path::PathBuf;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use raysandbox::accuracy::Knobs;
 use raysandbox::auto::GeometryFacts;
@@ -49,7 +49,7 @@ impl SceneLoader {
         let proxy = self.proxy.clone();
         let spawned = std::thread::Builder::new().name("scene loader".into()).spawn(move || {
             let started = Instant::now();
-            let result = raysandbox::loader::load(&path)
+            let result = load_waiting_out_a_save(&path)
                 .map_err(|e| (e.location().cloned(), e.to_string()))
                 .map(|mut scene| {
                     let geometry = GeometryFacts::of(&scene);
@@ -85,5 +85,23 @@ impl SceneLoader {
     /// Whether a load is running.
     pub fn busy(&self) -> bool {
         self.running.is_some()
+    }
+}
+
+/// How long a scene file may stay missing during a save (deleted, then written back)
+/// before that is an error: the shader's grace (src/viewer/reload.rs).
+const MISSING_SCENE_GRACE: Duration = Duration::from_millis(500);
+
+/// [`raysandbox::loader::load`], looking again for a file that is missing until
+/// [`MISSING_SCENE_GRACE`] has passed: an editor that deletes and rewrites is no error.
+fn load_waiting_out_a_save(path: &std::path::Path) -> Result<Scene, raysandbox::scene::SceneError> {
+    let started = Instant::now();
+    loop {
+        match raysandbox::loader::load(path) {
+            Err(e) if e.is_missing_file() && started.elapsed() < MISSING_SCENE_GRACE => {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            result => return result,
+        }
     }
 }

@@ -617,7 +617,10 @@ fn viewer_follows_scene_saves_as_documented() {
     std::thread::sleep(Duration::from_millis(500));
     assert_eq!(reloads(&mut viewer), 1, "one save, one reload");
 
+    // Deleted, gone for 200 ms (past the watcher's 30 ms debounce: the viewer sees the
+    // file missing), then written back: within the 0.5 s grace, no error.
     std::fs::remove_file(&scene).unwrap();
+    std::thread::sleep(Duration::from_millis(200));
     std::fs::write(&scene, text(6.0)).unwrap();
     viewer.wait_for(Duration::from_secs(5), "a trace after the recreation", |e| {
         e["event"] == "trace" && (e["focus"].as_f64().unwrap() - 6.0).abs() < 1e-9
