@@ -24,10 +24,26 @@ pub fn gpu() -> Option<&'static Gpu> {
             panic!("CI is set, so GPU tests must run, but no GPU is available: {error}")
         }
         Err(error) => {
-            eprintln!("skipping GPU test: {error}");
+            skip(&format!("no GPU adapter ({error})"));
             None
         }
     }
+}
+
+/// Reports the running test as skipped, for `why`: a line on the real standard error
+/// (not the test's captured output, which a passing test never shows), once per test,
+/// with the count so far, so that a run's last such line is its number of skips. Only
+/// outside CI: under `CI` the callers fail instead.
+pub fn skip(why: &str) {
+    use std::io::Write as _;
+    static SKIPPED: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+    let name = std::thread::current().name().unwrap_or("a test").to_string();
+    let mut skipped = SKIPPED.lock().unwrap_or_else(|e| e.into_inner());
+    if skipped.contains(&name) {
+        return;
+    }
+    skipped.push(name.clone());
+    let _ = writeln!(std::io::stderr(), "SKIPPED {name}: {why} ({} skipped so far)", skipped.len());
 }
 
 /// The GPU, or return from the test (see [`gpu`]).

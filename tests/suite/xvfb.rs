@@ -37,7 +37,7 @@ pub fn require_tools() -> bool {
         std::env::var_os("CI").is_none(),
         "CI is set but {missing:?} are missing (apt-get install xvfb xdotool imagemagick vim)"
     );
-    eprintln!("skipping viewer test: {missing:?} not installed");
+    crate::common::skip(&format!("{missing:?} not installed"));
     false
 }
 
