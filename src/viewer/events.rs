@@ -56,6 +56,9 @@ pub enum Event {
         build_ms: f64,
         /// Milliseconds from the file event until the rebuild was done.
         since_change_ms: f64,
+        /// A scene's BVH: "kept" (the geometry did not change: neither built nor
+        /// uploaded again) or "built"; `null` for a shader.
+        tree: Option<&'static str>,
     },
     /// A reloaded file (or the one at start) has an error: the last good version keeps
     /// drawing.

@@ -276,6 +276,7 @@ impl Reload {
             file,
             build_ms: ms(done - started),
             since_change_ms: ms(done - self.changed_at.unwrap_or(started)),
+            tree: None,
         });
         true
     }
@@ -293,9 +294,11 @@ impl Reload {
 
     /// Starts reloading the scene file with `knobs` (the user's) over its `[render]`
     /// table, on the loader thread; [`Reload::finish_scene`] takes the result.
-    pub fn start_scene(&mut self, source: &SceneSource, knobs: &Knobs, progressive: bool) {
+    /// `current` is the scene drawing: when the file's geometry is the same, its tree
+    /// is kept and the loader builds none.
+    pub fn start_scene(&mut self, source: &SceneSource, knobs: &Knobs, progressive: bool, current: &Scene) {
         if let SceneSource::File(path) = source {
-            self.loader.start(path.clone(), *knobs, progressive);
+            self.loader.start(path.clone(), *knobs, progressive, super::scene_load::geometry_key(current));
         }
     }
 
@@ -318,10 +321,17 @@ impl Reload {
         }
         let Loaded { started, path, result, .. } = loaded;
         let mut unchanged = false;
+        let mut tree = "kept";
         let loaded = result.and_then(|(scene, bvh, geometry)| {
             unchanged = scene == *current;
             if !unchanged {
-                renderer.set_scene_with(&gpu.device, &scene, Some(bvh)).map_err(|e| (None, e.to_string()))?;
+                // Built: on the loader thread, or by the renderer for geometry it had not.
+                let before = renderer.bvh().clone();
+                let loader_built = bvh.is_some();
+                renderer.set_scene_with(&gpu.device, &scene, bvh).map_err(|e| (None, e.to_string()))?;
+                if loader_built || !std::sync::Arc::ptr_eq(&before, renderer.bvh()) {
+                    tree = "built";
+                }
             }
             Ok((scene, geometry))
         });
@@ -344,6 +354,7 @@ impl Reload {
                     file: path.display().to_string(),
                     build_ms: ms(done - started),
                     since_change_ms: ms(done - self.changed_at.unwrap_or(started)),
+                    tree: Some(tree),
                 });
                 // Unchanged here means back to what was drawing before a broken save:
                 // only the error goes.

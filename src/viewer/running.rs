@@ -262,7 +262,7 @@ impl Running {
     }
 
     fn reload_scene(&mut self) {
-        self.reload.start_scene(&self.source, &self.knobs, self.view.accumulate);
+        self.reload.start_scene(&self.source, &self.knobs, self.view.accumulate, &self.scene);
         self.repaint_now();
     }
 

@@ -23,8 +23,9 @@ pub struct Loaded {
     pub started: Instant,
     /// The file loaded.
     pub path: PathBuf,
-    /// The scene, its BVH and its facts for `auto`, or what is wrong.
-    pub result: Result<(Scene, Bvh, GeometryFacts), (Option<Location>, String)>,
+    /// The scene, its BVH (`None`: the geometry is the drawing scene's, whose tree
+    /// stays) and its facts for `auto`, or what is wrong.
+    pub result: Result<(Scene, Option<Bvh>, GeometryFacts), (Option<Location>, String)>,
 }
 
 /// Starts loads and tells the newest from older ones.
@@ -41,8 +42,9 @@ impl SceneLoader {
     }
 
     /// Loads `path` on a worker thread, with `knobs` over its `[render]` table and the
-    /// viewer's accumulation setting.
-    pub fn start(&mut self, path: PathBuf, knobs: Knobs, progressive: bool) {
+    /// viewer's accumulation setting; builds its tree unless its geometry's
+    /// [`geometry_key`] is `current`'s (the drawing scene's).
+    pub fn start(&mut self, path: PathBuf, knobs: Knobs, progressive: bool, current: u64) {
         self.generation += 1;
         self.running = Some(self.generation);
         let generation = self.generation;
@@ -56,7 +58,8 @@ impl SceneLoader {
                     raysandbox::auto::apply_knobs(&mut scene, &knobs, &geometry);
                     // Accumulation is the viewer's setting, not the file's.
                     scene.accuracy.progressive = progressive;
-                    let bvh = Bvh::build(&scene.spheres, &scene.triangles);
+                    let same = geometry_key(&scene) == current;
+                    let bvh = (!same).then(|| Bvh::build(&scene.spheres, &scene.triangles));
                     (scene, bvh, geometry)
                 });
             // The event loop is gone when the window closed meanwhile: nothing to do.
@@ -104,4 +107,23 @@ fn load_waiting_out_a_save(path: &std::path::Path) -> Result<Scene, raysandbox::
             result => return result,
         }
     }
+}
+
+/// A hash of a scene's geometry (its spheres and triangles, bit for bit): what its BVH
+/// is built from. Equal keys keep the tree; a different one (a vertex moved) builds it.
+/// The renderer compares the geometry itself before it shares a tree, so a collision
+/// costs at most a build.
+pub fn geometry_key(scene: &Scene) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    let mut bits = |v: f64| v.to_bits().hash(&mut hasher);
+    for s in &scene.spheres {
+        [s.center.x, s.center.y, s.center.z, s.radius].into_iter().for_each(&mut bits);
+    }
+    for t in &scene.triangles {
+        for v in t.vertices {
+            [v.x, v.y, v.z].into_iter().for_each(&mut bits);
+        }
+    }
+    hasher.finish()
 }

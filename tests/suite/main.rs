@@ -61,6 +61,8 @@ mod viewer_glsl;
 /// The viewer against what nobody here wrote: naga's panics, kill -9 with unsaved text,
 /// the editor's keyboard and layout, a quiet start.
 mod viewer_robust;
+/// Scene reloads in the viewer: the tree kept or built.
+mod viewer_scene;
 /// Whitted ray tracing: mirrors, glass, Fresnel, the depth cutoff, and their extremes.
 mod whitted;
 /// The viewer tests' harness: Xvfb, xdotool, screenshots and the event stream.
