@@ -46,8 +46,8 @@ mod snapshot;
 mod specialise;
 /// The code's layers and circles against docs/architecture.md.
 mod structure;
-/// The interactive viewer under Xvfb: layout, orbit, screenshot key, reload, knobs,
-/// accumulation, clean exit.
+/// The interactive viewer under Xvfb: layout, orbit, screenshot key, shader reload,
+/// accumulation, selection, keys, clean exit.
 mod viewer;
 /// `auto` and the error view in the real viewer: the sphere form switches as the camera
 /// dollies away; the error view's numbers are `compare`'s.
@@ -61,7 +61,8 @@ mod viewer_glsl;
 /// The viewer against what nobody here wrote: naga's panics, kill -9 with unsaved text,
 /// the editor's keyboard and layout, a quiet start.
 mod viewer_robust;
-/// Scene reloads in the viewer: the tree kept or built.
+/// Scene reloads in the viewer: saves followed, errors, knobs kept, OBJ models, the
+/// grace for a deleted file, the tree kept or built.
 mod viewer_scene;
 /// Whitted ray tracing: mirrors, glass, Fresnel, the depth cutoff, and their extremes.
 mod whitted;

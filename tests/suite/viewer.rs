@@ -35,11 +35,11 @@ fn panel_pixels(img: &RgbaImage) -> usize {
     img.pixels().filter(|p| p.0[0] > 15 && p.0[0].abs_diff(p.0[1]) < 8 && p.0[1].abs_diff(p.0[2]) < 8).count()
 }
 
-fn is_event(kind: &'static str) -> impl Fn(&Value) -> bool {
+pub(crate) fn is_event(kind: &'static str) -> impl Fn(&Value) -> bool {
     move |e| e["event"] == kind
 }
 
-fn is_reload(what: &'static str) -> impl Fn(&Value) -> bool {
+pub(crate) fn is_reload(what: &'static str) -> impl Fn(&Value) -> bool {
     move |e| e["event"] == "reloaded" && e["what"] == what
 }
 
@@ -202,7 +202,7 @@ fn solid(rgb: [f32; 3]) -> String {
 }
 
 /// Pixels of the error overlay's text colour (255, 120, 100).
-fn error_pixels(img: &RgbaImage) -> usize {
+pub(crate) fn error_pixels(img: &RgbaImage) -> usize {
     img.pixels()
         .filter(|p| p.0[0] > 200 && (90..150).contains(&p.0[1]) && (70..130).contains(&p.0[2]))
         .count()
@@ -210,12 +210,12 @@ fn error_pixels(img: &RgbaImage) -> usize {
 
 /// The colour at the top-right corner of a 480-wide window: inside the image area,
 /// clear of the panel (left) and the error overlay (bottom left of the image).
-fn corner(img: &RgbaImage) -> [u8; 3] {
+pub(crate) fn corner(img: &RgbaImage) -> [u8; 3] {
     let p = img.get_pixel(460, 20).0;
     [p[0], p[1], p[2]]
 }
 
-fn shows(rgb: [u8; 3]) -> impl Fn(&RgbaImage) -> bool {
+pub(crate) fn shows(rgb: [u8; 3]) -> impl Fn(&RgbaImage) -> bool {
     move |img| corner(img) == rgb
 }
 
@@ -338,85 +338,6 @@ fn viewer_reloads_the_shader_on_every_kind_of_save() {
 
     viewer.key(&x, "Escape");
     assert!(viewer.wait_exit(Duration::from_secs(10)), "clean exit code");
-}
-
-/// The scene file reloads too: a shader that shows the scene's background follows
-/// edits of `background`; a broken scene keeps the old one with the error overlay and a
-/// located event, and fixing it restores.
-#[test]
-fn viewer_reloads_the_scene() {
-    if gpu().is_none() || !require_tools() {
-        return;
-    }
-    let x = Xvfb::start();
-    let work = tempfile::tempdir().unwrap();
-    std::fs::write(
-        work.path().join("background.wgsl"),
-        "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(frame.background, 1.0);\n}\n",
-    )
-    .unwrap();
-    let scene = work.path().join("scene.toml");
-    let write_scene = |background: &str, radius: &str| {
-        std::fs::write(
-            &scene,
-            format!("background = {background}\n[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = {radius}\n"),
-        )
-        .unwrap()
-    };
-    write_scene("[1.0, 0.0, 0.0]", "1.0");
-    let mut viewer =
-        Viewer::start(&x, work.path(), &["--size", "480x270", "--shader", "background.wgsl", "scene.toml"]);
-    let window = viewer.window.clone();
-    let shot = work.path().join("shot.png");
-    x.wait_for_screen(&window, &shot, Duration::from_secs(10), "red", shows([255, 0, 0]));
-
-    write_scene("[0.0, 1.0, 0.0]", "1.0");
-    viewer.wait_for(Duration::from_secs(5), "the scene reload", is_reload("scene"));
-    x.wait_for_screen(&window, &shot, Duration::from_secs(2), "green after the edit", shows([0, 255, 0]));
-
-    write_scene("[0.0, 0.0, 1.0]", "-1.0");
-    let failed = viewer.wait_for(Duration::from_secs(5), "reload_failed", is_event("reload_failed"));
-    assert_eq!((failed["what"].as_str(), failed["line"].as_u64()), (Some("scene"), Some(7)), "{failed}");
-    let broken = x.wait_for_screen(&window, &shot, Duration::from_secs(5), "the error overlay", |img| {
-        error_pixels(img) > 50
-    });
-    assert_eq!(corner(&broken), [0, 255, 0], "the previous scene keeps drawing");
-
-    write_scene("[0.0, 0.0, 1.0]", "1.0");
-    x.wait_for_screen(&window, &shot, Duration::from_secs(5), "blue, no overlay", |img| {
-        corner(img) == [0, 0, 255] && error_pixels(img) == 0
-    });
-    viewer.quit(&x);
-}
-
-/// Knobs given on the command line survive a reload of the scene file, while a knob the
-/// user did not set follows the file's edited `[render]` table.
-#[test]
-fn viewer_keeps_chosen_knobs_when_the_scene_reloads() {
-    if gpu().is_none() || !require_tools() {
-        return;
-    }
-    let x = Xvfb::start();
-    let work = tempfile::tempdir().unwrap();
-    let scene = work.path().join("scene.toml");
-    let write_scene = |triangle: &str| {
-        std::fs::write(
-            &scene,
-            format!("[render]\nsphere = \"lecture\"\ntriangle = \"{triangle}\"\n[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n"),
-        )
-        .unwrap()
-    };
-    write_scene("cramer");
-    let mut viewer =
-        Viewer::start(&x, work.path(), &["--size", "320x180", "--sphere", "stable", "scene.toml"]);
-    let accuracy = |e: &Value| (e["accuracy"]["sphere"].clone(), e["accuracy"]["triangle"].clone());
-    let first = viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
-    assert_eq!(accuracy(&first), ("stable".into(), "cramer".into()), "{first}");
-    write_scene("watertight");
-    viewer.wait_for(Duration::from_secs(5), "the scene reload", is_reload("scene"));
-    let after = viewer.wait_for(Duration::from_secs(10), "a trace after the reload", is_event("trace"));
-    assert_eq!(accuracy(&after), ("stable".into(), "watertight".into()), "{after}");
-    viewer.quit(&x);
 }
 
 /// Click-to-focus: with a lens, F then a click on the image focuses on the surface under
@@ -575,61 +496,6 @@ fn viewer_keys_and_wheel_do_what_the_table_says() {
     assert!(viewer.wait_exit(Duration::from_secs(10)), "Q exits with success");
 }
 
-/// Reload semantics docs/editing.md states, through the event stream: a save that leaves the
-/// text unchanged rebuilds nothing; an edit of the camera in the file moves the view
-/// there (the next trace's focus distance is the new `|from - to|`) after exactly one
-/// reload, within a second; deleting the file and recreating it at once (inside the
-/// 0.5 s grace) is one reload and no error.
-#[test]
-fn viewer_follows_scene_saves_as_documented() {
-    if gpu().is_none() || !require_tools() {
-        return;
-    }
-    let x = Xvfb::start();
-    let work = tempfile::tempdir().unwrap();
-    let scene = work.path().join("scene.toml");
-    let text = |z: f64| {
-        format!(
-            "[camera]\nfrom = [0, 0, {z}]\nto = [0, 0, 0]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1.0\n"
-        )
-    };
-    std::fs::write(&scene, text(5.0)).unwrap();
-    let mut viewer = Viewer::start(&x, work.path(), &["--size", "320x180", "scene.toml"]);
-    let first = viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
-    assert!((first["focus"].as_f64().unwrap() - 5.0).abs() < 1e-9, "{first}");
-    let reloads =
-        |viewer: &mut Viewer| viewer.count(|e| e["event"] == "reloaded" || e["event"] == "reload_failed");
-
-    std::fs::write(&scene, text(5.0)).unwrap();
-    std::thread::sleep(Duration::from_millis(1500));
-    assert_eq!(reloads(&mut viewer), 0, "an unchanged save rebuilt the scene");
-
-    let saved = Instant::now();
-    std::fs::write(&scene, text(8.0)).unwrap();
-    let moved = viewer.wait_for(Duration::from_secs(5), "a trace from the new camera", |e| {
-        e["event"] == "trace" && (e["focus"].as_f64().unwrap() - 8.0).abs() < 1e-9
-    });
-    assert!(
-        saved.elapsed() < Duration::from_secs(1),
-        "the edited camera drew after {:?}: {moved}",
-        saved.elapsed()
-    );
-    std::thread::sleep(Duration::from_millis(500));
-    assert_eq!(reloads(&mut viewer), 1, "one save, one reload");
-
-    // Deleted, gone for 200 ms (past the watcher's 30 ms debounce: the viewer sees the
-    // file missing), then written back: within the 0.5 s grace, no error.
-    std::fs::remove_file(&scene).unwrap();
-    std::thread::sleep(Duration::from_millis(200));
-    std::fs::write(&scene, text(6.0)).unwrap();
-    viewer.wait_for(Duration::from_secs(5), "a trace after the recreation", |e| {
-        e["event"] == "trace" && (e["focus"].as_f64().unwrap() - 6.0).abs() < 1e-9
-    });
-    std::thread::sleep(Duration::from_millis(800));
-    assert_eq!(viewer.count(is_event("reload_failed")), 0, "a vanished-and-recreated file is not an error");
-    viewer.quit(&x);
-}
-
 /// A shader that reads the clock draws continuously while the clock runs (and Space
 /// pauses it: then a still window draws nothing); progressive accumulation restarts at 1
 /// when the view changes.
@@ -771,43 +637,5 @@ fn the_window_shows_up_as_up_and_left_as_left() {
     let (cx, cy) = (f64::from(width) / 2.0, f64::from(height) / 2.0);
     assert!(rx < cx && ry < cy, "the red sphere is up and left: ({rx}, {ry}) in {width}x{height}");
     assert!(bx > cx && by > cy, "the blue sphere is down and right: ({bx}, {by}) in {width}x{height}");
-    viewer.quit(&x);
-}
-
-/// The scene's OBJ model is watched with the scene file (loaded on the loader thread):
-/// saving the model reloads the scene once; a broken model is a `reload_failed` event at
-/// the scene file's `obj` line whose message names the model's own line, and the
-/// previous scene keeps drawing; fixing the model reloads again.
-#[test]
-fn viewer_reloads_the_scene_when_its_obj_model_is_saved() {
-    if gpu().is_none() || !require_tools() {
-        return;
-    }
-    let x = Xvfb::start();
-    let work = tempfile::tempdir().unwrap();
-    let model = work.path().join("model.obj");
-    let write_model = |x: &str| {
-        std::fs::write(&model, format!("v -1 -1 0\nv 1 -1 0\nv {x} 1 0\nf 1 2 3\n")).unwrap();
-    };
-    write_model("0");
-    std::fs::write(
-        work.path().join("scene.toml"),
-        "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n\n[[meshes]]\nobj = \"model.obj\"\n",
-    )
-    .unwrap();
-    let mut viewer = Viewer::start(&x, work.path(), &["--size", "320x180", "scene.toml"]);
-    viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
-    write_model("0.5");
-    let reloaded = viewer.wait_for(Duration::from_secs(5), "the scene reload", is_reload("scene"));
-    assert!(reloaded["file"].as_str().unwrap().ends_with("scene.toml"), "{reloaded}");
-    viewer.wait_for(Duration::from_secs(10), "a trace after the reload", is_event("trace"));
-    std::fs::write(&model, "v -1 -1 0\nv 1 -1 0\nv 0 one 0\nf 1 2 3\n").unwrap();
-    let failed = viewer.wait_for(Duration::from_secs(5), "reload_failed", is_event("reload_failed"));
-    assert_eq!((failed["what"].as_str(), failed["line"].as_u64()), (Some("scene"), Some(6)), "{failed}");
-    assert!(failed["message"].as_str().unwrap().contains("model.obj:3: "), "{failed}");
-    write_model("-0.5");
-    viewer.wait_for(Duration::from_secs(5), "the reload after the fix", is_reload("scene"));
-    std::thread::sleep(Duration::from_millis(500));
-    assert_eq!(viewer.count(is_reload("scene")), 0, "one reload per save, not more");
     viewer.quit(&x);
 }
