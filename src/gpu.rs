@@ -47,6 +47,15 @@ pub struct Gpu {
     pub queue: wgpu::Queue,
 }
 
+/// The window-system surface extensions an instance leaves out.
+#[derive(Clone, Copy)]
+enum WindowSystems {
+    /// X11 and Wayland: an instance that never presents.
+    All,
+    /// Wayland only: a window on an X11 display.
+    Wayland,
+}
+
 impl Gpu {
     /// The wgpu instance raysandbox uses: Vulkan, Metal or DX12 unless `WGPU_BACKEND`
     /// says otherwise (probing GL on a headless machine only prints EGL errors).
@@ -67,6 +76,22 @@ impl Gpu {
     /// "error: XDG_RUNTIME_DIR is invalid or not set" on every render. A render to a
     /// PNG has no business with a display server.
     pub fn headless_instance() -> wgpu::Instance {
+        Gpu::instance_leaving_out(WindowSystems::All, "raysandbox headless")
+    }
+
+    /// The wgpu instance of a window on an X11 display: [`Gpu::instance`], but where the
+    /// backends are Vulkan's alone, without the Wayland surface extension, for the reason
+    /// [`Gpu::headless_instance`] gives: with it, Mesa's device-select layer connects to
+    /// a Wayland compositor that an X11 session does not have, and libwayland prints
+    /// "error: XDG_RUNTIME_DIR is invalid or not set" twice at every start.
+    pub fn x11_window_instance() -> wgpu::Instance {
+        Gpu::instance_leaving_out(WindowSystems::Wayland, "raysandbox")
+    }
+
+    /// [`Gpu::instance`], but where the backends are Vulkan's alone (the default on
+    /// Linux and the BSDs, or `WGPU_BACKEND=vulkan`) a Vulkan instance without the
+    /// surface extensions of `left_out`.
+    fn instance_leaving_out(left_out: WindowSystems, name: &'static str) -> wgpu::Instance {
         #[cfg(all(
             unix,
             not(target_vendor = "apple"),
@@ -76,37 +101,18 @@ impl Gpu {
         {
             // PRIMARY on these systems is Vulkan; GL is the backend that needs a display.
             let backends = wgpu::Backends::PRIMARY.with_env();
+            let extensions: &[&std::ffi::CStr] = match left_out {
+                WindowSystems::All => &WINDOW_SYSTEMS,
+                WindowSystems::Wayland => &[c"VK_KHR_wayland_surface"],
+            };
             if backends.contains(wgpu::Backends::VULKAN)
                 && !backends.contains(wgpu::Backends::GL)
-                && let Some(instance) = vulkan_without(&WINDOW_SYSTEMS, "raysandbox headless")
+                && let Some(instance) = vulkan_without(extensions, name)
             {
                 return instance;
             }
         }
-        Gpu::instance()
-    }
-
-    /// The wgpu instance of a window on an X11 display: [`Gpu::instance`], but where the
-    /// backends are Vulkan's alone, without the Wayland surface extension, for the reason
-    /// [`Gpu::headless_instance`] gives: with it, Mesa's device-select layer connects to
-    /// a Wayland compositor that an X11 session does not have, and libwayland prints
-    /// "error: XDG_RUNTIME_DIR is invalid or not set" twice at every start.
-    pub fn x11_window_instance() -> wgpu::Instance {
-        #[cfg(all(
-            unix,
-            not(target_vendor = "apple"),
-            not(target_os = "android"),
-            not(target_os = "netbsd")
-        ))]
-        {
-            let backends = wgpu::Backends::PRIMARY.with_env();
-            if backends.contains(wgpu::Backends::VULKAN)
-                && !backends.contains(wgpu::Backends::GL)
-                && let Some(instance) = vulkan_without(&[c"VK_KHR_wayland_surface"], "raysandbox")
-            {
-                return instance;
-            }
-        }
+        let _ = (left_out, name); // used only where Vulkan is the default backend
         Gpu::instance()
     }
 
