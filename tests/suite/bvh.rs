@@ -252,3 +252,45 @@ fn the_tree_is_rebuilt_only_when_the_geometry_changes() {
     assert!(!Arc::ptr_eq(&first, renderer.bvh()), "a moved vertex builds a new tree");
     assert_eq!(renderer.bvh().primitives.len(), reshaped.triangles.len());
 }
+
+/// The BVH checked against brute force on the GPU alone, not against the reference's
+/// walk of the same tree: every pixel's hit distance bit for bit, on a 60k-triangle
+/// torus that fills the view and on a soup of 3,000 triangles packed into a small cube,
+/// whose boxes overlap everywhere (the tree can prune little, and a wrong pruning shows).
+///
+/// 60k, not 100k: on lavapipe brute force itself is wrong past about 65,536 objects.
+/// llvmpipe ends a shader invocation's loops after 65,535 iterations in all, silently
+/// (splitting the loop into blocks of 4,096 changed nothing, so the cap is not per
+/// loop): with 100k triangles brute force missed 275 of 1,296 pixels the tree hit,
+/// with 66k 7, with 60k none. The BVH visits a few hundred nodes a ray and is not
+/// affected; docs/meshes.md says so for `--accel none`.
+#[test]
+fn the_gpus_tree_finds_what_brute_force_on_the_gpu_finds() {
+    let gpu = require_gpu!();
+    let same = |scene: &Scene, resolution: [u32; 2], what: &str| {
+        let (bvh, brute) = (with_accel(scene, Accel::Bvh), with_accel(scene, Accel::None));
+        let (a, b) = (gpu_distances(gpu, &bvh, resolution), gpu_distances(gpu, &brute, resolution));
+        let hits = b.iter().filter(|t| **t < reference::kernels_f32::NO_HIT).count();
+        assert!(hits > a.len() / 4, "{what}: the geometry is in view ({hits} of {} pixels hit)", a.len());
+        let differ = a.iter().zip(&b).filter(|(x, y)| x.to_bits() != y.to_bits()).count();
+        assert_eq!(
+            differ,
+            0,
+            "{what}: {differ} of {} pixels differ, BVH against brute force on the GPU",
+            a.len()
+        );
+    };
+    let mut torus = test_scene(camera(DVec3::new(0.0, 1.6, 1.9), DVec3::ZERO), Vec::new(), torus(60_000, 0));
+    torus.accuracy = REFERENCE_ACCURACY;
+    same(&torus, [48, 27], "60k-triangle torus");
+    let mut random = Random(7);
+    let soup: Vec<Triangle> = (0..3_000)
+        .map(|_| {
+            let centre = random.point(1.0);
+            tri(centre + random.point(0.6), centre + random.point(0.6), centre + random.point(0.6))
+        })
+        .collect();
+    let mut packed = test_scene(camera(DVec3::new(0.3, 0.4, 2.5), DVec3::ZERO), Vec::new(), soup);
+    packed.accuracy = REFERENCE_ACCURACY;
+    same(&packed, [64, 36], "3,000 overlapping triangles");
+}
