@@ -92,5 +92,23 @@ fn the_error_views_numbers_are_compares_on_the_same_images() {
         map.hit_miss > 0 && map.diff.noticeable_pixels > 1000,
         "the lecture form at 1e3 is visibly wrong: {shown}"
     );
+    // And against the same numbers worked out here, apart from `compare`: the largest
+    // channel difference, the mean over RGB, the pixels off by more than NOTICEABLE, and
+    // the hit masks that disagree.
+    let truth = reference.to_rgba8();
+    let (mut max, mut sum, mut noticeable) = (0u8, 0u64, 0usize);
+    for (a, b) in image.pixels().zip(truth.pixels()) {
+        let d = (0..3).map(|c| a.0[c].abs_diff(b.0[c]));
+        let largest = d.clone().max().unwrap();
+        max = max.max(largest);
+        sum += d.map(u64::from).sum::<u64>();
+        noticeable += usize::from(largest > raysandbox::compare::ImageDiff::NOTICEABLE);
+    }
+    let mean = sum as f64 / (3.0 * 255.0 * f64::from(size[0] * size[1]));
+    let disagree = f32_hits.iter().zip(&reference.hit).filter(|(a, b)| a != b).count();
+    assert_eq!(shown["max"].as_u64().unwrap(), u64::from(max), "{shown}");
+    assert!((shown["mean"].as_f64().unwrap() - mean).abs() < 1e-9, "{shown}: {mean}");
+    assert_eq!(shown["noticeable_pixels"].as_u64().unwrap() as usize, noticeable, "{shown}");
+    assert_eq!(shown["hit_miss"].as_u64().unwrap() as usize, disagree, "{shown}");
     viewer.quit(&x);
 }
