@@ -40,7 +40,7 @@ pub(crate) fn upload_scene(
     data: GpuSceneData,
     bvh: std::sync::Arc<GpuBvh>,
 ) -> Result<SceneBuffers, RenderError> {
-    let limit = u64::from(device.limits().max_storage_buffer_binding_size);
+    let limit = device.limits().max_storage_buffer_binding_size;
     let storage = |label: &'static str, bytes: &[u8], element: usize| -> Result<wgpu::Buffer, RenderError> {
         let padding = vec![0u8; element];
         let contents = if bytes.is_empty() { &padding[..] } else { bytes };

@@ -152,7 +152,7 @@ pub fn convergence_plot(series: &[ConvergenceSeries], path: &std::path::Path) ->
         let y_max = all().map(|r| r.error).fold(0.0, f64::max) * 2.0;
         let y_min = all().map(|r| r.error).fold(f64::MAX, f64::min) / 2.0;
         let x_range = (f64::from(first.frames) / 1.5)..(f64::from(last.frames) * 1.5);
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption("progressive accumulation: error against frames", ("sans-serif", 22))
             .margin(20)
             .x_label_area_size(50)

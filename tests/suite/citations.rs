@@ -38,7 +38,7 @@ fn sources() -> Vec<(PathBuf, Option<&'static str>)> {
                 Some("md") => None,
                 Some("rs" | "wgsl" | "glsl" | "frag") => Some("//"),
                 Some("toml") => Some("#"),
-                None if f.parent().is_some_and(|p| p.ends_with(".ci")) => Some("#"),
+                None if f.parent().and_then(|p| p.file_name()).is_some_and(|n| n == ".ci") => Some("#"),
                 _ => return None,
             };
             Some((f, marker))
