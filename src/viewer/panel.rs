@@ -362,13 +362,18 @@ pub fn error_overlay(ctx: &egui::Context, image: egui::Rect, errors: &[&str]) {
     egui::Window::new("error")
         .pivot(egui::Align2::LEFT_BOTTOM)
         .fixed_pos(image.left_bottom() + egui::vec2(8.0, -8.0))
+        // Within the image: a long message must not push the window over the panel.
+        .max_width((image.width() - 32.0).max(120.0))
         .title_bar(false)
         .resizable(false)
         .show(ctx, |ui| {
             for error in errors {
-                // No wrapping: the caret line must stay under the column it points at.
+                // A located error keeps its lines whole: the caret line must stay under
+                // the column it points at. One without a place (an internal error) wraps.
+                let located = error.lines().any(|l| l.trim_start().starts_with('^'));
+                let wrap = if located { egui::TextWrapMode::Extend } else { egui::TextWrapMode::Wrap };
                 let text = egui::RichText::new(*error).monospace().color(ERROR_COLOR);
-                ui.add(egui::Label::new(text).wrap_mode(egui::TextWrapMode::Extend));
+                ui.add(egui::Label::new(text).wrap_mode(wrap));
             }
             ui.weak("the last good version keeps drawing; save the file again to retry");
         });

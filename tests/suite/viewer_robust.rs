@@ -51,13 +51,15 @@ fn a_naga_panic_never_ends_the_viewer() {
     let dir = work.path();
     std::fs::write(dir.join("s.frag"), solid("0.0, 1.0, 0.0")).unwrap();
     let env: [(&str, &OsStr); 1] = [(raysandbox::out_arguments::UNPATCHED_ENV, OsStr::new("1"))];
-    let mut viewer = Viewer::start_with(&x, dir, &["--size", "320x180", "--shader", "s.frag"], &env);
+    // 640 wide: the overlay wraps the long internal error to the image's width and
+    // grows up from its bottom edge, leaving the top of the image in view.
+    let mut viewer = Viewer::start_with(&x, dir, &["--size", "640x360", "--shader", "s.frag"], &env);
     viewer.press_until(&x, "h", "the panel hidden", |e| {
-        e["event"] == "trace" && e["size"].as_array().is_some_and(|s| s[0] == 320)
+        e["event"] == "trace" && e["size"].as_array().is_some_and(|s| s[0] == 640)
     });
     let shot = dir.join("shot.png");
     x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "green", |img| {
-        pixel(img, 160, 90) == [0, 255, 0]
+        pixel(img, 320, 180) == [0, 255, 0]
     });
     let panics = std::fs::read_to_string(root().join("tests/shaders/glsl/out_arguments.glsl")).unwrap();
     std::fs::write(dir.join("s.glsl"), &panics).unwrap();
@@ -69,7 +71,7 @@ fn a_naga_panic_never_ends_the_viewer() {
     std::thread::sleep(Duration::from_millis(300));
     // Above the error overlay, which takes the bottom of the image.
     assert_eq!(
-        pixel(&x.screenshot(&viewer.window, &shot), 160, 40),
+        pixel(&x.screenshot(&viewer.window, &shot), 320, 20),
         [0, 255, 0],
         "the last good image stays"
     );
