@@ -41,13 +41,13 @@ impl Dialect {
         if !glsl {
             return Ok(Dialect::Wgsl);
         }
-        let code = crate::glsl::scan::code_only(text);
-        let defines = |name: &str| crate::glsl::scan::defines_function(&code, name);
+        let code = crate::glsl_scan::code_only(text);
+        let defines = |name: &str| crate::glsl_scan::defines_function(&code, name);
         if defines("main") {
             Ok(Dialect::GlslSandbox)
         } else if defines("mainImage") {
             Ok(Dialect::Shadertoy)
-        } else if crate::glsl::scan::has_identifier(&code, "gl_FragColor") {
+        } else if crate::glsl_scan::has_identifier(&code, "gl_FragColor") {
             Ok(Dialect::GlslSandbox)
         } else {
             Err("neither `void main()` writing `gl_FragColor` (GLSL Sandbox) nor \

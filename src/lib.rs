@@ -12,7 +12,8 @@
 //!   [`auto`] and [`loader`] (knobs decided per scene), [`features`], [`check`],
 //!   [`fixtures`], [`frame`] (`FrameParams`, `Output`, `RenderError`), [`gpu_scene`]
 //!   (the shader's data layout), [`shader`] (composition and validation), [`dialect`],
-//!   [`glsl`], [`params`], [`error_view`];
+//!   [`glsl`] (its lexer is [`glsl_scan`], below it and [`dialect`]), [`params`],
+//!   [`error_view`];
 //! - [`reference`]: the f64 CPU copy of the shader, the yardstick for accuracy;
 //! - the GPU path: [`pipeline`], [`scene_buffers`], [`renderer`] (the one render path,
 //!   [`renderer::Renderer::render`]), [`gpu`] (adapters, offscreen targets, readback);
@@ -48,6 +49,7 @@ pub mod files;
 pub mod fixtures;
 pub mod frame;
 pub mod glsl;
+pub mod glsl_scan;
 pub mod gpu;
 pub mod gpu_scene;
 pub mod guard;

@@ -281,9 +281,11 @@ pub(crate) fn build_pipeline(
     bind_uniforms_as_storage(&mut bound);
     let glsl = shader.dialect.is_glsl();
     let fragment_entry = if glsl { crate::glsl::ENTRY_POINT } else { "fs_main" };
+    let checking = Instant::now();
     shader
         .guarded("translating the shader to SPIR-V", || check_spirv(&bound, fragment_entry, &constants))?
         .map_err(RenderError::Pipeline)?;
+    log::debug!("SPIR-V check in {:.1} ms", checking.elapsed().as_secs_f64() * 1e3);
     // wgpu runs the same translation again (its own options) and the driver's compile:
     // guarded too, for the panic the check above did not meet.
     crate::guard::guarded("wgpu", "building the pipeline", || {

@@ -400,7 +400,7 @@ impl ComposedShader {
         };
         // A declaration is not a read: GLSL Sandbox's template declares `time` and
         // `mouse` in shaders that never look at them, which then need no redraws.
-        let code: String = crate::glsl::scan::code_only(&self.user_source)
+        let code: String = crate::glsl_scan::code_only(&self.user_source)
             .lines()
             .map(|line| {
                 if line.trim_start().starts_with("uniform ") {
@@ -411,7 +411,7 @@ impl ComposedShader {
             })
             .collect::<Vec<_>>()
             .join("\n");
-        inputs.iter().any(|name| crate::glsl::scan::has_identifier(&code, name))
+        inputs.iter().any(|name| crate::glsl_scan::has_identifier(&code, name))
     }
 
     /// Maps a byte span of the composed source to the user's file, line and column.

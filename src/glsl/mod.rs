@@ -15,7 +15,6 @@
 
 pub mod naga_gaps;
 pub mod rewrite;
-pub mod scan;
 
 use std::ops::Range;
 

@@ -32,7 +32,7 @@
 //! error, at the function naga names (it gives the constructor no position), says what
 //! to write instead ([`composing_hint`]).
 
-use super::scan::{Kind, Token};
+use crate::glsl_scan::{Kind, Token};
 
 /// An edit: bytes `start..end` replaced by `text` (an insertion when they are equal).
 pub(super) struct Insert {
@@ -282,8 +282,8 @@ pub fn composing_hint(message: &str) -> Option<&'static str> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::scan::tokens;
     use super::*;
+    use crate::glsl_scan::tokens;
 
     /// `text` with the declaration rules applied to its one statement.
     fn declared(text: &str) -> String {

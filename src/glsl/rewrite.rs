@@ -32,8 +32,8 @@
 
 use std::ops::Range;
 
-use super::scan::{Kind, Token, tokens};
 use crate::dialect::Dialect;
+use crate::glsl_scan::{Kind, Token, tokens};
 
 /// One rewritten line.
 #[derive(Clone, Debug, PartialEq, Eq)]

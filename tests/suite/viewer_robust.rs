@@ -1,8 +1,10 @@
 //! The viewer against what nobody here wrote, under Xvfb: a shader that makes naga panic
-//! (on load, on a save and typed into the editor) is an error and the last image keeps
+//! (on load and on a save; the editor's compile as you type takes the same path) is an
+//! error and the last image keeps
 //! drawing; typed text survives `kill -9`; Ctrl+E gives the text the keyboard and Esc
 //! gives it back; the editor lies over the image when beside it the image would be
-//! narrow; and the start prints nothing about XDG_RUNTIME_DIR.
+//! narrow; P saves what the window shows; and the harness fails on a dead viewer. (That
+//! the start prints nothing about XDG_RUNTIME_DIR every test checks, in `Viewer::quit`.)
 
 use std::ffi::OsStr;
 use std::time::{Duration, Instant};
@@ -27,14 +29,11 @@ fn pixel(img: &RgbaImage, x: u32, y: u32) -> [u8; 3] {
     [p[0], p[1], p[2]]
 }
 
-/// Quits with Q (the editor not holding the keyboard) and checks the exit: status 0,
-/// and nothing in standard error that a user should not see.
-fn quit_cleanly(x: &Xvfb, viewer: &mut Viewer) {
-    viewer.press_until(x, "q", "the exit event", |e| e["event"] == "exit");
-    assert!(viewer.wait_exit(Duration::from_secs(10)), "a clean exit");
-    let stderr = viewer.stderr();
-    assert!(!stderr.contains("panicked at"), "{stderr}");
-    assert!(!stderr.contains("XDG_RUNTIME_DIR"), "noise at start: {stderr}");
+/// A working directory holding `s.frag`, a GLSL Sandbox shader of one green.
+fn green_shader() -> tempfile::TempDir {
+    let work = tempfile::tempdir().unwrap();
+    std::fs::write(work.path().join("s.frag"), solid("0.0, 1.0, 0.0")).unwrap();
+    work
 }
 
 /// naga's own behaviour (`RAYSANDBOX_NAGA_UNPATCHED`) panics in its SPIR-V writer on
@@ -47,9 +46,8 @@ fn a_naga_panic_never_ends_the_viewer() {
         return;
     }
     let x = Xvfb::start();
-    let work = tempfile::tempdir().unwrap();
+    let work = green_shader();
     let dir = work.path();
-    std::fs::write(dir.join("s.frag"), solid("0.0, 1.0, 0.0")).unwrap();
     let env: [(&str, &OsStr); 1] = [(raysandbox::out_arguments::UNPATCHED_ENV, OsStr::new("1"))];
     // 640 wide: the overlay wraps the long internal error to the image's width and
     // grows up from its bottom edge, leaving the top of the image in view.
@@ -76,7 +74,7 @@ fn a_naga_panic_never_ends_the_viewer() {
         "the last good image stays"
     );
     assert!(viewer.process.0.try_wait().unwrap().is_none(), "still running");
-    quit_cleanly(&x, &mut viewer);
+    viewer.quit(&x);
 
     // Opened at start: the built-in scene draws under the error, and quits cleanly.
     // (Its reload_failed comes before the first frame, among the events already seen.)
@@ -86,7 +84,7 @@ fn a_naga_panic_never_ends_the_viewer() {
             && e["message"].as_str().is_some_and(|m| m.contains("internal error in naga"))
     };
     assert_eq!(viewer.count(internal), 1);
-    quit_cleanly(&x, &mut viewer);
+    viewer.quit(&x);
 }
 
 /// Ctrl+E opens the editor with the keyboard in the text: typing right away edits it
@@ -99,9 +97,8 @@ fn ctrl_e_gives_the_text_the_keyboard_and_esc_gives_it_back() {
         return;
     }
     let x = Xvfb::start();
-    let work = tempfile::tempdir().unwrap();
+    let work = green_shader();
     let dir = work.path();
-    std::fs::write(dir.join("s.frag"), solid("0.0, 1.0, 0.0")).unwrap();
     let mut viewer = Viewer::start(&x, dir, &["--size", "900x400", "--shader", "s.frag"]);
     viewer.press_until(&x, "ctrl+e", "the editor opened", is_editor("opened"));
     std::thread::sleep(Duration::from_millis(300));
@@ -128,7 +125,7 @@ fn ctrl_e_gives_the_text_the_keyboard_and_esc_gives_it_back() {
     assert_eq!(saved["ok"], true, "{saved}");
     assert!(std::fs::read_to_string(dir.join("s.frag")).unwrap().contains("typed at once again"));
     viewer.press_until(&x, "ctrl+e", "the editor closed", is_editor("closed"));
-    quit_cleanly(&x, &mut viewer);
+    viewer.quit(&x);
 }
 
 /// Panel and editor beside the image would leave it less than half of a 640-pixel
@@ -139,9 +136,8 @@ fn a_narrow_window_puts_the_editor_over_the_image() {
         return;
     }
     let x = Xvfb::start();
-    let work = tempfile::tempdir().unwrap();
+    let work = green_shader();
     let dir = work.path();
-    std::fs::write(dir.join("s.frag"), solid("0.0, 1.0, 0.0")).unwrap();
     let mut viewer = Viewer::start(&x, dir, &["--size", "640x400", "--shader", "s.frag"]);
     let [left, _, width, _] = viewer.image_area();
     let shot = dir.join("shot.png");
@@ -173,7 +169,7 @@ fn a_narrow_window_puts_the_editor_over_the_image() {
     // The image's left part is not covered.
     assert_eq!(pixel(&img, left + 5, 390), [0, 255, 0]);
     viewer.press_until(&x, "ctrl+e", "the editor closed", is_editor("closed"));
-    quit_cleanly(&x, &mut viewer);
+    viewer.quit(&x);
 }
 
 /// Typed text is in the recovery file shortly after it is typed; `kill -9` the viewer,
@@ -244,7 +240,7 @@ fn typed_text_survives_kill_9() {
     assert_eq!(std::fs::read_dir(&recovery).unwrap().count(), 0, "saving removes the recovery file");
     // Back to the view (Esc), then Q: nothing unsaved, so it quits.
     viewer.key(&x, "Escape");
-    quit_cleanly(&x, &mut viewer);
+    viewer.quit(&x);
 }
 
 /// The harness cannot pass a dead viewer: counting the events of one that was killed
@@ -255,8 +251,7 @@ fn counting_the_events_of_a_dead_viewer_fails() {
         return;
     }
     let x = Xvfb::start();
-    let work = tempfile::tempdir().unwrap();
-    std::fs::write(work.path().join("s.frag"), solid("0.0, 1.0, 0.0")).unwrap();
+    let work = green_shader();
     let mut viewer = Viewer::start(&x, work.path(), &["--size", "160x90", "--shader", "s.frag"]);
     assert_eq!(viewer.count(|e| e["event"] == "reload_failed"), 0, "alive: counting works");
     viewer.process.0.kill().unwrap();

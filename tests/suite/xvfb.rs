@@ -342,10 +342,13 @@ impl Viewer {
     }
 
     /// Quits with Q, as a user does, and checks the exit: the `exit` event, status 0,
-    /// and no panic. Every viewer test ends this way unless it says why not.
+    /// no panic, and none of the noise an X11 session without Wayland used to print at
+    /// every start. Every viewer test ends this way unless it says why not.
     pub fn quit(mut self, x: &Xvfb) {
         self.press_until(x, "q", "the exit event", |e| e["event"] == "exit");
         assert!(self.wait_exit(Duration::from_secs(10)), "Q exits with success");
+        let stderr = self.stderr();
+        assert!(!stderr.contains("XDG_RUNTIME_DIR"), "noise at start: {stderr}");
     }
 
     /// Ends the viewer without a clean exit, for `reason` (the test leaves it asking a

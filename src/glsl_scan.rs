@@ -1,5 +1,7 @@
-//! A GLSL lexer just deep enough for the rewrite: identifiers, numbers, punctuation and
-//! whole preprocessor lines, each with its byte range, comments and whitespace skipped.
+//! A GLSL lexer just deep enough for the rewrite (src/glsl/) and for telling a file's
+//! dialect (src/dialect.rs): identifiers, numbers, punctuation and whole preprocessor
+//! lines, each with its byte range, comments and whitespace skipped. Its own module, so
+//! that the dialect and the rewrite, which uses the dialect, both stand on it.
 
 /// What a token is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
