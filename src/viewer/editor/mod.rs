@@ -91,6 +91,8 @@ pub struct Editor {
     recovery_due: Option<Instant>,
     /// The text came back from a recovery file: the notice above the text says so.
     pub recovered: Option<String>,
+    /// The recovery happened at the last [`Editor::toggle`] (for the one event).
+    just_recovered: bool,
     /// The keyboard goes to the text on the next frame (Ctrl+E).
     focus_text: bool,
 }
@@ -125,6 +127,7 @@ impl Editor {
             recovery_dir: recovery::directory(),
             recovery_due: None,
             recovered: None,
+            just_recovered: false,
             focus_text: false,
         }
     }
@@ -185,6 +188,12 @@ impl Editor {
         ));
         self.text = found.text;
         self.edited_at = Some(Instant::now() - self.pause);
+        self.just_recovered = true;
+    }
+
+    /// Whether the last [`Editor::toggle`] took text back from a recovery file (once).
+    pub fn take_just_recovered(&mut self) -> bool {
+        std::mem::take(&mut self.just_recovered)
     }
 
     /// Writes the unsaved text to its recovery file once [`recovery::RECOVERY_DELAY`]

@@ -14,7 +14,7 @@ impl Running {
         let what = if self.editor.open { "opened" } else { "closed" };
         let file = self.editor.path().map(|p| p.display().to_string());
         self.emit_editor(what, file.clone(), true);
-        if self.editor.open && self.editor.recovered.is_some() {
+        if self.editor.take_just_recovered() {
             self.emit_editor("recovered", file, true);
         }
         self.repaint_now();
