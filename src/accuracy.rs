@@ -1,15 +1,25 @@
-//! The accuracy knobs users trade speed against (docs/design.md §3, §4, §6.5, §7): how spheres and
-//! triangles are intersected, how secondary rays leave a surface, how many bounces a ray
-//! makes and how glass weighs reflection against refraction.
+//! The accuracy knobs users trade speed against (docs/design.md §3, §4, §6.5, §7): how
+//! spheres and triangles are intersected, how secondary rays leave a surface, how many
+//! rays a pixel takes and bounces a ray makes, how glass weighs reflection against
+//! refraction, and how rays find the objects.
 //!
-//! Each knob becomes a pipeline-overridable constant of `shaders/raytrace.wgsl`, so the
-//! variant not chosen is folded away when the pipeline is built, and the f64 reference
-//! implements every variant under the same name. They are set in a scene's `[render]`
-//! table, on the command line, and in the viewer's panel.
+//! The knobs are one table (below, [`knob_table!`](crate::knob_table)): a row per knob
+//! gives its name (the `[render]` key, the `--flag`, the events' key), its kind (the
+//! values it takes, its default, its panel widget: `src/knob_kind.rs`), whether `auto`
+//! decides it (its rule is in `src/auto.rs`), its pipeline-overridable constant of
+//! `shaders/raytrace.wgsl` (the variant not chosen is folded away when the pipeline is
+//! built), its panel label and what it does. [`Accuracy`], [`Knobs`], [`KnobArgs`] and
+//! [`Knob`] are written from it; the f64 reference implements every variant under the
+//! same name.
 
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
+
+use crate::knob_kind::{Bounces, Squares, Variants, variant};
+pub use crate::knob_kind::{
+    Choice, DEFAULT_DEPTH, MAX_DEPTH, MAX_SAMPLES, Widget, samples_per_axis, valid_samples,
+};
 
 /// How rays are intersected with spheres. The discriminants are the values of the
 /// shader's `SPHERE_FORM` (its `SPHERE_*` constants; tests/suite/shader_layout.rs checks
@@ -23,6 +33,7 @@ pub enum SphereForm {
     /// Ray Tracing Gems ch. 7: perpendicular-vector discriminant and the `q` root trick.
     Stable = 1,
 }
+variant!(SphereForm[Lecture, Stable]);
 
 /// How rays are intersected with triangles. The discriminants are the values of the
 /// shader's `TRIANGLE_FORM` (its `TRIANGLE_*` constants).
@@ -37,6 +48,7 @@ pub enum TriangleForm {
     /// Woop, Benthin, Wald (2013): no cracks on shared edges or vertices.
     Watertight = 2,
 }
+variant!(TriangleForm[Cramer, MollerTrumbore, Watertight]);
 
 /// Where shadow rays start. The discriminants are the values of the shader's
 /// `OFFSET_METHOD` (its `OFFSET_FIXED` and `OFFSET_SCALE_AWARE`).
@@ -49,6 +61,7 @@ pub enum OffsetMethod {
     /// Wächter & Binder (Ray Tracing Gems ch. 6): a number of ulps along the normal.
     ScaleAware = 1,
 }
+variant!(OffsetMethod[Fixed, ScaleAware]);
 
 /// How glass splits light between its reflected and refracted rays (docs/design.md
 /// §7.3). The discriminants are the values of the shader's `FRESNEL` (its `FRESNEL_*`
@@ -63,6 +76,7 @@ pub enum Fresnel {
     /// The dielectric Fresnel equations, unpolarised (the mean of s and p).
     Exact = 1,
 }
+variant!(Fresnel[Schlick, Exact]);
 
 /// How rays find the objects they might hit (docs/design.md §9). The discriminants are
 /// the values of the shader's `ACCEL` (its `ACCEL_*` constants).
@@ -75,382 +89,165 @@ pub enum Accel {
     #[default]
     Bvh = 1,
 }
+variant!(Accel[None, Bvh]);
 
-impl Accel {
-    /// Every variant.
-    pub const ALL: [Accel; 2] = [Accel::None, Accel::Bvh];
-}
+crate::knob_table::knob_table! {
+    // Knob => field: kind, auto decides it, pipeline constant, panel label, what it does.
 
-impl fmt::Display for Accel {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Accel::None => "none",
-            Accel::Bvh => "bvh",
-        })
-    }
-}
-
-impl Fresnel {
-    /// Every variant.
-    pub const ALL: [Fresnel; 2] = [Fresnel::Schlick, Fresnel::Exact];
-}
-
-impl fmt::Display for Fresnel {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Fresnel::Schlick => "schlick",
-            Fresnel::Exact => "exact",
-        })
-    }
-}
-
-/// The most bounces a ray makes (`depth`): the shader's `MAX_DEPTH`, which sizes its ray
-/// stack.
-pub const MAX_DEPTH: u32 = 16;
-
-/// The bounces of a scene that gives no `depth`.
-pub const DEFAULT_DEPTH: u32 = 5;
-
-fn default_depth() -> u32 {
-    DEFAULT_DEPTH
-}
-
-/// `depth` as the file gives it: a number in 0..=MAX_DEPTH, refused where it stands (a
-/// serde error inside a value is located at that value).
-fn bounded_depth<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<u32, D::Error> {
-    let depth = i64::deserialize(deserializer)?;
-    u32::try_from(depth).ok().filter(|d| *d <= MAX_DEPTH).ok_or_else(|| {
-        serde::de::Error::custom(format!(
-            "depth = {depth} is out of range: 0 (direct lighting only) to {MAX_DEPTH} bounces"
-        ))
-    })
-}
-
-/// The full set of knobs of one render.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct Accuracy {
     /// Sphere intersection.
-    #[serde(default, deserialize_with = "variant_or_auto")]
-    pub sphere: SphereForm,
+    Sphere => sphere: Variants<SphereForm>, true, "SPHERE_FORM", "sphere",
+        "Sphere intersection";
     /// Triangle intersection.
-    #[serde(default, deserialize_with = "variant_or_auto")]
-    pub triangle: TriangleForm,
+    Triangle => triangle: Variants<TriangleForm>, true, "TRIANGLE_FORM", "triangle",
+        "Triangle intersection";
     /// Secondary-ray origin offset.
-    #[serde(default, deserialize_with = "variant_or_auto")]
-    pub offset: OffsetMethod,
+    Offset => offset: Variants<OffsetMethod>, true, "OFFSET_METHOD", "offset",
+        "Secondary-ray origin offset";
     /// Camera rays per pixel, on a stratified jittered grid: a perfect square (1, 4, 9,
     /// 16, ...). 1 samples the pixel centre, as the lecture does.
-    #[serde(default = "one")]
-    pub samples: u32,
+    Samples => samples: Squares, false, "SAMPLES_PER_AXIS", "samples/pixel",
+        "Camera rays per pixel, stratified and jittered";
     /// Bounces: how many mirror or glass interactions a ray follows (0: direct lighting
     /// only), at most [`MAX_DEPTH`]. A ray cut off there carries no more light (black).
-    #[serde(default = "default_depth", deserialize_with = "bounded_depth")]
-    pub depth: u32,
+    Depth => depth: Bounces, false, "DEPTH", "depth (bounces)",
+        "Bounces through mirrors and glass";
     /// How glass weighs reflection against refraction.
-    #[serde(default)]
-    pub fresnel: Fresnel,
-    /// How rays find the objects: brute force or the BVH.
-    #[serde(default, deserialize_with = "variant_or_auto")]
-    pub accel: Accel,
-    /// Progressive accumulation (the viewer's, not a scene setting): compiles in the
-    /// jitter and the running mean with the previous frame.
-    #[serde(skip)]
-    pub progressive: bool,
-    /// The thin-lens code is compiled in (`THIN_LENS`, docs/design.md §1.8): set when the
-    /// scene's camera has an aperture, not a `[render]` setting. Off, the pipeline is
-    /// the pinhole's.
-    #[serde(skip)]
-    pub lens: bool,
-}
-
-/// A knob's variant, or `"auto"`: the default here, decided afterwards for the scene
-/// (`AutoKnobs::of_file` says which knobs are auto, src/auto.rs).
-fn variant_or_auto<'de, D, T>(deserializer: D) -> Result<T, D::Error>
-where
-    D: serde::Deserializer<'de>,
-    T: Deserialize<'de> + Default,
-{
-    use serde::de::{Error, IntoDeserializer};
-    let text = String::deserialize(deserializer)?;
-    if text == "auto" {
-        return Ok(T::default());
-    }
-    T::deserialize(text.as_str().into_deserializer())
-        .map_err(|e: D::Error| D::Error::custom(format!("{e}, or `auto`")))
-}
-
-fn one() -> u32 {
-    1
-}
-
-/// The largest samples per pixel accepted (32 x 32).
-pub const MAX_SAMPLES: u32 = 1024;
-
-/// Whether `n` is a valid samples-per-pixel count: a perfect square in 1..=MAX_SAMPLES.
-pub fn valid_samples(n: u32) -> bool {
-    (1..=MAX_SAMPLES).contains(&n) && samples_per_axis(n) * samples_per_axis(n) == n
-}
-
-/// The side of the stratification grid for `n` samples.
-pub fn samples_per_axis(n: u32) -> u32 {
-    (f64::from(n).sqrt().round() as u32).max(1)
-}
-
-impl Default for Accuracy {
-    /// The lecture's forms, a fixed offset, one sample at the pixel centre.
-    fn default() -> Self {
-        Accuracy {
-            sphere: SphereForm::default(),
-            triangle: TriangleForm::default(),
-            offset: OffsetMethod::default(),
-            samples: 1,
-            depth: DEFAULT_DEPTH,
-            fresnel: Fresnel::default(),
-            accel: Accel::default(),
-            progressive: false,
-            lens: false,
-        }
-    }
-}
-
-impl SphereForm {
-    /// Every variant, for benchmarks and the panel.
-    pub const ALL: [SphereForm; 2] = [SphereForm::Lecture, SphereForm::Stable];
-}
-
-impl TriangleForm {
-    /// Every variant.
-    pub const ALL: [TriangleForm; 3] =
-        [TriangleForm::Cramer, TriangleForm::MollerTrumbore, TriangleForm::Watertight];
-}
-
-impl OffsetMethod {
-    /// Every variant.
-    pub const ALL: [OffsetMethod; 2] = [OffsetMethod::Fixed, OffsetMethod::ScaleAware];
-}
-
-impl Accuracy {
-    /// The pipeline constants of `shaders/raytrace.wgsl` for these knobs.
-    pub fn constants(&self) -> [(&'static str, f64); 9] {
-        [
-            ("PROGRESSIVE", f64::from(u8::from(self.progressive))),
-            ("THIN_LENS", f64::from(u8::from(self.lens))),
-            ("SPHERE_FORM", self.sphere as u32 as f64),
-            ("TRIANGLE_FORM", self.triangle as u32 as f64),
-            ("OFFSET_METHOD", self.offset as u32 as f64),
-            ("SAMPLES_PER_AXIS", f64::from(samples_per_axis(self.samples))),
-            ("DEPTH", f64::from(self.depth.min(MAX_DEPTH))),
-            ("FRESNEL", self.fresnel as u32 as f64),
-            ("ACCEL", self.accel as u32 as f64),
-        ]
-    }
-}
-
-impl fmt::Display for SphereForm {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            SphereForm::Lecture => "lecture",
-            SphereForm::Stable => "stable",
-        })
-    }
-}
-
-impl fmt::Display for TriangleForm {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            TriangleForm::Cramer => "cramer",
-            TriangleForm::MollerTrumbore => "moller-trumbore",
-            TriangleForm::Watertight => "watertight",
-        })
-    }
-}
-
-impl fmt::Display for OffsetMethod {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            OffsetMethod::Fixed => "fixed",
-            OffsetMethod::ScaleAware => "scale-aware",
-        })
-    }
-}
-
-impl fmt::Display for Accuracy {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "sphere {}, triangle {}, offset {}, {} spp, depth {}, fresnel {}, accel {}",
-            self.sphere, self.triangle, self.offset, self.samples, self.depth, self.fresnel, self.accel
-        )
-    }
-}
-
-/// Knobs chosen by the user (command line, panel) rather than the scene file: each one
-/// set wins over the file's `[render]` table, also when the file reloads; the ones left
-/// `None` follow the file.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Knobs {
-    /// Sphere intersection.
-    pub sphere: Option<SphereForm>,
-    /// Triangle intersection.
-    pub triangle: Option<TriangleForm>,
-    /// Shadow-ray origin offset.
-    pub offset: Option<OffsetMethod>,
-    /// Samples per pixel.
-    pub samples: Option<u32>,
-    /// Bounces.
-    pub depth: Option<u32>,
-    /// Fresnel weights of glass.
-    pub fresnel: Option<Fresnel>,
-    /// Brute force or the BVH.
-    pub accel: Option<Accel>,
-    /// The knobs set back to `auto` (`--sphere auto`, the panel's auto button): they are
-    /// decided for the scene and view even where the file chose a variant.
-    pub auto: AutoKnobs,
-}
-
-impl Knobs {
-    /// The knobs a `[render]`-style table sets, read exactly as a scene file's `[render]`
-    /// table is ([`Accuracy`]'s names, variants, bounds and `"auto"`): scene files and
-    /// snapshot cases share this one reading. A key set to `"auto"` follows `auto`;
-    /// keys not given follow the scene.
-    pub fn from_table(table: &toml::Table) -> Result<Knobs, String> {
-        let accuracy: Accuracy = toml::Value::Table(table.clone())
-            .try_into()
-            .map_err(|e: toml::de::Error| e.message().to_string())?;
-        if !valid_samples(accuracy.samples) {
-            return Err(format!(
-                "`samples = {}`: give a square number of samples per pixel, 1..={MAX_SAMPLES} (1, 4, 9, 16, ...)",
-                accuracy.samples
-            ));
-        }
-        let auto = |key: &str| table.get(key).is_some_and(|v| v.as_str() == Some("auto"));
-        let chosen = |key: &str| table.contains_key(key) && !auto(key);
-        Ok(Knobs {
-            sphere: chosen("sphere").then_some(accuracy.sphere),
-            triangle: chosen("triangle").then_some(accuracy.triangle),
-            offset: chosen("offset").then_some(accuracy.offset),
-            samples: chosen("samples").then_some(accuracy.samples),
-            depth: chosen("depth").then_some(accuracy.depth),
-            fresnel: chosen("fresnel").then_some(accuracy.fresnel),
-            accel: chosen("accel").then_some(accuracy.accel),
-            auto: AutoKnobs {
-                sphere: auto("sphere"),
-                triangle: auto("triangle"),
-                offset: auto("offset"),
-                accel: auto("accel"),
-            },
-        })
-    }
-
-    /// Which knobs follow `auto`, given the file's: a chosen variant never does, a knob
-    /// set to auto always does, the others as the file says.
-    pub fn apply_auto(&self, file: AutoKnobs) -> AutoKnobs {
-        let pick = |chosen: bool, auto: bool, file: bool| !chosen && (auto || file);
-        AutoKnobs {
-            sphere: pick(self.sphere.is_some(), self.auto.sphere, file.sphere),
-            triangle: pick(self.triangle.is_some(), self.auto.triangle, file.triangle),
-            offset: pick(self.offset.is_some(), self.auto.offset, file.offset),
-            accel: pick(self.accel.is_some(), self.auto.accel, file.accel),
-        }
-    }
-
-    /// The file's knobs with the user's chosen ones in their place.
-    pub fn apply(&self, file: Accuracy) -> Accuracy {
-        Accuracy {
-            sphere: self.sphere.unwrap_or(file.sphere),
-            triangle: self.triangle.unwrap_or(file.triangle),
-            offset: self.offset.unwrap_or(file.offset),
-            samples: self.samples.unwrap_or(file.samples),
-            depth: self.depth.unwrap_or(file.depth),
-            fresnel: self.fresnel.unwrap_or(file.fresnel),
-            accel: self.accel.unwrap_or(file.accel),
-            progressive: file.progressive,
-            lens: file.lens,
-        }
-    }
-
-    /// The panel moved knobs into or out of `auto` (`from` to `to`): one set to auto is
-    /// no longer chosen; one taken out of auto is chosen at its variant in `accuracy`.
-    pub fn choose_auto(&mut self, from: AutoKnobs, to: AutoKnobs, accuracy: Accuracy) {
-        fn one<T>(chosen: &mut Option<T>, auto: &mut bool, from: bool, to: bool, variant: T) {
-            if to && !from {
-                *chosen = None;
-            } else if from && !to {
-                *chosen = Some(variant);
-            }
-            *auto = to;
-        }
-        one(&mut self.sphere, &mut self.auto.sphere, from.sphere, to.sphere, accuracy.sphere);
-        one(&mut self.triangle, &mut self.auto.triangle, from.triangle, to.triangle, accuracy.triangle);
-        one(&mut self.offset, &mut self.auto.offset, from.offset, to.offset, accuracy.offset);
-        one(&mut self.accel, &mut self.auto.accel, from.accel, to.accel, accuracy.accel);
-    }
-
-    /// Marks as chosen every knob in which `to` differs from `from` (an edit in the
-    /// panel), keeping earlier choices.
-    pub fn choose_changes(&mut self, from: Accuracy, to: Accuracy) {
-        if to.sphere != from.sphere {
-            self.sphere = Some(to.sphere);
-        }
-        if to.triangle != from.triangle {
-            self.triangle = Some(to.triangle);
-        }
-        if to.offset != from.offset {
-            self.offset = Some(to.offset);
-        }
-        if to.samples != from.samples {
-            self.samples = Some(to.samples);
-        }
-        if to.depth != from.depth {
-            self.depth = Some(to.depth);
-        }
-        if to.fresnel != from.fresnel {
-            self.fresnel = Some(to.fresnel);
-        }
-        if to.accel != from.accel {
-            self.accel = Some(to.accel);
-        }
-    }
+    Fresnel => fresnel: Variants<Fresnel>, false, "FRESNEL", "fresnel",
+        "Fresnel weights of glass";
+    /// How rays find the objects: brute force (none, the lecture's loop) or the BVH.
+    Accel => accel: Variants<Accel>, true, "ACCEL", "accel",
+        "How rays find objects (none: brute force, the lecture's loop)";
 }
 
 /// Which knobs follow `auto`: those the file, the command line and the panel left open.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct AutoKnobs {
-    pub sphere: bool,
-    pub triangle: bool,
-    pub offset: bool,
-    pub accel: bool,
-}
+/// Only knobs whose row lets `auto` decide them are ever in it.
+#[derive(Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub struct AutoKnobs(u32);
 
 impl AutoKnobs {
-    /// Every knob automatic: a scene file with no `[render]` choice.
-    pub const ALL: AutoKnobs = AutoKnobs { sphere: true, triangle: true, offset: true, accel: true };
     /// None automatic: every knob as given (scenes built in code, the fixtures).
-    pub const NONE: AutoKnobs = AutoKnobs { sphere: false, triangle: false, offset: false, accel: false };
+    pub const NONE: AutoKnobs = AutoKnobs(0);
+    /// Every knob `auto` decides: a scene file with no `[render]` choice.
+    pub const ALL: AutoKnobs = {
+        let mut bits = 0;
+        let mut i = 0;
+        while i < Knob::ALL.len() {
+            if Knob::ALL[i].auto() {
+                bits |= 1 << i;
+            }
+            i += 1;
+        }
+        AutoKnobs(bits)
+    };
+
+    const fn bit(knob: Knob) -> u32 {
+        1 << knob as u32
+    }
+
+    /// These knobs automatic (those `auto` decides).
+    pub fn of(knobs: &[Knob]) -> AutoKnobs {
+        let mut set = AutoKnobs::NONE;
+        for &k in knobs {
+            set.insert(k);
+        }
+        set
+    }
+
+    /// `self` with `knob` no longer automatic.
+    pub fn without(self, knob: Knob) -> AutoKnobs {
+        AutoKnobs(self.0 & !AutoKnobs::bit(knob))
+    }
+
+    /// Whether `knob` follows `auto`.
+    pub fn has(self, knob: Knob) -> bool {
+        self.0 & AutoKnobs::bit(knob) != 0
+    }
+
+    /// Makes `knob` automatic, if `auto` decides it.
+    pub fn insert(&mut self, knob: Knob) {
+        self.0 |= AutoKnobs::bit(knob) & AutoKnobs::ALL.0;
+    }
+
+    /// Makes `knob` automatic or not.
+    pub fn set(&mut self, knob: Knob, on: bool) {
+        if on {
+            self.insert(knob);
+        } else {
+            *self = self.without(knob);
+        }
+    }
 
     /// Whether any knob follows `auto`.
     pub fn any(&self) -> bool {
-        self.sphere || self.triangle || self.offset || self.accel
+        self.0 != 0
+    }
+
+    /// The knobs that follow `auto`, in the table's order.
+    pub fn knobs(self) -> impl Iterator<Item = Knob> {
+        Knob::ALL.into_iter().filter(move |&k| self.has(k))
     }
 
     /// The knobs a scene file leaves to `auto`: those its `[render]` table does not set
     /// or sets to `"auto"`. `source` was validated before.
     pub fn of_file(source: &str) -> AutoKnobs {
         let render = source.parse::<toml::Table>().ok().and_then(|t| t.get("render").cloned());
-        let open = |knob: &str| match render.as_ref().and_then(|r| r.get(knob)) {
+        let open = |knob: &Knob| match render.as_ref().and_then(|r| r.get(knob.name())) {
             None => true,
             Some(value) => value.as_str() == Some("auto"),
         };
-        AutoKnobs {
-            sphere: open("sphere"),
-            triangle: open("triangle"),
-            offset: open("offset"),
-            accel: open("accel"),
-        }
+        AutoKnobs::of(&Knob::ALL.into_iter().filter(open).collect::<Vec<_>>())
     }
 }
 
+impl fmt::Debug for AutoKnobs {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_set().entries(self.knobs().map(Knob::name)).finish()
+    }
+}
+
+impl Knobs {
+    /// The knobs a `[render]`-style table sets, read exactly as a scene file's `[render]`
+    /// table is ([`Accuracy`]'s names, values, bounds and `"auto"`): scene files and
+    /// snapshot cases share this one reading. A key set to `"auto"` follows `auto`;
+    /// keys not given follow the scene.
+    pub fn from_table(table: &toml::Table) -> Result<Knobs, String> {
+        let accuracy: Accuracy = toml::Value::Table(table.clone())
+            .try_into()
+            .map_err(|e: toml::de::Error| e.message().to_string())?;
+        let mut knobs = Knobs::default();
+        for knob in Knob::ALL {
+            match table.get(knob.name()) {
+                Some(value) if value.as_str() == Some("auto") => knobs.auto.insert(knob),
+                Some(_) => knobs.choose_from(knob, &accuracy),
+                None => {}
+            }
+        }
+        Ok(knobs)
+    }
+
+    /// Which knobs follow `auto`, given the file's: a chosen variant never does, a knob
+    /// set to auto always does, the others as the file says.
+    pub fn apply_auto(&self, file: AutoKnobs) -> AutoKnobs {
+        let mut auto = AutoKnobs::NONE;
+        for knob in Knob::ALL {
+            auto.set(knob, !self.is_chosen(knob) && (self.auto.has(knob) || file.has(knob)));
+        }
+        auto
+    }
+
+    /// The panel moved knobs into or out of `auto` (`from` to `to`): one set to auto is
+    /// no longer chosen; one taken out of auto is chosen at its variant in `shown`.
+    pub fn choose_auto(&mut self, from: AutoKnobs, to: AutoKnobs, shown: Accuracy) {
+        for knob in Knob::ALL {
+            if to.has(knob) && !from.has(knob) {
+                self.unchoose(knob);
+            } else if from.has(knob) && !to.has(knob) {
+                self.choose_from(knob, &shown);
+            }
+        }
+        self.auto = to;
+    }
+}
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -466,7 +263,7 @@ mod tests {
             (knobs.sphere, knobs.triangle, knobs.samples, knobs.offset),
             (None, Some(TriangleForm::Watertight), Some(4), None)
         );
-        assert!(knobs.auto.sphere && !knobs.auto.triangle && !knobs.auto.offset);
+        assert_eq!(knobs.auto, AutoKnobs::of(&[Knob::Sphere]));
         assert_eq!(Knobs::from_table(&toml::Table::new()).unwrap(), Knobs::default());
         assert!(Knobs::from_table(&table("samples = 3\n")).unwrap_err().contains("square"));
         assert!(Knobs::from_table(&table("spere = \"stable\"\n")).unwrap_err().contains("spere"));
@@ -558,6 +355,123 @@ mod tests {
         );
     }
 
+    /// The table's rows agree with everything written from them: the names are the
+    /// `[render]` keys, in order; every value the panel offers is numbered, named and
+    /// read back from a file as the row's kind says; the pipeline constants follow the
+    /// rows; `auto`'s set is the rows that let it decide, and no other knob gets in.
+    #[test]
+    fn every_part_written_from_the_table_agrees_with_its_row() {
+        let written = toml::to_string(&Accuracy::default()).unwrap();
+        let keys: Vec<&str> = written.lines().filter_map(|l| l.split_once(" = ")).map(|(k, _)| k).collect();
+        assert_eq!(keys, Knob::ALL.map(Knob::name));
+        for knob in Knob::ALL {
+            assert_eq!(Knob::from_name(knob.name()), Some(knob));
+            let values = match knob.widget() {
+                Widget::Radio(values) => values,
+                Widget::Slider(min, max) => (min..=max).collect(),
+            };
+            assert!(values.len() > 1, "{knob}");
+            for value in values {
+                let mut a = Accuracy::default();
+                assert!(a.set_code(knob, value), "{knob} {value}");
+                assert_eq!(a.code(knob), value, "{knob}");
+                assert_eq!(Some(a.value_name(knob)), knob.value_name(value), "{knob}");
+                let back: Accuracy = toml::from_str(&toml::to_string(&a).unwrap()).unwrap();
+                assert_eq!(back, a, "{knob} = {value} reads back");
+            }
+            let mut a = Accuracy::default();
+            assert!(!a.set_code(knob, 99_999) && a == Accuracy::default(), "{knob}: no such value");
+            assert_eq!(AutoKnobs::ALL.has(knob), knob.auto(), "{knob}");
+        }
+        let constants: Vec<&str> = Accuracy::default().constants()[2..].iter().map(|c| c.0).collect();
+        assert_eq!(constants, Knob::ALL.map(Knob::constant));
+        assert_eq!(
+            AutoKnobs::ALL.knobs().map(Knob::name).collect::<Vec<_>>(),
+            ["sphere", "triangle", "offset", "accel"]
+        );
+        let mut depth = AutoKnobs::NONE;
+        depth.insert(Knob::Depth);
+        assert_eq!(depth, AutoKnobs::NONE, "auto never decides the depth");
+        assert_eq!(format!("{:?}", AutoKnobs::of(&[Knob::Sphere, Knob::Accel])), r#"{"sphere", "accel"}"#);
+    }
+
+    /// The command line's flags are the table's: each knob's name, its values, `auto`
+    /// where the row has it, and a `--help` line naming them and the default.
+    #[test]
+    fn the_command_line_takes_every_knob_as_its_row_says() {
+        use clap::{CommandFactory, Parser};
+        #[derive(Parser)]
+        struct Line {
+            #[command(flatten)]
+            knobs: KnobArgs,
+        }
+        let parse = |args: &[&str]| {
+            Line::try_parse_from(std::iter::once("raysandbox").chain(args.iter().copied()))
+                .map(|l| l.knobs.chosen())
+                .map_err(|e| e.to_string())
+        };
+        let knobs =
+            parse(&["--sphere", "auto", "--triangle", "watertight", "--samples", "4", "--depth", "0"])
+                .unwrap();
+        assert_eq!(
+            knobs,
+            Knobs {
+                triangle: Some(TriangleForm::Watertight),
+                samples: Some(4),
+                depth: Some(0),
+                auto: AutoKnobs::of(&[Knob::Sphere]),
+                ..Knobs::default()
+            }
+        );
+        assert_eq!(parse(&["--fresnel", "exact", "--accel", "none"]).unwrap().fresnel, Some(Fresnel::Exact));
+        assert_eq!(parse(&[]).unwrap(), Knobs::default());
+        for (args, refusal) in [
+            (["--sphere", "round"], "`round`: expected auto, lecture, stable"),
+            (["--fresnel", "auto"], "`auto`: expected schlick, exact"),
+            (["--samples", "3"], "`3` is not a square number"),
+            (["--depth", "17"], "`17` is out of range: 0 (direct lighting only) to 16"),
+        ] {
+            let message = parse(&args).unwrap_err();
+            assert!(message.contains(refusal), "{args:?}: {message}");
+        }
+        let command = Line::command();
+        let help = |name: &str| {
+            let arg = command.get_arguments().find(|a| a.get_id() == name).unwrap();
+            arg.get_help().unwrap().to_string()
+        };
+        assert_eq!(
+            help("sphere"),
+            "Sphere intersection: auto, lecture or stable [default: the scene's, else auto]"
+        );
+        assert_eq!(
+            help("fresnel"),
+            "Fresnel weights of glass: schlick or exact [default: the scene's, else schlick]"
+        );
+        assert_eq!(
+            help("depth"),
+            "Bounces through mirrors and glass: 0 (direct lighting only) to 16 [default: the scene's, else 5]"
+        );
+        assert_eq!(command.get_arguments().count(), Knob::ALL.len());
+    }
+
+    #[test]
+    fn a_render_table_refuses_values_where_they_stand() {
+        for (text, refusal) in [
+            ("samples = 3", "samples = 3 is not a square number of samples per pixel in 1..=1024"),
+            ("samples = -4", "samples = -4 is not a square number"),
+            ("fresnel = \"auto\"", "unknown variant `auto`, expected `schlick` or `exact`"),
+            ("sphere = 3", "invalid type: integer `3`, expected a string"),
+            ("spere = \"stable\"", "unknown field `spere`, expected one of `sphere`, `triangle`"),
+        ] {
+            let message = parse(text).unwrap_err();
+            assert!(message.contains(refusal), "{text}: {message}");
+        }
+        let error = toml::from_str::<Accuracy>("sphere = \"stable\"\ndepth = 99\n").unwrap_err();
+        assert_eq!(error.span(), Some(26..28), "at the value: {error}");
+        let error = toml::from_str::<Accuracy>("depth = 2\nspere = 1\n").unwrap_err();
+        assert_eq!(error.span(), Some(10..15), "at the key: {error}");
+    }
+
     /// `[render]` parsed alone, as a scene file's table is.
     fn parse(text: &str) -> Result<Accuracy, String> {
         toml::from_str::<Accuracy>(text).map_err(|e| e.message().to_string())
@@ -602,7 +516,6 @@ mod tests {
 
     #[test]
     fn auto_follows_the_file_unless_chosen_and_a_knob_set_to_auto_follows_it_always() {
-        use AutoKnobs;
         let none = Knobs::default();
         assert_eq!(none.apply_auto(AutoKnobs::ALL), AutoKnobs::ALL);
         assert_eq!(none.apply_auto(AutoKnobs::NONE), AutoKnobs::NONE);
@@ -614,17 +527,15 @@ mod tests {
             ..Knobs::default()
         };
         assert_eq!(chosen.apply_auto(AutoKnobs::ALL), AutoKnobs::NONE);
-        let set_to_auto =
-            Knobs { auto: AutoKnobs { sphere: true, accel: true, ..AutoKnobs::NONE }, ..Knobs::default() };
+        let set_to_auto = Knobs { auto: AutoKnobs::of(&[Knob::Sphere, Knob::Accel]), ..Knobs::default() };
         assert_eq!(
-            set_to_auto.apply_auto(AutoKnobs { offset: true, ..AutoKnobs::NONE }),
-            AutoKnobs { sphere: true, offset: true, accel: true, triangle: false }
+            set_to_auto.apply_auto(AutoKnobs::of(&[Knob::Offset])),
+            AutoKnobs::of(&[Knob::Sphere, Knob::Offset, Knob::Accel])
         );
     }
 
     #[test]
     fn moving_a_knob_into_auto_unchooses_it_and_out_of_auto_chooses_the_variant_shown() {
-        use AutoKnobs;
         let shown = Accuracy {
             sphere: SphereForm::Stable,
             triangle: TriangleForm::MollerTrumbore,
@@ -637,10 +548,10 @@ mod tests {
             triangle: Some(TriangleForm::Cramer),
             ..Knobs::default()
         };
-        knobs.choose_auto(AutoKnobs::NONE, AutoKnobs { sphere: true, ..AutoKnobs::NONE }, shown);
+        knobs.choose_auto(AutoKnobs::NONE, AutoKnobs::of(&[Knob::Sphere]), shown);
         assert_eq!(knobs.sphere, None);
         assert_eq!(knobs.triangle, Some(TriangleForm::Cramer), "an unmoved knob keeps its choice");
-        assert_eq!(knobs.auto, AutoKnobs { sphere: true, ..AutoKnobs::NONE });
+        assert_eq!(knobs.auto, AutoKnobs::of(&[Knob::Sphere]));
         knobs.choose_auto(AutoKnobs::ALL, AutoKnobs::NONE, shown);
         assert_eq!(
             (knobs.sphere, knobs.triangle, knobs.offset, knobs.accel),

@@ -9,7 +9,8 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
-use crate::accuracy::{Accel, Accuracy, OffsetMethod, SphereForm, TriangleForm};
+use crate::accuracy::{Accel, Accuracy, Knob, OffsetMethod, SphereForm, TriangleForm};
+use crate::knob_kind::Variant;
 use crate::scene::Scene;
 
 /// The error budget: the share of an object's pixels (a sphere's, a triangle's, a
@@ -144,7 +145,7 @@ fn visible_extent(center: DVec3, radius: f64, eye: DVec3) -> f64 {
 /// One knob's decision.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Decision {
-    /// `sphere`, `triangle`, `offset` or `accel`.
+    /// The knob's name (`sphere`, `triangle`, `offset` or `accel`).
     pub knob: &'static str,
     /// The variant, as the scene file writes it.
     pub variant: String,
@@ -173,26 +174,34 @@ pub fn decide(
 ) -> (Accuracy, Vec<Decision>) {
     let view = ViewFacts::of(scene, camera, geometry);
     let mut out = accuracy;
-    let decisions = vec![
-        settle("sphere", &mut out.sphere, auto.sphere, sphere_pick(&view)),
-        settle("triangle", &mut out.triangle, auto.triangle, triangle_pick(geometry)),
-        settle("offset", &mut out.offset, auto.offset, offset_pick(&view)),
-        settle("accel", &mut out.accel, auto.accel, accel_pick(geometry)),
-    ];
+    let decisions = Knob::ALL
+        .into_iter()
+        .filter_map(|knob| {
+            let (code, reason) = pick(knob, &view, geometry)?;
+            let automatic = auto.has(knob);
+            if automatic {
+                out.set_code(knob, code);
+            }
+            Some(Decision { knob: knob.name(), variant: out.value_name(knob), automatic, reason })
+        })
+        .collect();
     (out, decisions)
 }
 
-/// Puts `picked` in `slot` if the knob is `auto`; the decision either way.
-fn settle<T: Copy + std::fmt::Display>(
-    knob: &'static str,
-    slot: &mut T,
-    auto: bool,
-    (picked, reason): (T, String),
-) -> Decision {
-    if auto {
-        *slot = picked;
+/// `auto`'s rule for `knob`: the variant it picks for this view (by its number) and why;
+/// `None` for a knob whose row in the knob table (src/accuracy.rs) leaves it out of
+/// `auto`. A new knob that `auto` decides needs its arm here.
+fn pick(knob: Knob, view: &ViewFacts, geometry: &GeometryFacts) -> Option<(u32, String)> {
+    fn numbered<T: Variant>((variant, reason): (T, String)) -> (u32, String) {
+        (variant.number(), reason)
     }
-    Decision { knob, variant: slot.to_string(), automatic: auto, reason }
+    match knob {
+        Knob::Sphere => Some(numbered(sphere_pick(view))),
+        Knob::Triangle => Some(numbered(triangle_pick(geometry))),
+        Knob::Offset => Some(numbered(offset_pick(view))),
+        Knob::Accel => Some(numbered(accel_pick(geometry))),
+        Knob::Samples | Knob::Depth | Knob::Fresnel => None,
+    }
 }
 
 fn sphere_pick(view: &ViewFacts) -> (SphereForm, String) {
@@ -308,6 +317,21 @@ mod tests {
     fn a_huge_ground_sphere_is_bounded_by_its_horizon() {
         let bound = visible_extent(DVec3::new(0.0, -1000.0, 0.0), 1000.0, DVec3::new(0.0, 3.0, 7.0));
         assert!(bound < 100.0, "{bound}");
+    }
+
+    /// `auto` has a rule for exactly the knobs whose row lets it decide them, and its
+    /// decisions come in the table's order.
+    #[test]
+    fn auto_decides_the_knobs_the_table_gives_it_and_no_other() {
+        let scene = far_sphere_scene(10.0);
+        let geometry = GeometryFacts::of(&scene);
+        let view = ViewFacts::of(&scene, &scene.camera, &geometry);
+        for knob in Knob::ALL {
+            assert_eq!(pick(knob, &view, &geometry).is_some(), knob.auto(), "{knob}");
+        }
+        let (_, decisions) = decide(&scene, &scene.camera, scene.accuracy, AutoKnobs::ALL, &geometry);
+        let knobs: Vec<&str> = decisions.iter().map(|d| d.knob).collect();
+        assert_eq!(knobs, ["sphere", "triangle", "offset", "accel"]);
     }
 
     #[test]

@@ -76,7 +76,7 @@ mod tests {
     #[test]
     fn each_knob_names_its_source() {
         let mut scene = far_sphere_scene(1e4);
-        scene.auto = AutoKnobs { sphere: true, ..AutoKnobs::NONE };
+        scene.auto = AutoKnobs::of(&[crate::accuracy::Knob::Sphere]);
         let geometry = GeometryFacts::of(&scene);
         let camera = scene.camera;
         let decisions = crate::auto::apply(&mut scene, &camera, &geometry);

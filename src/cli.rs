@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 
-use raysandbox::accuracy::{Accel, Fresnel, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::accuracy::{Knob, KnobArgs};
 use raysandbox::bench;
 use raysandbox::dialect::Dialect;
 use raysandbox::gpu::Gpu;
@@ -43,7 +43,7 @@ struct ViewArgs {
     #[arg(long)]
     accumulate: bool,
     #[command(flatten)]
-    knobs: Knobs,
+    knobs: KnobArgs,
     /// The editor (Ctrl+E) compiles the text this many milliseconds after the last
     /// keystroke.
     #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(0..=60_000))]
@@ -57,103 +57,10 @@ struct ViewArgs {
     size: [u32; 2],
 }
 
-/// Accuracy knobs on the command line; each overrides the scene's `[render]` table.
-#[derive(clap::Args, Clone, Copy, Default)]
-struct Knobs {
-    /// Sphere intersection: auto, lecture or stable [default: the scene's, else auto].
-    #[arg(long, value_parser = choice::<SphereForm>)]
-    sphere: Option<Choice<SphereForm>>,
-    /// Triangle intersection: auto, cramer, moller-trumbore or watertight [default: the
-    /// scene's, else auto].
-    #[arg(long, value_parser = choice::<TriangleForm>)]
-    triangle: Option<Choice<TriangleForm>>,
-    /// Secondary-ray origin offset: auto, fixed or scale-aware [default: the scene's,
-    /// else auto].
-    #[arg(long, value_parser = choice::<OffsetMethod>)]
-    offset: Option<Choice<OffsetMethod>>,
-    /// Camera rays per pixel, stratified and jittered: 1, 4, 9, 16, ... [default: the
-    /// scene's, else 1].
-    #[arg(long, value_parser = parse_samples)]
-    samples: Option<u32>,
-    /// Bounces through mirrors and glass, 0 (direct lighting only) to 16 [default: the
-    /// scene's, else 5].
-    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=i64::from(raysandbox::accuracy::MAX_DEPTH)))]
-    depth: Option<u32>,
-    /// Fresnel weights of glass [default: the scene's, else schlick].
-    #[arg(long, value_enum)]
-    fresnel: Option<Fresnel>,
-    /// How rays find objects: auto, bvh, or none (brute force, the lecture's loop)
-    /// [default: the scene's, else auto].
-    #[arg(long, value_parser = choice::<Accel>)]
-    accel: Option<Choice<Accel>>,
-}
-
-/// A knob's value on the command line: `auto`, or one of its variants.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Choice<T> {
-    Auto,
-    Is(T),
-}
-
-impl<T: Copy> Choice<T> {
-    fn variant(choice: Option<Choice<T>>) -> Option<T> {
-        match choice {
-            Some(Choice::Is(v)) => Some(v),
-            _ => None,
-        }
-    }
-
-    fn is_auto(choice: Option<Choice<T>>) -> bool {
-        matches!(choice, Some(Choice::Auto))
-    }
-}
-
-fn choice<T: clap::ValueEnum>(text: &str) -> Result<Choice<T>, String> {
-    if text == "auto" {
-        return Ok(Choice::Auto);
-    }
-    T::from_str(text, false).map(Choice::Is).map_err(|_| {
-        let names: Vec<String> = T::value_variants()
-            .iter()
-            .filter_map(|v| v.to_possible_value())
-            .map(|p| p.get_name().to_string())
-            .collect();
-        format!("`{text}`: expected auto, {}", names.join(", "))
-    })
-}
-
-fn parse_samples(text: &str) -> Result<u32, String> {
-    match text.parse::<u32>() {
-        Ok(n) if raysandbox::accuracy::valid_samples(n) => Ok(n),
-        _ => Err(format!("`{text}`: give a square number of samples per pixel, 1..=1024 (1, 4, 9, 16, ...)")),
-    }
-}
-
-impl Knobs {
-    /// The knobs the user chose; the others follow the scene file.
-    fn chosen(&self) -> raysandbox::accuracy::Knobs {
-        raysandbox::accuracy::Knobs {
-            sphere: Choice::variant(self.sphere),
-            triangle: Choice::variant(self.triangle),
-            offset: Choice::variant(self.offset),
-            samples: self.samples,
-            depth: self.depth,
-            fresnel: self.fresnel,
-            accel: Choice::variant(self.accel),
-            auto: raysandbox::auto::AutoKnobs {
-                sphere: Choice::is_auto(self.sphere),
-                triangle: Choice::is_auto(self.triangle),
-                offset: Choice::is_auto(self.offset),
-                accel: Choice::is_auto(self.accel),
-            },
-        }
-    }
-
-    /// The knobs over `scene`'s, with the decisions of `auto` for the rest.
-    fn apply(&self, scene: &mut Scene) -> Vec<raysandbox::auto::Decision> {
-        let geometry = raysandbox::auto::GeometryFacts::of(scene);
-        raysandbox::auto::apply_knobs(scene, &self.chosen(), &geometry)
-    }
+/// The command line's knobs over `scene`'s, with the decisions of `auto` for the rest.
+fn apply_knobs(knobs: &KnobArgs, scene: &mut Scene) -> Vec<raysandbox::auto::Decision> {
+    let geometry = raysandbox::auto::GeometryFacts::of(scene);
+    raysandbox::auto::apply_knobs(scene, &knobs.chosen(), &geometry)
 }
 
 fn parse_mouse(text: &str) -> Result<[f32; 2], String> {
@@ -234,7 +141,7 @@ struct RenderArgs {
     #[arg(long)]
     alpha: bool,
     #[command(flatten)]
-    knobs: Knobs,
+    knobs: KnobArgs,
 }
 
 /// The options of `raysandbox snapshot`.
@@ -264,7 +171,7 @@ struct CheckArgs {
     /// Scene file (TOML).
     scene: PathBuf,
     #[command(flatten)]
-    knobs: Knobs,
+    knobs: KnobArgs,
 }
 
 /// The benchmarks of `raysandbox bench` (without one: the GPU renderer against the CPU
@@ -313,8 +220,10 @@ struct BenchArgs {
     /// CPU reference frames to time.
     #[arg(long, default_value_t = 5)]
     cpu_frames: usize,
-    /// For `bench accuracy`: a directory to write accuracy.md, accuracy.csv and
-    /// accuracy.png into.
+    /// A directory to write the benchmark's Markdown report into, headed by the command
+    /// that made it (docs/reports/ holds the checked-in ones): frames.md, viewer.md,
+    /// reload.md, editor.md, accuracy.md (with accuracy.csv and the plots), scale.md
+    /// (with scale.csv and scale.png), specialise.md or auto.md.
     #[arg(long)]
     report: Option<PathBuf>,
     /// For `bench viewer`: run it this many times, each in a fresh process, and
@@ -443,7 +352,7 @@ fn check(args: CheckArgs) -> Result<()> {
     let source = raysandbox::files::read_text(&path, raysandbox::scene::MAX_SCENE_FILE_BYTES)
         .with_context(|| format!("cannot read {}", path.display()))?;
     let mut scene = raysandbox::loader::from_toml(&source, &path.display().to_string())?;
-    let decisions = knobs.apply(&mut scene);
+    let decisions = apply_knobs(&knobs, &mut scene);
     println!("{}: valid", path.display());
     for line in check_lines(&scene, &decisions, &knobs) {
         println!("{line}");
@@ -478,19 +387,26 @@ fn run_bench(args: BenchArgs) -> Result<()> {
                 size: [width, height],
                 accumulate: false,
                 events: false,
-                bench: Some(match window {
-                    BenchName::Reload => crate::viewer::BenchKind::Reload(frames.clamp(20, 200)),
-                    BenchName::Editor => crate::viewer::BenchKind::Editor,
-                    _ => crate::viewer::BenchKind::Frames(frames),
-                }),
+                bench: Some((
+                    match window {
+                        BenchName::Reload => crate::viewer::BenchKind::Reload(frames.clamp(20, 200)),
+                        BenchName::Editor => crate::viewer::BenchKind::Editor,
+                        _ => crate::viewer::BenchKind::Frames(frames),
+                    },
+                    report,
+                )),
             })
         }
         (None, _) => {
             let scene = load_scene(scene.as_deref())?;
             let gpu = Gpu::headless()?;
-            let report = bench::frame_bench(&gpu, &scene, [width, height], frames, cpu_frames)?;
-            println!("{report}");
-            Ok(())
+            let result = bench::frame_bench(&gpu, &scene, [width, height], frames, cpu_frames)?;
+            bench::publish(
+                report.as_deref(),
+                "frames.md",
+                "The GPU renderer against the CPU reference",
+                &result.to_string(),
+            )
         }
     }
 }
@@ -508,18 +424,14 @@ fn bench_accuracy(frames: usize, report: Option<PathBuf>) -> Result<()> {
         bench::convergence_markdown(&convergence, CONVERGENCE_SIZE),
         bench::bounce_markdown(&bounces)
     );
-    println!("{markdown}");
+    bench::publish(report.as_deref(), "accuracy.md", "Accuracy against cost", &markdown)?;
     if let Some(dir) = report {
-        write_report(&dir, "accuracy.md", "Accuracy against cost", &markdown)?;
         std::fs::write(dir.join("accuracy.csv"), bench::accuracy_csv(&rows))?;
         bench::accuracy_plot(&rows, &dir.join("accuracy.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
         bench::convergence_plot(&convergence, &dir.join("accumulation.png"))
             .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
         bench::bounce_plot(&bounces, &dir.join("bounces.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-        eprintln!(
-            "wrote accuracy.md, accuracy.csv, accuracy.png, accumulation.png and bounces.png to {}",
-            dir.display()
-        );
+        eprintln!("wrote accuracy.csv, accuracy.png, accumulation.png and bounces.png to {}", dir.display());
     }
     Ok(())
 }
@@ -529,12 +441,11 @@ fn bench_scale(frames: usize, report: Option<PathBuf>) -> Result<()> {
     let gpu = Gpu::headless()?;
     let rows = bench::scale_bench(&gpu, frames.clamp(1, 10), &bench::scale::SCALE_COUNTS)?;
     let markdown = bench::scale_markdown(&rows, &gpu.adapter_summary());
-    println!("{markdown}");
+    bench::publish(report.as_deref(), "scale.md", "Growth with the triangle count", &markdown)?;
     if let Some(dir) = report {
-        write_report(&dir, "scale.md", "Growth with the triangle count", &markdown)?;
         std::fs::write(dir.join("scale.csv"), bench::scale_csv(&rows))?;
         bench::scale_plot(&rows, &dir.join("scale.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-        eprintln!("wrote scale.md, scale.csv and scale.png to {}", dir.display());
+        eprintln!("wrote scale.csv and scale.png to {}", dir.display());
     }
     Ok(())
 }
@@ -544,12 +455,7 @@ fn bench_auto(report: Option<PathBuf>) -> Result<()> {
     let gpu = Gpu::headless()?;
     let sweeps = bench::sweeps::sweeps(&gpu)?;
     let markdown = bench::sweeps::sweeps_markdown(&sweeps, &gpu.adapter_summary());
-    println!("{markdown}");
-    if let Some(dir) = report {
-        write_report(&dir, "auto.md", "The sweeps behind auto", &markdown)?;
-        eprintln!("wrote auto.md to {}", dir.display());
-    }
-    Ok(())
+    bench::publish(report.as_deref(), "auto.md", "The sweeps behind auto", &markdown)
 }
 
 /// `bench specialise`: specialised pipelines against the generic one.
@@ -557,23 +463,14 @@ fn bench_specialise(frames: usize, report: Option<PathBuf>) -> Result<()> {
     let gpu = Gpu::headless()?;
     let rows = bench::specialise_bench(&gpu, frames.clamp(1, 50))?;
     let markdown = bench::specialise_markdown(&rows, &gpu.adapter_summary());
-    println!("{markdown}");
-    if let Some(dir) = report {
-        write_report(&dir, "specialise.md", "Specialised pipelines", &markdown)?;
-        eprintln!("wrote specialise.md to {}", dir.display());
-    }
-    Ok(())
+    bench::publish(report.as_deref(), "specialise.md", "Specialised pipelines", &markdown)
 }
 
 /// `raysandbox check`'s lines for `scene` after the command line's `knobs`.
-fn check_lines(scene: &Scene, decisions: &[raysandbox::auto::Decision], knobs: &Knobs) -> Vec<String> {
+fn check_lines(scene: &Scene, decisions: &[raysandbox::auto::Decision], knobs: &KnobArgs) -> Vec<String> {
     let chosen = knobs.chosen();
-    raysandbox::check::check_lines(scene, decisions, |knob| match knob {
-        "sphere" => chosen.sphere.is_some(),
-        "triangle" => chosen.triangle.is_some(),
-        "offset" => chosen.offset.is_some(),
-        "accel" => chosen.accel.is_some(),
-        _ => false,
+    raysandbox::check::check_lines(scene, decisions, |knob| {
+        Knob::from_name(knob).is_some_and(|k| chosen.is_chosen(k))
     })
 }
 
@@ -592,15 +489,4 @@ fn warn_unless_square(scene: &Scene, [w, h]: [u32; 2]) {
     if (pixel_aspect - 1.0).abs() > 0.01 {
         log::warn!("{w}x{h} does not match the film's aspect ratio {aspect:.4}: pixels will not be square");
     }
-}
-
-/// Writes a benchmark's Markdown report `name` into `dir` (created if need be), headed by
-/// `title` and the command that made it, so that a checked-in report says how to make it
-/// again.
-fn write_report(dir: &Path, name: &str, title: &str, markdown: &str) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let command: Vec<String> =
-        std::iter::once("raysandbox".to_string()).chain(std::env::args().skip(1)).collect();
-    let text = format!("# {title}\n\nMade by `{}`.\n\n{markdown}", command.join(" "));
-    std::fs::write(dir.join(name), text).with_context(|| format!("cannot write {}", dir.join(name).display()))
 }

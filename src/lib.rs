@@ -4,7 +4,8 @@
 //! from a scene file to pixels, and where to add things; `tests/suite/structure.rs`
 //! checks the layers):
 //!
-//! - foundations: [`accuracy`] (the knobs), [`camera`], [`compare`] (image
+//! - foundations: [`accuracy`] (the knob table; [`knob_kind`] the kinds of value its
+//!   rows name, `knob_table` the macro it is written with), [`camera`], [`compare`] (image
 //!   differences), [`files`] (reading users' files), [`guard`] (panics in dependencies
 //!   as errors), [`location`] (located errors), [`out_arguments`] (an IR pass for
 //!   naga), [`site`] (GLSL Sandbox's and Shadertoy's inputs), [`stats`];
@@ -53,6 +54,8 @@ pub mod glsl_scan;
 pub mod gpu;
 pub mod gpu_scene;
 pub mod guard;
+pub mod knob_kind;
+mod knob_table;
 pub mod loader;
 pub mod location;
 pub mod out_arguments;

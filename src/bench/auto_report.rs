@@ -49,7 +49,7 @@ pub fn auto_verdicts(rows: &[AccuracyRow]) -> Vec<AutoVerdict> {
     let mut out = Vec::new();
     for case in accuracy_cases() {
         let scene = &case.scene;
-        let auto = AutoKnobs { accel: false, ..AutoKnobs::ALL };
+        let auto = AutoKnobs::ALL.without(crate::accuracy::Knob::Accel);
         let given = crate::accuracy::Accuracy { accel: Accel::Bvh, samples: 1, ..scene.accuracy };
         let (picked, _) = decide(scene, &scene.camera, given, auto, &GeometryFacts::of(scene));
         let same_knobs = |r: &&AccuracyRow| {

@@ -39,6 +39,7 @@ pub use convergence::{
 };
 pub use frames::{FrameReport, Timing, frame_bench};
 pub use scale::{ScaleRow, scale_bench, scale_csv, scale_markdown, scale_plot};
+pub use shared::{publish, write_report};
 pub use specialise::{SpecialiseRow, specialise_bench, specialise_markdown};
 
 /// `x` with `digits` significant figures, for report tables: rates that span orders of

@@ -1,5 +1,6 @@
 //! What the benchmarks share: a white PNG canvas in the font egui ships, written when
-//! drawn, and frame times taken in turns.
+//! drawn, frame times taken in turns, and the Markdown report headed by the command
+//! that made it.
 
 use std::time::{Duration, Instant};
 
@@ -58,6 +59,31 @@ pub(super) fn frame_times(
         }
     }
     Ok(samples)
+}
+
+/// Writes a benchmark's Markdown report `name` into `dir` (created if need be), headed by
+/// `title` and the command that made it, so that a checked-in report says how to make it
+/// again.
+pub fn write_report(dir: &std::path::Path, name: &str, title: &str, markdown: &str) -> anyhow::Result<()> {
+    use anyhow::Context;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let command: Vec<String> =
+        std::iter::once("raysandbox".to_string()).chain(std::env::args().skip(1)).collect();
+    // Timings depend on the build: say which one made them.
+    let build = if cfg!(debug_assertions) { "a debug build" } else { "a release build" };
+    let text = format!("# {title}\n\nMade by `{}` ({build}).\n\n{markdown}", command.join(" "));
+    std::fs::write(dir.join(name), text).with_context(|| format!("cannot write {}", dir.join(name).display()))
+}
+
+/// Prints a benchmark's Markdown and, given `--report DIR`, writes it there as `name`
+/// ([`write_report`]).
+pub fn publish(dir: Option<&std::path::Path>, name: &str, title: &str, markdown: &str) -> anyhow::Result<()> {
+    println!("{markdown}");
+    if let Some(dir) = dir {
+        write_report(dir, name, title, markdown)?;
+        eprintln!("wrote {name} to {}", dir.display());
+    }
+    Ok(())
 }
 
 #[cfg(test)]

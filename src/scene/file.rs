@@ -24,7 +24,7 @@ pub(super) struct SceneFile {
     ambient: Option<Vec3File>,
     camera: Spanned<CameraFile>,
     film: Option<FilmFile>,
-    render: Option<Spanned<Accuracy>>,
+    render: Option<Accuracy>,
     #[serde(default)]
     materials: BTreeMap<String, MaterialFile>,
     #[serde(default)]
@@ -209,23 +209,8 @@ impl Validator<'_> {
         }
 
         let lights = file.lights.iter().map(|l| self.light(l)).collect::<Result<Vec<_>, _>>()?;
-        let accuracy = match &file.render {
-            Some(render) => {
-                let accuracy = *render.get_ref();
-                if !crate::accuracy::valid_samples(accuracy.samples) {
-                    return Err(self.error(
-                        render.span(),
-                        SceneErrorKind::Parse(format!(
-                            "samples = {} is not a square number of samples per pixel in 1..={} (1, 4, 9, 16, ...)",
-                            accuracy.samples,
-                            crate::accuracy::MAX_SAMPLES
-                        )),
-                    ));
-                }
-                accuracy
-            }
-            None => Accuracy::default(),
-        };
+        // Each knob's value was checked where it stands (src/knob_kind.rs).
+        let accuracy = file.render.unwrap_or_default();
 
         // The lens code is compiled in only for a camera that has an aperture.
         let accuracy = Accuracy { lens: !camera.lens.is_pinhole(), ..accuracy };

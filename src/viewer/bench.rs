@@ -8,8 +8,9 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
+use super::script::publish;
 use raysandbox::gpu::{Gpu, Offscreen};
 use raysandbox::renderer::FrameParams;
 
@@ -39,18 +40,26 @@ pub struct Setup {
     pub shader: Option<PathBuf>,
 }
 
-/// The script for `kind` (interactive without one).
-pub fn setup(kind: Option<BenchKind>) -> Result<Setup> {
+/// The script for `kind` (interactive without one), writing its report into `report`.
+pub fn setup(bench: Option<(BenchKind, Option<PathBuf>)>) -> Result<Setup> {
+    let Some((kind, report)) = bench else {
+        return Ok(Setup { script: Box::new(Interactive), shader: None });
+    };
+    // A directory that cannot be made fails now, not after the benchmark ran.
+    if let Some(dir) = &report {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
     Ok(match kind {
-        None => Setup { script: Box::new(Interactive), shader: None },
-        Some(BenchKind::Frames(frames)) => Setup { script: Box::new(ViewerBench::new(frames)), shader: None },
-        Some(BenchKind::Reload(saves)) => {
-            let bench = ReloadBench::start(saves)?;
+        BenchKind::Frames(frames) => {
+            Setup { script: Box::new(ViewerBench::new(frames, report)), shader: None }
+        }
+        BenchKind::Reload(saves) => {
+            let bench = ReloadBench::start(saves, report)?;
             let shader = Some(bench.path.clone());
             Setup { script: Box::new(bench), shader }
         }
-        Some(BenchKind::Editor) => {
-            let bench = super::bench_editor::EditorBench::start()?;
+        BenchKind::Editor => {
+            let bench = super::bench_editor::EditorBench::start(report)?;
             let shader = Some(bench.path.clone());
             Setup { script: Box::new(bench), shader }
         }
@@ -76,6 +85,8 @@ fn ms(d: Duration) -> f64 {
 /// the same shader, camera and size, timed right after it, and the report gives the
 /// median of the per-pair ratios: on a shared, noisy machine the pairs drift together.
 struct ViewerBench {
+    /// Where `--report` writes viewer.md.
+    report: Option<PathBuf>,
     frames_per_phase: usize,
     phase: usize,
     frame_in_phase: usize,
@@ -116,8 +127,9 @@ const PANEL_ONLY_PHASE: usize = 4;
 const WARM_UP_FRAMES: usize = 3;
 
 impl ViewerBench {
-    fn new(frames_per_phase: usize) -> ViewerBench {
+    fn new(frames_per_phase: usize, report: Option<PathBuf>) -> ViewerBench {
         ViewerBench {
+            report,
             frames_per_phase: frames_per_phase.max(5),
             phase: 0,
             frame_in_phase: 0,
@@ -129,39 +141,50 @@ impl ViewerBench {
     }
 
     fn report(&self, gpu: &Gpu) {
-        println!(
+        use std::fmt::Write;
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
             "Viewer frame times on {}, vsync off, medians of {} frames.",
             gpu.adapter_summary(),
             self.frames_per_phase
         );
-        println!(
+        let _ = writeln!(
+            out,
             "Each tracing frame is paired with a bare offscreen render of the same shader, timed right after it."
         );
-        println!();
-        println!(
+        let _ = writeln!(out);
+        let _ = writeln!(
+            out,
             "| window frame | trace size | ms/frame | paired offscreen ms | ratio (median of pairs) | traces |"
         );
-        println!("|---|---|---:|---:|---:|---:|");
+        let _ = writeln!(out, "|---|---|---:|---:|---:|---:|");
         for (k, name) in BENCH_PHASES.iter().enumerate() {
             let window = median(self.samples[k].iter().map(|s| s.window));
             let (traces, [w, h]) = (self.traces[k], self.sizes[k]);
             if k == PANEL_ONLY_PHASE {
-                println!("| {name} | – | {window:.2} | – | – | {traces} |");
+                let _ = writeln!(out, "| {name} | – | {window:.2} | – | – | {traces} |");
                 continue;
             }
             let offscreen = median(self.samples[k].iter().filter_map(|s| s.paired));
-            println!("| {name} | {w}x{h} | {window:.2} | {offscreen:.2} | {:.2} | {traces} |", self.ratio(k));
+            let _ = writeln!(
+                out,
+                "| {name} | {w}x{h} | {window:.2} | {offscreen:.2} | {:.2} | {traces} |",
+                self.ratio(k)
+            );
         }
-        println!();
-        println!(
+        let _ = writeln!(out);
+        let _ = writeln!(
+            out,
             "Where a window frame's time went (medians, ms): the CPU stages, then the wait for the GPU."
         );
-        println!();
-        println!("| window frame | panel | acquire | record | submit | present | GPU wait |");
-        println!("|---|---:|---:|---:|---:|---:|---:|");
+        let _ = writeln!(out);
+        let _ = writeln!(out, "| window frame | panel | acquire | record | submit | present | GPU wait |");
+        let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|");
         for (k, name) in BENCH_PHASES.iter().enumerate() {
             let m = |f: fn(&Sample) -> f64| median(self.samples[k].iter().map(f));
-            println!(
+            let _ = writeln!(
+                out,
                 "| {name} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
                 m(|s| s.stages.panel),
                 m(|s| s.stages.acquire),
@@ -187,6 +210,7 @@ impl ViewerBench {
                 ]
             })
             .collect();
+        publish(self.report.as_deref(), "viewer.md", "The viewer's frame times", &out);
         println!();
         println!("{}", serde_json::json!({ "viewer_bench": { "ratios": ratios, "stages": stages } }));
     }
@@ -274,6 +298,8 @@ struct ReloadBench {
     /// Per reload: first frame presented.
     presented: Vec<Instant>,
     /// The shader file being edited.
+    /// Where `--report` writes reload.md.
+    report: Option<PathBuf>,
     path: PathBuf,
     _dir: tempfile::TempDir,
 }
@@ -283,7 +309,7 @@ const SAVE_INTERVAL: Duration = Duration::from_millis(300);
 
 impl ReloadBench {
     /// Writes the shader into a temporary directory and starts the writer thread.
-    fn start(saves: usize) -> Result<ReloadBench> {
+    fn start(saves: usize, report: Option<PathBuf>) -> Result<ReloadBench> {
         let dir = tempfile::tempdir()?;
         let path = dir.path().join("reload-bench.wgsl");
         std::fs::write(&path, reload_bench_shader(0))?;
@@ -300,10 +326,20 @@ impl ReloadBench {
                 std::thread::sleep(SAVE_INTERVAL);
             }
         });
-        Ok(ReloadBench { saves, saved_at, compiled: Vec::new(), presented: Vec::new(), path, _dir: dir })
+        Ok(ReloadBench {
+            saves,
+            saved_at,
+            compiled: Vec::new(),
+            presented: Vec::new(),
+            path,
+            report,
+            _dir: dir,
+        })
     }
 
     fn report(&self) {
+        use std::fmt::Write;
+        let mut out = String::new();
         let saved = self.saved_at.lock().expect("not poisoned").clone();
         let n = saved.len().min(self.presented.len());
         let mut stages: [Vec<f64>; 4] = Default::default();
@@ -315,13 +351,14 @@ impl ReloadBench {
             stages[3].push(ms(self.presented[k].saturating_duration_since(saved[k])));
         }
         let beyond: Vec<f64> = (0..n).map(|k| stages[3][k] - stages[1][k]).collect();
-        println!(
+        let _ = writeln!(
+            out,
             "Save-to-new-pixels latency over {n} saves (truncate-and-write, {} ms debounce).",
             WATCH_DEBOUNCE.as_millis()
         );
-        println!();
-        println!("| stage | p50 ms | p95 ms |");
-        println!("|---|---:|---:|");
+        let _ = writeln!(out);
+        let _ = writeln!(out, "| stage | p50 ms | p95 ms |");
+        let _ = writeln!(out, "|---|---:|---:|");
         let names = [
             "save -> debounced event",
             "compile (naga + pipeline)",
@@ -329,10 +366,20 @@ impl ReloadBench {
             "total",
         ];
         for (name, values) in names.iter().zip(stages) {
-            println!("| {name} | {:.1} | {:.1} |", percentile(values.clone(), 0.5), percentile(values, 0.95));
+            let _ = writeln!(
+                out,
+                "| {name} | {:.1} | {:.1} |",
+                percentile(values.clone(), 0.5),
+                percentile(values, 0.95)
+            );
         }
-        println!();
-        println!("p95 beyond the compile itself: {:.1} ms (target <= 150 ms)", percentile(beyond, 0.95));
+        let _ = writeln!(out);
+        let _ = writeln!(
+            out,
+            "p95 beyond the compile itself: {:.1} ms (target <= 150 ms)",
+            percentile(beyond, 0.95)
+        );
+        publish(self.report.as_deref(), "reload.md", "Hot reload: save to new pixels", &out);
     }
 }
 

@@ -13,7 +13,7 @@ use anyhow::Result;
 
 use super::editor::text_id;
 use super::events::Event;
-use super::script::{FrameDone, Script};
+use super::script::{FrameDone, Script, publish};
 use super::view::ViewState;
 
 /// Frames per measured phase.
@@ -46,6 +46,8 @@ pub struct EditorBench {
     compiled_at: Option<Instant>,
     /// Inject this keystroke into the next frame.
     pending: Option<egui::Event>,
+    /// Where `--report` writes editor.md.
+    report: Option<PathBuf>,
     pub path: PathBuf,
     _dir: tempfile::TempDir,
 }
@@ -66,7 +68,7 @@ fn shader(lines: usize) -> String {
 
 impl EditorBench {
     /// Writes the shader into a temporary directory.
-    pub fn start() -> Result<EditorBench> {
+    pub fn start(report: Option<PathBuf>) -> Result<EditorBench> {
         let dir = tempfile::tempdir()?;
         let path = dir.path().join("editor-bench.wgsl");
         std::fs::write(&path, shader(500))?;
@@ -82,26 +84,31 @@ impl EditorBench {
             compiled_at: None,
             pending: None,
             path,
+            report,
             _dir: dir,
         })
     }
 
     fn report(&self) {
+        use std::fmt::Write;
+        let mut out = String::new();
         let p = |values: &[f64], q: f64| {
             raysandbox::stats::percentile(values.iter().copied(), q).unwrap_or(f64::NAN)
         };
         let lines = shader(500).lines().count();
-        println!("Editor on a {lines}-line WGSL shader, vsync off (ms).\n");
-        println!("| measure | p50 | p95 | traces |");
-        println!("|---|---:|---:|---:|");
-        println!(
+        let _ = writeln!(out, "Editor on a {lines}-line WGSL shader, vsync off (ms).\n");
+        let _ = writeln!(out, "| measure | p50 | p95 | traces |");
+        let _ = writeln!(out, "|---|---:|---:|---:|");
+        let _ = writeln!(
+            out,
             "| frame, editor open and idle | {:.2} | {:.2} | {} of {} |",
             p(&self.idle, 0.5),
             p(&self.idle, 0.95),
             self.idle_traces,
             self.idle.len()
         );
-        println!(
+        let _ = writeln!(
+            out,
             "| keystroke -> glyph presented (a frame while typing) | {:.2} | {:.2} | {} of {} |",
             p(&self.typing, 0.5),
             p(&self.typing, 0.95),
@@ -110,12 +117,19 @@ impl EditorBench {
         );
         let new_pixels: Vec<f64> = self.pauses.iter().map(|(px, _)| *px).collect();
         let compiled: Vec<f64> = self.pauses.iter().map(|(_, c)| *c).collect();
-        println!("| keystroke, pause -> compiled | {:.1} | {:.1} | |", p(&compiled, 0.5), p(&compiled, 0.95));
-        println!(
+        let _ = writeln!(
+            out,
+            "| keystroke, pause -> compiled | {:.1} | {:.1} | |",
+            p(&compiled, 0.5),
+            p(&compiled, 0.95)
+        );
+        let _ = writeln!(
+            out,
             "| keystroke, pause -> new pixels presented | {:.1} | {:.1} | |",
             p(&new_pixels, 0.5),
             p(&new_pixels, 0.95)
         );
+        publish(self.report.as_deref(), "editor.md", "The in-window editor", &out);
         println!(
             "{}",
             serde_json::json!({ "editor_bench": {

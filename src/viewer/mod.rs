@@ -78,8 +78,9 @@ pub struct ViewerOptions {
     pub accumulate: bool,
     /// Write the event stream (JSON lines) to standard output.
     pub events: bool,
-    /// Run a scripted benchmark instead of waiting for input.
-    pub bench: Option<BenchKind>,
+    /// Run a scripted benchmark instead of waiting for input, writing its report into
+    /// the directory given (`--report`).
+    pub bench: Option<(BenchKind, Option<PathBuf>)>,
 }
 
 /// Opens the window and runs until it is closed.
@@ -88,7 +89,7 @@ pub fn run(options: ViewerOptions) -> Result<()> {
         Some(path) => raysandbox::loader::load(path)?,
         None => raysandbox::loader::builtin(),
     };
-    let setup = bench::setup(options.bench)?;
+    let setup = bench::setup(options.bench.clone())?;
     let shader_path = setup.shader.or_else(|| options.shader_path.clone());
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()

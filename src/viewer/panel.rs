@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use raysandbox::accuracy::{Accel, Accuracy, Fresnel, MAX_DEPTH, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::accuracy::{Accuracy, Knob, Widget};
 use raysandbox::auto::{AutoKnobs, Decision};
 use raysandbox::camera::Camera;
 use raysandbox::gpu::Gpu;
@@ -282,7 +282,8 @@ fn lens_ui(ui: &mut egui::Ui, camera: &mut Camera, picking: bool, pick: &mut boo
     changed
 }
 
-/// Radio buttons for the accuracy knobs; the new knobs when one changed.
+/// The accuracy knobs, one row each as the knob table gives it (src/accuracy.rs); the
+/// new knobs when one changed.
 fn accuracy_ui(
     ui: &mut egui::Ui,
     current: Accuracy,
@@ -291,33 +292,21 @@ fn accuracy_ui(
 ) -> Option<(Accuracy, AutoKnobs)> {
     let mut accuracy = current;
     let mut auto = current_auto;
-    let reason =
-        |knob: &str| decisions.iter().find(|d| d.knob == knob).map_or(String::new(), |d| d.reason.clone());
-    knob_row(ui, "sphere", &SphereForm::ALL, &mut accuracy.sphere, &mut auto.sphere, &reason("sphere"));
-    knob_row(
-        ui,
-        "triangle",
-        &TriangleForm::ALL,
-        &mut accuracy.triangle,
-        &mut auto.triangle,
-        &reason("triangle"),
-    );
-    knob_row(ui, "offset", &OffsetMethod::ALL, &mut accuracy.offset, &mut auto.offset, &reason("offset"));
-    ui.horizontal_wrapped(|ui| {
-        ui.label("samples/pixel");
-        for n in [1, 4, 9, 16] {
-            ui.radio_value(&mut accuracy.samples, n, n.to_string());
+    for knob in Knob::ALL {
+        match knob.widget() {
+            Widget::Radio(values) => {
+                let reason =
+                    decisions.iter().find(|d| d.knob == knob.name()).map_or("", |d| d.reason.as_str());
+                knob_row(ui, knob, &values, &mut accuracy, &mut auto, reason);
+            }
+            Widget::Slider(min, max) => {
+                let mut value = accuracy.code(knob);
+                ui.add(egui::Slider::new(&mut value, min..=max).text(knob.label()))
+                    .on_hover_text(knob.help());
+                accuracy.set_code(knob, value);
+            }
         }
-    });
-    ui.add(egui::Slider::new(&mut accuracy.depth, 0..=MAX_DEPTH).text("depth (bounces)"))
-        .on_hover_text("mirror and glass bounces a ray follows; 0 is direct lighting only");
-    ui.horizontal_wrapped(|ui| {
-        ui.label("fresnel");
-        for v in Fresnel::ALL {
-            ui.radio_value(&mut accuracy.fresnel, v, v.to_string());
-        }
-    });
-    knob_row(ui, "accel", &Accel::ALL, &mut accuracy.accel, &mut auto.accel, &reason("accel"));
+    }
     for d in decisions.iter().filter(|d| d.automatic) {
         ui.label(
             egui::RichText::new(format!("auto {}: {} — {}", d.knob, d.variant, d.reason)).small().weak(),
@@ -326,31 +315,30 @@ fn accuracy_ui(
     (accuracy != current || auto != current_auto).then_some((accuracy, auto))
 }
 
-/// One knob's radio buttons: `auto` (its reason on hover), then each variant; the
-/// variant `auto` picked is shown selected under it.
-fn knob_row<T: Copy + PartialEq + std::fmt::Display>(
+/// One knob's radio buttons: `auto` (its reason on hover) where `auto` decides the knob,
+/// then each value; the value `auto` picked is shown selected under it.
+fn knob_row(
     ui: &mut egui::Ui,
-    label: &str,
-    variants: &[T],
-    value: &mut T,
-    auto: &mut bool,
+    knob: Knob,
+    values: &[u32],
+    accuracy: &mut Accuracy,
+    auto: &mut AutoKnobs,
     reason: &str,
 ) {
     ui.horizontal_wrapped(|ui| {
-        ui.label(label);
-        if ui.radio(*auto, "auto").on_hover_text(reason).clicked() {
-            *auto = true;
+        ui.label(knob.label()).on_hover_text(knob.help());
+        let automatic = auto.has(knob);
+        if knob.auto() && ui.radio(automatic, "auto").on_hover_text(reason).clicked() {
+            auto.insert(knob);
         }
-        for &v in variants {
-            let selected = *value == v;
-            let text = if *auto && selected {
-                egui::RichText::new(v.to_string()).weak()
-            } else {
-                v.to_string().into()
-            };
-            if ui.radio(!*auto && selected, text).clicked() {
-                *value = v;
-                *auto = false;
+        let current = accuracy.code(knob);
+        for &value in values {
+            let name = knob.value_name(value).unwrap_or_default();
+            let selected = current == value;
+            let text = if automatic && selected { egui::RichText::new(name).weak() } else { name.into() };
+            if ui.radio(!automatic && selected, text).clicked() {
+                accuracy.set_code(knob, value);
+                *auto = auto.without(knob);
             }
         }
     });
@@ -358,25 +346,66 @@ fn knob_row<T: Copy + PartialEq + std::fmt::Display>(
 
 /// Shader and scene errors, in red, at the bottom left of the image area: the old
 /// image keeps drawing under them.
+///
+/// Painted, not an `egui::Window`: a window is placed by its size in the frame before,
+/// so the frame that first shows an error drew it where the measuring pass's wrapping
+/// put it, over the top of the image. Here every line is laid out first and the box
+/// grows up from the image's bottom edge in the same frame. Message lines wrap at the
+/// image's width; the source lines under a located error (`2 | code`, `  |   ^`) stay
+/// whole, so the caret stays under its column, and are cut at the box's edge.
 pub fn error_overlay(ctx: &egui::Context, image: egui::Rect, errors: &[&str]) {
-    egui::Window::new("error")
-        .pivot(egui::Align2::LEFT_BOTTOM)
-        .fixed_pos(image.left_bottom() + egui::vec2(8.0, -8.0))
-        // Within the image: a long message must not push the window over the panel.
-        .max_width((image.width() - 32.0).max(120.0))
-        .title_bar(false)
-        .resizable(false)
-        .show(ctx, |ui| {
-            for error in errors {
-                // A located error keeps its lines whole: the caret line must stay under
-                // the column it points at. One without a place (an internal error) wraps.
-                let located = error.lines().any(|l| l.trim_start().starts_with('^'));
-                let wrap = if located { egui::TextWrapMode::Extend } else { egui::TextWrapMode::Wrap };
-                let text = egui::RichText::new(*error).monospace().color(ERROR_COLOR);
-                ui.add(egui::Label::new(text).wrap_mode(wrap));
-            }
-            ui.weak("the last good version keeps drawing; save the file again to retry");
-        });
+    const MARGIN: f32 = 8.0;
+    const PAD: f32 = 6.0;
+    let style = ctx.global_style();
+    let wrap = (image.width() - 2.0 * (MARGIN + PAD)).max(60.0);
+    let mono = egui::TextStyle::Monospace.resolve(&style);
+    let body = egui::TextStyle::Body.resolve(&style);
+    let hint = "the last good version keeps drawing; save the file again to retry";
+    let galleys: Vec<_> = ctx.fonts_mut(|fonts| {
+        let mut galleys: Vec<_> = errors
+            .iter()
+            .flat_map(|error| error.lines())
+            .map(|line| {
+                let width = if is_source_line(line) { f32::INFINITY } else { wrap };
+                fonts.layout(line.to_string(), mono.clone(), ERROR_COLOR, width)
+            })
+            .collect();
+        galleys.push(fonts.layout(hint.to_string(), body, style.visuals.weak_text_color(), wrap));
+        galleys
+    });
+    let width = galleys.iter().map(|g| g.size().x).fold(0.0, f32::max).min(wrap);
+    let height: f32 = galleys.iter().map(|g| g.size().y).sum();
+    let size = egui::vec2(width, height) + egui::Vec2::splat(2.0 * PAD);
+    // From the bottom up; one taller than the image starts at its top and is cut below.
+    let top = (image.bottom() - MARGIN - size.y).max(image.top() + MARGIN);
+    let rect = egui::Rect::from_min_size(egui::pos2(image.left() + MARGIN, top), size)
+        .intersect(image.shrink(MARGIN));
+    let painter = ctx.layer_painter(egui::LayerId::new(
+        egui::Order::Foreground,
+        egui::Id::unique("raysandbox error overlay"),
+    ));
+    let painter = painter.with_clip_rect(rect);
+    let visuals = &style.visuals;
+    painter.rect(
+        rect,
+        visuals.window_corner_radius,
+        visuals.window_fill,
+        visuals.window_stroke,
+        egui::StrokeKind::Inside,
+    );
+    let mut y = rect.top() + PAD;
+    for galley in galleys {
+        let h = galley.size().y;
+        painter.galley(egui::pos2(rect.left() + PAD, y), galley, ERROR_COLOR);
+        y += h;
+    }
+}
+
+/// A line of the source excerpt under a located error (`2 |   code`, `  |   ^`):
+/// optional spaces and a line number, then `|`.
+fn is_source_line(line: &str) -> bool {
+    let rest = line.trim_start().trim_start_matches(|c: char| c.is_ascii_digit());
+    rest.trim_start().starts_with('|')
 }
 
 /// egui styled for a software rasteriser: no shadows, which are most of egui's cost on
@@ -477,4 +506,18 @@ fn pipeline_summary(build: raysandbox::renderer::PipelineBuild, specialisable: b
         return format!("pipeline: the shader as written, {how}");
     }
     format!("compiled in: {}; {how}", build.features.describe(build.accuracy))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_source_line;
+
+    #[test]
+    fn the_source_lines_of_a_located_error_are_told_from_its_message() {
+        let error = "g.frag:2:29: Expected LeftParen, found Semicolon\n  |\n2 |   x +;\n  |      ^";
+        let lines: Vec<bool> = error.lines().map(is_source_line).collect();
+        assert_eq!(lines, [false, true, true, true]);
+        assert!(!is_source_line("2 errors | see below") && !is_source_line("internal error in naga"));
+        assert!(is_source_line("123 | let x = 1;"));
+    }
 }

@@ -53,3 +53,12 @@ pub trait Script {
 pub struct Interactive;
 
 impl Script for Interactive {}
+
+/// Prints a benchmark's Markdown report and, given `--report DIR`, writes it there as
+/// `name`. The directory was made before the benchmark ran; a write that still fails is
+/// logged, the report already printed.
+pub fn publish(dir: Option<&std::path::Path>, name: &str, title: &str, markdown: &str) {
+    if let Err(e) = raysandbox::bench::publish(dir, name, title, markdown) {
+        log::error!("{e:#}");
+    }
+}

@@ -3,7 +3,7 @@
 //! choices winning over it.
 
 use glam::DVec3;
-use raysandbox::accuracy::{Accel, Knobs, OffsetMethod, SphereForm, TriangleForm};
+use raysandbox::accuracy::{Accel, Knob, Knobs, OffsetMethod, SphereForm, TriangleForm};
 use raysandbox::auto::{AutoKnobs, GeometryFacts, LECTURE_SPHERE_MAX_RATIO, apply, apply_knobs, decide};
 use raysandbox::bench::sweeps::{offset_sweep, sphere_sweep, triangle_sweep};
 use raysandbox::fixtures::{acne_scene, far_sphere_scene, icosphere_scene};
@@ -54,7 +54,7 @@ fn auto_picks_the_documented_variant_for_each_scene() {
     assert_eq!(default.auto, AutoKnobs::ALL);
     assert_eq!(default.accuracy.triangle, TriangleForm::MollerTrumbore, "the floor quad shares an edge");
     let meshes = example_scene("meshes");
-    assert_eq!(meshes.auto, AutoKnobs { sphere: true, ..AutoKnobs::NONE });
+    assert_eq!(meshes.auto, AutoKnobs::of(&[Knob::Sphere]));
     assert_eq!(meshes.accuracy.triangle, TriangleForm::Watertight, "the file's choice");
 }
 
@@ -90,13 +90,13 @@ fn explicit_choices_win_over_auto() {
     std::fs::write(&path, source).unwrap();
     let mut scene = raysandbox::loader::load(&path).unwrap();
     assert_eq!(scene.accuracy.sphere, SphereForm::Lecture, "the file's lecture stays at 1e4 radii");
-    assert_eq!(scene.auto, AutoKnobs { sphere: false, ..AutoKnobs::ALL });
+    assert_eq!(scene.auto, AutoKnobs::ALL.without(Knob::Sphere));
     let geometry = GeometryFacts::of(&scene);
-    let back_to_auto = Knobs { auto: AutoKnobs { sphere: true, ..AutoKnobs::NONE }, ..Knobs::default() };
+    let back_to_auto = Knobs { auto: AutoKnobs::of(&[Knob::Sphere]), ..Knobs::default() };
     apply_knobs(&mut scene, &back_to_auto, &geometry);
     assert_eq!(scene.accuracy.sphere, SphereForm::Stable, "--sphere auto decides again");
     let chosen = Knobs { sphere: Some(SphereForm::Lecture), ..Knobs::default() };
     apply_knobs(&mut scene, &chosen, &geometry);
     assert_eq!(scene.accuracy.sphere, SphereForm::Lecture, "--sphere lecture wins");
-    assert!(!scene.auto.sphere);
+    assert!(!scene.auto.has(Knob::Sphere));
 }

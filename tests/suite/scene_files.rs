@@ -424,9 +424,10 @@ fn render_table_sets_the_accuracy_knobs() {
     let e = error_of("[render]\nsphere = \"round\"\n");
     assert!(e.to_string().contains("or `auto`"), "{e}");
 
+    // At the value, as every knob's refusal is (src/knob_kind.rs).
     let e = error_of("[render]\nsamples = 8\n");
-    assert!(e.to_string().contains("samples = 8"), "{e}");
-    assert_eq!(located(&e).0, 4);
+    assert!(e.to_string().contains("samples = 8 is not a square number"), "{e}");
+    assert_eq!(located(&e), (5, 11));
     let e = error_of("[render]\ntriangle = \"fast\"\n");
     assert_eq!(located(&e), (5, 12));
     assert!(e.to_string().contains("watertight"), "lists the variants: {e}");
