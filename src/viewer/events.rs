@@ -117,6 +117,24 @@ pub enum Event {
     /// `line` has its error), "saved", "conflict" (the file changed on disk under unsaved
     /// edits), "quit_asked" (quitting waits for the unsaved-changes answer).
     Editor { what: &'static str, file: Option<String>, line: Option<usize>, ok: bool },
+    /// The labelled widgets on screen changed (src/viewer/widgets.rs).
+    Widgets { widgets: Vec<WidgetPlace> },
+}
+
+/// One widget on screen that takes a click or the keyboard, as egui describes it to
+/// screen readers.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WidgetPlace {
+    /// Its text ("mirror", "save and quit", a slider's label).
+    pub label: String,
+    /// AccessKit's role ("Button", "RadioButton", "CheckBox", "Slider", ...).
+    pub role: String,
+    /// Left, top, width, height in logical pixels from the window's top-left.
+    pub rect: [i32; 4],
+    /// A radio button's or checkbox's state.
+    pub checked: Option<bool>,
+    /// A slider's or number field's value.
+    pub value: Option<f64>,
 }
 
 impl Event {
@@ -149,7 +167,7 @@ impl EventLog {
     pub fn emit(&mut self, event: Event) {
         match &event {
             Event::ReloadFailed { message, .. } | Event::Failed { message, .. } => log::error!("{message}"),
-            Event::Trace { .. } | Event::Frame { .. } => log::debug!("{event:?}"),
+            Event::Trace { .. } | Event::Frame { .. } | Event::Widgets { .. } => log::debug!("{event:?}"),
             _ => log::info!("{event:?}"),
         }
         if self.stdout {

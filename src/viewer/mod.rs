@@ -15,7 +15,8 @@
 //! - `panel.rs`: the egui side panel and the error overlay;
 //! - `reload.rs`: watching files and rebuilding the shader and the scene;
 //! - `stats.rs`: frame statistics and the GPU timer;
-//! - `events.rs`: the machine-readable event stream (`--events`);
+//! - `events.rs`: the machine-readable event stream (`--events`), and `widgets.rs`
+//!   the widgets on screen by label, for it;
 //! - `save.rs`: the PNG and "save view to scene";
 //! - `bench.rs`: `raysandbox bench viewer` and `bench reload`, which drive the app
 //!   through one hook, [`script::Script`] (`script.rs`).
@@ -42,6 +43,7 @@ mod site_input;
 mod stats;
 mod surface;
 mod view;
+mod widgets;
 
 use std::path::PathBuf;
 use std::time::Instant;

@@ -23,6 +23,7 @@ use super::compositor::{Compositor, Overlay};
 use super::error_view::{ErrorView, error_size};
 use super::events::{Event, EventLog};
 use super::script::{FrameDone, Script};
+use super::widgets::Widgets;
 mod editing;
 mod window_events;
 
@@ -90,6 +91,8 @@ pub struct Running {
     stats: Stats,
     timer: Option<GpuTimer>,
     events: EventLog,
+    /// The widgets last reported in a `widgets` event.
+    widgets: Widgets,
     script: Box<dyn Script>,
     /// The last thing the user should know about (saved files, errors), with its time.
     message: Option<(String, Instant)>,
@@ -144,6 +147,10 @@ impl Running {
 
         let egui_ctx = egui::Context::default();
         panel::lean_style(&egui_ctx);
+        if options.events {
+            // The `widgets` event reads egui's AccessKit tree (src/viewer/widgets.rs).
+            egui_ctx.enable_accesskit();
+        }
         let max_texture_side = gpu.device.limits().max_texture_dimension_2d as usize;
         let egui_state = egui_winit::State::new(
             egui_ctx.clone(),
@@ -184,6 +191,7 @@ impl Running {
             reload,
             stats: Stats::default(),
             events,
+            widgets: Widgets::default(),
             script,
             message: None,
             traced: None,
@@ -463,6 +471,7 @@ impl Running {
                 panel::error_overlay(ui.ctx(), image_rect, &errors);
             }
         });
+        self.widgets.observe(&output.platform_output, &mut self.events);
         self.egui_state.handle_platform_output(&self.window, std::mem::take(&mut output.platform_output));
         self.compositor.update_textures(&self.gpu, std::mem::take(&mut output.textures_delta));
         let delay = output.viewport_output.get(&egui::ViewportId::ROOT).map(|v| v.repaint_delay);

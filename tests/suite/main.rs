@@ -56,6 +56,9 @@ mod viewer_accuracy;
 mod viewer_bench;
 /// The in-window editor: compile as you type, errors, undo, saving, conflicts, quitting.
 mod viewer_editor;
+/// Panel edits through the real widgets: a material edit and a shader parameter
+/// surviving reloads.
+mod viewer_edits;
 /// GLSL shaders in the viewer: orientation, reload, GLSL Sandbox's surface, iMouse.
 mod viewer_glsl;
 /// The viewer against what nobody here wrote: naga's panics, kill -9 with unsaved text,

@@ -146,6 +146,8 @@ pub struct Viewer {
     _state: Option<tempfile::TempDir>,
     /// Every line the viewer wrote to standard error so far.
     stderr: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
+    /// The widgets of the latest `widgets` event (src/viewer/widgets.rs).
+    widgets: Vec<Value>,
 }
 
 impl Viewer {
@@ -203,6 +205,7 @@ impl Viewer {
             keys_sent: 0,
             _state: own_state,
             stderr: stderr_lines,
+            widgets: Vec::new(),
         };
         viewer.first_frame =
             viewer.wait_for(Duration::from_secs(60), "the first frame", |e| e["event"] == "first_frame");
@@ -223,7 +226,10 @@ impl Viewer {
     fn next_event(&mut self, timeout: Duration, what: &str) -> Option<Value> {
         self.check_no_panic();
         match self.events.recv_timeout(timeout) {
-            Ok(Line::Event(event)) => Some(event),
+            Ok(Line::Event(event)) => {
+                self.note_widgets(&event);
+                Some(event)
+            }
             Ok(Line::NotJson(line)) => panic!("the viewer wrote a line that is not JSON: {line}"),
             Err(mpsc::RecvTimeoutError::Timeout) => None,
             Err(mpsc::RecvTimeoutError::Disconnected) => {
@@ -286,7 +292,10 @@ impl Viewer {
     pub fn count(&mut self, condition: impl Fn(&Value) -> bool) -> usize {
         loop {
             match self.events.try_recv() {
-                Ok(Line::Event(event)) => self.seen.push(event),
+                Ok(Line::Event(event)) => {
+                    self.note_widgets(&event);
+                    self.seen.push(event);
+                }
                 Ok(Line::NotJson(line)) => panic!("the viewer wrote a line that is not JSON: {line}"),
                 Err(mpsc::TryRecvError::Empty) => break,
                 Err(mpsc::TryRecvError::Disconnected) => {
@@ -349,6 +358,71 @@ impl Viewer {
         assert!(self.wait_exit(Duration::from_secs(10)), "Q exits with success");
         let stderr = self.stderr();
         assert!(!stderr.contains("XDG_RUNTIME_DIR"), "noise at start: {stderr}");
+    }
+
+    fn note_widgets(&mut self, event: &Value) {
+        if event["event"] == "widgets" {
+            self.widgets = event["widgets"].as_array().cloned().unwrap_or_default();
+        }
+    }
+
+    /// The widget labelled `label` with AccessKit's `role` ("RadioButton", "Slider",
+    /// ...) as the viewer last reported it, once `ready` holds for it: at once if the
+    /// last `widgets` event has it so, else waiting for one that does.
+    pub fn widget(&mut self, label: &str, role: &str, ready: impl Fn(&Value) -> bool) -> Value {
+        let find = |widgets: &[Value]| {
+            widgets.iter().find(|w| w["label"] == label && w["role"] == role && ready(w)).cloned()
+        };
+        if let Some(w) = find(&self.widgets) {
+            return w;
+        }
+        let what = format!("the {role} {label:?}");
+        let event = self.wait_for(Duration::from_secs(10), &what, |e| {
+            e["event"] == "widgets" && e["widgets"].as_array().is_some_and(|ws| find(ws).is_some())
+        });
+        find(event["widgets"].as_array().unwrap()).unwrap()
+    }
+
+    /// Whether a widget (from [`Viewer::widget`]) lies wholly inside the window.
+    pub fn on_screen(&self, widget: &Value) -> bool {
+        let r: Vec<i64> = widget["rect"].as_array().unwrap().iter().map(|v| v.as_i64().unwrap()).collect();
+        let window = &self.first_frame["window"];
+        let (w, h) = (window[0].as_i64().unwrap(), window[1].as_i64().unwrap());
+        r[0] >= 0 && r[1] >= 0 && r[0] + r[2] <= w && r[1] + r[3] <= h
+    }
+
+    /// Scrolls the side panel (the mouse wheel over it) until the widget labelled
+    /// `label` with `role` is on screen, and returns it.
+    pub fn scroll_to(&mut self, x: &Xvfb, label: &str, role: &str) -> Value {
+        for _ in 0..20 {
+            let widget = self.widget(label, role, |_| true);
+            if self.on_screen(&widget) {
+                return widget;
+            }
+            x.run("xdotool", &["mousemove", "--window", &self.window, "150", "200"]);
+            x.run("xdotool", &["click", "5"]);
+            // The panel moved, over a few frames (egui smooths scrolling): wait until it
+            // has stood still for 300 ms.
+            self.wait_for(Duration::from_secs(5), "the panel scrolled", |e| e["event"] == "widgets");
+            while let Some(event) = self.next_event(Duration::from_millis(300), "the panel at rest") {
+                self.seen.push(event);
+            }
+        }
+        panic!("the {role} {label:?} never came into view")
+    }
+
+    /// Clicks a widget (from [`Viewer::widget`]) at `across` of its width (0.5: its
+    /// centre), halfway down.
+    pub fn click(&self, x: &Xvfb, widget: &Value, across: f64) {
+        let r: Vec<f64> = widget["rect"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        let at = [r[0] + r[2] * across, r[1] + r[3] / 2.0].map(|v| (v.round() as i64).to_string());
+        x.run("xdotool", &["mousemove", "--window", &self.window, &at[0], &at[1]]);
+        std::thread::sleep(Duration::from_millis(150));
+        // Held over a frame: a slider takes the press as a drag, which a press and
+        // release inside one frame would not be.
+        x.run("xdotool", &["mousedown", "1"]);
+        std::thread::sleep(Duration::from_millis(150));
+        x.run("xdotool", &["mouseup", "1"]);
     }
 
     /// Ends the viewer without a clean exit, for `reason` (the test leaves it asking a
