@@ -85,5 +85,11 @@ mod tests {
         assert!(lines[2].starts_with("sphere: stable (auto) — sphere 0 is 1.0e4 radii"), "{lines:?}");
         assert!(lines[3].starts_with("triangle: cramer (set in the file) — no triangles"), "{lines:?}");
         assert!(lines[5].starts_with("accel: bvh (set on the command line)"), "{lines:?}");
+        assert_eq!(lines[0], "objects: 1 spheres, 0 triangles, 1 materials, 1 lights");
+        assert!(lines[1].ends_with("; 1 spp"), "{lines:?}");
+        assert_eq!(lines.len(), 2 + decisions.len());
+        // Nothing chosen on the command line: a chosen knob is the file's.
+        let lines = check_lines(&scene, &decisions, |_| false);
+        assert!(lines[5].starts_with("accel: bvh (set in the file)"), "{lines:?}");
     }
 }

@@ -165,4 +165,95 @@ mod tests {
         assert_eq!(spheres_only.built_accuracy(a), spheres_only.built_accuracy(Accuracy::default()));
         assert_ne!(Features::ALL.built_accuracy(a), Features::ALL.built_accuracy(Accuracy::default()));
     }
+
+    /// Each material feature from its own material, each light kind from its own light,
+    /// and none without: a flag read from the wrong field shows here.
+    #[test]
+    fn each_feature_comes_from_what_uses_it() {
+        use crate::scene::{Checker, Light};
+        let base = Features::of(&crate::fixtures::far_sphere_scene(10.0));
+        let none = Features { mirrors: false, glass: false, checker: false, highlights: false, ..base };
+        assert_eq!(base.with_materials(&[Material::diffuse(glam::DVec3::splat(0.5))]), none);
+        let with = |m: Material| base.with_materials(&[Material::diffuse(glam::DVec3::splat(0.5)), m]);
+        let mirror = Material { kind: MaterialKind::Mirror, ..Material::diffuse(glam::DVec3::splat(0.5)) };
+        let glass = Material { kind: MaterialKind::Glass, ..Material::diffuse(glam::DVec3::splat(0.5)) };
+        let checker =
+            Material { checker: Some(Checker { color: glam::DVec3::ZERO, size: 1.0 }), ..Material::diffuse(glam::DVec3::splat(0.5)) };
+        let shiny = Material { specular: 0.5, ..Material::diffuse(glam::DVec3::splat(0.5)) };
+        assert_eq!(with(mirror.clone()), Features { mirrors: true, ..none });
+        assert_eq!(with(glass.clone()), Features { glass: true, ..none });
+        assert_eq!(with(checker), Features { checker: true, ..none });
+        assert_eq!(with(shiny), Features { highlights: true, ..none });
+        assert!(with(mirror).reflective() && with(glass).reflective() && !none.reflective());
+
+        let mut scene = crate::fixtures::far_sphere_scene(10.0);
+        let directional = scene.lights.clone();
+        assert!(directional.iter().all(|l| matches!(l.kind, LightKind::Directional { .. })));
+        let point = Light { kind: LightKind::Point { position: glam::DVec3::Y }, ..directional[0].clone() };
+        scene.lights = vec![point];
+        let f = Features::of(&scene);
+        assert!(f.point_lights && !f.directional_lights && f.spheres && !f.triangles, "{f:?}");
+        scene.lights.clear();
+        scene.spheres.clear();
+        let empty = Features::of(&scene);
+        assert!(!empty.point_lights && !empty.directional_lights && !empty.spheres, "{empty:?}");
+        assert_eq!(empty.names(), Vec::<&str>::new());
+    }
+
+    /// The constants name each feature's own `HAS_*`, 1 only where it is present; the
+    /// description names what is compiled in, the search and the depth.
+    #[test]
+    fn constants_and_description_follow_the_features() {
+        let only_glass = Features {
+            spheres: false,
+            triangles: false,
+            mirrors: false,
+            glass: true,
+            checker: false,
+            highlights: false,
+            point_lights: false,
+            directional_lights: true,
+        };
+        let on: Vec<&str> = only_glass.constants().filter(|(_, v)| *v == 1.0).map(|(c, _)| c).collect();
+        assert_eq!(on, ["HAS_GLASS", "HAS_DIRECTIONAL_LIGHTS"]);
+        let all: Vec<(&str, f64)> = Features::ALL.constants().collect();
+        assert!(all.iter().all(|(_, v)| *v == 1.0) && all.len() == 7, "{all:?}");
+        let a = Accuracy { depth: 3, accel: crate::accuracy::Accel::None, ..Accuracy::default() };
+        assert_eq!(only_glass.describe(a), "glass, directional lights; brute force; depth 3");
+        let dull = Features { glass: false, ..only_glass };
+        assert_eq!(dull.describe(Accuracy::default()), "directional lights; BVH; no bounces (no mirrors or glass)");
+        let nothing = Features { directional_lights: false, ..dull };
+        assert_eq!(nothing.describe(Accuracy::default()), "no objects; BVH; no bounces (no mirrors or glass)");
+    }
+
+    /// A knob that changes the image is kept: the forms where their primitives are,
+    /// Fresnel with glass, the depth with anything that bounces.
+    #[test]
+    fn knobs_that_change_the_image_are_kept() {
+        let a = Accuracy {
+            sphere: SphereForm::Stable,
+            triangle: TriangleForm::Watertight,
+            depth: 7,
+            fresnel: Fresnel::Exact,
+            ..Accuracy::default()
+        };
+        let none = Features {
+            spheres: false,
+            triangles: false,
+            mirrors: false,
+            glass: false,
+            checker: false,
+            highlights: false,
+            point_lights: false,
+            directional_lights: false,
+        };
+        let built = |f: Features| f.built_accuracy(a);
+        assert_eq!(built(none), Accuracy { depth: 0, ..Accuracy::default() });
+        assert_eq!(built(Features { spheres: true, ..none }).sphere, SphereForm::Stable);
+        assert_eq!(built(Features { triangles: true, ..none }).triangle, TriangleForm::Watertight);
+        let mirrors = built(Features { mirrors: true, ..none });
+        assert_eq!((mirrors.depth, mirrors.fresnel), (7, Fresnel::Schlick));
+        let glass = built(Features { glass: true, ..none });
+        assert_eq!((glass.depth, glass.fresnel), (7, Fresnel::Exact));
+    }
 }
