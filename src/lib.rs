@@ -5,7 +5,8 @@
 //! checks the layers):
 //!
 //! - foundations: [`accuracy`] (the knob table; [`knob_kind`] the kinds of value its
-//!   rows name, `knob_table` the macro it is written with), [`camera`], [`compare`] (image
+//!   rows name, `knob_table` the macro it is written with), [`builtin_shaders`] (embedded,
+//!   or a directory's for the mutation runs), [`camera`], [`compare`] (image
 //!   differences), [`files`] (reading users' files), [`guard`] (panics in dependencies
 //!   as errors), [`location`] (located errors), [`out_arguments`] (an IR pass for
 //!   naga), [`site`] (GLSL Sandbox's and Shadertoy's inputs), [`stats`];
@@ -39,6 +40,7 @@ pub mod accumulation;
 pub mod accuracy;
 pub mod auto;
 pub mod bench;
+pub mod builtin_shaders;
 pub mod bvh;
 pub mod camera;
 pub mod check;

@@ -178,19 +178,12 @@ fn parse_include(line: &str) -> Option<Result<(usize, &str), usize>> {
     Some(Ok((quote_at + 1, &inner[..end])))
 }
 
-/// A directory with a `raytrace.wgsl` (and the `intersect.wgsl` it includes) to use as
-/// the built-in shader instead of the embedded copy, and optionally a `prelude.wgsl` to
-/// compose every shader with instead of [`PRELUDE_WGSL`]. For the WGSL mutation run
-/// (`.ci/mutate-wgsl`), which changes the shaders and reruns the tests without a
-/// rebuild; nothing else sets it.
-pub const BUILTIN_SHADERS_ENV: &str = "RAYSANDBOX_BUILTIN_SHADERS";
+pub use crate::builtin_shaders::BUILTIN_SHADERS_ENV;
 
 /// The prelude shaders are composed with: [`PRELUDE_WGSL`], or the `prelude.wgsl` of
 /// [`BUILTIN_SHADERS_ENV`]'s directory when it has one.
 fn prelude() -> std::borrow::Cow<'static, str> {
-    std::env::var_os(BUILTIN_SHADERS_ENV)
-        .and_then(|dir| std::fs::read_to_string(Path::new(&dir).join("prelude.wgsl")).ok())
-        .map_or(std::borrow::Cow::Borrowed(PRELUDE_WGSL), std::borrow::Cow::Owned)
+    crate::builtin_shaders::text("prelude.wgsl", PRELUDE_WGSL)
 }
 
 impl ComposedShader {

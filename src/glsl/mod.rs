@@ -46,10 +46,13 @@ pub fn compose(text: &str, dialect: Dialect) -> Result<Vec<Piece>, RewriteError>
             pieces.push(Piece::Program { name, line: k + 1, text: line.to_string() });
         }
     };
-    program("shaders/glsl/common.glsl", COMMON_GLSL, &mut pieces);
+    let header = crate::builtin_shaders::text;
+    program("shaders/glsl/common.glsl", &header("glsl/common.glsl", COMMON_GLSL), &mut pieces);
     match dialect {
-        Dialect::Shadertoy => program("shaders/glsl/shadertoy.glsl", SHADERTOY_GLSL, &mut pieces),
-        _ => program("shaders/glsl/sandbox.glsl", SANDBOX_GLSL, &mut pieces),
+        Dialect::Shadertoy => {
+            program("shaders/glsl/shadertoy.glsl", &header("glsl/shadertoy.glsl", SHADERTOY_GLSL), &mut pieces)
+        }
+        _ => program("shaders/glsl/sandbox.glsl", &header("glsl/sandbox.glsl", SANDBOX_GLSL), &mut pieces),
     }
     pieces.extend(rewritten.lines.into_iter().map(Piece::User));
     program("entry point", "void rs_globals() {", &mut pieces);

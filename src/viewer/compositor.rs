@@ -6,7 +6,6 @@
 //! frame is a texture copy; otherwise one render pass clears the window, blits the
 //! image into the image area's viewport and paints egui.
 
-use std::borrow::Cow;
 
 use raysandbox::gpu::Gpu;
 use raysandbox::pipeline::DISPLAY_ENCODED_FORMAT;
@@ -59,7 +58,10 @@ impl Compositor {
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Compositor {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("blit.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(include_str!("../../shaders/blit.wgsl"))),
+            source: wgpu::ShaderSource::Wgsl(raysandbox::builtin_shaders::text(
+                "blit.wgsl",
+                include_str!("../../shaders/blit.wgsl"),
+            )),
         });
         let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("blit layout"),
