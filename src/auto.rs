@@ -344,4 +344,131 @@ mod tests {
         assert!(decisions.iter().all(|d| !d.automatic));
         assert!(decisions[0].to_string().starts_with("sphere: lecture (chosen) — sphere 0 is 1.0e4 radii"));
     }
+
+    fn triangle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> crate::scene::Triangle {
+        crate::scene::Triangle {
+            vertices: [DVec3::from(a), DVec3::from(b), DVec3::from(c)],
+            normals: None,
+            material: 0,
+        }
+    }
+
+    /// The geometry's facts from their definitions: the shortest of every edge (each
+    /// of a triangle's three), the edges two triangles share, the largest coordinate of
+    /// any vertex, the objects.
+    #[test]
+    fn geometry_facts_are_the_edges_the_extent_and_the_count() {
+        let mut scene = quad_scene();
+        let facts = GeometryFacts::of(&scene);
+        assert_eq!(facts.shared_edges, 1, "the diagonal");
+        assert_eq!(facts.shortest_edge, Some(2.0));
+        assert_eq!((facts.triangle_extent, facts.objects), (1.0, 2));
+        // One short edge in each position of a triangle, far out on each axis.
+        for (k, t) in [
+            triangle([0.0, 0.0, 0.0], [0.25, 0.0, 0.0], [0.0, 3.0, 0.0]),
+            triangle([0.0, 3.0, 0.0], [0.0, 0.0, 0.0], [0.25, 0.0, 0.0]),
+            triangle([0.25, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.0]),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            scene.triangles = vec![t];
+            assert_eq!(GeometryFacts::of(&scene).shortest_edge, Some(0.25), "edge {k}");
+        }
+        for axis in 0..3 {
+            let mut far = [0.0; 3];
+            far[axis] = -7.0;
+            for corner in 0..3 {
+                let mut v = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+                v[corner] = far;
+                scene.triangles = vec![triangle(v[0], v[1], v[2])];
+                assert_eq!(GeometryFacts::of(&scene).triangle_extent, 7.0, "axis {axis}, corner {corner}");
+            }
+        }
+        scene.triangles.clear();
+        let empty = GeometryFacts::of(&scene);
+        assert_eq!((empty.shortest_edge, empty.shared_edges, empty.objects), (None, 0, 0));
+    }
+
+    /// The view's facts: the farthest sphere by distance over radius, and the largest
+    /// coordinate seen (the eye's, a triangle's, a sphere's bounded by its horizon).
+    #[test]
+    fn view_facts_are_the_farthest_sphere_and_the_largest_coordinate_seen() {
+        let mut scene = far_sphere_scene(10.0);
+        scene.spheres.push(crate::scene::Sphere {
+            center: DVec3::new(0.0, 0.0, -30.0),
+            radius: 2.0,
+            material: 0,
+        });
+        let geometry = GeometryFacts::of(&scene);
+        let view = ViewFacts::of(&scene, &scene.camera, &geometry);
+        assert_eq!(view.farthest_sphere, Some((1, 15.0)));
+        assert_eq!(view.magnitude, 896f64.sqrt(), "the far sphere up to its horizon, 30² - 2² away");
+        let geometry = GeometryFacts { triangle_extent: 50.0, ..geometry };
+        assert_eq!(ViewFacts::of(&scene, &scene.camera, &geometry).magnitude, 50.0);
+        let mut camera = scene.camera;
+        camera.from = DVec3::new(0.0, 80.0, 0.0);
+        assert_eq!(ViewFacts::of(&scene, &camera, &geometry).magnitude, 80.0, "the eye's");
+        // The horizon of a sphere of radius 5 seen from 13 away is 12 away.
+        assert_eq!(visible_extent(DVec3::new(0.0, 0.0, 100.0), 5.0, DVec3::new(0.0, 0.0, 113.0)), 105.0);
+        assert_eq!(visible_extent(DVec3::new(0.0, 0.0, 100.0), 5.0, DVec3::new(0.0, 0.0, 87.0)), 99.0);
+        assert_eq!(visible_extent(DVec3::new(3.0, 0.0, 0.0), 5.0, DVec3::ZERO), 8.0, "inside: all of it");
+    }
+
+    /// Each rule at its threshold and on both sides of it, with the reason naming the
+    /// fact.
+    #[test]
+    fn each_rule_picks_by_its_threshold() {
+        let geometry = |shortest: Option<f64>, shared: usize, objects: usize| GeometryFacts {
+            shared_edges: shared,
+            shortest_edge: shortest,
+            triangle_extent: 1.0,
+            objects,
+        };
+        assert_eq!(triangle_pick(&geometry(None, 0, 1)).0, TriangleForm::Cramer);
+        assert_eq!(triangle_pick(&geometry(Some(1e-3), 0, 1)).0, TriangleForm::Watertight);
+        assert_eq!(triangle_pick(&geometry(Some(MOLLER_TRUMBORE_MIN_EDGE), 0, 1)).0, TriangleForm::Cramer);
+        let (form, reason) = triangle_pick(&geometry(Some(1.0), 3, 1));
+        assert_eq!(form, TriangleForm::MollerTrumbore);
+        assert!(reason.starts_with("3 shared edges"), "{reason}");
+        assert!(triangle_pick(&geometry(Some(1.0), 1, 1)).1.starts_with("1 shared edge "));
+        assert_eq!(accel_pick(&geometry(None, 0, BVH_MIN_OBJECTS - 1)).0, Accel::None);
+        assert_eq!(accel_pick(&geometry(None, 0, BVH_MIN_OBJECTS)).0, Accel::Bvh);
+        assert!(accel_pick(&geometry(None, 0, 12)).1.starts_with("12 objects"));
+        let view = |magnitude: f64, farthest: Option<(usize, f64)>| ViewFacts {
+            farthest_sphere: farthest,
+            magnitude,
+        };
+        assert_eq!(offset_pick(&view(FIXED_OFFSET_MAX_COORDINATE, None)).0, OffsetMethod::Fixed);
+        assert_eq!(offset_pick(&view(1001.0, None)).0, OffsetMethod::ScaleAware);
+        assert_eq!(sphere_pick(&view(1.0, None)).0, SphereForm::Lecture);
+        assert_eq!(sphere_pick(&view(1.0, Some((2, LECTURE_SPHERE_MAX_RATIO)))).0, SphereForm::Lecture);
+        let (form, reason) = sphere_pick(&view(1.0, Some((2, 151.0))));
+        assert_eq!(form, SphereForm::Stable);
+        assert!(reason.starts_with("sphere 2 is 1.5e2 radii"), "{reason}");
+        assert_eq!([sci(0.0), sci(f64::INFINITY), sci(12345.0)], ["0", "inf", "1.2e4"]);
+    }
+
+    /// The user's knobs over the scene's: a chosen one is kept and not automatic, one
+    /// set to `auto` is decided, and every knob `auto` knows has its decision.
+    #[test]
+    fn apply_knobs_applies_the_choices_and_decides_the_rest() {
+        let mut scene = far_sphere_scene(1e4);
+        scene.auto = AutoKnobs::NONE;
+        let knobs = crate::accuracy::Knobs {
+            triangle: Some(TriangleForm::Watertight),
+            auto: AutoKnobs::of(&[crate::accuracy::Knob::Sphere]),
+            ..Default::default()
+        };
+        let geometry = GeometryFacts::of(&scene);
+        let decisions = apply_knobs(&mut scene, &knobs, &geometry);
+        assert_eq!(
+            (scene.accuracy.sphere, scene.accuracy.triangle),
+            (SphereForm::Stable, TriangleForm::Watertight)
+        );
+        assert_eq!(scene.auto, AutoKnobs::of(&[crate::accuracy::Knob::Sphere]));
+        let automatic: Vec<(&str, bool)> = decisions.iter().map(|d| (d.knob, d.automatic)).collect();
+        assert_eq!(automatic, [("sphere", true), ("triangle", false), ("offset", false), ("accel", false)]);
+        assert!(decisions[0].to_string().starts_with("sphere: stable (auto) — "), "{}", decisions[0]);
+    }
 }

@@ -177,8 +177,10 @@ mod tests {
         let with = |m: Material| base.with_materials(&[Material::diffuse(glam::DVec3::splat(0.5)), m]);
         let mirror = Material { kind: MaterialKind::Mirror, ..Material::diffuse(glam::DVec3::splat(0.5)) };
         let glass = Material { kind: MaterialKind::Glass, ..Material::diffuse(glam::DVec3::splat(0.5)) };
-        let checker =
-            Material { checker: Some(Checker { color: glam::DVec3::ZERO, size: 1.0 }), ..Material::diffuse(glam::DVec3::splat(0.5)) };
+        let checker = Material {
+            checker: Some(Checker { color: glam::DVec3::ZERO, size: 1.0 }),
+            ..Material::diffuse(glam::DVec3::splat(0.5))
+        };
         let shiny = Material { specular: 0.5, ..Material::diffuse(glam::DVec3::splat(0.5)) };
         assert_eq!(with(mirror.clone()), Features { mirrors: true, ..none });
         assert_eq!(with(glass.clone()), Features { glass: true, ..none });
@@ -221,9 +223,15 @@ mod tests {
         let a = Accuracy { depth: 3, accel: crate::accuracy::Accel::None, ..Accuracy::default() };
         assert_eq!(only_glass.describe(a), "glass, directional lights; brute force; depth 3");
         let dull = Features { glass: false, ..only_glass };
-        assert_eq!(dull.describe(Accuracy::default()), "directional lights; BVH; no bounces (no mirrors or glass)");
+        assert_eq!(
+            dull.describe(Accuracy::default()),
+            "directional lights; BVH; no bounces (no mirrors or glass)"
+        );
         let nothing = Features { directional_lights: false, ..dull };
-        assert_eq!(nothing.describe(Accuracy::default()), "no objects; BVH; no bounces (no mirrors or glass)");
+        assert_eq!(
+            nothing.describe(Accuracy::default()),
+            "no objects; BVH; no bounces (no mirrors or glass)"
+        );
     }
 
     /// A knob that changes the image is kept: the forms where their primitives are,

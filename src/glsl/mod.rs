@@ -49,9 +49,11 @@ pub fn compose(text: &str, dialect: Dialect) -> Result<Vec<Piece>, RewriteError>
     let header = crate::builtin_shaders::text;
     program("shaders/glsl/common.glsl", &header("glsl/common.glsl", COMMON_GLSL), &mut pieces);
     match dialect {
-        Dialect::Shadertoy => {
-            program("shaders/glsl/shadertoy.glsl", &header("glsl/shadertoy.glsl", SHADERTOY_GLSL), &mut pieces)
-        }
+        Dialect::Shadertoy => program(
+            "shaders/glsl/shadertoy.glsl",
+            &header("glsl/shadertoy.glsl", SHADERTOY_GLSL),
+            &mut pieces,
+        ),
         _ => program("shaders/glsl/sandbox.glsl", &header("glsl/sandbox.glsl", SANDBOX_GLSL), &mut pieces),
     }
     pieces.extend(rewritten.lines.into_iter().map(Piece::User));

@@ -6,7 +6,6 @@
 //! frame is a texture copy; otherwise one render pass clears the window, blits the
 //! image into the image area's viewport and paints egui.
 
-
 use raysandbox::gpu::Gpu;
 use raysandbox::pipeline::DISPLAY_ENCODED_FORMAT;
 use raysandbox::renderer::{FrameParams, RenderExtras, Renderer};
