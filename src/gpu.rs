@@ -461,8 +461,11 @@ pub fn render_sequence(
             },
             ..*first
         };
-        let previous = (k > 0).then(|| &histories[((k - 1) % 2) as usize]);
-        targets[(k % 2) as usize].render_after(gpu, renderer, &frame, previous)?;
+        // The other target is the previous frame: on the first, black (wgpu clears a
+        // texture before its first use) and as large as the image, as the viewer's is
+        // and as Shadertoy's buffer is on its first frame.
+        let previous = &histories[((k + 1) % 2) as usize];
+        targets[(k % 2) as usize].render_after(gpu, renderer, &frame, Some(previous))?;
     }
     targets[((frames.max(1) - 1) % 2) as usize].read_image(gpu, renderer)
 }

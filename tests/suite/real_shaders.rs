@@ -106,6 +106,23 @@ fn matrix_constructors_and_missing_built_ins_work() {
     assert_green("matrices.glsl");
 }
 
+/// Shadertoy's channels: iChannel0 is the back buffer, as large as the image, in
+/// `textureSize` and `iChannelResolution`; the other three have no texture and read
+/// black (tests/shaders/glsl/channels.glsl).
+#[test]
+fn channels_report_their_sizes_and_the_empty_ones_read_black() {
+    require_gpu!();
+    assert_green("channels.glsl");
+}
+
+/// GLSL Sandbox's `surfacePosition` and `surfaceSize` on the default surface, worked
+/// out from its definition in the shader for every pixel (tests/shaders/glsl/surface.frag).
+#[test]
+fn surface_position_is_each_pixels_part_of_the_default_surface() {
+    require_gpu!();
+    assert_green("surface.frag");
+}
+
 /// A matrix constructor whose last argument is only partly used is the one gap left:
 /// an error that says what to write instead, at the function naga names (it gives the
 /// constructor itself no position).
