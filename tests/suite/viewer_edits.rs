@@ -138,3 +138,52 @@ fn a_shader_parameter_keeps_its_value_through_reloads_while_its_name_and_type_st
     assert!((renamed["value"].as_f64().unwrap() - 0.2).abs() < 1e-6, "{renamed}");
     viewer.quit(&x);
 }
+
+/// The render-scale slider set below 1: the scene is traced smaller and the blit
+/// (shaders/blit.wgsl) scales it up bilinearly. An image that varies only across stays
+/// constant down every column after the scaling, whatever the rows' weights; a blit
+/// that mixed a row by the vertical weight would not.
+#[test]
+fn a_lower_render_scale_scales_an_image_that_varies_across_only_across() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    // A sawtooth across, four trace pixels a tooth: neighbouring texels differ by 64.
+    std::fs::write(
+        dir.join("saw.wgsl"),
+        "fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n    return vec4<f32>(fract(pixel.x / 4.0), 0.0, 0.0, 1.0);\n}\n",
+    )
+    .unwrap();
+    let mut viewer = Viewer::start(&x, dir, &["--size", "640x480", "--shader", "saw.wgsl"]);
+    let [left, top, width, height] = viewer.image_area();
+    let slider = viewer.scroll_to(&x, "render scale", "Slider");
+    viewer.click(&x, &slider, 0.15);
+    let scaled = viewer.widget("render scale", "Slider", |w| w["value"].as_f64().is_some_and(|v| v < 0.9));
+    let trace = viewer.wait_for(Duration::from_secs(10), "a smaller trace", |e| {
+        e["event"] == "trace" && e["size"][0].as_u64().is_some_and(|w| w < u64::from(width) * 9 / 10)
+    });
+    let shot = dir.join("shot.png");
+    let img = x.wait_for_still(&viewer.window, &shot, Duration::from_secs(10));
+    let mut varying = 0;
+    for column in left..left + width {
+        let reds: Vec<u8> = (top..top + height).map(|y| img.get_pixel(column, y).0[0]).collect();
+        let (lo, hi) = (reds.iter().min().unwrap(), reds.iter().max().unwrap());
+        // One level for rounding: a mix of two equal texels is that texel to an ulp.
+        if hi - lo > 1 {
+            varying += 1;
+        }
+    }
+    assert_eq!(
+        varying, 0,
+        "{varying} columns vary down the image (scale {}, trace {})",
+        scaled["value"], trace["size"]
+    );
+    // And the scaling is smooth across: more distinct reds than the trace has texels' worth.
+    let row: std::collections::BTreeSet<u8> =
+        (left..left + width).map(|c| img.get_pixel(c, top + height / 2).0[0]).collect();
+    assert!(row.len() > 8, "a smooth ramp across, not four steps: {row:?}");
+    viewer.quit(&x);
+}
