@@ -139,4 +139,17 @@ mod tests {
             assert_eq!(read_text(&fifo, 10).unwrap_err().to_string(), "not a regular file (a FIFO)");
         }
     }
+
+    /// A file with more in it than its size said (a file that grew after the check;
+    /// Linux's /proc files, which report a size of 0, are such files every time) is
+    /// refused, not cut at the limit.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_file_longer_than_its_size_said_is_refused_not_cut() {
+        let status = Path::new("/proc/self/status");
+        assert_eq!(std::fs::metadata(status).unwrap().len(), 0, "procfs reports no size");
+        let e = read_text_as_stored(status, 10).unwrap_err();
+        assert_eq!(e.to_string(), "the file is more, over the limit of 10 bytes");
+        assert!(read_text_as_stored(status, 1 << 20).unwrap().starts_with("Name:"));
+    }
 }
