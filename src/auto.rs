@@ -363,11 +363,12 @@ mod tests {
         assert_eq!(facts.shared_edges, 1, "the diagonal");
         assert_eq!(facts.shortest_edge, Some(2.0));
         assert_eq!((facts.triangle_extent, facts.objects), (1.0, 2));
-        // One short edge in each position of a triangle, far out on each axis.
+        // One short edge in each position of a triangle, away from the origin (where a
+        // sum of corners would pass for their difference).
         for (k, t) in [
-            triangle([0.0, 0.0, 0.0], [0.25, 0.0, 0.0], [0.0, 3.0, 0.0]),
-            triangle([0.0, 3.0, 0.0], [0.0, 0.0, 0.0], [0.25, 0.0, 0.0]),
-            triangle([0.25, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.0]),
+            triangle([5.0, 5.0, 5.0], [5.25, 5.0, 5.0], [5.0, 8.0, 5.0]),
+            triangle([5.0, 8.0, 5.0], [5.0, 5.0, 5.0], [5.25, 5.0, 5.0]),
+            triangle([5.25, 5.0, 5.0], [5.0, 8.0, 5.0], [5.0, 5.0, 5.0]),
         ]
         .into_iter()
         .enumerate()
@@ -407,6 +408,9 @@ mod tests {
         let geometry = GeometryFacts { triangle_extent: 50.0, ..geometry };
         assert_eq!(ViewFacts::of(&scene, &scene.camera, &geometry).magnitude, 50.0);
         let mut camera = scene.camera;
+        // Distances from the eye, not from the origin: 15 radii and 35 / 2.
+        camera.from = DVec3::new(0.0, 0.0, 5.0);
+        assert_eq!(ViewFacts::of(&scene, &camera, &geometry).farthest_sphere, Some((1, 17.5)));
         camera.from = DVec3::new(0.0, 80.0, 0.0);
         assert_eq!(ViewFacts::of(&scene, &camera, &geometry).magnitude, 80.0, "the eye's");
         // The horizon of a sphere of radius 5 seen from 13 away is 12 away.
