@@ -3,8 +3,8 @@
 //! rays a pixel takes and bounces a ray makes, how glass weighs reflection against
 //! refraction, and how rays find the objects.
 //!
-//! The knobs are one table (below, [`knob_table!`](crate::knob_table)): a row per knob
-//! gives its name (the `[render]` key, the `--flag`, the events' key), its kind (the
+//! The knobs are one table (below, written with `knob_table!` of src/knob_table.rs): a
+//! row per knob gives its name (the `[render]` key, the `--flag`, the events' key), its kind (the
 //! values it takes, its default, its panel widget: `src/knob_kind.rs`), whether `auto`
 //! decides it (its rule is in `src/auto.rs`), its pipeline-overridable constant of
 //! `shaders/raytrace.wgsl` (the variant not chosen is folded away when the pipeline is
