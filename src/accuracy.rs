@@ -395,6 +395,19 @@ mod tests {
         assert_eq!(format!("{:?}", AutoKnobs::of(&[Knob::Sphere, Knob::Accel])), r#"{"sphere", "accel"}"#);
     }
 
+    /// A scene file leaves to `auto` the knobs it leaves out or sets to `"auto"`; one
+    /// that chooses all four leaves none.
+    #[test]
+    fn a_file_leaves_to_auto_the_knobs_it_does_not_choose() {
+        assert_eq!(AutoKnobs::of_file("[camera]\n"), AutoKnobs::ALL);
+        let some = "[render]\nsphere = \"auto\"\ntriangle = \"cramer\"\nsamples = 4\n";
+        assert_eq!(AutoKnobs::of_file(some), AutoKnobs::ALL.without(Knob::Triangle));
+        let all =
+            "[render]\nsphere = \"stable\"\ntriangle = \"cramer\"\noffset = \"fixed\"\naccel = \"bvh\"\n";
+        assert_eq!(AutoKnobs::of_file(all), AutoKnobs::NONE);
+        assert!(AutoKnobs::ALL.any() && AutoKnobs::of(&[Knob::Accel]).any() && !AutoKnobs::NONE.any());
+    }
+
     /// The command line's flags are the table's: each knob's name, its values, `auto`
     /// where the row has it, and a `--help` line naming them and the default.
     #[test]
@@ -450,6 +463,10 @@ mod tests {
         assert_eq!(
             help("depth"),
             "Bounces through mirrors and glass: 0 (direct lighting only) to 16 [default: the scene's, else 5]"
+        );
+        assert_eq!(
+            help("samples"),
+            "Camera rays per pixel, stratified and jittered: 1, 4, 9, 16, ... [default: the scene's, else 1]"
         );
         assert_eq!(command.get_arguments().count(), Knob::ALL.len());
     }
