@@ -186,50 +186,18 @@ fn typing_in_the_editor_traces_nothing_until_the_pause() {
     assert!(bench["pause_to_pixels_ms"].as_f64().unwrap() >= 500.0, "{stdout}");
 }
 
-/// The answers of the unsaved-changes question, left to right ("save and quit", "quit
-/// without saving", "cancel"): the centres of the three buttons side by side, found as
-/// the first row of the window crossing exactly three runs of egui's button fill (the
-/// top of the buttons, above their text; the editor's toolbar has two), as long as
-/// their labels ("quit without saving" the longest, "cancel" the shortest). None while
-/// the question is not shown. The pointer must be off the buttons: a hovered button is
-/// lighter.
-fn quit_answers(img: &RgbaImage) -> Option<[[u32; 2]; 3]> {
-    let fill = |p: &image::Rgba<u8>| p[0] == p[1] && p[1] == p[2] && (48..=54).contains(&p[0]);
-    (0..img.height()).find_map(|y| {
-        let mut runs = Vec::new();
-        let mut start = None;
-        for x in 0..=img.width() {
-            match (start, x < img.width() && fill(img.get_pixel(x, y))) {
-                (None, true) => start = Some(x),
-                (Some(s), false) => {
-                    if x - s >= 20 {
-                        runs.push((s, x - s));
-                    }
-                    start = None;
-                }
-                _ => {}
-            }
-        }
-        let [save, quit, cancel] = <[(u32, u32); 3]>::try_from(runs).ok()?;
-        (quit.1 > save.1 && save.1 > cancel.1).then(|| [save, quit, cancel].map(|(s, w)| [s + w / 2, y]))
-    })
-}
-
-/// Moves the pointer to the image's top-left corner, off every button.
-fn pointer_away(x: &Xvfb, viewer: &Viewer) {
-    x.run("xdotool", &["mousemove", "--window", &viewer.window, "10", "10"]);
-    std::thread::sleep(Duration::from_millis(200));
-}
-
-fn click(x: &Xvfb, viewer: &Viewer, [px, py]: [u32; 2]) {
-    x.run("xdotool", &["mousemove", "--window", &viewer.window, &px.to_string(), &py.to_string()]);
-    std::thread::sleep(Duration::from_millis(200));
-    x.run("xdotool", &["click", "1"]);
+/// The unsaved-changes question's button labelled `label`, as the `widgets` event
+/// places it once the question stands still (its first frame is egui's measuring pass).
+fn answer(viewer: &mut Viewer, label: &str) -> serde_json::Value {
+    viewer.widget(label, "Button", |_| true);
+    std::thread::sleep(Duration::from_millis(300));
+    viewer.count(|_| false); // takes the events since, the latest widgets among them
+    viewer.widget(label, "Button", |_| true)
 }
 
 /// Opens the editor on `one.frag`, types a line at its end (compiled, not saved), gives
 /// the keyboard back to the view and presses Q: the unsaved-changes question.
-fn ask_to_quit(x: &Xvfb, dir: &Path, state: &Path) -> (Viewer, [[u32; 2]; 3]) {
+fn ask_to_quit(x: &Xvfb, dir: &Path, state: &Path) -> Viewer {
     let env = [("XDG_STATE_HOME", state.as_os_str())];
     let mut viewer = Viewer::start_with(x, dir, &["--size", "640x360", "--shader", "one.frag"], &env);
     viewer.press_until(x, "h", "the panel hidden", |e| {
@@ -241,13 +209,7 @@ fn ask_to_quit(x: &Xvfb, dir: &Path, state: &Path) -> (Viewer, [[u32; 2]; 3]) {
     viewer.key(x, "Escape");
     std::thread::sleep(Duration::from_millis(300));
     viewer.press_until(x, "q", "the quit question", is_editor("quit_asked"));
-    pointer_away(x, &viewer);
-    let shot = dir.join("shot.png");
-    let answers =
-        x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "the question's buttons", |img| {
-            quit_answers(img).is_some()
-        });
-    (viewer, quit_answers(&answers).unwrap())
+    viewer
 }
 
 /// Quitting with unsaved edits: "cancel" keeps the viewer and the edit, "quit without
@@ -265,31 +227,31 @@ fn the_quit_question_cancels_quits_or_saves_and_quits() {
     let file = dir.join("one.frag");
     let original = "void main() {\n  gl_FragColor = vec4(0.0, 0.0, 1.0, 1.0);\n}\n";
     std::fs::write(&file, original).unwrap();
-    let shot = dir.join("shot.png");
     let state = tempfile::tempdir().unwrap();
 
-    let (mut viewer, [_, quit, cancel]) = ask_to_quit(&x, dir, state.path());
-    click(&x, &viewer, cancel);
-    x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "the question gone", |img| {
-        quit_answers(img).is_none()
+    let mut viewer = ask_to_quit(&x, dir, state.path());
+    let quit = answer(&mut viewer, "quit without saving");
+    let cancel = answer(&mut viewer, "cancel");
+    viewer.click(&x, &cancel, 0.5);
+    viewer.wait_for(Duration::from_secs(5), "the question gone", |e| {
+        e["event"] == "widgets"
+            && e["widgets"].as_array().is_some_and(|ws| ws.iter().all(|w| w["label"] != "cancel"))
     });
     assert!(viewer.process.0.try_wait().unwrap().is_none(), "cancel: still running");
     assert_eq!(viewer.count(|e| e["event"] == "exit"), 0, "cancel: no exit");
     // Asked again, the edit still unsaved: quit without saving.
     viewer.press_until(&x, "q", "the quit question again", is_editor("quit_asked"));
-    pointer_away(&x, &viewer);
-    let again = x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(5), "the buttons", |img| {
-        quit_answers(img).is_some()
-    });
-    assert_eq!(quit_answers(&again).unwrap()[1], quit, "the same question in the same place");
-    click(&x, &viewer, quit);
+    let again = answer(&mut viewer, "quit without saving");
+    assert_eq!(again["rect"], quit["rect"], "the same question in the same place");
+    viewer.click(&x, &again, 0.5);
     assert!(viewer.wait_exit(Duration::from_secs(10)), "quit without saving exits with success");
     assert_eq!(std::fs::read_to_string(&file).unwrap(), original, "quit without saving: the file as it was");
 
     // Had the recovery copy stayed, this viewer would open the edited text and type a
     // second line after it.
-    let (mut viewer, [save_and_quit, _, _]) = ask_to_quit(&x, dir, state.path());
-    click(&x, &viewer, save_and_quit);
+    let mut viewer = ask_to_quit(&x, dir, state.path());
+    let save_and_quit = answer(&mut viewer, "save and quit");
+    viewer.click(&x, &save_and_quit, 0.5);
     assert!(viewer.wait_exit(Duration::from_secs(10)), "save and quit exits with success");
     assert_eq!(std::fs::read_to_string(&file).unwrap(), format!("{original}// edited"), "saved, then quit");
 }

@@ -8,6 +8,7 @@ use std::time::Duration;
 use image::RgbaImage;
 
 use crate::common::gpu;
+use crate::viewer::is_reload;
 use crate::xvfb::{Viewer, Xvfb, require_tools};
 
 /// A red ball (material `ball`) in front of the camera over a green floor (`floor`).
@@ -30,10 +31,6 @@ fn image_centre(viewer: &Viewer) -> [u32; 2] {
 fn rgb(img: &RgbaImage, [x, y]: [u32; 2]) -> [u8; 3] {
     let p = img.get_pixel(x, y).0;
     [p[0], p[1], p[2]]
-}
-
-fn is_reload(what: &'static str) -> impl Fn(&serde_json::Value) -> bool {
-    move |e| e["event"] == "reloaded" && e["what"] == what
 }
 
 /// Click the ball, make it a mirror in the panel: it reflects instead of being red. A
