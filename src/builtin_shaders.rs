@@ -8,7 +8,7 @@ use std::path::Path;
 /// A directory holding copies of the built-in shaders, under their names below
 /// `shaders/`: a `raytrace.wgsl` (and the `intersect.wgsl` it includes) to use as the
 /// built-in ray tracer, and optionally `prelude.wgsl`, `blit.wgsl` and
-/// `glsl/common.glsl`, `glsl/sandbox.glsl`, `glsl/shadertoy.glsl`.
+/// `glsl/common.glsl`, `glsl/back_buffer.glsl`, `glsl/sandbox.glsl`, `glsl/shadertoy.glsl`.
 pub const BUILTIN_SHADERS_ENV: &str = "RAYSANDBOX_BUILTIN_SHADERS";
 
 /// The built-in shader `name` (its path below `shaders/`): `embedded`, or the file of

@@ -121,7 +121,8 @@ struct RenderArgs {
     #[arg(long)]
     out: PathBuf,
     /// A fragment shader, WGSL (see shaders/prelude.wgsl) or GLSL from GLSL Sandbox
-    /// or Shadertoy (.frag, .glsl); the built-in ray tracer when omitted.
+    /// or Shadertoy (.frag, .glsl), or a multipass shader: Shadertoy's JSON export
+    /// (.json) or a pass manifest (.toml); the built-in ray tracer when omitted.
     #[arg(long)]
     shader: Option<PathBuf>,
     /// Image width in pixels [default: 640, or derived from --height and the film's aspect].
@@ -180,7 +181,8 @@ struct SnapshotArgs {
 /// The options of `raysandbox check`.
 #[derive(clap::Args)]
 struct CheckArgs {
-    /// Scene file (TOML).
+    /// Scene file (TOML), or a multipass shader (a pass manifest or Shadertoy's JSON):
+    /// every pass is composed and validated, and its channels listed.
     scene: PathBuf,
     #[command(flatten)]
     knobs: KnobArgs,
@@ -313,13 +315,15 @@ fn render(args: RenderArgs) -> Result<()> {
     };
     // Composed first: a bad scene or shader fails before the GPU starts.
     let prepared = setup.prepare()?;
-    if prepared.shader.is_none() {
+    let multipass = prepared.passes.is_some();
+    if prepared.shader.is_none() && !multipass {
         for line in check_lines(&prepared.scene, &prepared.decisions, &knobs) {
             log::info!("{line}");
         }
     }
     // A GLSL shader has no camera: the film's aspect says nothing about its pixels.
-    if prepared.shader.as_ref().is_none_or(|s| !s.dialect.is_glsl())
+    if !multipass
+        && prepared.shader.as_ref().is_none_or(|s| !s.dialect.is_glsl())
         && let Some(warning) = non_square_pixels(&prepared.scene, prepared.frame.resolution)
     {
         log::warn!("{warning}");
@@ -376,6 +380,19 @@ fn import(json: &Path, dir: &Path) -> Result<()> {
 /// `raysandbox check`: a scene file validated, and what its shader will contain.
 fn check(args: CheckArgs) -> Result<()> {
     let CheckArgs { scene: path, knobs } = args;
+    if raysandbox::multipass::is_multipass(&path) {
+        let opened = raysandbox::multipass::open(&path)?;
+        let passes = raysandbox::multipass::check(&opened.graph)?;
+        println!("{}: valid", path.display());
+        for pass in &passes {
+            let channels: Vec<String> = pass.channels.iter().map(|c| c.input.describe()).collect();
+            println!("{}: channels {}", pass.kind.title(), channels.join(", "));
+        }
+        for warning in &opened.warnings {
+            println!("warning: {warning}");
+        }
+        return Ok(());
+    }
     let source = raysandbox::files::read_text(&path, raysandbox::scene::MAX_SCENE_FILE_BYTES)
         .with_context(|| format!("cannot read {}", path.display()))?;
     let mut scene = raysandbox::loader::from_toml(&source, &path.display().to_string())?;

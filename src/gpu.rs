@@ -128,7 +128,10 @@ impl Gpu {
         let adapter = pollster::block_on(pick_adapter(&instance, surface))?;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("raysandbox device"),
-            required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
+            // Timestamps for the panel's timings; filterable f32 textures for the buffers of
+            // multipass shaders (src/multipass/runner.rs).
+            required_features: adapter.features()
+                & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::FLOAT32_FILTERABLE),
             // Ask for what the adapter has: large scenes need large storage buffers.
             required_limits: adapter.limits(),
             ..Default::default()
@@ -366,6 +369,12 @@ impl Offscreen {
     /// Reads the target back as an RGBA image, top row first (a GLSL renderer's
     /// bottom-up rows are flipped).
     pub fn read_image(&self, gpu: &Gpu, renderer: &Renderer) -> Result<image::RgbaImage, RenderError> {
+        self.read_rows(gpu, renderer.rows_bottom_up())
+    }
+
+    /// Reads the target back as an RGBA image, top row first: flipped when its rows are
+    /// `bottom_up` (GL's, as GLSL draws them).
+    pub fn read_rows(&self, gpu: &Gpu, bottom_up: bool) -> Result<image::RgbaImage, RenderError> {
         let [width, height] = self.size;
         let mut encoder = gpu
             .device
@@ -413,7 +422,7 @@ impl Offscreen {
         }
         let mut image =
             image::RgbaImage::from_raw(width, height, pixels).expect("buffer holds width * height pixels");
-        if renderer.rows_bottom_up() {
+        if bottom_up {
             image::imageops::flip_vertical_in_place(&mut image);
         }
         Ok(image)
@@ -447,20 +456,8 @@ pub fn render_sequence(
         Offscreen::feedback(&gpu.device, first.resolution, format)?,
     ];
     let histories = targets.each_ref().map(|t| renderer.history_bind_group(&gpu.device, t.view()));
-    let step = 1.0 / 60.0;
     for k in 0..frames.max(1) {
-        let frame = FrameParams {
-            time: first.time + k as f32 * step,
-            time_delta: step,
-            frame_index: first.frame_index + k,
-            // Shadertoy's press is new on the first frame only.
-            clicks: if k == 0 {
-                first.clicks
-            } else {
-                [first.clicks[0], first.clicks[1], first.clicks[2], -first.clicks[3].abs()]
-            },
-            ..*first
-        };
+        let frame = sequence_frame(first, k);
         // The other target is the previous frame: on the first, black (wgpu clears a
         // texture before its first use) and as large as the image, as the viewer's is
         // and as Shadertoy's buffer is on its first frame.
@@ -468,6 +465,23 @@ pub fn render_sequence(
         targets[(k % 2) as usize].render_after(gpu, renderer, &frame, Some(previous))?;
     }
     targets[((frames.max(1) - 1) % 2) as usize].read_image(gpu, renderer)
+}
+
+/// Frame `k` of a headless sequence from `first`: 1/60 s apart, `frame_index` counting
+/// on, the mouse held (Shadertoy's press is new on the first frame only).
+pub fn sequence_frame(first: &FrameParams, k: u32) -> FrameParams {
+    let step = 1.0 / 60.0;
+    FrameParams {
+        time: first.time + k as f32 * step,
+        time_delta: step,
+        frame_index: first.frame_index + k,
+        clicks: if k == 0 {
+            first.clicks
+        } else {
+            [first.clicks[0], first.clicks[1], first.clicks[2], -first.clicks[3].abs()]
+        },
+        ..*first
+    }
 }
 
 /// The camera ray's hit distance for every pixel (row-major; [`crate::reference::NO_HIT`]

@@ -61,6 +61,7 @@ pub mod knob_kind;
 mod knob_table;
 pub mod loader;
 pub mod location;
+pub mod multipass;
 pub mod out_arguments;
 pub mod params;
 pub mod passes;

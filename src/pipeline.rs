@@ -300,6 +300,52 @@ pub(crate) fn build_pipeline(
     })
 }
 
+/// The pipeline of one pass of a multipass shader (src/multipass/): `shader` (GLSL or
+/// WGSL) drawn into `format` with `groups` as its bind group layouts (the frame, the
+/// channels). Validated and translated under the same guards as [`build_pipeline`].
+pub(crate) fn build_pass_pipeline(
+    device: &wgpu::Device,
+    shader: &ComposedShader,
+    groups: &[&wgpu::BindGroupLayout],
+    format: wgpu::TextureFormat,
+) -> Result<wgpu::RenderPipeline, RenderError> {
+    let (module, _) = shader.validate()?;
+    let mut bound = module;
+    bind_uniforms_as_storage(&mut bound);
+    let glsl = shader.dialect.is_glsl();
+    let fragment_entry = if glsl { crate::glsl::ENTRY_POINT } else { "fs_main" };
+    shader
+        .guarded("translating the shader to SPIR-V", || check_spirv(&bound, fragment_entry, &[]))?
+        .map_err(RenderError::Pipeline)?;
+    crate::guard::guarded("wgpu", "building the pipeline", || {
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let label = shader.files.first().map_or("pass".to_string(), |p| p.display().to_string());
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(&label),
+            source: wgpu::ShaderSource::Naga(Cow::Owned(bound)),
+        });
+        let vertex = glsl.then(|| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("prelude.wgsl (vertex stage)"),
+                source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(crate::shader::PRELUDE_WGSL)),
+            })
+        });
+        let layouts: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().copied().map(Some).collect();
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("pass pipeline layout"),
+            bind_group_layouts: &layouts,
+            immediate_size: 0,
+        });
+        let stages = Stages { vertex: vertex.as_ref().unwrap_or(&module), fragment: &module, fragment_entry };
+        let pipeline = fullscreen_pipeline_with(device, "pass pipeline", stages, &layout, format, &[]);
+        match pollster::block_on(scope.pop()) {
+            None => Ok(pipeline),
+            Some(error) => Err(RenderError::Pipeline(error.to_string())),
+        }
+    })
+    .map_err(|error| RenderError::Shader(shader.internal(error)))?
+}
+
 /// Translates `module`'s fragment entry point `entry` to SPIR-V with naga, as wgpu's
 /// Vulkan back end does when it builds the pipeline, and throws the words away: naga's
 /// SPIR-V writer panics on some modules that passed validation (an expression used

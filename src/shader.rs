@@ -262,13 +262,16 @@ impl ComposedShader {
 
     /// A Shadertoy pass of a shader with several tabs (src/passes/): `common`'s text,
     /// when the shader has a Common tab, before the pass's own, each line located in its
-    /// own text. A text without a path (a JSON export's) is not watched.
+    /// own text. A text without a path (a JSON export's) is not watched. `channels` is
+    /// the pass's channel header (src/multipass/channels.rs); `None` gives it a shader of
+    /// one file's back buffer.
     pub fn compose_pass(
         pass: PassText<'_>,
         common: Option<PassText<'_>>,
+        channels: Option<&str>,
     ) -> Result<ComposedShader, ShaderError> {
         let mut composed = ComposedShader::empty(Dialect::Shadertoy);
-        composed.compose_glsl_parts(pass, common)?;
+        composed.compose_glsl_parts(pass, common, channels)?;
         Ok(composed)
     }
 
@@ -288,7 +291,7 @@ impl ComposedShader {
     /// A GLSL shader: the site's header, the user's lines rewritten one for one, the
     /// entry point (src/glsl/mod.rs). GLSL has no includes.
     fn compose_glsl(&mut self, main: &Path, name: &str, text: &str) -> Result<(), ShaderError> {
-        self.compose_glsl_parts(PassText { name, path: Some(main), text }, None)
+        self.compose_glsl_parts(PassText { name, path: Some(main), text }, None, None)
     }
 
     /// [`ComposedShader::compose_glsl`] with a pass's Common code: the pass is file 0,
@@ -297,21 +300,26 @@ impl ComposedShader {
         &mut self,
         pass: PassText<'_>,
         common: Option<PassText<'_>>,
+        channels: Option<&str>,
     ) -> Result<(), ShaderError> {
         for part in std::iter::once(&pass).chain(common.as_ref()) {
             self.files.extend(part.path.map(Path::to_path_buf));
             self.names.push(part.name.to_string());
             self.originals.push(part.text.lines().map(str::to_string).collect());
         }
-        let pieces = crate::glsl::compose_pass(common.as_ref().map(|c| c.text), pass.text, self.dialect)
-            .map_err(|(part, e)| {
-                let at =
-                    if part == crate::glsl::Part::Common { common.as_ref().unwrap_or(&pass) } else { &pass };
-                ShaderError::Invalid {
-                    location: Box::new(Location::from_span(at.name, at.text, e.span)),
-                    message: e.message,
-                }
-            })?;
+        let pieces =
+            crate::glsl::compose_pass(common.as_ref().map(|c| c.text), pass.text, self.dialect, channels)
+                .map_err(|(part, e)| {
+                    let at = if part == crate::glsl::Part::Common {
+                        common.as_ref().unwrap_or(&pass)
+                    } else {
+                        &pass
+                    };
+                    ShaderError::Invalid {
+                        location: Box::new(Location::from_span(at.name, at.text, e.span)),
+                        message: e.message,
+                    }
+                })?;
         for piece in pieces {
             let (file, line) = match piece {
                 crate::glsl::Piece::Program { name, line, text } => {

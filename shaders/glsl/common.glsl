@@ -1,7 +1,9 @@
 #version 450
 // The header of every GLSL shader (src/glsl/mod.rs puts it before the user's lines):
 // the frame block (shaders/prelude.wgsl's `Frame`, field for field; checked by
-// src/glsl/mod.rs's tests) and the back buffer.
+// src/glsl/mod.rs's tests), the output and the built-ins naga lacks. The channels come
+// next: shaders/glsl/back_buffer.glsl for a shader of one file, or a multipass pass's
+// own header (src/multipass/channels.rs).
 layout(set = 0, binding = 0, std430) readonly buffer RsFrame {
     vec3 rs_eye; uint rs_sphere_count;
     vec3 rs_u; uint rs_triangle_count;
@@ -17,42 +19,9 @@ layout(set = 0, binding = 0, std430) readonly buffer RsFrame {
     vec4 rs_clicks;
     float rs_time_delta;
 };
-// What the shader drew last frame, 8-bit RGBA, rows bottom-up as GL has them.
-layout(set = 1, binding = 0) uniform texture2D rs_previous_frame;
-layout(set = 1, binding = 1) uniform sampler rs_previous_sampler;
 layout(location = 0) out vec4 rs_FragColor;
 // Zero, unknown to naga's constant evaluation: `x / 0.0` divides by it.
 float rs_zero;
-
-ivec2 rs_back_size() {
-    return textureSize(sampler2D(rs_previous_frame, rs_previous_sampler), 0);
-}
-
-// Texel `p` of unit 0 (the back buffer), clamped to the edge; other units are black.
-vec4 rs_texelFetch(int unit, ivec2 p, int lod) {
-    if (unit != 0) {
-        return vec4(0.0);
-    }
-    ivec2 last = rs_back_size() - 1;
-    return texelFetch(sampler2D(rs_previous_frame, rs_previous_sampler), clamp(p, ivec2(0), last), 0);
-}
-
-// Nearest filtering, clamp to edge: what the sites' back buffers do.
-vec4 rs_texture(int unit, vec2 uv) {
-    return rs_texelFetch(unit, ivec2(floor(uv * vec2(rs_back_size()))), 0);
-}
-
-vec4 rs_texture(int unit, vec2 uv, float bias) {
-    return rs_texture(unit, uv);
-}
-
-vec4 rs_textureLod(int unit, vec2 uv, float lod) {
-    return rs_texture(unit, uv);
-}
-
-ivec2 rs_textureSize(int unit, int lod) {
-    return unit == 0 ? rs_back_size() : ivec2(1);
-}
 
 // Single-argument matrix constructors, which naga builds wrongly from a vector
 // (src/glsl/naga_gaps.rs): what GLSL allows there.

@@ -1,5 +1,6 @@
-// Shadertoy's inputs, set by rs_setup at the start of every invocation. iChannel0 is
-// the previous frame; iChannel1..3 are black.
+// Shadertoy's inputs, set by rs_setup at the start of every invocation. What each
+// channel reads is the channel header's (shaders/glsl/back_buffer.glsl for a shader of
+// one file: iChannel0 is the previous frame, iChannel1..3 are black).
 // Shadertoy's own macro: 1 on a desktop machine, 0 on a phone. Shaders test it with
 // `#if HW_PERFORMANCE == 0` to choose cheaper settings.
 #define HW_PERFORMANCE 1
@@ -12,6 +13,7 @@ vec4 iMouse;
 vec4 iDate;
 float iSampleRate;
 vec3 iChannelResolution[4];
+float iChannelTime[4];
 const int iChannel0 = 0;
 const int iChannel1 = 1;
 const int iChannel2 = 2;
@@ -27,8 +29,9 @@ void rs_setup() {
     iMouse = rs_clicks;
     iDate = rs_date;
     iSampleRate = 44100.0;
-    iChannelResolution[0] = vec3(vec2(rs_back_size()), 1.0);
-    iChannelResolution[1] = vec3(1.0);
-    iChannelResolution[2] = vec3(1.0);
-    iChannelResolution[3] = vec3(1.0);
+    for (int k = 0; k < 4; k++) {
+        iChannelResolution[k] = rs_channel_resolution(k);
+        // The playback time of a video or a sound channel; no channel here is either.
+        iChannelTime[k] = 0.0;
+    }
 }

@@ -25,6 +25,8 @@ pub use rewrite::{Line, RewriteError, Rewritten, rewrite};
 pub const COMMON_GLSL: &str = include_str!("../../shaders/glsl/common.glsl");
 /// GLSL Sandbox's inputs.
 pub const SANDBOX_GLSL: &str = include_str!("../../shaders/glsl/sandbox.glsl");
+/// The channels of a shader of one file: the back buffer and three black units.
+pub const BACK_BUFFER_GLSL: &str = include_str!("../../shaders/glsl/back_buffer.glsl");
 /// Shadertoy's inputs.
 pub const SHADERTOY_GLSL: &str = include_str!("../../shaders/glsl/shadertoy.glsl");
 
@@ -48,16 +50,22 @@ pub enum Part {
 
 /// The composed lines of `text`, a shader in `dialect` (GLSL Sandbox or Shadertoy).
 pub fn compose(text: &str, dialect: Dialect) -> Result<Vec<Piece>, RewriteError> {
-    compose_pass(None, text, dialect).map_err(|(_, e)| e)
+    compose_pass(None, text, dialect, None).map_err(|(_, e)| e)
 }
+
+/// The name in messages of a multipass pass's channel header.
+pub const CHANNEL_HEADER: &str = "channel header";
 
 /// The composed lines of a pass whose shader has `common` code: Common's lines, then
 /// the pass's own (`text`), each rewritten on its own; Common's moved initialisers run
-/// first. An error says which text it is in.
+/// first. `channels` is the pass's channel header (src/multipass/channels.rs), or
+/// `None` for a shader of one file's (shaders/glsl/back_buffer.glsl). An error says
+/// which text it is in.
 pub fn compose_pass(
     common: Option<&str>,
     text: &str,
     dialect: Dialect,
+    channels: Option<&str>,
 ) -> Result<Vec<Piece>, (Part, RewriteError)> {
     let common = common.map(|c| rewrite(c, dialect)).transpose().map_err(|e| (Part::Common, e))?;
     let rewritten = rewrite(text, dialect).map_err(|e| (Part::Pass, e))?;
@@ -69,6 +77,14 @@ pub fn compose_pass(
     };
     let header = crate::builtin_shaders::text;
     program("shaders/glsl/common.glsl", &header("glsl/common.glsl", COMMON_GLSL), &mut pieces);
+    match channels {
+        Some(channels) => program(CHANNEL_HEADER, channels, &mut pieces),
+        None => program(
+            "shaders/glsl/back_buffer.glsl",
+            &header("glsl/back_buffer.glsl", BACK_BUFFER_GLSL),
+            &mut pieces,
+        ),
+    }
     match dialect {
         Dialect::Shadertoy => program(
             "shaders/glsl/shadertoy.glsl",
@@ -205,7 +221,7 @@ mod tests {
     fn common_comes_before_the_pass_and_its_initialisers_run_first() {
         let common = "float k = iTime;\nfloat twice(float x) { return 2.0 * x; }\n";
         let pass = "float j = k;\nvoid mainImage(out vec4 c, in vec2 p) { c = vec4(twice(j)); }\n";
-        let pieces = compose_pass(Some(common), pass, Dialect::Shadertoy).unwrap();
+        let pieces = compose_pass(Some(common), pass, Dialect::Shadertoy, None).unwrap();
         let order: Vec<(char, usize)> = pieces
             .iter()
             .filter_map(|p| match p {
@@ -220,9 +236,11 @@ mod tests {
             "lines, then the moves"
         );
         parse(&source_of(&pieces)).unwrap_or_else(|(_, e)| panic!("{e}"));
-        let (part, _) = compose_pass(Some("uniform float audio;\n"), pass, Dialect::Shadertoy).unwrap_err();
+        let (part, _) =
+            compose_pass(Some("uniform float audio;\n"), pass, Dialect::Shadertoy, None).unwrap_err();
         assert_eq!(part, Part::Common);
-        let (part, _) = compose_pass(Some(common), "uniform float audio;\n", Dialect::Shadertoy).unwrap_err();
+        let (part, _) =
+            compose_pass(Some(common), "uniform float audio;\n", Dialect::Shadertoy, None).unwrap_err();
         assert_eq!(part, Part::Pass);
     }
 }

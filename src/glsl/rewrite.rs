@@ -99,6 +99,7 @@ fn site_uniform(dialect: Dialect, name: &str) -> Option<&'static str> {
             ("iDate", "vec4"),
             ("iSampleRate", "float"),
             ("iChannelResolution", "vec3"),
+            ("iChannelTime", "float"),
             ("iChannel0", "sampler2D"),
             ("iChannel1", "sampler2D"),
             ("iChannel2", "sampler2D"),
@@ -110,14 +111,21 @@ fn site_uniform(dialect: Dialect, name: &str) -> Option<&'static str> {
 }
 
 /// Calls renamed to the header's functions, which take a texture unit.
-const TEXTURE_CALLS: [(&str, &str); 6] = [
+const TEXTURE_CALLS: [(&str, &str); 8] = [
     ("texture2D", "rs_texture"),
     ("texture", "rs_texture"),
     ("texture2DLod", "rs_textureLod"),
     ("textureLod", "rs_textureLod"),
     ("texelFetch", "rs_texelFetch"),
     ("textureSize", "rs_textureSize"),
+    ("textureGrad", "rs_textureGrad"),
+    ("textureCube", "rs_texture"),
 ];
+
+/// Sampler types, which naga's GLSL front end has only as constructors: a parameter of
+/// one takes the texture unit instead (`vec4 blur(sampler2D s, vec2 uv)` is called with
+/// `iChannel0`, a unit).
+const SAMPLER_TYPES: [&str; 3] = ["sampler2D", "samplerCube", "sampler3D"];
 
 const PRECISIONS: [&str; 3] = ["lowp", "mediump", "highp"];
 
@@ -298,6 +306,9 @@ fn rename(text: &str, toks: &[Token], i: usize) -> Option<Option<String>> {
     if word == "main" {
         return Some(Some("rs_user_main".into()));
     }
+    if !called && SAMPLER_TYPES.contains(&word) {
+        return Some(Some("int".into()));
+    }
     if called && let Some((_, to)) = TEXTURE_CALLS.iter().find(|(from, _)| *from == word) {
         return Some(Some((*to).into()));
     }
@@ -343,6 +354,8 @@ fn file_scope_statement(
             for (name, span) in &declared {
                 match site_uniform(dialect, name) {
                     Some(expected) if expected == ty => {}
+                    // A channel may be a cubemap (src/multipass/).
+                    Some("sampler2D") if ty == "samplerCube" => {}
                     Some(expected) => {
                         return Err(RewriteError {
                             span: span.clone(),
@@ -481,7 +494,7 @@ fn site_name(dialect: Dialect) -> &'static str {
 fn site_inputs(dialect: Dialect) -> &'static str {
     match dialect {
         Dialect::Shadertoy => {
-            "iTime, iTimeDelta, iFrame, iFrameRate, iResolution, iMouse, iDate, iSampleRate, iChannelResolution, iChannel0..3"
+            "iTime, iTimeDelta, iFrame, iFrameRate, iResolution, iMouse, iDate, iSampleRate, iChannelResolution, iChannelTime, iChannel0..3"
         }
         _ => "time, mouse, resolution, surfaceSize and sampler2D back buffers",
     }
@@ -809,7 +822,7 @@ mod tests {
         assert!(
             shadertoy_uniform
                 .starts_with("`uniform float audio` is not an input Shadertoy gives shaders (iTime, ")
-                && shadertoy_uniform.ends_with("iChannelResolution, iChannel0..3)"),
+                && shadertoy_uniform.ends_with("iChannelResolution, iChannelTime, iChannel0..3)"),
             "{shadertoy_uniform}"
         );
         assert_eq!(

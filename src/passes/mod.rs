@@ -161,6 +161,21 @@ pub enum Input {
 }
 
 impl Input {
+    /// What the channel reads, in a few words: "Buffer A", "texture rock.png",
+    /// "cubemap sky_0.png..", "keyboard", "nothing".
+    pub fn describe(&self) -> String {
+        let name = |p: &PathBuf| {
+            p.file_name().map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into())
+        };
+        match self {
+            Input::None => "nothing".into(),
+            Input::Buffer(kind) => kind.title().into(),
+            Input::Texture(path) => format!("texture {}", name(path)),
+            Input::Cubemap(faces) => format!("cubemap {}..", name(&faces[0])),
+            Input::Keyboard => "keyboard".into(),
+        }
+    }
+
     /// The sampler Shadertoy gives this kind of input when nothing says otherwise.
     pub fn default_sampler(&self) -> Sampler {
         match self {

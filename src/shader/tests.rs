@@ -363,28 +363,32 @@ fn a_pass_with_common_locates_errors_in_the_text_they_are_in() {
     let shader = ComposedShader::compose_pass(
         PassText { name: "image.glsl", path: Some(Path::new("/s/image.glsl")), text: pass },
         Some(text("common.glsl", common)),
+        None,
     )
     .unwrap();
     shader.validate().unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(shader.files, [Path::new("/s/image.glsl")], "the Common text has no file to watch");
     assert_eq!(shader.dialect, Dialect::Shadertoy);
     let in_common = "float twice(float x) {\n    return 2.0 * y;\n}\n";
-    let e = ComposedShader::compose_pass(text("image.glsl", pass), Some(text("common.glsl", in_common)))
-        .unwrap()
-        .validate()
-        .unwrap_err();
+    let e =
+        ComposedShader::compose_pass(text("image.glsl", pass), Some(text("common.glsl", in_common)), None)
+            .unwrap()
+            .validate()
+            .unwrap_err();
     let at = e.location().unwrap_or_else(|| panic!("{e}"));
     assert_eq!((at.file.as_str(), at.line, at.column), ("common.glsl", 2, 18), "{e}");
     let in_pass = "void mainImage(out vec4 c, in vec2 p) {\n    c = vec4(twice(q.x));\n}\n";
-    let e = ComposedShader::compose_pass(text("image.glsl", in_pass), Some(text("common.glsl", common)))
-        .unwrap()
-        .validate()
-        .unwrap_err();
+    let e =
+        ComposedShader::compose_pass(text("image.glsl", in_pass), Some(text("common.glsl", common)), None)
+            .unwrap()
+            .validate()
+            .unwrap_err();
     let at = e.location().unwrap_or_else(|| panic!("{e}"));
     assert_eq!((at.file.as_str(), at.line, at.column), ("image.glsl", 2, 20), "{e}");
     let e = ComposedShader::compose_pass(
         text("image.glsl", pass),
         Some(text("common.glsl", "\nuniform float audio;\n")),
+        None,
     )
     .unwrap_err();
     let at = e.location().unwrap();

@@ -68,13 +68,19 @@ pub enum SetupError {
     Render(#[from] RenderError),
     #[error("the scene's camera cannot be used: {0}")]
     Camera(#[from] crate::camera::CameraError),
+    #[error(transparent)]
+    Graph(#[from] crate::multipass::GraphError),
 }
 
 /// What is drawn: the scene, the shader and the first frame's parameters.
 pub struct Prepared {
     pub scene: Scene,
-    /// `None`: the built-in ray tracer.
+    /// `None`: the built-in ray tracer (or a multipass shader's `passes`).
     pub shader: Option<ComposedShader>,
+    /// A multipass shader's passes, composed (src/multipass/), in place of `shader`.
+    pub passes: Option<Vec<crate::multipass::ComposedPass>>,
+    /// What of a multipass shader reads black or was left out, one line each.
+    pub warnings: Vec<String>,
     pub frame: FrameParams,
     /// The knobs `auto` decided, for reports.
     pub decisions: Vec<crate::auto::Decision>,
@@ -115,16 +121,22 @@ impl Setup {
         };
         let geometry = crate::auto::GeometryFacts::of(&scene);
         let decisions = crate::auto::apply_knobs(&mut scene, &self.knobs, &geometry);
-        let shader = match &self.shader {
-            Some(path) => Some(ComposedShader::compose_as(path, &Disk, self.dialect)?),
-            None => None,
-        };
+        let (mut shader, mut passes, mut warnings) = (None, None, Vec::new());
+        match &self.shader {
+            Some(path) if crate::multipass::is_multipass(path) => {
+                let opened = crate::multipass::open(path)?;
+                passes = Some(crate::multipass::compose(&opened.graph)?);
+                warnings = opened.warnings;
+            }
+            Some(path) => shader = Some(ComposedShader::compose_as(path, &Disk, self.dialect)?),
+            None => {}
+        }
         let mut frame = FrameParams::new(&scene.camera, self.resolution(&scene))?;
         frame.time = self.time;
         if let Some([x, y]) = self.mouse {
             frame.press_mouse(x, y);
         }
-        Ok(Prepared { scene, shader, frame, decisions })
+        Ok(Prepared { scene, shader, passes, warnings, frame, decisions })
     }
 
     /// The image size for `scene`.
@@ -149,6 +161,17 @@ impl Prepared {
     /// Draws `frames` frames (at least one) and reads back the last, opaque unless
     /// `alpha` ([`Setup::alpha`]).
     pub fn render_frames(self, gpu: &Gpu, frames: u32, alpha: bool) -> Result<RgbaImage, SetupError> {
+        if let Some(passes) = self.passes {
+            let mut graph = crate::multipass::runner::PassGraph::new(gpu, passes)?;
+            for warning in self.warnings.iter().chain(graph.warnings()) {
+                log::warn!("{warning}");
+            }
+            let mut image = crate::multipass::runner::render_sequence(gpu, &mut graph, &self.frame, frames)?;
+            if !alpha {
+                make_opaque(&mut image);
+            }
+            return Ok(image);
+        }
         let shader = self.shader.unwrap_or_else(ComposedShader::builtin);
         let renderer =
             Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &self.scene, Output::Shaded, shader)?;

@@ -31,6 +31,9 @@ mod gpu_vs_reference;
 mod lens;
 /// OBJ meshes in scene files: placement, colours, located errors.
 mod meshes;
+/// Multipass shaders: buffers frame by frame, pass order, channels' filter, wrap, vflip,
+/// cubemaps, the keyboard, resize, missing files, `render`.
+mod multipass;
 /// Shaders as people bring them: naga 30's gaps rewritten, byte-order marks, GLSL
 /// Sandbox's dialect rule, naga's SPIR-V panic as an error.
 mod real_shaders;
