@@ -375,58 +375,84 @@ impl Offscreen {
     /// Reads the target back as an RGBA image, top row first: flipped when its rows are
     /// `bottom_up` (GL's, as GLSL draws them).
     pub fn read_rows(&self, gpu: &Gpu, bottom_up: bool) -> Result<image::RgbaImage, RenderError> {
-        let [width, height] = self.size;
-        let mut encoder = gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen readback") });
-        encoder.copy_texture_to_buffer(
-            self.texture.as_image_copy(),
-            wgpu::TexelCopyBufferInfo {
-                buffer: &self.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(self.padded_row_bytes),
-                    rows_per_image: Some(height),
-                },
-            },
-            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-        );
-        gpu.queue.submit([encoder.finish()]);
-
-        let slice = self.readback.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            let _ = sender.send(result);
-        });
-        gpu.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        receiver
-            .recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-
-        let row_bytes = (width * 4) as usize;
-        let mut pixels = Vec::with_capacity(row_bytes * height as usize);
-        {
-            let mapped = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
-            for row in mapped.chunks_exact(self.padded_row_bytes as usize) {
-                pixels.extend_from_slice(&row[..row_bytes]);
-            }
-        }
-        self.readback.unmap();
-        if matches!(self.format, wgpu::TextureFormat::Bgra8UnormSrgb | wgpu::TextureFormat::Bgra8Unorm) {
-            for pixel in pixels.chunks_exact_mut(4) {
-                pixel.swap(0, 2);
-            }
-        }
-        let mut image =
-            image::RgbaImage::from_raw(width, height, pixels).expect("buffer holds width * height pixels");
-        if bottom_up {
-            image::imageops::flip_vertical_in_place(&mut image);
-        }
-        Ok(image)
+        read_back(gpu, &self.texture, &self.readback, self.padded_row_bytes, bottom_up)
     }
+}
+
+/// Reads `texture`, an 8-bit RGBA or BGRA texture with `COPY_SRC` (a window's trace
+/// target), back as an RGBA image, top row first: flipped when its rows are `bottom_up`.
+pub fn read_texture(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    bottom_up: bool,
+) -> Result<image::RgbaImage, RenderError> {
+    let padded = (texture.width() * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("texture readback"),
+        size: u64::from(padded) * u64::from(texture.height()),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    read_back(gpu, texture, &readback, padded, bottom_up)
+}
+
+/// Copies `texture` into `readback` (rows `padded_row_bytes` apart) and reads it.
+fn read_back(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    readback: &wgpu::Buffer,
+    padded_row_bytes: u32,
+    bottom_up: bool,
+) -> Result<image::RgbaImage, RenderError> {
+    let (width, height) = (texture.width(), texture.height());
+    let mut encoder = gpu
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen readback") });
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: readback,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded_row_bytes),
+                rows_per_image: Some(height),
+            },
+        },
+        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+    );
+    gpu.queue.submit([encoder.finish()]);
+
+    let slice = readback.slice(..);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |result| {
+        let _ = sender.send(result);
+    });
+    gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
+    receiver
+        .recv()
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+
+    let row_bytes = (width * 4) as usize;
+    let mut pixels = Vec::with_capacity(row_bytes * height as usize);
+    {
+        let mapped = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+        for row in mapped.chunks_exact(padded_row_bytes as usize) {
+            pixels.extend_from_slice(&row[..row_bytes]);
+        }
+    }
+    readback.unmap();
+    if matches!(texture.format(), wgpu::TextureFormat::Bgra8UnormSrgb | wgpu::TextureFormat::Bgra8Unorm) {
+        for pixel in pixels.chunks_exact_mut(4) {
+            pixel.swap(0, 2);
+        }
+    }
+    let mut image =
+        image::RgbaImage::from_raw(width, height, pixels).expect("buffer holds width * height pixels");
+    if bottom_up {
+        image::imageops::flip_vertical_in_place(&mut image);
+    }
+    Ok(image)
 }
 
 /// Renders `frame` of the renderer's scene offscreen at `frame.resolution`, in the

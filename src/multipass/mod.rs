@@ -14,6 +14,7 @@ pub mod runner;
 
 use std::path::{Path, PathBuf};
 
+use crate::frame::RenderError;
 use crate::passes::manifest::ManifestError;
 use crate::passes::shadertoy_json::JsonError;
 use crate::passes::{Channel, Graph, PassKind, Source};
@@ -26,9 +27,9 @@ pub enum GraphError {
     Manifest(#[from] ManifestError),
     #[error(transparent)]
     Json(#[from] JsonError),
-    /// A pass, or the Common code it starts with, does not compose or validate.
+    /// A pass, or the Common code it starts with, does not compose, validate or build.
     #[error("{}: {error}", kind.title())]
-    Pass { kind: PassKind, error: ShaderError },
+    Pass { kind: PassKind, error: RenderError },
 }
 
 impl GraphError {
@@ -37,7 +38,8 @@ impl GraphError {
         match self {
             GraphError::Manifest(e) => e.location(),
             GraphError::Json(_) => None,
-            GraphError::Pass { error, .. } => error.location(),
+            GraphError::Pass { error: RenderError::Shader(error), .. } => error.location(),
+            GraphError::Pass { .. } => None,
         }
     }
 }
@@ -145,7 +147,7 @@ pub fn compose_pass(
     files: &dyn SourceFiles,
 ) -> Result<ComposedPass, GraphError> {
     let pass = graph.pass(kind).expect("the pass is in the graph");
-    let fail = |error| GraphError::Pass { kind, error };
+    let fail = |error: ShaderError| GraphError::Pass { kind, error: error.into() };
     let shader = if is_wgsl(&pass.source) {
         let Source::File(path) = &pass.source else { unreachable!("a WGSL pass is a file") };
         ComposedShader::compose_as(path, files, Some(crate::dialect::Dialect::Wgsl)).map_err(fail)?
@@ -163,7 +165,8 @@ pub fn compose_pass(
 pub fn compose(graph: &Graph) -> Result<Vec<ComposedPass>, GraphError> {
     let mut kinds: Vec<PassKind> = graph.passes.iter().map(|p| p.kind).collect();
     kinds.sort();
-    let common = read_common(graph, &Disk).map_err(|error| GraphError::Pass { kind: kinds[0], error })?;
+    let common = read_common(graph, &Disk)
+        .map_err(|error| GraphError::Pass { kind: kinds[0], error: error.into() })?;
     kinds.into_iter().map(|kind| compose_pass(graph, kind, common.as_ref(), &Disk)).collect()
 }
 
@@ -172,7 +175,7 @@ pub fn compose(graph: &Graph) -> Result<Vec<ComposedPass>, GraphError> {
 pub fn check(graph: &Graph) -> Result<Vec<ComposedPass>, GraphError> {
     let passes = compose(graph)?;
     for pass in &passes {
-        pass.shader.validate().map_err(|error| GraphError::Pass { kind: pass.kind, error })?;
+        pass.shader.validate().map_err(|error| GraphError::Pass { kind: pass.kind, error: error.into() })?;
     }
     Ok(passes)
 }

@@ -21,9 +21,9 @@ use crate::passes::{Filter, Graph, Input, PassKind, Sampler, Wrap};
 use crate::pipeline::{DISPLAY_ENCODED_FORMAT, UNIFORM_BLOCK_USAGE, build_pass_pipeline};
 use crate::shader::ComposedShader;
 
-use super::ComposedPass;
 use super::channels::View;
 use super::media::{self, Mipmapped};
+use super::{ComposedPass, GraphError};
 
 /// One pass on the GPU.
 struct GpuPass {
@@ -78,7 +78,7 @@ impl PassGraph {
     /// Builds every pass's pipeline and loads every file its channels name. A file that
     /// cannot be loaded reads as a placeholder and is reported in
     /// [`PassGraph::warnings`]; a pass that does not build is an error.
-    pub fn new(gpu: &Gpu, passes: Vec<ComposedPass>) -> Result<PassGraph, RenderError> {
+    pub fn new(gpu: &Gpu, passes: Vec<ComposedPass>) -> Result<PassGraph, GraphError> {
         let device = &gpu.device;
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("pass frame layout"),
@@ -128,7 +128,8 @@ impl PassGraph {
             for channel in &pass.channels {
                 graph.load_file(gpu, &channel.input, channel.sampler.vflip);
             }
-            let gpu_pass = graph.build(device, pass)?;
+            let kind = pass.kind;
+            let gpu_pass = graph.build(device, pass).map_err(|error| GraphError::Pass { kind, error })?;
             graph.passes.push(gpu_pass);
         }
         graph.passes.sort_by_key(|p| p.kind);
@@ -171,6 +172,11 @@ impl PassGraph {
     /// Whether the image's rows are bottom-up (a GLSL Image pass's).
     pub fn rows_bottom_up(&self) -> bool {
         self.shader(PassKind::Image).is_none_or(|s| s.dialect.is_glsl())
+    }
+
+    /// The buffers' size (`[0, 0]` before the first frame).
+    pub fn size(&self) -> [u32; 2] {
+        self.size
     }
 
     /// Frames drawn since the buffers were cleared.
@@ -321,7 +327,9 @@ impl PassGraph {
 
     /// Records one frame: every buffer, then Image into `target` (of
     /// `frame.resolution`, [`DISPLAY_ENCODED_FORMAT`]). A new size clears the buffers
-    /// first. `keyboard` is the keyboard's state for this frame. Submit once per call.
+    /// first. `keyboard` is the keyboard's state for this frame. With `timestamps`, pass
+    /// `k` (in the order they run) writes its start and end at indices `2k` and `2k + 1`.
+    /// Submit once per call.
     pub fn encode(
         &mut self,
         gpu: &Gpu,
@@ -329,6 +337,7 @@ impl PassGraph {
         target: &wgpu::TextureView,
         frame: &FrameParams,
         keyboard: &Keyboard,
+        timestamps: Option<&wgpu::QuerySet>,
     ) {
         if self.size != frame.resolution {
             self.resize(&gpu.device, frame.resolution);
@@ -337,7 +346,7 @@ impl PassGraph {
         gpu.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         media::write_keyboard(&gpu.queue, &self.keyboard, keyboard);
         let parity = (self.frames % 2) as usize;
-        for pass in &self.passes {
+        for (k, pass) in self.passes.iter().enumerate() {
             let view = match self.buffers.iter().find(|(k, _)| *k == pass.kind) {
                 Some((_, textures)) => textures[parity].create_view(&Default::default()),
                 None => target.clone(),
@@ -354,7 +363,11 @@ impl PassGraph {
                     },
                 })],
                 depth_stencil_attachment: None,
-                timestamp_writes: None,
+                timestamp_writes: timestamps.map(|query_set| wgpu::RenderPassTimestampWrites {
+                    query_set,
+                    beginning_of_pass_write_index: Some(2 * k as u32),
+                    end_of_pass_write_index: Some(2 * k as u32 + 1),
+                }),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
@@ -477,7 +490,7 @@ pub fn render_sequence(
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("pass graph frame") });
-        graph.encode(gpu, &mut encoder, target.view(), &frame, &keyboard);
+        graph.encode(gpu, &mut encoder, target.view(), &frame, &keyboard, None);
         gpu.queue.submit([encoder.finish()]);
     }
     target.read_rows(gpu, graph.rows_bottom_up())

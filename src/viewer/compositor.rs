@@ -108,8 +108,20 @@ impl Compositor {
     /// Makes the trace targets `size` in the renderer's format; true when they were
     /// made anew (then they hold no image yet).
     pub fn ensure_targets(&mut self, device: &wgpu::Device, renderer: &Renderer, size: [u32; 2]) -> bool {
-        let format = renderer.target_format();
-        let bottom_up = renderer.rows_bottom_up();
+        self.ensure_targets_as(device, renderer, size, renderer.target_format(), renderer.rows_bottom_up())
+    }
+
+    /// [`Compositor::ensure_targets`] in `format` with rows `bottom_up` or not, whatever
+    /// the renderer draws (a multipass shader's image; `renderer` only gives the
+    /// targets' previous-frame bind groups).
+    pub fn ensure_targets_as(
+        &mut self,
+        device: &wgpu::Device,
+        renderer: &Renderer,
+        size: [u32; 2],
+        format: wgpu::TextureFormat,
+        bottom_up: bool,
+    ) -> bool {
         if self
             .trace
             .as_ref()
@@ -169,6 +181,30 @@ impl Compositor {
         let extras = RenderExtras { timestamps, history: Some(&pair.targets[pair.shown].history) };
         renderer.render_with(queue, encoder, &pair.targets[next].view, frame, extras);
         pair.shown = next;
+    }
+
+    /// Records a frame of the multipass shader `graph` into the back target and makes it
+    /// the front ([`Compositor::ensure_targets_as`] made them in its format).
+    pub fn trace_graph(
+        &mut self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        graph: &mut raysandbox::multipass::runner::PassGraph,
+        frame: &FrameParams,
+        keyboard: &raysandbox::keyboard::Keyboard,
+        timestamps: Option<&wgpu::QuerySet>,
+    ) {
+        let Some(pair) = &mut self.trace else {
+            return;
+        };
+        let next = 1 - pair.shown;
+        graph.encode(gpu, encoder, &pair.targets[next].view, frame, keyboard, timestamps);
+        pair.shown = next;
+    }
+
+    /// Whether the latest trace has GL's rows, bottom-up.
+    pub fn shown_bottom_up(&self) -> bool {
+        self.trace.as_ref().is_some_and(|pair| pair.bottom_up)
     }
 
     /// The texture holding the latest trace, if there is one.

@@ -50,6 +50,8 @@ pub fn key_action(event: &KeyEvent) -> Option<Action> {
         Key::Named(NamedKey::Escape) => Action::Quit,
         Key::Named(NamedKey::Space) => Action::Time(TimeControl::PauseResume),
         Key::Named(NamedKey::F12) => Action::SavePng,
+        // A browser's reload: the clock and a multipass shader's buffers start again.
+        Key::Named(NamedKey::F5) => Action::Time(TimeControl::Reset),
         _ if letter("q") => Action::Quit,
         _ if letter("r") => Action::ResetCamera,
         _ if letter("n") => Action::Time(TimeControl::Step),

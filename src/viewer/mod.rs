@@ -32,6 +32,8 @@ mod editor;
 mod error_view;
 mod events;
 mod input;
+mod js_keys;
+mod multipass;
 mod panel;
 mod reload;
 mod running;
@@ -86,7 +88,11 @@ pub struct ViewerOptions {
 }
 
 /// Opens the window and runs until it is closed.
-pub fn run(options: ViewerOptions) -> Result<()> {
+pub fn run(mut options: ViewerOptions) -> Result<()> {
+    // `raysandbox shader.json` or `raysandbox passes.toml`: a multipass shader, not a scene.
+    if let Some(path) = options.scene_path.take_if(|p| raysandbox::multipass::is_multipass(p)) {
+        options.shader_path = Some(path);
+    }
     let scene = match &options.scene_path {
         Some(path) => raysandbox::loader::load(path)?,
         None => raysandbox::loader::builtin(),

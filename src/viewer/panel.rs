@@ -60,6 +60,8 @@ pub struct Status<'a> {
     /// The knobs that follow `auto`, and its decisions with their reasons.
     pub auto: AutoKnobs,
     pub decisions: &'a [Decision],
+    /// A multipass shader's passes (one line each) and its warnings, when one runs.
+    pub passes: Option<(Vec<String>, &'a [String])>,
 }
 
 /// The colour of error text in the overlay.
@@ -122,6 +124,9 @@ fn panel_contents(
     let clock = status.clock;
     let mut actions = PanelActions::default();
     ui.heading("raysandbox");
+    if let Some((lines, warnings)) = &status.passes {
+        return passes_contents(ui, view, lines, warnings, status);
+    }
     let draft = &mut view.draft;
     let scale = (draft.from - draft.to).length().max(1e-3) * 0.005;
     actions.draft_changed |= vec3_row(ui, "from", &mut draft.from, scale);
@@ -189,6 +194,34 @@ fn panel_contents(
     actions
 }
 
+/// The panel of a multipass shader: its passes, the render scale, the status and the
+/// clock (it has no camera, scene or knobs).
+fn passes_contents(
+    ui: &mut egui::Ui,
+    view: &mut ViewState,
+    lines: &[String],
+    warnings: &[String],
+    status: &Status<'_>,
+) -> PanelActions {
+    let mut actions = PanelActions::default();
+    ui.label(egui::RichText::new("passes, in the order they run").strong());
+    for line in lines {
+        ui.label(line);
+    }
+    for warning in warnings {
+        ui.colored_label(ERROR_COLOR, warning);
+    }
+    ui.separator();
+    ui.add(egui::Slider::new(&mut view.render_scale, RENDER_SCALE_RANGE).text("render scale").step_by(0.05));
+    actions.save_png = ui.button("save PNG (P)").clicked();
+    ui.separator();
+    status_ui(ui, status);
+    ui.separator();
+    actions.time = clock_ui(ui, status.clock);
+    ui.weak("keys go to the shader while it reads the keyboard (then Esc quits, F5 restarts, F12 saves)");
+    actions
+}
+
 /// The status lines: frame rate and times, the trace, the adapter, the BVH, the
 /// pipeline, a scene loading, and the last message.
 fn status_ui(ui: &mut egui::Ui, status: &Status<'_>) {
@@ -205,6 +238,9 @@ fn status_ui(ui: &mut egui::Ui, status: &Status<'_>) {
         stats.trace_size[0], stats.trace_size[1], stats.traces, stats.frames
     ));
     ui.label(format!("{} ({:?})", info.name, info.backend));
+    if status.passes.is_some() {
+        return message_ui(ui, message);
+    }
     let bvh = status.bvh;
     ui.label(format!(
         "BVH: {} nodes over {} objects, depth {}, built in {:.1} ms",
@@ -222,6 +258,11 @@ fn status_ui(ui: &mut egui::Ui, status: &Status<'_>) {
             ui.label("loading the scene; the last one keeps drawing");
         });
     }
+    message_ui(ui, message);
+}
+
+/// The last message, for a few seconds.
+fn message_ui(ui: &mut egui::Ui, message: &Option<(String, Instant)>) {
     if let Some((text, at)) = message
         && at.elapsed() < Duration::from_secs(8)
     {
@@ -241,7 +282,7 @@ fn clock_ui(ui: &mut egui::Ui, clock: &Clock) -> Option<TimeControl> {
         if ui.button("step (N)").clicked() {
             time = Some(TimeControl::Step);
         }
-        if ui.button("reset (T)").clicked() {
+        if ui.button("reset (T or F5)").clicked() {
             time = Some(TimeControl::Reset);
         }
     });

@@ -96,6 +96,8 @@ pub enum SceneSource {
 pub struct Touched {
     pub shader: bool,
     pub scene: bool,
+    /// A file of the multipass shader (src/viewer/multipass.rs).
+    pub graph: bool,
 }
 
 /// Hot-reload state.
@@ -117,6 +119,8 @@ pub struct Reload {
     files: Vec<PathBuf>,
     /// The OBJ models the scene file read: a change to one reloads the scene.
     models: Vec<PathBuf>,
+    /// The files of the multipass shader, when one runs.
+    pub graph_files: Vec<PathBuf>,
     /// Loads scene files off the event loop's thread.
     pub loader: SceneLoader,
 }
@@ -138,6 +142,7 @@ impl Reload {
             changed_at: None,
             files: Vec::new(),
             models: Vec::new(),
+            graph_files: Vec::new(),
             loader,
         }
     }
@@ -181,6 +186,7 @@ impl Reload {
             files.push(path.clone());
             files.extend(self.models.iter().cloned());
         }
+        files.extend(self.graph_files.iter().cloned());
         if let Some(watcher) = &mut self.watcher {
             watcher.watch(&files);
         }
@@ -197,9 +203,12 @@ impl Reload {
             }
             SceneSource::Builtin => Vec::new(),
         };
+        let graph_keys: Vec<PathBuf> = self.graph_files.iter().filter_map(|p| watch_key(p)).collect();
         let mut touched = Touched::default();
         for key in paths.iter().filter(|p| watcher.is_watched(p)).map(|p| watch_key(p)) {
-            if key.as_ref().is_some_and(|k| scene_keys.contains(k)) {
+            if key.as_ref().is_some_and(|k| graph_keys.contains(k)) {
+                touched.graph = true;
+            } else if key.as_ref().is_some_and(|k| scene_keys.contains(k)) {
                 touched.scene = true;
             } else {
                 touched.shader = true;
@@ -395,7 +404,7 @@ struct Watcher {
 
 /// A path as the watcher reports it: canonical directory, then the file name (the file
 /// itself may be missing for a moment).
-fn watch_key(path: &Path) -> Option<PathBuf> {
+pub fn watch_key(path: &Path) -> Option<PathBuf> {
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     Some(std::fs::canonicalize(dir).ok()?.join(path.file_name()?))
 }

@@ -25,10 +25,12 @@ use super::events::{Event, EventLog};
 use super::script::{FrameDone, Script};
 use super::widgets::Widgets;
 mod editing;
+mod graph;
 mod window_events;
 
 use super::editor::Editor;
 use super::input::Pointer;
+use super::multipass::GraphView;
 use super::panel::{self, PanelActions, Selected, Status};
 use super::reload::{Reload, SceneSource, ShaderOrigin};
 use super::save;
@@ -99,6 +101,8 @@ pub struct Running {
     /// What the image in the trace target shows, and the frames in its running mean.
     traced: Option<ImageKey>,
     accumulated: u32,
+    /// The multipass shader, when one runs (the renderer then waits unused).
+    graph: Option<GraphView>,
     /// When egui wants the next frame.
     repaint_at: Option<Instant>,
     /// No frame before this (the surface gave no texture).
@@ -140,8 +144,15 @@ impl Running {
         let geometry = GeometryFacts::of(&scene);
         let decisions = raysandbox::auto::apply_knobs(&mut scene, &knobs, &geometry);
         scene.accuracy.progressive = options.accumulate;
-        let mut reload = Reload::new(ShaderOrigin::for_path(shader_path, options.dialect), proxy);
+        // A multipass shader runs beside the renderer, which keeps the built-in one.
+        let multipass = shader_path.filter(|p| raysandbox::multipass::is_multipass(p));
+        let single = if multipass.is_some() { None } else { shader_path };
+        let mut reload = Reload::new(ShaderOrigin::for_path(single, options.dialect), proxy);
         let renderer = reload.first_renderer(&gpu, surface.trace_format, &scene, &mut events)?;
+        let graph = multipass.map(|path| GraphView::open(&gpu, path, &mut events));
+        if let Some(graph) = &graph {
+            reload.graph_files = graph.files();
+        }
         reload.set_models(&scene.models, &source);
         let editor = editor_for(&reload.origin, renderer.shader().dialect, options);
 
@@ -196,6 +207,7 @@ impl Running {
             message: None,
             traced: None,
             accumulated: 0,
+            graph,
             repaint_at: Some(Instant::now()),
             blocked_until: None,
             first_frame_done: false,
@@ -247,6 +259,9 @@ impl Running {
         }
         if touched.scene {
             self.reload_scene();
+        }
+        if touched.graph {
+            self.graph_files_changed(paths);
         }
     }
 
@@ -313,7 +328,16 @@ impl Running {
 
     /// The running shader's dialect.
     fn dialect(&self) -> raysandbox::dialect::Dialect {
-        self.renderer.shader().dialect
+        if self.graph_runs() {
+            raysandbox::dialect::Dialect::Shadertoy
+        } else {
+            self.renderer.shader().dialect
+        }
+    }
+
+    /// Whether a multipass shader draws the image.
+    fn graph_runs(&self) -> bool {
+        self.graph.as_ref().is_some_and(|g| g.runner.is_some())
     }
 
     /// Whether the shader can accumulate frames.
@@ -336,12 +360,14 @@ impl Running {
     fn image_key(&self) -> ImageKey {
         let size = self.view.trace_size(self.gpu.device.limits().max_texture_dimension_2d);
         let (time, mouse, buttons) = self.shader_inputs(size);
-        let animated = self.renderer.shader().is_animated();
+        // A multipass shader's buffers move on every frame: its key is its clock's.
+        let graph = self.graph.as_ref().filter(|g| g.runner.is_some()).map(|g| g.generation);
+        let animated = graph.is_some() || self.renderer.shader().is_animated();
         ImageKey {
             camera: self.view.camera,
             size,
             accuracy: self.renderer.accuracy(),
-            shader: self.renderer.shader().content_hash(),
+            shader: graph.unwrap_or_else(|| self.renderer.shader().content_hash()),
             scene: self.scene_generation,
             params: match (self.renderer.params_layout(), &self.params) {
                 (Some(layout), Some(values)) => layout.bytes(values),
@@ -433,7 +459,8 @@ impl Running {
         raw_input.events.extend(self.script.input());
         let mut actions = PanelActions::default();
         let mut image_rect = egui::Rect::NOTHING;
-        let errors = self.reload.errors();
+        let mut errors = self.reload.errors();
+        errors.extend(self.graph.iter().flat_map(GraphView::errors));
         let status = Status {
             accuracy: self.renderer.accuracy(),
             can_accumulate: self.can_accumulate(),
@@ -449,6 +476,9 @@ impl Running {
             specialisable: self.renderer.declares_override("HAS_SPHERES"),
             auto: self.scene.auto,
             decisions: &self.decisions,
+            passes: self.graph.as_ref().map(|g| {
+                (g.lines(|k| self.timer.as_ref().and_then(|t| t.pass_ms(k))), g.warnings.as_slice())
+            }),
         };
         let mut params = self.renderer.params_layout().zip(self.params.as_mut());
         let selection = self.selection.filter(|s| s.material < self.scene.materials.len());
@@ -502,7 +532,7 @@ impl Running {
             self.renderer.set_params(&self.gpu.queue, &layout.bytes(values));
         }
         if let Some(control) = actions.time {
-            self.clock.control(control);
+            self.time_control(control);
         }
         if let Some((accuracy, auto)) = actions.accuracy {
             self.knobs.choose_changes(self.renderer.accuracy(), accuracy);
@@ -623,6 +653,9 @@ impl Running {
         if self.view.image_area.is_empty() {
             return Ok(None);
         }
+        if self.graph_runs() {
+            return self.trace_graph_if_stale(encoder);
+        }
         // The lens code is compiled in only while the camera has an aperture.
         let lens = !self.view.camera.lens.is_pinhole();
         if self.renderer.accuracy().lens != lens {
@@ -711,7 +744,15 @@ impl Running {
     /// Writes the current view at the image area's full resolution through the headless
     /// path; while accumulating, the running mean the window shows (at the trace size).
     fn save_png(&mut self) {
-        let image = if self.renderer.target_format() == ACCUMULATION_FORMAT {
+        let image = if self.graph_runs() {
+            // A multipass shader's frame cannot be drawn again: its buffers moved on.
+            self.compositor
+                .shown_texture()
+                .ok_or_else(|| anyhow::anyhow!("nothing has been drawn yet"))
+                .and_then(|texture| {
+                    Ok(raysandbox::gpu::read_texture(&self.gpu, texture, self.compositor.shown_bottom_up())?)
+                })
+        } else if self.renderer.target_format() == ACCUMULATION_FORMAT {
             self.compositor
                 .shown_texture()
                 .ok_or_else(|| anyhow::anyhow!("nothing has been traced yet"))
@@ -749,9 +790,18 @@ impl Running {
         self.message = Some((message, Instant::now()));
     }
 
-    fn tell_failure(&mut self, what: &'static str, message: String) {
+    pub(super) fn tell_failure(&mut self, what: &'static str, message: String) {
         self.events.emit(Event::Failed { what, message: message.clone() });
         self.message = Some((message, Instant::now()));
+    }
+
+    /// Pauses, steps or resets the clock (and a reset clears a multipass shader's
+    /// buffers).
+    fn time_control(&mut self, control: super::view::TimeControl) {
+        self.clock.control(control);
+        if control == super::view::TimeControl::Reset {
+            self.graph_reset();
+        }
     }
 
     /// The event loop has ended.

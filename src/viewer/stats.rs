@@ -86,20 +86,27 @@ impl Laps {
 /// would cost more than the status line is worth.
 const TIMING_INTERVAL: Duration = Duration::from_millis(250);
 
-/// GPU time of the trace pass, read back from timestamp queries a frame or more later.
+/// Timestamp slots: the trace, or the passes of a multipass shader, one each.
+const SLOTS: usize = 5;
+
+/// GPU time of the trace pass (or of each pass of a multipass shader), read back from
+/// timestamp queries a frame or more later.
 pub struct GpuTimer {
     queries: wgpu::QuerySet,
     resolve: wgpu::Buffer,
     readback: wgpu::Buffer,
     period_ns: f32,
-    /// Nanoseconds of the last trace, as f64 bits; 0 until one was read.
-    last_ns: Arc<AtomicU64>,
+    /// Nanoseconds of each slot in the last reading, then of them all, as f64 bits; 0
+    /// until one was read.
+    last_ns: Arc<[AtomicU64; SLOTS + 1]>,
     /// Set while `readback` is mapped or being mapped.
     busy: Arc<AtomicBool>,
     /// When the last timed trace was recorded.
     last_timed: Option<Instant>,
     /// Whether the trace being recorded is timed.
     timing: bool,
+    /// The slots of the trace being timed: 1, or a multipass frame's passes.
+    passes: usize,
 }
 
 impl GpuTimer {
@@ -111,12 +118,12 @@ impl GpuTimer {
         let queries = gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
             label: Some("trace timestamps"),
             ty: wgpu::QueryType::Timestamp,
-            count: 2,
+            count: 2 * SLOTS as u32,
         });
         let buffer = |label, usage| {
             gpu.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
-                size: 16,
+                size: 16 * SLOTS as u64,
                 usage,
                 mapped_at_creation: false,
             })
@@ -132,28 +139,47 @@ impl GpuTimer {
                 wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             ),
             period_ns: gpu.queue.get_timestamp_period(),
-            last_ns: Arc::new(AtomicU64::new(0)),
+            last_ns: Arc::new(std::array::from_fn(|_| AtomicU64::new(0))),
             busy: Arc::new(AtomicBool::new(false)),
             last_timed: None,
             timing: false,
+            passes: 0,
         })
     }
 
-    /// Milliseconds of the last timed trace, once one has been read.
+    /// Milliseconds of the last timed trace (a multipass frame's passes together), once
+    /// one has been read.
     pub fn ms(&self) -> Option<f64> {
-        let ns = f64::from_bits(self.last_ns.load(Ordering::Relaxed));
+        self.slot_ms(SLOTS)
+    }
+
+    /// Milliseconds of pass `k` (in the order they run) of the last timed multipass frame.
+    pub fn pass_ms(&self, k: usize) -> Option<f64> {
+        (k < SLOTS).then(|| self.slot_ms(k)).flatten()
+    }
+
+    fn slot_ms(&self, slot: usize) -> Option<f64> {
+        let ns = f64::from_bits(self.last_ns[slot].load(Ordering::Relaxed));
         (ns > 0.0).then_some(ns / 1e6)
     }
 
-    /// For a trace about to be recorded: the timestamp writes, if this one is timed
-    /// (the previous reading is done and [`TIMING_INTERVAL`] has passed).
-    pub fn begin(&mut self) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+    /// Whether this trace is timed: the previous reading is done and [`TIMING_INTERVAL`]
+    /// has passed.
+    fn start(&mut self, passes: usize) -> bool {
         self.timing = !self.busy.load(Ordering::Acquire)
             && self.last_timed.is_none_or(|at| at.elapsed() > TIMING_INTERVAL);
-        if !self.timing {
+        if self.timing {
+            self.last_timed = Some(Instant::now());
+            self.passes = passes;
+        }
+        self.timing
+    }
+
+    /// For a trace about to be recorded: the timestamp writes, if this one is timed.
+    pub fn begin(&mut self) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        if !self.start(1) {
             return None;
         }
-        self.last_timed = Some(Instant::now());
         Some(wgpu::RenderPassTimestampWrites {
             query_set: &self.queries,
             beginning_of_pass_write_index: Some(0),
@@ -161,11 +187,18 @@ impl GpuTimer {
         })
     }
 
+    /// For a multipass frame of `passes` passes about to be recorded: the query set
+    /// whose slot `k` pass `k` writes (indices `2k`, `2k + 1`), if it is timed.
+    pub fn begin_passes(&mut self, passes: usize) -> Option<&wgpu::QuerySet> {
+        (passes <= SLOTS && self.start(passes)).then_some(&self.queries)
+    }
+
     /// After the timed pass: copies the queries where they can be read.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
         if self.timing {
-            encoder.resolve_query_set(&self.queries, 0..2, &self.resolve, 0);
-            encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, 16);
+            // Only the slots written: resolving one never written is undefined.
+            encoder.resolve_query_set(&self.queries, 0..2 * self.passes as u32, &self.resolve, 0);
+            encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, 16 * SLOTS as u64);
         }
     }
 
@@ -176,13 +209,20 @@ impl GpuTimer {
         }
         self.busy.store(true, Ordering::Release);
         let readback = self.readback.clone();
-        let (last_ns, busy, period) = (self.last_ns.clone(), self.busy.clone(), self.period_ns);
+        let (last_ns, busy, period, passes) =
+            (self.last_ns.clone(), self.busy.clone(), self.period_ns, self.passes);
         self.readback.slice(..).map_async(wgpu::MapMode::Read, move |result| {
             if result.is_ok() {
                 if let Ok(view) = readback.slice(..).get_mapped_range() {
-                    let ticks: [u64; 2] = bytemuck::pod_read_unaligned(&view[..16]);
-                    let ns = ticks[1].saturating_sub(ticks[0]) as f64 * f64::from(period);
-                    last_ns.store(ns.to_bits(), Ordering::Relaxed);
+                    let ticks: [u64; 2 * SLOTS] = bytemuck::pod_read_unaligned(&view[..16 * SLOTS]);
+                    let ns = |slot: usize| {
+                        ticks[2 * slot + 1].saturating_sub(ticks[2 * slot]) as f64 * f64::from(period)
+                    };
+                    let each: Vec<f64> = (0..passes).map(ns).collect();
+                    for (k, ns) in each.iter().enumerate() {
+                        last_ns[k].store(ns.to_bits(), Ordering::Relaxed);
+                    }
+                    last_ns[SLOTS].store(each.iter().sum::<f64>().to_bits(), Ordering::Relaxed);
                 }
                 readback.unmap();
             }

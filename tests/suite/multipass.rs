@@ -36,7 +36,7 @@ fn draw(gpu: &Gpu, graph: &mut PassGraph, frame: &FrameParams, keyboard: &Keyboa
     )
     .unwrap();
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    graph.encode(gpu, &mut encoder, target.view(), frame, keyboard);
+    graph.encode(gpu, &mut encoder, target.view(), frame, keyboard, None);
     gpu.queue.submit([encoder.finish()]);
 }
 

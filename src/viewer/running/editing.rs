@@ -10,6 +10,16 @@ use super::Running;
 impl Running {
     /// Ctrl+E or the panel's button: shows or hides the editor.
     pub(super) fn toggle_editor(&mut self) {
+        if self.graph.is_some() {
+            // Not yet: the editor has one file, a multipass shader several tabs.
+            self.tell_failure(
+                "editor",
+                "the editor edits shaders of one file: edit a multipass shader's tabs in your own \
+                 editor, and each file reloads when saved"
+                    .to_string(),
+            );
+            return;
+        }
         self.editor.toggle();
         let what = if self.editor.open { "opened" } else { "closed" };
         let file = self.editor.path().map(|p| p.display().to_string());

@@ -64,7 +64,15 @@ impl Running {
             WindowEvent::KeyboardInput { event, .. }
                 if free && !self.egui_ctx.egui_wants_keyboard_input() =>
             {
-                input::key_action(&event)
+                if self.graph_key(&event) {
+                    None
+                } else {
+                    input::key_action(&event)
+                }
+            }
+            WindowEvent::Focused(false) => {
+                self.graph_focus_lost();
+                None
             }
             _ => None,
         };
@@ -94,7 +102,7 @@ impl Running {
                 }
             }
             Action::SelectAt(x, y) => self.select_at(x, y),
-            Action::Time(control) => self.clock.control(control),
+            Action::Time(control) => self.time_control(control),
             Action::Orbit(dx, dy) => self.view.orbit_by(dx, dy),
             Action::Pan(dx, dy) => self.view.pan_by(dx, dy),
             Action::Dolly(lines) => self.view.dolly_by(lines),

@@ -1,0 +1,227 @@
+//! A multipass shader in the viewer (src/multipass/): its graph on the GPU, the files it
+//! is made of and their reload, the keyboard it reads, and its section of the panel.
+//!
+//! Each file reloads on its own: a pass's file rebuilds that pass, Common rebuilds every
+//! GLSL pass, the manifest (or JSON export) rebuilds the whole graph. A rebuild that
+//! fails keeps what was drawing (the last good version of that pass, or the whole last
+//! graph) and its error is shown, located in its file.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use raysandbox::gpu::Gpu;
+use raysandbox::keyboard::Keyboard;
+use raysandbox::multipass::runner::PassGraph;
+use raysandbox::multipass::{self, GraphError, Text};
+use raysandbox::passes::{Graph, Input, PassKind, Source};
+use raysandbox::shader::Disk;
+
+use super::events::{Event, EventLog};
+use super::reload::watch_key;
+
+/// Which text of the graph an error is in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Part {
+    /// The manifest or the JSON export.
+    Graph,
+    Pass(PassKind),
+}
+
+/// The multipass shader the viewer runs.
+pub struct GraphView {
+    /// The manifest or JSON export.
+    pub path: PathBuf,
+    graph: Graph,
+    common: Option<Text>,
+    /// The graph drawing; `None` until one has built.
+    pub runner: Option<PassGraph>,
+    pub keyboard: Keyboard,
+    /// Counts rebuilds: part of the image's key.
+    pub generation: u64,
+    /// The errors of the texts that did not build, with where they are.
+    errors: BTreeMap<Part, (String, Option<raysandbox::location::Location>)>,
+    /// What reads black or a placeholder.
+    pub warnings: Vec<String>,
+}
+
+impl GraphView {
+    /// Opens the multipass shader at `path` and builds it; an error is kept and shown,
+    /// never fatal (the viewer shows the built-in scene under it until it builds).
+    pub fn open(gpu: &Gpu, path: &Path, events: &mut EventLog) -> GraphView {
+        let mut view = GraphView {
+            path: path.to_path_buf(),
+            graph: Graph { common: None, passes: Vec::new() },
+            common: None,
+            runner: None,
+            keyboard: Keyboard::default(),
+            generation: 0,
+            errors: BTreeMap::new(),
+            warnings: Vec::new(),
+        };
+        view.rebuild(gpu, events);
+        view
+    }
+
+    /// Reads the manifest again and builds every pass: the new graph replaces the one
+    /// drawing only if all of it builds.
+    fn rebuild(&mut self, gpu: &Gpu, events: &mut EventLog) {
+        let started = std::time::Instant::now();
+        let built = multipass::open(&self.path).and_then(|opened| {
+            let passes = multipass::compose(&opened.graph)?;
+            let common = multipass::read_common(&opened.graph, &Disk)
+                .map_err(|error| GraphError::Pass { kind: PassKind::Image, error: error.into() })?;
+            Ok((opened, passes, common))
+        });
+        let (opened, passes, common) = match built {
+            Ok(built) => built,
+            Err(error) => return self.failed(Part::Graph, &error, events),
+        };
+        match PassGraph::new(gpu, passes) {
+            Ok(runner) => {
+                self.warnings = opened.warnings.iter().chain(runner.warnings()).cloned().collect();
+                for warning in &self.warnings {
+                    log::warn!("{warning}");
+                }
+                self.graph = opened.graph;
+                self.common = common;
+                self.runner = Some(runner);
+                self.errors.clear();
+                self.generation += 1;
+                self.emit_reloaded(events, &self.path.display().to_string(), started);
+            }
+            Err(error) => self.failed(Part::Graph, &error, events),
+        }
+    }
+
+    fn emit_reloaded(&self, events: &mut EventLog, file: &str, started: std::time::Instant) {
+        events.emit(Event::Reloaded {
+            what: "passes",
+            file: file.to_string(),
+            build_ms: started.elapsed().as_secs_f64() * 1e3,
+            since_change_ms: started.elapsed().as_secs_f64() * 1e3,
+            tree: None,
+        });
+    }
+
+    fn failed(&mut self, part: Part, error: &GraphError, events: &mut EventLog) {
+        let location = error.location().cloned();
+        let message = error.to_string();
+        events.emit(Event::reload_failed("passes", location.as_ref(), message.clone()));
+        log::error!("{message}");
+        self.errors.insert(part, (message, location));
+    }
+
+    /// Every file the shader is made of: the manifest, Common, each pass.
+    pub fn files(&self) -> Vec<PathBuf> {
+        let mut files = vec![self.path.clone()];
+        let sources = self.graph.common.iter().chain(self.graph.passes.iter().map(|p| &p.source));
+        files.extend(sources.filter_map(|s| match s {
+            Source::File(path) => Some(path.clone()),
+            Source::Text { .. } => None,
+        }));
+        files
+    }
+
+    /// Rebuilds what `paths` (changed files) belong to.
+    pub fn files_changed(&mut self, gpu: &Gpu, paths: &[PathBuf], events: &mut EventLog) {
+        let same = |a: &Path, b: &Path| a == b || watch_key(a).is_some_and(|a| watch_key(b) == Some(a));
+        if paths.iter().any(|p| same(p, &self.path)) || self.runner.is_none() {
+            return self.rebuild(gpu, events);
+        }
+        let file_of = |source: &Source| match source {
+            Source::File(path) => Some(path.clone()),
+            Source::Text { .. } => None,
+        };
+        let common_changed = self
+            .graph
+            .common
+            .as_ref()
+            .and_then(file_of)
+            .is_some_and(|common| paths.iter().any(|p| same(p, &common)));
+        if common_changed {
+            match multipass::read_common(&self.graph, &Disk) {
+                Ok(common) => self.common = common,
+                Err(error) => {
+                    let error = GraphError::Pass { kind: PassKind::Image, error: error.into() };
+                    return self.failed(Part::Graph, &error, events);
+                }
+            }
+        }
+        let kinds: Vec<PassKind> = self
+            .graph
+            .passes
+            .iter()
+            .filter(|p| {
+                common_changed || file_of(&p.source).is_some_and(|f| paths.iter().any(|p| same(p, &f)))
+            })
+            .map(|p| p.kind)
+            .collect();
+        for kind in kinds {
+            self.rebuild_pass(gpu, kind, events);
+        }
+    }
+
+    /// Rebuilds one pass from disk; on error the pass keeps drawing its last good
+    /// version.
+    fn rebuild_pass(&mut self, gpu: &Gpu, kind: PassKind, events: &mut EventLog) {
+        let started = std::time::Instant::now();
+        let Some(runner) = &mut self.runner else { return };
+        let built =
+            multipass::compose_pass(&self.graph, kind, self.common.as_ref(), &Disk).and_then(|pass| {
+                runner.replace(&gpu.device, pass).map_err(|error| GraphError::Pass { kind, error })
+            });
+        match built {
+            Ok(()) => {
+                self.errors.remove(&Part::Pass(kind));
+                self.errors.remove(&Part::Graph);
+                self.generation += 1;
+                let file = self.graph.pass(kind).map(|p| match &p.source {
+                    Source::File(path) => path.display().to_string(),
+                    Source::Text { name, .. } => name.clone(),
+                });
+                self.emit_reloaded(events, &file.unwrap_or_default(), started);
+            }
+            Err(error) => self.failed(Part::Pass(kind), &error, events),
+        }
+    }
+
+    /// The errors to show, one message each.
+    pub fn errors(&self) -> Vec<&str> {
+        self.errors.values().map(|(m, _)| m.as_str()).collect()
+    }
+
+    /// Whether any pass reads the keyboard: then keys go to the shader.
+    pub fn reads_keyboard(&self) -> bool {
+        self.graph.passes.iter().any(|p| p.channels.iter().any(|c| c.input == Input::Keyboard))
+    }
+
+    /// One line per pass for the panel: its name, its channels, its buffer's size, and
+    /// its GPU time (`ms(k)` for pass `k` in the order they run, where timestamps exist).
+    pub fn lines(&self, ms: impl Fn(usize) -> Option<f64>) -> Vec<String> {
+        let Some(runner) = &self.runner else { return Vec::new() };
+        let size = runner.size();
+        runner
+            .kinds()
+            .into_iter()
+            .filter_map(|kind| self.graph.pass(kind))
+            .enumerate()
+            .map(|(k, pass)| {
+                let channels: Vec<String> = pass
+                    .channels
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, c)| c.input != Input::None)
+                    .map(|(k, c)| format!("{k}: {}", c.input.describe()))
+                    .collect();
+                let target = if pass.kind.is_buffer() {
+                    format!("{}x{} {:?}", size[0], size[1], runner.buffer_format())
+                } else {
+                    "the image".to_string()
+                };
+                let reads = if channels.is_empty() { "no channels".to_string() } else { channels.join(", ") };
+                let time = ms(k).map(|ms| format!(", {ms:.2} ms GPU")).unwrap_or_default();
+                format!("{}: {reads}; draws {target}{time}", pass.kind.title())
+            })
+            .collect()
+    }
+}
