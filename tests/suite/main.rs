@@ -64,6 +64,9 @@ mod viewer_editor;
 mod viewer_edits;
 /// GLSL shaders in the viewer: orientation, reload, GLSL Sandbox's surface, iMouse.
 mod viewer_glsl;
+/// Multipass shaders in the viewer: frame N against headless, the keyboard channel
+/// under xdotool, each pass reloading on its own.
+mod viewer_multipass;
 /// The viewer against what nobody here wrote: naga's panics, kill -9 with unsaved text,
 /// the editor's keyboard and layout, a quiet start.
 mod viewer_robust;
