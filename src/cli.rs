@@ -199,6 +199,7 @@ enum BenchName {
     Scale,
     Specialise,
     Auto,
+    Passes,
 }
 
 /// The options of `raysandbox bench`.
@@ -217,11 +218,20 @@ struct BenchArgs {
     /// `auto` runs the sweeps behind the `auto` knobs' thresholds and writes auto.md.
     /// `editor` measures the in-window editor on a 500-line shader: frames idle and
     /// while typing, and a keystroke and pause to new pixels.
+    /// `passes` times a multipass shader's frame (--shader) against its passes drawn
+    /// alone, headless, and writes passes.md.
     #[arg(value_enum)]
     what: Option<BenchName>,
     /// Scene file (TOML); the built-in scene when omitted.
     #[arg(long)]
     scene: Option<PathBuf>,
+    /// For `bench passes`: the multipass shader (a manifest or Shadertoy's JSON)
+    /// [default: examples/shaders/multipass/glow/passes.toml].
+    #[arg(long)]
+    shader: Option<PathBuf>,
+    /// For `bench passes`: also time its frames in the window, against the headless ones.
+    #[arg(long)]
+    window: bool,
     /// Image width in pixels.
     #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..))]
     width: u32,
@@ -406,8 +416,9 @@ fn check(args: CheckArgs) -> Result<()> {
 
 /// `raysandbox bench`: the benchmark named, or the GPU renderer against the reference.
 fn run_bench(args: BenchArgs) -> Result<()> {
-    let BenchArgs { what, scene, width, height, frames, cpu_frames, report, runs } = args;
+    let BenchArgs { what, scene, shader, window, width, height, frames, cpu_frames, report, runs } = args;
     match (what, runs) {
+        (Some(BenchName::Passes), _) => bench_passes(shader, window, [width, height], frames, report),
         (Some(BenchName::Accuracy), _) => bench_accuracy(frames, report),
         (Some(BenchName::Scale), _) => bench_scale(frames, report),
         (Some(BenchName::Auto), _) => bench_auto(report),
@@ -453,6 +464,50 @@ fn run_bench(args: BenchArgs) -> Result<()> {
             )
         }
     }
+}
+
+/// `bench passes`: a multipass shader's frame against its passes alone.
+fn bench_passes(
+    shader: Option<PathBuf>,
+    window: bool,
+    size: [u32; 2],
+    frames: usize,
+    report: Option<PathBuf>,
+) -> Result<()> {
+    let path = shader.unwrap_or_else(|| PathBuf::from("examples/shaders/multipass/glow/passes.toml"));
+    if !raysandbox::multipass::is_multipass(&path) {
+        bail!(
+            "{}: `bench passes` times a multipass shader (a pass manifest or Shadertoy's JSON)",
+            path.display()
+        );
+    }
+    let opened = raysandbox::multipass::open(&path)?;
+    let passes = raysandbox::multipass::compose(&opened.graph)?;
+    let gpu = Gpu::headless()?;
+    let mut graph = raysandbox::multipass::runner::PassGraph::new(&gpu, passes)?;
+    let result = bench::passes::passes_bench(&gpu, &mut graph, size, frames)?;
+    if window {
+        drop(graph);
+        drop(gpu);
+        return crate::viewer::run(crate::viewer::ViewerOptions {
+            scene_path: None,
+            shader_path: Some(path),
+            dialect: None,
+            compile_pause: std::time::Duration::from_millis(500),
+            knobs: Default::default(),
+            vsync: false,
+            size,
+            accumulate: false,
+            events: false,
+            bench: Some((crate::viewer::BenchKind::Passes(frames, Box::new(result)), report)),
+        });
+    }
+    bench::publish(
+        report.as_deref(),
+        "passes.md",
+        &format!("A multipass shader's frame against its passes alone ({})", path.display()),
+        &result.to_string(),
+    )
 }
 
 /// `bench accuracy`: every accuracy variant, accumulation and bounces, with their report.

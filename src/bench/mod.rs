@@ -11,6 +11,7 @@
 //! - [`scale`]: frame time, build time and memory against the triangle count, brute
 //!   force against the BVH;
 //! - [`specialise`]: pipelines specialised for the scene against the generic one;
+//! - [`passes`]: a multipass shader's frame against its passes drawn alone;
 //! - [`sweeps`]: each fast variant's error against the fact that drives it, behind
 //!   `auto`'s thresholds;
 //! - `shared`: what they share: the PNG canvas of every plot and frame times taken in
@@ -26,6 +27,7 @@ pub mod auto_report;
 pub mod bounces;
 pub mod convergence;
 pub mod frames;
+pub mod passes;
 pub mod scale;
 mod shared;
 pub mod specialise;

@@ -339,6 +339,33 @@ impl PassGraph {
         keyboard: &Keyboard,
         timestamps: Option<&wgpu::QuerySet>,
     ) {
+        self.encode_passes(gpu, encoder, target, frame, keyboard, timestamps, None);
+    }
+
+    /// [`PassGraph::encode`] of pass `only` alone (its index in the order they run), as
+    /// it is drawn in a frame: `bench passes` times each pass so.
+    pub fn encode_one(
+        &mut self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        frame: &FrameParams,
+        only: usize,
+    ) {
+        self.encode_passes(gpu, encoder, target, frame, &Keyboard::default(), None, Some(only));
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn encode_passes(
+        &mut self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        frame: &FrameParams,
+        keyboard: &Keyboard,
+        timestamps: Option<&wgpu::QuerySet>,
+        only: Option<usize>,
+    ) {
         if self.size != frame.resolution {
             self.resize(&gpu.device, frame.resolution);
         }
@@ -346,7 +373,7 @@ impl PassGraph {
         gpu.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         media::write_keyboard(&gpu.queue, &self.keyboard, keyboard);
         let parity = (self.frames % 2) as usize;
-        for (k, pass) in self.passes.iter().enumerate() {
+        for (k, pass) in self.passes.iter().enumerate().filter(|(k, _)| only.is_none_or(|o| o == *k)) {
             let view = match self.buffers.iter().find(|(k, _)| *k == pass.kind) {
                 Some((_, textures)) => textures[parity].create_view(&Default::default()),
                 None => target.clone(),

@@ -22,7 +22,7 @@ use super::stats::FrameStages;
 use super::view::ViewState;
 
 /// The viewer's benchmarks.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub enum BenchKind {
     /// Frame times of the window (`raysandbox bench viewer`), this many frames a phase.
     Frames(usize),
@@ -31,6 +31,9 @@ pub enum BenchKind {
     /// The in-window editor: frames idle and typing, pause-to-pixels latency
     /// (`raysandbox bench editor`).
     Editor,
+    /// A multipass shader's frames in the window against its headless figures
+    /// (`raysandbox bench passes --window`), this many frames.
+    Passes(usize, Box<raysandbox::bench::passes::PassesReport>),
 }
 
 /// What a benchmark needs set up before the window opens.
@@ -63,6 +66,10 @@ pub fn setup(bench: Option<(BenchKind, Option<PathBuf>)>) -> Result<Setup> {
             let shader = Some(bench.path.clone());
             Setup { script: Box::new(bench), shader }
         }
+        BenchKind::Passes(frames, headless) => Setup {
+            script: Box::new(super::bench_passes::PassesWindowBench::new(frames, *headless, report)),
+            shader: None,
+        },
     })
 }
 

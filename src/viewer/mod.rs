@@ -27,6 +27,7 @@
 
 mod bench;
 mod bench_editor;
+mod bench_passes;
 mod compositor;
 mod editor;
 mod error_view;

@@ -293,3 +293,64 @@ fn render_frames_draws_the_graph_as_the_library_does() {
     // Four frames: A's count 4 in red, C's 102 less 100 in green.
     assert_eq!(&written.get_pixel(0, 0).0[..2], &[4, 2]);
 }
+
+/// tests/shaders/multipass/order as Shadertoy exports it: the API's `{"Shader": ...}`
+/// with string output ids, or the older top-level form with numbers and `filepath`.
+fn order_as_json(api: bool) -> String {
+    let dir = root().join("tests/shaders/multipass/order");
+    let code = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    let ids = if api {
+        ["4dXGR8", "XsXGR8", "4sXGR8"].map(serde_json::Value::from)
+    } else {
+        [257, 258, 259].map(serde_json::Value::from)
+    };
+    let buffer = |id: &serde_json::Value, k: usize, filter: &str| {
+        let src = if api { "src" } else { "filepath" };
+        serde_json::json!({ "id": id, src: format!("/media/previz/buffer0{k}.png"), "ctype": "buffer",
+            "channel": 0, "sampler": { "filter": filter, "wrap": "clamp", "vflip": "false" } })
+    };
+    let mut b_inputs = vec![buffer(&ids[0], 0, "linear")];
+    let mut c_input = buffer(&ids[2], 2, "nearest");
+    c_input["channel"] = 1.into();
+    b_inputs.push(c_input);
+    let passes = serde_json::json!([
+        { "name": "Common", "type": "common", "code": code("common.glsl"), "inputs": [], "outputs": [] },
+        { "name": "Buffer A", "type": "buffer", "code": code("buffer_a.glsl"),
+          "inputs": [buffer(&ids[0], 0, "linear")], "outputs": [{ "id": ids[0], "channel": 0 }] },
+        { "name": "Buffer B", "type": "buffer", "code": code("buffer_b.glsl"),
+          "inputs": b_inputs, "outputs": [{ "id": ids[1], "channel": 0 }] },
+        { "name": "Buffer C", "type": "buffer", "code": code("buffer_c.glsl"),
+          "inputs": [], "outputs": [{ "id": ids[2], "channel": 0 }] },
+        { "name": "Image", "type": "image", "code": code("image.glsl"),
+          "inputs": [buffer(&ids[1], 1, "linear")], "outputs": [] },
+    ]);
+    let shader = serde_json::json!({ "ver": "0.1", "info": { "name": "order" }, "renderpass": passes });
+    if api { serde_json::json!({ "Shader": shader }).to_string() } else { shader.to_string() }
+}
+
+/// Both JSON forms draw what the manifest draws, opened directly and after `raysandbox
+/// import`, whose files then render the same again.
+#[test]
+fn both_json_forms_and_their_import_draw_what_the_manifest_draws() {
+    let Some(gpu) = gpu() else { return };
+    let render = |path: &Path| {
+        let mut graph = graph_of(gpu, path);
+        raysandbox::multipass::runner::render_sequence(gpu, &mut graph, &frame([6, 3], 0), 5).unwrap()
+    };
+    let want = render(&root().join("tests/shaders/multipass/order/passes.toml"));
+    assert_eq!(&want.get_pixel(0, 0).0[..2], &[5, 3]);
+    for api in [true, false] {
+        let dir = tempfile::tempdir().unwrap();
+        let json = dir.path().join("order.json");
+        std::fs::write(&json, order_as_json(api)).unwrap();
+        assert_eq!(render(&json), want, "the {} form", if api { "API" } else { "older" });
+        let imported = dir.path().join("imported");
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_raysandbox"))
+            .arg("import")
+            .args([&json, &imported])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        assert_eq!(render(&imported.join("passes.toml")), want, "imported from the {api} form");
+    }
+}
