@@ -205,7 +205,7 @@ void mainImage(out vec4 c, in vec2 p) {
     vec2 uv = p / iResolution.xy;
     c = blur(iChannel0, uv) + sky(iChannel2, vec3(uv, 1.0));
     for (int i = 0; i < 4; i++) {
-        if (uv.x > 0.5) { c += texture(iChannel1, uv * float(i)); }
+        if (uv.x > 0.5) { c += texture(iChannel1, uv * float(i)) + vec4(dFdx(uv.x)); }
     }
     c += textureLod(iChannel0, uv, 0.0) + textureGrad(iChannel1, uv, dFdx(uv), dFdy(uv));
     c += texelFetch(iChannel3, ivec2(p), 0) + vec4(vec2(textureSize(iChannel0, 0)), iChannelResolution[2].xy);

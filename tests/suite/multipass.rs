@@ -354,3 +354,45 @@ fn both_json_forms_and_their_import_draw_what_the_manifest_draws() {
         assert_eq!(render(&imported.join("passes.toml")), want, "imported from the {api} form");
     }
 }
+
+/// A WGSL pass reads channel 0 as the prelude's `previous_frame` and declares the
+/// others at `@group(1) @binding(2k)`, `2k + 1`; `pixel` is Shadertoy's fragCoord, and
+/// what it returns is stored as returned.
+#[test]
+fn a_wgsl_pass_reads_its_channels_through_the_prelude() {
+    let Some(gpu) = gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = "[buffer_a]\nfile = \"a.wgsl\"\nchannel0 = \"buffer_a\"\n\
+        channel1 = { texture = \"t.png\", filter = \"nearest\", vflip = false }\n\n\
+        [image]\nfile = \"image.glsl\"\nchannel0 = \"buffer_a\"\n";
+    std::fs::write(dir.path().join("passes.toml"), manifest).unwrap();
+    std::fs::write(
+        dir.path().join("a.wgsl"),
+        "@group(1) @binding(2) var channel1: texture_2d<f32>;\n\
+         @group(1) @binding(3) var channel1_sampler: sampler;\n\
+         fn main_image(pixel: vec2<f32>) -> vec4<f32> {\n\
+         \x20   let before = textureLoad(previous_frame, vec2<i32>(pixel), 0);\n\
+         \x20   let texel = textureSampleLevel(channel1, channel1_sampler, pixel / vec2<f32>(4.0, 2.0), 0.0);\n\
+         \x20   return vec4<f32>(texel.rgb, before.a + 1.0);\n\
+         }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("image.glsl"),
+        "void mainImage(out vec4 c, in vec2 p) { c = texelFetch(iChannel0, ivec2(p), 0); }\n",
+    )
+    .unwrap();
+    four_by_two().save(dir.path().join("t.png")).unwrap();
+    let mut graph = graph_of(gpu, &dir.path().join("passes.toml"));
+    for n in 0..3 {
+        draw(gpu, &mut graph, &frame([4, 2], n), &Keyboard::default());
+    }
+    let got = texels(gpu, &graph, PassKind::BufferA);
+    let texture = four_by_two();
+    for (i, texel) in got.iter().enumerate() {
+        let (x, y) = ((i % 4) as u32, (i / 4) as u32);
+        let want = texture.get_pixel(x, y).0;
+        assert_eq!(bytes(*texel)[..3], want[..3], "texel ({x}, {y})");
+        assert_eq!(texel[3], 3.0, "three frames fed back through previous_frame");
+    }
+}
