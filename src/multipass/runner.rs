@@ -37,6 +37,13 @@ struct GpuPass {
     groups: Vec<wgpu::BindGroup>,
 }
 
+/// A pass's new pipeline, built and not yet in place ([`PassGraph::prepare`]).
+pub struct Replacement {
+    index: usize,
+    pipeline: wgpu::RenderPipeline,
+    shader: ComposedShader,
+}
+
 /// A texture loaded for a channel: what it was loaded from, and the texture.
 struct FileTexture {
     input: Input,
@@ -231,18 +238,29 @@ impl PassGraph {
     /// Replaces pass `pass.kind`'s shader (same channels); on error the pass keeps the
     /// last one that built.
     pub fn replace(&mut self, device: &wgpu::Device, pass: ComposedPass) -> Result<(), RenderError> {
+        let built = self.prepare(device, pass)?;
+        self.install(built);
+        Ok(())
+    }
+
+    /// Builds the pipeline that would replace pass `pass.kind`'s (same channels),
+    /// changing nothing yet: several passes replaced together are all built first.
+    pub fn prepare(&self, device: &wgpu::Device, pass: ComposedPass) -> Result<Replacement, RenderError> {
         let index =
             self.passes.iter().position(|p| p.kind == pass.kind && p.channels == pass.channels).ok_or_else(
                 || RenderError::Pipeline(format!("{} has other channels now", pass.kind.title())),
             )?;
-        let pipeline =
-            build_pass_pipeline(device, &pass.shader, &[&self.frame_layout, &self.passes[index].layout], {
-                if pass.kind.is_buffer() { self.buffer_format } else { DISPLAY_ENCODED_FORMAT }
-            })?;
-        let old = &mut self.passes[index];
-        old.pipeline = pipeline;
-        old.shader = pass.shader;
-        Ok(())
+        let format = if pass.kind.is_buffer() { self.buffer_format } else { DISPLAY_ENCODED_FORMAT };
+        let layouts = [&self.frame_layout, &self.passes[index].layout];
+        let pipeline = build_pass_pipeline(device, &pass.shader, &layouts, format)?;
+        Ok(Replacement { index, pipeline, shader: pass.shader })
+    }
+
+    /// Puts a [`PassGraph::prepare`]d pass in place.
+    pub fn install(&mut self, replacement: Replacement) {
+        let pass = &mut self.passes[replacement.index];
+        pass.pipeline = replacement.pipeline;
+        pass.shader = replacement.shader;
     }
 
     /// Clears the buffers: the next frame is drawn as the first.

@@ -17,14 +17,26 @@ use raysandbox::passes::{Graph, Input, PassKind, Source};
 use raysandbox::shader::Disk;
 
 use super::events::{Event, EventLog};
-use super::reload::watch_key;
+use super::reload::{MainText, watch_key};
 
 /// Which text of the graph an error is in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Part {
     /// The manifest or the JSON export.
     Graph,
+    Common,
     Pass(PassKind),
+}
+
+impl Part {
+    /// The tab's name in the editor.
+    pub fn title(self) -> &'static str {
+        match self {
+            Part::Graph => "manifest",
+            Part::Common => "Common",
+            Part::Pass(kind) => kind.title(),
+        }
+    }
 }
 
 /// The multipass shader the viewer runs.
@@ -132,56 +144,107 @@ impl GraphView {
             Source::File(path) => Some(path.clone()),
             Source::Text { .. } => None,
         };
-        let common_changed = self
-            .graph
-            .common
-            .as_ref()
-            .and_then(file_of)
-            .is_some_and(|common| paths.iter().any(|p| same(p, &common)));
-        if common_changed {
-            match multipass::read_common(&self.graph, &Disk) {
-                Ok(common) => self.common = common,
+        let common_file = self.graph.common.as_ref().and_then(file_of);
+        if common_file.is_some_and(|common| paths.iter().any(|p| same(p, &common))) {
+            let name = self.graph.common.as_ref().and_then(file_of).unwrap_or_default().display().to_string();
+            let _ = match multipass::read_common(&self.graph, &Disk) {
+                Ok(common) => self.rebuild_with(gpu, Part::Common, common, &Disk, &name, events),
                 Err(error) => {
                     let error = GraphError::Pass { kind: PassKind::Image, error: error.into() };
-                    return self.failed(Part::Graph, &error, events);
+                    self.failed(Part::Common, &error, events);
+                    Err(error)
                 }
-            }
+            };
+            return;
         }
-        let kinds: Vec<PassKind> = self
+        let changed: Vec<(PassKind, PathBuf)> = self
             .graph
             .passes
             .iter()
-            .filter(|p| {
-                common_changed || file_of(&p.source).is_some_and(|f| paths.iter().any(|p| same(p, &f)))
-            })
-            .map(|p| p.kind)
+            .filter_map(|p| file_of(&p.source).map(|f| (p.kind, f)))
+            .filter(|(_, f)| paths.iter().any(|p| same(p, f)))
             .collect();
-        for kind in kinds {
-            self.rebuild_pass(gpu, kind, events);
+        for (kind, file) in changed {
+            let common = self.common.clone();
+            let _ =
+                self.rebuild_with(gpu, Part::Pass(kind), common, &Disk, &file.display().to_string(), events);
         }
     }
 
-    /// Rebuilds one pass from disk; on error the pass keeps drawing its last good
-    /// version.
-    fn rebuild_pass(&mut self, gpu: &Gpu, kind: PassKind, events: &mut EventLog) {
+    /// The editor's tabs, in Shadertoy's order (Image, Common, Buffers A to D), each
+    /// with its source.
+    pub fn tabs(&self) -> Vec<(Part, &Source)> {
+        let image = self.graph.pass(PassKind::Image).map(|p| (Part::Pass(PassKind::Image), &p.source));
+        let common = self.graph.common.as_ref().map(|c| (Part::Common, c));
+        let buffers = PassKind::BUFFERS
+            .into_iter()
+            .filter_map(|kind| self.graph.pass(kind).map(|p| (Part::Pass(kind), &p.source)));
+        image.into_iter().chain(common).chain(buffers).collect()
+    }
+
+    /// Compiles the editor's `text` for `part` (a pass, or Common and every pass after
+    /// it) as a save of it would be, without touching the disk; on error what draws
+    /// stays, and the error is returned with its place.
+    pub fn compile_text(
+        &mut self,
+        gpu: &Gpu,
+        part: Part,
+        path: &Path,
+        text: &str,
+        events: &mut EventLog,
+    ) -> Result<(), (String, Option<raysandbox::location::Location>)> {
+        let files = MainText { main: path, text };
+        let common = match part {
+            Part::Common => Some(Text {
+                name: path.display().to_string(),
+                path: Some(path.to_path_buf()),
+                text: text.to_string(),
+            }),
+            _ => self.common.clone(),
+        };
+        self.rebuild_with(gpu, part, common, &files, &path.display().to_string(), events)
+            .map_err(|error| (error.to_string(), error.location().cloned()))
+    }
+
+    /// Rebuilds `part` (a pass, or with Common every pass) with `common`, reading the
+    /// passes through `files`: every pass built before any is put in place, so all of
+    /// them change or none.
+    fn rebuild_with(
+        &mut self,
+        gpu: &Gpu,
+        part: Part,
+        common: Option<Text>,
+        files: &dyn raysandbox::shader::SourceFiles,
+        file: &str,
+        events: &mut EventLog,
+    ) -> Result<(), GraphError> {
         let started = std::time::Instant::now();
-        let Some(runner) = &mut self.runner else { return };
-        let built =
-            multipass::compose_pass(&self.graph, kind, self.common.as_ref(), &Disk).and_then(|pass| {
-                runner.replace(&gpu.device, pass).map_err(|error| GraphError::Pass { kind, error })
-            });
+        let Some(runner) = &mut self.runner else { return Ok(()) };
+        let kinds = match part {
+            Part::Pass(kind) => vec![kind],
+            Part::Common | Part::Graph => runner.kinds(),
+        };
+        let built = kinds
+            .iter()
+            .map(|kind| {
+                let pass = multipass::compose_pass(&self.graph, *kind, common.as_ref(), files)?;
+                runner.prepare(&gpu.device, pass).map_err(|error| GraphError::Pass { kind: *kind, error })
+            })
+            .collect::<Result<Vec<_>, _>>();
         match built {
-            Ok(()) => {
-                self.errors.remove(&Part::Pass(kind));
+            Ok(replacements) => {
+                replacements.into_iter().for_each(|r| runner.install(r));
+                self.common = common;
+                self.errors.remove(&part);
                 self.errors.remove(&Part::Graph);
                 self.generation += 1;
-                let file = self.graph.pass(kind).map(|p| match &p.source {
-                    Source::File(path) => path.display().to_string(),
-                    Source::Text { name, .. } => name.clone(),
-                });
-                self.emit_reloaded(events, &file.unwrap_or_default(), started);
+                self.emit_reloaded(events, file, started);
+                Ok(())
             }
-            Err(error) => self.failed(Part::Pass(kind), &error, events),
+            Err(error) => {
+                self.failed(part, &error, events);
+                Err(error)
+            }
         }
     }
 

@@ -73,9 +73,9 @@ impl ShaderOrigin {
 
 /// The files of a shader whose main file is being edited: `text` for it, the disk for
 /// the others.
-struct MainText<'a> {
-    main: &'a Path,
-    text: &'a str,
+pub struct MainText<'a> {
+    pub main: &'a Path,
+    pub text: &'a str,
 }
 
 impl raysandbox::shader::SourceFiles for MainText<'_> {

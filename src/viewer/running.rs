@@ -103,6 +103,8 @@ pub struct Running {
     accumulated: u32,
     /// The multipass shader, when one runs (the renderer then waits unused).
     graph: Option<GraphView>,
+    /// The editor's other tabs of the multipass shader.
+    tabs: graph::Tabs,
     /// When egui wants the next frame.
     repaint_at: Option<Instant>,
     /// No frame before this (the surface gave no texture).
@@ -208,10 +210,12 @@ impl Running {
             traced: None,
             accumulated: 0,
             graph,
+            tabs: graph::Tabs::default(),
             repaint_at: Some(Instant::now()),
             blocked_until: None,
             first_frame_done: false,
         };
+        running.open_tabs(options.compile_pause);
         // Unsaved text of an earlier run that did not end cleanly: shown at once, in
         // the editor, as unsaved edits.
         if running.editor.has_recovery() {
@@ -238,7 +242,8 @@ impl Running {
             self.window.request_redraw();
             return None;
         }
-        [self.repaint_at, self.reload.retry_at, self.editor.due_at()].into_iter().flatten().min()
+        let hidden = self.tabs.editors.iter().flatten().filter_map(Editor::due_at).min();
+        [self.repaint_at, self.reload.retry_at, self.editor.due_at(), hidden].into_iter().flatten().min()
     }
 
     /// A wake-up time was reached: look again for a shader file that was missing, and
@@ -249,6 +254,7 @@ impl Running {
         }
         self.compile_editor_if_due(now);
         self.editor.write_recovery_if_due(now);
+        self.hidden_editors().for_each(|e| e.write_recovery_if_due(now));
     }
 
     /// The watcher reports changed paths: reload what they belong to.
@@ -455,6 +461,7 @@ impl Running {
     /// Runs egui: the panel and the overlay. Applies what the panel asked for and lays
     /// out the image area; returns what egui paints.
     fn run_panel(&mut self) -> Overlay {
+        self.label_tabs();
         let mut raw_input = self.egui_state.take_egui_input(&self.window);
         raw_input.events.extend(self.script.input());
         let mut actions = PanelActions::default();

@@ -94,10 +94,12 @@ fn the_keyboard_channel_follows_xdotool() {
     x.run("xdotool", &["key", "a"]);
     shows(&x, &viewer, "A new twice, toggled off", [0, 128, 0]);
     x.run("xdotool", &["key", "q"]);
-    // Frames go on (the clock runs) and the viewer with them.
-    viewer.wait_for(Duration::from_secs(5), "a trace after Q", |e| e["event"] == "trace");
-    viewer.wait_for(Duration::from_secs(5), "another trace after Q", |e| e["event"] == "trace");
+    // Q went to the shader, not to the viewer: it still runs (counting the events of a
+    // viewer that has exited fails) and takes the next key.
+    std::thread::sleep(Duration::from_millis(500));
     assert_eq!(viewer.count(|e| e["event"] == "exit"), 0, "Q went to the shader, not to the viewer");
+    x.run("xdotool", &["key", "a"]);
+    shows(&x, &viewer, "A new three times, toggled on, after Q", [0, 191, 255]);
     viewer.press_until(&x, "Escape", "the exit event", |e| e["event"] == "exit");
     assert!(viewer.wait_exit(Duration::from_secs(10)), "Escape quits with success");
 }
@@ -147,4 +149,73 @@ fn each_pass_reloads_on_its_own_and_a_broken_one_keeps_drawing() {
     assert!(failed["file"].as_str().is_some_and(|f| f.ends_with("common.glsl")), "{failed}");
     assert_eq!(failed["line"].as_u64(), Some(2), "{failed}");
     viewer.quit(&x);
+}
+
+fn is_editor(what: &'static str) -> impl Fn(&serde_json::Value) -> bool {
+    move |e| e["event"] == "editor" && e["what"] == what
+}
+
+fn compiled(ok: bool) -> impl Fn(&serde_json::Value) -> bool {
+    move |e| is_editor("compiled")(e) && e["ok"] == ok
+}
+
+/// Selects the next `text` in the editor through its find bar (Ctrl+F, the text,
+/// Enter), so that what is typed next replaces it.
+fn select(x: &Xvfb, viewer: &mut Viewer, text: &str) {
+    viewer.key(x, "ctrl+f");
+    std::thread::sleep(Duration::from_millis(300));
+    x.run("xdotool", &["type", "--delay", "15", text]);
+    std::thread::sleep(Duration::from_millis(300));
+    x.run("xdotool", &["key", "Return"]);
+    std::thread::sleep(Duration::from_millis(300));
+}
+
+/// The editor has a tab per pass and Common, Image first; a tab's text compiles as it
+/// is typed, into its pass alone, and nothing is saved; its error is at its line.
+#[test]
+fn the_editor_has_a_tab_per_pass_that_compiles_as_you_type() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    copy_fixture(dir, "order");
+    let mut viewer = Viewer::start(&x, dir, &["--size", "960x400", "passes.toml"]);
+    let area = viewer.image_area();
+    let opened = viewer.press_until(&x, "ctrl+e", "the editor opened", is_editor("opened"));
+    assert!(opened["file"].as_str().is_some_and(|f| f.ends_with("image.glsl")), "{opened}");
+    let tabs: Vec<String> = ["Image", "Common", "Buffer A", "Buffer B", "Buffer C"]
+        .iter()
+        .map(|t| viewer.widget(t, "Button", |_| true)["label"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(tabs.len(), 5);
+    let tab = viewer.widget("Buffer C", "Button", |_| true);
+    viewer.click(&x, &tab, 0.5);
+    let shown = viewer.wait_for(Duration::from_secs(5), "the Buffer C tab", is_editor("tab"));
+    assert!(shown["file"].as_str().is_some_and(|f| f.ends_with("buffer_c.glsl")), "{shown}");
+    // Red counts frames, green is C's value of the frame before less 100: green is red
+    // less 2 until C adds 10 more.
+    let shot = dir.join("shot.png");
+    let gap = |img: &RgbaImage| {
+        let [r, g, _] = at(img, area, area[2] / 4, area[3] / 2);
+        i32::from(r) - i32::from(g)
+    };
+    x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(10), "green two below red", |img| {
+        gap(img) == 2
+    });
+    select(&x, &mut viewer, "100.0");
+    x.run("xdotool", &["type", "--delay", "15", "110.0"]);
+    viewer.wait_for(Duration::from_secs(10), "compiled", compiled(true));
+    x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(10), "green eight above red", |img| {
+        gap(img) == -8
+    });
+    let on_disk = std::fs::read_to_string(dir.join("buffer_c.glsl")).unwrap();
+    assert!(on_disk.contains("100.0 + float(iFrame)"), "nothing saved: {on_disk}");
+    select(&x, &mut viewer, "110.0");
+    x.run("xdotool", &["type", "--delay", "15", "nope"]);
+    let failed = viewer.wait_for(Duration::from_secs(10), "a failed compile", compiled(false));
+    assert!(failed["file"].as_str().is_some_and(|f| f.ends_with("buffer_c.glsl")), "{failed}");
+    assert_eq!(failed["line"].as_u64(), Some(3), "{failed}");
+    viewer.kill_because("the editor holds unsaved text: quitting would ask");
 }

@@ -46,6 +46,8 @@ pub struct EditorActions {
     pub took_disk: bool,
     /// Ctrl+E: show or hide the editor.
     pub toggle: bool,
+    /// A tab was clicked: show that one ([`Editor::tabs`]).
+    pub tab: Option<usize>,
 }
 
 /// The editor's state.
@@ -95,6 +97,12 @@ pub struct Editor {
     just_recovered: bool,
     /// The keyboard goes to the text on the next frame (Ctrl+E).
     focus_text: bool,
+    /// The tabs of a shader of several files, shown above the text (their names, with
+    /// their unsaved-changes marks), and which is this one; empty for one file.
+    pub tabs: Vec<String>,
+    pub active_tab: usize,
+    /// What the status line says of a read-only text.
+    read_only_note: String,
 }
 
 impl Editor {
@@ -129,6 +137,19 @@ impl Editor {
             recovered: None,
             just_recovered: false,
             focus_text: false,
+            tabs: Vec::new(),
+            active_tab: 0,
+            read_only_note: "read-only: run from the source tree to edit shaders/raytrace.wgsl".to_string(),
+        }
+    }
+
+    /// A read-only editor of `text`, named `name`, whose status line says `note` (a
+    /// JSON export's tab, which has no file).
+    pub fn read_only(name: &str, dialect: Dialect, text: &str, note: &str) -> Editor {
+        Editor {
+            name: name.to_string(),
+            read_only_note: note.to_string(),
+            ..Editor::new(None, dialect, text)
         }
     }
 
@@ -387,6 +408,15 @@ impl Editor {
                 }
             });
         }
+        if !self.tabs.is_empty() {
+            ui.horizontal_wrapped(|ui| {
+                for (k, name) in self.tabs.iter().enumerate() {
+                    if ui.selectable_label(k == self.active_tab, name).clicked() && k != self.active_tab {
+                        actions.tab = Some(k);
+                    }
+                }
+            });
+        }
         ui.horizontal(|ui| {
             if !self.read_only && ui.button("save (Ctrl+S)").clicked() {
                 actions.save = true;
@@ -472,7 +502,7 @@ impl Editor {
                 ui.label(status);
             }
             (None, None) if self.read_only => {
-                ui.label("read-only: run from the source tree to edit shaders/raytrace.wgsl");
+                ui.label(&self.read_only_note);
             }
             (None, None) => {
                 ui.label(if self.is_dirty() { "unsaved changes (compiled as you type)" } else { "saved" });

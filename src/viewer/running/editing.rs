@@ -10,16 +10,6 @@ use super::Running;
 impl Running {
     /// Ctrl+E or the panel's button: shows or hides the editor.
     pub(super) fn toggle_editor(&mut self) {
-        if self.graph.is_some() {
-            // Not yet: the editor has one file, a multipass shader several tabs.
-            self.tell_failure(
-                "editor",
-                "the editor edits shaders of one file: edit a multipass shader's tabs in your own \
-                 editor, and each file reloads when saved"
-                    .to_string(),
-            );
-            return;
-        }
         self.editor.toggle();
         let what = if self.editor.open { "opened" } else { "closed" };
         let file = self.editor.path().map(|p| p.display().to_string());
@@ -34,6 +24,12 @@ impl Running {
     /// be: the last good pipeline keeps drawing on an error, which is marked at its line.
     pub(super) fn compile_editor_if_due(&mut self, now: Instant) {
         let Some(text) = self.editor.due(now) else { return };
+        if self.graph.is_some() {
+            self.editor.error = self.compile_tab(&text);
+            let file = self.editor.error.as_ref().map(|e| e.file.clone());
+            self.emit_editor("compiled", file, self.editor.error.is_none());
+            return;
+        }
         self.reload_shader_text(Some(&text));
         self.editor.error = self.reload.shader_error.as_ref().map(|message| {
             let at = self.reload.shader_error_at.as_ref();
@@ -67,7 +63,9 @@ impl Running {
     /// Quitting with unsaved edits asks first; true when the viewer may quit now.
     pub(super) fn may_quit(&mut self) -> bool {
         if !self.editor.is_dirty() {
-            return true;
+            // Another tab's unsaved text asks too, shown.
+            let Some(tab) = self.dirty_hidden_tab() else { return true };
+            self.switch_tab(tab);
         }
         self.editor.open = true;
         self.editor.asking_to_quit = true;
@@ -80,6 +78,14 @@ impl Running {
     pub(super) fn apply_editor(&mut self, actions: EditorActions) {
         if actions.toggle {
             self.toggle_editor();
+        }
+        if let Some(tab) = actions.tab {
+            // The text typed in the tab left is compiled now, not lost to a pause.
+            let pending = self.editor.due(Instant::now() + self.editor.pause);
+            if let Some(text) = pending {
+                self.editor.error = self.compile_tab(&text);
+            }
+            self.switch_tab(tab);
         }
         if actions.save {
             match self.editor.save() {
@@ -113,7 +119,7 @@ impl Running {
         }
     }
 
-    fn emit_editor(&mut self, what: &'static str, file: Option<String>, ok: bool) {
+    pub(super) fn emit_editor(&mut self, what: &'static str, file: Option<String>, ok: bool) {
         let line = self.editor.error.as_ref().and_then(|e| e.line).filter(|_| what == "compiled");
         self.events.emit(Event::Editor { what, file, line, ok });
     }
