@@ -19,8 +19,8 @@
 //! - [`reference`]: the f64 CPU copy of the shader, the yardstick for accuracy;
 //! - the GPU path: [`pipeline`], [`scene_buffers`], [`renderer`] (the one render path,
 //!   [`renderer::Renderer::render`]), [`gpu`] (adapters, offscreen targets, readback);
-//! - tools: [`accumulation`], [`snapshot`] (headless renders and screenshot tests),
-//!   [`bench`].
+//! - tools: [`accumulation`], [`multipass`] (Shadertoy's passes and channels on the
+//!   GPU), [`snapshot`] (headless renders and screenshot tests), [`bench`].
 
 //! # Example
 //!

@@ -225,15 +225,7 @@ pub fn rewrite(text: &str, dialect: Dialect) -> Result<Rewritten, RewriteError> 
                         edits.push(blank(toks[c]));
                     }
                 }
-                if next.is_some_and(|n| n.is_punct(text, '(')) && UNSUPPORTED_TEXTURE_CALLS.contains(&word) {
-                    return Err(RewriteError {
-                        span: t.start..t.end,
-                        message: format!(
-                            "`{word}` is not supported on a channel here (texture, textureLod, textureGrad, \
-                             texelFetch and textureSize are; docs/glsl.md, \"Multipass shaders\")"
-                        ),
-                    });
-                }
+                unsupported_call(text, t, next)?;
                 if word == "const" && next.is_some_and(|n| n.is_ident(text, "in")) {
                     edits.push(blank(t));
                 } else if let Some(renamed) = rename(text, &toks, i) {
@@ -316,6 +308,21 @@ fn directive(text: &str, t: Token, edits: &mut Vec<Edit>) {
         }
         _ => {}
     }
+}
+
+/// The refusal of a texture function no channel answers, if `t` calls one.
+fn unsupported_call(text: &str, t: Token, next: Option<Token>) -> Result<(), RewriteError> {
+    let word = t.text(text);
+    if next.is_some_and(|n| n.is_punct(text, '(')) && UNSUPPORTED_TEXTURE_CALLS.contains(&word) {
+        return Err(RewriteError {
+            span: t.start..t.end,
+            message: format!(
+                "`{word}` is not supported on a channel here (texture, textureLod, textureGrad, \
+                 texelFetch and textureSize are; docs/glsl.md, \"Multipass shaders\")"
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The rename of identifier `toks[i]`, if any: `Some(None)` blanks it.

@@ -10,8 +10,8 @@
 //! it cannot they are 16-bit float, which every adapter filters. They start black, and
 //! start again black at a new size or a [`PassGraph::reset`].
 //!
-//! The Image pass draws into the caller's target ([`DISPLAY_ENCODED_FORMAT`]); a GLSL
-//! Image's rows are GL's, bottom-up ([`PassGraph::rows_bottom_up`]).
+//! The Image pass draws into the caller's target ([`DISPLAY_ENCODED_FORMAT`]), in GL's
+//! rows, bottom-up, whatever the passes' language ([`PassGraph::rows_bottom_up`]).
 
 use crate::frame::{FrameParams, RenderError};
 use crate::gpu::Gpu;
@@ -176,9 +176,11 @@ impl PassGraph {
         self.buffer_format
     }
 
-    /// Whether the image's rows are bottom-up (a GLSL Image pass's).
+    /// Whether the image's rows are bottom-up: always, GL's rows are the graph's, for
+    /// WGSL passes too (their `pixel` is Shadertoy's `fragCoord`, counted from the
+    /// bottom, so that buffers and flipped textures read the same in every pass).
     pub fn rows_bottom_up(&self) -> bool {
-        self.shader(PassKind::Image).is_none_or(|s| s.dialect.is_glsl())
+        true
     }
 
     /// The buffers' size (`[0, 0]` before the first frame).

@@ -158,21 +158,7 @@ impl Running {
         reload.set_models(&scene.models, &source);
         let editor = editor_for(&reload.origin, renderer.shader().dialect, options);
 
-        let egui_ctx = egui::Context::default();
-        panel::lean_style(&egui_ctx);
-        if options.events {
-            // The `widgets` event reads egui's AccessKit tree (src/viewer/widgets.rs).
-            egui_ctx.enable_accesskit();
-        }
-        let max_texture_side = gpu.device.limits().max_texture_dimension_2d as usize;
-        let egui_state = egui_winit::State::new(
-            egui_ctx.clone(),
-            egui::ViewportId::ROOT,
-            &window,
-            Some(window.scale_factor() as f32),
-            None,
-            Some(max_texture_side),
-        );
+        let (egui_ctx, egui_state) = egui_for(&window, &gpu, options.events);
         log::info!("viewer on {}", gpu.adapter_summary());
         let params = renderer.params_layout().map(ParamsLayout::defaults);
         let mut running = Running {
@@ -833,6 +819,26 @@ fn physical_area(rect: egui::Rect, pixels_per_point: f32, surface: [u32; 2]) -> 
     let (x0, y0) = (px(rect.min.x, surface[0]), px(rect.min.y, surface[1]));
     let (x1, y1) = (px(rect.max.x, surface[0]), px(rect.max.y, surface[1]));
     ImageArea { origin: [x0, y0], size: [x1.saturating_sub(x0), y1.saturating_sub(y0)] }
+}
+
+/// egui's context and its winit state for `window`; with `events`, AccessKit's tree on
+/// (the `widgets` event reads it, src/viewer/widgets.rs).
+fn egui_for(window: &Window, gpu: &Gpu, events: bool) -> (egui::Context, egui_winit::State) {
+    let egui_ctx = egui::Context::default();
+    panel::lean_style(&egui_ctx);
+    if events {
+        egui_ctx.enable_accesskit();
+    }
+    let max_texture_side = gpu.device.limits().max_texture_dimension_2d as usize;
+    let egui_state = egui_winit::State::new(
+        egui_ctx.clone(),
+        egui::ViewportId::ROOT,
+        window,
+        Some(window.scale_factor() as f32),
+        None,
+        Some(max_texture_side),
+    );
+    (egui_ctx, egui_state)
 }
 
 /// Whether `window` is on an X11 display (Xlib or XCB), not Wayland or another system.
