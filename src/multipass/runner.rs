@@ -328,14 +328,13 @@ impl PassGraph {
             })
             .collect();
         let mut entries = Vec::new();
-        for k in 0..4 {
+        for (k, (view, sampler)) in views.iter().zip(&pass.samplers).enumerate() {
+            let binding = 2 * k as u32;
+            entries
+                .push(wgpu::BindGroupEntry { binding, resource: wgpu::BindingResource::TextureView(view) });
             entries.push(wgpu::BindGroupEntry {
-                binding: 2 * k as u32,
-                resource: wgpu::BindingResource::TextureView(&views[k]),
-            });
-            entries.push(wgpu::BindGroupEntry {
-                binding: 2 * k as u32 + 1,
-                resource: wgpu::BindingResource::Sampler(&pass.samplers[k]),
+                binding: binding + 1,
+                resource: wgpu::BindingResource::Sampler(sampler),
             });
         }
         device.create_bind_group(&wgpu::BindGroupDescriptor {

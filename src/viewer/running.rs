@@ -11,7 +11,7 @@ use anyhow::{Context as _, Result};
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
-use raysandbox::accumulation::{self, ACCUMULATION_FORMAT};
+use raysandbox::accumulation::ACCUMULATION_FORMAT;
 use raysandbox::accuracy::{Accuracy, Knobs};
 use raysandbox::auto::{Decision, GeometryFacts};
 use raysandbox::gpu::Gpu;
@@ -26,6 +26,7 @@ use super::script::{FrameDone, Script};
 use super::widgets::Widgets;
 mod editing;
 mod graph;
+mod saving;
 mod window_events;
 
 use super::editor::Editor;
@@ -33,7 +34,6 @@ use super::input::Pointer;
 use super::multipass::GraphView;
 use super::panel::{self, PanelActions, Selected, Status};
 use super::reload::{Reload, SceneSource, ShaderOrigin};
-use super::save;
 use super::selection::{self, MaterialEdits, Selection};
 use super::site_input::SiteInput;
 use super::stats::{FrameStages, GpuTimer, Laps, Stats};
@@ -732,60 +732,6 @@ impl Running {
             ControlFlow::Continue(()) => Flow::Continue,
             ControlFlow::Break(()) => Flow::Quit,
         }
-    }
-
-    /// Writes the current view at the image area's full resolution through the headless
-    /// path; while accumulating, the running mean the window shows (at the trace size).
-    fn save_png(&mut self) {
-        let image = if self.graph_runs() {
-            // A multipass shader's frame cannot be drawn again: its buffers moved on.
-            self.compositor
-                .shown_texture()
-                .ok_or_else(|| anyhow::anyhow!("nothing has been drawn yet"))
-                .and_then(|texture| {
-                    Ok(raysandbox::gpu::read_texture(&self.gpu, texture, self.compositor.shown_bottom_up())?)
-                })
-        } else if self.renderer.target_format() == ACCUMULATION_FORMAT {
-            self.compositor
-                .shown_texture()
-                .ok_or_else(|| anyhow::anyhow!("nothing has been traced yet"))
-                .and_then(|texture| Ok(accumulation::read_linear(&self.gpu, texture)?.to_rgba8()))
-        } else {
-            let size = self.view.image_area.size.map(|s| s.max(1));
-            save::render_view(&self.gpu, &self.renderer, &self.view.camera, size)
-        };
-        match image.and_then(|image| Ok((save::write_png(&image)?, image.dimensions()))) {
-            Ok((path, (w, h))) => {
-                self.tell_saved("png", &path, format!("saved {} ({w}x{h})", path.display()))
-            }
-            Err(error) => self.tell_failure("png", format!("could not save the PNG: {error:#}")),
-        }
-    }
-
-    /// Writes the camera and film into the scene file (or a new one for the built-in
-    /// scene), which then becomes the scene's source.
-    fn save_view(&mut self) {
-        match save::save_view(&self.source, &self.view.camera) {
-            Ok(path) => {
-                self.source = SceneSource::File(path.clone());
-                self.view.home = self.view.camera;
-                self.window.set_title(&window_title(&self.source));
-                self.editor.title_marked = false; // The editor's mark goes back on next frame.
-                self.reload.watch(&self.source);
-                self.tell_saved("view", &path, format!("saved the view to {}", path.display()));
-            }
-            Err(error) => self.tell_failure("view", format!("could not save the view: {error:#}")),
-        }
-    }
-
-    fn tell_saved(&mut self, what: &'static str, path: &Path, message: String) {
-        self.events.emit(Event::Saved { what, path: path.display().to_string() });
-        self.message = Some((message, Instant::now()));
-    }
-
-    pub(super) fn tell_failure(&mut self, what: &'static str, message: String) {
-        self.events.emit(Event::Failed { what, message: message.clone() });
-        self.message = Some((message, Instant::now()));
     }
 
     /// Pauses, steps or resets the clock (and a reset clears a multipass shader's
