@@ -194,6 +194,19 @@ mod tests {
         assert_eq!(load_image(&path, true).unwrap().get_pixel(0, 0).0[0], 200);
     }
 
+    /// A JPEG is told by its bytes, whatever its name says, and decodes to RGBA.
+    #[test]
+    fn a_jpeg_decodes_whatever_its_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("photo.png");
+        let grey = image::RgbImage::from_pixel(16, 8, image::Rgb([200, 200, 200]));
+        grey.save_with_format(&path, image::ImageFormat::Jpeg).unwrap();
+        let loaded = load_image(&path, false).unwrap();
+        assert_eq!(loaded.dimensions(), (16, 8));
+        let p = loaded.get_pixel(3, 3).0;
+        assert!(p[..3].iter().all(|v| v.abs_diff(200) <= 2) && p[3] == 255, "{p:?}");
+    }
+
     #[test]
     fn a_bad_image_says_which_file_and_why() {
         let dir = tempfile::tempdir().unwrap();

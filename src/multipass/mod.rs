@@ -1,7 +1,8 @@
 //! Multipass shaders run: a [`Graph`] (src/passes/, from a manifest or Shadertoy's JSON)
 //! read from disk and composed pass by pass, each GLSL pass with Common before its own
 //! lines and its own channel header ([`channels`]); [`runner::PassGraph`] draws them on
-//! the GPU every frame in Shadertoy's order. [`media`] loads the channels' image files.
+//! the GPU every frame in Shadertoy's order. [`media`] loads the channels' image files;
+//! [`mipmaps`] makes a buffer's mipmaps when a channel reads it with the `mipmap` filter.
 //!
 //! A pass may be WGSL (a `.wgsl` file): it is composed with shaders/prelude.wgsl, whose
 //! `previous_frame` and `previous_sampler` are its channel 0; channels 1 to 3 it declares
@@ -10,6 +11,7 @@
 
 pub mod channels;
 pub mod media;
+pub mod mipmaps;
 pub mod runner;
 
 use std::path::{Path, PathBuf};

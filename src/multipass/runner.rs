@@ -23,6 +23,7 @@ use crate::shader::ComposedShader;
 
 use super::channels::View;
 use super::media::{self, Mipmapped};
+use super::mipmaps::{self, Chain, Downsampler};
 use super::{ComposedPass, GraphError};
 
 /// One pass on the GPU.
@@ -56,6 +57,11 @@ pub struct PassGraph {
     passes: Vec<GpuPass>,
     /// Each buffer pass's two textures, by kind.
     buffers: Vec<(PassKind, [wgpu::Texture; 2])>,
+    /// The buffers some channel reads with the `mipmap` filter, and their two chains.
+    mipmapped: Vec<PassKind>,
+    chains: Vec<(PassKind, [Chain; 2])>,
+    /// Draws the mipmaps of `mipmapped` (made when there are any).
+    downsampler: Option<Downsampler>,
     files: Vec<FileTexture>,
     keyboard: wgpu::Texture,
     black_flat: wgpu::Texture,
@@ -117,6 +123,9 @@ impl PassGraph {
         let mut graph = PassGraph {
             passes: Vec::new(),
             buffers: Vec::new(),
+            mipmapped: Vec::new(),
+            chains: Vec::new(),
+            downsampler: None,
             files: Vec::new(),
             keyboard: media::keyboard_texture(device),
             black_flat,
@@ -131,6 +140,10 @@ impl PassGraph {
         };
         media::write_keyboard(&gpu.queue, &graph.keyboard, &Keyboard::default());
         let kinds: Vec<PassKind> = passes.iter().map(|p| p.kind).collect();
+        graph.mipmapped = mipmapped_buffers(&passes);
+        if !graph.mipmapped.is_empty() {
+            graph.downsampler = Some(Downsampler::new(device, graph.buffer_format));
+        }
         for pass in passes {
             for channel in &pass.channels {
                 graph.load_file(gpu, &channel.input, channel.sampler.vflip);
@@ -279,8 +292,20 @@ impl PassGraph {
             .passes
             .iter()
             .filter(|p| p.kind.is_buffer())
-            .map(|p| (p.kind, [0, 1].map(|_| buffer_texture(device, size, self.buffer_format, p.kind))))
+            .map(|p| {
+                let levels = if self.mipmapped.contains(&p.kind) { mipmaps::levels(size) } else { 1 };
+                (p.kind, [0, 1].map(|_| buffer_texture(device, size, self.buffer_format, p.kind, levels)))
+            })
             .collect();
+        self.chains = match &self.downsampler {
+            Some(downsampler) => self
+                .buffers
+                .iter()
+                .filter(|(kind, _)| self.mipmapped.contains(kind))
+                .map(|(kind, textures)| (*kind, textures.each_ref().map(|t| downsampler.chain(device, t))))
+                .collect(),
+            None => Vec::new(),
+        };
         let mut all_groups = Vec::new();
         for pass in &self.passes {
             let groups: Vec<wgpu::BindGroup> =
@@ -394,7 +419,11 @@ impl PassGraph {
         let parity = (self.frames % 2) as usize;
         for (k, pass) in self.passes.iter().enumerate().filter(|(k, _)| only.is_none_or(|o| o == *k)) {
             let view = match self.buffers.iter().find(|(k, _)| *k == pass.kind) {
-                Some((_, textures)) => textures[parity].create_view(&Default::default()),
+                // Drawn into its first level; the others follow from it.
+                Some((_, textures)) => textures[parity].create_view(&wgpu::TextureViewDescriptor {
+                    mip_level_count: Some(1),
+                    ..Default::default()
+                }),
                 None => target.clone(),
             };
             let mut render = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -421,6 +450,12 @@ impl PassGraph {
             render.set_bind_group(0, &self.frame_group, &[]);
             render.set_bind_group(1, &pass.groups[parity], &[]);
             render.draw(0..3, 0..1);
+            drop(render);
+            if let (Some(downsampler), Some((_, chains))) =
+                (&self.downsampler, self.chains.iter().find(|(kind, _)| *kind == pass.kind))
+            {
+                downsampler.encode(encoder, &chains[parity]);
+            }
         }
         self.frames += 1;
     }
@@ -469,8 +504,8 @@ fn channel_layout(device: &wgpu::Device, views: [View; 4]) -> wgpu::BindGroupLay
 }
 
 /// The sampler of a channel: Shadertoy's `nearest` and `linear` read level 0 only,
-/// `mipmap` is trilinear (GL's `LINEAR_MIPMAP_LINEAR`). A buffer has no mipmaps: its
-/// `mipmap` is `linear`.
+/// `mipmap` is trilinear (GL's `LINEAR_MIPMAP_LINEAR`), over an image's chain or the one
+/// a buffer read so gets every frame ([`mipmaps`]).
 fn sampler(device: &wgpu::Device, sampler: Sampler, input: &Input) -> wgpu::Sampler {
     let address = match sampler.wrap {
         Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
@@ -480,8 +515,7 @@ fn sampler(device: &wgpu::Device, sampler: Sampler, input: &Input) -> wgpu::Samp
         Filter::Nearest => wgpu::FilterMode::Nearest,
         Filter::Linear | Filter::Mipmap => wgpu::FilterMode::Linear,
     };
-    let mipmapped =
-        sampler.filter == Filter::Mipmap && matches!(input, Input::Texture(_) | Input::Cubemap(_));
+    let mipmapped = sampler.filter == Filter::Mipmap && input != &Input::Keyboard && input != &Input::None;
     device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("channel sampler"),
         address_mode_u: address,
@@ -499,17 +533,33 @@ fn sampler(device: &wgpu::Device, sampler: Sampler, input: &Input) -> wgpu::Samp
     })
 }
 
-/// One of a buffer's two textures.
+/// The buffers some pass reads with the `mipmap` filter.
+fn mipmapped_buffers(passes: &[ComposedPass]) -> Vec<PassKind> {
+    let mut kinds: Vec<PassKind> = passes
+        .iter()
+        .flat_map(|p| &p.channels)
+        .filter_map(|c| match c.input {
+            Input::Buffer(kind) if c.sampler.filter == Filter::Mipmap => Some(kind),
+            _ => None,
+        })
+        .collect();
+    kinds.sort();
+    kinds.dedup();
+    kinds
+}
+
+/// One of a buffer's two textures, with `levels` mipmap levels.
 fn buffer_texture(
     device: &wgpu::Device,
     [width, height]: [u32; 2],
     format: wgpu::TextureFormat,
     kind: PassKind,
+    levels: u32,
 ) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some(kind.title()),
         size: wgpu::Extent3d { width: width.max(1), height: height.max(1), depth_or_array_layers: 1 },
-        mip_level_count: 1,
+        mip_level_count: levels,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format,

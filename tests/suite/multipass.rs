@@ -396,3 +396,70 @@ fn a_wgsl_pass_reads_its_channels_through_the_prelude() {
         assert_eq!(texel[3], 3.0, "three frames fed back through previous_frame");
     }
 }
+
+/// `bench passes` times the whole frame and every pass alone, and writes its report.
+#[test]
+fn bench_passes_reports_the_frame_and_each_pass_alone() {
+    if gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = root().join("tests/shaders/multipass/order/passes.toml");
+    let result = std::process::Command::new(env!("CARGO_BIN_EXE_raysandbox"))
+        .args(["bench", "passes", "--frames", "2", "--width", "16", "--height", "9", "--shader"])
+        .arg(&manifest)
+        .arg("--report")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let report = std::fs::read_to_string(dir.path().join("passes.md")).unwrap();
+    for row in ["| the whole frame |", "| Buffer A alone |", "| Buffer C alone |", "| Image alone |"] {
+        assert!(report.contains(row), "{row} in:\n{report}");
+    }
+    assert!(report.contains("4 passes at 16x9") && report.contains("The graph's own cost: "), "{report}");
+    let not_multipass = std::process::Command::new(env!("CARGO_BIN_EXE_raysandbox"))
+        .args(["bench", "passes", "--shader"])
+        .arg(root().join("examples/scenes/box.toml"))
+        .output()
+        .unwrap();
+    assert_eq!(not_multipass.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&not_multipass.stderr).contains("times a multipass shader"));
+}
+
+/// A buffer read with the `mipmap` filter gets its mipmaps every frame: a checker of
+/// single texels reads as its mean at the top level, and as itself at level 0.
+#[test]
+fn a_buffer_read_with_mipmap_has_its_mean_at_the_top_level() {
+    let Some(gpu) = gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = "[buffer_a]\nfile = \"a.glsl\"\n\n[buffer_b]\nfile = \"b.glsl\"\n\
+        channel0 = { buffer = \"buffer_a\", filter = \"mipmap\" }\n\n\
+        [image]\nfile = \"image.glsl\"\nchannel0 = \"buffer_b\"\n";
+    std::fs::write(dir.path().join("passes.toml"), manifest).unwrap();
+    std::fs::write(
+        dir.path().join("a.glsl"),
+        "void mainImage(out vec4 c, in vec2 p) { ivec2 i = ivec2(p); c = vec4(float((i.x + i.y) % 2), 1.0, 0.0, 1.0); }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("b.glsl"),
+        "void mainImage(out vec4 c, in vec2 p) {\n\
+         \x20   vec2 uv = p / iResolution.xy;\n\
+         \x20   c = vec4(textureLod(iChannel0, uv, 20.0).x, textureLod(iChannel0, uv, 0.0).x, 0.0, 1.0);\n}\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("image.glsl"),
+        "void mainImage(out vec4 c, in vec2 p) { c = texelFetch(iChannel0, ivec2(p), 0); }\n",
+    )
+    .unwrap();
+    let mut graph = graph_of(gpu, &dir.path().join("passes.toml"));
+    draw(gpu, &mut graph, &frame([8, 4], 0), &Keyboard::default());
+    let b = texels(gpu, &graph, PassKind::BufferB);
+    for (i, texel) in b.iter().enumerate() {
+        let (x, y) = (i % 8, i / 8);
+        assert_eq!(texel[0], 0.5, "the 1x1 level at ({x}, {y})");
+        assert_eq!(texel[1], ((x + y) % 2) as f32, "level 0 at ({x}, {y})");
+    }
+}

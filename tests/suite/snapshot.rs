@@ -254,5 +254,5 @@ fn the_example_snapshots_pass() {
     }
     let run = snapshot(&root().join("examples/snapshots"), &[]);
     assert!(run.status.success(), "{}", text(&run));
-    assert_eq!(text(&run).matches("PASS").count(), 4, "{}", text(&run));
+    assert_eq!(text(&run).matches("PASS").count(), 5, "{}", text(&run));
 }
