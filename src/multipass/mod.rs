@@ -165,11 +165,16 @@ pub fn compose_pass(
 
 /// Every pass of `graph` composed from the disk, in the order they run.
 pub fn compose(graph: &Graph) -> Result<Vec<ComposedPass>, GraphError> {
+    compose_from(graph, &Disk)
+}
+
+/// [`compose`] reading the texts through `files` (the editor's unsaved text for one).
+pub fn compose_from(graph: &Graph, files: &dyn SourceFiles) -> Result<Vec<ComposedPass>, GraphError> {
     let mut kinds: Vec<PassKind> = graph.passes.iter().map(|p| p.kind).collect();
     kinds.sort();
-    let common = read_common(graph, &Disk)
+    let common = read_common(graph, files)
         .map_err(|error| GraphError::Pass { kind: kinds[0], error: error.into() })?;
-    kinds.into_iter().map(|kind| compose_pass(graph, kind, common.as_ref(), &Disk)).collect()
+    kinds.into_iter().map(|kind| compose_pass(graph, kind, common.as_ref(), files)).collect()
 }
 
 /// Composes and validates every pass with naga (no GPU): what `raysandbox check` says

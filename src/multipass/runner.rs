@@ -145,8 +145,9 @@ impl PassGraph {
             graph.downsampler = Some(Downsampler::new(device, graph.buffer_format));
         }
         for pass in passes {
-            for channel in &pass.channels {
-                graph.load_file(gpu, &channel.input, channel.sampler.vflip);
+            for (k, channel) in pass.channels.iter().enumerate() {
+                let reader = format!("{}, iChannel{k}", pass.kind.title());
+                graph.load_file(gpu, &channel.input, channel.sampler.vflip, &reader);
             }
             let kind = pass.kind;
             let gpu_pass = graph.build(device, pass).map_err(|error| GraphError::Pass { kind, error })?;
@@ -206,22 +207,23 @@ impl PassGraph {
         self.frames
     }
 
-    /// Loads the file `input` names (once for each file and flip).
-    fn load_file(&mut self, gpu: &Gpu, input: &Input, vflip: bool) {
+    /// Loads the file `input` names (once for each file and flip); `reader` names the
+    /// pass and channel that read it, in a warning.
+    fn load_file(&mut self, gpu: &Gpu, input: &Input, vflip: bool, reader: &str) {
         let known = self.files.iter().any(|f| f.input == *input && f.vflip == vflip);
         let faces = match input {
             _ if known => return,
             Input::Texture(path) => match media::load_image(path, vflip) {
                 Ok(image) => vec![image],
                 Err(e) => {
-                    self.warnings.push(format!("{e}: it shows a placeholder"));
+                    self.warnings.push(format!("{reader}: {e}: it shows a placeholder"));
                     vec![media::placeholder()]
                 }
             },
             Input::Cubemap(paths) => match media::load_cube(paths, vflip) {
                 Ok(faces) => faces.into(),
                 Err(e) => {
-                    self.warnings.push(format!("{e}: the cubemap shows a placeholder"));
+                    self.warnings.push(format!("{reader}: {e}: the cubemap shows a placeholder"));
                     vec![media::placeholder(); 6]
                 }
             },

@@ -43,7 +43,11 @@ impl Part {
 pub struct GraphView {
     /// The manifest or JSON export.
     pub path: PathBuf,
+    /// The description the drawing graph was built from.
     graph: Graph,
+    /// The description last read, built or not: its files are watched, so that fixing a
+    /// pass that kept the graph from building rebuilds it.
+    read: Graph,
     common: Option<Text>,
     /// The graph drawing; `None` until one has built.
     pub runner: Option<PassGraph>,
@@ -63,6 +67,7 @@ impl GraphView {
         let mut view = GraphView {
             path: path.to_path_buf(),
             graph: Graph { common: None, passes: Vec::new() },
+            read: Graph { common: None, passes: Vec::new() },
             common: None,
             runner: None,
             keyboard: Keyboard::default(),
@@ -70,23 +75,32 @@ impl GraphView {
             errors: BTreeMap::new(),
             warnings: Vec::new(),
         };
-        view.rebuild(gpu, events);
+        view.rebuild(gpu, &Disk, events);
         view
     }
 
-    /// Reads the manifest again and builds every pass: the new graph replaces the one
-    /// drawing only if all of it builds.
-    fn rebuild(&mut self, gpu: &Gpu, events: &mut EventLog) {
+    /// Reads the manifest again and builds every pass, their texts read through
+    /// `files`: the new graph replaces the one drawing only if all of it builds.
+    fn rebuild(
+        &mut self,
+        gpu: &Gpu,
+        files: &dyn raysandbox::shader::SourceFiles,
+        events: &mut EventLog,
+    ) -> Result<(), GraphError> {
         let started = std::time::Instant::now();
         let built = multipass::open(&self.path).and_then(|opened| {
-            let passes = multipass::compose(&opened.graph)?;
-            let common = multipass::read_common(&opened.graph, &Disk)
+            self.read = opened.graph.clone();
+            let passes = multipass::compose_from(&opened.graph, files)?;
+            let common = multipass::read_common(&opened.graph, files)
                 .map_err(|error| GraphError::Pass { kind: PassKind::Image, error: error.into() })?;
             Ok((opened, passes, common))
         });
         let (opened, passes, common) = match built {
             Ok(built) => built,
-            Err(error) => return self.failed(Part::Graph, &error, events),
+            Err(error) => {
+                self.failed(Part::Graph, &error, events);
+                return Err(error);
+            }
         };
         match PassGraph::new(gpu, passes) {
             Ok(runner) => {
@@ -100,8 +114,12 @@ impl GraphView {
                 self.errors.clear();
                 self.generation += 1;
                 self.emit_reloaded(events, &self.path.display().to_string(), started);
+                Ok(())
             }
-            Err(error) => self.failed(Part::Graph, &error, events),
+            Err(error) => {
+                self.failed(Part::Graph, &error, events);
+                Err(error)
+            }
         }
     }
 
@@ -126,7 +144,7 @@ impl GraphView {
     /// Every file the shader is made of: the manifest, Common, each pass.
     pub fn files(&self) -> Vec<PathBuf> {
         let mut files = vec![self.path.clone()];
-        let sources = self.graph.common.iter().chain(self.graph.passes.iter().map(|p| &p.source));
+        let sources = self.read.common.iter().chain(self.read.passes.iter().map(|p| &p.source));
         files.extend(sources.filter_map(|s| match s {
             Source::File(path) => Some(path.clone()),
             Source::Text { .. } => None,
@@ -137,8 +155,13 @@ impl GraphView {
     /// Rebuilds what `paths` (changed files) belong to.
     pub fn files_changed(&mut self, gpu: &Gpu, paths: &[PathBuf], events: &mut EventLog) {
         let same = |a: &Path, b: &Path| a == b || watch_key(a).is_some_and(|a| watch_key(b) == Some(a));
-        if paths.iter().any(|p| same(p, &self.path)) || self.runner.is_none() {
-            return self.rebuild(gpu, events);
+        // The manifest, or any file while the last graph read did not build: all of it.
+        if paths.iter().any(|p| same(p, &self.path))
+            || self.runner.is_none()
+            || self.errors.contains_key(&Part::Graph)
+        {
+            let _ = self.rebuild(gpu, &Disk, events);
+            return;
         }
         let file_of = |source: &Source| match source {
             Source::File(path) => Some(path.clone()),
@@ -174,11 +197,13 @@ impl GraphView {
     /// The editor's tabs, in Shadertoy's order (Image, Common, Buffers A to D), each
     /// with its source.
     pub fn tabs(&self) -> Vec<(Part, &Source)> {
-        let image = self.graph.pass(PassKind::Image).map(|p| (Part::Pass(PassKind::Image), &p.source));
-        let common = self.graph.common.as_ref().map(|c| (Part::Common, c));
+        // The description read, built or not: a pass broken at the start has its tab.
+        let read = &self.read;
+        let image = read.pass(PassKind::Image).map(|p| (Part::Pass(PassKind::Image), &p.source));
+        let common = read.common.as_ref().map(|c| (Part::Common, c));
         let buffers = PassKind::BUFFERS
             .into_iter()
-            .filter_map(|kind| self.graph.pass(kind).map(|p| (Part::Pass(kind), &p.source)));
+            .filter_map(|kind| read.pass(kind).map(|p| (Part::Pass(kind), &p.source)));
         image.into_iter().chain(common).chain(buffers).collect()
     }
 
@@ -194,6 +219,12 @@ impl GraphView {
         events: &mut EventLog,
     ) -> Result<(), (String, Option<raysandbox::location::Location>)> {
         let files = MainText { main: path, text };
+        if self.runner.is_none() || self.errors.contains_key(&Part::Graph) {
+            // The graph read last did not build: the text may be what it lacked.
+            return self
+                .rebuild(gpu, &files, events)
+                .map_err(|error| (error.to_string(), error.location().cloned()));
+        }
         let common = match part {
             Part::Common => Some(Text {
                 name: path.display().to_string(),

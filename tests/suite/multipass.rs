@@ -237,7 +237,8 @@ fn a_missing_texture_is_a_placeholder_and_a_warning() {
     let dir = shader_dir("{ texture = \"gone.png\" }", buffer, &[]);
     let mut graph = graph_of(gpu, &dir.path().join("passes.toml"));
     let warnings = graph.warnings().join("\n");
-    assert!(warnings.contains("gone.png") && warnings.contains("placeholder"), "{warnings}");
+    assert!(warnings.starts_with("Buffer A, iChannel0: ") && warnings.contains("gone.png"), "{warnings}");
+    assert!(warnings.contains("placeholder"), "{warnings}");
     draw(gpu, &mut graph, &frame([2, 2], 0), &Keyboard::default());
     let texel = bytes(texels(gpu, &graph, PassKind::BufferA)[0]);
     assert!(texel == [255, 0, 255, 255] || texel == [0, 0, 0, 255], "{texel:?}");

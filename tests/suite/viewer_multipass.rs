@@ -219,3 +219,36 @@ fn the_editor_has_a_tab_per_pass_that_compiles_as_you_type() {
     assert_eq!(failed["line"].as_u64(), Some(3), "{failed}");
     viewer.kill_because("the editor holds unsaved text: quitting would ask");
 }
+
+/// A multipass shader with a broken pass at the start shows its error over the
+/// built-in scene; fixing the pass's file builds the graph, which then draws.
+#[test]
+fn a_pass_broken_at_the_start_draws_once_its_file_is_fixed() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    copy_fixture(dir, "order");
+    let good = std::fs::read_to_string(dir.join("buffer_b.glsl")).unwrap();
+    std::fs::write(dir.join("buffer_b.glsl"), good.replace("fragColor = ", "fragColor = nope + ")).unwrap();
+    let mut viewer = Viewer::start(&x, dir, &["--size", "320x180", "passes.toml"]);
+    // The error came before the first frame (the events it was among are kept).
+    let in_buffer_b = |e: &serde_json::Value| {
+        e["event"] == "reload_failed" && e["file"].as_str().is_some_and(|f| f.ends_with("buffer_b.glsl"))
+    };
+    assert_eq!(viewer.count(in_buffer_b), 1, "the start's error, in buffer_b.glsl");
+    std::fs::write(dir.join("buffer_b.glsl"), &good).unwrap();
+    let reloaded = viewer.wait_for(Duration::from_secs(10), "the graph built", |e| e["event"] == "reloaded");
+    assert_eq!(reloaded["what"], "passes", "{reloaded}");
+    // The graph draws, not the built-in scene: red counts frames, green is two behind,
+    // blue is the left edge's x.
+    let area = viewer.image_area();
+    let shot = dir.join("shot.png");
+    x.wait_for_screen(&viewer.window, &shot, Duration::from_secs(10), "the graph's image", |img| {
+        let [r, g, b] = at(img, area, 5, 5);
+        r > 2 && r == g + 2 && b < 10
+    });
+    viewer.quit(&x);
+}
