@@ -75,7 +75,8 @@ impl GraphView {
             errors: BTreeMap::new(),
             warnings: Vec::new(),
         };
-        view.rebuild(gpu, &Disk, events);
+        // An error is kept in `errors` and shown; the viewer goes on.
+        let _ = view.rebuild(gpu, &Disk, events);
         view
     }
 
