@@ -17,13 +17,13 @@ fn shader(rgb: &str) -> String {
     format!("// one colour\r\nvoid main() {{\r\n  gl_FragColor = vec4({rgb}, 1.0);\r\n}}")
 }
 
-fn is_editor(what: &'static str) -> impl Fn(&Value) -> bool {
+pub(crate) fn is_editor(what: &'static str) -> impl Fn(&Value) -> bool {
     move |e| e["event"] == "editor" && e["what"] == what
 }
 
 /// A compile that succeeded (`ok`) or failed. Waiting for the one wanted skips the
 /// compiles of text half typed, which a slow machine can pause long enough to make.
-fn compiled(ok: bool) -> impl Fn(&Value) -> bool {
+pub(crate) fn compiled(ok: bool) -> impl Fn(&Value) -> bool {
     move |e| is_editor("compiled")(e) && e["ok"] == ok
 }
 
@@ -36,7 +36,7 @@ fn image_colour(img: &RgbaImage) -> [u8; 3] {
 
 /// Types `text` into the window with the editor's find bar: Ctrl+F, the text, Enter
 /// (which selects the next match in the editor and gives it the keyboard).
-fn select(x: &Xvfb, viewer: &mut Viewer, text: &str) {
+pub(crate) fn select(x: &Xvfb, viewer: &mut Viewer, text: &str) {
     viewer.key(x, "ctrl+f");
     std::thread::sleep(Duration::from_millis(300));
     x.run("xdotool", &["type", "--delay", "15", text]);

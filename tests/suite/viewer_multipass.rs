@@ -8,6 +8,7 @@ use std::time::Duration;
 use image::RgbaImage;
 
 use crate::common::{gpu, root};
+use crate::viewer_editor::{compiled, is_editor, select};
 use crate::xvfb::{Viewer, Xvfb, require_tools};
 
 /// Copies tests/shaders/multipass/`name` into `dir`.
@@ -149,25 +150,6 @@ fn each_pass_reloads_on_its_own_and_a_broken_one_keeps_drawing() {
     assert!(failed["file"].as_str().is_some_and(|f| f.ends_with("common.glsl")), "{failed}");
     assert_eq!(failed["line"].as_u64(), Some(2), "{failed}");
     viewer.quit(&x);
-}
-
-fn is_editor(what: &'static str) -> impl Fn(&serde_json::Value) -> bool {
-    move |e| e["event"] == "editor" && e["what"] == what
-}
-
-fn compiled(ok: bool) -> impl Fn(&serde_json::Value) -> bool {
-    move |e| is_editor("compiled")(e) && e["ok"] == ok
-}
-
-/// Selects the next `text` in the editor through its find bar (Ctrl+F, the text,
-/// Enter), so that what is typed next replaces it.
-fn select(x: &Xvfb, viewer: &mut Viewer, text: &str) {
-    viewer.key(x, "ctrl+f");
-    std::thread::sleep(Duration::from_millis(300));
-    x.run("xdotool", &["type", "--delay", "15", text]);
-    std::thread::sleep(Duration::from_millis(300));
-    x.run("xdotool", &["key", "Return"]);
-    std::thread::sleep(Duration::from_millis(300));
 }
 
 /// The editor has a tab per pass and Common, Image first; a tab's text compiles as it
