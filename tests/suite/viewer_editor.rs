@@ -204,6 +204,9 @@ fn ask_to_quit(x: &Xvfb, dir: &Path, state: &Path) -> Viewer {
         e["event"] == "trace" && e["size"].as_array().is_some_and(|s| s[0] == 640)
     });
     viewer.press_until(x, "ctrl+e", "the editor opened", is_editor("opened"));
+    // The text takes the keyboard in the frame after the one that opened the editor:
+    // keys sent before it land on the view (seen once in CI: "//" lost, the rest typed).
+    std::thread::sleep(Duration::from_millis(300));
     type_text(x, "// edited");
     viewer.wait_for(Duration::from_secs(5), "compiled", compiled(true));
     viewer.key(x, "Escape");
