@@ -548,6 +548,19 @@ mod tests {
         assert!(bracketed.contains("missing-model.obj") && !bracketed.contains("dir/missing"), "{bracketed}");
     }
 
+    /// Only a file that is not there is missing: the viewer waits for it a moment (an
+    /// editor's save by rename), and reports any other error at once.
+    #[test]
+    fn only_a_file_that_is_not_there_is_missing() {
+        let dir = tempfile::tempdir().unwrap();
+        let gone = Scene::load(&dir.path().join("gone.toml")).unwrap_err();
+        assert!(gone.is_missing_file(), "{gone}");
+        let invalid = Scene::from_toml("[camera\n", "bad.toml").unwrap_err();
+        assert!(!invalid.is_missing_file(), "{invalid}");
+        let a_directory = Scene::load(dir.path()).unwrap_err();
+        assert!(!a_directory.is_missing_file(), "{a_directory}");
+    }
+
     #[test]
     fn a_scene_without_spheres_or_triangles_is_empty() {
         let camera = "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n";
