@@ -94,7 +94,11 @@ impl Layouts {
 
 /// The previous frame's bind group layout: a 2D float texture (binding 0) and its
 /// sampler (binding 1), read by the fragment stage; filtering or not.
-fn texture_sampler_layout(device: &wgpu::Device, label: &str, filterable: bool) -> wgpu::BindGroupLayout {
+pub(crate) fn texture_sampler_layout(
+    device: &wgpu::Device,
+    label: &str,
+    filterable: bool,
+) -> wgpu::BindGroupLayout {
     let sampler =
         if filterable { wgpu::SamplerBindingType::Filtering } else { wgpu::SamplerBindingType::NonFiltering };
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -155,7 +159,8 @@ pub const DISPLAY_ENCODED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgb
 /// a compile each, about 900 ms instead of 40 at 640x360, in every process whose values
 /// are new (docs/benchmarks.md, "The viewer"). Storage buffers are never inlined. Elsewhere
 /// the two cost the same here: the blocks are small and read uniformly.
-const UNIFORM_BLOCK: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: true };
+pub(crate) const UNIFORM_BLOCK: wgpu::BufferBindingType =
+    wgpu::BufferBindingType::Storage { read_only: true };
 
 /// The buffer usage of a block bound as [`UNIFORM_BLOCK`], written from the CPU.
 pub(crate) const UNIFORM_BLOCK_USAGE: wgpu::BufferUsages =
@@ -172,7 +177,7 @@ pub(crate) fn bind_uniforms_as_storage(module: &mut naga::Module) {
     }
 }
 
-fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
+pub(crate) fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::FRAGMENT,

@@ -18,7 +18,9 @@ use crate::gpu::Gpu;
 use crate::gpu_scene::GpuSceneData;
 use crate::keyboard::Keyboard;
 use crate::passes::{Filter, Graph, Input, PassKind, Sampler, Wrap};
-use crate::pipeline::{DISPLAY_ENCODED_FORMAT, UNIFORM_BLOCK_USAGE, build_pass_pipeline};
+use crate::pipeline::{
+    DISPLAY_ENCODED_FORMAT, UNIFORM_BLOCK, UNIFORM_BLOCK_USAGE, build_pass_pipeline, layout_entry,
+};
 use crate::shader::ComposedShader;
 
 use super::channels::View;
@@ -90,21 +92,13 @@ pub fn buffer_format(device: &wgpu::Device) -> wgpu::TextureFormat {
 impl PassGraph {
     /// Builds every pass's pipeline and loads every file its channels name. A file that
     /// cannot be loaded reads as a placeholder and is reported in
-    /// [`PassGraph::warnings`]; a pass that does not build is an error.
+    /// [`PassGraph::warnings`] (a channel reading a missing buffer is
+    /// [`super::open`]'s warning); a pass that does not build is an error.
     pub fn new(gpu: &Gpu, passes: Vec<ComposedPass>) -> Result<PassGraph, GraphError> {
         let device = &gpu.device;
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("pass frame layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only: true },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
+            entries: &[layout_entry(0, UNIFORM_BLOCK)],
         });
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pass frame"),
@@ -139,7 +133,6 @@ impl PassGraph {
             warnings: Vec::new(),
         };
         media::write_keyboard(&gpu.queue, &graph.keyboard, &Keyboard::default());
-        let kinds: Vec<PassKind> = passes.iter().map(|p| p.kind).collect();
         graph.mipmapped = mipmapped_buffers(&passes);
         if !graph.mipmapped.is_empty() {
             graph.downsampler = Some(Downsampler::new(device, graph.buffer_format));
@@ -154,19 +147,6 @@ impl PassGraph {
             graph.passes.push(gpu_pass);
         }
         graph.passes.sort_by_key(|p| p.kind);
-        for pass in &graph.passes {
-            for (k, channel) in pass.channels.iter().enumerate() {
-                if let Input::Buffer(buffer) = channel.input
-                    && !kinds.contains(&buffer)
-                {
-                    graph.warnings.push(format!(
-                        "{} reads {} on iChannel{k}, which the shader does not have: it reads black",
-                        pass.kind.title(),
-                        buffer.title()
-                    ));
-                }
-            }
-        }
         Ok(graph)
     }
 
