@@ -126,7 +126,7 @@ pub fn load(path: &Path) -> Result<ObjModel, ObjError> {
         ));
     }
     let file = std::fs::File::open(path).map_err(|e| error(None, format!("cannot read model: {e}")))?;
-    let progress = (metadata.len() >= PROGRESS_BAR_BYTES).then(|| progress_bar(path, metadata.len()));
+    let progress = progress_bar(path, metadata.len());
     let mut reader =
         CountingReader { inner: BufReader::new(file), lines: 0, bytes: 0, last_was_newline: true, progress };
     let directory = path.parent().unwrap_or(Path::new(".")).to_path_buf();
@@ -208,15 +208,18 @@ pub fn load(path: &Path) -> Result<ObjModel, ObjError> {
     Ok(model)
 }
 
-/// The progress bar of reading a large model of `bytes`: drawn on stderr when it is a
-/// terminal, hidden otherwise (indicatif's default).
-fn progress_bar(path: &Path, bytes: u64) -> indicatif::ProgressBar {
+/// The progress bar of reading a model of `bytes`, if it is large enough to have one:
+/// drawn on stderr when it is a terminal, hidden otherwise (indicatif's default).
+fn progress_bar(path: &Path, bytes: u64) -> Option<indicatif::ProgressBar> {
+    if bytes < PROGRESS_BAR_BYTES {
+        return None;
+    }
     let bar = indicatif::ProgressBar::new(bytes).with_message(path.display().to_string());
     bar.set_style(
         indicatif::ProgressStyle::with_template("{msg} {wide_bar} {bytes}/{total_bytes} {eta}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    bar
+    Some(bar)
 }
 
 fn describe(e: &tobj::LoadError) -> String {
@@ -277,6 +280,39 @@ mod tests {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
         path
+    }
+
+    #[test]
+    fn only_large_models_have_a_progress_bar() {
+        let path = Path::new("big.obj");
+        assert!(progress_bar(path, PROGRESS_BAR_BYTES - 1).is_none());
+        let bar = progress_bar(path, PROGRESS_BAR_BYTES).expect("a model of the threshold's size has a bar");
+        assert_eq!(bar.length(), Some(PROGRESS_BAR_BYTES));
+    }
+
+    #[test]
+    fn the_reader_counts_lines_and_bytes_and_moves_the_bar_once_a_mebibyte() {
+        let text = "v 0 0 0\nv 1 0 0\nf 1 2";
+        let bar = indicatif::ProgressBar::hidden();
+        let mut reader = CountingReader {
+            inner: BufReader::new(text.as_bytes()),
+            lines: 0,
+            bytes: 0,
+            last_was_newline: true,
+            progress: Some(bar.clone()),
+        };
+        let mut read = String::new();
+        reader.read_to_string(&mut read).unwrap();
+        assert_eq!(read, text, "Read passes the bytes through");
+        assert_eq!((reader.lines, reader.bytes), (2, text.len() as u64));
+        assert_eq!(reader.current_line(), 3, "the last line has no newline: it is the one being read");
+        assert_eq!(bar.position(), 0, "less than a mebibyte read: the bar has not moved");
+        // The bar moves when the count crosses a mebibyte, to the count, and not between.
+        reader.advance(0, None, (1 << 20) - 1);
+        assert_eq!(bar.position(), reader.bytes);
+        let at_the_crossing = reader.bytes;
+        reader.advance(0, None, 1000);
+        assert_eq!(bar.position(), at_the_crossing);
     }
 
     #[test]
