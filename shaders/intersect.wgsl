@@ -244,22 +244,29 @@ fn intersect_triangle_watertight(ray: PreparedRay, triangle: Triangle, t_min: f3
     return vec3<f32>(t, e1 * inv_det, e2 * inv_det);
 }
 
-// The closest hit in (t_min, t_max), by brute force or through the BVH.
+// The closest hit in (t_min, t_max): spheres and triangles by brute force or through
+// the BVH, then every plane, quadric and torus (shaders/shapes.wgsl).
 fn closest_hit(ray: Ray, t_min: f32, t_max: f32) -> Hit {
     let prepared = prepare_ray(ray);
+    var hit: Hit;
     if ACCEL == ACCEL_BVH {
-        return closest_hit_bvh(prepared, t_min, t_max);
+        hit = closest_hit_bvh(prepared, t_min, t_max);
+    } else {
+        hit = closest_hit_brute(prepared, t_min, t_max);
     }
-    return closest_hit_brute(prepared, t_min, t_max);
+    return closest_shape(ray, t_min, hit);
 }
 
 // Whether anything lies on the ray strictly between t = 0 and t_max: a shadow ray.
 fn occluded(ray: Ray, t_max: f32) -> bool {
     let prepared = prepare_ray(ray);
+    var blocked: bool;
     if ACCEL == ACCEL_BVH {
-        return occluded_bvh(prepared, t_max);
+        blocked = occluded_bvh(prepared, t_max);
+    } else {
+        blocked = occluded_brute(prepared, t_max);
     }
-    return occluded_brute(prepared, t_max);
+    return blocked || occluded_by_shape(ray, t_max);
 }
 
 // The lecture's loop: every object, keep the closest hit.

@@ -18,7 +18,8 @@
 //   accumulated             frames already averaged into `previous_frame` (0: none)
 //   aperture, focus         the thin lens (docs/design.md §1.8): lens radius (0: pinhole)
 //                           and the eye's distance to the plane in focus, world units
-//   *_count                 valid entries of the scene arrays below
+//   *_count                 valid entries of the scene arrays below (`shape_count` last,
+//                           after `time_delta`)
 struct Frame {
     eye: vec3<f32>,
     sphere_count: u32,
@@ -49,6 +50,7 @@ struct Frame {
     clicks: vec4<f32>,
     // Seconds since the previous frame.
     time_delta: f32,
+    shape_count: u32,
 }
 
 // Keep in sync with `GpuSphere` in src/gpu_scene.rs.
@@ -125,6 +127,37 @@ struct Ray {
     direction: vec3<f32>,
 }
 
+// Keep in sync with `GpuShape` in src/gpu_scene.rs (docs/design.md §17): a plane,
+// quadric or torus in its own coordinates, whose origin is `center` and whose axes are
+// `axis_x`, `axis_y`, `axis_z` (orthonormal; z is a plane's normal and a torus's axis).
+//   kind      SHAPE_PLANE, SHAPE_QUADRIC or SHAPE_TORUS
+//   bound     a plane's: 0 none, 1 the rectangle |x| <= p0.x, |y| <= p0.y, 2 the disc of
+//             radius p0.x; a quadric's: 1 when clipped to [clip_min, clip_max]
+//   p0..p2    a torus's (major, minor) radii in p0.xy; a quadric's coefficients A..J of
+//             A x^2 + B y^2 + C z^2 + D xy + E xz + F yz + G x + H y + I z + J in p0, p1, p2.xy
+struct Shape {
+    center: vec3<f32>,
+    kind: u32,
+    axis_x: vec3<f32>,
+    material: u32,
+    axis_y: vec3<f32>,
+    bound: u32,
+    axis_z: vec3<f32>,
+    _padding0: u32,
+    p0: vec4<f32>,
+    p1: vec4<f32>,
+    p2: vec4<f32>,
+    clip_min: vec3<f32>,
+    _padding1: u32,
+    clip_max: vec3<f32>,
+    _padding2: u32,
+}
+
+// Shape.kind: src/gpu_scene.rs's SHAPE_* (checked by tests/suite/shader_layout.rs).
+const SHAPE_PLANE: u32 = 0u;
+const SHAPE_QUADRIC: u32 = 1u;
+const SHAPE_TORUS: u32 = 2u;
+
 // Keep in sync with `GpuBvhNode` in src/gpu_scene.rs (docs/design.md §9): one node of
 // the bounding volume hierarchy over spheres and triangles, depth-first. A leaf has
 // `count > 0` primitives, `bvh_primitives[left_or_first ..][.. count]`; an interior node
@@ -151,6 +184,8 @@ const BVH_STACK_SIZE: u32 = 32u;
 // the scene has no objects).
 @group(0) @binding(5) var<storage, read> bvh_nodes: array<BvhNode>;
 @group(0) @binding(6) var<storage, read> bvh_primitives: array<u32>;
+// Planes, quadrics and tori, tested by every ray after the tree.
+@group(0) @binding(7) var<storage, read> shapes: array<Shape>;
 
 // The previous frame, GLSL Sandbox's `backbuffer`: what this shader drew last frame, the
 // same size as the target (black in the first frame and in headless renders).

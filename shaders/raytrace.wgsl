@@ -70,6 +70,13 @@ override HAS_CHECKER: bool = true;
 override HAS_HIGHLIGHTS: bool = true;
 override HAS_POINT_LIGHTS: bool = true;
 override HAS_DIRECTIONAL_LIGHTS: bool = true;
+override HAS_PLANES: bool = true;
+override HAS_QUADRICS: bool = true;
+override HAS_TORI: bool = true;
+// QUADRIC_FORM: the textbook quadratic or the stable form (shaders/shapes.wgsl).
+// TORUS_FORM: the quartic's closed form, the closed form polished, or bracketed.
+override QUADRIC_FORM: u32 = QUADRIC_LECTURE;
+override TORUS_FORM: u32 = TORUS_CLOSED;
 const SPHERE_LECTURE: u32 = 0u;
 const SPHERE_STABLE: u32 = 1u;
 const TRIANGLE_CRAMER: u32 = 0u;
@@ -90,6 +97,7 @@ const SHADOW_EPSILON: f32 = 1.0e-4;
 const HIT_NONE: u32 = 0u;
 const HIT_SPHERE: u32 = 1u;
 const HIT_TRIANGLE: u32 = 2u;
+const HIT_SHAPE: u32 = 3u;
 
 
 // The closest hit found so far: which object and where along the ray. The surface
@@ -116,6 +124,8 @@ struct Surface {
 
 // Rays against spheres and triangles, closest hit and shadow test.
 #include "intersect.wgsl"
+// Rays against planes, quadrics and tori.
+#include "shapes.wgsl"
 
 // Flips `n` to the side the ray comes from: surfaces are two-sided.
 fn face_forward(n: vec3<f32>, direction: vec3<f32>) -> vec3<f32> {
@@ -128,6 +138,9 @@ fn face_forward(n: vec3<f32>, direction: vec3<f32>) -> vec3<f32> {
 // OFFSET_SCALE_AWARE it is recomputed from the surface instead: from the barycentrics
 // on a triangle, projected back onto a sphere.
 fn surface_at(ray: Ray, hit: Hit) -> Surface {
+    if (HAS_PLANES || HAS_QUADRICS || HAS_TORI) && hit.kind == HIT_SHAPE {
+        return shape_surface(ray, hit);
+    }
     var position = ray.origin + hit.t * ray.direction;
     if HAS_SPHERES && (!HAS_TRIANGLES || hit.kind == HIT_SPHERE) {
         let sphere = spheres[hit.index];

@@ -91,6 +91,36 @@ pub enum Accel {
 }
 variant!(Accel[None, Bvh]);
 
+/// How rays are intersected with quadrics (docs/design.md §17.2). The discriminants are
+/// the values of the shader's `QUADRIC_FORM` (its `QUADRIC_*` constants).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum QuadricForm {
+    /// The textbook quadratic formula: misses rays along an axis where `a = 0`, and
+    /// cancels where `a` is small or the eye is far.
+    #[default]
+    Lecture = 0,
+    /// The ray restarted near the shape, then Press et al.'s `q` form of the roots.
+    Stable = 1,
+}
+variant!(QuadricForm[Lecture, Stable]);
+
+/// How rays are intersected with tori (docs/design.md §17.3). The discriminants are the
+/// values of the shader's `TORUS_FORM` (its `TORUS_*` constants).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum TorusForm {
+    /// Ferrari's closed form of the quartic, from the ray as given.
+    #[default]
+    Closed = 0,
+    /// The closed form's roots polished by Newton steps on the torus's own function.
+    Polished = 1,
+    /// Every root isolated between the derivatives' roots and refined (Yuksel 2022),
+    /// from the ray restarted near the torus.
+    Bracketed = 2,
+}
+variant!(TorusForm[Closed, Polished, Bracketed]);
+
 crate::knob_table::knob_table! {
     // Knob => field: kind, auto decides it, pipeline constant, panel label, what it does.
 
@@ -117,6 +147,12 @@ crate::knob_table::knob_table! {
     /// How rays find the objects: brute force (none, the lecture's loop) or the BVH.
     Accel => accel: Variants<Accel>, true, "ACCEL", "accel",
         "How rays find objects (none: brute force, the lecture's loop)";
+    /// Quadric intersection.
+    Quadric => quadric: Variants<QuadricForm>, false, "QUADRIC_FORM", "quadric",
+        "Quadric intersection";
+    /// Torus intersection.
+    Torus => torus: Variants<TorusForm>, false, "TORUS_FORM", "torus",
+        "Torus intersection: closed form, polished, bracketed";
 }
 
 /// Which knobs follow `auto`: those the file, the command line and the panel left open.
@@ -280,6 +316,8 @@ mod tests {
             depth: 7,
             fresnel: Fresnel::Exact,
             accel: Accel::None,
+            quadric: QuadricForm::Stable,
+            torus: TorusForm::Bracketed,
             progressive: false,
             lens: true,
         };
@@ -294,7 +332,9 @@ mod tests {
                 ("SAMPLES_PER_AXIS", 3.0),
                 ("DEPTH", 7.0),
                 ("FRESNEL", 1.0),
-                ("ACCEL", 0.0)
+                ("ACCEL", 0.0),
+                ("QUADRIC_FORM", 1.0),
+                ("TORUS_FORM", 2.0)
             ]
         );
         assert_eq!(Accuracy::default().constants()[5], ("SAMPLES_PER_AXIS", 1.0));
@@ -332,6 +372,8 @@ mod tests {
             .chain(OffsetMethod::ALL.iter().map(ToString::to_string))
             .chain(Fresnel::ALL.iter().map(ToString::to_string))
             .chain(Accel::ALL.iter().map(ToString::to_string))
+            .chain(QuadricForm::ALL.iter().map(ToString::to_string))
+            .chain(TorusForm::ALL.iter().map(ToString::to_string))
             .collect();
         assert_eq!(
             names,
@@ -346,12 +388,18 @@ mod tests {
                 "schlick",
                 "exact",
                 "none",
-                "bvh"
+                "bvh",
+                "lecture",
+                "stable",
+                "closed",
+                "polished",
+                "bracketed"
             ]
         );
         assert_eq!(
             Accuracy { samples: 4, depth: 3, ..Accuracy::default() }.to_string(),
-            "sphere lecture, triangle cramer, offset fixed, 4 spp, depth 3, fresnel schlick, accel bvh"
+            "sphere lecture, triangle cramer, offset fixed, 4 spp, depth 3, fresnel schlick, accel bvh, \
+             quadric lecture, torus closed"
         );
     }
 

@@ -200,7 +200,7 @@ fn pick(knob: Knob, view: &ViewFacts, geometry: &GeometryFacts) -> Option<(u32, 
         Knob::Triangle => Some(numbered(triangle_pick(geometry))),
         Knob::Offset => Some(numbered(offset_pick(view))),
         Knob::Accel => Some(numbered(accel_pick(geometry))),
-        Knob::Samples | Knob::Depth | Knob::Fresnel => None,
+        Knob::Samples | Knob::Depth | Knob::Fresnel | Knob::Quadric | Knob::Torus => None,
     }
 }
 

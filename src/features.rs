@@ -3,8 +3,8 @@
 //! present. Each is a pipeline-overridable `HAS_*` constant of shaders/raytrace.wgsl;
 //! off, its code folds away when the pipeline is built.
 
-use crate::accuracy::{Accuracy, Fresnel, SphereForm, TriangleForm};
-use crate::scene::{LightKind, Material, MaterialKind, Scene};
+use crate::accuracy::{Accuracy, Fresnel, QuadricForm, SphereForm, TorusForm, TriangleForm};
+use crate::scene::{LightKind, Material, MaterialKind, Scene, ShapeKind};
 
 /// The features of a scene that the built-in ray tracer can leave out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -25,6 +25,12 @@ pub struct Features {
     pub point_lights: bool,
     /// Any directional light.
     pub directional_lights: bool,
+    /// Any plane.
+    pub planes: bool,
+    /// Any quadric: its forms' code.
+    pub quadrics: bool,
+    /// Any torus: the quartic solvers.
+    pub tori: bool,
 }
 
 /// A feature's shader constant (none for mirrors: a mirror's reflection is code glass
@@ -33,7 +39,7 @@ pub struct Features {
 type Feature = (Option<&'static str>, &'static str, fn(&Features) -> bool);
 
 /// Every feature.
-const FEATURES: [Feature; 8] = [
+const FEATURES: [Feature; 11] = [
     (Some("HAS_SPHERES"), "spheres", |f| f.spheres),
     (Some("HAS_TRIANGLES"), "triangles", |f| f.triangles),
     (None, "mirrors", |f| f.mirrors),
@@ -42,6 +48,9 @@ const FEATURES: [Feature; 8] = [
     (Some("HAS_HIGHLIGHTS"), "highlights", |f| f.highlights),
     (Some("HAS_POINT_LIGHTS"), "point lights", |f| f.point_lights),
     (Some("HAS_DIRECTIONAL_LIGHTS"), "directional lights", |f| f.directional_lights),
+    (Some("HAS_PLANES"), "planes", |f| f.planes),
+    (Some("HAS_QUADRICS"), "quadrics", |f| f.quadrics),
+    (Some("HAS_TORI"), "tori", |f| f.tori),
 ];
 
 impl Features {
@@ -55,15 +64,22 @@ impl Features {
         highlights: true,
         point_lights: true,
         directional_lights: true,
+        planes: true,
+        quadrics: true,
+        tori: true,
     };
 
     /// What `scene` uses. Every material counts, used by an object or not: the viewer's
     /// material editor changes materials in place ([`Features::with_materials`]).
     pub fn of(scene: &Scene) -> Features {
         let lights = |pick: fn(&LightKind) -> bool| scene.lights.iter().any(|l| pick(&l.kind));
+        let shapes = |pick: fn(&ShapeKind) -> bool| scene.shapes.iter().any(|s| pick(&s.kind));
         Features {
             spheres: !scene.spheres.is_empty(),
             triangles: !scene.triangles.is_empty(),
+            planes: shapes(|k| matches!(k, ShapeKind::Plane { .. })),
+            quadrics: shapes(|k| matches!(k, ShapeKind::Quadric { .. })),
+            tori: shapes(|k| matches!(k, ShapeKind::Torus { .. })),
             point_lights: lights(|k| matches!(k, LightKind::Point { .. })),
             directional_lights: lights(|k| matches!(k, LightKind::Directional { .. })),
             ..Features::ALL
@@ -126,13 +142,15 @@ impl Features {
     /// same at every depth, and at depth 0 the bounce loop folds away: 1.5x faster on
     /// lavapipe for the diffuse default scene, docs/design.md §7.1); the Fresnel knob
     /// only with glass; the sphere and triangle forms only where there are spheres and
-    /// triangles.
+    /// triangles, the quadric and torus forms where there are quadrics and tori.
     pub fn built_accuracy(&self, accuracy: Accuracy) -> Accuracy {
         Accuracy {
             depth: if self.reflective() { accuracy.depth } else { 0 },
             fresnel: if self.glass { accuracy.fresnel } else { Fresnel::default() },
             sphere: if self.spheres { accuracy.sphere } else { SphereForm::default() },
             triangle: if self.triangles { accuracy.triangle } else { TriangleForm::default() },
+            quadric: if self.quadrics { accuracy.quadric } else { QuadricForm::default() },
+            torus: if self.tori { accuracy.torus } else { TorusForm::default() },
             ..accuracy
         }
     }
@@ -215,11 +233,14 @@ mod tests {
             highlights: false,
             point_lights: false,
             directional_lights: true,
+            planes: false,
+            quadrics: false,
+            tori: false,
         };
         let on: Vec<&str> = only_glass.constants().filter(|(_, v)| *v == 1.0).map(|(c, _)| c).collect();
         assert_eq!(on, ["HAS_GLASS", "HAS_DIRECTIONAL_LIGHTS"]);
         let all: Vec<(&str, f64)> = Features::ALL.constants().collect();
-        assert!(all.iter().all(|(_, v)| *v == 1.0) && all.len() == 7, "{all:?}");
+        assert!(all.iter().all(|(_, v)| *v == 1.0) && all.len() == 10, "{all:?}");
         let a = Accuracy { depth: 3, accel: crate::accuracy::Accel::None, ..Accuracy::default() };
         assert_eq!(only_glass.describe(a), "glass, directional lights; brute force; depth 3");
         let dull = Features { glass: false, ..only_glass };
@@ -254,6 +275,9 @@ mod tests {
             highlights: false,
             point_lights: false,
             directional_lights: false,
+            planes: false,
+            quadrics: false,
+            tori: false,
         };
         let built = |f: Features| f.built_accuracy(a);
         assert_eq!(built(none), Accuracy { depth: 0, ..Accuracy::default() });

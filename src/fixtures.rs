@@ -18,6 +18,8 @@ pub const REFERENCE_ACCURACY: Accuracy = Accuracy {
     depth: crate::accuracy::DEFAULT_DEPTH,
     fresnel: crate::accuracy::Fresnel::Exact,
     accel: crate::accuracy::Accel::Bvh,
+    quadric: crate::accuracy::QuadricForm::Stable,
+    torus: crate::accuracy::TorusForm::Bracketed,
     progressive: false,
     lens: false,
 };
@@ -32,6 +34,7 @@ pub fn test_scene(camera: Camera, spheres: Vec<Sphere>, triangles: Vec<Triangle>
         materials: vec![Material::diffuse(DVec3::splat(0.8))],
         spheres,
         triangles,
+        shapes: vec![],
         lights: vec![Light {
             kind: LightKind::Directional { direction: DVec3::new(-0.3, -1.0, -0.5).normalize() },
             color: DVec3::ONE,

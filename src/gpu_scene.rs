@@ -61,7 +61,9 @@ pub struct FrameUniforms {
     pub clicks: [f32; 4],
     /// Seconds since the previous frame.
     pub time_delta: f32,
-    pub _padding: [u32; 3],
+    /// Number of valid entries in the shape buffer.
+    pub shape_count: u32,
+    pub _padding: [u32; 2],
 }
 const _: () = assert!(size_of::<FrameUniforms>() == 208);
 
@@ -261,6 +263,90 @@ pub fn round_up(x: f64) -> f32 {
     if f64::from(f) < x { f.next_up() } else { f }
 }
 
+/// Mirrors `struct Shape` in shaders/prelude.wgsl: keep in sync. A plane, quadric or
+/// torus in its own coordinates (docs/design.md §17).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuShape {
+    /// The origin of the shape's coordinates.
+    pub center: [f32; 3],
+    /// [`SHAPE_PLANE`], [`SHAPE_QUADRIC`] or [`SHAPE_TORUS`].
+    pub kind: u32,
+    /// The shape's x axis in the world.
+    pub axis_x: [f32; 3],
+    /// Index into the material buffer.
+    pub material: u32,
+    /// The shape's y axis.
+    pub axis_y: [f32; 3],
+    /// A plane's bound (0 none, 1 rectangle, 2 disc); a quadric's clip (1 clipped).
+    pub bound: u32,
+    /// The shape's z axis: a plane's normal, a torus's axis.
+    pub axis_z: [f32; 3],
+    pub _padding0: u32,
+    /// The parameters: a plane's extent, a torus's radii, a quadric's A..D.
+    pub p0: [f32; 4],
+    /// A quadric's E..H.
+    pub p1: [f32; 4],
+    /// A quadric's I, J.
+    pub p2: [f32; 4],
+    /// A quadric's clip box, in the shape's coordinates.
+    pub clip_min: [f32; 3],
+    pub _padding1: u32,
+    /// The clip box's far corner.
+    pub clip_max: [f32; 3],
+    pub _padding2: u32,
+}
+
+/// [`GpuShape::kind`] of a plane: the prelude's `SHAPE_PLANE`.
+pub const SHAPE_PLANE: u32 = 0;
+
+/// [`GpuShape::kind`] of a quadric: the prelude's `SHAPE_QUADRIC`.
+pub const SHAPE_QUADRIC: u32 = 1;
+
+/// [`GpuShape::kind`] of a torus: the prelude's `SHAPE_TORUS`.
+pub const SHAPE_TORUS: u32 = 2;
+
+impl GpuShape {
+    /// The shape rounded to f32 in the shader's layout.
+    pub fn from_shape(shape: &crate::scene::Shape) -> GpuShape {
+        use crate::scene::ShapeKind;
+        let f = |x: f64| x as f32;
+        let mut out = GpuShape {
+            center: f32x3(shape.center),
+            kind: SHAPE_PLANE,
+            axis_x: f32x3(shape.axes[0]),
+            material: shape.material,
+            axis_y: f32x3(shape.axes[1]),
+            bound: 0,
+            axis_z: f32x3(shape.axes[2]),
+            ..GpuShape::zeroed()
+        };
+        match shape.kind {
+            ShapeKind::Plane { bound } => {
+                let (code, extent) = crate::reference::plane_bound(bound);
+                out.bound = code;
+                out.p0 = [f(extent[0]), f(extent[1]), 0.0, 0.0];
+            }
+            ShapeKind::Quadric { coefficients: q, clip } => {
+                out.kind = SHAPE_QUADRIC;
+                out.p0 = [f(q[0]), f(q[1]), f(q[2]), f(q[3])];
+                out.p1 = [f(q[4]), f(q[5]), f(q[6]), f(q[7])];
+                out.p2 = [f(q[8]), f(q[9]), 0.0, 0.0];
+                if let Some([lo, hi]) = clip {
+                    out.bound = 1;
+                    out.clip_min = f32x3(lo);
+                    out.clip_max = f32x3(hi);
+                }
+            }
+            ShapeKind::Torus { major, minor } => {
+                out.kind = SHAPE_TORUS;
+                out.p0 = [f(major), f(minor), 0.0, 0.0];
+            }
+        }
+        out
+    }
+}
+
 /// [`GpuLight::kind`] of a point light: the prelude's `LIGHT_POINT`.
 pub const LIGHT_POINT: u32 = 0;
 
@@ -282,6 +368,8 @@ pub struct GpuSceneData {
     pub materials: Vec<GpuMaterial>,
     /// One entry per light.
     pub lights: Vec<GpuLight>,
+    /// One entry per plane, quadric and torus.
+    pub shapes: Vec<GpuShape>,
     /// Background, linear RGB.
     pub background: [f32; 3],
     /// Ambient light, linear RGB.
@@ -341,6 +429,7 @@ impl GpuSceneData {
                     }
                 })
                 .collect(),
+            shapes: scene.shapes.iter().map(GpuShape::from_shape).collect(),
             background: f32x3(scene.background),
             ambient: f32x3(scene.ambient),
         }
@@ -374,7 +463,8 @@ impl GpuSceneData {
             surface: frame.surface,
             clicks: frame.clicks,
             time_delta: frame.time_delta,
-            _padding: [0; 3],
+            shape_count: self.shapes.len() as u32,
+            _padding: [0; 2],
         }
     }
 }

@@ -73,6 +73,7 @@ impl Layouts {
                 layout_entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
                 layout_entry(5, wgpu::BufferBindingType::Storage { read_only: true }),
                 layout_entry(6, wgpu::BufferBindingType::Storage { read_only: true }),
+                layout_entry(7, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
         let params = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -578,8 +579,13 @@ mod tests {
 
     impl SourceFiles for Files<'_> {
         fn read(&self, path: &Path) -> std::io::Result<String> {
-            let intersect = path.file_name().is_some_and(|n| n == "intersect.wgsl");
-            Ok(if intersect { self.intersect } else { self.main }.to_string())
+            let name = path.file_name().and_then(|n| n.to_str());
+            Ok(match name {
+                Some("intersect.wgsl") => self.intersect,
+                Some("shapes.wgsl") => crate::shader::SHAPES_WGSL,
+                _ => self.main,
+            }
+            .to_string())
         }
     }
 

@@ -4,7 +4,9 @@
 use wgpu::util::DeviceExt;
 
 use crate::frame::RenderError;
-use crate::gpu_scene::{GpuBvh, GpuBvhNode, GpuLight, GpuMaterial, GpuSceneData, GpuSphere, GpuTriangle};
+use crate::gpu_scene::{
+    GpuBvh, GpuBvhNode, GpuLight, GpuMaterial, GpuSceneData, GpuShape, GpuSphere, GpuTriangle,
+};
 use crate::scene::Material;
 
 /// The scene's GPU buffers and the bind group that ties them to the pipeline.
@@ -13,8 +15,8 @@ pub(crate) struct SceneBuffers {
     pub(crate) bind_group: wgpu::BindGroup,
     // The buffers are owned by the bind group too; kept here so that the materials can
     // be rewritten in place, and they are dropped with the scene. Spheres, triangles,
-    // materials, lights, BVH nodes, BVH primitives.
-    buffers: [wgpu::Buffer; 6],
+    // materials, lights, BVH nodes, BVH primitives, shapes.
+    buffers: [wgpu::Buffer; 7],
     /// The tree, shared with the next scene while the geometry stays the same.
     pub(crate) bvh: std::sync::Arc<GpuBvh>,
 }
@@ -59,6 +61,7 @@ pub(crate) fn upload_scene(
     let lights = storage("lights", bytemuck::cast_slice(&data.lights), size_of::<GpuLight>())?;
     let nodes = storage("BVH nodes", bytemuck::cast_slice(&bvh.nodes), size_of::<GpuBvhNode>())?;
     let primitives = storage("BVH primitives", bytemuck::cast_slice(&bvh.primitives), size_of::<u32>())?;
+    let shapes = storage("shapes", bytemuck::cast_slice(&data.shapes), size_of::<GpuShape>())?;
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("raytrace scene bind group"),
         layout,
@@ -70,12 +73,13 @@ pub(crate) fn upload_scene(
             wgpu::BindGroupEntry { binding: 4, resource: lights.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 5, resource: nodes.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 6, resource: primitives.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 7, resource: shapes.as_entire_binding() },
         ],
     });
     Ok(SceneBuffers {
         data,
         bind_group,
-        buffers: [spheres, triangles, materials, lights, nodes, primitives],
+        buffers: [spheres, triangles, materials, lights, nodes, primitives, shapes],
         bvh,
     })
 }

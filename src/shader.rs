@@ -27,14 +27,22 @@ pub const RAYTRACE_WGSL: &str = include_str!("../shaders/raytrace.wgsl");
 /// The built-in ray tracer's intersection routines, `#include`d by [`RAYTRACE_WGSL`].
 pub const INTERSECT_WGSL: &str = include_str!("../shaders/intersect.wgsl");
 
-/// The built-in shader's files, embedded: `intersect.wgsl` is [`INTERSECT_WGSL`], any
+/// The built-in ray tracer's planes, quadrics and tori, `#include`d by [`RAYTRACE_WGSL`].
+pub const SHAPES_WGSL: &str = include_str!("../shaders/shapes.wgsl");
+
+/// The files the built-in ray tracer includes, by name, embedded.
+pub const BUILTIN_INCLUDES: [(&str, &str); 2] = [("intersect.wgsl", INTERSECT_WGSL), ("shapes.wgsl", SHAPES_WGSL)];
+
+/// The built-in shader's files, embedded: its includes are [`BUILTIN_INCLUDES`], any
 /// other name the main file given (the built-in tracer, or a variant of it in tests).
 pub struct BuiltinFiles<'a>(pub &'a str);
 
 impl SourceFiles for BuiltinFiles<'_> {
     fn read(&self, path: &Path) -> std::io::Result<String> {
-        if path.file_name().is_some_and(|n| n == "intersect.wgsl") {
-            return Ok(INTERSECT_WGSL.to_string());
+        for (name, text) in BUILTIN_INCLUDES {
+            if path.file_name().is_some_and(|n| n == name) {
+                return Ok(text.to_string());
+            }
         }
         Ok(self.0.to_string())
     }

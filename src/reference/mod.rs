@@ -35,6 +35,8 @@ pub enum HitKind {
     Sphere,
     /// `Scene::triangles[index]`.
     Triangle,
+    /// `Scene::shapes[index]`: a plane, quadric or torus.
+    Shape,
 }
 
 /// The shader's `Hit`: the closest hit so far.
@@ -308,6 +310,14 @@ pub fn intersect_triangle_cramer(ray: &Ray, triangle: &Triangle, t_min: f64, t_m
 mod kernels;
 pub use kernels::{kernels_f32, kernels_f64};
 
+mod shape_kernels;
+pub use shape_kernels::{shapes_f32, shapes_f64};
+
+mod shapes;
+pub use shapes::{intersect_shape, plane_bound};
+#[cfg(test)]
+mod shape_tests;
+
 mod whitted;
 pub use whitted::{
     Refraction, fresnel_exact, fresnel_reflectance, fresnel_schlick, reflect_direction, refract_direction,
@@ -345,6 +355,9 @@ fn surface_at(frame: &Frame, ray: &Ray, hit: &Hit) -> Surface {
             entering: outward.dot(ray.direction) < 0.0,
             material: sphere.material,
         };
+    }
+    if hit.kind == HitKind::Shape {
+        return shapes::shape_surface(&scene.shapes[hit.index], ray, hit.t, position, scale_aware);
     }
     let triangle = &scene.triangles[hit.index];
     let [a, b, c] = triangle.vertices;

@@ -8,8 +8,8 @@
 use glam::{DVec3, Vec3};
 
 use super::{
-    Frame, Hit, HitKind, intersect_sphere, intersect_triangle_cramer, intersect_triangle_moller_trumbore,
-    kernels_f32, kernels_f64,
+    Frame, Hit, HitKind, intersect_shape, intersect_sphere, intersect_triangle_cramer,
+    intersect_triangle_moller_trumbore, kernels_f32, kernels_f64,
 };
 use crate::accuracy::{Accel, SphereForm, TriangleForm};
 use crate::bvh::{Aabb, Bvh, TRIANGLE_BIT};
@@ -70,22 +70,41 @@ fn intersect_triangle(
     }
 }
 
-/// Twin of `closest_hit` in the shader.
+/// Twin of `closest_hit` in the shader: spheres and triangles by brute force or through
+/// the tree, then every plane, quadric and torus.
 pub(super) fn closest_hit(frame: &Frame, ray: &Ray, t_min: f64, t_max: f64) -> Hit {
     let prepared = prepare_ray(ray);
-    match frame.bvh {
+    let hit = match frame.bvh {
         Some(bvh) => closest_hit_bvh(frame, bvh, &prepared, t_min, t_max),
         None => closest_hit_brute(frame, &prepared, t_min, t_max),
-    }
+    };
+    closest_shape(frame, ray, t_min, hit)
 }
 
 /// Twin of `occluded` in the shader.
 pub(super) fn occluded(frame: &Frame, ray: &Ray, t_max: f64) -> bool {
     let prepared = prepare_ray(ray);
-    match frame.bvh {
+    let blocked = match frame.bvh {
         Some(bvh) => occluded_bvh(frame, bvh, &prepared, t_max),
         None => occluded_brute(frame, &prepared, t_max),
+    };
+    blocked || occluded_by_shape(frame, ray, t_max)
+}
+
+/// Twin of `closest_shape` in the shader: `hit`, or a plane, quadric or torus closer.
+fn closest_shape(frame: &Frame, ray: &Ray, t_min: f64, mut hit: Hit) -> Hit {
+    for (i, shape) in frame.scene.shapes.iter().enumerate() {
+        let t = intersect_shape(&frame.accuracy, ray, shape, t_min, hit.t);
+        if t < hit.t {
+            hit = Hit { t, kind: HitKind::Shape, index: i, beta: 0.0, gamma: 0.0 };
+        }
     }
+    hit
+}
+
+/// Twin of `occluded_by_shape` in the shader.
+fn occluded_by_shape(frame: &Frame, ray: &Ray, t_max: f64) -> bool {
+    frame.scene.shapes.iter().any(|shape| intersect_shape(&frame.accuracy, ray, shape, 0.0, t_max) < t_max)
 }
 
 fn closest_hit_brute(frame: &Frame, ray: &PreparedRay, t_min: f64, t_max: f64) -> Hit {

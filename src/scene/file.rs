@@ -35,6 +35,12 @@ pub(super) struct SceneFile {
     meshes: Vec<Spanned<MeshFile>>,
     #[serde(default)]
     lights: Vec<Spanned<LightFile>>,
+    #[serde(default)]
+    planes: Vec<Spanned<super::shape_file::PlaneFile>>,
+    #[serde(default)]
+    quadrics: Vec<Spanned<super::shape_file::QuadricFile>>,
+    #[serde(default)]
+    tori: Vec<Spanned<super::shape_file::TorusFile>>,
 }
 
 #[derive(Deserialize)]
@@ -208,6 +214,17 @@ impl Validator<'_> {
             self.mesh(mesh, &mut table, &mut triangles)?;
         }
 
+        let mut shapes = Vec::new();
+        for plane in &file.planes {
+            shapes.push(self.plane(plane, &mut table)?);
+        }
+        for quadric in &file.quadrics {
+            shapes.push(self.quadric(quadric, &mut table)?);
+        }
+        for torus in &file.tori {
+            shapes.push(self.torus(torus, &mut table)?);
+        }
+
         let lights = file.lights.iter().map(|l| self.light(l)).collect::<Result<Vec<_>, _>>()?;
         // Each knob's value was checked where it stands (src/knob_kind.rs).
         let accuracy = file.render.unwrap_or_default();
@@ -222,6 +239,7 @@ impl Validator<'_> {
             materials: table.materials,
             spheres,
             triangles,
+            shapes,
             lights,
             models: std::mem::take(&mut self.models),
             auto: crate::accuracy::AutoKnobs::NONE,

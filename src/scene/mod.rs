@@ -53,6 +53,8 @@ pub struct Scene {
     pub spheres: Vec<Sphere>,
     /// Triangles, including those of every mesh in the file.
     pub triangles: Vec<Triangle>,
+    /// Planes, quadrics and tori (`[[planes]]`, `[[quadrics]]`, `[[tori]]`), in that order.
+    pub shapes: Vec<Shape>,
     /// Light sources.
     pub lights: Vec<Light>,
     /// The OBJ models the file's meshes were read from, which the viewer watches with
@@ -303,6 +305,10 @@ pub enum SceneErrorKind {
     /// A mesh with both `obj` and inline `vertices`/`indices`, or with neither.
     #[error("{0}")]
     MeshSource(&'static str),
+    /// A plane, quadric or torus whose keys do not make a shape (a missing size, a key
+    /// that does not apply, radii out of order).
+    #[error("{0}")]
+    ShapeFields(String),
 }
 
 /// A scene file that cannot be used, and why.
@@ -396,7 +402,7 @@ impl Scene {
 
     /// `true` when the scene has no objects at all (it renders as its background).
     pub fn is_empty(&self) -> bool {
-        self.spheres.is_empty() && self.triangles.is_empty()
+        self.spheres.is_empty() && self.triangles.is_empty() && self.shapes.is_empty()
     }
 }
 
@@ -472,6 +478,10 @@ fn set_keeping_decor(table: &mut dyn toml_edit::TableLike, key: &str, mut value:
 mod file;
 mod mesh;
 pub mod obj;
+mod shape_file;
+pub mod shapes;
+
+pub use shapes::{NamedQuadric, PlaneBound, Shape, ShapeKind};
 
 /// The unit icosahedron subdivided `levels` times (20 * 4^levels triangles), projected
 /// onto the unit sphere: a closed mesh for crack tests. Neighbouring faces share their

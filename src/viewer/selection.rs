@@ -12,6 +12,8 @@ pub enum Object {
     Sphere(usize),
     /// A triangle: of a mesh or the `[[triangles]]` list, flattened on load.
     Triangle(usize),
+    /// A plane, quadric or torus, by its index among the scene's shapes.
+    Shape(usize),
 }
 
 impl std::fmt::Display for Object {
@@ -19,6 +21,7 @@ impl std::fmt::Display for Object {
         match self {
             Object::Sphere(i) => write!(f, "sphere {i}"),
             Object::Triangle(i) => write!(f, "triangle {i}"),
+            Object::Shape(i) => write!(f, "shape {i}"),
         }
     }
 }
@@ -38,6 +41,7 @@ pub fn pick(scene: &Scene, camera: &Camera, size: [u32; 2], x: f64, y: f64) -> O
     let (object, material) = match hit.kind {
         HitKind::Sphere => (Object::Sphere(hit.index), scene.spheres[hit.index].material),
         HitKind::Triangle => (Object::Triangle(hit.index), scene.triangles[hit.index].material),
+        HitKind::Shape => (Object::Shape(hit.index), scene.shapes[hit.index].material),
         HitKind::None => return None,
     };
     Some(Selection { object, material: material as usize })
@@ -56,6 +60,7 @@ fn users(scene: &Scene, index: usize) -> usize {
     let uses = |m: u32| m as usize == index;
     scene.spheres.iter().filter(|s| uses(s.material)).count()
         + scene.triangles.iter().filter(|t| uses(t.material)).count()
+        + scene.shapes.iter().filter(|s| uses(s.material)).count()
 }
 
 /// Materials edited in the panel: each one's edit and the file's version it was made

@@ -61,6 +61,7 @@ fn sphere_up_and_right() -> Scene {
         materials: vec![Material::diffuse(DVec3::ONE)],
         spheres: vec![Sphere { center: DVec3::new(2.0, 1.5, 0.0), radius: 0.8, material: 0 }],
         triangles: vec![],
+        shapes: vec![],
         lights: vec![Light {
             kind: LightKind::Directional { direction: DVec3::new(0.0, 0.0, -1.0) },
             color: DVec3::ONE,

@@ -30,6 +30,7 @@ fn bright_sphere(center: DVec3, radius: f64, lens: Lens, samples: u32) -> Scene 
         materials: vec![Material::diffuse(DVec3::ONE)],
         spheres: vec![Sphere { center, radius, material: 0 }],
         triangles: vec![],
+        shapes: vec![],
         lights: vec![],
         models: vec![],
         auto: Default::default(),

@@ -61,7 +61,9 @@ fn a_shader_missing_one_knob_is_refused() {
     let path = dir.path().join("raytrace.wgsl");
     std::fs::write(&path, raysandbox::renderer::RAYTRACE_WGSL.replace("OFFSET_METHOD", "OFFSET_KIND"))
         .unwrap();
-    std::fs::write(dir.path().join("intersect.wgsl"), raysandbox::shader::INTERSECT_WGSL).unwrap();
+    for (name, text) in raysandbox::shader::BUILTIN_INCLUDES {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
     let shader = ComposedShader::compose(&path, &Disk).unwrap();
     let scene = example_scene("default");
     let Err(error) = Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &scene, Output::Shaded, shader)

@@ -1,0 +1,72 @@
+//! Planes, quadrics and tori in the reference: the twins of `intersect_shape` and
+//! `shape_surface` in `shaders/shapes.wgsl`, on the kernels of `shape_kernels.rs`.
+
+use glam::DVec3;
+
+use super::shapes_f64 as k;
+use super::{Surface, face_forward};
+use crate::accuracy::{Accuracy, QuadricForm, TorusForm};
+use crate::camera::Ray;
+use crate::scene::{PlaneBound, Shape, ShapeKind};
+
+/// Twin of `intersect_shape` in the shader: the nearest hit in (t_min, t_max) of the ray
+/// and the shape, by the forms `accuracy` chooses, or [`k::NO_HIT`].
+pub fn intersect_shape(accuracy: &Accuracy, ray: &Ray, shape: &Shape, t_min: f64, t_max: f64) -> f64 {
+    let (o, d) = k::to_local(ray.origin, ray.direction, shape.center, shape.axes);
+    match shape.kind {
+        ShapeKind::Plane { bound } => {
+            let (code, extent) = plane_bound(bound);
+            k::plane(o, d, code, extent, t_min, t_max)
+        }
+        ShapeKind::Quadric { coefficients, clip } => {
+            let clip = clip.map(|[lo, hi]| (lo, hi));
+            match accuracy.quadric {
+                QuadricForm::Lecture => k::quadric_lecture(o, d, &coefficients, clip, t_min, t_max),
+                QuadricForm::Stable => k::quadric_stable(o, d, &coefficients, clip, t_min, t_max),
+            }
+        }
+        ShapeKind::Torus { major, minor } => match accuracy.torus {
+            TorusForm::Closed => k::torus_closed(o, d, major, minor, t_min, t_max),
+            TorusForm::Polished => k::torus_polished(o, d, major, minor, t_min, t_max),
+            TorusForm::Bracketed => k::torus_bracketed(o, d, major, minor, t_min, t_max),
+        },
+    }
+}
+
+/// A plane's bound as the shader's `bound` code and extent.
+pub fn plane_bound(bound: PlaneBound) -> (u32, [f64; 2]) {
+    match bound {
+        PlaneBound::Unbounded => (0, [0.0; 2]),
+        PlaneBound::Rectangle { half } => (1, half),
+        PlaneBound::Disc { radius } => (2, [radius, 0.0]),
+    }
+}
+
+/// Twin of `shape_surface` in the shader: the hit point (on a plane with the scale-aware
+/// offset, projected back onto it) and the normal from the surface's gradient.
+pub(super) fn shape_surface(
+    shape: &Shape,
+    ray: &Ray,
+    t: f64,
+    hit_point: DVec3,
+    scale_aware: bool,
+) -> Surface {
+    let _ = t;
+    let mut position = hit_point;
+    let normal = shape.axes[2];
+    if scale_aware && matches!(shape.kind, ShapeKind::Plane { .. }) {
+        position -= (position - shape.center).dot(normal) * normal;
+    }
+    let gradient = shape.to_world(shape.local_gradient(shape.to_local(position)));
+    let length_squared = gradient.dot(gradient);
+    // A zero gradient (a cone's apex) has no normal: face the ray.
+    let outward = if length_squared > 0.0 { gradient / length_squared.sqrt() } else { -ray.direction };
+    let n = face_forward(outward, ray.direction);
+    Surface {
+        position,
+        geometric_normal: n,
+        shading_normal: n,
+        entering: outward.dot(ray.direction) < 0.0,
+        material: shape.material,
+    }
+}

@@ -1,0 +1,315 @@
+//! `[[planes]]`, `[[quadrics]]` and `[[tori]]` (docs/design.md §17) as the file writes
+//! them, validated into [`Shape`]s with every error located at its value.
+
+use glam::DVec3;
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::file::{MaterialTable, Validator, Vec3File};
+use super::shapes::{NamedQuadric, PlaneBound, Shape, ShapeKind, basis_about};
+use super::*;
+
+/// A `[[planes]]` entry.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct PlaneFile {
+    point: Vec3File,
+    normal: Vec3File,
+    /// A rectangle of these sides along the plane's own x and y axes.
+    size: Option<Spanned<[f64; 2]>>,
+    /// A disc of this radius.
+    radius: Option<Spanned<f64>>,
+    color: Option<Vec3File>,
+    material: Option<Spanned<String>>,
+}
+
+/// The named shapes of `[[quadrics]] shape = ...`.
+#[derive(Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(rename_all = "lowercase")]
+enum QuadricName {
+    Ellipsoid,
+    Cylinder,
+    Cone,
+    Paraboloid,
+    Hyperboloid,
+}
+
+/// A `[[quadrics]]` entry: a named shape with its sizes, or the ten coefficients.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct QuadricFile {
+    shape: Option<Spanned<QuadricName>>,
+    coefficients: Option<Spanned<Vec<f64>>>,
+    center: Option<Vec3File>,
+    axis: Option<Vec3File>,
+    radii: Option<Vec3File>,
+    radius: Option<Spanned<f64>>,
+    top_radius: Option<Spanned<f64>>,
+    height: Option<Spanned<f64>>,
+    clip_min: Option<Vec3File>,
+    clip_max: Option<Vec3File>,
+    color: Option<Vec3File>,
+    material: Option<Spanned<String>>,
+}
+
+/// A `[[tori]]` entry.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TorusFile {
+    center: Vec3File,
+    axis: Option<Vec3File>,
+    major: Spanned<f64>,
+    minor: Spanned<f64>,
+    color: Option<Vec3File>,
+    material: Option<Spanned<String>>,
+}
+
+impl Validator<'_> {
+    /// A unit direction from a nonzero vector.
+    fn direction(&self, v: &Vec3File, what: &'static str) -> Result<DVec3, SceneError> {
+        let d = self.point(v, what)?;
+        let n = d.normalize_or_zero();
+        if n == DVec3::ZERO || !n.is_finite() {
+            return Err(
+                self.error(v.span(), SceneErrorKind::NotPositive { what: "direction's length", value: 0.0 })
+            );
+        }
+        Ok(n)
+    }
+
+    pub(super) fn plane(
+        &self,
+        plane: &Spanned<PlaneFile>,
+        table: &mut MaterialTable,
+    ) -> Result<Shape, SceneError> {
+        let p = plane.get_ref();
+        let center = self.point(&p.point, "plane point")?;
+        let normal = self.direction(&p.normal, "plane normal")?;
+        let bound = match (&p.size, &p.radius) {
+            (Some(_), Some(radius)) => {
+                return Err(self.error(
+                    radius.span(),
+                    SceneErrorKind::ShapeFields(
+                        "a plane is bounded by a `size` or a `radius`, not both".into(),
+                    ),
+                ));
+            }
+            (Some(size), None) => {
+                let [w, h] = *size.get_ref();
+                for value in [w, h] {
+                    self.positive(&Spanned::new(size.span(), value), "plane size")?;
+                }
+                PlaneBound::Rectangle { half: [0.5 * w, 0.5 * h] }
+            }
+            (None, Some(radius)) => PlaneBound::Disc { radius: self.positive(radius, "plane radius")? },
+            (None, None) => PlaneBound::Unbounded,
+        };
+        let material = self.material(&p.color, &p.material, table)?;
+        Ok(Shape { kind: ShapeKind::Plane { bound }, center, axes: basis_about(normal), material })
+    }
+
+    pub(super) fn torus(
+        &self,
+        torus: &Spanned<TorusFile>,
+        table: &mut MaterialTable,
+    ) -> Result<Shape, SceneError> {
+        let t = torus.get_ref();
+        let center = self.point(&t.center, "torus center")?;
+        let axis = match &t.axis {
+            Some(a) => self.direction(a, "torus axis")?,
+            None => DVec3::Y,
+        };
+        let major = self.positive(&t.major, "torus major radius")?;
+        let minor = self.positive(&t.minor, "torus minor radius")?;
+        if minor >= major {
+            return Err(self.error(
+                t.minor.span(),
+                SceneErrorKind::ShapeFields(format!(
+                    "a torus's minor radius ({minor}) must be less than its major radius ({major}): \
+                     the tube may not reach the axis"
+                )),
+            ));
+        }
+        let material = self.material(&t.color, &t.material, table)?;
+        Ok(Shape { kind: ShapeKind::Torus { major, minor }, center, axes: basis_about(axis), material })
+    }
+
+    pub(super) fn quadric(
+        &self,
+        quadric: &Spanned<QuadricFile>,
+        table: &mut MaterialTable,
+    ) -> Result<Shape, SceneError> {
+        let q = quadric.get_ref();
+        let center = match &q.center {
+            Some(c) => self.point(c, "quadric center")?,
+            None => DVec3::ZERO,
+        };
+        let axis = match &q.axis {
+            Some(a) => self.direction(a, "quadric axis")?,
+            None => DVec3::Z,
+        };
+        let mut kind = match (&q.shape, &q.coefficients) {
+            (Some(_), Some(c)) => {
+                return Err(self.error(
+                    c.span(),
+                    SceneErrorKind::ShapeFields("give a named `shape` or `coefficients`, not both".into()),
+                ));
+            }
+            (None, None) => {
+                return Err(self.error(
+                    quadric.span(),
+                    SceneErrorKind::ShapeFields(
+                        "a quadric needs `shape = \"ellipsoid\"` (or cylinder, cone, paraboloid, \
+                         hyperboloid) or the ten `coefficients`"
+                            .into(),
+                    ),
+                ));
+            }
+            (None, Some(c)) => self.coefficients(q, c)?,
+            (Some(name), None) => self.named_quadric(q, name)?.surface(),
+        };
+        if let ShapeKind::Quadric { clip, .. } = &mut kind {
+            match (&q.clip_min, &q.clip_max) {
+                (Some(lo), Some(hi)) => {
+                    let (min, max) = (self.point(lo, "clip_min")?, self.point(hi, "clip_max")?);
+                    if !min.cmplt(max).all() {
+                        return Err(self.error(
+                            hi.span(),
+                            SceneErrorKind::ShapeFields(format!(
+                                "clip_max {max} must be greater than clip_min {min} in every coordinate"
+                            )),
+                        ));
+                    }
+                    *clip = Some([min, max]);
+                }
+                (Some(v), None) | (None, Some(v)) => {
+                    return Err(self.error(
+                        v.span(),
+                        SceneErrorKind::ShapeFields("a clip box needs both `clip_min` and `clip_max`".into()),
+                    ));
+                }
+                (None, None) => {}
+            }
+        }
+        let material = self.material(&q.color, &q.material, table)?;
+        // The general form is written in world coordinates: its own are the world's, moved
+        // to `center` and turned to `axis` only when the file says so.
+        Ok(Shape { kind, center, axes: basis_about(axis), material })
+    }
+
+    fn coefficients(&self, q: &QuadricFile, c: &Spanned<Vec<f64>>) -> Result<ShapeKind, SceneError> {
+        let named_keys = [("radii", q.radii.is_some()), ("radius", q.radius.is_some())];
+        let named_keys = named_keys
+            .into_iter()
+            .chain([("top_radius", q.top_radius.is_some()), ("height", q.height.is_some())]);
+        if let Some((key, _)) = named_keys.into_iter().find(|(_, given)| *given) {
+            return Err(self.error(
+                c.span(),
+                SceneErrorKind::ShapeFields(format!("`{key}` sizes a named `shape`, not `coefficients`")),
+            ));
+        }
+        let values = c.get_ref();
+        let coefficients: [f64; 10] = values.as_slice().try_into().map_err(|_| {
+            self.error(
+                c.span(),
+                SceneErrorKind::ShapeFields(format!(
+                    "a quadric has ten coefficients [A, B, C, D, E, F, G, H, I, J] of \
+                     A x² + B y² + C z² + D xy + E xz + F yz + G x + H y + I z + J = 0; got {}",
+                    values.len()
+                )),
+            )
+        })?;
+        for &value in &coefficients {
+            self.finite(value, c.span(), "quadric coefficient")?;
+            self.f32_range(value, c.span(), "quadric coefficient")?;
+        }
+        if coefficients[..9].iter().all(|&x| x == 0.0) {
+            return Err(self.error(
+                c.span(),
+                SceneErrorKind::ShapeFields("A to I are all zero: the equation describes no surface".into()),
+            ));
+        }
+        Ok(ShapeKind::Quadric { coefficients, clip: None })
+    }
+
+    fn named_quadric(
+        &self,
+        q: &QuadricFile,
+        name: &Spanned<QuadricName>,
+    ) -> Result<NamedQuadric, SceneError> {
+        let named = *name.get_ref();
+        let wanted: &[&str] = match named {
+            QuadricName::Ellipsoid => &["radii"],
+            QuadricName::Cylinder => &["radius", "height"],
+            QuadricName::Cone | QuadricName::Paraboloid => &["radius", "height"],
+            QuadricName::Hyperboloid => &["radius", "top_radius", "height"],
+        };
+        let given = [
+            ("radii", q.radii.as_ref().map(|v| v.span())),
+            ("radius", q.radius.as_ref().map(|v| v.span())),
+            ("top_radius", q.top_radius.as_ref().map(|v| v.span())),
+            ("height", q.height.as_ref().map(|v| v.span())),
+        ];
+        let shape = format!("{named:?}").to_lowercase();
+        for (key, span) in given {
+            if let Some(span) = span
+                && !wanted.contains(&key)
+            {
+                return Err(self.error(
+                    span,
+                    SceneErrorKind::ShapeFields(format!(
+                        "`{key}` does not size a {shape}; it takes {}",
+                        wanted.join(", ")
+                    )),
+                ));
+            }
+        }
+        let need =
+            |value: &Option<Spanned<f64>>, key: &str| -> Result<f64, SceneError> {
+                match value {
+                    Some(v) => self.positive(v, "quadric size"),
+                    None => Err(self
+                        .error(name.span(), SceneErrorKind::ShapeFields(format!("a {shape} needs `{key}`")))),
+                }
+            };
+        Ok(match named {
+            QuadricName::Ellipsoid => {
+                let Some(radii) = &q.radii else {
+                    return Err(self.error(
+                        name.span(),
+                        SceneErrorKind::ShapeFields("an ellipsoid needs `radii`".into()),
+                    ));
+                };
+                let values = self.point(radii, "ellipsoid radii")?;
+                for value in values.to_array() {
+                    self.positive(&Spanned::new(radii.span(), value), "ellipsoid radius")?;
+                }
+                NamedQuadric::Ellipsoid { radii: values.to_array() }
+            }
+            QuadricName::Cylinder => NamedQuadric::Cylinder {
+                radius: need(&q.radius, "radius")?,
+                height: q.height.as_ref().map(|h| self.positive(h, "cylinder height")).transpose()?,
+            },
+            QuadricName::Cone => {
+                NamedQuadric::Cone { radius: need(&q.radius, "radius")?, height: need(&q.height, "height")? }
+            }
+            QuadricName::Paraboloid => NamedQuadric::Paraboloid {
+                radius: need(&q.radius, "radius")?,
+                height: need(&q.height, "height")?,
+            },
+            QuadricName::Hyperboloid => {
+                let radius = need(&q.radius, "radius")?;
+                let top_radius = need(&q.top_radius, "top_radius")?;
+                if top_radius <= radius {
+                    return Err(self.error(
+                        q.top_radius.as_ref().map_or(name.span(), |v| v.span()),
+                        SceneErrorKind::ShapeFields(format!(
+                            "a hyperboloid's top_radius ({top_radius}) must be larger than its waist's radius ({radius})"
+                        )),
+                    ));
+                }
+                NamedQuadric::Hyperboloid { radius, top_radius, height: need(&q.height, "height")? }
+            }
+        })
+    }
+}
