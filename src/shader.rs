@@ -31,7 +31,8 @@ pub const INTERSECT_WGSL: &str = include_str!("../shaders/intersect.wgsl");
 pub const SHAPES_WGSL: &str = include_str!("../shaders/shapes.wgsl");
 
 /// The files the built-in ray tracer includes, by name, embedded.
-pub const BUILTIN_INCLUDES: [(&str, &str); 2] = [("intersect.wgsl", INTERSECT_WGSL), ("shapes.wgsl", SHAPES_WGSL)];
+pub const BUILTIN_INCLUDES: [(&str, &str); 2] =
+    [("intersect.wgsl", INTERSECT_WGSL), ("shapes.wgsl", SHAPES_WGSL)];
 
 /// The built-in shader's files, embedded: its includes are [`BUILTIN_INCLUDES`], any
 /// other name the main file given (the built-in tracer, or a variant of it in tests).

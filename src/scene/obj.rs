@@ -282,6 +282,18 @@ mod tests {
         path
     }
 
+    /// A model past the size read is refused before a byte of it is read (a sparse file:
+    /// no disk is used).
+    #[test]
+    fn a_model_larger_than_the_limit_is_refused_unread() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("huge.obj");
+        std::fs::File::create(&path).unwrap().set_len(MAX_OBJ_BYTES + 1).unwrap();
+        let error = load(&path).unwrap_err();
+        assert_eq!(error.line, None);
+        assert!(error.message.contains("more than the 1073741824 bytes read"), "{}", error.message);
+    }
+
     #[test]
     fn only_large_models_have_a_progress_bar() {
         let path = Path::new("big.obj");

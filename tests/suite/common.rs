@@ -11,7 +11,7 @@ use raysandbox::scene::Scene;
 use raysandbox::snapshot::{Tolerance, assert_golden};
 
 /// The example scenes every image test covers.
-pub const EXAMPLE_SCENES: &[&str] = &["default", "spheres", "box", "focus", "whitted", "meshes"];
+pub const EXAMPLE_SCENES: &[&str] = &["default", "spheres", "box", "focus", "whitted", "meshes", "implicit"];
 
 /// One device for the whole test binary (creating one per test costs ~100 ms on
 /// lavapipe). `None` when there is no adapter and `CI` is unset; panics when `CI` is set,

@@ -67,6 +67,7 @@ fn gpu_structs_match_the_shader() {
             ("surface", offset_of!(FrameUniforms, surface)),
             ("clicks", offset_of!(FrameUniforms, clicks)),
             ("time_delta", offset_of!(FrameUniforms, time_delta)),
+            ("shape_count", offset_of!(FrameUniforms, shape_count)),
         ],
     );
     assert_layout(
@@ -129,7 +130,29 @@ fn gpu_structs_match_the_shader() {
             ("_padding", offset_of!(GpuLight, _padding)),
         ],
     );
-    use raysandbox::gpu_scene::GpuBvhNode;
+    use raysandbox::gpu_scene::{GpuBvhNode, GpuShape};
+    assert_layout(
+        &m,
+        "Shape",
+        size_of::<GpuShape>(),
+        &[
+            ("center", offset_of!(GpuShape, center)),
+            ("kind", offset_of!(GpuShape, kind)),
+            ("axis_x", offset_of!(GpuShape, axis_x)),
+            ("material", offset_of!(GpuShape, material)),
+            ("axis_y", offset_of!(GpuShape, axis_y)),
+            ("bound", offset_of!(GpuShape, bound)),
+            ("axis_z", offset_of!(GpuShape, axis_z)),
+            ("_padding0", offset_of!(GpuShape, _padding0)),
+            ("p0", offset_of!(GpuShape, p0)),
+            ("p1", offset_of!(GpuShape, p1)),
+            ("p2", offset_of!(GpuShape, p2)),
+            ("clip_min", offset_of!(GpuShape, clip_min)),
+            ("_padding1", offset_of!(GpuShape, _padding1)),
+            ("clip_max", offset_of!(GpuShape, clip_max)),
+            ("_padding2", offset_of!(GpuShape, _padding2)),
+        ],
+    );
     assert_layout(
         &m,
         "BvhNode",
@@ -221,6 +244,16 @@ fn constants_written_in_rust_and_wgsl_agree() {
         ("LENS_X_SEED", reference::LENS_X_SEED),
         ("LENS_Y_SEED", reference::LENS_Y_SEED),
         ("LENS_SHIFT_SEED", reference::LENS_SHIFT_SEED),
+        ("SHAPE_PLANE", raysandbox::gpu_scene::SHAPE_PLANE),
+        ("SHAPE_QUADRIC", raysandbox::gpu_scene::SHAPE_QUADRIC),
+        ("SHAPE_TORUS", raysandbox::gpu_scene::SHAPE_TORUS),
+        ("QUADRIC_LECTURE", raysandbox::accuracy::QuadricForm::Lecture as u32),
+        ("QUADRIC_STABLE", raysandbox::accuracy::QuadricForm::Stable as u32),
+        ("TORUS_CLOSED", raysandbox::accuracy::TorusForm::Closed as u32),
+        ("TORUS_POLISHED", raysandbox::accuracy::TorusForm::Polished as u32),
+        ("TORUS_BRACKETED", raysandbox::accuracy::TorusForm::Bracketed as u32),
+        ("MAX_ROOT_STEPS", reference::shapes_f64::MAX_ROOT_STEPS),
+        ("POLISH_STEPS", reference::shapes_f64::POLISH_STEPS),
     ];
     for (name, rust) in integers {
         assert_eq!(wgsl_const(&m, name), U32(rust), "{name}: WGSL (left) vs Rust (right)");
@@ -299,7 +332,11 @@ fn intersection_bounds_are_only_compared() {
             }
         }
     }
-    assert_eq!(checked, 7, "intersect_sphere{{,_lecture,_stable}} and intersect_triangle{{,_cramer,...}}");
+    assert_eq!(
+        checked, 14,
+        "intersect_sphere{{,_lecture,_stable}}, intersect_triangle{{,_cramer,...}}, intersect_shape, \
+         intersect_plane, intersect_quadric_*, intersect_torus_*"
+    );
 }
 
 /// `bounces_small` and `bounces_large` in shaders/raytrace.wgsl are one function written

@@ -61,8 +61,9 @@ fn a_shader_missing_one_knob_is_refused() {
     let path = dir.path().join("raytrace.wgsl");
     std::fs::write(&path, raysandbox::renderer::RAYTRACE_WGSL.replace("OFFSET_METHOD", "OFFSET_KIND"))
         .unwrap();
+    // The includes lose it too (shapes.wgsl reads it): one consistent copy.
     for (name, text) in raysandbox::shader::BUILTIN_INCLUDES {
-        std::fs::write(dir.path().join(name), text).unwrap();
+        std::fs::write(dir.path().join(name), text.replace("OFFSET_METHOD", "OFFSET_KIND")).unwrap();
     }
     let shader = ComposedShader::compose(&path, &Disk).unwrap();
     let scene = example_scene("default");
