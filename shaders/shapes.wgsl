@@ -353,7 +353,9 @@ fn intersect_torus_bracketed(o: vec3<f32>, d: vec3<f32>, major: f32, minor: f32,
     let dd = dot(d, d);
     let t_c = -dot(o, d) / dd;
     let o_c = o + t_c * d;
-    let bound = major + minor;
+    // A tenth beyond the bounding sphere, which touches the torus along its outer
+    // equator: no root at the interval's ends, where rounding could hide it.
+    let bound = 1.1 * (major + minor);
     let h2 = dot(o_c, o_c);
     if !(h2 < bound * bound) {
         return NO_HIT;
@@ -364,7 +366,7 @@ fn intersect_torus_bracketed(o: vec3<f32>, d: vec3<f32>, major: f32, minor: f32,
     let c = torus_quartic(major, minor, o_c, d);
     let first = derive(c);
     let second = derive(first);
-    var bends = solve_quadratic(second.c3 / second.c2, second.c1 / second.c2);
+    var bends = solve_quadratic(second.c1 / second.c2, second.c0 / second.c2);
     if bends.count == 2u && bends.r.x > bends.r.y {
         bends.r = bends.r.yx;
     }

@@ -397,7 +397,10 @@ macro_rules! shape_kernels {
                 let dd = d.dot(d);
                 let t_c = -o.dot(d) / dd;
                 let o_c = o + t_c * d;
-                let bound = major + minor;
+                // A tenth beyond the bounding sphere, which touches the torus along its
+                // outer equator: no root at the interval's ends, where rounding could
+                // hide it.
+                let bound = 1.1 * (major + minor);
                 let h2 = o_c.dot(o_c);
                 if !(h2 < bound * bound) {
                     return NO_HIT;

@@ -1,7 +1,7 @@
 //! Planes, quadrics and tori in the reference: the twins of `intersect_shape` and
 //! `shape_surface` in `shaders/shapes.wgsl`, on the kernels of `shape_kernels.rs`.
 
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 
 use super::shapes_f64 as k;
 use super::{Surface, face_forward};
@@ -30,6 +30,37 @@ pub fn intersect_shape(accuracy: &Accuracy, ray: &Ray, shape: &Shape, t_min: f64
             TorusForm::Polished => k::torus_polished(o, d, major, minor, t_min, t_max),
             TorusForm::Bracketed => k::torus_bracketed(o, d, major, minor, t_min, t_max),
         },
+    }
+}
+
+/// [`intersect_shape`] in f32, for the f32 CPU mode: the shape rounded as the GPU gets
+/// it, the ray from `o` along `d`, hits in (0, t_max).
+pub fn intersect_shape_f32(accuracy: &Accuracy, o: Vec3, d: Vec3, shape: &Shape, t_max: f32) -> f32 {
+    use super::shapes_f32 as k32;
+    let v = |p: DVec3| p.as_vec3();
+    let (o, d) = k32::to_local(o, d, v(shape.center), shape.axes.map(v));
+    let f = |x: f64| x as f32;
+    match shape.kind {
+        ShapeKind::Plane { bound } => {
+            let (code, extent) = plane_bound(bound);
+            k32::plane(o, d, code, extent.map(f), 0.0, t_max)
+        }
+        ShapeKind::Quadric { coefficients, clip } => {
+            let q = coefficients.map(f);
+            let clip = clip.map(|[lo, hi]| (v(lo), v(hi)));
+            match accuracy.quadric {
+                QuadricForm::Lecture => k32::quadric_lecture(o, d, &q, clip, 0.0, t_max),
+                QuadricForm::Stable => k32::quadric_stable(o, d, &q, clip, 0.0, t_max),
+            }
+        }
+        ShapeKind::Torus { major, minor } => {
+            let (major, minor) = (f(major), f(minor));
+            match accuracy.torus {
+                TorusForm::Closed => k32::torus_closed(o, d, major, minor, 0.0, t_max),
+                TorusForm::Polished => k32::torus_polished(o, d, major, minor, 0.0, t_max),
+                TorusForm::Bracketed => k32::torus_bracketed(o, d, major, minor, 0.0, t_max),
+            }
+        }
     }
 }
 

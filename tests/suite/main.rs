@@ -26,6 +26,9 @@ mod glsl;
 mod golden;
 /// The GPU renderer against the f64 CPU reference.
 mod gpu_vs_reference;
+/// Planes, quadrics and tori: every form against the reference, and where the textbook
+/// forms fail (a far torus, a paraboloid's axis).
+mod implicit;
 /// The thin-lens camera: circle of confusion, the focus plane, aperture → 0, GPU vs
 /// reference, a far camera.
 mod lens;
