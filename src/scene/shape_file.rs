@@ -250,7 +250,9 @@ impl Validator<'_> {
             ("top_radius", q.top_radius.as_ref().map(|v| v.span())),
             ("height", q.height.as_ref().map(|v| v.span())),
         ];
-        let shape = format!("{named:?}").to_lowercase();
+        let name_text = format!("{named:?}").to_lowercase();
+        let article = if name_text.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+        let shape = format!("{article} {name_text}");
         for (key, span) in given {
             if let Some(span) = span
                 && !wanted.contains(&key)
@@ -311,5 +313,132 @@ impl Validator<'_> {
                 NamedQuadric::Hyperboloid { radius, top_radius, height: need(&q.height, "height")? }
             }
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CAMERA: &str = "[camera]\nfrom = [0.0, 1.0, 5.0]\nto = [0.0, 0.0, 0.0]\n";
+
+    fn load(body: &str) -> Result<Scene, SceneError> {
+        Scene::from_toml(&format!("{CAMERA}{body}"), "shapes.toml")
+    }
+
+    /// The error's line (1-based, counting the camera's three), column and message.
+    fn error(body: &str) -> (usize, usize, String) {
+        let e = load(body).expect_err("refused");
+        let at = e.location().expect("located").clone();
+        (at.line, at.column, e.kind().map(ToString::to_string).unwrap_or_default())
+    }
+
+    #[test]
+    fn planes_quadrics_and_tori_load_with_their_placement() {
+        let scene = load(
+            "[[planes]]\npoint = [0.0, -1.0, 0.0]\nnormal = [0.0, 2.0, 0.0]\nsize = [4.0, 2.0]\n\
+             [[quadrics]]\nshape = \"cylinder\"\nradius = 0.5\nheight = 2.0\naxis = [1.0, 0.0, 0.0]\n\
+             [[quadrics]]\ncoefficients = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -4.0]\n\
+             clip_min = [-2.0, 0.0, -2.0]\nclip_max = [2.0, 2.0, 2.0]\n\
+             [[tori]]\ncenter = [1.0, 2.0, 3.0]\nmajor = 1.0\nminor = 0.25\ncolor = [1.0, 0.0, 0.0]\n",
+        )
+        .unwrap();
+        assert_eq!(scene.shapes.len(), 4);
+        let [plane, cylinder, sphere, torus] = [0, 1, 2, 3].map(|i| scene.shapes[i]);
+        assert_eq!(plane.kind, ShapeKind::Plane { bound: PlaneBound::Rectangle { half: [2.0, 1.0] } });
+        assert_eq!(
+            (plane.center, plane.axes[2]),
+            (DVec3::new(0.0, -1.0, 0.0), DVec3::Y),
+            "the normal normalised"
+        );
+        assert_eq!(cylinder.axes[2], DVec3::X);
+        let ShapeKind::Quadric { clip: Some([lo, hi]), .. } = cylinder.kind else { panic!("{cylinder:?}") };
+        assert_eq!((lo.z, hi.z), (-1.0, 1.0), "the height along the axis");
+        assert_eq!(
+            sphere.kind,
+            ShapeKind::Quadric {
+                coefficients: [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -4.0],
+                clip: Some([DVec3::new(-2.0, 0.0, -2.0), DVec3::splat(2.0)])
+            }
+        );
+        assert_eq!(sphere.axes, [DVec3::X, DVec3::Y, DVec3::Z], "the general form in world coordinates");
+        assert_eq!(torus.kind, ShapeKind::Torus { major: 1.0, minor: 0.25 });
+        assert_eq!(
+            (torus.center, torus.axes[2]),
+            (DVec3::new(1.0, 2.0, 3.0), DVec3::Y),
+            "the axis up by default"
+        );
+        assert_eq!(scene.materials[torus.material as usize].color, DVec3::X);
+        assert!(!scene.is_empty());
+    }
+
+    #[test]
+    fn every_bad_shape_is_refused_at_its_value() {
+        let cases: &[(&str, usize, usize, &str)] = &[
+            ("[[planes]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 0.0]\n", 6, 10, "direction's length"),
+            (
+                "[[planes]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nsize = [1.0, 1.0]\nradius = 2.0\n",
+                8,
+                10,
+                "not both",
+            ),
+            (
+                "[[planes]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nsize = [1.0, -1.0]\n",
+                7,
+                8,
+                "plane size must be positive",
+            ),
+            (
+                "[[tori]]\ncenter = [0.0, 0.0, 0.0]\nmajor = 1.0\nminor = 1.5\n",
+                7,
+                9,
+                "less than its major radius",
+            ),
+            (
+                "[[tori]]\ncenter = [0.0, 0.0, 0.0]\nmajor = 0.0\nminor = 0.5\n",
+                6,
+                9,
+                "torus major radius must be positive",
+            ),
+            ("[[quadrics]]\nradius = 1.0\n", 4, 1, "a quadric needs"),
+            ("[[quadrics]]\nshape = \"cone\"\nradius = 1.0\n", 5, 9, "a cone needs `height`"),
+            (
+                "[[quadrics]]\nshape = \"ellipsoid\"\nradius = 1.0\n",
+                6,
+                10,
+                "`radius` does not size an ellipsoid",
+            ),
+            ("[[quadrics]]\ncoefficients = [1.0, 2.0]\n", 5, 16, "ten coefficients"),
+            (
+                "[[quadrics]]\ncoefficients = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]\n",
+                5,
+                16,
+                "describes no surface",
+            ),
+            (
+                "[[quadrics]]\nshape = \"hyperboloid\"\nradius = 1.0\ntop_radius = 0.5\nheight = 1.0\n",
+                7,
+                14,
+                "larger than its waist",
+            ),
+            (
+                "[[quadrics]]\nshape = \"cylinder\"\nradius = 1.0\nclip_min = [0.0, 0.0, 0.0]\n",
+                7,
+                12,
+                "both `clip_min` and `clip_max`",
+            ),
+            (
+                "[[quadrics]]\nshape = \"cylinder\"\nradius = 1.0\nclip_min = [0.0, 0.0, 0.0]\nclip_max = [1.0, 0.0, 1.0]\n",
+                8,
+                12,
+                "greater than clip_min",
+            ),
+            ("[[quadrics]]\nshape = \"torus\"\n", 5, 9, "unknown variant"),
+        ];
+        for &(body, line, column, words) in cases {
+            let (l, c, message) = error(body);
+            assert!(message.contains(words), "{body}: {message}");
+            assert_eq!((l, c), (line, column), "{body}: {message}");
+        }
     }
 }
