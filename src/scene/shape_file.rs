@@ -260,7 +260,7 @@ impl Validator<'_> {
                 return Err(self.error(
                     span,
                     SceneErrorKind::ShapeFields(format!(
-                        "`{key}` does not size a {shape}; it takes {}",
+                        "`{key}` does not size {shape}; it takes {}",
                         wanted.join(", ")
                     )),
                 ));
