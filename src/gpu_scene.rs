@@ -323,7 +323,7 @@ impl GpuShape {
         };
         match shape.kind {
             ShapeKind::Plane { bound } => {
-                let (code, extent) = crate::reference::plane_bound(bound);
+                let (code, extent) = bound.code_and_extent();
                 out.bound = code;
                 out.p0 = [f(extent[0]), f(extent[1]), 0.0, 0.0];
             }

@@ -314,7 +314,7 @@ mod shape_kernels;
 pub use shape_kernels::{shapes_f32, shapes_f64};
 
 mod shapes;
-pub use shapes::{intersect_shape, plane_bound};
+pub use shapes::intersect_shape;
 #[cfg(test)]
 mod shape_tests;
 

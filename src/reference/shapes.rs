@@ -7,7 +7,7 @@ use super::shapes_f64 as k;
 use super::{Surface, face_forward};
 use crate::accuracy::{Accuracy, QuadricForm, TorusForm};
 use crate::camera::Ray;
-use crate::scene::{PlaneBound, Shape, ShapeKind};
+use crate::scene::{Shape, ShapeKind};
 
 /// Twin of `intersect_shape` in the shader: the nearest hit in (t_min, t_max) of the ray
 /// and the shape, by the forms `accuracy` chooses, or [`k::NO_HIT`].
@@ -15,7 +15,7 @@ pub fn intersect_shape(accuracy: &Accuracy, ray: &Ray, shape: &Shape, t_min: f64
     let (o, d) = k::to_local(ray.origin, ray.direction, shape.center, shape.axes);
     match shape.kind {
         ShapeKind::Plane { bound } => {
-            let (code, extent) = plane_bound(bound);
+            let (code, extent) = bound.code_and_extent();
             k::plane(o, d, code, extent, t_min, t_max)
         }
         ShapeKind::Quadric { coefficients, clip } => {
@@ -42,7 +42,7 @@ pub fn intersect_shape_f32(accuracy: &Accuracy, o: Vec3, d: Vec3, shape: &Shape,
     let f = |x: f64| x as f32;
     match shape.kind {
         ShapeKind::Plane { bound } => {
-            let (code, extent) = plane_bound(bound);
+            let (code, extent) = bound.code_and_extent();
             k32::plane(o, d, code, extent.map(f), 0.0, t_max)
         }
         ShapeKind::Quadric { coefficients, clip } => {
@@ -61,15 +61,6 @@ pub fn intersect_shape_f32(accuracy: &Accuracy, o: Vec3, d: Vec3, shape: &Shape,
                 TorusForm::Bracketed => k32::torus_bracketed(o, d, major, minor, 0.0, t_max),
             }
         }
-    }
-}
-
-/// A plane's bound as the shader's `bound` code and extent.
-pub fn plane_bound(bound: PlaneBound) -> (u32, [f64; 2]) {
-    match bound {
-        PlaneBound::Unbounded => (0, [0.0; 2]),
-        PlaneBound::Rectangle { half } => (1, half),
-        PlaneBound::Disc { radius } => (2, [radius, 0.0]),
     }
 }
 

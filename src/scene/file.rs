@@ -36,11 +36,11 @@ pub(super) struct SceneFile {
     #[serde(default)]
     lights: Vec<Spanned<LightFile>>,
     #[serde(default)]
-    planes: Vec<Spanned<super::shape_file::PlaneFile>>,
+    planes: Vec<Spanned<PlaneFile>>,
     #[serde(default)]
-    quadrics: Vec<Spanned<super::shape_file::QuadricFile>>,
+    quadrics: Vec<Spanned<QuadricFile>>,
     #[serde(default)]
-    tori: Vec<Spanned<super::shape_file::TorusFile>>,
+    tori: Vec<Spanned<TorusFile>>,
 }
 
 #[derive(Deserialize)]
@@ -523,4 +523,59 @@ pub(super) struct MeshFile {
 pub(super) enum ScaleFile {
     Uniform(f64),
     Axes([f64; 3]),
+}
+
+/// A `[[planes]]` entry.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct PlaneFile {
+    pub(super) point: Vec3File,
+    pub(super) normal: Vec3File,
+    /// A rectangle of these sides along the plane's own x and y axes.
+    pub(super) size: Option<Spanned<[f64; 2]>>,
+    /// A disc of this radius.
+    pub(super) radius: Option<Spanned<f64>>,
+    pub(super) color: Option<Vec3File>,
+    pub(super) material: Option<Spanned<String>>,
+}
+
+/// The named shapes of `[[quadrics]] shape = ...`.
+#[derive(Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(rename_all = "lowercase")]
+pub(super) enum QuadricName {
+    Ellipsoid,
+    Cylinder,
+    Cone,
+    Paraboloid,
+    Hyperboloid,
+}
+
+/// A `[[quadrics]]` entry: a named shape with its sizes, or the ten coefficients.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct QuadricFile {
+    pub(super) shape: Option<Spanned<QuadricName>>,
+    pub(super) coefficients: Option<Spanned<Vec<f64>>>,
+    pub(super) center: Option<Vec3File>,
+    pub(super) axis: Option<Vec3File>,
+    pub(super) radii: Option<Vec3File>,
+    pub(super) radius: Option<Spanned<f64>>,
+    pub(super) top_radius: Option<Spanned<f64>>,
+    pub(super) height: Option<Spanned<f64>>,
+    pub(super) clip_min: Option<Vec3File>,
+    pub(super) clip_max: Option<Vec3File>,
+    pub(super) color: Option<Vec3File>,
+    pub(super) material: Option<Spanned<String>>,
+}
+
+/// A `[[tori]]` entry.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TorusFile {
+    pub(super) center: Vec3File,
+    pub(super) axis: Option<Vec3File>,
+    pub(super) major: Spanned<f64>,
+    pub(super) minor: Spanned<f64>,
+    pub(super) color: Option<Vec3File>,
+    pub(super) material: Option<Spanned<String>>,
 }

@@ -1,68 +1,12 @@
-//! `[[planes]]`, `[[quadrics]]` and `[[tori]]` (docs/design.md §17) as the file writes
-//! them, validated into [`Shape`]s with every error located at its value.
+//! `[[planes]]`, `[[quadrics]]` and `[[tori]]` (docs/design.md §17; their file structs
+//! are in `file.rs`) validated into [`Shape`]s with every error located at its value.
 
 use glam::DVec3;
-use serde::Deserialize;
 use toml::Spanned;
 
-use super::file::{MaterialTable, Validator, Vec3File};
+use super::file::{MaterialTable, PlaneFile, QuadricFile, QuadricName, TorusFile, Validator, Vec3File};
 use super::shapes::{NamedQuadric, PlaneBound, Shape, ShapeKind, basis_about};
 use super::*;
-
-/// A `[[planes]]` entry.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct PlaneFile {
-    point: Vec3File,
-    normal: Vec3File,
-    /// A rectangle of these sides along the plane's own x and y axes.
-    size: Option<Spanned<[f64; 2]>>,
-    /// A disc of this radius.
-    radius: Option<Spanned<f64>>,
-    color: Option<Vec3File>,
-    material: Option<Spanned<String>>,
-}
-
-/// The named shapes of `[[quadrics]] shape = ...`.
-#[derive(Deserialize, Clone, Copy, Debug, PartialEq)]
-#[serde(rename_all = "lowercase")]
-enum QuadricName {
-    Ellipsoid,
-    Cylinder,
-    Cone,
-    Paraboloid,
-    Hyperboloid,
-}
-
-/// A `[[quadrics]]` entry: a named shape with its sizes, or the ten coefficients.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct QuadricFile {
-    shape: Option<Spanned<QuadricName>>,
-    coefficients: Option<Spanned<Vec<f64>>>,
-    center: Option<Vec3File>,
-    axis: Option<Vec3File>,
-    radii: Option<Vec3File>,
-    radius: Option<Spanned<f64>>,
-    top_radius: Option<Spanned<f64>>,
-    height: Option<Spanned<f64>>,
-    clip_min: Option<Vec3File>,
-    clip_max: Option<Vec3File>,
-    color: Option<Vec3File>,
-    material: Option<Spanned<String>>,
-}
-
-/// A `[[tori]]` entry.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct TorusFile {
-    center: Vec3File,
-    axis: Option<Vec3File>,
-    major: Spanned<f64>,
-    minor: Spanned<f64>,
-    color: Option<Vec3File>,
-    material: Option<Spanned<String>>,
-}
 
 impl Validator<'_> {
     /// A unit direction from a nonzero vector.

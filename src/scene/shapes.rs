@@ -62,6 +62,18 @@ pub enum PlaneBound {
     },
 }
 
+impl PlaneBound {
+    /// The bound as the shader's `Shape.bound` code (0 none, 1 rectangle, 2 disc) and
+    /// extent (the half sides, or the radius first).
+    pub fn code_and_extent(self) -> (u32, [f64; 2]) {
+        match self {
+            PlaneBound::Unbounded => (0, [0.0; 2]),
+            PlaneBound::Rectangle { half } => (1, half),
+            PlaneBound::Disc { radius } => (2, [radius, 0.0]),
+        }
+    }
+}
+
 impl Shape {
     /// A point of the world in the shape's coordinates.
     pub fn to_local(&self, p: DVec3) -> DVec3 {
