@@ -200,6 +200,7 @@ enum BenchName {
     Specialise,
     Auto,
     Passes,
+    Shapes,
 }
 
 /// The options of `raysandbox bench`.
@@ -220,6 +221,8 @@ struct BenchArgs {
     /// while typing, and a keystroke and pause to new pixels.
     /// `passes` times a multipass shader's frame (--shader) against its passes drawn
     /// alone, headless, and writes passes.md.
+    /// `shapes` runs every quadric and torus form on the implicit-surface scenes (also a
+    /// section of `accuracy`) and writes shapes.md.
     #[arg(value_enum)]
     what: Option<BenchName>,
     /// Scene file (TOML); the built-in scene when omitted.
@@ -423,6 +426,7 @@ fn run_bench(args: BenchArgs) -> Result<()> {
         (Some(BenchName::Scale), _) => bench_scale(frames, report),
         (Some(BenchName::Auto), _) => bench_auto(report),
         (Some(BenchName::Specialise), _) => bench_specialise(frames, report),
+        (Some(BenchName::Shapes), _) => bench_shapes(frames, report),
         (Some(BenchName::Viewer), Some(runs)) => {
             let mut args =
                 vec![format!("--width={width}"), format!("--height={height}"), format!("--frames={frames}")];
@@ -516,12 +520,14 @@ fn bench_accuracy(frames: usize, report: Option<PathBuf>) -> Result<()> {
     let rows = bench::accuracy_bench(&gpu, frames.min(20))?;
     let convergence = bench::convergence_bench(&gpu, CONVERGENCE_SIZE)?;
     let bounces = bench::bounce_bench(&gpu, frames.min(20))?;
+    let shapes = bench::shape_bench(&gpu, frames.min(20))?;
     let markdown = format!(
-        "{}\n{}\n{}\n{}",
+        "{}\n{}\n{}\n{}\n## Implicit surfaces\n\n{}",
         bench::accuracy_markdown(&rows, &gpu.adapter_summary()),
         bench::auto_report::auto_markdown(&rows),
         bench::convergence_markdown(&convergence, CONVERGENCE_SIZE),
-        bench::bounce_markdown(&bounces)
+        bench::bounce_markdown(&bounces),
+        bench::shapes_markdown(&shapes, &gpu.adapter_summary())
     );
     bench::publish(report.as_deref(), "accuracy.md", "Accuracy against cost", &markdown)?;
     if let Some(dir) = report {
@@ -555,6 +561,14 @@ fn bench_auto(report: Option<PathBuf>) -> Result<()> {
     let sweeps = bench::sweeps::sweeps(&gpu)?;
     let markdown = bench::sweeps::sweeps_markdown(&sweeps, &gpu.adapter_summary());
     bench::publish(report.as_deref(), "auto.md", "The sweeps behind auto", &markdown)
+}
+
+/// `bench shapes`: every quadric and torus form against the f64 roots.
+fn bench_shapes(frames: usize, report: Option<PathBuf>) -> Result<()> {
+    let gpu = Gpu::headless()?;
+    let rows = bench::shape_bench(&gpu, frames.min(20))?;
+    let markdown = bench::shapes_markdown(&rows, &gpu.adapter_summary());
+    bench::publish(report.as_deref(), "shapes.md", "Quadric and torus forms", &markdown)
 }
 
 /// `bench specialise`: specialised pipelines against the generic one.

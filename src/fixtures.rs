@@ -132,6 +132,53 @@ pub fn accuracy_cases() -> Vec<AccuracyCase> {
     ]
 }
 
+/// The scenes `bench shapes` (and `bench accuracy`) measure the quadric and torus forms
+/// on (docs/design.md §17): the showcase, a torus 1e4 away seen edge-on, a paraboloid
+/// seen down its axis.
+pub fn shape_cases() -> Vec<AccuracyCase> {
+    let showcase = Scene::from_toml(include_str!("../examples/scenes/implicit.toml"), "<implicit.toml>")
+        .expect("the implicit showcase is valid (tested by `every_example_scene_parses`)");
+    vec![
+        AccuracyCase { name: "implicit showcase", scene: showcase, resolution: [160, 90] },
+        AccuracyCase { name: "torus at 1e4, edge-on", scene: far_torus_scene(1e4), resolution: [96, 48] },
+        AccuracyCase { name: "paraboloid down its axis", scene: paraboloid_scene(), resolution: [33, 33] },
+    ]
+}
+
+/// A ring torus (R = 2, r = 0.5) about +y at the origin, seen edge-on from `distance`
+/// along +z, a little above its equator; the view is 5 units wide there.
+pub fn far_torus_scene(distance: f64) -> Scene {
+    use crate::scene::{Shape, ShapeKind, shapes::basis_about};
+    let film = Film { width: 1.0, height: 0.5, distance: distance / 5.0 };
+    let camera = look(DVec3::new(0.0, 0.1, distance), DVec3::ZERO, film);
+    let mut scene = test_scene(camera, Vec::new(), Vec::new());
+    scene.shapes = vec![Shape {
+        kind: ShapeKind::Torus { major: 2.0, minor: 0.5 },
+        center: DVec3::ZERO,
+        axes: basis_about(DVec3::Y),
+        material: 0,
+    }];
+    scene.accuracy = REFERENCE_ACCURACY;
+    scene
+}
+
+/// A paraboloid opening along +z from its vertex at the origin (radius 2 at height 4),
+/// seen from 10 below the vertex down its axis: the centre pixel's ray has `a = 0`.
+pub fn paraboloid_scene() -> Scene {
+    use crate::scene::{NamedQuadric, Shape, shapes::basis_about};
+    let camera =
+        look(DVec3::new(0.0, 0.0, -10.0), DVec3::ZERO, Film { width: 1.0, height: 1.0, distance: 1.0 });
+    let mut scene = test_scene(camera, Vec::new(), Vec::new());
+    scene.shapes = vec![Shape {
+        kind: NamedQuadric::Paraboloid { radius: 2.0, height: 4.0 }.surface(),
+        center: DVec3::ZERO,
+        axes: basis_about(DVec3::Z),
+        material: 0,
+    }];
+    scene.accuracy = REFERENCE_ACCURACY;
+    scene
+}
+
 /// A torus of exactly `n` triangles (major radius 1, minor 0.4, about the y axis): a
 /// closed, evenly tessellated surface for the growth benchmark and the large-mesh tests.
 /// The grid has `sides` segments around the tube and enough rings for `n`; the last

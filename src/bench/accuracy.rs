@@ -65,69 +65,82 @@ pub struct AccuracyRow {
     pub image_error: f64,
 }
 
-/// Measures every variant on every case. The variants of a case are timed round-robin,
-/// one frame each per round, so that the machine's drift affects them alike.
+/// Measures every variant on every case.
 pub fn accuracy_bench(gpu: &Gpu, frames: usize) -> Result<Vec<AccuracyRow>, RenderError> {
     let mut rows = Vec::new();
     for case in accuracy_cases() {
-        let truth_scene = Scene { accuracy: REFERENCE_ACCURACY, ..case.scene.clone() };
-        let frame = FrameParams::new(&case.scene.camera, case.resolution)?;
-        let truth = reference::render(&truth_scene, &frame);
-        let truth_image = truth.to_rgba8();
-        // The samples-per-pixel rows are compared with a 64-sample reference: what more
-        // samples buy is a colour closer to the pixel's mean.
+        rows.extend(measure_case(gpu, &case, &variants_for(&case), frames)?);
+    }
+    Ok(rows)
+}
+
+/// Measures `variants` of one case against the f64 reference with the robust knobs
+/// ([`REFERENCE_ACCURACY`]). The variants are timed round-robin, one frame each per
+/// round, so that the machine's drift affects them alike.
+pub fn measure_case(
+    gpu: &Gpu,
+    case: &AccuracyCase,
+    variants: &[Accuracy],
+    frames: usize,
+) -> Result<Vec<AccuracyRow>, RenderError> {
+    let mut rows = Vec::new();
+    let truth_scene = Scene { accuracy: REFERENCE_ACCURACY, ..case.scene.clone() };
+    let frame = FrameParams::new(&case.scene.camera, case.resolution)?;
+    let truth = reference::render(&truth_scene, &frame);
+    let truth_image = truth.to_rgba8();
+    // The samples-per-pixel rows are compared with a 64-sample reference: what more
+    // samples buy is a colour closer to the pixel's mean.
+    let supersampled_image = variants.iter().any(|a| a.samples > 1).then(|| {
         let supersampled = Scene {
             accuracy: Accuracy { samples: REFERENCE_SAMPLES, ..REFERENCE_ACCURACY },
             ..case.scene.clone()
         };
-        let supersampled_image = reference::render(&supersampled, &frame).to_rgba8();
-        let variants = variants_for(&case);
-        let scenes: Vec<Scene> =
-            variants.iter().map(|&accuracy| Scene { accuracy, ..case.scene.clone() }).collect();
-        let renderers = scenes
+        reference::render(&supersampled, &frame).to_rgba8()
+    });
+    let scenes: Vec<Scene> =
+        variants.iter().map(|&accuracy| Scene { accuracy, ..case.scene.clone() }).collect();
+    let renderers = scenes
+        .iter()
+        .map(|s| Renderer::new(&gpu.device, OFFSCREEN_FORMAT, s, Output::Shaded))
+        .collect::<Result<Vec<_>, _>>()?;
+    let target = Offscreen::new(&gpu.device, case.resolution)?;
+    for renderer in &renderers {
+        target.render(gpu, renderer, &frame)?;
+    }
+    let samples = super::shared::frame_times(gpu, &target, &renderers, &frame, frames)?;
+    for (k, (scene, renderer)) in scenes.iter().zip(&renderers).enumerate() {
+        let ms = median(samples[k].iter().copied()).unwrap_or_default().as_secs_f64() * 1e3;
+        let image = render_image(gpu, renderer, &frame)?;
+        let mask_renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, scene, Output::HitMask)?;
+        let mask = mask_from_image(&render_image(gpu, &mask_renderer, &frame)?);
+        let distance_renderer =
+            Renderer::new(&gpu.device, wgpu::TextureFormat::Rgba8Unorm, scene, Output::Distance)?;
+        let t = render_distances(gpu, &distance_renderer, &frame)?;
+        let wrong = mask.iter().zip(&truth.hit).filter(|(a, b)| a != b).count();
+        let (cpu32, _) = reference::hits_f32(scene, &frame);
+        let cpu32_wrong = cpu32.iter().zip(&truth.hit).filter(|(a, b)| a != b).count();
+        let dt: Vec<f64> = t
             .iter()
-            .map(|s| Renderer::new(&gpu.device, OFFSCREEN_FORMAT, s, Output::Shaded))
-            .collect::<Result<Vec<_>, _>>()?;
-        let target = Offscreen::new(&gpu.device, case.resolution)?;
-        for renderer in &renderers {
-            target.render(gpu, renderer, &frame)?;
-        }
-        let samples = super::shared::frame_times(gpu, &target, &renderers, &frame, frames)?;
-        for (k, (scene, renderer)) in scenes.iter().zip(&renderers).enumerate() {
-            let ms = median(samples[k].iter().copied()).unwrap_or_default().as_secs_f64() * 1e3;
-            let image = render_image(gpu, renderer, &frame)?;
-            let mask_renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, scene, Output::HitMask)?;
-            let mask = mask_from_image(&render_image(gpu, &mask_renderer, &frame)?);
-            let distance_renderer =
-                Renderer::new(&gpu.device, wgpu::TextureFormat::Rgba8Unorm, scene, Output::Distance)?;
-            let t = render_distances(gpu, &distance_renderer, &frame)?;
-            let wrong = mask.iter().zip(&truth.hit).filter(|(a, b)| a != b).count();
-            let (cpu32, _) = reference::hits_f32(scene, &frame);
-            let cpu32_wrong = cpu32.iter().zip(&truth.hit).filter(|(a, b)| a != b).count();
-            let dt: Vec<f64> = t
-                .iter()
-                .zip(&truth.t)
-                .zip(mask.iter().zip(&truth.hit))
-                .filter(|(_, (a, b))| **a && **b)
-                .map(|((g, r), _)| ((f64::from(*g) - r) / r).abs())
-                .collect();
-            rows.push(AccuracyRow {
-                case: case.name,
-                accuracy: scene.accuracy,
-                ms,
-                // The reference counts 1-sample rays; n samples trace about n times as many.
-                mrays: truth.rays as f64 * f64::from(scene.accuracy.samples) / (ms * 1e-3) / 1e6,
-                hit_disagreement: 100.0 * wrong as f64 / mask.len() as f64,
-                cpu_f32_hit_disagreement: 100.0 * cpu32_wrong as f64 / mask.len() as f64,
-                dt_median: median(dt.iter().copied()).unwrap_or(0.0),
-                dt_max: percentile(dt.iter().copied(), 1.0).unwrap_or(0.0),
-                image_error: if scene.accuracy.samples > 1 {
-                    compare(&supersampled_image, &image).mean
-                } else {
-                    compare(&truth_image, &image).mean
-                },
-            });
-        }
+            .zip(&truth.t)
+            .zip(mask.iter().zip(&truth.hit))
+            .filter(|(_, (a, b))| **a && **b)
+            .map(|((g, r), _)| ((f64::from(*g) - r) / r).abs())
+            .collect();
+        rows.push(AccuracyRow {
+            case: case.name,
+            accuracy: scene.accuracy,
+            ms,
+            // The reference counts 1-sample rays; n samples trace about n times as many.
+            mrays: truth.rays as f64 * f64::from(scene.accuracy.samples) / (ms * 1e-3) / 1e6,
+            hit_disagreement: 100.0 * wrong as f64 / mask.len() as f64,
+            cpu_f32_hit_disagreement: 100.0 * cpu32_wrong as f64 / mask.len() as f64,
+            dt_median: median(dt.iter().copied()).unwrap_or(0.0),
+            dt_max: percentile(dt.iter().copied(), 1.0).unwrap_or(0.0),
+            image_error: match &supersampled_image {
+                Some(supersampled) if scene.accuracy.samples > 1 => compare(supersampled, &image).mean,
+                _ => compare(&truth_image, &image).mean,
+            },
+        });
     }
     Ok(rows)
 }

@@ -29,6 +29,7 @@ pub mod convergence;
 pub mod frames;
 pub mod passes;
 pub mod scale;
+pub mod shapes;
 mod shared;
 pub mod specialise;
 pub mod sweeps;
@@ -41,6 +42,7 @@ pub use convergence::{
 };
 pub use frames::{FrameReport, Timing, frame_bench};
 pub use scale::{ScaleRow, scale_bench, scale_csv, scale_markdown, scale_plot};
+pub use shapes::{shape_bench, shape_variants, shapes_markdown};
 pub use shared::{publish, write_report};
 pub use specialise::{SpecialiseRow, specialise_bench, specialise_markdown};
 
