@@ -469,16 +469,37 @@ fn shape_gradient(shape: Shape, p: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(0.0, 0.0, 1.0);
 }
 
-// The hit point (with the scale-aware offset, projected back onto a plane) and the
-// normal from the surface's gradient, facing the ray.
+// The shape's function at `p`, in its coordinates (0 on a plane's z = 0 at p.z = 0).
+fn shape_value(shape: Shape, p: vec3<f32>) -> f32 {
+    if shape.kind == SHAPE_QUADRIC {
+        return quadric_value(Quadric(shape.p0, shape.p1, shape.p2.xy), p);
+    }
+    if shape.kind == SHAPE_TORUS {
+        let major = shape.p0.x;
+        let k = dot(p, p) + major * major - shape.p0.y * shape.p0.y;
+        return k * k - 4.0 * major * major * (p.x * p.x + p.y * p.y);
+    }
+    return p.z;
+}
+
+// The hit point and the normal from the surface's gradient, facing the ray. With the
+// scale-aware offset the point o + t d, whose error grows with the ray's length, is
+// moved onto the surface first (docs/design.md §17.4): projected onto a plane, one
+// Newton step along the gradient onto a quadric or torus, from coordinates near the
+// shape where f32 resolves the surface finely.
 fn shape_surface(ray: Ray, hit: Hit) -> Surface {
     let shape = shapes[hit.index];
     var position = ray.origin + hit.t * ray.direction;
-    if OFFSET_METHOD == OFFSET_SCALE_AWARE && shape.kind == SHAPE_PLANE {
-        position -= dot(position - shape.center, shape.axis_z) * shape.axis_z;
-    }
     let f = position - shape.center;
-    let local = vec3<f32>(dot(f, shape.axis_x), dot(f, shape.axis_y), dot(f, shape.axis_z));
+    var local = vec3<f32>(dot(f, shape.axis_x), dot(f, shape.axis_y), dot(f, shape.axis_z));
+    if OFFSET_METHOD == OFFSET_SCALE_AWARE {
+        let g = shape_gradient(shape, local);
+        let gg = dot(g, g);
+        if gg > 0.0 {
+            local -= (shape_value(shape, local) / gg) * g;
+            position = shape.center + local.x * shape.axis_x + local.y * shape.axis_y + local.z * shape.axis_z;
+        }
+    }
     let g = shape_gradient(shape, local);
     let gradient = g.x * shape.axis_x + g.y * shape.axis_y + g.z * shape.axis_z;
     let length_squared = dot(gradient, gradient);

@@ -357,7 +357,7 @@ fn surface_at(frame: &Frame, ray: &Ray, hit: &Hit) -> Surface {
         };
     }
     if hit.kind == HitKind::Shape {
-        return shapes::shape_surface(&scene.shapes[hit.index], ray, hit.t, position, scale_aware);
+        return shapes::shape_surface(&scene.shapes[hit.index], ray, position, scale_aware);
     }
     let triangle = &scene.triangles[hit.index];
     let [a, b, c] = triangle.vertices;

@@ -145,3 +145,32 @@ fn the_quartic_solver_finds_four_separated_roots() {
     // t⁴ + 1 has no real root.
     assert_eq!(k::solve_quartic([1.0, 0.0, 0.0, 0.0, 1.0]).1, 0);
 }
+
+/// With the scale-aware offset the hit point is moved onto the surface: a point 1e-3 off
+/// the torus (as o + t d is, in f32, 1e4 away) comes to within 1e-6 of it (a Newton
+/// step squares the distance, times the curvature), its normal the gradient's there;
+/// without it the point stays where it was.
+#[test]
+fn the_scale_aware_surface_point_is_moved_onto_the_shape() {
+    use crate::camera::Ray;
+    use crate::scene::{Shape, ShapeKind, shapes::basis_about};
+    let torus = Shape {
+        kind: ShapeKind::Torus { major: 2.0, minor: 0.5 },
+        center: DVec3::new(1.0, 2.0, 3.0),
+        axes: basis_about(DVec3::new(0.0, 1.0, 1.0).normalize()),
+        material: 0,
+    };
+    let on = torus.center + torus.to_world(DVec3::new(2.5, 0.0, 0.0));
+    let off = on + 1e-3 * DVec3::new(0.3, -0.5, 0.8);
+    let ray = Ray { origin: off + 10.0 * torus.axes[0], direction: -torus.axes[0] };
+    let moved = super::shapes::shape_surface(&torus, &ray, off, true);
+    // The distance to the surface, to first order: |f| / |∇f|.
+    let distance = |p: DVec3| {
+        let local = torus.to_local(p);
+        k::torus_value(2.0, 0.5, local).abs() / crate::scene::shapes::torus_gradient(2.0, 0.5, local).length()
+    };
+    assert!(distance(moved.position) < 1e-6, "{} off the torus", distance(moved.position));
+    assert!(distance(off) > 2e-4, "the unmoved point is {} off it", distance(off));
+    assert!((moved.geometric_normal - torus.axes[0]).length() < 1e-3, "{}", moved.geometric_normal);
+    assert_eq!(super::shapes::shape_surface(&torus, &ray, off, false).position, off);
+}

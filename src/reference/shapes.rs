@@ -64,22 +64,21 @@ pub fn intersect_shape_f32(accuracy: &Accuracy, o: Vec3, d: Vec3, shape: &Shape,
     }
 }
 
-/// Twin of `shape_surface` in the shader: the hit point (on a plane with the scale-aware
-/// offset, projected back onto it) and the normal from the surface's gradient.
-pub(super) fn shape_surface(
-    shape: &Shape,
-    ray: &Ray,
-    t: f64,
-    hit_point: DVec3,
-    scale_aware: bool,
-) -> Surface {
-    let _ = t;
+/// Twin of `shape_surface` in the shader: the hit point (with the scale-aware offset,
+/// moved onto the surface by one Newton step along the gradient: projected, on a plane)
+/// and the normal from the surface's gradient.
+pub(super) fn shape_surface(shape: &Shape, ray: &Ray, hit_point: DVec3, scale_aware: bool) -> Surface {
     let mut position = hit_point;
-    let normal = shape.axes[2];
-    if scale_aware && matches!(shape.kind, ShapeKind::Plane { .. }) {
-        position -= (position - shape.center).dot(normal) * normal;
+    let mut local = shape.to_local(position);
+    if scale_aware {
+        let g = shape.local_gradient(local);
+        let gg = g.dot(g);
+        if gg > 0.0 {
+            local -= (shape_value(shape, local) / gg) * g;
+            position = shape.center + shape.to_world(local);
+        }
     }
-    let gradient = shape.to_world(shape.local_gradient(shape.to_local(position)));
+    let gradient = shape.to_world(shape.local_gradient(local));
     let length_squared = gradient.dot(gradient);
     // A zero gradient (a cone's apex) has no normal: face the ray.
     let outward = if length_squared > 0.0 { gradient / length_squared.sqrt() } else { -ray.direction };
@@ -90,5 +89,14 @@ pub(super) fn shape_surface(
         shading_normal: n,
         entering: outward.dot(ray.direction) < 0.0,
         material: shape.material,
+    }
+}
+
+/// Twin of `shape_value` in the shader: the shape's function at `p`, in its coordinates.
+fn shape_value(shape: &Shape, p: DVec3) -> f64 {
+    match shape.kind {
+        ShapeKind::Plane { .. } => p.z,
+        ShapeKind::Quadric { coefficients, .. } => crate::scene::shapes::quadric_value(&coefficients, p),
+        ShapeKind::Torus { major, minor } => crate::scene::shapes::torus_value(major, minor, p),
     }
 }

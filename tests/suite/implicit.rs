@@ -23,15 +23,16 @@ fn distances(gpu: &Gpu, scene: &Scene, resolution: [u32; 2]) -> Vec<f32> {
 /// knobs: the GPU image against the f64 reference with the same forms, and the GPU's hit
 /// mask against the f32 CPU mode's. With the robust forms the GPU stays within the bound
 /// every example scene meets (mean error 0.01, 99.9% of the mask: gpu_vs_reference.rs);
-/// the closed-form quartic in f32 speckles the glass torus, which the f64 closed form
-/// does not (the positive control: at least three times the bracketed form's error).
+/// the closed-form quartic in f32 takes wrong roots on some camera rays (off the f64
+/// roots by more than 1e-3 of t), which bracketing never does (the positive control).
 #[test]
 fn every_shape_form_matches_the_reference_on_the_showcase() {
     let gpu = require_gpu!();
     let showcase = example_scene("implicit");
     let resolution = resolution_for(&showcase, 160);
     let frame = FrameParams::new(&showcase.camera, resolution).unwrap();
-    let mut errors = Vec::new();
+    let truth = reference::render(&with_forms(&showcase, QuadricForm::Stable, TorusForm::Bracketed), &frame);
+    let mut wrong_roots = Vec::new();
     for quadric in QuadricForm::ALL {
         for torus in TorusForm::ALL {
             let scene = with_forms(&showcase, quadric, torus);
@@ -51,9 +52,17 @@ fn every_shape_form_matches_the_reference_on_the_showcase() {
                 .collect();
             let close =
                 both.iter().filter(|(g, c)| (g - c).abs() <= 1e-4 * c).count() as f64 / both.len() as f64;
+            // Camera rays whose distance is off the f64 roots by more than 1e-3 of itself:
+            // a wrong root, not rounding (the robust forms' worst is 3e-5, bench shapes).
+            let wrong = gpu_t
+                .iter()
+                .zip(&truth.t)
+                .zip(&truth.hit)
+                .filter(|((g, c), h)| **h && (f64::from(**g) - **c).abs() > 1e-3 * **c)
+                .count();
             eprintln!(
                 "quadric {quadric}, torus {torus}: mean error {:.5}, {:.3}% noticeable; masks: f64 {:.4}%, \
-                 f32 mode {:.4}%; t within 1e-4 of the f32 mode's on {:.3}%",
+                 f32 mode {:.4}%; t within 1e-4 of the f32 mode's on {:.3}%; {wrong} wrong roots",
                 diff.mean,
                 100.0 * diff.noticeable_fraction(),
                 100.0 * to_f64,
@@ -66,13 +75,13 @@ fn every_shape_form_matches_the_reference_on_the_showcase() {
                 assert!(diff.mean < 0.01, "{quadric}/{torus}: mean error {}", diff.mean);
                 assert!(to_f64 >= 0.999, "{quadric}/{torus}: masks agree on {:.4}%", 100.0 * to_f64);
             }
-            errors.push(((quadric, torus), diff.mean));
+            if torus == TorusForm::Bracketed {
+                assert_eq!(wrong, 0, "{quadric}/{torus}: wrong roots");
+            }
+            wrong_roots.push(wrong);
         }
     }
-    let error = |q, t| errors.iter().find(|(k, _)| *k == (q, t)).unwrap().1;
-    let (closed, bracketed) =
-        (error(QuadricForm::Stable, TorusForm::Closed), error(QuadricForm::Stable, TorusForm::Bracketed));
-    assert!(closed > 3.0 * bracketed, "the closed form in f32 ({closed}) against bracketing ({bracketed})");
+    assert!(wrong_roots.iter().any(|&w| w > 0), "the closed form found every root: the control failed");
 }
 
 /// One torus, edge-on, `distance` from the eye along -z, filling about half the view.
