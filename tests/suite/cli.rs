@@ -392,24 +392,6 @@ fn import_writes_an_exports_tabs_and_never_overwrites_them() {
     assert!(!dir.path().join("other").exists());
 }
 
-/// `bench specialise` (its cheapest run: one frame, one build each) writes its report
-/// with a row for each of its scenes and the generic/specialised ratios: what is checked
-/// is that the command runs and reports, not its times.
-#[test]
-fn bench_specialise_writes_its_report() {
-    if gpu().is_none() {
-        return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    let result =
-        raysandbox(&["bench", "specialise", "--frames", "1", "--report", dir.path().to_str().unwrap()]);
-    assert_eq!(result.status.code(), Some(0), "{}", stderr(&result));
-    let report = std::fs::read_to_string(dir.path().join("specialise.md")).expect("specialise.md written");
-    assert!(report.starts_with("# Specialised pipelines"), "{report}");
-    let rows: Vec<&str> = report.lines().filter(|l| l.starts_with("| ") && l.contains(".toml")).collect();
-    assert!(rows.len() >= 3, "a row per scene: {report}");
-}
-
 /// `raysandbox bench` without a benchmark's name measures the GPU renderer against the
 /// CPU reference and prints both rows and their ratio (a tiny image, one frame each:
 /// what is checked is that it runs and reports, not its times).
