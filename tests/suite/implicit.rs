@@ -1,5 +1,5 @@
 use glam::DVec3;
-use raysandbox::accuracy::{Accuracy, QuadricForm, TorusForm};
+use raysandbox::accuracy::{Accuracy, OffsetMethod, QuadricForm, TorusForm};
 use raysandbox::camera::{Camera, Film, Lens};
 use raysandbox::compare::{compare, mask_agreement, mask_from_image};
 use raysandbox::gpu::{Gpu, render_distances};
@@ -179,4 +179,86 @@ fn along_a_paraboloids_axis_the_textbook_form_leaves_a_hole() {
     assert!(reference::render(&stable, &FrameParams::new(&stable.camera, resolution).unwrap()).hit[centre]);
     // Around the centre both forms see the paraboloid.
     assert!(mask(&lecture)[centre + 1] && mask(&lecture)[centre + 33]);
+}
+
+/// An endless plane tilted 45° (y = -z), seen through a long lens at a grazing angle
+/// from 100 above it, so that every pixel hits it 5e3 to 2e4 away, lit from above: there
+/// f32's spacing of the hit points' coordinates is 5e-4 to 2e-3, so their rounding puts
+/// many of them further from the plane than the fixed offset (1e-4) and their shadow rays
+/// start below it: the plane shadows itself. With the scale-aware offset (256 ulps of each
+/// coordinate) no pixel is wrongly dark. Against the f64 reference with the scale-aware
+/// offset. (Seen from 1 above it through a normal lens, the plane shows no acne: nearly
+/// every pixel hits it within 300 of the eye, where f32 is fine.)
+#[test]
+fn a_plane_at_a_grazing_angle_far_from_the_eye_shadows_itself_only_with_the_fixed_offset() {
+    let gpu = require_gpu!();
+    let scene = grazing_plane_scene();
+    let resolution = [128, 72];
+    let frame = FrameParams::new(&scene.camera, resolution).unwrap();
+    let reference = reference::render(
+        &Scene { accuracy: Accuracy { offset: OffsetMethod::ScaleAware, ..scene.accuracy }, ..scene.clone() },
+        &frame,
+    );
+    let truth = reference.to_rgba8();
+    for offset in OffsetMethod::ALL {
+        let variant = Scene { accuracy: Accuracy { offset, ..scene.accuracy }, ..scene.clone() };
+        let image = gpu_render(gpu, &variant, resolution, Output::Shaded);
+        let mask = mask_from_image(&gpu_render(gpu, &variant, resolution, Output::HitMask));
+        // Pixels both see the plane on (near the horizon f32 and f64 may differ on
+        // whether a ray reaches it at all), darker on the GPU by more than 20 levels.
+        let dark = image
+            .pixels()
+            .zip(truth.pixels())
+            .zip(mask.iter().zip(&reference.hit))
+            .filter(|((g, t), (a, b))| **a && **b && i32::from(t.0[1]) - i32::from(g.0[1]) > 20)
+            .count();
+        eprintln!("offset {offset}: {dark} pixels wrongly dark");
+        match offset {
+            OffsetMethod::ScaleAware => assert_eq!(dark, 0, "the projected hit point still shadows itself"),
+            OffsetMethod::Fixed => {
+                assert!(dark > 200, "the fixed offset no longer shows acne: {dark} pixels")
+            }
+        }
+    }
+}
+
+fn grazing_plane_scene() -> Scene {
+    let source = "background = [0.0, 0.0, 0.0]\n\
+                  [camera]\nfrom = [0.0, 70.710678, 70.710678]\nto = [0.0, 7053.3, -7088.7]\n\
+                  [film]\nwidth = 0.02667\nheight = 0.015\ndistance = 1.0\n\
+                  [[planes]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 1.0]\ncolor = [0.8, 0.8, 0.8]\n\
+                  [[lights]]\ntype = \"directional\"\ndirection = [0.2, -1.0, -0.5]\n";
+    Scene::from_toml(source, "grazing.toml").unwrap()
+}
+
+/// No pixel of any implicit-surface scene here is NaN or infinite, in any quadric or
+/// torus form and either offset: neither its colour nor its hit distance (checked on the
+/// bits in the shader), nor the reference's.
+#[test]
+fn no_form_makes_a_nan() {
+    let gpu = require_gpu!();
+    let scenes = [
+        ("showcase", example_scene("implicit"), [64, 36]),
+        ("torus at 1e4", raysandbox::fixtures::far_torus_scene(1e4), [48, 24]),
+        ("paraboloid", raysandbox::fixtures::paraboloid_scene(), [33, 33]),
+        ("grazing plane", grazing_plane_scene(), [64, 36]),
+    ];
+    for (name, scene, resolution) in scenes {
+        for quadric in QuadricForm::ALL {
+            for torus in TorusForm::ALL {
+                for offset in OffsetMethod::ALL {
+                    let variant = Scene {
+                        accuracy: Accuracy { quadric, torus, offset, ..scene.accuracy },
+                        ..scene.clone()
+                    };
+                    let flags = mask_from_image(&gpu_render(gpu, &variant, resolution, Output::NonFinite));
+                    let bad = flags.iter().filter(|f| **f).count();
+                    assert_eq!(bad, 0, "{name}, {}: {bad} pixels NaN or infinite", variant.accuracy);
+                    let cpu =
+                        reference::render(&variant, &FrameParams::new(&variant.camera, resolution).unwrap());
+                    assert!(cpu.color.iter().all(|c| c.is_finite()), "{name}: the reference's colours");
+                }
+            }
+        }
+    }
 }
