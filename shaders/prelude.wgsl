@@ -157,6 +157,7 @@ struct Shape {
 const SHAPE_PLANE: u32 = 0u;
 const SHAPE_QUADRIC: u32 = 1u;
 const SHAPE_TORUS: u32 = 2u;
+const SHAPE_IMPLICIT: u32 = 3u;
 
 // Keep in sync with `GpuBvhNode` in src/gpu_scene.rs (docs/design.md §9): one node of
 // the bounding volume hierarchy over spheres and triangles, depth-first. A leaf has

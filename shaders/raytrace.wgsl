@@ -73,6 +73,15 @@ override HAS_DIRECTIONAL_LIGHTS: bool = true;
 override HAS_PLANES: bool = true;
 override HAS_QUADRICS: bool = true;
 override HAS_TORI: bool = true;
+override HAS_IMPLICITS: bool = true;
+// Any plane, quadric, torus or implicit: the shapes' loop.
+override HAS_SHAPES: bool = HAS_PLANES || HAS_QUADRICS || HAS_TORI || HAS_IMPLICITS;
+// IMPLICIT_METHOD: sphere tracing, over-relaxed, or bracketing refined by bisection or
+// regula falsi; IMPLICIT_STEPS its steps; GRADIENT_STEP the normals' difference step
+// (shaders/implicits.wgsl).
+override IMPLICIT_METHOD: u32 = IMPLICIT_SPHERE_TRACE;
+override IMPLICIT_STEPS: u32 = 128u;
+override GRADIENT_STEP: u32 = GRADIENT_FIXED;
 // QUADRIC_FORM: the textbook quadratic or the stable form (shaders/shapes.wgsl).
 // TORUS_FORM: the quartic's closed form, the closed form polished, or bracketed.
 override QUADRIC_FORM: u32 = QUADRIC_LECTURE;
@@ -126,6 +135,8 @@ struct Surface {
 #include "intersect.wgsl"
 // Rays against planes, quadrics and tori.
 #include "shapes.wgsl"
+#include "implicits.wgsl"
+#include "scene_functions.wgsl"
 
 // Flips `n` to the side the ray comes from: surfaces are two-sided.
 fn face_forward(n: vec3<f32>, direction: vec3<f32>) -> vec3<f32> {
@@ -138,7 +149,7 @@ fn face_forward(n: vec3<f32>, direction: vec3<f32>) -> vec3<f32> {
 // OFFSET_SCALE_AWARE it is recomputed from the surface instead: from the barycentrics
 // on a triangle, projected back onto a sphere.
 fn surface_at(ray: Ray, hit: Hit) -> Surface {
-    if (HAS_PLANES || HAS_QUADRICS || HAS_TORI) && hit.kind == HIT_SHAPE {
+    if HAS_SHAPES && hit.kind == HIT_SHAPE {
         return shape_surface(ray, hit);
     }
     var position = ray.origin + hit.t * ray.direction;

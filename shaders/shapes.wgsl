@@ -401,6 +401,9 @@ fn intersect_torus_bracketed(o: vec3<f32>, d: vec3<f32>, major: f32, minor: f32,
 
 // The nearest hit in (t_min, t_max) of the ray and the shape, or NO_HIT.
 fn intersect_shape(ray: Ray, shape: Shape, t_min: f32, t_max: f32) -> f32 {
+    if HAS_IMPLICITS && shape.kind == SHAPE_IMPLICIT {
+        return intersect_implicit(ray, shape, t_min, t_max);
+    }
     let local = shape_local_ray(ray, shape);
     let o = local.origin;
     let d = local.direction;
@@ -429,7 +432,7 @@ fn intersect_shape(ray: Ray, shape: Shape, t_min: f32, t_max: f32) -> f32 {
 // `hit`, or a plane, quadric or torus closer.
 fn closest_shape(ray: Ray, t_min: f32, hit_in: Hit) -> Hit {
     var hit = hit_in;
-    let count = select(0u, frame.shape_count, HAS_PLANES || HAS_QUADRICS || HAS_TORI);
+    let count = select(0u, frame.shape_count, HAS_SHAPES);
     for (var i = 0u; i < count; i += 1u) {
         let t = intersect_shape(ray, shapes[i], t_min, hit.t);
         if t < hit.t {
@@ -441,7 +444,7 @@ fn closest_shape(ray: Ray, t_min: f32, hit_in: Hit) -> Hit {
 
 // Whether a plane, quadric or torus lies on the ray in (0, t_max).
 fn occluded_by_shape(ray: Ray, t_max: f32) -> bool {
-    let count = select(0u, frame.shape_count, HAS_PLANES || HAS_QUADRICS || HAS_TORI);
+    let count = select(0u, frame.shape_count, HAS_SHAPES);
     for (var i = 0u; i < count; i += 1u) {
         if intersect_shape(ray, shapes[i], 0.0, t_max) < t_max {
             return true;
@@ -452,6 +455,9 @@ fn occluded_by_shape(ray: Ray, t_max: f32) -> bool {
 
 // The gradient of the shape's function at `p`, in its coordinates.
 fn shape_gradient(shape: Shape, p: vec3<f32>) -> vec3<f32> {
+    if HAS_IMPLICITS && shape.kind == SHAPE_IMPLICIT {
+        return implicit_gradient(shape, shape.center + p);
+    }
     if shape.kind == SHAPE_QUADRIC {
         let g = vec3<f32>(
             2.0 * shape.p0.x * p.x + shape.p0.w * p.y + shape.p1.x * p.z + shape.p1.z,
@@ -471,6 +477,9 @@ fn shape_gradient(shape: Shape, p: vec3<f32>) -> vec3<f32> {
 
 // The shape's function at `p`, in its coordinates (0 on a plane's z = 0 at p.z = 0).
 fn shape_value(shape: Shape, p: vec3<f32>) -> f32 {
+    if HAS_IMPLICITS && shape.kind == SHAPE_IMPLICIT {
+        return implicit_value(shape.bound, shape.center + p);
+    }
     if shape.kind == SHAPE_QUADRIC {
         return quadric_value(Quadric(shape.p0, shape.p1, shape.p2.xy), p);
     }

@@ -16,9 +16,10 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::knob_kind::{Bounces, Squares, Variants, variant};
+use crate::knob_kind::{Bounces, MarchSteps, Squares, Variants, variant};
 pub use crate::knob_kind::{
-    Choice, DEFAULT_DEPTH, MAX_DEPTH, MAX_SAMPLES, Widget, samples_per_axis, valid_samples,
+    Choice, DEFAULT_DEPTH, DEFAULT_STEPS, MAX_DEPTH, MAX_SAMPLES, MAX_STEPS, MIN_STEPS, Widget,
+    samples_per_axis, valid_samples,
 };
 
 /// How rays are intersected with spheres. The discriminants are the values of the
@@ -121,6 +122,42 @@ pub enum TorusForm {
 }
 variant!(TorusForm[Closed, Polished, Bracketed]);
 
+/// How rays find the roots of the scene's own implicit functions (docs/design.md
+/// §17.6). The discriminants are the values of the shader's `IMPLICIT_METHOD` (its
+/// `IMPLICIT_*` constants).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum ImplicitMethod {
+    /// Hart's sphere tracing: steps of f / L. Safe only when L bounds the function's
+    /// slope; with no bound given it takes L = 1 and may step through the surface.
+    #[default]
+    SphereTrace = 0,
+    /// Keinert et al.'s over-relaxed sphere tracing: steps of ω f / L, back to the plain
+    /// step when two spheres stop overlapping.
+    OverRelaxed = 1,
+    /// The box crossed in fixed steps; the first sign change refined by bisection. Needs
+    /// only a continuous function; misses a shell thinner than the step.
+    Bisection = 2,
+    /// The same steps, the sign change refined by regula falsi (the Illinois variant).
+    RegulaFalsi = 3,
+}
+variant!(ImplicitMethod[SphereTrace, OverRelaxed, Bisection, RegulaFalsi]);
+
+/// The step of the central differences that give an implicit surface's normal. The
+/// discriminants are the values of the shader's `GRADIENT_STEP`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum GradientStep {
+    /// A fixed 1e-3: cancels where the coordinates are large (f32's spacing there is
+    /// the step's size), blurs detail smaller than it.
+    #[default]
+    Fixed = 0,
+    /// 2^-12 of the point's largest coordinate, at least 2^-12 of the box: always 4096
+    /// ulps, so the difference keeps 12 bits however far the surface is.
+    ScaleAware = 1,
+}
+variant!(GradientStep[Fixed, ScaleAware]);
+
 crate::knob_table::knob_table! {
     // Knob => field: kind, auto decides it, pipeline constant, panel label, what it does.
 
@@ -153,6 +190,16 @@ crate::knob_table::knob_table! {
     /// Torus intersection.
     Torus => torus: Variants<TorusForm>, false, "TORUS_FORM", "torus",
         "Torus intersection: closed form, polished, bracketed";
+    /// The root finder of the scene's own implicit functions.
+    Implicit => implicit: Variants<ImplicitMethod>, true, "IMPLICIT_METHOD", "implicit",
+        "Root finder of the scene's own implicit functions";
+    /// Steps of the implicit root finder: sphere tracing's most steps, or the fixed steps
+    /// across the box that bracketing takes.
+    Steps => steps: MarchSteps, false, "IMPLICIT_STEPS", "implicit steps",
+        "Steps of the implicit root finder";
+    /// The central-difference step of implicit normals.
+    Gradient => gradient: Variants<GradientStep>, false, "GRADIENT_STEP", "gradient step",
+        "Central-difference step of implicit normals";
 }
 
 /// Which knobs follow `auto`: those the file, the command line and the panel left open.
@@ -318,6 +365,9 @@ mod tests {
             accel: Accel::None,
             quadric: QuadricForm::Stable,
             torus: TorusForm::Bracketed,
+            implicit: ImplicitMethod::RegulaFalsi,
+            steps: 256,
+            gradient: GradientStep::ScaleAware,
             progressive: false,
             lens: true,
         };
@@ -334,7 +384,10 @@ mod tests {
                 ("FRESNEL", 1.0),
                 ("ACCEL", 0.0),
                 ("QUADRIC_FORM", 1.0),
-                ("TORUS_FORM", 2.0)
+                ("TORUS_FORM", 2.0),
+                ("IMPLICIT_METHOD", 3.0),
+                ("IMPLICIT_STEPS", 256.0),
+                ("GRADIENT_STEP", 1.0)
             ]
         );
         assert_eq!(Accuracy::default().constants()[5], ("SAMPLES_PER_AXIS", 1.0));
@@ -399,7 +452,7 @@ mod tests {
         assert_eq!(
             Accuracy { samples: 4, depth: 3, ..Accuracy::default() }.to_string(),
             "sphere lecture, triangle cramer, offset fixed, 4 spp, depth 3, fresnel schlick, accel bvh, \
-             quadric lecture, torus closed"
+             quadric lecture, torus closed, implicit sphere-trace, 128 steps, gradient fixed"
         );
     }
 
@@ -435,7 +488,7 @@ mod tests {
         assert_eq!(constants, Knob::ALL.map(Knob::constant));
         assert_eq!(
             AutoKnobs::ALL.knobs().map(Knob::name).collect::<Vec<_>>(),
-            ["sphere", "triangle", "offset", "accel"]
+            ["sphere", "triangle", "offset", "accel", "implicit"]
         );
         let mut depth = AutoKnobs::NONE;
         depth.insert(Knob::Depth);
@@ -444,14 +497,15 @@ mod tests {
     }
 
     /// A scene file leaves to `auto` the knobs it leaves out or sets to `"auto"`; one
-    /// that chooses all four leaves none.
+    /// that chooses all five leaves none.
     #[test]
     fn a_file_leaves_to_auto_the_knobs_it_does_not_choose() {
         assert_eq!(AutoKnobs::of_file("[camera]\n"), AutoKnobs::ALL);
         let some = "[render]\nsphere = \"auto\"\ntriangle = \"cramer\"\nsamples = 4\n";
         assert_eq!(AutoKnobs::of_file(some), AutoKnobs::ALL.without(Knob::Triangle));
         let all =
-            "[render]\nsphere = \"stable\"\ntriangle = \"cramer\"\noffset = \"fixed\"\naccel = \"bvh\"\n";
+            "[render]\nsphere = \"stable\"\ntriangle = \"cramer\"\noffset = \"fixed\"\naccel = \"bvh\"\n\
+             implicit = \"bisection\"\n";
         assert_eq!(AutoKnobs::of_file(all), AutoKnobs::NONE);
         assert!(AutoKnobs::ALL.any() && AutoKnobs::of(&[Knob::Accel]).any() && !AutoKnobs::NONE.any());
     }
@@ -589,6 +643,7 @@ mod tests {
             triangle: Some(TriangleForm::Watertight),
             offset: Some(OffsetMethod::Fixed),
             accel: Some(Accel::None),
+            implicit: Some(ImplicitMethod::Bisection),
             ..Knobs::default()
         };
         assert_eq!(chosen.apply_auto(AutoKnobs::ALL), AutoKnobs::NONE);

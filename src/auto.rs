@@ -9,9 +9,9 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
-use crate::accuracy::{Accel, Accuracy, Knob, OffsetMethod, SphereForm, TriangleForm};
+use crate::accuracy::{Accel, Accuracy, ImplicitMethod, Knob, OffsetMethod, SphereForm, TriangleForm};
 use crate::knob_kind::Variant;
-use crate::scene::Scene;
+use crate::scene::{Scene, ShapeKind};
 
 /// The error budget: the share of an object's pixels (a sphere's, a triangle's, a
 /// surface's lit area) that a variant may get wrong, hit for miss, miss for hit, or
@@ -74,6 +74,10 @@ pub struct GeometryFacts {
     pub triangle_extent: f64,
     /// Spheres and triangles.
     pub objects: usize,
+    /// The scene's own implicit surfaces (`[[implicits]]`).
+    pub implicits: usize,
+    /// The first of them (its index among the shapes) that gives no Lipschitz bound.
+    pub implicit_without_bound: Option<usize>,
 }
 
 impl GeometryFacts {
@@ -97,6 +101,11 @@ impl GeometryFacts {
             shortest_edge: (!scene.triangles.is_empty()).then_some(shortest),
             triangle_extent: extent,
             objects: scene.spheres.len() + scene.triangles.len(),
+            implicits: scene.shapes.iter().filter(|s| matches!(s.kind, ShapeKind::Implicit { .. })).count(),
+            implicit_without_bound: scene
+                .shapes
+                .iter()
+                .position(|s| matches!(s.kind, ShapeKind::Implicit { lipschitz: None, .. })),
         }
     }
 }
@@ -200,7 +209,38 @@ fn pick(knob: Knob, view: &ViewFacts, geometry: &GeometryFacts) -> Option<(u32, 
         Knob::Triangle => Some(numbered(triangle_pick(geometry))),
         Knob::Offset => Some(numbered(offset_pick(view))),
         Knob::Accel => Some(numbered(accel_pick(geometry))),
-        Knob::Samples | Knob::Depth | Knob::Fresnel | Knob::Quadric | Knob::Torus => None,
+        Knob::Implicit => Some(numbered(implicit_pick(geometry))),
+        Knob::Samples
+        | Knob::Depth
+        | Knob::Fresnel
+        | Knob::Quadric
+        | Knob::Torus
+        | Knob::Steps
+        | Knob::Gradient => None,
+    }
+}
+
+/// Sphere tracing only where every implicit says how steep it is; else bracketing, which
+/// needs only a continuous function.
+fn implicit_pick(geometry: &GeometryFacts) -> (ImplicitMethod, String) {
+    match (geometry.implicits, geometry.implicit_without_bound) {
+        (0, _) => (ImplicitMethod::SphereTrace, "no implicits: not compiled in".to_string()),
+        (_, Some(i)) => (
+            ImplicitMethod::Bisection,
+            format!(
+                "shape {i} gives no Lipschitz bound: sphere tracing could step through it; \
+                 bracketing needs only a continuous function"
+            ),
+        ),
+        (n, None) => (
+            ImplicitMethod::OverRelaxed,
+            format!(
+                "{n} implicit{} with a Lipschitz bound: over-relaxed sphere tracing, with its \
+                 fallback to plain steps, cannot step through {}",
+                if n == 1 { "" } else { "s" },
+                if n == 1 { "it" } else { "them" }
+            ),
+        ),
     }
 }
 
@@ -331,7 +371,7 @@ mod tests {
         }
         let (_, decisions) = decide(&scene, &scene.camera, scene.accuracy, AutoKnobs::ALL, &geometry);
         let knobs: Vec<&str> = decisions.iter().map(|d| d.knob).collect();
-        assert_eq!(knobs, ["sphere", "triangle", "offset", "accel"]);
+        assert_eq!(knobs, ["sphere", "triangle", "offset", "accel", "implicit"]);
     }
 
     #[test]
@@ -428,8 +468,19 @@ mod tests {
             shortest_edge: shortest,
             triangle_extent: 1.0,
             objects,
+            implicits: 0,
+            implicit_without_bound: None,
         };
         assert_eq!(triangle_pick(&geometry(None, 0, 1)).0, TriangleForm::Cramer);
+        let implicits = |n: usize, without: Option<usize>| GeometryFacts {
+            implicits: n,
+            implicit_without_bound: without,
+            ..geometry(None, 0, 0)
+        };
+        assert_eq!(implicit_pick(&implicits(2, None)).0, ImplicitMethod::OverRelaxed);
+        let (method, reason) = implicit_pick(&implicits(2, Some(3)));
+        assert_eq!(method, ImplicitMethod::Bisection);
+        assert!(reason.contains("shape 3 gives no Lipschitz bound"), "{reason}");
         assert_eq!(triangle_pick(&geometry(Some(1e-3), 0, 1)).0, TriangleForm::Watertight);
         assert_eq!(triangle_pick(&geometry(Some(MOLLER_TRUMBORE_MIN_EDGE), 0, 1)).0, TriangleForm::Cramer);
         let (form, reason) = triangle_pick(&geometry(Some(1.0), 3, 1));
@@ -472,7 +523,10 @@ mod tests {
         );
         assert_eq!(scene.auto, AutoKnobs::of(&[crate::accuracy::Knob::Sphere]));
         let automatic: Vec<(&str, bool)> = decisions.iter().map(|d| (d.knob, d.automatic)).collect();
-        assert_eq!(automatic, [("sphere", true), ("triangle", false), ("offset", false), ("accel", false)]);
+        assert_eq!(
+            automatic,
+            [("sphere", true), ("triangle", false), ("offset", false), ("accel", false), ("implicit", false)]
+        );
         assert!(decisions[0].to_string().starts_with("sphere: stable (auto) — "), "{}", decisions[0]);
     }
 }

@@ -3,7 +3,10 @@
 //! present. Each is a pipeline-overridable `HAS_*` constant of shaders/raytrace.wgsl;
 //! off, its code folds away when the pipeline is built.
 
-use crate::accuracy::{Accuracy, Fresnel, QuadricForm, SphereForm, TorusForm, TriangleForm};
+use crate::accuracy::{
+    Accuracy, Fresnel, GradientStep, ImplicitMethod, QuadricForm, SphereForm, TorusForm, TriangleForm,
+};
+use crate::knob_kind::DEFAULT_STEPS;
 use crate::scene::{LightKind, Material, MaterialKind, Scene, ShapeKind};
 
 /// The features of a scene that the built-in ray tracer can leave out.
@@ -31,6 +34,8 @@ pub struct Features {
     pub quadrics: bool,
     /// Any torus: the quartic solvers.
     pub tori: bool,
+    /// Any of the scene's own implicit functions: their root finders.
+    pub implicits: bool,
 }
 
 /// A feature's shader constant (none for mirrors: a mirror's reflection is code glass
@@ -39,7 +44,7 @@ pub struct Features {
 type Feature = (Option<&'static str>, &'static str, fn(&Features) -> bool);
 
 /// Every feature.
-const FEATURES: [Feature; 11] = [
+const FEATURES: [Feature; 12] = [
     (Some("HAS_SPHERES"), "spheres", |f| f.spheres),
     (Some("HAS_TRIANGLES"), "triangles", |f| f.triangles),
     (None, "mirrors", |f| f.mirrors),
@@ -51,6 +56,7 @@ const FEATURES: [Feature; 11] = [
     (Some("HAS_PLANES"), "planes", |f| f.planes),
     (Some("HAS_QUADRICS"), "quadrics", |f| f.quadrics),
     (Some("HAS_TORI"), "tori", |f| f.tori),
+    (Some("HAS_IMPLICITS"), "implicits", |f| f.implicits),
 ];
 
 impl Features {
@@ -67,6 +73,7 @@ impl Features {
         planes: true,
         quadrics: true,
         tori: true,
+        implicits: true,
     };
 
     /// What `scene` uses. Every material counts, used by an object or not: the viewer's
@@ -80,6 +87,7 @@ impl Features {
             planes: shapes(|k| matches!(k, ShapeKind::Plane { .. })),
             quadrics: shapes(|k| matches!(k, ShapeKind::Quadric { .. })),
             tori: shapes(|k| matches!(k, ShapeKind::Torus { .. })),
+            implicits: shapes(|k| matches!(k, ShapeKind::Implicit { .. })),
             point_lights: lights(|k| matches!(k, LightKind::Point { .. })),
             directional_lights: lights(|k| matches!(k, LightKind::Directional { .. })),
             ..Features::ALL
@@ -142,7 +150,8 @@ impl Features {
     /// same at every depth, and at depth 0 the bounce loop folds away: 1.5x faster on
     /// lavapipe for the diffuse default scene, docs/design.md §7.1); the Fresnel knob
     /// only with glass; the sphere and triangle forms only where there are spheres and
-    /// triangles, the quadric and torus forms where there are quadrics and tori.
+    /// triangles, the quadric and torus forms where there are quadrics and tori, the
+    /// implicit root finder, its steps and its gradient step where there are implicits.
     pub fn built_accuracy(&self, accuracy: Accuracy) -> Accuracy {
         Accuracy {
             depth: if self.reflective() { accuracy.depth } else { 0 },
@@ -151,6 +160,9 @@ impl Features {
             triangle: if self.triangles { accuracy.triangle } else { TriangleForm::default() },
             quadric: if self.quadrics { accuracy.quadric } else { QuadricForm::default() },
             torus: if self.tori { accuracy.torus } else { TorusForm::default() },
+            implicit: if self.implicits { accuracy.implicit } else { ImplicitMethod::default() },
+            steps: if self.implicits { accuracy.steps } else { DEFAULT_STEPS },
+            gradient: if self.implicits { accuracy.gradient } else { GradientStep::default() },
             ..accuracy
         }
     }
@@ -236,11 +248,12 @@ mod tests {
             planes: false,
             quadrics: false,
             tori: false,
+            implicits: false,
         };
         let on: Vec<&str> = only_glass.constants().filter(|(_, v)| *v == 1.0).map(|(c, _)| c).collect();
         assert_eq!(on, ["HAS_GLASS", "HAS_DIRECTIONAL_LIGHTS"]);
         let all: Vec<(&str, f64)> = Features::ALL.constants().collect();
-        assert!(all.iter().all(|(_, v)| *v == 1.0) && all.len() == 10, "{all:?}");
+        assert!(all.iter().all(|(_, v)| *v == 1.0) && all.len() == 11, "{all:?}");
         let a = Accuracy { depth: 3, accel: crate::accuracy::Accel::None, ..Accuracy::default() };
         assert_eq!(only_glass.describe(a), "glass, directional lights; brute force; depth 3");
         let dull = Features { glass: false, ..only_glass };
@@ -278,6 +291,7 @@ mod tests {
             planes: false,
             quadrics: false,
             tori: false,
+            implicits: false,
         };
         let built = |f: Features| f.built_accuracy(a);
         assert_eq!(built(none), Accuracy { depth: 0, ..Accuracy::default() });

@@ -20,6 +20,9 @@ pub const REFERENCE_ACCURACY: Accuracy = Accuracy {
     accel: crate::accuracy::Accel::Bvh,
     quadric: crate::accuracy::QuadricForm::Stable,
     torus: crate::accuracy::TorusForm::Bracketed,
+    implicit: crate::accuracy::ImplicitMethod::Bisection,
+    steps: crate::accuracy::DEFAULT_STEPS,
+    gradient: crate::accuracy::GradientStep::ScaleAware,
     progressive: false,
     lens: false,
 };
@@ -41,6 +44,7 @@ pub fn test_scene(camera: Camera, spheres: Vec<Sphere>, triangles: Vec<Triangle>
             intensity: 1.0,
         }],
         models: Vec::new(),
+        functions: Vec::new(),
         auto: crate::auto::AutoKnobs::NONE,
     }
 }

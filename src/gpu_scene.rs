@@ -270,7 +270,7 @@ pub fn round_up(x: f64) -> f32 {
 pub struct GpuShape {
     /// The origin of the shape's coordinates.
     pub center: [f32; 3],
-    /// [`SHAPE_PLANE`], [`SHAPE_QUADRIC`] or [`SHAPE_TORUS`].
+    /// [`SHAPE_PLANE`], [`SHAPE_QUADRIC`], [`SHAPE_TORUS`] or [`SHAPE_IMPLICIT`].
     pub kind: u32,
     /// The shape's x axis in the world.
     pub axis_x: [f32; 3],
@@ -305,6 +305,11 @@ pub const SHAPE_QUADRIC: u32 = 1;
 
 /// [`GpuShape::kind`] of a torus: the prelude's `SHAPE_TORUS`.
 pub const SHAPE_TORUS: u32 = 2;
+
+/// [`GpuShape::kind`] of the scene's own implicit surface: the prelude's
+/// `SHAPE_IMPLICIT`. Its `bound` is the function's number, `p0` the box's half sides and
+/// the Lipschitz bound (0: none given), `clip_min` and `clip_max` the box in the world.
+pub const SHAPE_IMPLICIT: u32 = 3;
 
 impl GpuShape {
     /// The shape rounded to f32 in the shader's layout.
@@ -341,6 +346,13 @@ impl GpuShape {
             ShapeKind::Torus { major, minor } => {
                 out.kind = SHAPE_TORUS;
                 out.p0 = [f(major), f(minor), 0.0, 0.0];
+            }
+            ShapeKind::Implicit { function, half, lipschitz } => {
+                out.kind = SHAPE_IMPLICIT;
+                out.bound = function;
+                out.p0 = [f(half.x), f(half.y), f(half.z), f(lipschitz.unwrap_or(0.0))];
+                out.clip_min = f32x3(shape.center - half);
+                out.clip_max = f32x3(shape.center + half);
             }
         }
         out

@@ -286,6 +286,72 @@ impl KnobKind for Bounces {
     }
 }
 
+/// The fewest and most steps of the implicit root finder, and the default.
+pub const MIN_STEPS: u32 = 8;
+pub const MAX_STEPS: u32 = 1024;
+pub const DEFAULT_STEPS: u32 = 128;
+
+/// The steps of the implicit root finder (`steps`): [`MIN_STEPS`] to [`MAX_STEPS`].
+pub struct MarchSteps;
+
+impl MarchSteps {
+    fn refusal(n: impl fmt::Display) -> String {
+        format!("{n} is out of range: {MIN_STEPS} to {MAX_STEPS} steps")
+    }
+
+    fn valid(n: u32) -> bool {
+        (MIN_STEPS..=MAX_STEPS).contains(&n)
+    }
+}
+
+impl KnobKind for MarchSteps {
+    type Value = u32;
+
+    fn default() -> u32 {
+        DEFAULT_STEPS
+    }
+
+    fn parse(text: &str, _auto: bool) -> Result<u32, String> {
+        text.parse::<u32>()
+            .ok()
+            .filter(|&n| MarchSteps::valid(n))
+            .ok_or_else(|| MarchSteps::refusal(format!("`{text}`")))
+    }
+
+    /// Refused where it stands, as depth is.
+    fn deserialize<'de, D: serde::Deserializer<'de>>(deserializer: D, _auto: bool) -> Result<u32, D::Error> {
+        let steps = i64::deserialize(deserializer)?;
+        u32::try_from(steps)
+            .ok()
+            .filter(|&n| MarchSteps::valid(n))
+            .ok_or_else(|| serde::de::Error::custom(MarchSteps::refusal(format!("steps = {steps}"))))
+    }
+
+    fn constant(value: u32) -> f64 {
+        f64::from(value.clamp(MIN_STEPS, MAX_STEPS))
+    }
+
+    fn code(value: u32) -> u32 {
+        value
+    }
+
+    fn from_code(code: u32) -> Option<u32> {
+        MarchSteps::valid(code).then_some(code)
+    }
+
+    fn widget() -> Widget {
+        Widget::Slider(MIN_STEPS, MAX_STEPS)
+    }
+
+    fn values_help() -> String {
+        format!("{MIN_STEPS} to {MAX_STEPS}")
+    }
+
+    fn summary(name: &str, value: u32) -> String {
+        format!("{value} {name}")
+    }
+}
+
 /// A knob's value on the command line: `auto`, or one of its values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Choice<T> {

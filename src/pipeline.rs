@@ -583,6 +583,8 @@ mod tests {
             Ok(match name {
                 Some("intersect.wgsl") => self.intersect,
                 Some("shapes.wgsl") => crate::shader::SHAPES_WGSL,
+                Some("implicits.wgsl") => crate::shader::IMPLICITS_WGSL,
+                Some("scene_functions.wgsl") => crate::shader::SCENE_FUNCTIONS_WGSL,
                 _ => self.main,
             }
             .to_string())

@@ -71,6 +71,11 @@ pub struct Renderer {
     /// Build the pipeline for these features instead of the scene's, for comparisons
     /// ([`Features::ALL`]: the generic pipeline).
     forced: Option<Features>,
+    /// The shader as given, before the scene's implicit functions go in.
+    base: ComposedShader,
+    /// The scene's implicit functions spliced into `shader`.
+    functions: Vec<crate::scene::implicit::ImplicitFunction>,
+    /// `base` with `functions` spliced in: what the pipelines are built from.
     shader: ComposedShader,
     /// The override constants `shader` declares.
     overrides: Vec<String>,
@@ -139,9 +144,11 @@ impl Renderer {
         target_format: wgpu::TextureFormat,
         scene: &Scene,
         output: Output,
-        shader: ComposedShader,
+        base: ComposedShader,
     ) -> Result<Renderer, RenderError> {
         let layouts = Layouts::new(device);
+        let functions = scene.functions.clone();
+        let shader = base.with_scene_functions(&functions);
         let accuracy = scene.accuracy;
         let features = Features::of(scene);
         let key = pipeline_key(output, target_format, accuracy, features, None);
@@ -183,6 +190,8 @@ impl Renderer {
             accuracy,
             features,
             forced: None,
+            base,
+            functions,
             shader,
             overrides: reflected.overrides,
             cache,
@@ -194,7 +203,19 @@ impl Renderer {
     /// error scope, and swaps it in only when both succeed. On error the previous shader
     /// keeps drawing and the error says where, in the user's file.
     /// The pipelines built for the previous shader are forgotten.
-    pub fn set_shader(&mut self, device: &wgpu::Device, shader: ComposedShader) -> Result<(), RenderError> {
+    pub fn set_shader(&mut self, device: &wgpu::Device, base: ComposedShader) -> Result<(), RenderError> {
+        let shader = base.with_scene_functions(&self.functions);
+        self.swap_shader(device, base, shader)
+    }
+
+    /// Builds and swaps in `shader` (`base` with the scene's functions), forgetting the
+    /// pipelines built before.
+    fn swap_shader(
+        &mut self,
+        device: &wgpu::Device,
+        base: ComposedShader,
+        shader: ComposedShader,
+    ) -> Result<(), RenderError> {
         // The key's features are only known once the shader says which constants it has.
         let key = pipeline_key(self.output, self.base_format, self.accuracy, self.features, self.forced);
         let (pipeline, reflected) = build_pipeline(device, &self.layouts, &shader, key)?;
@@ -205,6 +226,7 @@ impl Renderer {
         self.cache.clear();
         self.cache.insert(key, pipeline.clone());
         self.params = params_buffer(device, &self.layouts.params, reflected.params);
+        self.base = base;
         self.shader = shader;
         self.overrides = reflected.overrides;
         self.swap_in(key, pipeline, false);
@@ -243,8 +265,9 @@ impl Renderer {
     }
 
     /// Replaces the scene (rebuilding the pipeline when its accuracy knobs changed, the
-    /// BVH only when its spheres or triangles did). On error the previous scene stays in
-    /// place.
+    /// shader when its implicit functions did, the BVH only when its spheres or triangles
+    /// did). On error (a function that does not compile with the shader) the previous
+    /// scene stays in place.
     pub fn set_scene(&mut self, device: &wgpu::Device, scene: &Scene) -> Result<(), RenderError> {
         self.set_scene_with(device, scene, None)
     }
@@ -260,7 +283,18 @@ impl Renderer {
         let data = GpuSceneData::from_scene(scene);
         let bvh = scene_bvh(scene, &data, Some(&self.scene), prebuilt);
         let buffers = upload_scene(device, &self.layouts.scene, &self.frame_buffer, data, bvh)?;
-        self.build(device, scene.accuracy, Features::of(scene))?;
+        if scene.functions != self.functions {
+            let shader = self.base.with_scene_functions(&scene.functions);
+            let kept = (self.accuracy, self.features);
+            (self.accuracy, self.features) = (scene.accuracy, Features::of(scene));
+            if let Err(error) = self.swap_shader(device, self.base.clone(), shader) {
+                (self.accuracy, self.features) = kept;
+                return Err(error);
+            }
+            self.functions = scene.functions.clone();
+        } else {
+            self.build(device, scene.accuracy, Features::of(scene))?;
+        }
         self.scene = buffers;
         Ok(())
     }

@@ -30,9 +30,22 @@ pub const INTERSECT_WGSL: &str = include_str!("../shaders/intersect.wgsl");
 /// The built-in ray tracer's planes, quadrics and tori, `#include`d by [`RAYTRACE_WGSL`].
 pub const SHAPES_WGSL: &str = include_str!("../shaders/shapes.wgsl");
 
+/// The built-in ray tracer's root finders for the scene's own implicit functions,
+/// `#include`d by [`RAYTRACE_WGSL`].
+pub const IMPLICITS_WGSL: &str = include_str!("../shaders/implicits.wgsl");
+
+/// The stand-in for the scene's own implicit functions, `#include`d by
+/// [`RAYTRACE_WGSL`]; the renderer puts the scene's in its place
+/// (src/shader/scene_functions.rs).
+pub const SCENE_FUNCTIONS_WGSL: &str = include_str!("../shaders/scene_functions.wgsl");
+
 /// The files the built-in ray tracer includes, by name, embedded.
-pub const BUILTIN_INCLUDES: [(&str, &str); 2] =
-    [("intersect.wgsl", INTERSECT_WGSL), ("shapes.wgsl", SHAPES_WGSL)];
+pub const BUILTIN_INCLUDES: [(&str, &str); 4] = [
+    ("intersect.wgsl", INTERSECT_WGSL),
+    ("shapes.wgsl", SHAPES_WGSL),
+    ("implicits.wgsl", IMPLICITS_WGSL),
+    (scene_functions::STAND_IN, SCENE_FUNCTIONS_WGSL),
+];
 
 /// The built-in shader's files, embedded: its includes are [`BUILTIN_INCLUDES`], any
 /// other name the main file given (the built-in tracer, or a variant of it in tests).
@@ -608,6 +621,8 @@ fn normalize(path: &Path) -> PathBuf {
         out
     })
 }
+
+pub mod scene_functions;
 
 #[cfg(test)]
 mod tests;

@@ -122,6 +122,8 @@ struct Frame<'a> {
     scene: &'a Scene,
     /// The tree the rays traverse (`accel = "bvh"`); `None` is brute force.
     bvh: Option<&'a Bvh>,
+    /// The scene's own implicit functions, interpreted.
+    implicits: implicits::Implicits<'a>,
 }
 
 impl<'a> Frame<'a> {
@@ -137,6 +139,7 @@ impl<'a> Frame<'a> {
             resolution: [1, 1],
             scene,
             bvh: None,
+            implicits: implicits::Implicits::of(scene),
         })
     }
 }
@@ -171,6 +174,7 @@ pub fn render_progressive(
         resolution: frame.resolution,
         scene,
         bvh: bvh.as_ref(),
+        implicits: implicits::Implicits::of(scene),
     };
     let pixel_count = width as usize * height as usize;
     let mut image = ReferenceImage {
@@ -315,8 +319,12 @@ pub use shape_kernels::{shapes_f32, shapes_f64};
 
 mod shapes;
 pub use shapes::intersect_shape;
+
+mod implicits;
+pub use implicits::{SAMPLES as IMPLICIT_SAMPLES, reference_support};
 #[cfg(test)]
 mod shape_tests;
+pub mod wgsl_eval;
 
 mod whitted;
 pub use whitted::{
@@ -357,7 +365,11 @@ fn surface_at(frame: &Frame, ray: &Ray, hit: &Hit) -> Surface {
         };
     }
     if hit.kind == HitKind::Shape {
-        return shapes::shape_surface(&scene.shapes[hit.index], ray, position, scale_aware);
+        let shape = &scene.shapes[hit.index];
+        if matches!(shape.kind, crate::scene::ShapeKind::Implicit { .. }) {
+            return implicits::implicit_surface(&frame.implicits, shape, ray, position, scale_aware);
+        }
+        return shapes::shape_surface(shape, ray, position, scale_aware);
     }
     let triangle = &scene.triangles[hit.index];
     let [a, b, c] = triangle.vertices;

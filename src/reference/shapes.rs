@@ -10,10 +10,12 @@ use crate::camera::Ray;
 use crate::scene::{Shape, ShapeKind};
 
 /// Twin of `intersect_shape` in the shader: the nearest hit in (t_min, t_max) of the ray
-/// and the shape, by the forms `accuracy` chooses, or [`k::NO_HIT`].
+/// and the shape, by the forms `accuracy` chooses, or [`k::NO_HIT`]. An implicit needs
+/// the scene's functions (`implicits.rs`): [`k::NO_HIT`] here.
 pub fn intersect_shape(accuracy: &Accuracy, ray: &Ray, shape: &Shape, t_min: f64, t_max: f64) -> f64 {
     let (o, d) = k::to_local(ray.origin, ray.direction, shape.center, shape.axes);
     match shape.kind {
+        ShapeKind::Implicit { .. } => k::NO_HIT,
         ShapeKind::Plane { bound } => {
             let (code, extent) = bound.code_and_extent();
             k::plane(o, d, code, extent, t_min, t_max)
@@ -34,13 +36,15 @@ pub fn intersect_shape(accuracy: &Accuracy, ray: &Ray, shape: &Shape, t_min: f64
 }
 
 /// [`intersect_shape`] in f32, for the f32 CPU mode: the shape rounded as the GPU gets
-/// it, the ray from `o` along `d`, hits in (0, t_max).
+/// it, the ray from `o` along `d`, hits in (0, t_max). The f32 mode has no interpreter
+/// of f32 WGSL: it sees no implicit.
 pub fn intersect_shape_f32(accuracy: &Accuracy, o: Vec3, d: Vec3, shape: &Shape, t_max: f32) -> f32 {
     use super::shapes_f32 as k32;
     let v = |p: DVec3| p.as_vec3();
     let (o, d) = k32::to_local(o, d, v(shape.center), shape.axes.map(v));
     let f = |x: f64| x as f32;
     match shape.kind {
+        ShapeKind::Implicit { .. } => k32::NO_HIT,
         ShapeKind::Plane { bound } => {
             let (code, extent) = bound.code_and_extent();
             k32::plane(o, d, code, extent.map(f), 0.0, t_max)
@@ -95,6 +99,7 @@ pub(super) fn shape_surface(shape: &Shape, ray: &Ray, hit_point: DVec3, scale_aw
 /// Twin of `shape_value` in the shader: the shape's function at `p`, in its coordinates.
 fn shape_value(shape: &Shape, p: DVec3) -> f64 {
     match shape.kind {
+        ShapeKind::Implicit { .. } => 0.0,
         ShapeKind::Plane { .. } => p.z,
         ShapeKind::Quadric { coefficients, .. } => crate::scene::shapes::quadric_value(&coefficients, p),
         ShapeKind::Torus { major, minor } => crate::scene::shapes::torus_value(major, minor, p),

@@ -94,7 +94,7 @@ pub(super) fn occluded(frame: &Frame, ray: &Ray, t_max: f64) -> bool {
 /// Twin of `closest_shape` in the shader: `hit`, or a plane, quadric or torus closer.
 fn closest_shape(frame: &Frame, ray: &Ray, t_min: f64, mut hit: Hit) -> Hit {
     for (i, shape) in frame.scene.shapes.iter().enumerate() {
-        let t = intersect_shape(&frame.accuracy, ray, shape, t_min, hit.t);
+        let t = any_shape(frame, ray, shape, t_min, hit.t);
         if t < hit.t {
             hit = Hit { t, kind: HitKind::Shape, index: i, beta: 0.0, gamma: 0.0 };
         }
@@ -104,7 +104,17 @@ fn closest_shape(frame: &Frame, ray: &Ray, t_min: f64, mut hit: Hit) -> Hit {
 
 /// Twin of `occluded_by_shape` in the shader.
 fn occluded_by_shape(frame: &Frame, ray: &Ray, t_max: f64) -> bool {
-    frame.scene.shapes.iter().any(|shape| intersect_shape(&frame.accuracy, ray, shape, 0.0, t_max) < t_max)
+    frame.scene.shapes.iter().any(|shape| any_shape(frame, ray, shape, 0.0, t_max) < t_max)
+}
+
+/// Twin of `intersect_shape` in the shader, the scene's implicit functions included.
+fn any_shape(frame: &Frame, ray: &Ray, shape: &crate::scene::Shape, t_min: f64, t_max: f64) -> f64 {
+    match shape.kind {
+        crate::scene::ShapeKind::Implicit { .. } => {
+            super::implicits::intersect_implicit(&frame.implicits, shape, ray, t_min, t_max)
+        }
+        _ => intersect_shape(&frame.accuracy, ray, shape, t_min, t_max),
+    }
 }
 
 fn closest_hit_brute(frame: &Frame, ray: &PreparedRay, t_min: f64, t_max: f64) -> Hit {

@@ -41,6 +41,8 @@ pub(super) struct SceneFile {
     quadrics: Vec<Spanned<QuadricFile>>,
     #[serde(default)]
     tori: Vec<Spanned<TorusFile>>,
+    #[serde(default)]
+    implicits: Vec<Spanned<ImplicitFile>>,
 }
 
 #[derive(Deserialize)]
@@ -138,6 +140,10 @@ pub(super) struct Validator<'a> {
     pub(super) directory: &'a Path,
     /// The models read so far.
     pub(super) models: Vec<PathBuf>,
+    /// The implicit functions' files read so far, each once.
+    pub(super) function_files: Vec<std::sync::Arc<super::implicit::FunctionFile>>,
+    /// The `[[implicits]]` entries' functions, in order.
+    pub(super) functions: Vec<super::implicit::ImplicitFunction>,
 }
 
 /// Materials as they are resolved: named ones first, then one per plain `color`.
@@ -224,6 +230,9 @@ impl Validator<'_> {
         for torus in &file.tori {
             shapes.push(self.torus(torus, &mut table)?);
         }
+        for implicit in &file.implicits {
+            shapes.push(self.implicit(implicit, &mut table)?);
+        }
 
         let lights = file.lights.iter().map(|l| self.light(l)).collect::<Result<Vec<_>, _>>()?;
         // Each knob's value was checked where it stands (src/knob_kind.rs).
@@ -242,6 +251,7 @@ impl Validator<'_> {
             shapes,
             lights,
             models: std::mem::take(&mut self.models),
+            functions: std::mem::take(&mut self.functions),
             auto: crate::accuracy::AutoKnobs::NONE,
         })
     }
@@ -576,6 +586,23 @@ pub(super) struct TorusFile {
     pub(super) axis: Option<Vec3File>,
     pub(super) major: Spanned<f64>,
     pub(super) minor: Spanned<f64>,
+    pub(super) color: Option<Vec3File>,
+    pub(super) material: Option<Spanned<String>>,
+}
+
+/// An `[[implicits]]` entry.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ImplicitFile {
+    /// The WGSL file, relative to the scene file.
+    pub(super) file: Spanned<String>,
+    /// The function's name in it; `f` when absent.
+    pub(super) function: Option<Spanned<String>>,
+    /// The box the surface lies in, in the world.
+    pub(super) min: Vec3File,
+    pub(super) max: Vec3File,
+    /// A bound on |f(p) - f(q)| / |p - q|: what makes sphere tracing safe.
+    pub(super) lipschitz: Option<Spanned<f64>>,
     pub(super) color: Option<Vec3File>,
     pub(super) material: Option<Spanned<String>>,
 }

@@ -60,6 +60,9 @@ pub struct Scene {
     /// The OBJ models the file's meshes were read from, which the viewer watches with
     /// the file.
     pub models: Vec<PathBuf>,
+    /// The functions of the `[[implicits]]` shapes, by [`ShapeKind::Implicit`]'s
+    /// `function`; their files are watched with the scene file too.
+    pub functions: Vec<implicit::ImplicitFunction>,
     /// The knobs of `accuracy` that follow `auto` (src/auto.rs): decided for the scene
     /// and the view rather than given. None for a scene built in code.
     pub auto: crate::accuracy::AutoKnobs,
@@ -309,6 +312,13 @@ pub enum SceneErrorKind {
     /// that does not apply, radii out of order).
     #[error("{0}")]
     ShapeFields(String),
+    /// An implicit function's file cannot be read or used: its own file, line and column.
+    #[error(transparent)]
+    Function(#[from] implicit::FunctionError),
+    /// The function an `[[implicits]]` entry names is not in its file, or has another
+    /// signature.
+    #[error("{0}")]
+    FunctionName(String),
 }
 
 /// A scene file that cannot be used, and why.
@@ -393,11 +403,30 @@ impl Scene {
             Some(dir) if !file.starts_with('<') => dir,
             _ => Path::new(""),
         };
-        let mut checker = file::Validator { file, source, directory, models: Vec::new() };
+        let mut checker = file::Validator {
+            file,
+            source,
+            directory,
+            models: Vec::new(),
+            function_files: Vec::new(),
+            functions: Vec::new(),
+        };
         let mut scene = checker.scene(parsed)?;
         // The knobs the file leaves open, as written: src/loader.rs decides them.
         scene.auto = crate::accuracy::AutoKnobs::of_file(source);
         Ok(scene)
+    }
+
+    /// The files the scene file read besides itself, which the viewer watches with it:
+    /// its OBJ models and its implicit functions' WGSL files, each once.
+    pub fn read_files(&self) -> Vec<PathBuf> {
+        let mut files = self.models.clone();
+        for function in &self.functions {
+            if !files.contains(&function.file.path) {
+                files.push(function.file.path.clone());
+            }
+        }
+        files
     }
 
     /// `true` when the scene has no objects at all (it renders as its background).
@@ -476,6 +505,8 @@ fn set_keeping_decor(table: &mut dyn toml_edit::TableLike, key: &str, mut value:
 }
 
 mod file;
+pub mod implicit;
+mod implicit_file;
 mod mesh;
 pub mod obj;
 mod shape_file;

@@ -43,6 +43,16 @@ pub enum ShapeKind {
         /// `r`, the tube's radius; less than `major` (a ring torus, with a hole).
         minor: f64,
     },
+    /// `f(p) = 0` for the scene's own function (`[[implicits]]`), inside the box of
+    /// half sides `half` about the shape's centre; the shape's axes are the world's.
+    Implicit {
+        /// Index into [`crate::scene::Scene::functions`].
+        function: u32,
+        /// Half the box's sides.
+        half: DVec3,
+        /// A bound on `|f(p) - f(q)| / |p - q|`, when the scene gives one.
+        lipschitz: Option<f64>,
+    },
 }
 
 /// How far a plane extends.
@@ -103,6 +113,7 @@ impl Shape {
                 let r = major + minor;
                 Some([DVec3::new(-r, -r, -minor), DVec3::new(r, r, minor)])
             }
+            ShapeKind::Implicit { half, .. } => Some([-half, half]),
         }
     }
 
@@ -122,9 +133,12 @@ impl Shape {
 
     /// The outward normal (not of unit length) at `local`, a point on the surface in the
     /// shape's coordinates, as a vector of those coordinates: the gradient of the
-    /// surface's function. For a plane `+z`, the side its normal points to.
+    /// surface's function. For a plane `+z`, the side its normal points to. An
+    /// implicit's function is the scene's WGSL, which only its evaluators know
+    /// (src/reference/implicits.rs): zero here.
     pub fn local_gradient(&self, local: DVec3) -> DVec3 {
         match self.kind {
+            ShapeKind::Implicit { .. } => DVec3::ZERO,
             ShapeKind::Plane { .. } => DVec3::Z,
             ShapeKind::Quadric { coefficients, .. } => quadric_gradient(&coefficients, local),
             ShapeKind::Torus { major, minor } => torus_gradient(major, minor, local),

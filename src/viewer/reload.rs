@@ -117,7 +117,8 @@ pub struct Reload {
     /// The shader's files as last composed (also when it then failed to validate, so
     /// that fixing an included file is seen).
     files: Vec<PathBuf>,
-    /// The OBJ models the scene file read: a change to one reloads the scene.
+    /// The files the scene file read (its OBJ models and implicit functions'
+    /// files, [`Scene::read_files`]): a change to one reloads the scene.
     models: Vec<PathBuf>,
     /// The files of the multipass shader, when one runs.
     pub graph_files: Vec<PathBuf>,
@@ -345,9 +346,9 @@ impl Reload {
             Ok((scene, geometry))
         });
         if let Ok((scene, _)) = &loaded
-            && scene.models != self.models
+            && scene.read_files() != self.models
         {
-            self.models = scene.models.clone();
+            self.models = scene.read_files();
             self.watch(source);
         }
         if unchanged && self.scene_error.is_none() {
@@ -377,7 +378,8 @@ impl Reload {
         }
     }
 
-    /// The OBJ models of the scene the viewer opened with, to watch with its file.
+    /// The files the scene the viewer opened with read ([`Scene::read_files`]), to watch
+    /// with its file.
     pub fn set_models(&mut self, models: &[PathBuf], source: &SceneSource) {
         self.models = models.to_vec();
         self.watch(source);

@@ -155,7 +155,7 @@ impl Running {
         if let Some(graph) = &graph {
             reload.graph_files = graph.files();
         }
-        reload.set_models(&scene.models, &source);
+        reload.set_models(&scene.read_files(), &source);
         let editor = editor_for(&reload.origin, renderer.shader().dialect, options);
 
         let (egui_ctx, egui_state) = egui_for(&window, &gpu, options.events);

@@ -68,6 +68,7 @@ fn sphere_up_and_right() -> Scene {
             intensity: 1.0,
         }],
         models: vec![],
+        functions: Vec::new(),
         auto: Default::default(),
     }
 }

@@ -33,6 +33,7 @@ fn bright_sphere(center: DVec3, radius: f64, lens: Lens, samples: u32) -> Scene 
         shapes: vec![],
         lights: vec![],
         models: vec![],
+        functions: Vec::new(),
         auto: Default::default(),
     };
     scene.accuracy.samples = samples;

@@ -247,6 +247,13 @@ fn constants_written_in_rust_and_wgsl_agree() {
         ("SHAPE_PLANE", raysandbox::gpu_scene::SHAPE_PLANE),
         ("SHAPE_QUADRIC", raysandbox::gpu_scene::SHAPE_QUADRIC),
         ("SHAPE_TORUS", raysandbox::gpu_scene::SHAPE_TORUS),
+        ("SHAPE_IMPLICIT", raysandbox::gpu_scene::SHAPE_IMPLICIT),
+        ("IMPLICIT_SPHERE_TRACE", raysandbox::accuracy::ImplicitMethod::SphereTrace as u32),
+        ("IMPLICIT_OVER_RELAXED", raysandbox::accuracy::ImplicitMethod::OverRelaxed as u32),
+        ("IMPLICIT_BISECTION", raysandbox::accuracy::ImplicitMethod::Bisection as u32),
+        ("IMPLICIT_REGULA_FALSI", raysandbox::accuracy::ImplicitMethod::RegulaFalsi as u32),
+        ("GRADIENT_FIXED", raysandbox::accuracy::GradientStep::Fixed as u32),
+        ("GRADIENT_SCALE_AWARE", raysandbox::accuracy::GradientStep::ScaleAware as u32),
         ("QUADRIC_LECTURE", raysandbox::accuracy::QuadricForm::Lecture as u32),
         ("QUADRIC_STABLE", raysandbox::accuracy::QuadricForm::Stable as u32),
         ("TORUS_CLOSED", raysandbox::accuracy::TorusForm::Closed as u32),
@@ -298,7 +305,9 @@ fn operands(expression: &naga::Expression) -> Vec<naga::Handle<naga::Expression>
 }
 
 /// The bounds `t_min` and `t_max` of every `intersect_*` function are only compared with
-/// a distance or passed on, never computed with: they can be `NO_HIT = 3e38`, and
+/// a distance, chosen between (`min`, `max`, `select`: they pick an operand, which
+/// neither rounds nor overflows) or passed on, never computed with: they can be
+/// `NO_HIT = 3e38`, and
 /// `t_max * det` overflows f32 once |det| > 1.13, which a compiler that assumes finite
 /// floats may fold or reorder (design.md §2.1; the watertight test had exactly that).
 #[test]
@@ -325,7 +334,8 @@ fn intersection_bounds_are_only_compared() {
                 naga::Expression::Binary {
                     op: B::Less | B::LessEqual | B::Greater | B::GreaterEqual | B::Equal | B::NotEqual,
                     ..
-                }
+                } | naga::Expression::Math { fun: naga::MathFunction::Min | naga::MathFunction::Max, .. }
+                    | naga::Expression::Select { .. }
             );
             if !comparison && operands(expression).into_iter().any(is_bound) {
                 panic!("{name} computes with its t_min or t_max: {expression:?}");
@@ -333,9 +343,9 @@ fn intersection_bounds_are_only_compared() {
         }
     }
     assert_eq!(
-        checked, 14,
+        checked, 15,
         "intersect_sphere{{,_lecture,_stable}}, intersect_triangle{{,_cramer,...}}, intersect_shape, \
-         intersect_plane, intersect_quadric_*, intersect_torus_*"
+         intersect_plane, intersect_quadric_*, intersect_torus_*, intersect_implicit"
     );
 }
 

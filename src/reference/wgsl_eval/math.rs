@@ -1,0 +1,206 @@
+//! WGSL's math built-ins in f64: what distance functions use. Any other built-in is
+//! refused by name ([`supported`]), before a function is run.
+
+use naga::MathFunction as M;
+
+use super::value::{Result, Scalar, Value, map, map_float, zip};
+
+/// Whether the interpreter has `fun`.
+pub fn supported(fun: M) -> bool {
+    use M::*;
+    matches!(
+        fun,
+        Abs | Min
+            | Max
+            | Clamp
+            | Saturate
+            | Cos
+            | Cosh
+            | Sin
+            | Sinh
+            | Tan
+            | Tanh
+            | Acos
+            | Asin
+            | Atan
+            | Atan2
+            | Asinh
+            | Acosh
+            | Atanh
+            | Radians
+            | Degrees
+            | Ceil
+            | Floor
+            | Round
+            | Fract
+            | Trunc
+            | Exp
+            | Exp2
+            | Log
+            | Log2
+            | Pow
+            | Dot
+            | Cross
+            | Distance
+            | Length
+            | Normalize
+            | FaceForward
+            | Reflect
+            | Sign
+            | Fma
+            | Mix
+            | Step
+            | SmoothStep
+            | Sqrt
+            | InverseSqrt
+    )
+}
+
+/// `fun` of `args`.
+pub fn call(fun: M, args: &[Value]) -> Result<Value> {
+    let arg = |i: usize| args.get(i).ok_or_else(|| format!("{fun:?} is missing argument {i}"));
+    let (a, b, c) = (arg(0), arg(1), arg(2));
+    Ok(match fun {
+        M::Abs => map(a?, |s| {
+            Ok(match s {
+                Scalar::F(x) => Scalar::F(x.abs()),
+                Scalar::I(i) => Scalar::I(i.wrapping_abs()),
+                other => other,
+            })
+        })?,
+        M::Min => zip(a?, b?, |x, y| min_max(x, y, false))?,
+        M::Max => zip(a?, b?, |x, y| min_max(x, y, true))?,
+        M::Clamp => {
+            let low = zip(a?, b?, |x, y| min_max(x, y, true))?;
+            zip(&low, c?, |x, y| min_max(x, y, false))?
+        }
+        M::Saturate => map_float(a?, |x| x.clamp(0.0, 1.0))?,
+        M::Cos => map_float(a?, f64::cos)?,
+        M::Cosh => map_float(a?, f64::cosh)?,
+        M::Sin => map_float(a?, f64::sin)?,
+        M::Sinh => map_float(a?, f64::sinh)?,
+        M::Tan => map_float(a?, f64::tan)?,
+        M::Tanh => map_float(a?, f64::tanh)?,
+        M::Acos => map_float(a?, f64::acos)?,
+        M::Asin => map_float(a?, f64::asin)?,
+        M::Atan => map_float(a?, f64::atan)?,
+        M::Atan2 => floats2(a?, b?, f64::atan2)?,
+        M::Asinh => map_float(a?, f64::asinh)?,
+        M::Acosh => map_float(a?, f64::acosh)?,
+        M::Atanh => map_float(a?, f64::atanh)?,
+        M::Radians => map_float(a?, f64::to_radians)?,
+        M::Degrees => map_float(a?, f64::to_degrees)?,
+        M::Ceil => map_float(a?, f64::ceil)?,
+        M::Floor => map_float(a?, f64::floor)?,
+        // WGSL rounds halves to even.
+        M::Round => map_float(a?, f64::round_ties_even)?,
+        M::Fract => map_float(a?, |x| x - x.floor())?,
+        M::Trunc => map_float(a?, f64::trunc)?,
+        M::Exp => map_float(a?, f64::exp)?,
+        M::Exp2 => map_float(a?, f64::exp2)?,
+        M::Log => map_float(a?, f64::ln)?,
+        M::Log2 => map_float(a?, f64::log2)?,
+        M::Pow => floats2(a?, b?, f64::powf)?,
+        M::Sqrt => map_float(a?, f64::sqrt)?,
+        M::InverseSqrt => map_float(a?, |x| 1.0 / x.sqrt())?,
+        M::Sign => map(a?, |s| {
+            Ok(match s {
+                Scalar::F(x) => Scalar::F(if x > 0.0 {
+                    1.0
+                } else if x < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                }),
+                Scalar::I(i) => Scalar::I(i.signum()),
+                other => other,
+            })
+        })?,
+        M::Step => floats2(a?, b?, |edge, x| if x >= edge { 1.0 } else { 0.0 })?,
+        M::SmoothStep => {
+            let (low, high, x) = (a?.floats()?, b?.floats()?, c?.floats()?);
+            let pick = |v: &[f64], i: usize| if v.len() == 1 { v[0] } else { v[i] };
+            let out: Vec<f64> = (0..x.len())
+                .map(|i| {
+                    let t = ((x[i] - pick(&low, i)) / (pick(&high, i) - pick(&low, i))).clamp(0.0, 1.0);
+                    t * t * (3.0 - 2.0 * t)
+                })
+                .collect();
+            Value::from_floats(&out)
+        }
+        M::Mix => {
+            let (x, y, t) = (a?.floats()?, b?.floats()?, c?.floats()?);
+            let pick = |v: &[f64], i: usize| if v.len() == 1 { v[0] } else { v[i] };
+            let out: Vec<f64> =
+                (0..x.len()).map(|i| x[i] * (1.0 - pick(&t, i)) + y[i] * pick(&t, i)).collect();
+            Value::from_floats(&out)
+        }
+        M::Fma => {
+            let ab = zip(a?, b?, |x, y| Ok(Scalar::F(x.float()? * y.float()?)))?;
+            zip(&ab, c?, |x, y| Ok(Scalar::F(x.float()? + y.float()?)))?
+        }
+        M::Dot => Value::Scalar(Scalar::F(dot(&a?.floats()?, &b?.floats()?))),
+        M::Length => {
+            let v = a?.floats()?;
+            Value::Scalar(Scalar::F(dot(&v, &v).sqrt()))
+        }
+        M::Distance => {
+            let d: Vec<f64> = a?.floats()?.iter().zip(b?.floats()?).map(|(x, y)| x - y).collect();
+            Value::Scalar(Scalar::F(dot(&d, &d).sqrt()))
+        }
+        M::Normalize => {
+            let v = a?.floats()?;
+            let length = dot(&v, &v).sqrt();
+            Value::from_floats(&v.iter().map(|x| x / length).collect::<Vec<_>>())
+        }
+        M::Cross => {
+            let (u, v) = (a?.floats()?, b?.floats()?);
+            if u.len() != 3 || v.len() != 3 {
+                return Err("cross of vectors that are not vec3".into());
+            }
+            Value::from_floats(&[
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ])
+        }
+        M::FaceForward => {
+            let (n, i, r) = (a?.floats()?, b?.floats()?, c?.floats()?);
+            let sign = if dot(&r, &i) < 0.0 { 1.0 } else { -1.0 };
+            Value::from_floats(&n.iter().map(|x| sign * x).collect::<Vec<_>>())
+        }
+        M::Reflect => {
+            let (i, n) = (a?.floats()?, b?.floats()?);
+            let k = 2.0 * dot(&n, &i);
+            Value::from_floats(&i.iter().zip(&n).map(|(x, y)| x - k * y).collect::<Vec<_>>())
+        }
+        other => return Err(format!("the built-in `{}`", builtin_name(other))),
+    })
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn floats2(a: &Value, b: &Value, f: impl Fn(f64, f64) -> f64) -> Result<Value> {
+    zip(a, b, |x, y| Ok(Scalar::F(f(x.float()?, y.float()?))))
+}
+
+fn min_max(x: Scalar, y: Scalar, max: bool) -> Result<Scalar> {
+    Ok(match (x, y) {
+        (Scalar::F(a), Scalar::F(b)) => Scalar::F(if max { a.max(b) } else { a.min(b) }),
+        (Scalar::I(a), Scalar::I(b)) => Scalar::I(if max { a.max(b) } else { a.min(b) }),
+        (Scalar::U(a), Scalar::U(b)) => Scalar::U(if max { a.max(b) } else { a.min(b) }),
+        (a, b) => return Err(format!("min/max of {a:?} and {b:?}")),
+    })
+}
+
+/// The WGSL name of a built-in, for messages (`countOneBits`, from `CountOneBits`).
+pub fn builtin_name(fun: M) -> String {
+    let debug = format!("{fun:?}");
+    let mut chars = debug.chars();
+    match chars.next() {
+        Some(first) => first.to_lowercase().chain(chars).collect(),
+        None => debug,
+    }
+}
