@@ -20,10 +20,12 @@ const IMPLICIT_EPSILON: f32 = 1.0e-5;
 // The most halvings of a bracket: far beyond f32's 24 bits; the loop ends as soon as the
 // bracket stops shrinking.
 const IMPLICIT_REFINE: u32 = 48u;
-// The fixed central-difference step, and the scale-aware step as a fraction of the
-// point's largest coordinate (2^-12).
+// The fixed central-difference step; the scale-aware step is the larger of 2^-10 of the
+// box's half diagonal and 2^-16 of the point's largest coordinate (128 of its ulps, so
+// the difference keeps 7 bits however far from the origin the surface is).
 const GRADIENT_FIXED_STEP: f32 = 1.0e-3;
-const GRADIENT_RELATIVE_STEP: f32 = 0.000244140625;
+const GRADIENT_BOX_STEP: f32 = 0.0009765625;
+const GRADIENT_ULP_STEP: f32 = 0.0000152587890625;
 
 // The part (t_near, t_far) of the ray inside the box [lo, hi], empty when t_near > t_far.
 // A direction component of 0 is taken as 1e-30 (WGSL may assume no infinities): the
@@ -170,7 +172,7 @@ fn implicit_gradient(shape: Shape, p: vec3<f32>) -> vec3<f32> {
     var h = GRADIENT_FIXED_STEP;
     if GRADIENT_STEP == GRADIENT_SCALE_AWARE {
         let a = abs(p);
-        h = GRADIENT_RELATIVE_STEP * max(max(max(a.x, a.y), a.z), length(shape.p0.xyz));
+        h = max(GRADIENT_BOX_STEP * length(shape.p0.xyz), GRADIENT_ULP_STEP * max(max(a.x, a.y), a.z));
     }
     let f = shape.bound;
     let x = vec3<f32>(h, 0.0, 0.0);

@@ -152,8 +152,9 @@ pub enum GradientStep {
     /// the step's size), blurs detail smaller than it.
     #[default]
     Fixed = 0,
-    /// 2^-12 of the point's largest coordinate, at least 2^-12 of the box: always 4096
-    /// ulps, so the difference keeps 12 bits however far the surface is.
+    /// The larger of 2^-10 of the box's half diagonal and 2^-16 of the point's largest
+    /// coordinate (128 of its f32 ulps): the difference keeps 7 bits however far from
+    /// the origin the surface is, at the price of blurring detail finer than the step.
     ScaleAware = 1,
 }
 variant!(GradientStep[Fixed, ScaleAware]);
@@ -503,8 +504,7 @@ mod tests {
         assert_eq!(AutoKnobs::of_file("[camera]\n"), AutoKnobs::ALL);
         let some = "[render]\nsphere = \"auto\"\ntriangle = \"cramer\"\nsamples = 4\n";
         assert_eq!(AutoKnobs::of_file(some), AutoKnobs::ALL.without(Knob::Triangle));
-        let all =
-            "[render]\nsphere = \"stable\"\ntriangle = \"cramer\"\noffset = \"fixed\"\naccel = \"bvh\"\n\
+        let all = "[render]\nsphere = \"stable\"\ntriangle = \"cramer\"\noffset = \"fixed\"\naccel = \"bvh\"\n\
              implicit = \"bisection\"\n";
         assert_eq!(AutoKnobs::of_file(all), AutoKnobs::NONE);
         assert!(AutoKnobs::ALL.any() && AutoKnobs::of(&[Knob::Accel]).any() && !AutoKnobs::NONE.any());

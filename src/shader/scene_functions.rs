@@ -1,9 +1,10 @@
 //! The scene's own implicit functions spliced into the built-in ray tracer
-//! (docs/design.md §17.6): in place of the lines of its stand-in
-//! `shaders/scene_functions.wgsl`, each of the scene's function files (once, as a file
-//! of the composition, so that an error in it is at its own line and column) and a
-//! generated `implicit_value` that calls function number `function`. A shader that does
-//! not include the stand-in (a user's) is left as it is.
+//! (docs/design.md §17.6): the lines of its stand-in `shaders/scene_functions.wgsl`
+//! taken out, and at the end (WGSL declares in any order) each of the scene's function
+//! files, once, as a file of the composition (so that an error in it is at its own line
+//! and column: a name it shares with the tracer is a redefinition there, after the
+//! tracer's), then a generated `implicit_value` that calls function number `function`.
+//! A shader that does not include the stand-in (a user's) is left as it is.
 
 use std::sync::Arc;
 
@@ -50,6 +51,9 @@ impl ComposedShader {
         for (line, origin) in old.iter().zip(&self.lines).take(first) {
             out.push_spliced(line, origin.clone());
         }
+        for (line, origin) in old.iter().zip(&self.lines).skip(last + 1) {
+            out.push_spliced(line, origin.clone());
+        }
         let mut spliced: Vec<&Arc<crate::scene::implicit::FunctionFile>> = Vec::new();
         for function in functions {
             if spliced.iter().any(|f| Arc::ptr_eq(f, &function.file) || f.path == function.file.path) {
@@ -66,9 +70,6 @@ impl ComposedShader {
         }
         for (k, line) in dispatch(functions).lines().enumerate() {
             out.push_spliced(line, Origin::Program { name: DISPATCH, line: k + 1 });
-        }
-        for (line, origin) in old.iter().zip(&self.lines).skip(last + 1) {
-            out.push_spliced(line, origin.clone());
         }
         out
     }

@@ -29,6 +29,8 @@ mod gpu_vs_reference;
 /// Planes, quadrics and tori: every form against the reference, and where the textbook
 /// forms fail (a far torus, a paraboloid's axis).
 mod implicit;
+/// The scene's own implicit functions against the reference's interpretation of them.
+mod implicit_functions;
 /// The thin-lens camera: circle of confusion, the focus plane, aperture → 0, GPU vs
 /// reference, a far camera.
 mod lens;
