@@ -221,8 +221,9 @@ struct BenchArgs {
     /// while typing, and a keystroke and pause to new pixels.
     /// `passes` times a multipass shader's frame (--shader) against its passes drawn
     /// alone, headless, and writes passes.md.
-    /// `shapes` runs every quadric and torus form on the implicit-surface scenes (also a
-    /// section of `accuracy`) and writes shapes.md.
+    /// `shapes` runs every quadric and torus form on the implicit-surface scenes, and every
+    /// root finder of the scene's own implicit functions (also a section of `accuracy`),
+    /// and writes shapes.md and implicits.png.
     #[arg(value_enum)]
     what: Option<BenchName>,
     /// Scene file (TOML); the built-in scene when omitted.
@@ -521,13 +522,15 @@ fn bench_accuracy(frames: usize, report: Option<PathBuf>) -> Result<()> {
     let convergence = bench::convergence_bench(&gpu, CONVERGENCE_SIZE)?;
     let bounces = bench::bounce_bench(&gpu, frames.min(20))?;
     let shapes = bench::shape_bench(&gpu, frames.min(20))?;
+    let implicits = bench::implicit_bench(&gpu, frames.min(20))?;
     let markdown = format!(
-        "{}\n{}\n{}\n{}\n## Implicit surfaces\n\n{}",
+        "{}\n{}\n{}\n{}\n## Implicit surfaces\n\n{}\n### The scene's own functions\n\n{}",
         bench::accuracy_markdown(&rows, &gpu.adapter_summary()),
         bench::auto_report::auto_markdown(&rows),
         bench::convergence_markdown(&convergence, CONVERGENCE_SIZE),
         bench::bounce_markdown(&bounces),
-        bench::shapes_markdown(&shapes, &gpu.adapter_summary())
+        bench::shapes_markdown(&shapes, &gpu.adapter_summary()),
+        bench::implicits_markdown(&implicits, &gpu.adapter_summary())
     );
     bench::publish(report.as_deref(), "accuracy.md", "Accuracy against cost", &markdown)?;
     if let Some(dir) = report {
@@ -536,7 +539,12 @@ fn bench_accuracy(frames: usize, report: Option<PathBuf>) -> Result<()> {
         bench::convergence_plot(&convergence, &dir.join("accumulation.png"))
             .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
         bench::bounce_plot(&bounces, &dir.join("bounces.png")).map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-        eprintln!("wrote accuracy.csv, accuracy.png, accumulation.png and bounces.png to {}", dir.display());
+        bench::implicits_plot(&implicits, &dir.join("implicits.png"))
+            .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+        eprintln!(
+            "wrote accuracy.csv, accuracy.png, accumulation.png, bounces.png and implicits.png to {}",
+            dir.display()
+        );
     }
     Ok(())
 }
@@ -563,12 +571,24 @@ fn bench_auto(report: Option<PathBuf>) -> Result<()> {
     bench::publish(report.as_deref(), "auto.md", "The sweeps behind auto", &markdown)
 }
 
-/// `bench shapes`: every quadric and torus form against the f64 roots.
+/// `bench shapes`: every quadric and torus form, and every implicit root finder, against
+/// the f64 roots.
 fn bench_shapes(frames: usize, report: Option<PathBuf>) -> Result<()> {
     let gpu = Gpu::headless()?;
     let rows = bench::shape_bench(&gpu, frames.min(20))?;
-    let markdown = bench::shapes_markdown(&rows, &gpu.adapter_summary());
-    bench::publish(report.as_deref(), "shapes.md", "Quadric and torus forms", &markdown)
+    let implicits = bench::implicit_bench(&gpu, frames.min(20))?;
+    let markdown = format!(
+        "{}\n## The scene's own implicit functions\n\n{}",
+        bench::shapes_markdown(&rows, &gpu.adapter_summary()),
+        bench::implicits_markdown(&implicits, &gpu.adapter_summary())
+    );
+    bench::publish(report.as_deref(), "shapes.md", "Implicit surfaces", &markdown)?;
+    if let Some(dir) = report {
+        bench::implicits_plot(&implicits, &dir.join("implicits.png"))
+            .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+        eprintln!("wrote implicits.png to {}", dir.display());
+    }
+    Ok(())
 }
 
 /// `bench specialise`: specialised pipelines against the generic one.

@@ -50,6 +50,7 @@ pub mod error_view;
 pub mod features;
 pub mod files;
 pub mod fixtures;
+pub mod fixtures_implicit;
 pub mod frame;
 pub mod glsl;
 pub mod glsl_scan;

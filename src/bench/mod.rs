@@ -8,6 +8,8 @@
 //! - [`auto_report`]: `auto`'s pick per case against every explicit variant;
 //! - [`convergence`]: progressive accumulation's error against the number of frames;
 //! - [`bounces`]: the Whitted showcase's time and error against depth and Fresnel;
+//! - [`shapes`], [`implicits`]: the quadric and torus forms, and the root finders of the
+//!   scene's own implicit functions, against the f64 roots;
 //! - [`scale`]: frame time, build time and memory against the triangle count, brute
 //!   force against the BVH;
 //! - [`specialise`]: pipelines specialised for the scene against the generic one;
@@ -27,6 +29,7 @@ pub mod auto_report;
 pub mod bounces;
 pub mod convergence;
 pub mod frames;
+pub mod implicits;
 pub mod passes;
 pub mod scale;
 pub mod shapes;
@@ -41,6 +44,7 @@ pub use convergence::{
     ConvergenceRow, ConvergenceSeries, convergence_bench, convergence_markdown, convergence_plot,
 };
 pub use frames::{FrameReport, Timing, frame_bench};
+pub use implicits::{implicit_bench, implicits_markdown, implicits_plot};
 pub use scale::{ScaleRow, scale_bench, scale_csv, scale_markdown, scale_plot};
 pub use shapes::{shape_bench, shape_variants, shapes_markdown};
 pub use shared::{publish, write_report};
