@@ -50,7 +50,21 @@ pub fn check_lines(
         };
         lines.push(format!("{}: {} ({}) — {}", d.knob, d.variant, source.name(), d.reason));
     }
+    if !scene.functions.is_empty() {
+        lines.push(functions_line(scene));
+    }
     lines
+}
+
+/// The scene's own implicit functions, and whether the f64 reference can evaluate them.
+fn functions_line(scene: &Scene) -> String {
+    let names: Vec<String> =
+        scene.functions.iter().map(|f| format!("{} ({})", f.name, f.file.name)).collect();
+    let reference = match crate::reference::reference_support(scene) {
+        Ok(()) => "the f64 reference evaluates them".to_string(),
+        Err(reason) => format!("the f64 reference cannot: {reason}"),
+    };
+    format!("implicit functions: {} — {reference}", names.join(", "))
 }
 
 fn objects_line(scene: &Scene) -> String {
@@ -88,8 +102,33 @@ mod tests {
         assert_eq!(lines[0], "objects: 1 spheres, 0 triangles, 1 materials, 1 lights");
         assert!(lines[1].ends_with("; 1 spp"), "{lines:?}");
         assert_eq!(lines.len(), 2 + decisions.len());
+        assert!(!lines.iter().any(|l| l.starts_with("implicit functions")), "{lines:?}");
         // Nothing chosen on the command line: a chosen knob is the file's.
         let lines = check_lines(&scene, &decisions, |_| false);
         assert!(lines[5].starts_with("accel: bvh (set in the file)"), "{lines:?}");
+    }
+
+    #[test]
+    fn implicit_functions_say_whether_the_reference_evaluates_them() {
+        let mut scene = crate::fixtures_implicit::implicit_cases().remove(0).scene;
+        let lines = check_lines(&scene, &[], |_| false);
+        assert_eq!(
+            lines.last().unwrap(),
+            "implicit functions: blob (blend.wgsl) — the f64 reference evaluates them"
+        );
+        let unsupported = "fn f(p: vec3<f32>) -> f32 { return f32(countOneBits(u32(p.x))); }";
+        let file = crate::scene::implicit::function_file_from_text(
+            std::path::Path::new("bits.wgsl"),
+            "bits.wgsl",
+            unsupported.to_string(),
+        )
+        .unwrap();
+        scene.functions[0] =
+            crate::scene::implicit::ImplicitFunction { file: std::sync::Arc::new(file), name: "f".into() };
+        let lines = check_lines(&scene, &[], |_| false);
+        assert!(
+            lines.last().unwrap().contains("cannot: bits.wgsl: `f` uses the built-in `countOneBits`"),
+            "{lines:?}"
+        );
     }
 }

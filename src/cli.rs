@@ -344,6 +344,9 @@ fn render(args: RenderArgs) -> Result<()> {
     }
     let resolution = prepared.frame.resolution;
     let image = if reference {
+        // A function the interpreter refuses would be drawn as no surface: say so instead.
+        raysandbox::reference::reference_support(&prepared.scene)
+            .map_err(|reason| anyhow::anyhow!("the f64 reference cannot draw this scene: {reason}"))?;
         raysandbox::reference::render(&prepared.scene, &prepared.frame).to_rgba8()
     } else {
         let gpu = Gpu::headless()?;

@@ -95,20 +95,3 @@ pub fn implicit_cases() -> Vec<AccuracyCase> {
         },
     ]
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Each case's function is found by the reference where the case says: the blob
-    /// and the balls fill part of the view, and every function runs in the interpreter.
-    #[test]
-    fn every_case_is_in_view_and_interpretable() {
-        for case in implicit_cases() {
-            assert_eq!(crate::reference::reference_support(&case.scene), Ok(()), "{}", case.name);
-            let frame = crate::renderer::FrameParams::new(&case.scene.camera, [24, 14]).unwrap();
-            let hits = crate::reference::render(&case.scene, &frame).hit.iter().filter(|h| **h).count();
-            assert!(hits > 20, "{}: {hits} of 336 pixels see the surface", case.name);
-        }
-    }
-}

@@ -196,3 +196,119 @@ pub fn implicit_surface(
         material: shape.material,
     }
 }
+
+/// The GPU's root finders (`shaders/implicits.wgsl`) in f32 for the f32 CPU mode: the
+/// same steps in f32, the function evaluated in f64 at the f32 point and rounded to f32
+/// (the interpreter has no f32 arithmetic). Hits in (0, t_max), or NO_HIT as f32.
+pub fn intersect_implicit_f32(
+    implicits: &Implicits,
+    accuracy: &crate::accuracy::Accuracy,
+    shape: &Shape,
+    o: glam::Vec3,
+    d: glam::Vec3,
+    t_max: f32,
+) -> f32 {
+    use crate::accuracy::ImplicitMethod;
+    const NO_HIT_F32: f32 = 3.0e38;
+    let ShapeKind::Implicit { function, half, lipschitz } = shape.kind else { return NO_HIT_F32 };
+    let (lo, hi) = ((shape.center - half).as_vec3(), (shape.center + half).as_vec3());
+    let safe = glam::Vec3::select(d.abs().cmplt(glam::Vec3::splat(1e-30)), glam::Vec3::splat(1e-30), d);
+    let inv = safe.recip();
+    let (a, b) = ((lo - o) * inv, (hi - o) * inv);
+    let (t0, t1) = (a.min(b).max_element().max(0.0), a.max(b).min_element().min(t_max));
+    if !(t0 < t1) {
+        return NO_HIT_F32;
+    }
+    let f = |t: f32| implicits.value(function, (o + t * d).as_dvec3()) as f32;
+    let steps = accuracy.steps;
+    let regula_falsi = accuracy.implicit == ImplicitMethod::RegulaFalsi;
+    match accuracy.implicit {
+        ImplicitMethod::Bisection | ImplicitMethod::RegulaFalsi => {
+            let dt = (t1 - t0) / steps as f32;
+            let (mut a, mut fa) = (t0, f(t0));
+            for i in 1..=steps {
+                let b = t0 + i as f32 * dt;
+                let fb = f(b);
+                if (fa < 0.0) != (fb < 0.0) {
+                    return refined_f32(&f, a, fa, b, fb, regula_falsi);
+                }
+                (a, fa) = (b, fb);
+            }
+            NO_HIT_F32
+        }
+        ImplicitMethod::SphereTrace | ImplicitMethod::OverRelaxed => {
+            let lipschitz = lipschitz.map_or(1.0, |l| l as f32);
+            let size = half.as_vec3().length();
+            let side = if f(t0) >= 0.0 { 1.0 } else { -1.0 };
+            let mut omega = if accuracy.implicit == ImplicitMethod::OverRelaxed { 1.6f32 } else { 1.0 };
+            let (mut t, mut last_t, mut last_radius, mut step) = (t0, t0, 0.0f32, 0.0f32);
+            for i in 0..steps {
+                let value = side * f(t);
+                let radius = value / lipschitz;
+                if omega > 1.0 && (radius < 0.0 || radius + last_radius < step) {
+                    omega = 1.0;
+                    step = last_radius;
+                    t = last_t + step;
+                    continue;
+                }
+                if radius < 0.0 {
+                    return refined_f32(&f, last_t, side * last_radius * lipschitz, t, side * value, false);
+                }
+                let close = 1.0e-5 * (t + size);
+                if radius < close {
+                    if i > 0 {
+                        return t;
+                    }
+                    (last_t, last_radius, step) = (t, radius, close);
+                    t += step;
+                    continue;
+                }
+                (last_t, last_radius, step) = (t, radius, omega * radius);
+                t += step;
+                if t > t1 {
+                    return NO_HIT_F32;
+                }
+            }
+            NO_HIT_F32
+        }
+    }
+}
+
+/// Twin of `implicit_refined` in the shader.
+fn refined_f32(
+    f: &impl Fn(f32) -> f32,
+    mut a: f32,
+    mut fa: f32,
+    mut b: f32,
+    mut fb: f32,
+    falsi: bool,
+) -> f32 {
+    let mut kept = 0;
+    for _ in 0..48 {
+        let mut m = 0.5 * (a + b);
+        if falsi && fb != fa {
+            m = b - fb * (b - a) / (fb - fa);
+        }
+        if !(m > a && m < b) {
+            m = 0.5 * (a + b);
+            if !(m > a && m < b) {
+                break;
+            }
+        }
+        let fm = f(m);
+        if (fm < 0.0) == (fa < 0.0) {
+            (a, fa) = (m, fm);
+            if kept == -1 {
+                fb *= 0.5;
+            }
+            kept = -1;
+        } else {
+            (b, fb) = (m, fm);
+            if kept == 1 {
+                fa *= 0.5;
+            }
+            kept = 1;
+        }
+    }
+    a
+}

@@ -36,8 +36,8 @@ pub fn intersect_shape(accuracy: &Accuracy, ray: &Ray, shape: &Shape, t_min: f64
 }
 
 /// [`intersect_shape`] in f32, for the f32 CPU mode: the shape rounded as the GPU gets
-/// it, the ray from `o` along `d`, hits in (0, t_max). The f32 mode has no interpreter
-/// of f32 WGSL: it sees no implicit.
+/// it, the ray from `o` along `d`, hits in (0, t_max). An implicit needs the scene's
+/// functions (`implicits.rs`'s `intersect_implicit_f32`): NO_HIT here.
 pub fn intersect_shape_f32(accuracy: &Accuracy, o: Vec3, d: Vec3, shape: &Shape, t_max: f32) -> f32 {
     use super::shapes_f32 as k32;
     let v = |p: DVec3| p.as_vec3();

@@ -362,6 +362,7 @@ pub fn hits_f32(scene: &Scene, frame: &FrameParams) -> (Vec<bool>, Vec<f32>) {
     let triangles: Vec<[Vec3; 3]> = scene.triangles.iter().map(|t| t.vertices.map(|p| p.as_vec3())).collect();
     let accuracy = scene.accuracy;
     let shapes = &scene.shapes;
+    let implicits = super::implicits::Implicits::of(scene);
     let bvh = (accuracy.accel == Accel::Bvh && !(spheres.is_empty() && triangles.is_empty())).then(|| {
         GpuBvh::from_bvh(&Bvh::build(&scene.spheres, &scene.triangles), &GpuSceneData::from_scene(scene))
     });
@@ -419,9 +420,14 @@ pub fn hits_f32(scene: &Scene, frame: &FrameParams) -> (Vec<bool>, Vec<f32>) {
                     spheres.chain(triangles).fold(kernels_f32::NO_HIT, |t, p| intersect(p, t))
                 }
             };
-            let t = shapes
-                .iter()
-                .fold(t, |t, shape| t.min(super::shapes::intersect_shape_f32(&accuracy, eye, d, shape, t)));
+            let t = shapes.iter().fold(t, |t, shape| {
+                t.min(match shape.kind {
+                    crate::scene::ShapeKind::Implicit { .. } => {
+                        super::implicits::intersect_implicit_f32(&implicits, &accuracy, shape, eye, d, t)
+                    }
+                    _ => super::shapes::intersect_shape_f32(&accuracy, eye, d, shape, t),
+                })
+            });
             hit.push(t < kernels_f32::NO_HIT);
             t_out.push(t);
         }

@@ -53,9 +53,14 @@ fn auto_picks_the_documented_variant_for_each_scene() {
     let default = example_scene("default");
     assert_eq!(default.auto, AutoKnobs::ALL);
     assert_eq!(default.accuracy.triangle, TriangleForm::MollerTrumbore, "the floor quad shares an edge");
+    // meshes.toml chooses every knob but the sphere form (and the implicit root finder,
+    // which it has no use for).
     let meshes = example_scene("meshes");
-    assert_eq!(meshes.auto, AutoKnobs::of(&[Knob::Sphere]));
+    assert_eq!(meshes.auto, AutoKnobs::of(&[Knob::Sphere, Knob::Implicit]));
     assert_eq!(meshes.accuracy.triangle, TriangleForm::Watertight, "the file's choice");
+    // The showcase's blob gives its Lipschitz bound: over-relaxed sphere tracing.
+    let showcase = example_scene("implicit");
+    assert_eq!(showcase.accuracy.implicit, raysandbox::accuracy::ImplicitMethod::OverRelaxed);
 }
 
 /// Orbiting away from a sphere (here: backing off along the view axis) switches it to

@@ -9,8 +9,12 @@ use raysandbox::scene::{Scene, Shape};
 
 use crate::common::{example_scene, gpu_render, require_gpu, resolution_for};
 
+/// The scene with these forms; the showcase's blob bracketed, which agrees with the f32
+/// CPU mode to f32's last bits (sphere tracing stops anywhere within 1e-5 of the surface,
+/// its own test is tests/suite/implicit_functions.rs).
 fn with_forms(scene: &Scene, quadric: QuadricForm, torus: TorusForm) -> Scene {
-    Scene { accuracy: Accuracy { quadric, torus, ..scene.accuracy }, ..scene.clone() }
+    let implicit = raysandbox::accuracy::ImplicitMethod::Bisection;
+    Scene { accuracy: Accuracy { quadric, torus, implicit, ..scene.accuracy }, ..scene.clone() }
 }
 
 fn distances(gpu: &Gpu, scene: &Scene, resolution: [u32; 2]) -> Vec<f32> {

@@ -57,6 +57,18 @@ fn holes(gpu: &Gpu, scene: &Scene, truth: &reference::ReferenceImage, resolution
     truth.hit.iter().zip(&mask).filter(|(t, g)| **t && !**g).count()
 }
 
+/// Each case `bench shapes` measures the root finders on is in view, and its function
+/// runs in the interpreter.
+#[test]
+fn every_bench_case_is_in_view_and_interpretable() {
+    for case in raysandbox::fixtures_implicit::implicit_cases() {
+        assert_eq!(reference::reference_support(&case.scene), Ok(()), "{}", case.name);
+        let frame = FrameParams::new(&case.scene.camera, [24, 14]).unwrap();
+        let hits = reference::render(&case.scene, &frame).hit.iter().filter(|h| **h).count();
+        assert!(hits > 20, "{}: {hits} of 336 pixels see the surface", case.name);
+    }
+}
+
 /// Every root finder on the blob (balls and a bar in a smooth union, Lipschitz 1):
 /// the GPU's hits against the f64 reference's, pixel for pixel, and the camera rays'
 /// distances against the f64 roots.
@@ -74,6 +86,8 @@ fn every_root_finder_finds_the_blob_where_the_reference_does() {
         let image = gpu_render(gpu, &variant, resolution, Output::Shaded);
         let mask = mask_from_image(&gpu_render(gpu, &variant, resolution, Output::HitMask));
         let agreement = mask_agreement(&truth.hit, &mask);
+        let (f32_mask, _) = reference::hits_f32(&variant, &frame);
+        let to_f32 = mask_agreement(&f32_mask, &mask);
         let diff = compare(&truth.to_rgba8(), &image);
         let gpu_t = distances(gpu, &variant, resolution);
         let worst = gpu_t
@@ -84,10 +98,14 @@ fn every_root_finder_finds_the_blob_where_the_reference_does() {
             .map(|((g, t), _)| (f64::from(*g) - t).abs() / t)
             .fold(0.0, f64::max);
         eprintln!(
-            "{method}: masks agree on {:.3}%, mean error {:.5}, worst t error {worst:.2e} of t",
+            "{method}: masks agree on {:.3}% (the f32 CPU mode's {:.3}%), mean error {:.5}, worst t error \
+             {worst:.2e} of t",
             100.0 * agreement,
+            100.0 * to_f32,
             diff.mean
         );
+        // The f32 CPU mode runs the same root finder: its hits are the GPU's.
+        assert!(to_f32 >= 0.999, "{method}: the f32 CPU mode's hits agree on {:.3}%", 100.0 * to_f32);
         // Silhouette pixels may differ: a ray that grazes the surface within f32's
         // rounding hits or misses by chance (54 of 5184 pixels are 1%).
         assert!(agreement >= 0.99, "{method}: masks agree on {:.3}%", 100.0 * agreement);

@@ -185,6 +185,49 @@ fn viewer_follows_scene_saves_as_documented() {
     viewer.quit(&x);
 }
 
+/// The scene's implicit function is watched with the scene file: saving its WGSL file
+/// reloads the scene (and the shader the function is spliced into); a broken function is
+/// a `reload_failed` event whose message is at the WGSL file's own line and column, and
+/// the previous scene keeps drawing; fixing it reloads again.
+#[test]
+fn viewer_reloads_the_scene_when_its_implicit_function_is_saved() {
+    if gpu().is_none() || !require_tools() {
+        return;
+    }
+    let x = Xvfb::start();
+    let work = tempfile::tempdir().unwrap();
+    let function = work.path().join("f.wgsl");
+    let write_function = |radius: &str| {
+        std::fs::write(
+            &function,
+            format!("fn f(p: vec3<f32>) -> f32 {{\n    return length(p) - {radius};\n}}\n"),
+        )
+        .unwrap();
+    };
+    write_function("0.5");
+    std::fs::write(
+        work.path().join("scene.toml"),
+        "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\n\n[[implicits]]\nfile = \"f.wgsl\"\n\
+         min = [-1, -1, -1]\nmax = [1, 1, 1]\nlipschitz = 1.0\n",
+    )
+    .unwrap();
+    let mut viewer = Viewer::start(&x, work.path(), &["--size", "320x180", "scene.toml"]);
+    viewer.wait_for(Duration::from_secs(10), "a trace", is_event("trace"));
+    write_function("0.7");
+    let reloaded = viewer.wait_for(Duration::from_secs(10), "the scene reload", is_reload("scene"));
+    assert!(reloaded["file"].as_str().unwrap().ends_with("scene.toml"), "{reloaded}");
+    viewer.wait_for(Duration::from_secs(10), "a trace after the reload", is_event("trace"));
+    std::fs::write(&function, "fn f(p: vec3<f32>) -> f32 {\n    return lenght(p) - 0.7;\n}\n").unwrap();
+    let failed = viewer.wait_for(Duration::from_secs(5), "reload_failed", is_event("reload_failed"));
+    assert_eq!(failed["what"].as_str(), Some("scene"), "{failed}");
+    assert!(failed["message"].as_str().unwrap().contains("f.wgsl:2:12: "), "{failed}");
+    write_function("0.6");
+    viewer.wait_for(Duration::from_secs(10), "the reload after the fix", is_reload("scene"));
+    std::thread::sleep(Duration::from_millis(500));
+    assert_eq!(viewer.count(is_reload("scene")), 0, "one reload per save, not more");
+    viewer.quit(&x);
+}
+
 /// The scene's OBJ model is watched with the scene file (loaded on the loader thread):
 /// saving the model reloads the scene once; a broken model is a `reload_failed` event at
 /// the scene file's `obj` line whose message names the model's own line, and the

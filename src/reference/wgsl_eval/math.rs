@@ -56,9 +56,46 @@ pub fn supported(fun: M) -> bool {
     )
 }
 
+/// The built-ins that are one f64 function applied to each component.
+fn per_component(fun: M) -> Option<fn(f64) -> f64> {
+    Some(match fun {
+        M::Saturate => |x| x.clamp(0.0, 1.0),
+        M::Cos => f64::cos,
+        M::Cosh => f64::cosh,
+        M::Sin => f64::sin,
+        M::Sinh => f64::sinh,
+        M::Tan => f64::tan,
+        M::Tanh => f64::tanh,
+        M::Acos => f64::acos,
+        M::Asin => f64::asin,
+        M::Atan => f64::atan,
+        M::Asinh => f64::asinh,
+        M::Acosh => f64::acosh,
+        M::Atanh => f64::atanh,
+        M::Radians => f64::to_radians,
+        M::Degrees => f64::to_degrees,
+        M::Ceil => f64::ceil,
+        M::Floor => f64::floor,
+        // WGSL rounds halves to even.
+        M::Round => f64::round_ties_even,
+        M::Fract => |x| x - x.floor(),
+        M::Trunc => f64::trunc,
+        M::Exp => f64::exp,
+        M::Exp2 => f64::exp2,
+        M::Log => f64::ln,
+        M::Log2 => f64::log2,
+        M::Sqrt => f64::sqrt,
+        M::InverseSqrt => |x| 1.0 / x.sqrt(),
+        _ => return None,
+    })
+}
+
 /// `fun` of `args`.
 pub fn call(fun: M, args: &[Value]) -> Result<Value> {
     let arg = |i: usize| args.get(i).ok_or_else(|| format!("{fun:?} is missing argument {i}"));
+    if let Some(f) = per_component(fun) {
+        return map_float(arg(0)?, f);
+    }
     let (a, b, c) = (arg(0), arg(1), arg(2));
     Ok(match fun {
         M::Abs => map(a?, |s| {
@@ -74,35 +111,8 @@ pub fn call(fun: M, args: &[Value]) -> Result<Value> {
             let low = zip(a?, b?, |x, y| min_max(x, y, true))?;
             zip(&low, c?, |x, y| min_max(x, y, false))?
         }
-        M::Saturate => map_float(a?, |x| x.clamp(0.0, 1.0))?,
-        M::Cos => map_float(a?, f64::cos)?,
-        M::Cosh => map_float(a?, f64::cosh)?,
-        M::Sin => map_float(a?, f64::sin)?,
-        M::Sinh => map_float(a?, f64::sinh)?,
-        M::Tan => map_float(a?, f64::tan)?,
-        M::Tanh => map_float(a?, f64::tanh)?,
-        M::Acos => map_float(a?, f64::acos)?,
-        M::Asin => map_float(a?, f64::asin)?,
-        M::Atan => map_float(a?, f64::atan)?,
         M::Atan2 => floats2(a?, b?, f64::atan2)?,
-        M::Asinh => map_float(a?, f64::asinh)?,
-        M::Acosh => map_float(a?, f64::acosh)?,
-        M::Atanh => map_float(a?, f64::atanh)?,
-        M::Radians => map_float(a?, f64::to_radians)?,
-        M::Degrees => map_float(a?, f64::to_degrees)?,
-        M::Ceil => map_float(a?, f64::ceil)?,
-        M::Floor => map_float(a?, f64::floor)?,
-        // WGSL rounds halves to even.
-        M::Round => map_float(a?, f64::round_ties_even)?,
-        M::Fract => map_float(a?, |x| x - x.floor())?,
-        M::Trunc => map_float(a?, f64::trunc)?,
-        M::Exp => map_float(a?, f64::exp)?,
-        M::Exp2 => map_float(a?, f64::exp2)?,
-        M::Log => map_float(a?, f64::ln)?,
-        M::Log2 => map_float(a?, f64::log2)?,
         M::Pow => floats2(a?, b?, f64::powf)?,
-        M::Sqrt => map_float(a?, f64::sqrt)?,
-        M::InverseSqrt => map_float(a?, |x| 1.0 / x.sqrt())?,
         M::Sign => map(a?, |s| {
             Ok(match s {
                 Scalar::F(x) => Scalar::F(if x > 0.0 {
@@ -139,22 +149,32 @@ pub fn call(fun: M, args: &[Value]) -> Result<Value> {
             let ab = zip(a?, b?, |x, y| Ok(Scalar::F(x.float()? * y.float()?)))?;
             zip(&ab, c?, |x, y| Ok(Scalar::F(x.float()? + y.float()?)))?
         }
-        M::Dot => Value::Scalar(Scalar::F(dot(&a?.floats()?, &b?.floats()?))),
+        other => geometric(other, args)?,
+    })
+}
+
+/// The built-ins of vectors as a whole.
+fn geometric(fun: M, args: &[Value]) -> Result<Value> {
+    let floats = |i: usize| -> Result<Vec<f64>> {
+        args.get(i).ok_or_else(|| format!("{fun:?} is missing argument {i}"))?.floats()
+    };
+    Ok(match fun {
+        M::Dot => Value::Scalar(Scalar::F(dot(&floats(0)?, &floats(1)?))),
         M::Length => {
-            let v = a?.floats()?;
+            let v = floats(0)?;
             Value::Scalar(Scalar::F(dot(&v, &v).sqrt()))
         }
         M::Distance => {
-            let d: Vec<f64> = a?.floats()?.iter().zip(b?.floats()?).map(|(x, y)| x - y).collect();
+            let d: Vec<f64> = floats(0)?.iter().zip(floats(1)?).map(|(x, y)| x - y).collect();
             Value::Scalar(Scalar::F(dot(&d, &d).sqrt()))
         }
         M::Normalize => {
-            let v = a?.floats()?;
+            let v = floats(0)?;
             let length = dot(&v, &v).sqrt();
             Value::from_floats(&v.iter().map(|x| x / length).collect::<Vec<_>>())
         }
         M::Cross => {
-            let (u, v) = (a?.floats()?, b?.floats()?);
+            let (u, v) = (floats(0)?, floats(1)?);
             if u.len() != 3 || v.len() != 3 {
                 return Err("cross of vectors that are not vec3".into());
             }
@@ -165,12 +185,12 @@ pub fn call(fun: M, args: &[Value]) -> Result<Value> {
             ])
         }
         M::FaceForward => {
-            let (n, i, r) = (a?.floats()?, b?.floats()?, c?.floats()?);
+            let (n, i, r) = (floats(0)?, floats(1)?, floats(2)?);
             let sign = if dot(&r, &i) < 0.0 { 1.0 } else { -1.0 };
             Value::from_floats(&n.iter().map(|x| sign * x).collect::<Vec<_>>())
         }
         M::Reflect => {
-            let (i, n) = (a?.floats()?, b?.floats()?);
+            let (i, n) = (floats(0)?, floats(1)?);
             let k = 2.0 * dot(&n, &i);
             Value::from_floats(&i.iter().zip(&n).map(|(x, y)| x - k * y).collect::<Vec<_>>())
         }
