@@ -11,12 +11,9 @@ const IMPLICIT_REGULA_FALSI: u32 = 3u;
 const GRADIENT_FIXED: u32 = 0u;
 const GRADIENT_SCALE_AWARE: u32 = 1u;
 
-// Over-relaxation's factor (Keinert et al. 2014 find 1.2 to 1.6 safe in practice; the
-// fallback makes any value below 2 safe).
-const IMPLICIT_OMEGA: f32 = 1.6;
-// Sphere tracing stops within this fraction of the distance travelled plus the box's
-// size: the size a pixel's footprint has there, give or take the film.
-const IMPLICIT_EPSILON: f32 = 1.0e-5;
+// IMPLICIT_OMEGA, over-relaxation's factor, and IMPLICIT_EPSILON, where sphere tracing
+// stops (within that fraction of the distance travelled plus the box's size), are the
+// knobs `omega` and `epsilon` (overrides in raytrace.wgsl).
 // The most halvings of a bracket: far beyond f32's 24 bits; the loop ends as soon as the
 // bracket stops shrinking.
 const IMPLICIT_REFINE: u32 = 48u;

@@ -82,6 +82,10 @@ override HAS_SHAPES: bool = HAS_PLANES || HAS_QUADRICS || HAS_TORI || HAS_IMPLIC
 override IMPLICIT_METHOD: u32 = IMPLICIT_SPHERE_TRACE;
 override IMPLICIT_STEPS: u32 = 128u;
 override GRADIENT_STEP: u32 = GRADIENT_FIXED;
+// Over-relaxation's factor (Keinert et al. 2014 find 1.2 to 1.6 safe in practice; the
+// fallback makes any value below 2 safe) and where sphere tracing stops.
+override IMPLICIT_OMEGA: f32 = 1.6;
+override IMPLICIT_EPSILON: f32 = 1.0e-5;
 // QUADRIC_FORM: the textbook quadratic or the stable form (shaders/shapes.wgsl).
 // TORUS_FORM: the quartic's closed form, the closed form polished, or bracketed.
 override QUADRIC_FORM: u32 = QUADRIC_LECTURE;

@@ -16,10 +16,10 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::knob_kind::{Bounces, MarchSteps, Squares, Variants, variant};
+use crate::knob_kind::{Bounces, Epsilon, MarchSteps, Omega, Squares, Variants, variant};
 pub use crate::knob_kind::{
-    Choice, DEFAULT_DEPTH, DEFAULT_STEPS, MAX_DEPTH, MAX_SAMPLES, MAX_STEPS, MIN_STEPS, Widget,
-    samples_per_axis, valid_samples,
+    Choice, DEFAULT_DEPTH, DEFAULT_EPSILON_DIGITS, DEFAULT_OMEGA_TENTHS, DEFAULT_STEPS, MAX_DEPTH,
+    MAX_SAMPLES, MAX_STEPS, MIN_STEPS, Widget, samples_per_axis, valid_samples,
 };
 
 /// How rays are intersected with spheres. The discriminants are the values of the
@@ -201,6 +201,12 @@ crate::knob_table::knob_table! {
     /// The central-difference step of implicit normals.
     Gradient => gradient: Variants<GradientStep>, false, "GRADIENT_STEP", "gradient step",
         "Central-difference step of implicit normals";
+    /// Where sphere tracing stops: within 10^-epsilon (t + box) of the surface.
+    Epsilon => epsilon: Epsilon, false, "IMPLICIT_EPSILON", "trace ε (10^-k)",
+        "Sphere tracing stops within 10^-k (t + box) of the surface";
+    /// Over-relaxation's factor ω, in tenths.
+    Omega => omega: Omega, false, "IMPLICIT_OMEGA", "ω (tenths)",
+        "Over-relaxation's factor, in tenths";
 }
 
 /// Which knobs follow `auto`: those the file, the command line and the panel left open.
@@ -369,6 +375,8 @@ mod tests {
             implicit: ImplicitMethod::RegulaFalsi,
             steps: 256,
             gradient: GradientStep::ScaleAware,
+            epsilon: 6,
+            omega: 12,
             progressive: false,
             lens: true,
         };
@@ -388,7 +396,9 @@ mod tests {
                 ("TORUS_FORM", 2.0),
                 ("IMPLICIT_METHOD", 3.0),
                 ("IMPLICIT_STEPS", 256.0),
-                ("GRADIENT_STEP", 1.0)
+                ("GRADIENT_STEP", 1.0),
+                ("IMPLICIT_EPSILON", 10f64.powi(-6)),
+                ("IMPLICIT_OMEGA", 1.2)
             ]
         );
         assert_eq!(Accuracy::default().constants()[5], ("SAMPLES_PER_AXIS", 1.0));
@@ -453,7 +463,8 @@ mod tests {
         assert_eq!(
             Accuracy { samples: 4, depth: 3, ..Accuracy::default() }.to_string(),
             "sphere lecture, triangle cramer, offset fixed, 4 spp, depth 3, fresnel schlick, accel bvh, \
-             quadric lecture, torus closed, implicit sphere-trace, 128 steps, gradient fixed"
+             quadric lecture, torus closed, implicit sphere-trace, 128 steps, gradient fixed, epsilon 1e-5, \
+             omega 1.6"
         );
     }
 

@@ -216,7 +216,9 @@ fn pick(knob: Knob, view: &ViewFacts, geometry: &GeometryFacts) -> Option<(u32, 
         | Knob::Quadric
         | Knob::Torus
         | Knob::Steps
-        | Knob::Gradient => None,
+        | Knob::Gradient
+        | Knob::Epsilon
+        | Knob::Omega => None,
     }
 }
 

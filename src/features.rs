@@ -6,7 +6,7 @@
 use crate::accuracy::{
     Accuracy, Fresnel, GradientStep, ImplicitMethod, QuadricForm, SphereForm, TorusForm, TriangleForm,
 };
-use crate::knob_kind::DEFAULT_STEPS;
+use crate::knob_kind::{DEFAULT_EPSILON_DIGITS, DEFAULT_OMEGA_TENTHS, DEFAULT_STEPS};
 use crate::scene::{LightKind, Material, MaterialKind, Scene, ShapeKind};
 
 /// The features of a scene that the built-in ray tracer can leave out.
@@ -163,6 +163,8 @@ impl Features {
             implicit: if self.implicits { accuracy.implicit } else { ImplicitMethod::default() },
             steps: if self.implicits { accuracy.steps } else { DEFAULT_STEPS },
             gradient: if self.implicits { accuracy.gradient } else { GradientStep::default() },
+            epsilon: if self.implicits { accuracy.epsilon } else { DEFAULT_EPSILON_DIGITS },
+            omega: if self.implicits { accuracy.omega } else { DEFAULT_OMEGA_TENTHS },
             ..accuracy
         }
     }

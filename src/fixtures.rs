@@ -22,6 +22,8 @@ pub const REFERENCE_ACCURACY: Accuracy = Accuracy {
     torus: crate::accuracy::TorusForm::Bracketed,
     implicit: crate::accuracy::ImplicitMethod::Bisection,
     steps: crate::accuracy::DEFAULT_STEPS,
+    epsilon: crate::accuracy::DEFAULT_EPSILON_DIGITS,
+    omega: crate::accuracy::DEFAULT_OMEGA_TENTHS,
     gradient: crate::accuracy::GradientStep::ScaleAware,
     progressive: false,
     lens: false,

@@ -286,71 +286,106 @@ impl KnobKind for Bounces {
     }
 }
 
+/// Writes a knob kind whose values are the integers `$min..=$max`: its refusal names
+/// the range, the panel shows a slider, the pipeline constant is `$constant(value)`
+/// and the summary `$summary(name, value)`.
+macro_rules! integer_kind {
+    ($(#[$doc:meta])* $kind:ident, $min:expr, $max:expr, $default:expr, $unit:expr,
+     $constant:expr, $summary:expr) => {
+        $(#[$doc])*
+        pub struct $kind;
+
+        impl $kind {
+            fn refusal(n: impl fmt::Display) -> String {
+                format!("{n} is out of range: {} to {} {}", $min, $max, $unit)
+            }
+
+            fn valid(n: u32) -> bool {
+                ($min..=$max).contains(&n)
+            }
+        }
+
+        impl KnobKind for $kind {
+            type Value = u32;
+
+            fn default() -> u32 {
+                $default
+            }
+
+            fn parse(text: &str, _auto: bool) -> Result<u32, String> {
+                text.parse::<u32>()
+                    .ok()
+                    .filter(|&n| $kind::valid(n))
+                    .ok_or_else(|| $kind::refusal(format!("`{text}`")))
+            }
+
+            /// Refused where it stands, as depth is.
+            fn deserialize<'de, D: serde::Deserializer<'de>>(deserializer: D, _auto: bool) -> Result<u32, D::Error> {
+                let value = i64::deserialize(deserializer)?;
+                u32::try_from(value)
+                    .ok()
+                    .filter(|&n| $kind::valid(n))
+                    .ok_or_else(|| serde::de::Error::custom($kind::refusal(value)))
+            }
+
+            fn constant(value: u32) -> f64 {
+                let constant: fn(u32) -> f64 = $constant;
+                constant(value.clamp($min, $max))
+            }
+
+            fn code(value: u32) -> u32 {
+                value
+            }
+
+            fn from_code(code: u32) -> Option<u32> {
+                $kind::valid(code).then_some(code)
+            }
+
+            fn widget() -> Widget {
+                Widget::Slider($min, $max)
+            }
+
+            fn values_help() -> String {
+                format!("{} to {} {}", $min, $max, $unit)
+            }
+
+            fn summary(name: &str, value: u32) -> String {
+                let summary: fn(&str, u32) -> String = $summary;
+                summary(name, value)
+            }
+        }
+    };
+}
+
 /// The fewest and most steps of the implicit root finder, and the default.
 pub const MIN_STEPS: u32 = 8;
 pub const MAX_STEPS: u32 = 1024;
 pub const DEFAULT_STEPS: u32 = 128;
 
-/// The steps of the implicit root finder (`steps`): [`MIN_STEPS`] to [`MAX_STEPS`].
-pub struct MarchSteps;
+integer_kind!(
+    /// The steps of the implicit root finder (`steps`): [`MIN_STEPS`] to [`MAX_STEPS`].
+    MarchSteps, MIN_STEPS, MAX_STEPS, DEFAULT_STEPS, "steps", f64::from, |name, v| format!("{v} {name}")
+);
 
-impl MarchSteps {
-    fn refusal(n: impl fmt::Display) -> String {
-        format!("{n} is out of range: {MIN_STEPS} to {MAX_STEPS} steps")
-    }
+/// The default of [`Epsilon`]: sphere tracing stops within 1e-5 (t + box).
+pub const DEFAULT_EPSILON_DIGITS: u32 = 5;
 
-    fn valid(n: u32) -> bool {
-        (MIN_STEPS..=MAX_STEPS).contains(&n)
-    }
-}
+integer_kind!(
+    /// Where sphere tracing stops (`epsilon`): within 10^-k (t + the box's half
+    /// diagonal) of the surface, k from 2 to 7 (7 is f32's last digit).
+    Epsilon, 2, 7, DEFAULT_EPSILON_DIGITS, "(ε = 10^-k of t + box)", |k| 10f64.powi(-(k as i32)),
+    |name, k| format!("{name} 1e-{k}")
+);
 
-impl KnobKind for MarchSteps {
-    type Value = u32;
+/// The default of [`Omega`]: ω = 1.6.
+pub const DEFAULT_OMEGA_TENTHS: u32 = 16;
 
-    fn default() -> u32 {
-        DEFAULT_STEPS
-    }
-
-    fn parse(text: &str, _auto: bool) -> Result<u32, String> {
-        text.parse::<u32>()
-            .ok()
-            .filter(|&n| MarchSteps::valid(n))
-            .ok_or_else(|| MarchSteps::refusal(format!("`{text}`")))
-    }
-
-    /// Refused where it stands, as depth is.
-    fn deserialize<'de, D: serde::Deserializer<'de>>(deserializer: D, _auto: bool) -> Result<u32, D::Error> {
-        let steps = i64::deserialize(deserializer)?;
-        u32::try_from(steps)
-            .ok()
-            .filter(|&n| MarchSteps::valid(n))
-            .ok_or_else(|| serde::de::Error::custom(MarchSteps::refusal(format!("steps = {steps}"))))
-    }
-
-    fn constant(value: u32) -> f64 {
-        f64::from(value.clamp(MIN_STEPS, MAX_STEPS))
-    }
-
-    fn code(value: u32) -> u32 {
-        value
-    }
-
-    fn from_code(code: u32) -> Option<u32> {
-        MarchSteps::valid(code).then_some(code)
-    }
-
-    fn widget() -> Widget {
-        Widget::Slider(MIN_STEPS, MAX_STEPS)
-    }
-
-    fn values_help() -> String {
-        format!("{MIN_STEPS} to {MAX_STEPS}")
-    }
-
-    fn summary(name: &str, value: u32) -> String {
-        format!("{value} {name}")
-    }
-}
+integer_kind!(
+    /// Over-relaxation's factor (`omega`) in tenths: ω from 1.1 to 1.9 (the fallback to
+    /// plain steps keeps any ω below 2 safe).
+    Omega, 11, 19, DEFAULT_OMEGA_TENTHS, "(ω in tenths)", |tenths| f64::from(tenths) / 10.0,
+    |name, tenths| format!("{name} {:.1}", f64::from(tenths) / 10.0)
+);
 
 /// A knob's value on the command line: `auto`, or one of its values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -12,6 +12,7 @@ use glam::DVec3;
 use super::wgsl_eval::Interpreter;
 use super::{NO_HIT, Surface, face_forward};
 use crate::camera::Ray;
+use crate::knob_kind::KnobKind;
 use crate::scene::{Scene, Shape, ShapeKind};
 
 /// Steps across the box of an implicit without a Lipschitz bound: a pair of roots closer
@@ -240,7 +241,9 @@ pub fn intersect_implicit_f32(
             let lipschitz = lipschitz.map_or(1.0, |l| l as f32);
             let size = half.as_vec3().length();
             let side = if f(t0) >= 0.0 { 1.0 } else { -1.0 };
-            let mut omega = if accuracy.implicit == ImplicitMethod::OverRelaxed { 1.6f32 } else { 1.0 };
+            let over = crate::knob_kind::Omega::constant(accuracy.omega) as f32;
+            let epsilon = crate::knob_kind::Epsilon::constant(accuracy.epsilon) as f32;
+            let mut omega = if accuracy.implicit == ImplicitMethod::OverRelaxed { over } else { 1.0 };
             let (mut t, mut last_t, mut last_radius, mut step) = (t0, t0, 0.0f32, 0.0f32);
             for i in 0..steps {
                 let value = side * f(t);
@@ -254,7 +257,7 @@ pub fn intersect_implicit_f32(
                 if radius < 0.0 {
                     return refined_f32(&f, last_t, side * last_radius * lipschitz, t, side * value, false);
                 }
-                let close = 1.0e-5 * (t + size);
+                let close = epsilon * (t + size);
                 if radius < close {
                     if i > 0 {
                         return t;

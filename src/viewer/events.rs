@@ -202,7 +202,7 @@ mod tests {
         };
         assert_eq!(
             serde_json::to_string(&trace).unwrap(),
-            r#"{"event":"trace","size":[4,2],"accumulated":1,"accuracy":{"sphere":"lecture","triangle":"cramer","offset":"fixed","samples":1,"depth":5,"fresnel":"schlick","accel":"bvh","quadric":"lecture","torus":"closed","implicit":"sphere-trace","steps":128,"gradient":"fixed"},"aperture":0.0,"focus":6.0}"#
+            r#"{"event":"trace","size":[4,2],"accumulated":1,"accuracy":{"sphere":"lecture","triangle":"cramer","offset":"fixed","samples":1,"depth":5,"fresnel":"schlick","accel":"bvh","quadric":"lecture","torus":"closed","implicit":"sphere-trace","steps":128,"gradient":"fixed","epsilon":5,"omega":16},"aperture":0.0,"focus":6.0}"#
         );
         let location = Location::from_span("a.wgsl", "\n\nfn x( {", 8..9);
         let failed =

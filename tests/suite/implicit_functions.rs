@@ -273,3 +273,51 @@ fn a_function_that_clashes_with_the_tracer_is_located_and_the_last_scene_stays()
     assert!(error.contains("f.wgsl:2:"), "{error}");
     assert!(renderer.shader().source.contains("fn blob("), "the blob's shader was replaced");
 }
+
+/// The knobs `epsilon` and `omega` reach the shader: sphere tracing that stops within
+/// 1e-2 (t + box) of the blob is off the f64 roots by more than one that stops within
+/// 1e-6; over-relaxation by 1.9 jumps through the steep ball (no bound) on more pixels
+/// than by 1.1.
+#[test]
+fn epsilon_and_omega_change_what_sphere_tracing_finds() {
+    let gpu = require_gpu!();
+    let resolution = [48, 27];
+    let blob = blob_scene();
+    let frame = FrameParams::new(&blob.camera, resolution).unwrap();
+    let truth = reference::render(&blob, &frame);
+    let worst = |epsilon: u32| {
+        let scene = Scene {
+            accuracy: Accuracy {
+                implicit: ImplicitMethod::SphereTrace,
+                steps: 512,
+                epsilon,
+                ..blob.accuracy
+            },
+            ..blob.clone()
+        };
+        distances(gpu, &scene, resolution)
+            .iter()
+            .zip(&truth.t)
+            .zip(&truth.hit)
+            .filter(|((g, _), h)| **h && **g < reference::kernels_f32::NO_HIT)
+            .map(|((g, t), _)| (f64::from(*g) - t).abs() / t)
+            .fold(0.0, f64::max)
+    };
+    let (coarse, fine) = (worst(2), worst(6));
+    eprintln!("worst t error: epsilon 1e-2 {coarse:.2e}, 1e-6 {fine:.2e}");
+    assert!(coarse > 3.0 * fine, "epsilon changes nothing: {coarse:.2e} against {fine:.2e}");
+    let wgsl = "fn f(p: vec3<f32>) -> f32 { return 3.0 * (length(p) - 0.5); }";
+    let steep =
+        implicit_scene(wgsl, "min = [-0.6, -0.6, -0.6]\nmax = [0.6, 0.6, 0.6]", [0.0, 0.3, 2.0], [0.0; 3]);
+    let truth = reference::render(&steep, &FrameParams::new(&steep.camera, resolution).unwrap());
+    let count = |omega: u32| {
+        let scene = Scene {
+            accuracy: Accuracy { implicit: ImplicitMethod::OverRelaxed, omega, ..steep.accuracy },
+            ..steep.clone()
+        };
+        holes(gpu, &scene, &truth, resolution)
+    };
+    let (gentle, bold) = (count(11), count(19));
+    eprintln!("holes of the steep ball: omega 1.1 {gentle}, 1.9 {bold}");
+    assert!(bold > gentle, "omega changes nothing: {bold} against {gentle} holes");
+}

@@ -282,7 +282,15 @@ fn the_builtin_shader_declares_every_pipeline_constant() {
         let default = match declared.init.map(|init| literal(&m, init)) {
             Some(U32(v)) => f64::from(v),
             Some(Bool(b)) => f64::from(u8::from(b)),
-            other => panic!("`override {name}` has default {other:?}, not a u32 or bool"),
+            // The f32 knobs (ε, ω): the pipeline gets the f64 value rounded to f32.
+            Some(naga::Literal::F32(v)) => {
+                if v == value as f32 {
+                    value
+                } else {
+                    f64::from(v)
+                }
+            }
+            other => panic!("`override {name}` has default {other:?}, not a u32, f32 or bool"),
         };
         assert_eq!(default, value, "default of `override {name}`: WGSL (left) vs Rust (right)");
     }
