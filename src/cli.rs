@@ -251,7 +251,8 @@ struct BenchArgs {
     /// A directory to write the benchmark's Markdown report into, headed by the command
     /// that made it (docs/reports/ holds the checked-in ones): frames.md, viewer.md,
     /// reload.md, editor.md, accuracy.md (with accuracy.csv and the plots), scale.md
-    /// (with scale.csv and scale.png), specialise.md or auto.md.
+    /// (with scale.csv and scale.png), shapes.md (with implicits.png), specialise.md or
+    /// auto.md.
     #[arg(long)]
     report: Option<PathBuf>,
     /// For `bench viewer`: run it this many times, each in a fresh process, and

@@ -59,8 +59,9 @@ pub struct FunctionError {
     pub message: String,
 }
 
-/// The largest function file read: as for any shader file.
-pub const MAX_FUNCTION_FILE_BYTES: u64 = crate::shader::MAX_SHADER_FILE_BYTES;
+/// The largest function file read (4 MiB, as a shader file: far more than any function,
+/// small enough that a wrong path cannot exhaust memory).
+pub const MAX_FUNCTION_FILE_BYTES: u64 = 4 << 20;
 
 /// Reads and validates the function file at `path`.
 pub fn read_function_file(path: &Path) -> Result<FunctionFile, FunctionError> {
