@@ -239,9 +239,15 @@ impl Renderer {
         self.overrides.iter().any(|o| o == name)
     }
 
-    /// The shader being drawn.
+    /// The shader being drawn (with the scene's implicit functions spliced in).
     pub fn shader(&self) -> &ComposedShader {
         &self.shader
+    }
+
+    /// The shader as given, before the scene's implicit functions went in: what a
+    /// reload of the shader's files compares with.
+    pub fn base_shader(&self) -> &ComposedShader {
+        &self.base
     }
 
     /// The current shader's declared parameters, if any.

@@ -258,7 +258,7 @@ impl Reload {
             self.files = composed.files.clone();
             self.watch(scene);
         }
-        if composed.content_hash() == renderer.shader().content_hash() {
+        if composed.content_hash() == renderer.base_shader().content_hash() {
             // The text that is drawing (a save without changes, or an error undone).
             self.shader_error = None;
             self.shader_error_at = None;

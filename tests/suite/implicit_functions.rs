@@ -272,6 +272,11 @@ fn a_function_that_clashes_with_the_tracer_is_located_and_the_last_scene_stays()
     let error = renderer.set_scene(&gpu.device, &clash).expect_err("the clash compiled").to_string();
     assert!(error.contains("f.wgsl:2:"), "{error}");
     assert!(renderer.shader().source.contains("fn blob("), "the blob's shader was replaced");
+    // What a reload of the tracer's files compares with is the tracer as composed, not
+    // the tracer with the scene's functions (else every save would rebuild).
+    let builtin = raysandbox::shader::ComposedShader::builtin();
+    assert_eq!(renderer.base_shader().content_hash(), builtin.content_hash());
+    assert_ne!(renderer.shader().content_hash(), builtin.content_hash());
 }
 
 /// The knobs `epsilon` and `omega` reach the shader: sphere tracing that stops within
