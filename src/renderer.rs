@@ -205,30 +205,32 @@ impl Renderer {
     /// The pipelines built for the previous shader are forgotten.
     pub fn set_shader(&mut self, device: &wgpu::Device, base: ComposedShader) -> Result<(), RenderError> {
         let shader = base.with_scene_functions(&self.functions);
-        self.swap_shader(device, base, shader)
+        self.swap_shader(device, base, shader, self.accuracy, self.features)
     }
 
-    /// Builds and swaps in `shader` (`base` with the scene's functions), forgetting the
-    /// pipelines built before.
+    /// Builds `shader` (`base` with the scene's functions) for `accuracy` and `features`
+    /// and swaps it in, forgetting the pipelines built before; on error nothing changes.
     fn swap_shader(
         &mut self,
         device: &wgpu::Device,
         base: ComposedShader,
         shader: ComposedShader,
+        accuracy: Accuracy,
+        features: Features,
     ) -> Result<(), RenderError> {
         // The key's features are only known once the shader says which constants it has.
-        let key = pipeline_key(self.output, self.base_format, self.accuracy, self.features, self.forced);
+        let key = pipeline_key(self.output, self.base_format, accuracy, features, self.forced);
         let (pipeline, reflected) = build_pipeline(device, &self.layouts, &shader, key)?;
-        let key = PipelineKey {
-            features: specialised_for(self.features, self.forced, &reflected.overrides),
-            ..key
-        };
+        let key =
+            PipelineKey { features: specialised_for(features, self.forced, &reflected.overrides), ..key };
         self.cache.clear();
         self.cache.insert(key, pipeline.clone());
         self.params = params_buffer(device, &self.layouts.params, reflected.params);
         self.base = base;
         self.shader = shader;
         self.overrides = reflected.overrides;
+        self.accuracy = accuracy;
+        self.features = features;
         self.swap_in(key, pipeline, false);
         Ok(())
     }
@@ -291,12 +293,7 @@ impl Renderer {
         let buffers = upload_scene(device, &self.layouts.scene, &self.frame_buffer, data, bvh)?;
         if scene.functions != self.functions {
             let shader = self.base.with_scene_functions(&scene.functions);
-            let kept = (self.accuracy, self.features);
-            (self.accuracy, self.features) = (scene.accuracy, Features::of(scene));
-            if let Err(error) = self.swap_shader(device, self.base.clone(), shader) {
-                (self.accuracy, self.features) = kept;
-                return Err(error);
-            }
+            self.swap_shader(device, self.base.clone(), shader, scene.accuracy, Features::of(scene))?;
             self.functions = scene.functions.clone();
         } else {
             self.build(device, scene.accuracy, Features::of(scene))?;

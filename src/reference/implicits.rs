@@ -10,7 +10,7 @@
 use glam::DVec3;
 
 use super::wgsl_eval::Interpreter;
-use super::{NO_HIT, Surface, face_forward};
+use super::{NO_HIT, Surface};
 use crate::camera::Ray;
 use crate::knob_kind::KnobKind;
 use crate::scene::{Scene, Shape, ShapeKind};
@@ -165,7 +165,9 @@ pub fn implicit_surface(
     hit_point: DVec3,
     scale_aware: bool,
 ) -> Surface {
-    let ShapeKind::Implicit { function, half, .. } = shape.kind else { unreachable!("not an implicit") };
+    let ShapeKind::Implicit { function, half, .. } = shape.kind else {
+        return super::shapes::shape_surface(shape, ray, hit_point, scale_aware);
+    };
     let f = |p: DVec3| implicits.value(function, p);
     let gradient = |p: DVec3| {
         let h = 1e-6 * p.abs().max_element().max(half.length());
@@ -181,21 +183,7 @@ pub fn implicit_surface(
             position -= (value / gg) * g;
         }
     }
-    let g = gradient(position);
-    let length_squared = g.dot(g);
-    let outward = if length_squared > 0.0 && length_squared.is_finite() {
-        g / length_squared.sqrt()
-    } else {
-        -ray.direction
-    };
-    let n = face_forward(outward, ray.direction);
-    Surface {
-        position,
-        geometric_normal: n,
-        shading_normal: n,
-        entering: outward.dot(ray.direction) < 0.0,
-        material: shape.material,
-    }
+    super::shapes::gradient_surface(gradient(position), position, ray, shape.material)
 }
 
 /// The GPU's root finders (`shaders/implicits.wgsl`) in f32 for the f32 CPU mode: the

@@ -82,17 +82,26 @@ pub(super) fn shape_surface(shape: &Shape, ray: &Ray, hit_point: DVec3, scale_aw
             position = shape.center + shape.to_world(local);
         }
     }
-    let gradient = shape.to_world(shape.local_gradient(local));
+    gradient_surface(shape.to_world(shape.local_gradient(local)), position, ray, shape.material)
+}
+
+/// The surface at `position` whose outward normal is along `gradient` (a world vector),
+/// turned to face the ray. A zero gradient (a cone's apex) or one that is not finite has
+/// no normal: the surface faces the ray.
+pub(super) fn gradient_surface(gradient: DVec3, position: DVec3, ray: &Ray, material: u32) -> Surface {
     let length_squared = gradient.dot(gradient);
-    // A zero gradient (a cone's apex) has no normal: face the ray.
-    let outward = if length_squared > 0.0 { gradient / length_squared.sqrt() } else { -ray.direction };
+    let outward = if length_squared > 0.0 && length_squared.is_finite() {
+        gradient / length_squared.sqrt()
+    } else {
+        -ray.direction
+    };
     let n = face_forward(outward, ray.direction);
     Surface {
         position,
         geometric_normal: n,
         shading_normal: n,
         entering: outward.dot(ray.direction) < 0.0,
-        material: shape.material,
+        material,
     }
 }
 

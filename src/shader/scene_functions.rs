@@ -6,8 +6,6 @@
 //! tracer's), then a generated `implicit_value` that calls function number `function`.
 //! A shader that does not include the stand-in (a user's) is left as it is.
 
-use std::sync::Arc;
-
 use super::{ComposedShader, Origin};
 use crate::scene::implicit::ImplicitFunction;
 
@@ -54,12 +52,12 @@ impl ComposedShader {
         for (line, origin) in old.iter().zip(&self.lines).skip(last + 1) {
             out.push_spliced(line, origin.clone());
         }
-        let mut spliced: Vec<&Arc<crate::scene::implicit::FunctionFile>> = Vec::new();
+        let mut spliced: Vec<&std::path::Path> = Vec::new();
         for function in functions {
-            if spliced.iter().any(|f| Arc::ptr_eq(f, &function.file) || f.path == function.file.path) {
+            if spliced.contains(&function.file.path.as_path()) {
                 continue;
             }
-            spliced.push(&function.file);
+            spliced.push(&function.file.path);
             let index = out.files.len();
             out.files.push(function.file.path.clone());
             out.names.push(function.file.name.clone());
