@@ -244,8 +244,8 @@ fn intersect_triangle_watertight(ray: PreparedRay, triangle: Triangle, t_min: f3
     return vec3<f32>(t, e1 * inv_det, e2 * inv_det);
 }
 
-// The closest hit in (t_min, t_max): spheres and triangles by brute force or through
-// the BVH, then every plane, quadric and torus (shaders/shapes.wgsl).
+// The closest hit in (t_min, t_max): spheres, triangles and shapes by brute force, or
+// through the BVH and then the shapes without a box (shaders/shapes.wgsl).
 fn closest_hit(ray: Ray, t_min: f32, t_max: f32) -> Hit {
     let prepared = prepare_ray(ray);
     var hit: Hit;
@@ -329,6 +329,14 @@ fn box_entry(ray: PreparedRay, node: BvhNode, t_min: f32, t_max: f32) -> f32 {
 
 // The hit of one BVH primitive if it is closer than `hit`, else `hit`.
 fn closer_primitive(ray: PreparedRay, primitive: u32, t_min: f32, hit: Hit) -> Hit {
+    if HAS_SHAPES && (primitive & BVH_SHAPE_BIT) != 0u {
+        let i = primitive & ~BVH_SHAPE_BIT;
+        let t = intersect_shape(Ray(ray.origin, ray.direction), shapes[i], t_min, hit.t);
+        if t < hit.t {
+            return Hit(t, HIT_SHAPE, i, 0.0, 0.0);
+        }
+        return hit;
+    }
     if HAS_TRIANGLES && (!HAS_SPHERES || (primitive & BVH_TRIANGLE_BIT) != 0u) {
         let i = primitive & ~BVH_TRIANGLE_BIT;
         let tbg = intersect_triangle(ray, triangles[i], t_min, hit.t);
@@ -347,6 +355,13 @@ fn closer_primitive(ray: PreparedRay, primitive: u32, t_min: f32, hit: Hit) -> H
     return hit;
 }
 
+// Whether the tree holds nothing: its one node is the zero node a scene without spheres,
+// triangles and bounded shapes gets (a real root is a leaf or has a right child).
+fn bvh_is_empty() -> bool {
+    let root = bvh_nodes[0];
+    return root.count == 0u && root.left_or_first == 0u;
+}
+
 // The closest hit through the BVH: depth first, the nearer child first, the farther
 // one on a stack of at most BVH_STACK_SIZE nodes (the tree's depth bound), boxes
 // tested against the closest hit so far. The walk descends to a leaf in an inner loop
@@ -354,7 +369,7 @@ fn closer_primitive(ray: PreparedRay, primitive: u32, t_min: f32, hit: Hit) -> H
 // that the lanes of a SIMD group run the primitive tests together.
 fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
     var hit = Hit(t_max, HIT_NONE, 0u, 0.0, 0.0);
-    if frame.sphere_count + frame.triangle_count == 0u || box_entry(ray, bvh_nodes[0], t_min, t_max) == BOX_MISS {
+    if bvh_is_empty() || box_entry(ray, bvh_nodes[0], t_min, t_max) == BOX_MISS {
         return hit;
     }
     var stack: array<u32, BVH_STACK_SIZE>;
@@ -416,7 +431,7 @@ fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
 // Whether anything lies on the ray in (0, t_max), through the BVH: the first hit ends
 // the walk. The same walk as `closest_hit_bvh`, in no particular order.
 fn occluded_bvh(ray: PreparedRay, t_max: f32) -> bool {
-    if frame.sphere_count + frame.triangle_count == 0u || box_entry(ray, bvh_nodes[0], 0.0, t_max) == BOX_MISS {
+    if bvh_is_empty() || box_entry(ray, bvh_nodes[0], 0.0, t_max) == BOX_MISS {
         return false;
     }
     let none = Hit(t_max, HIT_NONE, 0u, 0.0, 0.0);

@@ -18,8 +18,9 @@
 //   accumulated             frames already averaged into `previous_frame` (0: none)
 //   aperture, focus         the thin lens (docs/design.md §1.8): lens radius (0: pinhole)
 //                           and the eye's distance to the plane in focus, world units
-//   *_count                 valid entries of the scene arrays below (`shape_count` last,
-//                           after `time_delta`)
+//   *_count                 valid entries of the scene arrays below (`shape_count`
+//                           after `time_delta`, then where the shapes outside the BVH
+//                           are listed)
 struct Frame {
     eye: vec3<f32>,
     sphere_count: u32,
@@ -51,6 +52,10 @@ struct Frame {
     // Seconds since the previous frame.
     time_delta: f32,
     shape_count: u32,
+    // The shapes outside the BVH: `bvh_primitives[free_shape_first ..][.. free_shape_count]`
+    // are their indices (src/gpu_scene.rs's `GpuBvh::gpu_primitives`).
+    free_shape_first: u32,
+    free_shape_count: u32,
 }
 
 // Keep in sync with `GpuSphere` in src/gpu_scene.rs.
@@ -160,11 +165,12 @@ const SHAPE_TORUS: u32 = 2u;
 const SHAPE_IMPLICIT: u32 = 3u;
 
 // Keep in sync with `GpuBvhNode` in src/gpu_scene.rs (docs/design.md §9): one node of
-// the bounding volume hierarchy over spheres and triangles, depth-first. A leaf has
-// `count > 0` primitives, `bvh_primitives[left_or_first ..][.. count]`; an interior node
-// has `count == 0`, its left child right after it and its right child at
-// `left_or_first`. A primitive is a sphere index, or a triangle index with
-// BVH_TRIANGLE_BIT set. The boxes are rounded outwards to f32.
+// the bounding volume hierarchy over spheres, triangles and bounded shapes, depth-first.
+// A leaf has `count > 0` primitives, `bvh_primitives[left_or_first ..][.. count]`; an
+// interior node has `count == 0`, its left child right after it and its right child at
+// `left_or_first`. A primitive is a sphere index, a triangle index with BVH_TRIANGLE_BIT
+// set, or a shape index with BVH_SHAPE_BIT set. The boxes are rounded outwards to f32.
+// A scene with nothing in the tree has one zero node (count 0, no right child).
 struct BvhNode {
     min: vec3<f32>,
     left_or_first: u32,
@@ -172,8 +178,10 @@ struct BvhNode {
     count: u32,
 }
 
-// src/bvh.rs's TRIANGLE_BIT and MAX_TREE_DEPTH (checked by tests/suite/shader_layout.rs).
+// src/bvh.rs's TRIANGLE_BIT, SHAPE_BIT and MAX_TREE_DEPTH (checked by
+// tests/suite/shader_layout.rs).
 const BVH_TRIANGLE_BIT: u32 = 0x80000000u;
+const BVH_SHAPE_BIT: u32 = 0x40000000u;
 const BVH_STACK_SIZE: u32 = 32u;
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -181,11 +189,12 @@ const BVH_STACK_SIZE: u32 = 32u;
 @group(0) @binding(2) var<storage, read> triangles: array<Triangle>;
 @group(0) @binding(3) var<storage, read> materials: array<Material>;
 @group(0) @binding(4) var<storage, read> lights: array<Light>;
-// The BVH over spheres and triangles: node 0 is the root (absent, one zero node, when
-// the scene has no objects).
+// The BVH over spheres, triangles and bounded shapes: node 0 is the root (absent, one
+// zero node, when the scene has none of them).
 @group(0) @binding(5) var<storage, read> bvh_nodes: array<BvhNode>;
 @group(0) @binding(6) var<storage, read> bvh_primitives: array<u32>;
-// Planes, quadrics and tori, tested by every ray after the tree.
+// Planes, quadrics, tori and implicits, in the scene's order: those with a box are in
+// the tree, the others (listed after the tree's primitives) are tested after the walk.
 @group(0) @binding(7) var<storage, read> shapes: array<Shape>;
 
 // The previous frame, GLSL Sandbox's `backbuffer`: what this shader drew last frame, the

@@ -1,8 +1,9 @@
 // Planes, quadrics and tori (docs/design.md §17), included by shaders/raytrace.wgsl
 // (whose constants, `Hit`, `Surface` and knobs they use). Each shape is intersected in
-// its own coordinates, by the forms QUADRIC_FORM and TORUS_FORM select; every shape is
-// tested by every ray, after the spheres and triangles (they are not in the BVH). The
-// f64 and f32 twins are in src/reference/shape_kernels.rs and src/reference/shapes.rs.
+// its own coordinates, by the forms QUADRIC_FORM and TORUS_FORM select. A shape with a
+// box is a BVH primitive (shaders/intersect.wgsl's `closer_primitive`); the others, and
+// every shape under brute force, are tested by every ray after the spheres and
+// triangles (`closest_shape`, `occluded_by_shape`). The f64 and f32 twins are in src/reference/shape_kernels.rs and src/reference/shapes.rs.
 
 const QUADRIC_LECTURE: u32 = 0u;
 const QUADRIC_STABLE: u32 = 1u;
@@ -429,11 +430,28 @@ fn intersect_shape(ray: Ray, shape: Shape, t_min: f32, t_max: f32) -> f32 {
     return NO_HIT;
 }
 
-// `hit`, or a plane, quadric or torus closer.
+// How many shapes a ray tests after the walk: every shape by brute force, the shapes
+// outside the tree through the BVH. (A loop over every shape that skipped those in the
+// tree cost as much as testing them on lavapipe, which runs both sides of a branch.)
+fn walked_shape_count() -> u32 {
+    return select(frame.shape_count, frame.free_shape_count, ACCEL == ACCEL_BVH);
+}
+
+// The `k`th of them.
+fn walked_shape(k: u32) -> u32 {
+    if ACCEL == ACCEL_BVH {
+        return bvh_primitives[frame.free_shape_first + k];
+    }
+    return k;
+}
+
+// `hit`, or a shape closer: every shape by brute force; through the BVH, only those
+// without a box (the others were in the tree).
 fn closest_shape(ray: Ray, t_min: f32, hit_in: Hit) -> Hit {
     var hit = hit_in;
-    let count = select(0u, frame.shape_count, HAS_SHAPES);
-    for (var i = 0u; i < count; i += 1u) {
+    let count = select(0u, walked_shape_count(), HAS_SHAPES);
+    for (var k = 0u; k < count; k += 1u) {
+        let i = walked_shape(k);
         let t = intersect_shape(ray, shapes[i], t_min, hit.t);
         if t < hit.t {
             hit = Hit(t, HIT_SHAPE, i, 0.0, 0.0);
@@ -442,11 +460,11 @@ fn closest_shape(ray: Ray, t_min: f32, hit_in: Hit) -> Hit {
     return hit;
 }
 
-// Whether a plane, quadric or torus lies on the ray in (0, t_max).
+// Whether a shape lies on the ray in (0, t_max): the shapes `closest_shape` tests.
 fn occluded_by_shape(ray: Ray, t_max: f32) -> bool {
-    let count = select(0u, frame.shape_count, HAS_SHAPES);
-    for (var i = 0u; i < count; i += 1u) {
-        if intersect_shape(ray, shapes[i], 0.0, t_max) < t_max {
+    let count = select(0u, walked_shape_count(), HAS_SHAPES);
+    for (var k = 0u; k < count; k += 1u) {
+        if intersect_shape(ray, shapes[walked_shape(k)], 0.0, t_max) < t_max {
             return true;
         }
     }

@@ -186,10 +186,10 @@ crate::knob_table::knob_table! {
     Accel => accel: Variants<Accel>, true, "ACCEL", "accel",
         "How rays find objects (none: brute force, the lecture's loop)";
     /// Quadric intersection.
-    Quadric => quadric: Variants<QuadricForm>, false, "QUADRIC_FORM", "quadric",
+    Quadric => quadric: Variants<QuadricForm>, true, "QUADRIC_FORM", "quadric",
         "Quadric intersection";
     /// Torus intersection.
-    Torus => torus: Variants<TorusForm>, false, "TORUS_FORM", "torus",
+    Torus => torus: Variants<TorusForm>, true, "TORUS_FORM", "torus",
         "Torus intersection: closed form, polished, bracketed";
     /// The root finder of the scene's own implicit functions.
     Implicit => implicit: Variants<ImplicitMethod>, true, "IMPLICIT_METHOD", "implicit",
@@ -500,7 +500,7 @@ mod tests {
         assert_eq!(constants, Knob::ALL.map(Knob::constant));
         assert_eq!(
             AutoKnobs::ALL.knobs().map(Knob::name).collect::<Vec<_>>(),
-            ["sphere", "triangle", "offset", "accel", "implicit"]
+            ["sphere", "triangle", "offset", "accel", "quadric", "torus", "implicit"]
         );
         let mut depth = AutoKnobs::NONE;
         depth.insert(Knob::Depth);
@@ -509,14 +509,14 @@ mod tests {
     }
 
     /// A scene file leaves to `auto` the knobs it leaves out or sets to `"auto"`; one
-    /// that chooses all five leaves none.
+    /// that chooses all seven leaves none.
     #[test]
     fn a_file_leaves_to_auto_the_knobs_it_does_not_choose() {
         assert_eq!(AutoKnobs::of_file("[camera]\n"), AutoKnobs::ALL);
         let some = "[render]\nsphere = \"auto\"\ntriangle = \"cramer\"\nsamples = 4\n";
         assert_eq!(AutoKnobs::of_file(some), AutoKnobs::ALL.without(Knob::Triangle));
         let all = "[render]\nsphere = \"stable\"\ntriangle = \"cramer\"\noffset = \"fixed\"\naccel = \"bvh\"\n\
-             implicit = \"bisection\"\n";
+             implicit = \"bisection\"\nquadric = \"stable\"\ntorus = \"closed\"\n";
         assert_eq!(AutoKnobs::of_file(all), AutoKnobs::NONE);
         assert!(AutoKnobs::ALL.any() && AutoKnobs::of(&[Knob::Accel]).any() && !AutoKnobs::NONE.any());
     }
@@ -655,6 +655,8 @@ mod tests {
             offset: Some(OffsetMethod::Fixed),
             accel: Some(Accel::None),
             implicit: Some(ImplicitMethod::Bisection),
+            quadric: Some(QuadricForm::Lecture),
+            torus: Some(TorusForm::Bracketed),
             ..Knobs::default()
         };
         assert_eq!(chosen.apply_auto(AutoKnobs::ALL), AutoKnobs::NONE);

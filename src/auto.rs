@@ -9,9 +9,11 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
-use crate::accuracy::{Accel, Accuracy, ImplicitMethod, Knob, OffsetMethod, SphereForm, TriangleForm};
+use crate::accuracy::{
+    Accel, Accuracy, ImplicitMethod, Knob, OffsetMethod, QuadricForm, SphereForm, TorusForm, TriangleForm,
+};
 use crate::knob_kind::Variant;
-use crate::scene::{Scene, ShapeKind};
+use crate::scene::{Scene, Shape, ShapeKind};
 
 /// The error budget: the share of an object's pixels (a sphere's, a triangle's, a
 /// surface's lit area) that a variant may get wrong, hit for miss, miss for hit, or
@@ -34,6 +36,39 @@ pub const MOLLER_TRUMBORE_MIN_EDGE: f64 = 2e-3;
 /// 10^2.5, 0.03% of the lit pixels at 10^3, 11% at 10^3.5, where an f32 ulp, 2.4e-4, is
 /// past the offset).
 pub const FIXED_OFFSET_MAX_COORDINATE: f64 = 1000.0;
+
+/// Ferrari's closed form of the torus quartic stays within [`BUDGET`] up to this
+/// distance from the eye, in the torus's outer radii (major + minor); past it the
+/// bracketed solver is picked (polishing cannot mend a root the closed form lost).
+/// Measured (docs/reports/auto.md's torus sweep, edge-on): 0.028% wrong at 3.2 radii,
+/// 0.32% at 5.6, 2.2% at 10, 56% at 32.
+pub const CLOSED_TORUS_MAX_RATIO: f64 = 4.0;
+
+/// The textbook quadric quadratic stays within [`BUDGET`] up to this distance from the
+/// eye, in the quadric's sizes (the smallest half side of its box); past it, or for a
+/// quadric without a box, the stable form is picked. Measured (docs/reports/auto.md's
+/// quadric sweep, a unit sphere written as a quadric): no pixel wrong up to 178 sizes,
+/// 2.1% at 316, 7.6% at 1,000, as the lecture sphere form.
+pub const LECTURE_QUADRIC_MAX_RATIO: f64 = 150.0;
+
+/// How far from the eye, in its sizes, over-relaxed sphere tracing stays within
+/// [`BUDGET`] at the default ε = 1e-5 (docs/reports/auto.md's implicit sweep, a ball's
+/// distance function against the f64 sphere: no pixel wrong from 5.6 to 18 sizes, 0.2%
+/// at 32, 1.8% at 1,000).
+pub const SPHERE_TRACE_MAX_RATIO: f64 = 20.0;
+
+/// [`SPHERE_TRACE_MAX_RATIO`] for a trace that stops at `epsilon` (t + s) (s the box's
+/// half diagonal). For a distance function every ray that passes that close to the
+/// surface is a hit, so the silhouette grows by ε (D + s) at a distance D: on a
+/// silhouette of radius r, 2 ε (D + s) / r of its pixels on average, which is why the
+/// ratio is (D + s) over a size and the bound scales with 1 / ε. On a pixel grid the
+/// centres nearest the silhouette can lie much closer than the average (16 of a ball's
+/// 7,989 pixels within 0.017 pixels of it in the sweep), so the measured bound is 20
+/// sizes where the average alone gives BUDGET / (2 ε) = 50. The box's smallest half
+/// side stands in for r: `auto` does not know the function.
+pub fn sphere_trace_max_ratio(epsilon: f64) -> f64 {
+    SPHERE_TRACE_MAX_RATIO * 1e-5 / epsilon
+}
 
 /// Below this many objects, brute force is faster than the BVH (docs/reports/scale.md: the
 /// crossover was at 10 triangles).
@@ -72,7 +107,7 @@ pub struct GeometryFacts {
     pub shortest_edge: Option<f64>,
     /// The largest absolute vertex coordinate of any triangle.
     pub triangle_extent: f64,
-    /// Spheres and triangles.
+    /// Spheres, triangles and shapes with a box: what the BVH would hold.
     pub objects: usize,
     /// The scene's own implicit surfaces (`[[implicits]]`).
     pub implicits: usize,
@@ -100,7 +135,9 @@ impl GeometryFacts {
             shared_edges: edges.values().filter(|&&n| n > 1).count(),
             shortest_edge: (!scene.triangles.is_empty()).then_some(shortest),
             triangle_extent: extent,
-            objects: scene.spheres.len() + scene.triangles.len(),
+            objects: scene.spheres.len()
+                + scene.triangles.len()
+                + scene.shapes.iter().filter(|s| crate::bvh::shape_bounds(s).is_some()).count(),
             implicits: scene.shapes.iter().filter(|s| matches!(s.kind, ShapeKind::Implicit { .. })).count(),
             implicit_without_bound: scene
                 .shapes
@@ -116,8 +153,17 @@ pub struct ViewFacts {
     /// The sphere farthest from the eye in its own radii, and that ratio.
     pub farthest_sphere: Option<(usize, f64)>,
     /// A bound on the largest absolute coordinate of any point the camera can see (and
-    /// of the eye): where secondary rays start.
+    /// of the eye): where secondary rays start. Infinite with an endless shape (a plane
+    /// is seen out to the horizon).
     pub magnitude: f64,
+    /// The quadric farthest from the eye in its sizes (index among the shapes, ratio;
+    /// infinite for one without a box).
+    pub farthest_quadric: Option<(usize, f64)>,
+    /// The torus farthest from the eye in its outer radii.
+    pub farthest_torus: Option<(usize, f64)>,
+    /// The implicit farthest from the eye in its sizes: (the eye's distance to its box
+    /// plus the box's half diagonal) over the box's smallest half side.
+    pub farthest_implicit: Option<(usize, f64)>,
 }
 
 impl ViewFacts {
@@ -131,9 +177,51 @@ impl ViewFacts {
             .map(|(i, s)| (i, (s.center - eye).length() / s.radius))
             .max_by(|a, b| a.1.total_cmp(&b.1));
         let spheres = scene.spheres.iter().map(|s| visible_extent(s.center, s.radius, eye));
-        let magnitude = spheres.fold(eye.abs().max_element().max(geometry.triangle_extent), f64::max);
-        ViewFacts { farthest_sphere: farthest, magnitude }
+        let shapes = scene.shapes.iter().map(|s| s.world_bounds().map_or(f64::INFINITY, magnitude_of));
+        let magnitude =
+            spheres.chain(shapes).fold(eye.abs().max_element().max(geometry.triangle_extent), f64::max);
+        let farthest_shape = |ratio: &dyn Fn(&Shape) -> Option<f64>| {
+            let ratios = scene.shapes.iter().enumerate().filter_map(|(i, s)| Some((i, ratio(s)?)));
+            ratios.max_by(|a, b| a.1.total_cmp(&b.1))
+        };
+        let farthest_quadric = farthest_shape(&|s| match s.kind {
+            ShapeKind::Quadric { .. } => Some(match s.local_bounds() {
+                Some([lo, hi]) => {
+                    (s.center + s.to_world(0.5 * (lo + hi)) - eye).length() / smallest_half(lo, hi)
+                }
+                None => f64::INFINITY,
+            }),
+            _ => None,
+        });
+        let farthest_torus = farthest_shape(&|s| match s.kind {
+            ShapeKind::Torus { major, minor } => Some((s.center - eye).length() / (major + minor)),
+            _ => None,
+        });
+        let farthest_implicit = farthest_shape(&|s| match s.kind {
+            ShapeKind::Implicit { half, .. } => {
+                let outside = ((eye - s.center).abs() - half).max(DVec3::ZERO).length();
+                Some((outside + half.length()) / smallest_half(-half, half))
+            }
+            _ => None,
+        });
+        ViewFacts {
+            farthest_sphere: farthest,
+            magnitude,
+            farthest_quadric,
+            farthest_torus,
+            farthest_implicit,
+        }
     }
+}
+
+/// The largest absolute coordinate of a box.
+fn magnitude_of([lo, hi]: [DVec3; 2]) -> f64 {
+    lo.abs().max(hi.abs()).max_element()
+}
+
+/// The smallest half side of the box `[lo, hi]`.
+fn smallest_half(lo: DVec3, hi: DVec3) -> f64 {
+    0.5 * (hi - lo).min_element()
 }
 
 /// A bound on the coordinates of the points of a sphere seen from `eye`: every such
@@ -186,7 +274,7 @@ pub fn decide(
     let decisions = Knob::ALL
         .into_iter()
         .filter_map(|knob| {
-            let (code, reason) = pick(knob, &view, geometry)?;
+            let (code, reason) = pick(knob, &view, geometry, &accuracy)?;
             let automatic = auto.has(knob);
             if automatic {
                 out.set_code(knob, code);
@@ -200,7 +288,12 @@ pub fn decide(
 /// `auto`'s rule for `knob`: the variant it picks for this view (by its number) and why;
 /// `None` for a knob whose row in the knob table (src/accuracy.rs) leaves it out of
 /// `auto`. A new knob that `auto` decides needs its arm here.
-fn pick(knob: Knob, view: &ViewFacts, geometry: &GeometryFacts) -> Option<(u32, String)> {
+fn pick(
+    knob: Knob,
+    view: &ViewFacts,
+    geometry: &GeometryFacts,
+    accuracy: &Accuracy,
+) -> Option<(u32, String)> {
     fn numbered<T: Variant>((variant, reason): (T, String)) -> (u32, String) {
         (variant.number(), reason)
     }
@@ -209,12 +302,12 @@ fn pick(knob: Knob, view: &ViewFacts, geometry: &GeometryFacts) -> Option<(u32, 
         Knob::Triangle => Some(numbered(triangle_pick(geometry))),
         Knob::Offset => Some(numbered(offset_pick(view))),
         Knob::Accel => Some(numbered(accel_pick(geometry))),
-        Knob::Implicit => Some(numbered(implicit_pick(geometry))),
+        Knob::Implicit => Some(numbered(implicit_pick(view, geometry, accuracy))),
+        Knob::Quadric => Some(numbered(quadric_pick(view))),
+        Knob::Torus => Some(numbered(torus_pick(view))),
         Knob::Samples
         | Knob::Depth
         | Knob::Fresnel
-        | Knob::Quadric
-        | Knob::Torus
         | Knob::Steps
         | Knob::Gradient
         | Knob::Epsilon
@@ -222,25 +315,104 @@ fn pick(knob: Knob, view: &ViewFacts, geometry: &GeometryFacts) -> Option<(u32, 
     }
 }
 
-/// Sphere tracing only where every implicit says how steep it is; else bracketing, which
-/// needs only a continuous function.
-fn implicit_pick(geometry: &GeometryFacts) -> (ImplicitMethod, String) {
-    match (geometry.implicits, geometry.implicit_without_bound) {
-        (0, _) => (ImplicitMethod::SphereTrace, "no implicits: not compiled in".to_string()),
-        (_, Some(i)) => (
+/// Sphere tracing only where every implicit says how steep it is and none is so far
+/// away in its sizes that sphere tracing's stopping distance grows its silhouette past
+/// the budget ([`sphere_trace_max_ratio`]); else bracketing, which needs only a
+/// continuous function and refines its root to the last bit.
+fn implicit_pick(
+    view: &ViewFacts,
+    geometry: &GeometryFacts,
+    accuracy: &Accuracy,
+) -> (ImplicitMethod, String) {
+    use crate::knob_kind::KnobKind;
+    let epsilon = crate::knob_kind::Epsilon::constant(accuracy.epsilon);
+    let max_ratio = sphere_trace_max_ratio(epsilon);
+    match (geometry.implicits, geometry.implicit_without_bound, view.farthest_implicit) {
+        (0, _, _) => (ImplicitMethod::SphereTrace, "no implicits: not compiled in".to_string()),
+        (_, Some(i), _) => (
             ImplicitMethod::Bisection,
             format!(
                 "shape {i} gives no Lipschitz bound: sphere tracing could step through it; \
                  bracketing needs only a continuous function"
             ),
         ),
-        (n, None) => (
+        (_, None, Some((i, ratio))) if ratio > max_ratio => (
+            ImplicitMethod::Bisection,
+            format!(
+                "shape {i} is {} of its sizes from the eye: sphere tracing's stop at {} (t + box) \
+                 grows its silhouette by ~{:.2}% of its pixels on average, more where pixel \
+                 centres lie near it (within budget up to ~{} sizes); bracketing refines to \
+                 the last bit",
+                sci(ratio),
+                sci(epsilon),
+                200.0 * epsilon * ratio,
+                sci(max_ratio)
+            ),
+        ),
+        (n, None, farthest) => (
             ImplicitMethod::OverRelaxed,
             format!(
-                "{n} implicit{} with a Lipschitz bound: over-relaxed sphere tracing, with its \
-                 fallback to plain steps, cannot step through {}",
+                "{n} implicit{} with a Lipschitz bound, the farthest {} of its sizes from the eye \
+                 (sphere tracing within budget up to ~{} at {}): over-relaxed sphere tracing, \
+                 with its fallback to plain steps, cannot step through {}",
                 if n == 1 { "" } else { "s" },
+                sci(farthest.map_or(0.0, |(_, r)| r)),
+                sci(max_ratio),
+                sci(epsilon),
                 if n == 1 { "it" } else { "them" }
+            ),
+        ),
+    }
+}
+
+/// The textbook quadratic while every quadric is near the eye in its sizes; else the
+/// stable form.
+fn quadric_pick(view: &ViewFacts) -> (QuadricForm, String) {
+    match view.farthest_quadric {
+        None => (QuadricForm::Lecture, "no quadrics: not compiled in".to_string()),
+        Some((i, ratio)) if ratio.is_infinite() => {
+            (QuadricForm::Stable, format!("shape {i} has no box: it reaches out to the horizon"))
+        }
+        Some((i, ratio)) if ratio > LECTURE_QUADRIC_MAX_RATIO => (
+            QuadricForm::Stable,
+            format!(
+                "shape {i} is {} of its sizes from the eye (lecture form wrong beyond ~{})",
+                sci(ratio),
+                sci(LECTURE_QUADRIC_MAX_RATIO)
+            ),
+        ),
+        Some((i, ratio)) => (
+            QuadricForm::Lecture,
+            format!(
+                "the farthest quadric (shape {i}) is {} of its sizes from the eye (lecture form \
+                 within budget up to ~{})",
+                sci(ratio),
+                sci(LECTURE_QUADRIC_MAX_RATIO)
+            ),
+        ),
+    }
+}
+
+/// Ferrari's closed form while every torus is near the eye in its radii; else the
+/// bracketed solver (polishing cannot mend a root the closed form lost).
+fn torus_pick(view: &ViewFacts) -> (TorusForm, String) {
+    match view.farthest_torus {
+        None => (TorusForm::Closed, "no tori: not compiled in".to_string()),
+        Some((i, ratio)) if ratio > CLOSED_TORUS_MAX_RATIO => (
+            TorusForm::Bracketed,
+            format!(
+                "shape {i} is {} outer radii from the eye (closed form wrong beyond ~{})",
+                sci(ratio),
+                sci(CLOSED_TORUS_MAX_RATIO)
+            ),
+        ),
+        Some((i, ratio)) => (
+            TorusForm::Closed,
+            format!(
+                "the farthest torus (shape {i}) is {} outer radii from the eye (closed form within \
+                 budget up to ~{})",
+                sci(ratio),
+                sci(CLOSED_TORUS_MAX_RATIO)
             ),
         ),
     }
@@ -369,11 +541,11 @@ mod tests {
         let geometry = GeometryFacts::of(&scene);
         let view = ViewFacts::of(&scene, &scene.camera, &geometry);
         for knob in Knob::ALL {
-            assert_eq!(pick(knob, &view, &geometry).is_some(), knob.auto(), "{knob}");
+            assert_eq!(pick(knob, &view, &geometry, &scene.accuracy).is_some(), knob.auto(), "{knob}");
         }
         let (_, decisions) = decide(&scene, &scene.camera, scene.accuracy, AutoKnobs::ALL, &geometry);
         let knobs: Vec<&str> = decisions.iter().map(|d| d.knob).collect();
-        assert_eq!(knobs, ["sphere", "triangle", "offset", "accel", "implicit"]);
+        assert_eq!(knobs, ["sphere", "triangle", "offset", "accel", "quadric", "torus", "implicit"]);
     }
 
     #[test]
@@ -479,10 +651,35 @@ mod tests {
             implicit_without_bound: without,
             ..geometry(None, 0, 0)
         };
-        assert_eq!(implicit_pick(&implicits(2, None)).0, ImplicitMethod::OverRelaxed);
-        let (method, reason) = implicit_pick(&implicits(2, Some(3)));
+        let view = |magnitude: f64, farthest: Option<(usize, f64)>| ViewFacts {
+            farthest_sphere: farthest,
+            magnitude,
+            farthest_quadric: None,
+            farthest_torus: None,
+            farthest_implicit: None,
+        };
+        let near = ViewFacts { farthest_implicit: Some((1, 10.0)), ..view(1.0, None) };
+        let accuracy = Accuracy::default();
+        assert_eq!(implicit_pick(&near, &implicits(2, None), &accuracy).0, ImplicitMethod::OverRelaxed);
+        let (method, reason) = implicit_pick(&near, &implicits(2, Some(3)), &accuracy);
         assert_eq!(method, ImplicitMethod::Bisection);
         assert!(reason.contains("shape 3 gives no Lipschitz bound"), "{reason}");
+        // 20 sizes at ε = 1e-5; a coarser ε brings the bound in.
+        let far = ViewFacts { farthest_implicit: Some((4, 21.0)), ..view(1.0, None) };
+        let (method, reason) = implicit_pick(&far, &implicits(1, None), &accuracy);
+        assert_eq!(method, ImplicitMethod::Bisection);
+        assert!(reason.starts_with("shape 4 is 2.1e1 of its sizes"), "{reason}");
+        let coarse = Accuracy { epsilon: 4, ..accuracy };
+        assert_eq!(implicit_pick(&near, &implicits(1, None), &coarse).0, ImplicitMethod::Bisection);
+        let quadric =
+            |ratio: f64| quadric_pick(&ViewFacts { farthest_quadric: Some((0, ratio)), ..view(1.0, None) });
+        assert_eq!(quadric(LECTURE_QUADRIC_MAX_RATIO).0, QuadricForm::Lecture);
+        assert_eq!(quadric(LECTURE_QUADRIC_MAX_RATIO * 1.01).0, QuadricForm::Stable);
+        assert!(quadric(f64::INFINITY).1.contains("no box"), "{}", quadric(f64::INFINITY).1);
+        let torus =
+            |ratio: f64| torus_pick(&ViewFacts { farthest_torus: Some((0, ratio)), ..view(1.0, None) });
+        assert_eq!(torus(CLOSED_TORUS_MAX_RATIO).0, TorusForm::Closed);
+        assert_eq!(torus(CLOSED_TORUS_MAX_RATIO * 1.01).0, TorusForm::Bracketed);
         assert_eq!(triangle_pick(&geometry(Some(1e-3), 0, 1)).0, TriangleForm::Watertight);
         assert_eq!(triangle_pick(&geometry(Some(MOLLER_TRUMBORE_MIN_EDGE), 0, 1)).0, TriangleForm::Cramer);
         let (form, reason) = triangle_pick(&geometry(Some(1.0), 3, 1));
@@ -492,10 +689,6 @@ mod tests {
         assert_eq!(accel_pick(&geometry(None, 0, BVH_MIN_OBJECTS - 1)).0, Accel::None);
         assert_eq!(accel_pick(&geometry(None, 0, BVH_MIN_OBJECTS)).0, Accel::Bvh);
         assert!(accel_pick(&geometry(None, 0, 12)).1.starts_with("12 objects"));
-        let view = |magnitude: f64, farthest: Option<(usize, f64)>| ViewFacts {
-            farthest_sphere: farthest,
-            magnitude,
-        };
         assert_eq!(offset_pick(&view(FIXED_OFFSET_MAX_COORDINATE, None)).0, OffsetMethod::Fixed);
         assert_eq!(offset_pick(&view(1001.0, None)).0, OffsetMethod::ScaleAware);
         assert_eq!(sphere_pick(&view(1.0, None)).0, SphereForm::Lecture);
@@ -527,7 +720,15 @@ mod tests {
         let automatic: Vec<(&str, bool)> = decisions.iter().map(|d| (d.knob, d.automatic)).collect();
         assert_eq!(
             automatic,
-            [("sphere", true), ("triangle", false), ("offset", false), ("accel", false), ("implicit", false)]
+            [
+                ("sphere", true),
+                ("triangle", false),
+                ("offset", false),
+                ("accel", false),
+                ("quadric", false),
+                ("torus", false),
+                ("implicit", false)
+            ]
         );
         assert!(decisions[0].to_string().starts_with("sphere: stable (auto) — "), "{}", decisions[0]);
     }

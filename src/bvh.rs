@@ -1,5 +1,5 @@
-//! The bounding volume hierarchy over a scene's spheres and triangles together
-//! (docs/design.md §9): built on the CPU with binned SAH, flattened into an array of
+//! The bounding volume hierarchy over a scene's spheres, triangles and bounded shapes
+//! together (docs/design.md §9): built on the CPU with binned SAH, flattened into an array of
 //! nodes in depth-first order, and traversed both by the shader (`closest_hit_bvh`,
 //! `occluded_bvh` in shaders/intersect.wgsl) and by the f64 reference
 //! (src/reference/traversal.rs), so that a BVH bug shows up as a GPU-against-reference
@@ -7,18 +7,24 @@
 //!
 //! Layout: node `i` is a leaf when `count > 0` (its primitives are
 //! `primitives[first..first + count]`), else an interior node whose left child is `i + 1`
-//! and whose right child is `left_or_first`. A primitive is a sphere index, or a
-//! triangle index with [`TRIANGLE_BIT`] set. The tree is at most [`MAX_TREE_DEPTH`]
-//! deep, which bounds the shader's traversal stack.
+//! and whose right child is `left_or_first`. A primitive is a sphere index, a triangle
+//! index with [`TRIANGLE_BIT`] set, or a shape index with [`SHAPE_BIT`] set. A shape
+//! without a box (an endless plane, an unclipped quadric) stays outside the tree, in
+//! [`Bvh::free_shapes`], and every ray tests it after the walk. The tree is at most
+//! [`MAX_TREE_DEPTH`] deep, which bounds the shader's traversal stack.
 
 use std::time::{Duration, Instant};
 
 use glam::DVec3;
 
-use crate::scene::{Sphere, Triangle};
+use crate::scene::{Scene, Shape, Sphere, Triangle};
 
-/// Set in a primitive reference that names a triangle; clear for a sphere.
+/// Set in a primitive reference that names a triangle; clear for a sphere or a shape.
 pub const TRIANGLE_BIT: u32 = 1 << 31;
+
+/// Set in a primitive reference that names a plane, quadric, torus or implicit (a
+/// shape); clear for a sphere or a triangle.
+pub const SHAPE_BIT: u32 = 1 << 30;
 
 /// The deepest a node may be (the root is depth 0): the shader's `BVH_STACK_SIZE`. A
 /// traversal holds at most one deferred node per level above the current one.
@@ -86,6 +92,21 @@ pub fn triangle_bounds(triangle: &Triangle) -> Aabb {
     Aabb::EMPTY.with(a).with(b).with(c)
 }
 
+/// The box a shape takes into the tree, or `None` for one that stays outside it: its
+/// world box ([`Shape::world_bounds`]) grown by a margin that covers the f32 rounding of
+/// the GPU's placement (the shader works in the shape's own coordinates, moved and
+/// turned in f32: a few units of f32's epsilon of the coordinates involved), so that a
+/// point the GPU finds on the shape is never outside the box. A box with a coordinate
+/// past f32's range stays outside too: the GPU's box could not hold it.
+pub fn shape_bounds(shape: &Shape) -> Option<Aabb> {
+    let [min, max] = shape.world_bounds()?;
+    let scale = min.abs().max(max.abs()).max_element() + (max - min).max_element();
+    let margin = 16.0 * f64::from(f32::EPSILON) * scale;
+    let bounds = Aabb { min: min - margin, max: max + margin };
+    let in_range = |v: DVec3| v.abs().max_element() < f64::from(f32::MAX) / 2.0;
+    (in_range(bounds.min) && in_range(bounds.max)).then_some(bounds)
+}
+
 /// One node of the flattened tree (module docs for the layout).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BvhNode {
@@ -105,6 +126,9 @@ pub struct Bvh {
     pub nodes: Vec<BvhNode>,
     /// Primitive references, leaf by leaf.
     pub primitives: Vec<u32>,
+    /// The shapes without a box ([`shape_bounds`]), in the scene's order: not in the
+    /// tree, tested by every ray after the walk.
+    pub free_shapes: Vec<u32>,
     /// The deepest node's depth.
     pub depth: u32,
     /// How long [`Bvh::build`] took.
@@ -120,18 +144,27 @@ struct Item {
 }
 
 impl Bvh {
-    /// Builds the tree over `spheres` and `triangles` (binned SAH over all three axes,
-    /// object median where the SAH cannot split or the depth bound requires it).
-    /// Deterministic: the same scene always gives the same tree.
-    pub fn build(spheres: &[Sphere], triangles: &[Triangle]) -> Bvh {
+    /// The tree over the scene's spheres, triangles and bounded shapes.
+    pub fn of(scene: &Scene) -> Bvh {
+        Bvh::build(&scene.spheres, &scene.triangles, &scene.shapes)
+    }
+
+    /// Builds the tree over `spheres`, `triangles` and those `shapes` that have a box
+    /// (binned SAH over all three axes, object median where the SAH cannot split or the
+    /// depth bound requires it). Deterministic: the same scene always gives the same tree.
+    pub fn build(spheres: &[Sphere], triangles: &[Triangle], shapes: &[Shape]) -> Bvh {
         let start = Instant::now();
         let item = |bounds: Aabb, reference: u32| Item { bounds, centroid: bounds.center(), reference };
+        let shape_boxes: Vec<Option<Aabb>> = shapes.iter().map(shape_bounds).collect();
         let mut items: Vec<Item> = spheres
             .iter()
             .enumerate()
             .map(|(i, s)| item(sphere_bounds(s), i as u32))
             .chain(
                 triangles.iter().enumerate().map(|(i, t)| item(triangle_bounds(t), i as u32 | TRIANGLE_BIT)),
+            )
+            .chain(
+                shape_boxes.iter().enumerate().filter_map(|(i, b)| Some(item((*b)?, i as u32 | SHAPE_BIT))),
             )
             .collect();
         let mut builder =
@@ -142,6 +175,7 @@ impl Bvh {
         Bvh {
             nodes: builder.nodes,
             primitives: items.iter().map(|i| i.reference).collect(),
+            free_shapes: (0..shapes.len() as u32).filter(|&i| shape_boxes[i as usize].is_none()).collect(),
             depth: builder.depth,
             build_time: start.elapsed(),
         }
@@ -315,7 +349,7 @@ mod tests {
     #[test]
     fn an_icosphere_gives_a_valid_shallow_tree() {
         let triangles = icosphere(4, 0);
-        let bvh = Bvh::build(&[], &triangles);
+        let bvh = Bvh::build(&[], &triangles, &[]);
         check_invariants(&bvh, triangles.len());
         let mut references: Vec<u32> = bvh.primitives.clone();
         references.sort_unstable();
@@ -334,7 +368,7 @@ mod tests {
     fn identical_primitives_still_make_a_bounded_tree() {
         let t = icosphere(0, 0)[0];
         let triangles = vec![t; 1000];
-        let bvh = Bvh::build(&[], &triangles);
+        let bvh = Bvh::build(&[], &triangles, &[]);
         check_invariants(&bvh, 1000);
         assert!(bvh.depth <= ceil_log2(1000), "object medians halve: depth {}", bvh.depth);
     }
@@ -349,16 +383,16 @@ mod tests {
                 material: 0,
             })
             .collect();
-        let bvh = Bvh::build(&spheres, &[]);
+        let bvh = Bvh::build(&spheres, &[], &[]);
         check_invariants(&bvh, spheres.len());
         assert!(bvh.depth <= MAX_TREE_DEPTH);
     }
 
     #[test]
     fn empty_and_single_scenes() {
-        let empty = Bvh::build(&[], &[]);
+        let empty = Bvh::build(&[], &[], &[]);
         assert!(empty.nodes.is_empty() && empty.primitives.is_empty());
-        let one = Bvh::build(&[Sphere { center: DVec3::ZERO, radius: 1.0, material: 0 }], &[]);
+        let one = Bvh::build(&[Sphere { center: DVec3::ZERO, radius: 1.0, material: 0 }], &[], &[]);
         assert_eq!(one.nodes.len(), 1);
         assert_eq!((one.nodes[0].count, one.primitives[0]), (1, 0));
         assert_eq!(one.nodes[0].bounds, Aabb { min: DVec3::splat(-1.0), max: DVec3::splat(1.0) });
@@ -400,7 +434,7 @@ mod tests {
         assert_eq!((axis, boundary), (0, 1));
         assert!((got - cost).abs() < 1e-9 * cost, "{got} vs {cost}");
         // The built tree: the root's children are the two groups.
-        let bvh = Bvh::build(&spheres, &[]);
+        let bvh = Bvh::build(&spheres, &[], &[]);
         check_invariants(&bvh, spheres.len());
         let root = bvh.nodes[0];
         let children = [bvh.nodes[1].bounds, bvh.nodes[root.left_or_first as usize].bounds];
@@ -412,7 +446,7 @@ mod tests {
     #[test]
     fn the_sah_isolates_an_outlier_and_a_binary_tree_has_one_more_leaf_than_inner_nodes() {
         let spheres: Vec<Sphere> = [0.0, 10.0, 10.1, 10.2, 10.3, 10.4].map(sphere_at).to_vec();
-        let bvh = Bvh::build(&spheres, &[]);
+        let bvh = Bvh::build(&spheres, &[], &[]);
         check_invariants(&bvh, spheres.len());
         let root = bvh.nodes[0];
         let (left, right) = (bvh.nodes[1], bvh.nodes[root.left_or_first as usize]);
@@ -423,7 +457,7 @@ mod tests {
         let inner = bvh.nodes.iter().filter(|n| n.count == 0).count();
         assert_eq!(bvh.leaf_count(), inner + 1);
         assert!(bvh.leaf_count() >= 2);
-        assert_eq!(Bvh::build(&spheres[..1], &[]).leaf_count(), 1);
+        assert_eq!(Bvh::build(&spheres[..1], &[], &[]).leaf_count(), 1);
     }
 
     /// A few primitives stay one leaf unless a split pays for its extra node visit:
@@ -432,13 +466,13 @@ mod tests {
     /// identical spheres, which no split separates, stay a leaf too.
     #[test]
     fn a_small_node_splits_only_where_the_sah_says_it_pays() {
-        let overlapping = Bvh::build(&[0.0, 0.1, 0.2, 0.3].map(sphere_at), &[]);
+        let overlapping = Bvh::build(&[0.0, 0.1, 0.2, 0.3].map(sphere_at), &[], &[]);
         assert_eq!((overlapping.nodes.len(), overlapping.nodes[0].count), (1, 4), "{overlapping:?}");
-        let pairs = Bvh::build(&[0.0, 0.2, 10.0, 10.2].map(sphere_at), &[]);
+        let pairs = Bvh::build(&[0.0, 0.2, 10.0, 10.2].map(sphere_at), &[], &[]);
         check_invariants(&pairs, 4);
         assert_eq!(pairs.nodes.len(), 3, "{pairs:?}");
         assert_eq!((pairs.nodes[0].count, pairs.nodes[1].count, pairs.nodes[2].count), (0, 2, 2));
-        let identical = Bvh::build(&[1.0, 1.0, 1.0].map(sphere_at), &[]);
+        let identical = Bvh::build(&[1.0, 1.0, 1.0].map(sphere_at), &[], &[]);
         assert_eq!((identical.nodes.len(), identical.nodes[0].count), (1, 3), "{identical:?}");
     }
 
@@ -472,8 +506,52 @@ mod tests {
             normals: None,
             material: 0,
         };
-        let bvh = Bvh::build(&[], &[0.0, 3.0, 6.0].map(on_the_line));
+        let bvh = Bvh::build(&[], &[0.0, 3.0, 6.0].map(on_the_line), &[]);
         assert_eq!((bvh.nodes.len(), bvh.nodes[0].count), (1, 3), "{bvh:?}");
+    }
+
+    /// Bounded shapes go into the tree beside the spheres, each leaf's box around its
+    /// shapes' grown boxes; the endless plane and the endless cylinder stay outside, in
+    /// the scene's order.
+    #[test]
+    fn bounded_shapes_are_tree_primitives_and_endless_ones_stay_free() {
+        use crate::scene::shapes::basis_about;
+        use crate::scene::{NamedQuadric, PlaneBound, ShapeKind};
+        let shape = |kind: ShapeKind, x: f64| Shape {
+            kind,
+            center: DVec3::new(x, 1.0, -2.0),
+            axes: basis_about(DVec3::new(0.3, 1.0, 0.2).normalize()),
+            material: 0,
+        };
+        let shapes = [
+            shape(ShapeKind::Plane { bound: PlaneBound::Unbounded }, 0.0),
+            shape(ShapeKind::Torus { major: 1.0, minor: 0.25 }, 3.0),
+            shape(ShapeKind::Plane { bound: PlaneBound::Disc { radius: 0.5 } }, 6.0),
+            shape(NamedQuadric::Cylinder { radius: 1.0, height: None }.surface(), 9.0),
+            shape(NamedQuadric::Ellipsoid { radii: [1.0, 2.0, 0.5] }.surface(), 12.0),
+            shape(NamedQuadric::Cone { radius: 1.0, height: 2.0 }.surface(), 15.0),
+        ];
+        let spheres: Vec<Sphere> = (0..6).map(|i| sphere_at(f64::from(i) * 2.5)).collect();
+        let bvh = Bvh::build(&spheres, &[], &shapes);
+        assert_eq!(bvh.free_shapes, [0, 3]);
+        let mut in_tree: Vec<u32> =
+            bvh.primitives.iter().filter(|&&p| p & SHAPE_BIT != 0).map(|p| p & !SHAPE_BIT).collect();
+        in_tree.sort_unstable();
+        assert_eq!(in_tree, [1, 2, 4, 5]);
+        assert_eq!(bvh.primitives.len(), spheres.len() + 4);
+        for node in bvh.nodes.iter().filter(|n| n.count > 0) {
+            for &p in bvh.primitives[node.left_or_first as usize..][..node.count as usize].iter() {
+                if p & SHAPE_BIT != 0 {
+                    let grown = shape_bounds(&shapes[(p & !SHAPE_BIT) as usize]).unwrap();
+                    assert_eq!(node.bounds.union(grown), node.bounds, "shape {p:x} outside its leaf");
+                    let [lo, hi] = shapes[(p & !SHAPE_BIT) as usize].world_bounds().unwrap();
+                    assert!(grown.min.cmplt(lo).all() && grown.max.cmpgt(hi).all(), "no margin: {grown:?}");
+                }
+            }
+        }
+        // Past f32's range the GPU's box could not hold it: free.
+        let huge = shape(ShapeKind::Torus { major: 1e39, minor: 1.0 }, 0.0);
+        assert_eq!(shape_bounds(&huge), None);
     }
 
     #[test]

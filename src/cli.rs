@@ -557,7 +557,12 @@ fn bench_accuracy(frames: usize, report: Option<PathBuf>) -> Result<()> {
 fn bench_scale(frames: usize, report: Option<PathBuf>) -> Result<()> {
     let gpu = Gpu::headless()?;
     let rows = bench::scale_bench(&gpu, frames.clamp(1, 10), &bench::scale::SCALE_COUNTS)?;
-    let markdown = bench::scale_markdown(&rows, &gpu.adapter_summary());
+    let shapes = bench::shape_scale_bench(&gpu, frames.clamp(1, 10), &bench::shape_scale::SHAPE_COUNTS)?;
+    let markdown = format!(
+        "{}\n## Shapes\n\n{}",
+        bench::scale_markdown(&rows, &gpu.adapter_summary()),
+        bench::shape_scale_markdown(&shapes, &gpu.adapter_summary())
+    );
     bench::publish(report.as_deref(), "scale.md", "Growth with the triangle count", &markdown)?;
     if let Some(dir) = report {
         std::fs::write(dir.join("scale.csv"), bench::scale_csv(&rows))?;

@@ -239,6 +239,39 @@ pub fn torus_scene(n: usize) -> Scene {
     scene
 }
 
+/// A square field of `n` analytic tori (the shape, not triangles: [`ShapeKind::Torus`]),
+/// each turned its own way, over an endless floor, seen from above at an angle, one point
+/// light with shadows, the robust forms: how the frame time grows with the shape count,
+/// brute force against the BVH (`bench scale`, tests/suite/bvh.rs).
+///
+/// [`ShapeKind::Torus`]: crate::scene::ShapeKind::Torus
+pub fn torus_field_scene(n: usize) -> Scene {
+    use crate::scene::{PlaneBound, Shape, ShapeKind, shapes::basis_about};
+    let side = (n as f64).sqrt().ceil().max(1.0) as usize;
+    let spacing = 4.0 / side as f64;
+    // torus_scene's view and light, without its triangles.
+    let mut scene = Scene { triangles: Vec::new(), ..torus_scene(1) };
+    scene.shapes = std::iter::once(Shape {
+        kind: ShapeKind::Plane { bound: PlaneBound::Unbounded },
+        center: DVec3::new(0.0, -0.6, 0.0),
+        axes: basis_about(DVec3::Y),
+        material: 0,
+    })
+    .chain((0..n).map(|k| {
+        let (i, j) = ((k % side) as f64, (k / side) as f64);
+        let centre = DVec3::new(-2.0 + spacing * (i + 0.5), -0.2, -2.0 + spacing * (j + 0.5));
+        let turn = DVec3::new((0.7 * i + 1.3 * j).sin(), 1.5, (1.1 * i - 0.4 * j).cos()).normalize();
+        Shape {
+            kind: ShapeKind::Torus { major: 0.3 * spacing, minor: 0.1 * spacing },
+            center: centre,
+            axes: basis_about(turn),
+            material: 0,
+        }
+    }))
+    .collect();
+    scene
+}
+
 /// `examples/models/knot.obj`: a (2, 3) torus knot tube written as an OBJ of quads with
 /// per-vertex normals and a `.mtl` colour, generated here (`cargo run --example
 /// make_models` writes it; a test checks the checked-in file is this text).

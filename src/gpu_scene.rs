@@ -63,7 +63,10 @@ pub struct FrameUniforms {
     pub time_delta: f32,
     /// Number of valid entries in the shape buffer.
     pub shape_count: u32,
-    pub _padding: [u32; 2],
+    /// Where the shapes outside the tree are listed in the primitive buffer
+    /// ([`GpuBvh::gpu_primitives`]): the first entry and the count.
+    pub free_shape_first: u32,
+    pub free_shape_count: u32,
 }
 const _: () = assert!(size_of::<FrameUniforms>() == 208);
 
@@ -197,6 +200,8 @@ pub struct GpuBvh {
     pub nodes: Vec<GpuBvhNode>,
     /// Primitive references, leaf by leaf.
     pub primitives: Vec<u32>,
+    /// The shapes outside the tree ([`crate::bvh::Bvh::free_shapes`]).
+    pub free_shapes: Vec<u32>,
     /// The tree's depth.
     pub depth: u32,
     /// How long building it took.
@@ -207,11 +212,16 @@ impl GpuBvh {
     /// The tree `bvh` (built over the f64 scene) with every box refitted around the f32
     /// primitives the GPU intersects (`data`) and rounded outwards, so that no f32
     /// primitive pokes out of its box: the same tree, conservative in f32.
-    pub fn from_bvh(bvh: &crate::bvh::Bvh, data: &GpuSceneData) -> GpuBvh {
-        use crate::bvh::{Aabb, TRIANGLE_BIT};
+    ///
+    /// A shape's box is its f64 box from the tree's build ([`crate::bvh::shape_bounds`] of
+    /// `shapes`, the scene's), whose margin covers the GPU's f32 placement.
+    pub fn from_bvh(bvh: &crate::bvh::Bvh, data: &GpuSceneData, shapes: &[crate::scene::Shape]) -> GpuBvh {
+        use crate::bvh::{Aabb, SHAPE_BIT, TRIANGLE_BIT, shape_bounds};
         let to_f64 = |v: [f32; 3]| glam::DVec3::from(glam::Vec3::from(v).as_dvec3());
         let primitive_box = |p: u32| -> Aabb {
-            if p & TRIANGLE_BIT != 0 {
+            if p & SHAPE_BIT != 0 {
+                shape_bounds(&shapes[(p & !SHAPE_BIT) as usize]).unwrap_or(Aabb::EMPTY)
+            } else if p & TRIANGLE_BIT != 0 {
                 let t = &data.triangles[(p & !TRIANGLE_BIT) as usize];
                 Aabb::EMPTY.with(to_f64(t.a)).with(to_f64(t.b)).with(to_f64(t.c))
             } else {
@@ -242,7 +252,20 @@ impl GpuBvh {
                 count: node.count,
             })
             .collect();
-        GpuBvh { nodes, primitives: bvh.primitives.clone(), depth: bvh.depth, build_time: bvh.build_time }
+        GpuBvh {
+            nodes,
+            primitives: bvh.primitives.clone(),
+            free_shapes: bvh.free_shapes.clone(),
+            depth: bvh.depth,
+            build_time: bvh.build_time,
+        }
+    }
+
+    /// The primitive buffer as the GPU gets it: the leaves' references, then the
+    /// indices of the shapes outside the tree (`free_shape_first`, `free_shape_count` in
+    /// the frame uniforms say where), which the rays test after the walk.
+    pub fn gpu_primitives(&self) -> Vec<u32> {
+        self.primitives.iter().chain(&self.free_shapes).copied().collect()
     }
 
     /// Bytes the tree takes on the GPU.
@@ -447,8 +470,9 @@ impl GpuSceneData {
         }
     }
 
-    /// The uniforms for one frame of this scene.
-    pub fn frame_uniforms(&self, frame: &FrameParams) -> FrameUniforms {
+    /// The uniforms for one frame of this scene, whose tree is `bvh` (`None`: a shader
+    /// that traces no scene).
+    pub fn frame_uniforms(&self, frame: &FrameParams, bvh: Option<&GpuBvh>) -> FrameUniforms {
         let b = &frame.basis;
         FrameUniforms {
             eye: f32x3(b.e),
@@ -476,7 +500,8 @@ impl GpuSceneData {
             clicks: frame.clicks,
             time_delta: frame.time_delta,
             shape_count: self.shapes.len() as u32,
-            _padding: [0; 2],
+            free_shape_first: bvh.map_or(0, |t| t.primitives.len() as u32),
+            free_shape_count: bvh.map_or(0, |t| t.free_shapes.len() as u32),
         }
     }
 }

@@ -98,8 +98,8 @@ pub struct PipelineBuild {
     pub cached: bool,
 }
 
-/// The BVH for `scene` (whose f32 copy is `data`): `previous`'s when the spheres and
-/// triangles are the same as there, so that a reload that moves only the camera, the
+/// The BVH for `scene` (whose f32 copy is `data`): `previous`'s when the spheres,
+/// triangles and shapes are the same as there, so that a reload that moves only the camera, the
 /// lights or the materials builds nothing; else built now, and its build time logged.
 fn scene_bvh(
     scene: &Scene,
@@ -110,11 +110,12 @@ fn scene_bvh(
     if let Some(previous) = previous
         && previous.data.spheres == data.spheres
         && previous.data.triangles == data.triangles
+        && previous.data.shapes == data.shapes
     {
         return previous.bvh.clone();
     }
-    let tree = prebuilt.unwrap_or_else(|| crate::bvh::Bvh::build(&scene.spheres, &scene.triangles));
-    let bvh = GpuBvh::from_bvh(&tree, data);
+    let tree = prebuilt.unwrap_or_else(|| crate::bvh::Bvh::of(scene));
+    let bvh = GpuBvh::from_bvh(&tree, data, &scene.shapes);
     log::info!(
         "BVH: {} nodes over {} primitives, depth {}, built in {:.1} ms",
         bvh.nodes.len(),
@@ -452,7 +453,7 @@ impl Renderer {
         frame: &FrameParams,
         extras: RenderExtras<'_>,
     ) {
-        let uniforms = self.scene.data.frame_uniforms(frame);
+        let uniforms = self.scene.data.frame_uniforms(frame, Some(&self.scene.bvh));
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("raytrace pass"),

@@ -60,7 +60,8 @@ pub(crate) fn upload_scene(
     let materials = storage("materials", bytemuck::cast_slice(&data.materials), size_of::<GpuMaterial>())?;
     let lights = storage("lights", bytemuck::cast_slice(&data.lights), size_of::<GpuLight>())?;
     let nodes = storage("BVH nodes", bytemuck::cast_slice(&bvh.nodes), size_of::<GpuBvhNode>())?;
-    let primitives = storage("BVH primitives", bytemuck::cast_slice(&bvh.primitives), size_of::<u32>())?;
+    let primitives =
+        storage("BVH primitives", bytemuck::cast_slice(&bvh.gpu_primitives()), size_of::<u32>())?;
     let shapes = storage("shapes", bytemuck::cast_slice(&data.shapes), size_of::<GpuShape>())?;
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("raytrace scene bind group"),

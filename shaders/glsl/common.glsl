@@ -17,7 +17,7 @@ layout(set = 0, binding = 0, std430) readonly buffer RsFrame {
     vec4 rs_date;
     vec4 rs_surface;
     vec4 rs_clicks;
-    float rs_time_delta; uint rs_shape_count;
+    float rs_time_delta; uint rs_shape_count; uint rs_free_shape_first; uint rs_free_shape_count;
 };
 layout(location = 0) out vec4 rs_FragColor;
 // Zero, unknown to naga's constant evaluation: `x / 0.0` divides by it.

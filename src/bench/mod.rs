@@ -10,8 +10,9 @@
 //! - [`bounces`]: the Whitted showcase's time and error against depth and Fresnel;
 //! - [`shapes`], [`implicits`]: the quadric and torus forms, and the root finders of the
 //!   scene's own implicit functions, against the f64 roots;
-//! - [`scale`]: frame time, build time and memory against the triangle count, brute
-//!   force against the BVH;
+//! - [`scale`], [`shape_scale`]: frame time, build time and memory against the triangle
+//!   count, and frame time against the count of analytic shapes, brute force against the
+//!   BVH;
 //! - [`specialise`]: pipelines specialised for the scene against the generic one;
 //! - [`passes`]: a multipass shader's frame against its passes drawn alone;
 //! - [`sweeps`]: each fast variant's error against the fact that drives it, behind
@@ -32,6 +33,7 @@ pub mod frames;
 pub mod implicits;
 pub mod passes;
 pub mod scale;
+pub mod shape_scale;
 pub mod shapes;
 mod shared;
 pub mod specialise;
@@ -46,6 +48,7 @@ pub use convergence::{
 pub use frames::{FrameReport, Timing, frame_bench};
 pub use implicits::{implicit_bench, implicits_markdown, implicits_plot};
 pub use scale::{ScaleRow, scale_bench, scale_csv, scale_markdown, scale_plot};
+pub use shape_scale::{ShapeScaleRow, shape_scale_bench, shape_scale_markdown};
 pub use shapes::{shape_bench, shape_variants, shapes_markdown};
 pub use shared::{publish, write_report};
 pub use specialise::{SpecialiseRow, specialise_bench, specialise_markdown};

@@ -46,20 +46,7 @@ pub struct ScaleRow {
 
 /// Times `frames` frames (after a warm-up frame) of each count and method.
 pub fn scale_bench(gpu: &Gpu, frames: usize, counts: &[usize]) -> Result<Vec<ScaleRow>, RenderError> {
-    let target = Offscreen::new(&gpu.device, SCALE_SIZE)?;
-    let time = |scene: &crate::scene::Scene, frames: usize| -> Result<(f64, Renderer), RenderError> {
-        let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, scene, Output::Shaded)?;
-        let frame = FrameParams::new(&scene.camera, SCALE_SIZE)?;
-        target.render(gpu, &renderer, &frame)?;
-        let samples = (0..frames.max(1))
-            .map(|_| {
-                let start = Instant::now();
-                target.render(gpu, &renderer, &frame)?;
-                Ok(start.elapsed().as_secs_f64() * 1e3)
-            })
-            .collect::<Result<Vec<_>, RenderError>>()?;
-        Ok((median(samples).unwrap_or(f64::NAN), renderer))
-    };
+    let time = |scene: &crate::scene::Scene, frames: usize| time_frames(gpu, scene, frames);
     let mut rows = Vec::new();
     for &n in counts {
         let mut scene = torus_scene(n);
@@ -86,6 +73,27 @@ pub fn scale_bench(gpu: &Gpu, frames: usize, counts: &[usize]) -> Result<Vec<Sca
         });
     }
     Ok(rows)
+}
+
+/// The median of `frames` shaded frames of `scene` at [`SCALE_SIZE`] (after a warm-up
+/// frame), in ms, and the renderer that drew them.
+pub(super) fn time_frames(
+    gpu: &Gpu,
+    scene: &crate::scene::Scene,
+    frames: usize,
+) -> Result<(f64, Renderer), RenderError> {
+    let target = Offscreen::new(&gpu.device, SCALE_SIZE)?;
+    let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, scene, Output::Shaded)?;
+    let frame = FrameParams::new(&scene.camera, SCALE_SIZE)?;
+    target.render(gpu, &renderer, &frame)?;
+    let samples = (0..frames.max(1))
+        .map(|_| {
+            let start = Instant::now();
+            target.render(gpu, &renderer, &frame)?;
+            Ok(start.elapsed().as_secs_f64() * 1e3)
+        })
+        .collect::<Result<Vec<_>, RenderError>>()?;
+    Ok((median(samples).unwrap_or(f64::NAN), renderer))
 }
 
 /// The triangle count from which the BVH is faster than brute force: the smallest

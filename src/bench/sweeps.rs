@@ -7,12 +7,22 @@
 //!   radii (a radius-1 sphere framed to fill the image);
 //! - the fixed offset's acne against the coordinates' magnitude (the acne scene, moved
 //!   out from the origin);
-//! - Möller–Trumbore's dropped pixels against the triangle's size (the quad, scaled).
+//! - Möller–Trumbore's dropped pixels against the triangle's size (the quad, scaled);
+//! - the lecture quadric form against the distance in sizes (a unit sphere written as a
+//!   quadric, framed as the sphere is);
+//! - Ferrari's closed-form torus against the distance in outer radii (edge-on);
+//! - over-relaxed sphere tracing against the distance in sizes (a ball's distance
+//!   function, against the f64 sphere it is).
 
 use glam::DVec3;
 
-use crate::accuracy::{Accel, Accuracy, OffsetMethod, SphereForm, TriangleForm};
-use crate::auto::{BUDGET, FIXED_OFFSET_MAX_COORDINATE, LECTURE_SPHERE_MAX_RATIO, MOLLER_TRUMBORE_MIN_EDGE};
+use crate::accuracy::{
+    Accel, Accuracy, ImplicitMethod, OffsetMethod, QuadricForm, SphereForm, TorusForm, TriangleForm,
+};
+use crate::auto::{
+    BUDGET, CLOSED_TORUS_MAX_RATIO, FIXED_OFFSET_MAX_COORDINATE, LECTURE_QUADRIC_MAX_RATIO,
+    LECTURE_SPHERE_MAX_RATIO, MOLLER_TRUMBORE_MIN_EDGE, sphere_trace_max_ratio,
+};
 use crate::camera::{Camera, Film, Lens};
 use crate::compare::mask_from_image;
 use crate::fixtures::{REFERENCE_ACCURACY, acne_scene, far_sphere_scene, quad_scene};
@@ -210,9 +220,111 @@ pub fn triangle_sweep(gpu: &Gpu) -> Result<Sweep, RenderError> {
     })
 }
 
+/// The lecture quadric form against the distance in sizes, 10 to 10^4 in quarter
+/// decades: far_sphere_scene's sphere written as an ellipsoid of radii 1.
+pub fn quadric_sweep(gpu: &Gpu) -> Result<Sweep, RenderError> {
+    use crate::scene::{NamedQuadric, Shape, shapes::basis_about};
+    let mut points = Vec::new();
+    for ratio in decades(1.0, 0.25, 12) {
+        let mut scene = far_sphere_scene(ratio);
+        let sphere = scene.spheres.remove(0);
+        scene.shapes.push(Shape {
+            kind: NamedQuadric::Ellipsoid { radii: [1.0; 3] }.surface(),
+            center: sphere.center,
+            axes: basis_about(DVec3::Z),
+            material: 0,
+        });
+        let lecture = with(scene.clone(), Accuracy { quadric: QuadricForm::Lecture, ..REFERENCE_ACCURACY });
+        points.push(SweepPoint {
+            x: ratio,
+            error: mask_error(&gpu_mask(gpu, &lecture)?, &truth_mask(&scene)?),
+        });
+    }
+    Ok(Sweep {
+        name: "quadric",
+        fact: "distance from the eye in sizes",
+        variant: "lecture",
+        threshold: LECTURE_QUADRIC_MAX_RATIO,
+        fast_below: true,
+        points,
+    })
+}
+
+/// The closed-form torus against the distance in outer radii, 10^0.25 to 10^3.5 in
+/// quarter decades: far_torus_scene's torus (outer radius 2.5), edge-on.
+pub fn torus_sweep(gpu: &Gpu) -> Result<Sweep, RenderError> {
+    let mut points = Vec::new();
+    for ratio in decades(0.25, 0.25, 13) {
+        let scene = crate::fixtures::far_torus_scene(2.5 * ratio);
+        let closed = with(scene.clone(), Accuracy { torus: TorusForm::Closed, ..REFERENCE_ACCURACY });
+        points
+            .push(SweepPoint { x: ratio, error: mask_error(&gpu_mask(gpu, &closed)?, &truth_mask(&scene)?) });
+    }
+    Ok(Sweep {
+        name: "torus",
+        fact: "distance from the eye in outer radii",
+        variant: "closed",
+        threshold: CLOSED_TORUS_MAX_RATIO,
+        fast_below: true,
+        points,
+    })
+}
+
+/// Over-relaxed sphere tracing (the default ε, 1e-5) against the distance in sizes,
+/// as `auto` measures it ((the eye's distance to the box + its half diagonal) over its
+/// smallest half side), 10^0.5 to 10^3.5 in quarter decades: the ball `|p| - 1` in a
+/// box of half side 1.1, framed as far_sphere_scene frames its sphere, against that
+/// sphere in the f64 reference.
+pub fn implicit_sweep(gpu: &Gpu) -> Result<Sweep, RenderError> {
+    const HALF: f64 = 1.1;
+    let ball = "fn f(p: vec3<f32>) -> f32 { return length(p) - 1.0; }";
+    let mut points = Vec::new();
+    for ratio in decades(0.5, 0.25, 12) {
+        // ratio = (distance - HALF + HALF √3) / HALF.
+        let distance = ratio * HALF + HALF - HALF * 3f64.sqrt();
+        let mut sphere = far_sphere_scene(distance);
+        sphere.camera.from = DVec3::new(0.0, 0.0, distance);
+        sphere.camera.to = DVec3::new(0.0, 0.0, distance - 1.0);
+        sphere.spheres[0].center = DVec3::ZERO;
+        let view = [sphere.camera.from, sphere.camera.to];
+        let mut implicit = crate::fixtures_implicit::implicit_scene(
+            "ball",
+            ball,
+            "f",
+            [DVec3::splat(-HALF), DVec3::splat(HALF)],
+            Some(1.0),
+            view,
+        );
+        implicit.camera = sphere.camera;
+        let implicit =
+            with(implicit, Accuracy { implicit: ImplicitMethod::OverRelaxed, ..REFERENCE_ACCURACY });
+        points.push(SweepPoint {
+            x: ratio,
+            error: mask_error(&gpu_mask(gpu, &implicit)?, &truth_mask(&sphere)?),
+        });
+    }
+    use crate::knob_kind::KnobKind;
+    let epsilon = crate::knob_kind::Epsilon::constant(crate::knob_kind::DEFAULT_EPSILON_DIGITS);
+    Ok(Sweep {
+        name: "implicit",
+        fact: "distance from the eye in sizes",
+        variant: "over-relaxed",
+        threshold: sphere_trace_max_ratio(epsilon),
+        fast_below: true,
+        points,
+    })
+}
+
 /// Every sweep.
 pub fn sweeps(gpu: &Gpu) -> Result<Vec<Sweep>, RenderError> {
-    Ok(vec![sphere_sweep(gpu)?, offset_sweep(gpu)?, triangle_sweep(gpu)?])
+    Ok(vec![
+        sphere_sweep(gpu)?,
+        offset_sweep(gpu)?,
+        triangle_sweep(gpu)?,
+        quadric_sweep(gpu)?,
+        torus_sweep(gpu)?,
+        implicit_sweep(gpu)?,
+    ])
 }
 
 /// The sweeps as Markdown: one table each, and whether its threshold holds.

@@ -177,7 +177,7 @@ mod tests {
         let wgsl = naga::front::wgsl::parse_str(crate::shader::PRELUDE_WGSL).unwrap();
         let frame = offsets(&wgsl, "Frame");
         assert_eq!(offsets(&glsl, "RsFrame"), frame);
-        assert_eq!(frame.len(), 25, "a new Frame member needs its twin in common.glsl");
+        assert_eq!(frame.len(), 27, "a new Frame member needs its twin in common.glsl");
     }
 
     /// The composed shader keeps the user's lines in order, between the header and the

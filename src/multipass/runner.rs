@@ -395,7 +395,7 @@ impl PassGraph {
         if self.size != frame.resolution {
             self.resize(&gpu.device, frame.resolution);
         }
-        let uniforms = GpuSceneData::default().frame_uniforms(frame);
+        let uniforms = GpuSceneData::default().frame_uniforms(frame, None);
         gpu.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         media::write_keyboard(&gpu.queue, &self.keyboard, keyboard);
         let parity = (self.frames % 2) as usize;

@@ -163,7 +163,7 @@ pub fn render_progressive(
 ) -> Option<ReferenceImage> {
     let [width, height] = frame.resolution;
     // The same tree the GPU gets: `Bvh::build` is deterministic.
-    let bvh = (scene.accuracy.accel == Accel::Bvh).then(|| Bvh::build(&scene.spheres, &scene.triangles));
+    let bvh = (scene.accuracy.accel == Accel::Bvh).then(|| Bvh::of(scene));
     let f = Frame {
         accuracy: scene.accuracy,
         basis: frame.basis,

@@ -12,7 +12,7 @@ use super::{
     intersect_triangle_moller_trumbore, kernels_f32, kernels_f64,
 };
 use crate::accuracy::{Accel, SphereForm, TriangleForm};
-use crate::bvh::{Aabb, Bvh, TRIANGLE_BIT};
+use crate::bvh::{Aabb, Bvh, SHAPE_BIT, TRIANGLE_BIT};
 use crate::camera::Ray;
 use crate::frame::FrameParams;
 use crate::gpu_scene::{GpuBvh, GpuBvhNode, GpuSceneData};
@@ -70,8 +70,8 @@ fn intersect_triangle(
     }
 }
 
-/// Twin of `closest_hit` in the shader: spheres and triangles by brute force or through
-/// the tree, then every plane, quadric and torus.
+/// Twin of `closest_hit` in the shader: spheres, triangles and shapes by brute force, or
+/// through the tree and then the shapes without a box.
 pub(super) fn closest_hit(frame: &Frame, ray: &Ray, t_min: f64, t_max: f64) -> Hit {
     let prepared = prepare_ray(ray);
     let hit = match frame.bvh {
@@ -91,10 +91,19 @@ pub(super) fn occluded(frame: &Frame, ray: &Ray, t_max: f64) -> bool {
     blocked || occluded_by_shape(frame, ray, t_max)
 }
 
-/// Twin of `closest_shape` in the shader: `hit`, or a plane, quadric or torus closer.
+/// The shapes a ray tests after the walk (all of them without a tree), by index.
+fn walked_shapes<'a>(frame: &'a Frame) -> Box<dyn Iterator<Item = usize> + 'a> {
+    match frame.bvh {
+        Some(bvh) => Box::new(bvh.free_shapes.iter().map(|&i| i as usize)),
+        None => Box::new(0..frame.scene.shapes.len()),
+    }
+}
+
+/// Twin of `closest_shape` in the shader: `hit`, or a shape closer (every shape by brute
+/// force; only those without a box after the tree).
 fn closest_shape(frame: &Frame, ray: &Ray, t_min: f64, mut hit: Hit) -> Hit {
-    for (i, shape) in frame.scene.shapes.iter().enumerate() {
-        let t = any_shape(frame, ray, shape, t_min, hit.t);
+    for i in walked_shapes(frame) {
+        let t = any_shape(frame, ray, &frame.scene.shapes[i], t_min, hit.t);
         if t < hit.t {
             hit = Hit { t, kind: HitKind::Shape, index: i, beta: 0.0, gamma: 0.0 };
         }
@@ -104,7 +113,7 @@ fn closest_shape(frame: &Frame, ray: &Ray, t_min: f64, mut hit: Hit) -> Hit {
 
 /// Twin of `occluded_by_shape` in the shader.
 fn occluded_by_shape(frame: &Frame, ray: &Ray, t_max: f64) -> bool {
-    frame.scene.shapes.iter().any(|shape| any_shape(frame, ray, shape, 0.0, t_max) < t_max)
+    walked_shapes(frame).any(|i| any_shape(frame, ray, &frame.scene.shapes[i], 0.0, t_max) < t_max)
 }
 
 /// Twin of `intersect_shape` in the shader, the scene's implicit functions included.
@@ -292,6 +301,14 @@ pub(crate) fn walk_any(
 
 /// Twin of `closer_primitive` in the shader.
 fn closer_primitive(frame: &Frame, ray: &PreparedRay, primitive: u32, t_min: f64, hit: Hit) -> Hit {
+    if primitive & SHAPE_BIT != 0 {
+        let i = (primitive & !SHAPE_BIT) as usize;
+        let t = any_shape(frame, &ray.ray, &frame.scene.shapes[i], t_min, hit.t);
+        if t < hit.t {
+            return Hit { t, kind: HitKind::Shape, index: i, beta: 0.0, gamma: 0.0 };
+        }
+        return hit;
+    }
     if primitive & TRIANGLE_BIT != 0 {
         let i = (primitive & !TRIANGLE_BIT) as usize;
         let tbg = intersect_triangle(frame.accuracy.triangle, ray, &frame.scene.triangles[i], t_min, hit.t);
@@ -363,9 +380,9 @@ pub fn hits_f32(scene: &Scene, frame: &FrameParams) -> (Vec<bool>, Vec<f32>) {
     let accuracy = scene.accuracy;
     let shapes = &scene.shapes;
     let implicits = super::implicits::Implicits::of(scene);
-    let bvh = (accuracy.accel == Accel::Bvh && !(spheres.is_empty() && triangles.is_empty())).then(|| {
-        GpuBvh::from_bvh(&Bvh::build(&scene.spheres, &scene.triangles), &GpuSceneData::from_scene(scene))
-    });
+    let bvh = (accuracy.accel == Accel::Bvh)
+        .then(|| GpuBvh::from_bvh(&Bvh::of(scene), &GpuSceneData::from_scene(scene), &scene.shapes))
+        .filter(|bvh| !bvh.nodes.is_empty());
     let mut hit = Vec::with_capacity((width * height) as usize);
     let mut t_out = Vec::with_capacity((width * height) as usize);
     for j in 0..height {
@@ -375,7 +392,19 @@ pub fn hits_f32(scene: &Scene, frame: &FrameParams) -> (Vec<bool>, Vec<f32>) {
             let y = film_height * ((j as f32 + 0.5) / res_y - 0.5);
             let d = -(x * u + y * v + distance * w).normalize();
             let shear = kernels_f32::shear(d);
+            let shape = |i: usize, t: f32| -> f32 {
+                let shape = &shapes[i];
+                t.min(match shape.kind {
+                    crate::scene::ShapeKind::Implicit { .. } => {
+                        super::implicits::intersect_implicit_f32(&implicits, &accuracy, shape, eye, d, t)
+                    }
+                    _ => super::shapes::intersect_shape_f32(&accuracy, eye, d, shape, t),
+                })
+            };
             let intersect = |p: u32, t: f32| -> f32 {
+                if p & SHAPE_BIT != 0 {
+                    return shape((p & !SHAPE_BIT) as usize, t);
+                }
                 if p & TRIANGLE_BIT != 0 {
                     let [a, b, c] = triangles[(p & !TRIANGLE_BIT) as usize];
                     let (s, _, _) = match accuracy.triangle {
@@ -420,14 +449,10 @@ pub fn hits_f32(scene: &Scene, frame: &FrameParams) -> (Vec<bool>, Vec<f32>) {
                     spheres.chain(triangles).fold(kernels_f32::NO_HIT, |t, p| intersect(p, t))
                 }
             };
-            let t = shapes.iter().fold(t, |t, shape| {
-                t.min(match shape.kind {
-                    crate::scene::ShapeKind::Implicit { .. } => {
-                        super::implicits::intersect_implicit_f32(&implicits, &accuracy, shape, eye, d, t)
-                    }
-                    _ => super::shapes::intersect_shape_f32(&accuracy, eye, d, shape, t),
-                })
-            });
+            let t = match &bvh {
+                Some(bvh) => bvh.free_shapes.iter().fold(t, |t, &i| shape(i as usize, t)),
+                None => (0..shapes.len()).fold(t, |t, i| shape(i, t)),
+            };
             hit.push(t < kernels_f32::NO_HIT);
             t_out.push(t);
         }

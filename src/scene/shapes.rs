@@ -108,7 +108,8 @@ impl Shape {
             ShapeKind::Plane { bound: PlaneBound::Disc { radius } } => {
                 Some([DVec3::new(-radius, -radius, 0.0), DVec3::new(radius, radius, 0.0)])
             }
-            ShapeKind::Quadric { clip, .. } => clip,
+            ShapeKind::Quadric { clip: Some(clip), .. } => Some(clip),
+            ShapeKind::Quadric { coefficients, clip: None } => ellipsoid_bounds(&coefficients),
             ShapeKind::Torus { major, minor } => {
                 let r = major + minor;
                 Some([DVec3::new(-r, -r, -minor), DVec3::new(r, r, minor)])
@@ -144,6 +145,31 @@ impl Shape {
             ShapeKind::Torus { major, minor } => torus_gradient(major, minor, local),
         }
     }
+}
+
+/// The box around an unclipped quadric that is an ellipsoid (its quadratic part positive
+/// definite), or `None` for one that is unbounded or empty. Writing the quadric as
+/// `(p - c)ᵀ M (p - c) = k` with `c = -M⁻¹ b / 2` and `k = cᵀ M c - J`, the surface
+/// reaches `c_i ± √(k (M⁻¹)_ii)` along axis `i`. The half sides are grown by 1e-9 of
+/// themselves for the rounding of this computation; the BVH adds its own margin.
+pub fn ellipsoid_bounds(q: &[f64; 10]) -> Option<[DVec3; 2]> {
+    let [a, b, c, d, e, f, g, h, i, j] = *q;
+    let m = glam::DMat3::from_cols(
+        DVec3::new(a, 0.5 * d, 0.5 * e),
+        DVec3::new(0.5 * d, b, 0.5 * f),
+        DVec3::new(0.5 * e, 0.5 * f, c),
+    );
+    // Sylvester's criterion: every leading minor positive.
+    let positive_definite = a > 0.0 && a * b - 0.25 * d * d > 0.0 && m.determinant() > 0.0;
+    if !positive_definite {
+        return None;
+    }
+    let inverse = m.inverse();
+    let centre = -0.5 * (inverse * DVec3::new(g, h, i));
+    let k = centre.dot(m * centre) - j;
+    let diagonal = DVec3::new(inverse.x_axis.x, inverse.y_axis.y, inverse.z_axis.z);
+    let half = (k * diagonal).max(DVec3::ZERO).powf(0.5) * (1.0 + 1e-9);
+    (k > 0.0 && half.is_finite() && centre.is_finite()).then_some([centre - half, centre + half])
 }
 
 /// The gradient of the quadric with `coefficients` at `p`.
@@ -342,6 +368,47 @@ mod tests {
         }
         let endless = NamedQuadric::Cylinder { radius: 1.0, height: None }.surface();
         assert!(matches!(endless, ShapeKind::Quadric { clip: None, .. }));
+    }
+
+    /// A turned, moved ellipsoid written as a general quadric: its box holds every point
+    /// of its surface and touches it on every side; a cylinder, a hyperboloid and an empty
+    /// quadric have none.
+    #[test]
+    fn an_ellipsoid_in_the_general_form_has_its_tight_box() {
+        let turn = glam::DMat3::from_axis_angle(DVec3::new(1.0, 2.0, -0.5).normalize(), 0.7);
+        let (radii, centre) = (DVec3::new(3.0, 0.5, 1.5), DVec3::new(-2.0, 10.0, 0.25));
+        let m = turn * glam::DMat3::from_diagonal(1.0 / (radii * radii)) * turn.transpose();
+        let b = -2.0 * (m * centre);
+        let q = [
+            m.x_axis.x,
+            m.y_axis.y,
+            m.z_axis.z,
+            2.0 * m.y_axis.x,
+            2.0 * m.z_axis.x,
+            2.0 * m.z_axis.y,
+            b.x,
+            b.y,
+            b.z,
+            centre.dot(m * centre) - 1.0,
+        ];
+        let [lo, hi] = ellipsoid_bounds(&q).expect("an ellipsoid has a box");
+        let mut reach = [DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)];
+        for k in 0..20_000 {
+            let (u, v) = (f64::from(k % 200) / 200.0, f64::from(k / 200) / 100.0);
+            let (phi, theta) = (std::f64::consts::TAU * u, std::f64::consts::PI * v);
+            let unit = DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+            let p = centre + turn * (radii * unit);
+            assert!(p.cmpge(lo).all() && p.cmple(hi).all(), "{p} outside [{lo}, {hi}]");
+            reach = [reach[0].min(p), reach[1].max(p)];
+        }
+        assert!((reach[0] - lo).abs().max_element() < 1e-3, "{:?} against {lo}", reach[0]);
+        assert!((reach[1] - hi).abs().max_element() < 1e-3, "{:?} against {hi}", reach[1]);
+        let cylinder = [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0];
+        let hyperboloid = [1.0, 1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0];
+        let empty = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+        for q in [cylinder, hyperboloid, empty] {
+            assert_eq!(ellipsoid_bounds(&q), None, "{q:?}");
+        }
     }
 
     #[test]

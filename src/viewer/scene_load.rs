@@ -59,7 +59,7 @@ impl SceneLoader {
                     // Accumulation is the viewer's setting, not the file's.
                     scene.accuracy.progressive = progressive;
                     let same = geometry_key(&scene) == current;
-                    let bvh = (!same).then(|| Bvh::build(&scene.spheres, &scene.triangles));
+                    let bvh = (!same).then(|| Bvh::of(&scene));
                     (scene, bvh, geometry)
                 });
             // The event loop is gone when the window closed meanwhile: nothing to do.
@@ -109,8 +109,8 @@ fn load_waiting_out_a_save(path: &std::path::Path) -> Result<Scene, raysandbox::
     }
 }
 
-/// A hash of a scene's geometry (its spheres and triangles, bit for bit): what its BVH
-/// is built from. Equal keys keep the tree; a different one (a vertex moved) builds it.
+/// A hash of a scene's geometry (its spheres and triangles and its shapes' boxes, bit for
+/// bit): what its BVH is built from. Equal keys keep the tree; a different one (a vertex moved) builds it.
 /// The renderer compares the geometry itself before it shares a tree, so a collision
 /// costs at most a build.
 pub fn geometry_key(scene: &Scene) -> u64 {
@@ -124,6 +124,12 @@ pub fn geometry_key(scene: &Scene) -> u64 {
         for v in t.vertices {
             [v.x, v.y, v.z].into_iter().for_each(&mut bits);
         }
+    }
+    for shape in &scene.shapes {
+        // An unbounded shape hashes as NaNs: it is a free shape, not a box.
+        let b = raysandbox::bvh::shape_bounds(shape)
+            .unwrap_or(raysandbox::bvh::Aabb { min: glam::DVec3::NAN, max: glam::DVec3::NAN });
+        [b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z].into_iter().for_each(&mut bits);
     }
     hasher.finish()
 }

@@ -193,6 +193,49 @@ fn the_extremes_are_the_same_through_the_bvh() {
     }
 }
 
+/// Planes, quadrics, tori and implicits with a box are primitives of the tree; the
+/// endless floor stays outside it (src/bvh.rs). On the implicit showcase with forty more
+/// bounded shapes of every kind, turned every way: the same hit distances bit for bit
+/// (GPU and reference), and the same shaded image, so shadow rays and Whitted's bounces
+/// find the shapes in the tree too.
+#[test]
+fn shapes_with_a_box_hit_and_shadow_the_same_through_the_bvh() {
+    use raysandbox::scene::shapes::basis_about;
+    use raysandbox::scene::{NamedQuadric, PlaneBound, Shape, ShapeKind};
+    let gpu = require_gpu!();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/scenes/implicit.toml");
+    let mut scene = raysandbox::loader::load(std::path::Path::new(path)).unwrap_or_else(|e| panic!("{e}"));
+    let mut r = Random(11);
+    let materials = scene.materials.len() as f64;
+    for k in 0..40 {
+        let size = 0.15 + 0.3 * r.next();
+        let kind = match k % 5 {
+            0 => ShapeKind::Torus { major: size, minor: 0.3 * size },
+            1 => ShapeKind::Plane { bound: PlaneBound::Disc { radius: size } },
+            2 => ShapeKind::Plane { bound: PlaneBound::Rectangle { half: [size, 0.5 * size] } },
+            3 => NamedQuadric::Cone { radius: size, height: 2.0 * size }.surface(),
+            _ => NamedQuadric::Ellipsoid { radii: [size, 0.7 * size, 0.4 * size] }.surface(),
+        };
+        scene.shapes.push(Shape {
+            kind,
+            center: DVec3::new(0.0, 1.3, -1.0) + r.point(1.0) * DVec3::new(7.0, 2.5, 4.0),
+            axes: basis_about(r.point(2.0).normalize()),
+            material: (r.next() * materials) as u32,
+        });
+    }
+    let tree = raysandbox::bvh::Bvh::of(&scene);
+    assert_eq!(tree.free_shapes, [0], "only the endless floor stays outside the tree");
+    assert_eq!(tree.primitives.len(), scene.shapes.len() - 1);
+    assert_same_hits(gpu, &scene, [48, 27], "the implicit showcase and forty shapes");
+    let shaded = |s: &Scene| {
+        let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, s, Output::Shaded).unwrap();
+        render_image(gpu, &renderer, &FrameParams::new(&s.camera, [96, 54]).unwrap()).unwrap()
+    };
+    let (bvh, brute) = (shaded(&with_accel(&scene, Accel::Bvh)), shaded(&with_accel(&scene, Accel::None)));
+    let diff = compare(&bvh, &brute);
+    assert_eq!(diff.noticeable_pixels, 0, "shaded, BVH against brute force: {diff:?}");
+}
+
 /// A torus of 100,000 triangles, written as an OBJ file and loaded through a scene
 /// file, renders on the GPU through the BVH as the f64 reference does through the same
 /// tree (small image: the CI machine has 2 cores).

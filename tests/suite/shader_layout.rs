@@ -68,6 +68,8 @@ fn gpu_structs_match_the_shader() {
             ("clicks", offset_of!(FrameUniforms, clicks)),
             ("time_delta", offset_of!(FrameUniforms, time_delta)),
             ("shape_count", offset_of!(FrameUniforms, shape_count)),
+            ("free_shape_first", offset_of!(FrameUniforms, free_shape_first)),
+            ("free_shape_count", offset_of!(FrameUniforms, free_shape_count)),
         ],
     );
     assert_layout(
@@ -236,6 +238,7 @@ fn constants_written_in_rust_and_wgsl_agree() {
         ("ACCEL_NONE", raysandbox::accuracy::Accel::None as u32),
         ("ACCEL_BVH", raysandbox::accuracy::Accel::Bvh as u32),
         ("BVH_TRIANGLE_BIT", raysandbox::bvh::TRIANGLE_BIT),
+        ("BVH_SHAPE_BIT", raysandbox::bvh::SHAPE_BIT),
         ("BVH_STACK_SIZE", raysandbox::bvh::MAX_TREE_DEPTH),
         ("PCG_MULTIPLIER", reference::PCG_MULTIPLIER),
         ("PCG_INCREMENT", reference::PCG_INCREMENT),
