@@ -116,6 +116,79 @@ fn every_root_finder_finds_the_blob_where_the_reference_does() {
     }
 }
 
+/// A distance function written the way such functions are written elsewhere: a struct,
+/// a constant array indexed in a loop, a rotation by a `mat2x2`, `transpose`, a box, a
+/// capsule and a smooth minimum. The interpreter evaluates all of it (`check` says so),
+/// and the reference's image is the GPU's.
+#[test]
+fn a_function_with_structs_arrays_and_matrices_draws_as_the_reference_does() {
+    let gpu = require_gpu!();
+    let scene = implicit_scene(
+        INDEPENDENT_WGSL,
+        "function = \"scene\"\nmin = [-1.2, -0.6, -1.2]\nmax = [1.2, 0.8, 1.2]\nlipschitz = 1.0",
+        [0.0, 1.0, 3.0],
+        [0.0, 0.0, 0.0],
+    );
+    reference::reference_support(&scene).unwrap_or_else(|e| panic!("the interpreter refuses it: {e}"));
+    let resolution = [64, 36];
+    let truth = reference::render(&scene, &FrameParams::new(&scene.camera, resolution).unwrap());
+    let surface = truth.hit.iter().filter(|h| **h).count();
+    assert!(surface > 300, "the function is in view: {surface} pixels");
+    let mask = mask_from_image(&gpu_render(gpu, &scene, resolution, Output::HitMask));
+    let agreement = mask_agreement(&truth.hit, &mask);
+    let diff = compare(&truth.to_rgba8(), &gpu_render(gpu, &scene, resolution, Output::Shaded));
+    eprintln!("masks agree on {:.3}%, mean error {:.5}", 100.0 * agreement, diff.mean);
+    // As for the blob: a grazing ray's hit or miss is f32's chance at the silhouette.
+    assert!(agreement >= 0.99, "masks agree on {:.3}%", 100.0 * agreement);
+    assert!(diff.mean < 0.01, "mean error {}", diff.mean);
+}
+
+/// What the test above draws.
+const INDEPENDENT_WGSL: &str = r#"// Boxes, capsules, rotations, arrays, structs, loops.
+struct Blob { c: vec3<f32>, r: f32 }
+
+const CENTRES = array<vec3<f32>, 3>(vec3<f32>(-0.6, 0.0, 0.0), vec3<f32>(0.0, 0.3, 0.0), vec3<f32>(0.6, 0.0, 0.0));
+
+fn sd_box(p: vec3<f32>, b: vec3<f32>) -> f32 {
+    let q = abs(p) - b;
+    return length(max(q, vec3<f32>(0.0))) + min(max(q.x, max(q.y, q.z)), 0.0);
+}
+
+fn sd_capsule(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, r: f32) -> f32 {
+    let pa = p - a;
+    let ba = b - a;
+    let h = clamp(dot(pa, ba) / dot(ba, ba), 0.0, 1.0);
+    return length(pa - ba * h) - r;
+}
+
+fn rot(a: f32) -> mat2x2<f32> {
+    let c = cos(a);
+    let s = sin(a);
+    return mat2x2<f32>(c, -s, s, c);
+}
+
+fn smin(a: f32, b: f32, k: f32) -> f32 {
+    let h = clamp(0.5 + 0.5 * (b - a) / k, 0.0, 1.0);
+    return mix(b, a, h) - k * h * (1.0 - h);
+}
+
+fn scene(p_in: vec3<f32>) -> f32 {
+    var p = p_in;
+    let xz = rot(0.4) * p.xz;
+    p = vec3<f32>(xz.x, p.y, xz.y);
+    var d = sd_box(p, vec3<f32>(0.4, 0.2, 0.3)) - 0.05;
+    for (var i = 0; i < 3; i++) {
+        let b = Blob(CENTRES[i], 0.25);
+        d = smin(d, length(p - b.c) - b.r, 0.15);
+    }
+    d = min(d, sd_capsule(p, vec3<f32>(-0.8, -0.3, 0.0), vec3<f32>(0.8, -0.3, 0.0), 0.08));
+    let m = transpose(mat3x3<f32>(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)) * p;
+    d = max(d, -(length(m - vec3<f32>(0.0, 0.5, 0.0)) - 0.1));
+    let f = fract(p.x * 2.0) + sign(p.y) * step(0.0, p.z) * 0.0 + select(0.0, 0.0, p.x > 0.0);
+    return d + 0.0 * f + 0.0 * atan2(p.y, p.x) + 0.0 * pow(abs(p.x), 1.5) + 0.0 * smoothstep(0.0, 1.0, p.y);
+}
+"#;
+
 /// Grazing rays near a silhouette pass close to the surface for a long way, where
 /// sphere tracing's steps shrink to the distance: with few steps they run out before
 /// the ray gets past, and the silhouette is drawn wrong (276 pixels at 16 steps, 1 at

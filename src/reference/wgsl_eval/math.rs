@@ -46,6 +46,10 @@ pub fn supported(fun: M) -> bool {
             | Normalize
             | FaceForward
             | Reflect
+            | Refract
+            | Transpose
+            | Determinant
+            | Ldexp
             | Sign
             | Fma
             | Mix
@@ -145,6 +149,13 @@ pub fn call(fun: M, args: &[Value]) -> Result<Value> {
                 (0..x.len()).map(|i| x[i] * (1.0 - pick(&t, i)) + y[i] * pick(&t, i)).collect();
             Value::from_floats(&out)
         }
+        M::Ldexp => zip(a?, b?, |x, e| {
+            let e = match e {
+                Scalar::I(i) => i,
+                other => return Err(format!("ldexp's exponent {other:?}")),
+            };
+            Ok(Scalar::F(x.float()? * 2f64.powi(e)))
+        })?,
         M::Fma => {
             let ab = zip(a?, b?, |x, y| Ok(Scalar::F(x.float()? * y.float()?)))?;
             zip(&ab, c?, |x, y| Ok(Scalar::F(x.float()? + y.float()?)))?
@@ -194,8 +205,65 @@ fn geometric(fun: M, args: &[Value]) -> Result<Value> {
             let k = 2.0 * dot(&n, &i);
             Value::from_floats(&i.iter().zip(&n).map(|(x, y)| x - k * y).collect::<Vec<_>>())
         }
+        M::Refract => {
+            // WGSL: k = 1 - η² (1 - (n·i)²); 0 when k < 0, else η i - (η (n·i) + √k) n.
+            let (i, n) = (floats(0)?, floats(1)?);
+            let eta = args.get(2).ok_or("refract is missing its ratio")?.float()?;
+            let ni = dot(&n, &i);
+            let k = 1.0 - eta * eta * (1.0 - ni * ni);
+            let out: Vec<f64> = if k < 0.0 {
+                vec![0.0; i.len()]
+            } else {
+                i.iter().zip(&n).map(|(x, y)| eta * x - (eta * ni + k.sqrt()) * y).collect()
+            };
+            Value::from_floats(&out)
+        }
+        M::Transpose => {
+            let columns = columns(args.first().ok_or("transpose is missing its matrix")?)?;
+            let rows = columns.first().map_or(0, Vec::len);
+            Value::Composite(
+                (0..rows)
+                    .map(|r| Value::from_floats(&columns.iter().map(|c| c[r]).collect::<Vec<_>>()))
+                    .collect(),
+            )
+        }
+        M::Determinant => {
+            let m = columns(args.first().ok_or("determinant is missing its matrix")?)?;
+            Value::Scalar(Scalar::F(determinant(&m)?))
+        }
         other => return Err(format!("the built-in `{}`", builtin_name(other))),
     })
+}
+
+/// A matrix's columns, as floats.
+fn columns(matrix: &Value) -> Result<Vec<Vec<f64>>> {
+    match matrix {
+        Value::Composite(columns) => columns.iter().map(Value::floats).collect(),
+        other => Err(format!("expected a matrix, found {other:?}")),
+    }
+}
+
+/// The determinant of a square matrix given by its columns (2×2 to 4×4), by cofactor
+/// expansion along the first column.
+fn determinant(m: &[Vec<f64>]) -> Result<f64> {
+    let n = m.len();
+    if m.iter().any(|c| c.len() != n) || !(1..=4).contains(&n) {
+        return Err(format!("determinant of a {n}-column matrix that is not square"));
+    }
+    if n == 1 {
+        return Ok(m[0][0]);
+    }
+    let mut sum = 0.0;
+    for row in 0..n {
+        // The minor without column 0 and `row`.
+        let minor: Vec<Vec<f64>> = m[1..]
+            .iter()
+            .map(|c| c.iter().enumerate().filter(|(r, _)| *r != row).map(|(_, x)| *x).collect())
+            .collect();
+        let sign = if row % 2 == 0 { 1.0 } else { -1.0 };
+        sum += sign * m[0][row] * determinant(&minor)?;
+    }
+    Ok(sum)
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

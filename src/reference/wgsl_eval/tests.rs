@@ -69,6 +69,33 @@ fn matrices_rotate_points() {
     assert!((at(source, "f", p) - expected).abs() < 1e-12);
 }
 
+/// transpose, determinant, refract and ldexp against closed forms: the transpose of a
+/// rotation turns back, det of a scaled rotation is the scales' product, refraction at
+/// normal incidence goes straight on and past the critical angle is zero.
+#[test]
+fn matrix_built_ins_refract_and_ldexp_are_closed_forms() {
+    let source = "fn f(p: vec3<f32>) -> f32 {\n\
+                      let c = cos(p.z); let s = sin(p.z);\n\
+                      let m = mat3x3<f32>(vec3<f32>(c, s, 0.0), vec3<f32>(-s, c, 0.0), vec3<f32>(0.0, 0.0, 1.0));\n\
+                      let back = transpose(m) * (m * p);\n\
+                      let scaled = mat3x3<f32>(2.0 * m[0], 3.0 * m[1], 0.5 * m[2]);\n\
+                      let m4 = mat4x4<f32>(vec4<f32>(2.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 1.0));\n\
+                      let wide = transpose(mat2x3<f32>(1.0, 2.0, 3.0, 4.0, 5.0, 6.0));\n\
+                      return back.x + 10.0 * determinant(scaled) + 100.0 * determinant(m4) + 1000.0 * wide[2].y;\n\
+                  }\n\
+                  fn g(p: vec3<f32>) -> f32 {\n\
+                      let straight = refract(vec3<f32>(0.0, 0.0, -1.0), vec3<f32>(0.0, 0.0, 1.0), 0.5);\n\
+                      let total = refract(normalize(vec3<f32>(1.0, 0.0, -0.1)), vec3<f32>(0.0, 0.0, 1.0), 1.5);\n\
+                      return straight.z + 10.0 * length(total) + ldexp(p.x, 3);\n\
+                  }";
+    let p = DVec3::new(1.0, 2.0, 0.5);
+    // back = p; det = 2 · 3 · 0.5 = 3; det(m4) = 2 - 1 = 1; wide's third column is (3, 6).
+    let expected = 1.0 + 10.0 * 3.0 + 100.0 * 1.0 + 1000.0 * 6.0;
+    assert!((at(source, "f", p) - expected).abs() < 1e-9, "{}", at(source, "f", p));
+    // Straight on: z = -1; past the critical angle: 0; 1 · 2^3 = 8.
+    assert!((at(source, "g", p) - (-1.0 + 0.0 + 8.0)).abs() < 1e-12, "{}", at(source, "g", p));
+}
+
 #[test]
 fn integers_wrap_and_divide_as_wgsl_says() {
     let source = "fn f(p: vec3<f32>) -> f32 {\n\
