@@ -1,5 +1,5 @@
-//! The command line: the viewer (no subcommand), `raysandbox render`, `snapshot`,
-//! `check`, `bench` and `import`.
+//! The command line: the viewer (no subcommand), `raysandbox render`, `record`
+//! (src/record_cli.rs), `snapshot`, `check`, `bench` and `import`.
 
 use std::path::{Path, PathBuf};
 
@@ -63,17 +63,6 @@ fn apply_knobs(knobs: &KnobArgs, scene: &mut Scene) -> Vec<raysandbox::auto::Dec
     raysandbox::auto::apply_knobs(scene, &knobs.chosen(), &geometry)
 }
 
-fn parse_mouse(text: &str) -> Result<[f32; 2], String> {
-    let parse = |s: &str| s.trim().parse::<f32>().ok().filter(|v| v.is_finite());
-    match text.split_once(',') {
-        Some((x, y)) => match (parse(x), parse(y)) {
-            (Some(x), Some(y)) => Ok([x, y]),
-            _ => Err(format!("`{text}`: X and Y must be numbers")),
-        },
-        None => Err(format!("`{text}`: expected X,Y in pixels from the top-left, e.g. 120,40")),
-    }
-}
-
 fn parse_size(text: &str) -> Result<[u32; 2], String> {
     let parse = |s: &str| s.trim().parse::<u32>().ok().filter(|v| *v > 0);
     match text.split_once(['x', 'X']) {
@@ -89,6 +78,9 @@ fn parse_size(text: &str) -> Result<[u32; 2], String> {
 enum Command {
     /// Render a scene to a PNG file on the GPU.
     Render(RenderArgs),
+    /// Record frames at a fixed step, offline: a PNG sequence, an animated GIF, or raw
+    /// frames piped to a command (an encoder such as ffmpeg).
+    Record(crate::record_cli::RecordArgs),
     /// Screenshot tests: render every case of DIR/snapshots.toml headless and compare it
     /// with DIR/golden/<case>.png; exits non-zero if any case fails or has no golden.
     Snapshot(SnapshotArgs),
@@ -147,7 +139,7 @@ struct RenderArgs {
     frames: u32,
     /// The mouse, in pixels from the top-left of the image, held down since the first
     /// frame (each dialect sees it its own way: y up for GLSL).
-    #[arg(long, value_parser = parse_mouse)]
+    #[arg(long, value_parser = crate::cli_values::parse_mouse)]
     mouse: Option<[f32; 2]>,
     /// Keep the alpha the shader returns in the PNG; without it the PNG is opaque,
     /// as the window (and GLSL Sandbox and Shadertoy) show the image.
@@ -287,6 +279,7 @@ pub fn run() -> Result<()> {
     };
     match command {
         Command::Render(args) => render(args),
+        Command::Record(args) => crate::record_cli::record(args),
         Command::Snapshot(args) => snapshot(args),
         Command::Check(args) => check(args),
         Command::Bench(args) => run_bench(args),
@@ -636,17 +629,6 @@ fn non_square_pixels(scene: &Scene, [w, h]: [u32; 2]) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_mouse_is_two_finite_numbers() {
-        assert_eq!(parse_mouse("120,40"), Ok([120.0, 40.0]));
-        assert_eq!(parse_mouse(" -1.5 , 2e1 "), Ok([-1.5, 20.0]));
-        for bad in ["120", "a,1", "1,b", "inf,1", "1,NaN", ""] {
-            assert!(parse_mouse(bad).unwrap_err().contains(&format!("`{bad}`")), "{bad}");
-        }
-        assert!(parse_mouse("12").unwrap_err().contains("expected X,Y"));
-        assert!(parse_mouse("1,x").unwrap_err().contains("must be numbers"));
-    }
 
     #[test]
     fn a_size_is_two_positive_integers() {

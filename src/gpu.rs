@@ -476,30 +476,86 @@ pub fn render_sequence(
     first: &FrameParams,
     frames: u32,
 ) -> Result<image::RgbaImage, RenderError> {
+    let last = frames.max(1) - 1;
+    let mut image = None;
+    walk_sequence(
+        gpu,
+        renderer,
+        first.resolution,
+        frames,
+        |k| sequence_frame(first, k),
+        |k, target| {
+            if k == last {
+                image = Some(target.read_image(gpu, renderer)?);
+            }
+            Ok(true)
+        },
+    )?;
+    Ok(image.expect("the last frame is drawn"))
+}
+
+/// Draws `frames` frames (at least one), frame k with `frame_at(k)` (all of the same
+/// size), each reading the one before as its previous frame, and hands each, read back,
+/// to `each`, which says whether to go on: `raysandbox record`.
+pub fn draw_sequence(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    frames: u32,
+    frame_at: impl Fn(u32) -> FrameParams,
+    mut each: impl FnMut(u32, image::RgbaImage) -> bool,
+) -> Result<(), RenderError> {
+    let size = frame_at(0).resolution;
+    walk_sequence(gpu, renderer, size, frames, frame_at, |k, target| {
+        Ok(each(k, target.read_image(gpu, renderer)?))
+    })
+}
+
+/// The frames of a sequence, each drawn into one of two targets that take turns as the
+/// other's previous frame; `after` sees the target of each frame and says whether to go
+/// on.
+fn walk_sequence(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    size: [u32; 2],
+    frames: u32,
+    frame_at: impl Fn(u32) -> FrameParams,
+    mut after: impl FnMut(u32, &Offscreen) -> Result<bool, RenderError>,
+) -> Result<(), RenderError> {
     let format = renderer.target_format();
-    let targets = [
-        Offscreen::feedback(&gpu.device, first.resolution, format)?,
-        Offscreen::feedback(&gpu.device, first.resolution, format)?,
-    ];
+    let targets =
+        [Offscreen::feedback(&gpu.device, size, format)?, Offscreen::feedback(&gpu.device, size, format)?];
     let histories = targets.each_ref().map(|t| renderer.history_bind_group(&gpu.device, t.view()));
     for k in 0..frames.max(1) {
-        let frame = sequence_frame(first, k);
+        let frame = frame_at(k);
         // The other target is the previous frame: on the first, black (wgpu clears a
         // texture before its first use) and as large as the image, as the viewer's is
         // and as Shadertoy's buffer is on its first frame.
         let previous = &histories[((k + 1) % 2) as usize];
-        targets[(k % 2) as usize].render_after(gpu, renderer, &frame, Some(previous))?;
+        let target = &targets[(k % 2) as usize];
+        target.render_after(gpu, renderer, &frame, Some(previous))?;
+        if !after(k, target)? {
+            break;
+        }
     }
-    targets[((frames.max(1) - 1) % 2) as usize].read_image(gpu, renderer)
+    Ok(())
 }
+
+/// The frame rate of `render --frames` and `snapshot`'s sequences.
+pub const SEQUENCE_FPS: f64 = 60.0;
 
 /// Frame `k` of a headless sequence from `first`: 1/60 s apart, `frame_index` counting
 /// on, the mouse held (Shadertoy's press is new on the first frame only).
 pub fn sequence_frame(first: &FrameParams, k: u32) -> FrameParams {
-    let step = 1.0 / 60.0;
+    sequence_frame_at(first, k, SEQUENCE_FPS)
+}
+
+/// Frame `k` of a sequence from `first` at `fps`: the clock `first.time + k / fps`
+/// (worked out in f64 and rounded once, so that frame k's clock is the f32 nearest to
+/// its time, as `render --time` takes it), `iTimeDelta` `1 / fps`.
+pub fn sequence_frame_at(first: &FrameParams, k: u32, fps: f64) -> FrameParams {
     FrameParams {
-        time: first.time + k as f32 * step,
-        time_delta: step,
+        time: (f64::from(first.time) + f64::from(k) / fps) as f32,
+        time_delta: (1.0 / fps) as f32,
         frame_index: first.frame_index + k,
         clicks: if k == 0 {
             first.clicks

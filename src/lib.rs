@@ -20,7 +20,8 @@
 //! - the GPU path: [`pipeline`], [`scene_buffers`], [`renderer`] (the one render path,
 //!   [`renderer::Renderer::render`]), [`gpu`] (adapters, offscreen targets, readback);
 //! - tools: [`accumulation`], [`multipass`] (Shadertoy's passes and channels on the
-//!   GPU), [`snapshot`] (headless renders and screenshot tests), [`bench`].
+//!   GPU), [`snapshot`] (headless renders and screenshot tests), [`record`] (frame
+//!   sequences offline: PNGs, GIF, a pipe), [`bench`].
 
 //! # Example
 //!
@@ -67,6 +68,7 @@ pub mod out_arguments;
 pub mod params;
 pub mod passes;
 pub mod pipeline;
+pub mod record;
 pub mod reference;
 pub mod renderer;
 pub mod scene;

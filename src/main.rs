@@ -1,6 +1,8 @@
 //! The `raysandbox` binary: parses the command line and hands over to [`cli::run`].
 
 mod cli;
+mod cli_values;
+mod record_cli;
 mod repeat_bench;
 mod viewer;
 

@@ -562,14 +562,46 @@ pub fn render_sequence(
     frames: u32,
 ) -> Result<image::RgbaImage, RenderError> {
     let target = crate::gpu::Offscreen::with_format(&gpu.device, first.resolution, DISPLAY_ENCODED_FORMAT)?;
+    walk_sequence(gpu, graph, &target, first, frames, crate::gpu::SEQUENCE_FPS, |_| Ok(true))?;
+    target.read_rows(gpu, graph.rows_bottom_up())
+}
+
+/// Draws `frames` frames (at least one) of `graph` from `first` at `fps` and hands each,
+/// read back, to `each`, which says whether to go on: `raysandbox record`.
+pub fn draw_sequence(
+    gpu: &Gpu,
+    graph: &mut PassGraph,
+    first: &FrameParams,
+    frames: u32,
+    fps: f64,
+    mut each: impl FnMut(u32, image::RgbaImage) -> bool,
+) -> Result<(), RenderError> {
+    let target = crate::gpu::Offscreen::with_format(&gpu.device, first.resolution, DISPLAY_ENCODED_FORMAT)?;
+    let bottom_up = graph.rows_bottom_up();
+    walk_sequence(gpu, graph, &target, first, frames, fps, |k| Ok(each(k, target.read_rows(gpu, bottom_up)?)))
+}
+
+/// Draws the frames into `target`; `after(k)` says whether to go on.
+fn walk_sequence(
+    gpu: &Gpu,
+    graph: &mut PassGraph,
+    target: &crate::gpu::Offscreen,
+    first: &FrameParams,
+    frames: u32,
+    fps: f64,
+    mut after: impl FnMut(u32) -> Result<bool, RenderError>,
+) -> Result<(), RenderError> {
     let keyboard = Keyboard::default();
     for k in 0..frames.max(1) {
-        let frame = crate::gpu::sequence_frame(first, k);
+        let frame = crate::gpu::sequence_frame_at(first, k, fps);
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("pass graph frame") });
         graph.encode(gpu, &mut encoder, target.view(), &frame, &keyboard, None);
         gpu.queue.submit([encoder.finish()]);
+        if !after(k)? {
+            break;
+        }
     }
-    target.read_rows(gpu, graph.rows_bottom_up())
+    Ok(())
 }

@@ -42,6 +42,9 @@ mod multipass;
 /// Shaders as people bring them: naga 30's gaps rewritten, byte-order marks, GLSL
 /// Sandbox's dialect rule, naga's SPIR-V panic as an error.
 mod real_shaders;
+/// `raysandbox record`: frames at their times, back buffers and passes carried over, the
+/// GIF's frames, nothing written for a broken shader, Ctrl+C.
+mod record;
 /// Scene-file errors: each class names file, line and column.
 mod scene_files;
 /// The Rust twins of the WGSL structs against the shader, reflected with naga.
