@@ -341,5 +341,7 @@ impl Camera {
     }
 }
 
+pub mod keys;
+
 #[cfg(test)]
 mod tests;

@@ -33,6 +33,7 @@ pub const REFERENCE_ACCURACY: Accuracy = Accuracy {
 pub fn test_scene(camera: Camera, spheres: Vec<Sphere>, triangles: Vec<Triangle>) -> Scene {
     Scene {
         camera,
+        camera_keys: Vec::new(),
         accuracy: Accuracy::default(),
         background: DVec3::new(0.0, 0.0, 1.0),
         ambient: DVec3::splat(0.1),

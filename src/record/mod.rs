@@ -15,6 +15,7 @@ use std::sync::mpsc;
 use image::RgbaImage;
 
 use crate::camera::Camera;
+use crate::camera::keys::CameraKey;
 use crate::gpu::{Gpu, OFFSCREEN_FORMAT};
 use crate::renderer::{FrameParams, Output, RenderError, Renderer};
 use crate::shader::ComposedShader;
@@ -163,8 +164,9 @@ pub fn orbited(camera: &Camera, degrees: f64) -> Camera {
 
 /// What draws the frames, built before any file is made.
 enum Drawer {
-    /// A shader (or the built-in ray tracer) over the scene, seen by its camera.
-    Single { renderer: Box<Renderer>, first: FrameParams, camera: Camera },
+    /// A shader (or the built-in ray tracer) over the scene, seen by its camera (on its
+    /// path when it has keys).
+    Single { renderer: Box<Renderer>, first: FrameParams, camera: Camera, keys: Vec<CameraKey> },
     /// A multipass program.
     Passes { graph: Box<crate::multipass::runner::PassGraph>, first: FrameParams },
 }
@@ -186,7 +188,8 @@ impl Drawer {
         let renderer =
             Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &prepared.scene, Output::Shaded, shader)
                 .map_err(SetupError::from)?;
-        Ok(Drawer::Single { renderer: Box::new(renderer), first, camera: prepared.scene.camera })
+        let (camera, keys) = (prepared.scene.camera, prepared.scene.camera_keys);
+        Ok(Drawer::Single { renderer: Box::new(renderer), first, camera, keys })
     }
 
     /// Draws the frames and hands each to `each`, which says whether to go on.
@@ -200,13 +203,21 @@ impl Drawer {
             Drawer::Passes { graph, first } => {
                 crate::multipass::runner::draw_sequence(gpu, graph, first, timing.frames, timing.fps, each)
             }
-            Drawer::Single { renderer, first, camera } => {
+            Drawer::Single { renderer, first, camera, keys } => {
                 let frame_at = |k: u32| {
                     let mut frame = crate::gpu::sequence_frame_at(first, k, timing.fps);
+                    let mut seen = *camera;
+                    if !keys.is_empty() {
+                        // The f32 clock the frame gets, as `render --time` takes it.
+                        seen = crate::camera::keys::camera_at(keys, f64::from(frame.time));
+                    }
                     if let Some(degrees) = timing.orbit {
-                        // A turn about `up` keeps the view off `up` if it was: the basis exists.
-                        let turned = orbited(camera, degrees * f64::from(k) / f64::from(timing.frames));
-                        frame.basis = turned.basis().unwrap_or(first.basis);
+                        seen = orbited(&seen, degrees * f64::from(k) / f64::from(timing.frames));
+                    }
+                    // A path's keys and a turn about `up` make valid cameras (the scene
+                    // checked its keys); the first frame's view is kept otherwise.
+                    if let Ok(view) = FrameParams::new(&seen, frame.resolution) {
+                        (frame.basis, frame.film, frame.lens) = (view.basis, view.film, view.lens);
                     }
                     frame
                 };

@@ -55,6 +55,24 @@ struct CameraFile {
     aperture: Option<Spanned<f64>>,
     /// Distance to the plane in focus; absent focuses on `to`.
     focus: Option<Spanned<f64>>,
+    /// `[[camera.keys]]`: the camera's path.
+    #[serde(default)]
+    keys: Vec<Spanned<KeyFile>>,
+}
+
+/// One `[[camera.keys]]`: what the camera is at `time`; a key that leaves a value out
+/// keeps `[camera]`'s (and `[film]`'s distance).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct KeyFile {
+    time: Spanned<f64>,
+    from: Option<Vec3File>,
+    to: Option<Vec3File>,
+    up: Option<Vec3File>,
+    /// The film's distance: a zoom.
+    distance: Option<Spanned<f64>>,
+    aperture: Option<Spanned<f64>>,
+    focus: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -160,6 +178,7 @@ impl Validator<'_> {
 
     pub(super) fn scene(&mut self, file: SceneFile) -> Result<Scene, SceneError> {
         let camera = self.camera(&file.camera, file.film.as_ref())?;
+        let camera_keys = self.camera_keys(&file.camera.get_ref().keys, &camera)?;
         let background = match &file.background {
             Some(c) => self.color(c, "background")?,
             None => DVec3::ZERO,
@@ -241,6 +260,7 @@ impl Validator<'_> {
         // The lens code is compiled in only for a camera that has an aperture.
         let accuracy = Accuracy { lens: !camera.lens.is_pinhole(), ..accuracy };
         Ok(Scene {
+            camera_keys,
             camera,
             accuracy,
             background,
@@ -290,6 +310,66 @@ impl Validator<'_> {
                 Err(self.error(span, SceneErrorKind::Camera(e)))
             }
         }
+    }
+
+    /// `[[camera.keys]]`: each key's camera (`[camera]`'s values where the key leaves
+    /// one out), valid, at times that increase.
+    fn camera_keys(
+        &self,
+        keys: &[Spanned<KeyFile>],
+        camera: &Camera,
+    ) -> Result<Vec<crate::camera::keys::CameraKey>, SceneError> {
+        let mut out: Vec<crate::camera::keys::CameraKey> = Vec::with_capacity(keys.len());
+        for key in keys {
+            let k = key.get_ref();
+            let time = self.finite(*k.time.get_ref(), k.time.span(), "camera key time")?;
+            if let Some(previous) = out.last().map(|p| p.time)
+                && time <= previous
+            {
+                return Err(self.error(k.time.span(), SceneErrorKind::KeyTime { time, previous }));
+            }
+            let point =
+                |v: &Option<Vec3File>, what, default| v.as_ref().map_or(Ok(default), |v| self.point(v, what));
+            let aperture = match &k.aperture {
+                Some(a) => self.f32_range(
+                    self.finite(*a.get_ref(), a.span(), "camera key aperture")?,
+                    a.span(),
+                    "camera key aperture",
+                )?,
+                None => camera.lens.aperture,
+            };
+            if aperture < 0.0 {
+                let span = k.aperture.as_ref().map_or(key.span(), |a| a.span());
+                return Err(self
+                    .error(span, SceneErrorKind::Negative { what: "camera key aperture", value: aperture }));
+            }
+            let keyed = Camera {
+                from: point(&k.from, "camera key from", camera.from)?,
+                to: point(&k.to, "camera key to", camera.to)?,
+                up: point(&k.up, "camera key up", camera.up)?,
+                film: Film {
+                    distance: k
+                        .distance
+                        .as_ref()
+                        .map_or(Ok(camera.film.distance), |d| self.positive(d, "camera key distance"))?,
+                    ..camera.film
+                },
+                lens: crate::camera::Lens {
+                    aperture,
+                    focus: k
+                        .focus
+                        .as_ref()
+                        .map(|f| self.positive(f, "camera key focus"))
+                        .transpose()?
+                        .or(camera.lens.focus),
+                },
+            };
+            if let Err(e) = keyed.basis() {
+                return Err(self.error(key.span(), SceneErrorKind::Camera(e)));
+            }
+            out.push(crate::camera::keys::CameraKey { time, camera: keyed });
+        }
+        Ok(out)
     }
 
     /// The thin lens of `[camera]`: `aperture` zero or positive, `focus` positive, both

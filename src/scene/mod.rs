@@ -41,6 +41,10 @@ pub const DEFAULT_COLOR: DVec3 = DVec3::new(0.8, 0.8, 0.8);
 pub struct Scene {
     /// The camera and its film.
     pub camera: Camera,
+    /// A path for the camera (`[[camera.keys]]`, times increasing): `record` and
+    /// `render --time` put the camera on it ([`crate::camera::keys::camera_at`]). Empty:
+    /// the camera stays put.
+    pub camera_keys: Vec<crate::camera::keys::CameraKey>,
     /// The accuracy knobs (`[render]` table): intersection forms and ray offsets.
     pub accuracy: Accuracy,
     /// Linear RGB of rays that hit nothing.
@@ -302,6 +306,14 @@ pub enum SceneErrorKind {
     /// The camera cannot form an image.
     #[error(transparent)]
     Camera(#[from] CameraError),
+    /// A camera key's time is not after the key before it.
+    #[error("camera key times must increase: {time} s is not after {previous} s")]
+    KeyTime {
+        /// This key's time.
+        time: f64,
+        /// The key before's.
+        previous: f64,
+    },
     /// The mesh's OBJ model cannot be read or parsed: the OBJ's own path and line.
     #[error(transparent)]
     Obj(#[from] obj::ObjError),
@@ -600,6 +612,32 @@ mod tests {
         assert!(!invalid.is_missing_file(), "{invalid}");
         let a_directory = Scene::load(dir.path()).unwrap_err();
         assert!(!a_directory.is_missing_file(), "{a_directory}");
+    }
+
+    /// `[[camera.keys]]`: each key's camera with `[camera]`'s values where it leaves one
+    /// out; times that do not increase and a key whose camera is degenerate are errors
+    /// at their own line.
+    #[test]
+    fn camera_keys_are_read_with_the_cameras_defaults_and_located_errors() {
+        let camera = "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\naperture = 0.1\n";
+        let keys =
+            "[[camera.keys]]\ntime = 0.0\n[[camera.keys]]\ntime = 2.0\nfrom = [5, 0, 0]\ndistance = 2.0\n";
+        let scene = Scene::from_toml(&format!("{camera}{keys}"), "k.toml").unwrap();
+        let [a, b] = [scene.camera_keys[0], scene.camera_keys[1]];
+        assert_eq!((a.time, a.camera), (0.0, scene.camera));
+        assert_eq!((b.time, b.camera.from, b.camera.to), (2.0, DVec3::new(5.0, 0.0, 0.0), DVec3::ZERO));
+        assert_eq!((b.camera.film.distance, b.camera.lens.aperture), (2.0, 0.1));
+        let error =
+            |keys: &str| Scene::from_toml(&format!("{camera}{keys}"), "k.toml").unwrap_err().to_string();
+        let backwards = error("[[camera.keys]]\ntime = 3.0\n[[camera.keys]]\ntime = 1.0\n");
+        assert!(
+            backwards.starts_with("k.toml:8:8: camera key times must increase: 1 s is not after 3 s"),
+            "{backwards}"
+        );
+        let degenerate = error("[[camera.keys]]\ntime = 1.0\nfrom = [0, 0, 0]\n");
+        assert!(degenerate.starts_with("k.toml:5:1:") && degenerate.contains("from"), "{degenerate}");
+        let unknown = error("[[camera.keys]]\ntime = 1.0\nzoom = 2.0\n");
+        assert!(unknown.contains("zoom"), "{unknown}");
     }
 
     #[test]

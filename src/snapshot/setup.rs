@@ -119,6 +119,10 @@ impl Setup {
             Some(path) => crate::loader::load(path)?,
             None => crate::loader::builtin(),
         };
+        // On a camera path, the camera of the first frame's time.
+        if !scene.camera_keys.is_empty() {
+            scene.camera = crate::camera::keys::camera_at(&scene.camera_keys, f64::from(self.time));
+        }
         let geometry = crate::auto::GeometryFacts::of(&scene);
         let decisions = crate::auto::apply_knobs(&mut scene, &self.knobs, &geometry);
         let (mut shader, mut passes, mut warnings) = (None, None, Vec::new());

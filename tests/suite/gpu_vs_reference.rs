@@ -48,6 +48,7 @@ fn gpu_matches_reference_on_every_example_scene() {
 /// right of the view direction (+x, +y).
 fn sphere_up_and_right() -> Scene {
     Scene {
+        camera_keys: Vec::new(),
         camera: Camera {
             from: DVec3::new(0.0, 0.0, 10.0),
             to: DVec3::ZERO,

@@ -24,6 +24,7 @@ fn bright_sphere(center: DVec3, radius: f64, lens: Lens, samples: u32) -> Scene 
     };
     let mut scene = Scene {
         camera,
+        camera_keys: Vec::new(),
         accuracy: Default::default(),
         background: DVec3::ZERO,
         ambient: DVec3::ONE,

@@ -219,3 +219,57 @@ fn the_orbit_turns_the_camera_about_its_target() {
     let moved = raysandbox::compare::compare(&frame(&out, 2), &ahead);
     assert!(moved.noticeable_pixels > 50, "half a turn shows another side: {moved:?}");
 }
+
+/// A camera path in the scene file: frame k of a recording is `render --time k/fps` on
+/// the path byte for byte, and at a key's time the camera is the key's (a render of the
+/// scene with that camera and no keys).
+#[test]
+fn a_camera_path_is_followed_frame_by_frame() {
+    if gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let objects = "[[spheres]]\ncenter = [1.0, 1.0, 0.0]\nradius = 0.6\ncolor = [0.9, 0.1, 0.1]\n\
+                   [[spheres]]\ncenter = [-1.0, 1.2, 0.5]\nradius = 0.4\ncolor = [0.1, 0.2, 0.9]\n\
+                   [[lights]]\ntype = \"directional\"\ndirection = [-0.3, -1.0, -0.2]\n";
+    let path = format!(
+        "[camera]\nfrom = [0.0, 1.0, 5.0]\nto = [0.0, 1.0, 0.0]\n\
+         [[camera.keys]]\ntime = 0.0\n\
+         [[camera.keys]]\ntime = 0.5\nfrom = [4.0, 2.0, 3.0]\n\
+         [[camera.keys]]\ntime = 1.0\nfrom = [5.0, 1.0, 0.0]\nto = [0.0, 0.8, 0.0]\ndistance = 1.5\n{objects}"
+    );
+    let at_key = format!("[camera]\nfrom = [4.0, 2.0, 3.0]\nto = [0.0, 1.0, 0.0]\n{objects}");
+    let (keyed, still) = (dir.path().join("path.toml"), dir.path().join("key.toml"));
+    std::fs::write(&keyed, path).unwrap();
+    std::fs::write(&still, at_key).unwrap();
+    let out = dir.path().join("path");
+    let record = [
+        "record",
+        "--scene",
+        keyed.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--fps",
+        "4",
+        "--frames",
+        "5",
+        "--width",
+        "48",
+        "--height",
+        "27",
+    ];
+    succeeded(&raysandbox(&record), "record along the path");
+    for k in [1u32, 3] {
+        let time = format!("{}", f64::from(k) / 4.0);
+        let rendered = render(
+            dir.path(),
+            &format!("path{k}.png"),
+            &["--scene", keyed.to_str().unwrap(), "--time", &time],
+        );
+        assert_eq!(frame(&out, k), rendered, "frame {k} against render --time {time}");
+    }
+    let key = render(dir.path(), "key.png", &["--scene", still.to_str().unwrap()]);
+    assert_eq!(frame(&out, 2), key, "at 0.5 s the camera is the second key's");
+    let moved = raysandbox::compare::compare(&frame(&out, 1), &frame(&out, 2));
+    assert!(moved.noticeable_pixels > 20, "the camera moves between keys: {moved:?}");
+}
