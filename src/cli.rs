@@ -193,6 +193,7 @@ enum BenchName {
     Auto,
     Passes,
     Shapes,
+    Record,
 }
 
 /// The options of `raysandbox bench`.
@@ -216,6 +217,8 @@ struct BenchArgs {
     /// `shapes` runs every quadric and torus form on the implicit-surface scenes, and every
     /// root finder of the scene's own implicit functions (also a section of `accuracy`),
     /// and writes shapes.md and implicits.png.
+    /// `record` times `raysandbox record` at 640x360 into each output over --frames
+    /// frames, beside drawing and encoding alone, and writes record.md.
     #[arg(value_enum)]
     what: Option<BenchName>,
     /// Scene file (TOML); the built-in scene when omitted.
@@ -241,7 +244,7 @@ struct BenchArgs {
     #[arg(long, default_value_t = 5)]
     cpu_frames: usize,
     /// A directory to write the benchmark's Markdown report into, headed by the command
-    /// that made it (docs/reports/ holds the checked-in ones): frames.md, viewer.md,
+    /// that made it (docs/reports/ holds the checked-in ones): frames.md, viewer.md, record.md,
     /// reload.md, editor.md, accuracy.md (with accuracy.csv and the plots), scale.md
     /// (with scale.csv and scale.png), shapes.md (with implicits.png), specialise.md or
     /// auto.md.
@@ -425,6 +428,7 @@ fn run_bench(args: BenchArgs) -> Result<()> {
         (Some(BenchName::Auto), _) => bench_auto(report),
         (Some(BenchName::Specialise), _) => bench_specialise(frames, report),
         (Some(BenchName::Shapes), _) => bench_shapes(frames, report),
+        (Some(BenchName::Record), _) => bench_record(frames, report),
         (Some(BenchName::Viewer), Some(runs)) => {
             let mut args =
                 vec![format!("--width={width}"), format!("--height={height}"), format!("--frames={frames}")];
@@ -591,6 +595,15 @@ fn bench_shapes(frames: usize, report: Option<PathBuf>) -> Result<()> {
         eprintln!("wrote implicits.png to {}", dir.display());
     }
     Ok(())
+}
+
+/// `bench record`: `raysandbox record`'s speed per output, drawing against encoding.
+fn bench_record(frames: usize, report: Option<PathBuf>) -> Result<()> {
+    let gpu = Gpu::headless()?;
+    let frames = frames.clamp(1, 200) as u32;
+    let rows = bench::record::record_bench(&gpu, frames)?;
+    let markdown = bench::record::record_markdown(&rows, frames, &gpu.adapter_summary());
+    bench::publish(report.as_deref(), "record.md", "Recording", &markdown)
 }
 
 /// `bench specialise`: specialised pipelines against the generic one.

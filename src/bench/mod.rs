@@ -15,6 +15,8 @@
 //!   BVH;
 //! - [`specialise`]: pipelines specialised for the scene against the generic one;
 //! - [`passes`]: a multipass shader's frame against its passes drawn alone;
+//! - [`record`]: `raysandbox record`'s frames per second per output, drawing against
+//!   encoding;
 //! - [`sweeps`]: each fast variant's error against the fact that drives it, behind
 //!   `auto`'s thresholds;
 //! - `shared`: what they share: the PNG canvas of every plot and frame times taken in
@@ -32,6 +34,7 @@ pub mod convergence;
 pub mod frames;
 pub mod implicits;
 pub mod passes;
+pub mod record;
 pub mod scale;
 pub mod shape_scale;
 pub mod shapes;
