@@ -377,6 +377,12 @@ impl Offscreen {
     pub fn read_rows(&self, gpu: &Gpu, bottom_up: bool) -> Result<image::RgbaImage, RenderError> {
         read_back(gpu, &self.texture, &self.readback, self.padded_row_bytes, bottom_up)
     }
+
+    /// Submits the copy of the target into its readback buffer, to be read by
+    /// [`PendingRead::finish`] while the GPU goes on with later work.
+    pub fn start_read(&self, gpu: &Gpu, bottom_up: bool) -> PendingRead<'_> {
+        start_read(gpu, &self.texture, &self.readback, self.padded_row_bytes, bottom_up)
+    }
 }
 
 /// Reads `texture`, an 8-bit RGBA or BGRA texture with `COPY_SRC` (a window's trace
@@ -404,6 +410,17 @@ fn read_back(
     padded_row_bytes: u32,
     bottom_up: bool,
 ) -> Result<image::RgbaImage, RenderError> {
+    start_read(gpu, texture, readback, padded_row_bytes, bottom_up).finish(gpu)
+}
+
+/// Submits the copy of `texture` into `readback`, to be read later.
+fn start_read<'t>(
+    gpu: &Gpu,
+    texture: &'t wgpu::Texture,
+    readback: &'t wgpu::Buffer,
+    padded_row_bytes: u32,
+    bottom_up: bool,
+) -> PendingRead<'t> {
     let (width, height) = (texture.width(), texture.height());
     let mut encoder = gpu
         .device
@@ -420,39 +437,94 @@ fn read_back(
         },
         wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
     );
-    gpu.queue.submit([encoder.finish()]);
+    let submission = gpu.queue.submit([encoder.finish()]);
+    PendingRead { texture, readback, padded_row_bytes, bottom_up, submission }
+}
 
-    let slice = readback.slice(..);
-    let (sender, receiver) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |result| {
-        let _ = sender.send(result);
-    });
-    gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
-    receiver
-        .recv()
-        .map_err(|e| RenderError::Readback(e.to_string()))?
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
+/// A target's copy into its readback buffer, submitted and not yet read: the GPU goes on
+/// with later work (the next frame) while it waits.
+pub struct PendingRead<'t> {
+    texture: &'t wgpu::Texture,
+    readback: &'t wgpu::Buffer,
+    padded_row_bytes: u32,
+    bottom_up: bool,
+    submission: wgpu::SubmissionIndex,
+}
 
-    let row_bytes = (width * 4) as usize;
-    let mut pixels = Vec::with_capacity(row_bytes * height as usize);
-    {
-        let mapped = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
-        for row in mapped.chunks_exact(padded_row_bytes as usize) {
-            pixels.extend_from_slice(&row[..row_bytes]);
+impl PendingRead<'_> {
+    /// Waits for the copy (not for work submitted after it) and reads the image, top
+    /// row first.
+    pub fn finish(self, gpu: &Gpu) -> Result<image::RgbaImage, RenderError> {
+        let PendingRead { texture, readback, padded_row_bytes, bottom_up, submission } = self;
+        let (width, height) = (texture.width(), texture.height());
+        let slice = readback.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            let _ = sender.send(result);
+        });
+        let wait = wgpu::PollType::Wait { submission_index: Some(submission), timeout: None };
+        gpu.device.poll(wait).map_err(|e| RenderError::Readback(e.to_string()))?;
+        receiver
+            .recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+
+        let row_bytes = (width * 4) as usize;
+        let mut pixels = Vec::with_capacity(row_bytes * height as usize);
+        {
+            let mapped = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+            for row in mapped.chunks_exact(padded_row_bytes as usize) {
+                pixels.extend_from_slice(&row[..row_bytes]);
+            }
         }
-    }
-    readback.unmap();
-    if matches!(texture.format(), wgpu::TextureFormat::Bgra8UnormSrgb | wgpu::TextureFormat::Bgra8Unorm) {
-        for pixel in pixels.chunks_exact_mut(4) {
-            pixel.swap(0, 2);
+        readback.unmap();
+        if matches!(texture.format(), wgpu::TextureFormat::Bgra8UnormSrgb | wgpu::TextureFormat::Bgra8Unorm) {
+            for pixel in pixels.chunks_exact_mut(4) {
+                pixel.swap(0, 2);
+            }
         }
+        let mut image =
+            image::RgbaImage::from_raw(width, height, pixels).expect("buffer holds width * height pixels");
+        if bottom_up {
+            image::imageops::flip_vertical_in_place(&mut image);
+        }
+        Ok(image)
     }
-    let mut image =
-        image::RgbaImage::from_raw(width, height, pixels).expect("buffer holds width * height pixels");
-    if bottom_up {
-        image::imageops::flip_vertical_in_place(&mut image);
+}
+
+/// The frames of a sequence read back one frame behind the drawing, so that frame k's
+/// copy and readback overlap frame k + 1's drawing: each frame's target must not be drawn
+/// into again until its read is finished (two targets taking turns do that).
+#[derive(Default)]
+pub struct ReadBehind<'t> {
+    pending: Option<(u32, PendingRead<'t>)>,
+}
+
+impl<'t> ReadBehind<'t> {
+    /// Queues frame `k`'s read and hands the frame before it, read, to `each`, which says
+    /// whether to go on (when it says no, frame `k` is dropped).
+    pub fn push(
+        &mut self,
+        gpu: &Gpu,
+        k: u32,
+        read: PendingRead<'t>,
+        each: &mut impl FnMut(u32, image::RgbaImage) -> bool,
+    ) -> Result<bool, RenderError> {
+        let Some((j, earlier)) = self.pending.replace((k, read)) else { return Ok(true) };
+        let go_on = each(j, earlier.finish(gpu)?);
+        if !go_on {
+            self.pending = None;
+        }
+        Ok(go_on)
     }
-    Ok(image)
+
+    /// Hands the last frame to `each`.
+    pub fn finish(self, gpu: &Gpu, each: &mut impl FnMut(u32, image::RgbaImage) -> bool) -> Result<(), RenderError> {
+        if let Some((j, last)) = self.pending {
+            each(j, last.finish(gpu)?);
+        }
+        Ok(())
+    }
 }
 
 /// Renders `frame` of the renderer's scene offscreen at `frame.resolution`, in the
@@ -477,26 +549,21 @@ pub fn render_sequence(
     frames: u32,
 ) -> Result<image::RgbaImage, RenderError> {
     let last = frames.max(1) - 1;
+    let targets = sequence_targets(gpu, renderer, first.resolution)?;
     let mut image = None;
-    walk_sequence(
-        gpu,
-        renderer,
-        first.resolution,
-        frames,
-        |k| sequence_frame(first, k),
-        |k, target| {
-            if k == last {
-                image = Some(target.read_image(gpu, renderer)?);
-            }
-            Ok(true)
-        },
-    )?;
+    walk_sequence(gpu, renderer, &targets, frames, |k| sequence_frame(first, k), |k, target| {
+        if k == last {
+            image = Some(target.read_image(gpu, renderer)?);
+        }
+        Ok(true)
+    })?;
     Ok(image.expect("the last frame is drawn"))
 }
 
 /// Draws `frames` frames (at least one), frame k with `frame_at(k)` (all of the same
 /// size), each reading the one before as its previous frame, and hands each, read back,
-/// to `each`, which says whether to go on: `raysandbox record`.
+/// to `each`, which says whether to go on: `raysandbox record`. Frame k is read back
+/// while frame k + 1 draws ([`ReadBehind`]).
 pub fn draw_sequence(
     gpu: &Gpu,
     renderer: &Renderer,
@@ -504,26 +571,32 @@ pub fn draw_sequence(
     frame_at: impl Fn(u32) -> FrameParams,
     mut each: impl FnMut(u32, image::RgbaImage) -> bool,
 ) -> Result<(), RenderError> {
-    let size = frame_at(0).resolution;
-    walk_sequence(gpu, renderer, size, frames, frame_at, |k, target| {
-        Ok(each(k, target.read_image(gpu, renderer)?))
-    })
+    let targets = sequence_targets(gpu, renderer, frame_at(0).resolution)?;
+    let bottom_up = renderer.rows_bottom_up();
+    let mut behind = ReadBehind::default();
+    walk_sequence(gpu, renderer, &targets, frames, frame_at, |k, target| {
+        behind.push(gpu, k, target.start_read(gpu, bottom_up), &mut each)
+    })?;
+    behind.finish(gpu, &mut each)
 }
 
-/// The frames of a sequence, each drawn into one of two targets that take turns as the
-/// other's previous frame; `after` sees the target of each frame and says whether to go
-/// on.
-fn walk_sequence(
+/// The two targets of a sequence, which take turns as the other's previous frame.
+fn sequence_targets(gpu: &Gpu, renderer: &Renderer, size: [u32; 2]) -> Result<[Offscreen; 2], RenderError> {
+    let format = renderer.target_format();
+    Ok([Offscreen::feedback(&gpu.device, size, format)?, Offscreen::feedback(&gpu.device, size, format)?])
+}
+
+/// The frames of a sequence, each drawn into one of the two `targets`, which take turns
+/// as the other's previous frame; `after` sees the target of each frame and says whether
+/// to go on.
+fn walk_sequence<'t>(
     gpu: &Gpu,
     renderer: &Renderer,
-    size: [u32; 2],
+    targets: &'t [Offscreen; 2],
     frames: u32,
     frame_at: impl Fn(u32) -> FrameParams,
-    mut after: impl FnMut(u32, &Offscreen) -> Result<bool, RenderError>,
+    mut after: impl FnMut(u32, &'t Offscreen) -> Result<bool, RenderError>,
 ) -> Result<(), RenderError> {
-    let format = renderer.target_format();
-    let targets =
-        [Offscreen::feedback(&gpu.device, size, format)?, Offscreen::feedback(&gpu.device, size, format)?];
     let histories = targets.each_ref().map(|t| renderer.history_bind_group(&gpu.device, t.view()));
     for k in 0..frames.max(1) {
         let frame = frame_at(k);

@@ -10,7 +10,7 @@ use anyhow::{Context, Result, bail};
 use raysandbox::accuracy::KnobArgs;
 use raysandbox::dialect::Dialect;
 use raysandbox::gpu::Gpu;
-use raysandbox::record::{FrameSink, Gif, Pipe, PngSequence, Target, Timing};
+use raysandbox::record::{FrameSink, Gif, GifOptions, Mp4, Pipe, PngSequence, Target, Timing};
 
 /// The options of `raysandbox record`.
 #[derive(clap::Args)]
@@ -25,7 +25,8 @@ pub struct RecordArgs {
     /// The shader's language, when its extension and text do not tell.
     #[arg(long, value_enum)]
     dialect: Option<Dialect>,
-    /// Where to write: a folder for a PNG sequence (frame_00000.png, …) or a .gif file.
+    /// Where to write: a folder for a PNG sequence (frame_00000.png, …), a .gif file or
+    /// an .mp4 file (H.264).
     #[arg(long, required_unless_present = "pipe", conflicts_with = "pipe")]
     out: Option<PathBuf>,
     /// Instead of --out: a shell command that reads raw RGBA frames (top row first) on
@@ -61,6 +62,10 @@ pub struct RecordArgs {
     /// Keep the alpha the shader returns; without it the frames are opaque.
     #[arg(long)]
     alpha: bool,
+    /// For a GIF: Floyd–Steinberg dithering against each frame's 256 colours (smooth
+    /// gradients instead of bands; larger files).
+    #[arg(long)]
+    dither: bool,
     #[command(flatten)]
     knobs: KnobArgs,
 }
@@ -82,6 +87,7 @@ pub fn record(args: RecordArgs) -> Result<()> {
         orbit,
         mouse,
         alpha,
+        dither,
         knobs,
     } = args;
     let timing = Timing { orbit, ..Timing::new(fps, frames, duration).map_err(anyhow::Error::msg)? };
@@ -108,11 +114,16 @@ pub fn record(args: RecordArgs) -> Result<()> {
     // Composed first: a bad scene or shader fails before any file is made.
     let prepared = setup.prepare()?;
     let size = prepared.frame.resolution;
+    target.check_size(size).map_err(anyhow::Error::msg)?;
+    if dither && !matches!(target, Target::Gif(_)) {
+        bail!("--dither is for GIFs (--out NAME.gif)");
+    }
     let gpu = Gpu::headless()?;
     let open = || -> Result<Box<dyn FrameSink>, raysandbox::record::SinkError> {
         Ok(match &target {
             Target::PngSequence(dir) => Box::new(PngSequence::create(dir)?),
-            Target::Gif(path) => Box::new(Gif::create(path, size, fps)?),
+            Target::Gif(path) => Box::new(Gif::create(path, size, fps, GifOptions { dither, ..Default::default() })?),
+            Target::Mp4(path) => Box::new(Mp4::create(path, size, fps)?),
             Target::Pipe(command) => Box::new(Pipe::spawn(command, size, fps)?),
         })
     };
@@ -141,7 +152,7 @@ pub fn record(args: RecordArgs) -> Result<()> {
     let recorded = recorded.context("the recording stopped")?;
     let what = match &target {
         Target::PngSequence(dir) => format!("{} (PNG sequence)", dir.display()),
-        Target::Gif(path) => path.display().to_string(),
+        Target::Gif(path) | Target::Mp4(path) => path.display().to_string(),
         Target::Pipe(command) => format!("`{command}`"),
     };
     let [w, h] = size;

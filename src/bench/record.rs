@@ -13,8 +13,11 @@ use std::time::Instant;
 use image::RgbaImage;
 
 use crate::gpu::Gpu;
-use crate::record::{FrameSink, Gif, Pipe, PngSequence, RecordError, SinkError, Timing, record};
+use crate::record::{FrameSink, Gif, GifOptions, Mp4, Pipe, PngSequence, RecordError, SinkError, Timing, record};
 use crate::snapshot::Setup;
+
+/// The outputs measured.
+pub const OUTPUTS: [&str; 5] = ["png", "gif", "gif dithered", "mp4", "pipe"];
 
 /// The frame size measured.
 pub const RECORD_SIZE: [u32; 2] = [640, 360];
@@ -51,7 +54,12 @@ impl FrameSink for Keep {
 fn open(output: &str, dir: &Path, fps: f64) -> Result<Box<dyn FrameSink>, SinkError> {
     Ok(match output {
         "png" => Box::new(PngSequence::create(&dir.join("png"))?),
-        "gif" => Box::new(Gif::create(&dir.join("out.gif"), RECORD_SIZE, fps)?),
+        "gif" => Box::new(Gif::create(&dir.join("out.gif"), RECORD_SIZE, fps, GifOptions::default())?),
+        "gif dithered" => {
+            let options = GifOptions { dither: true, ..GifOptions::default() };
+            Box::new(Gif::create(&dir.join("dithered.gif"), RECORD_SIZE, fps, options)?)
+        }
+        "mp4" => Box::new(Mp4::create(&dir.join("out.mp4"), RECORD_SIZE, fps)?),
         _ => Box::new(Pipe::spawn("cat > /dev/null", RECORD_SIZE, fps)?),
     })
 }
@@ -75,7 +83,7 @@ pub fn record_bench(gpu: &Gpu, frames: u32) -> Result<Vec<RecordRow>, RecordErro
         record(gpu, setup.prepare()?, timing, false, || Ok(Box::new(Keep(Some(into)))), &cancel, |_| {})?;
         let draw_fps = f64::from(timing.frames) / start.elapsed().as_secs_f64();
         let kept = std::mem::take(&mut *kept.lock().map_err(|_| SinkError::Io("poisoned".into()))?);
-        for output in ["png", "gif", "pipe"] {
+        for output in OUTPUTS {
             let mut sink = open(output, &dir, timing.fps)?;
             let start = Instant::now();
             for (k, image) in kept.iter().enumerate() {

@@ -562,12 +562,14 @@ pub fn render_sequence(
     frames: u32,
 ) -> Result<image::RgbaImage, RenderError> {
     let target = crate::gpu::Offscreen::with_format(&gpu.device, first.resolution, DISPLAY_ENCODED_FORMAT)?;
-    walk_sequence(gpu, graph, &target, first, frames, crate::gpu::SEQUENCE_FPS, |_| Ok(true))?;
+    let targets = std::slice::from_ref(&target);
+    walk_sequence(gpu, graph, targets, first, frames, crate::gpu::SEQUENCE_FPS, |_, _| Ok(true))?;
     target.read_rows(gpu, graph.rows_bottom_up())
 }
 
 /// Draws `frames` frames (at least one) of `graph` from `first` at `fps` and hands each,
-/// read back, to `each`, which says whether to go on: `raysandbox record`.
+/// read back, to `each`, which says whether to go on: `raysandbox record`. Frame k is
+/// read back while frame k + 1 draws ([`crate::gpu::ReadBehind`]).
 pub fn draw_sequence(
     gpu: &Gpu,
     graph: &mut PassGraph,
@@ -576,30 +578,38 @@ pub fn draw_sequence(
     fps: f64,
     mut each: impl FnMut(u32, image::RgbaImage) -> bool,
 ) -> Result<(), RenderError> {
-    let target = crate::gpu::Offscreen::with_format(&gpu.device, first.resolution, DISPLAY_ENCODED_FORMAT)?;
+    // Two targets taking turns, so that frame k is read back while frame k + 1 draws.
+    let target = || crate::gpu::Offscreen::with_format(&gpu.device, first.resolution, DISPLAY_ENCODED_FORMAT);
+    let targets = [target()?, target()?];
     let bottom_up = graph.rows_bottom_up();
-    walk_sequence(gpu, graph, &target, first, frames, fps, |k| Ok(each(k, target.read_rows(gpu, bottom_up)?)))
+    let mut behind = crate::gpu::ReadBehind::default();
+    walk_sequence(gpu, graph, &targets, first, frames, fps, |k, target| {
+        behind.push(gpu, k, target.start_read(gpu, bottom_up), &mut each)
+    })?;
+    behind.finish(gpu, &mut each)
 }
 
-/// Draws the frames into `target`; `after(k)` says whether to go on.
-fn walk_sequence(
+/// Draws the frames, frame k into `targets[k % 2]` (the passes keep their own history);
+/// `after(k, target)` says whether to go on.
+fn walk_sequence<'t>(
     gpu: &Gpu,
     graph: &mut PassGraph,
-    target: &crate::gpu::Offscreen,
+    targets: &'t [crate::gpu::Offscreen],
     first: &FrameParams,
     frames: u32,
     fps: f64,
-    mut after: impl FnMut(u32) -> Result<bool, RenderError>,
+    mut after: impl FnMut(u32, &'t crate::gpu::Offscreen) -> Result<bool, RenderError>,
 ) -> Result<(), RenderError> {
     let keyboard = Keyboard::default();
     for k in 0..frames.max(1) {
+        let target = &targets[k as usize % targets.len()];
         let frame = crate::gpu::sequence_frame_at(first, k, fps);
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("pass graph frame") });
         graph.encode(gpu, &mut encoder, target.view(), &frame, &keyboard, None);
         gpu.queue.submit([encoder.finish()]);
-        if !after(k)? {
+        if !after(k, target)? {
             break;
         }
     }

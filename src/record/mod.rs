@@ -1,12 +1,15 @@
 //! `raysandbox record`: a shader, a scene or a multipass program drawn frame by frame at a
-//! fixed step, offline, into a PNG sequence, an animated GIF or a command's standard
-//! input (docs/headless.md, "Recording"). Frame `k` is drawn at `start + k / fps`, with
+//! fixed step, offline, into a PNG sequence, an animated GIF, an MP4 video or a
+//! command's standard input (docs/headless.md, "Recording"). Frame `k` is drawn at `start + k / fps`, with
 //! `iFrame = k` and `iTimeDelta = 1 / fps`, each frame reading the one before as its back
 //! buffer: what a player at that frame rate shows, whatever the machine's speed. The
 //! frames are read back on the render thread and written by the sink on its own thread
 //! ([`sinks`]), so encoding overlaps the next frame's drawing.
 
+pub mod animated_gif;
 pub mod sinks;
+pub mod video;
+pub mod video_decode;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -22,7 +25,9 @@ use crate::shader::ComposedShader;
 use crate::snapshot::SetupError;
 use crate::snapshot::setup::Prepared;
 
-pub use sinks::{FrameSink, Gif, Pipe, PngSequence, SinkError};
+pub use animated_gif::{Gif, GifOptions};
+pub use sinks::{FrameSink, Pipe, PngSequence, SinkError};
+pub use video::Mp4;
 
 /// Where the frames go.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,24 +36,38 @@ pub enum Target {
     PngSequence(PathBuf),
     /// An animated GIF.
     Gif(PathBuf),
+    /// An H.264 video in an MP4 file.
+    Mp4(PathBuf),
     /// Raw RGBA rows, top row first, one frame after the other, into a shell command's
     /// standard input.
     Pipe(String),
 }
 
 impl Target {
-    /// The target `--out PATH` names: a `.gif` file, or (no extension, or an existing
-    /// folder) a folder for a PNG sequence. Other extensions are refused by name.
+    /// The target `--out PATH` names: a `.gif` or `.mp4` file, or (no extension, or an
+    /// existing folder) a folder for a PNG sequence. Other extensions are refused by name.
     pub fn for_path(path: &Path) -> Result<Target, String> {
         match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase) {
             Some(e) if e == "gif" => Ok(Target::Gif(path.to_path_buf())),
+            Some(e) if e == "mp4" => Ok(Target::Mp4(path.to_path_buf())),
             _ if path.is_dir() => Ok(Target::PngSequence(path.to_path_buf())),
             None => Ok(Target::PngSequence(path.to_path_buf())),
             Some(other) => Err(format!(
-                "--out {}: `.{other}` is not a format `record` writes (a folder for PNGs, or .gif; \
-                 for video, --pipe to an encoder such as ffmpeg)",
+                "--out {}: `.{other}` is not a format `record` writes (a folder for PNGs, .gif or .mp4; \
+                 for other formats, --pipe to an encoder such as ffmpeg)",
                 path.display()
             )),
+        }
+    }
+}
+
+impl Target {
+    /// Whether the target holds frames of `size` (a video's sides must be even): asked
+    /// before anything is drawn or made.
+    pub fn check_size(&self, size: [u32; 2]) -> Result<(), String> {
+        match self {
+            Target::Mp4(path) => Mp4::check_size(size).map_err(|e| format!("{}: {e}", path.display())),
+            Target::PngSequence(_) | Target::Gif(_) | Target::Pipe(_) => Ok(()),
         }
     }
 }
@@ -130,7 +149,11 @@ pub fn record(
             let mut sink = sink;
             let mut written = 0;
             for (k, image) in frames_in {
-                sink.write(k, &image)?;
+                if let Err(e) = sink.write(k, &image) {
+                    // The frames before it are kept in a valid file; the error is the news.
+                    let _ = sink.finish();
+                    return Err(e);
+                }
                 written += 1;
             }
             sink.finish()?;
@@ -236,8 +259,9 @@ mod tests {
         assert_eq!(Target::for_path(Path::new("a.gif")), Ok(Target::Gif("a.gif".into())));
         assert_eq!(Target::for_path(Path::new("A.GIF")), Ok(Target::Gif("A.GIF".into())));
         assert_eq!(Target::for_path(Path::new("frames")), Ok(Target::PngSequence("frames".into())));
-        let refused = Target::for_path(Path::new("out.mp4")).unwrap_err();
-        assert!(refused.contains("`.mp4`") && refused.contains("--pipe"), "{refused}");
+        assert_eq!(Target::for_path(Path::new("v.MP4")), Ok(Target::Mp4("v.MP4".into())));
+        let refused = Target::for_path(Path::new("out.webm")).unwrap_err();
+        assert!(refused.contains("`.webm`") && refused.contains("--pipe"), "{refused}");
     }
 
     /// A quarter turn about +y moves an eye on +z to +x, keeping its distance and `to`.

@@ -1,5 +1,6 @@
 //! Where `raysandbox record`'s frames are written: each sink takes the frames in order
-//! and, finished, leaves a complete file (a cancelled recording's too).
+//! and, finished, leaves a complete file (a cancelled recording's too). The PNG sequence
+//! and the pipe are here; the GIF and the video have files of their own.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -51,54 +52,6 @@ impl FrameSink for PngSequence {
 
     fn finish(self: Box<Self>) -> Result<(), SinkError> {
         Ok(())
-    }
-}
-
-/// An animated GIF that loops: each frame quantised to its own 256 colours by NeuQuant
-/// (the `gif` crate's `Frame::from_rgba_speed`, `color_quant`), its delay `1 / fps`
-/// rounded to GIF's hundredths of a second.
-pub struct Gif {
-    path: PathBuf,
-    encoder: gif::Encoder<std::io::BufWriter<std::fs::File>>,
-    size: [u16; 2],
-    delay: u16,
-}
-
-impl Gif {
-    /// NeuQuant's sampling factor: 1 is the best palette and the slowest, 30 the
-    /// quickest; 10 is the `gif` crate's balance.
-    pub const SPEED: i32 = 10;
-
-    /// A GIF at `path` of frames of `size`, `1 / fps` apart.
-    pub fn create(path: &Path, size: [u32; 2], fps: f64) -> Result<Gif, SinkError> {
-        let io = |e: &dyn std::fmt::Display| SinkError::Io(format!("{}: {e}", path.display()));
-        let side = |v: u32| {
-            u16::try_from(v).map_err(|_| io(&format!("{v} pixels: a GIF is at most 65,535 wide and high")))
-        };
-        let size = [side(size[0])?, side(size[1])?];
-        let file = std::fs::File::create(path).map_err(|e| io(&format!("cannot write it: {e}")))?;
-        let mut encoder =
-            gif::Encoder::new(std::io::BufWriter::new(file), size[0], size[1], &[]).map_err(|e| io(&e))?;
-        encoder.set_repeat(gif::Repeat::Infinite).map_err(|e| io(&e))?;
-        let delay = (100.0 / fps).round().clamp(1.0, f64::from(u16::MAX)) as u16;
-        Ok(Gif { path: path.to_path_buf(), encoder, size, delay })
-    }
-}
-
-impl FrameSink for Gif {
-    fn write(&mut self, _k: u32, image: &RgbaImage) -> Result<(), SinkError> {
-        let mut pixels = image.as_raw().clone();
-        let mut frame = gif::Frame::from_rgba_speed(self.size[0], self.size[1], &mut pixels, Gif::SPEED);
-        frame.delay = self.delay;
-        self.encoder.write_frame(&frame).map_err(|e| SinkError::Io(format!("{}: {e}", self.path.display())))
-    }
-
-    fn finish(self: Box<Self>) -> Result<(), SinkError> {
-        let Gif { path, encoder, .. } = *self;
-        let io = |e: &dyn std::fmt::Display| SinkError::Io(format!("{}: {e}", path.display()));
-        // The trailer, then the buffered bytes to the file.
-        let mut file = encoder.into_inner().map_err(|e| io(&e))?;
-        file.flush().map_err(|e| io(&e))
     }
 }
 

@@ -125,6 +125,41 @@ fn the_gif_decodes_to_its_frames() {
     }
 }
 
+/// The MP4 holds every frame at the asked size and frame rate, and its first and last
+/// frames are the PNG sequence's within H.264's loss.
+#[test]
+fn the_video_decodes_to_its_frames() {
+    if gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let (mp4, pngs) = (dir.path().join("out.mp4"), dir.path().join("pngs"));
+    let shader = root().join("examples/shaders/glsl/raymarch.glsl");
+    let args = ["--width", "128", "--height", "72", "--fps", "4", "--frames", "7"];
+    for out in [&mp4, &pngs] {
+        let mut record = vec!["record", "--shader", shader.to_str().unwrap(), "--out", out.to_str().unwrap()];
+        record.extend_from_slice(&args);
+        succeeded(&raysandbox(&record), "record");
+    }
+    let video = raysandbox::record::video_decode::decode_mp4(&mp4).unwrap();
+    assert_eq!(video.size, [128, 72]);
+    assert_eq!(video.frames.len(), 7);
+    let ticks: u32 = video.durations.iter().sum();
+    assert_eq!(f64::from(ticks) / f64::from(video.timescale), 7.0 / 4.0, "seven frames of 1/4 s");
+    let (first, last) = (frame(&pngs, 0), frame(&pngs, 6));
+    assert!(raysandbox::compare::compare(&first, &last).mean > 0.01, "the shader moves: the frames differ");
+    for (k, png) in [(0usize, first), (6, last)] {
+        let decoded = &video.frames[k];
+        assert_eq!(decoded.dimensions(), (128, 72));
+        let diff = raysandbox::compare::compare(&png, decoded);
+        // H.264 in 4:2:0 at 0.25 bits a pixel: colour is kept at half resolution and
+        // blocks are quantised, which moves a pixel by about a level on average
+        // (measured 0.0046 and 0.0055 here) and by up to a quarter at sharp colour
+        // edges; the other end's frame differs by 0.019.
+        assert!(diff.mean < 0.01, "frame {k}: video against PNG {diff:?}");
+    }
+}
+
 /// A shader that does not compile is a located error, and nothing is written.
 #[test]
 fn a_broken_shader_writes_no_frame() {
@@ -138,40 +173,58 @@ fn a_broken_shader_writes_no_frame() {
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(stderr.contains("broken.frag:2:"), "the error names the file and line: {stderr}");
     assert!(!out.exists(), "no folder, no frame");
-    let mp4 = raysandbox(&["record", "--out", dir.path().join("x.mp4").to_str().unwrap()]);
-    assert!(String::from_utf8_lossy(&mp4.stderr).contains("--pipe"), "an unknown format names --pipe");
+    let webm = raysandbox(&["record", "--out", dir.path().join("x.webm").to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&webm.stderr).contains("--pipe"), "an unknown format names --pipe");
+    let odd = dir.path().join("odd.mp4");
+    let odd_size = raysandbox(&["record", "--out", odd.to_str().unwrap(), "--width", "33", "--height", "18"]);
+    let stderr = String::from_utf8_lossy(&odd_size.stderr);
+    assert!(!odd_size.status.success() && stderr.contains("33x18"), "H.264 needs even sides: {stderr}");
+    assert!(!odd.exists(), "no video file for a size it cannot hold");
 }
 
 /// Ctrl+C (SIGINT) in the middle of a long recording: the frames drawn so far are
-/// written, the GIF is complete (it decodes), and the exit status says it was cut short.
+/// written, the GIF and the MP4 are complete (they decode), and the exit status says it
+/// was cut short.
 #[test]
-fn ctrl_c_leaves_a_valid_gif() {
+fn ctrl_c_leaves_a_valid_gif_and_video() {
     use image::AnimationDecoder;
     if gpu().is_none() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
     let gif = dir.path().join("long.gif");
+    interrupt_recording(&gif, &["--width", "32", "--height", "18"]);
+    let file = std::io::BufReader::new(std::fs::File::open(&gif).unwrap());
+    let frames = image::codecs::gif::GifDecoder::new(file).unwrap().into_frames().collect_frames();
+    let frames = frames.expect("the cut-short GIF decodes");
+    assert!(!frames.is_empty() && frames.len() < 100_000, "{} frames", frames.len());
+    // A moving shader, so that every frame adds bytes to the file.
+    let mp4 = dir.path().join("long.mp4");
+    let shader = root().join("examples/shaders/glsl/raymarch.glsl");
+    interrupt_recording(&mp4, &["--width", "64", "--height", "36", "--shader", shader.to_str().unwrap()]);
+    let video = raysandbox::record::video_decode::decode_mp4(&mp4).expect("the cut-short MP4 decodes");
+    assert!(!video.frames.is_empty() && video.frames.len() < 100_000, "{} frames", video.frames.len());
+    assert_eq!(video.frames.len(), video.durations.len(), "every sample decodes to a frame");
+}
+
+/// Starts a recording of 100,000 frames into `out`, sends it SIGINT once 4 KiB have
+/// reached the file, and checks that it stopped as cancelled.
+fn interrupt_recording(out: &Path, extra: &[&str]) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_raysandbox"))
-        .args(["record", "--out", gif.to_str().unwrap(), "--width", "32", "--height", "18"])
-        .args(["--fps", "30", "--frames", "100000"])
+        .args(["record", "--out", out.to_str().unwrap(), "--fps", "30", "--frames", "100000"])
+        .args(extra)
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait for a few frames to reach the file.
     let started = std::time::Instant::now();
-    while std::fs::metadata(&gif).map_or(0, |m| m.len()) < 4096 {
-        assert!(started.elapsed().as_secs() < 120, "no frames after two minutes");
+    while std::fs::metadata(out).map_or(0, |m| m.len()) < 4096 {
+        assert!(started.elapsed().as_secs() < 120, "no frames in {} after two minutes", out.display());
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
     let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
     assert!(kill.success());
     let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130), "cut short by Ctrl+C");
-    let file = std::io::BufReader::new(std::fs::File::open(&gif).unwrap());
-    let frames = image::codecs::gif::GifDecoder::new(file).unwrap().into_frames().collect_frames();
-    let frames = frames.expect("the cut-short GIF decodes");
-    assert!(!frames.is_empty() && frames.len() < 100_000, "{} frames", frames.len());
+    assert_eq!(status.code(), Some(130), "{} cut short by Ctrl+C", out.display());
 }
 
 /// `--orbit 360` over four frames turns the camera about `to`: frame 2 (half a turn) is
