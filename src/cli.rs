@@ -602,7 +602,8 @@ fn bench_record(frames: usize, report: Option<PathBuf>) -> Result<()> {
     let gpu = Gpu::headless()?;
     let frames = frames.clamp(1, 200) as u32;
     let rows = bench::record::record_bench(&gpu, frames)?;
-    let markdown = bench::record::record_markdown(&rows, frames, &gpu.adapter_summary());
+    let readback_ms = bench::record::readback_ms(&gpu, 20)?;
+    let markdown = bench::record::record_markdown(&rows, frames, readback_ms, &gpu.adapter_summary());
     bench::publish(report.as_deref(), "record.md", "Recording", &markdown)
 }
 

@@ -66,6 +66,10 @@ pub struct RecordArgs {
     /// gradients instead of bands; larger files).
     #[arg(long)]
     dither: bool,
+    /// For a GIF: NeuQuant learns each frame's palette from one pixel in this many,
+    /// 1 (the best palette, slowest) to 30 (quickest).
+    #[arg(long, default_value_t = Gif::SPEED, value_parser = clap::value_parser!(i32).range(1..=30))]
+    gif_speed: i32,
     #[command(flatten)]
     knobs: KnobArgs,
 }
@@ -88,6 +92,7 @@ pub fn record(args: RecordArgs) -> Result<()> {
         mouse,
         alpha,
         dither,
+        gif_speed,
         knobs,
     } = args;
     let timing = Timing { orbit, ..Timing::new(fps, frames, duration).map_err(anyhow::Error::msg)? };
@@ -122,7 +127,10 @@ pub fn record(args: RecordArgs) -> Result<()> {
     let open = || -> Result<Box<dyn FrameSink>, raysandbox::record::SinkError> {
         Ok(match &target {
             Target::PngSequence(dir) => Box::new(PngSequence::create(dir)?),
-            Target::Gif(path) => Box::new(Gif::create(path, size, fps, GifOptions { dither, ..Default::default() })?),
+            Target::Gif(path) => {
+                let options = GifOptions { dither, speed: gif_speed, ..GifOptions::default() };
+                Box::new(Gif::create(path, size, fps, options)?)
+            }
             Target::Mp4(path) => Box::new(Mp4::create(path, size, fps)?),
             Target::Pipe(command) => Box::new(Pipe::spawn(command, size, fps)?),
         })

@@ -1,8 +1,9 @@
 //! `raysandbox bench record`: frames per second of `raysandbox record` at 640×360 for the
-//! implicit showcase and a GLSL shader, per output, beside the rate of drawing and
-//! reading back alone (into an output that keeps nothing) and of the output's encoding
-//! alone (the same frames, drawn before the clock starts). The recording is as quick as
-//! the slower of the two when they overlap (the output runs on its own thread).
+//! Whitted showcase (the built-in scene) and a GLSL shader, per output, beside the rate
+//! of drawing and reading back alone (into an output that keeps nothing), of the
+//! output's encoding alone (the same frames, drawn before the clock starts), and the
+//! time of one readback alone. The recording is as quick as the slower of drawing and
+//! encoding when they overlap (the output runs on its own threads).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -12,12 +13,13 @@ use std::time::Instant;
 
 use image::RgbaImage;
 
-use crate::gpu::Gpu;
+use crate::gpu::{Gpu, Offscreen};
+use crate::renderer::RenderError;
 use crate::record::{FrameSink, Gif, GifOptions, Mp4, Pipe, PngSequence, RecordError, SinkError, Timing, record};
 use crate::snapshot::Setup;
 
 /// The outputs measured.
-pub const OUTPUTS: [&str; 5] = ["png", "gif", "gif dithered", "mp4", "pipe"];
+pub const OUTPUTS: [&str; 6] = ["png", "gif", "gif speed 10", "gif dithered", "mp4", "pipe"];
 
 /// The frame size measured.
 pub const RECORD_SIZE: [u32; 2] = [640, 360];
@@ -55,6 +57,10 @@ fn open(output: &str, dir: &Path, fps: f64) -> Result<Box<dyn FrameSink>, SinkEr
     Ok(match output {
         "png" => Box::new(PngSequence::create(&dir.join("png"))?),
         "gif" => Box::new(Gif::create(&dir.join("out.gif"), RECORD_SIZE, fps, GifOptions::default())?),
+        "gif speed 10" => {
+            let options = GifOptions { speed: 10, ..GifOptions::default() };
+            Box::new(Gif::create(&dir.join("slow.gif"), RECORD_SIZE, fps, options)?)
+        }
         "gif dithered" => {
             let options = GifOptions { dither: true, ..GifOptions::default() };
             Box::new(Gif::create(&dir.join("dithered.gif"), RECORD_SIZE, fps, options)?)
@@ -68,7 +74,7 @@ fn open(output: &str, dir: &Path, fps: f64) -> Result<Box<dyn FrameSink>, SinkEr
 pub fn record_bench(gpu: &Gpu, frames: u32) -> Result<Vec<RecordRow>, RecordError> {
     let root = env!("CARGO_MANIFEST_DIR");
     let cases: [(&'static str, Setup); 2] = [
-        ("implicit showcase", Setup::scene(Path::new(root).join("examples/scenes/implicit.toml"))),
+        ("Whitted showcase", Setup::scene(Path::new(root).join("examples/scenes/default.toml"))),
         ("raymarch.glsl", Setup::shader(Path::new(root).join("examples/shaders/glsl/raymarch.glsl"))),
     ];
     let dir: PathBuf = std::env::temp_dir().join(format!("raysandbox-bench-record-{}", std::process::id()));
@@ -102,8 +108,22 @@ pub fn record_bench(gpu: &Gpu, frames: u32) -> Result<Vec<RecordRow>, RecordErro
     Ok(rows)
 }
 
-/// The rows as a Markdown table.
-pub fn record_markdown(rows: &[RecordRow], frames: u32, adapter: &str) -> String {
+/// Milliseconds to copy a frame of [`RECORD_SIZE`] to a buffer and read it back alone,
+/// the median of `reads`.
+pub fn readback_ms(gpu: &Gpu, reads: u32) -> Result<f64, RenderError> {
+    let target = Offscreen::new(&gpu.device, RECORD_SIZE)?;
+    let mut times = Vec::new();
+    for _ in 0..reads.max(1) {
+        let start = Instant::now();
+        target.read_rows(gpu, false)?;
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(times[times.len() / 2])
+}
+
+/// The rows as a Markdown table, after the readback's time alone.
+pub fn record_markdown(rows: &[RecordRow], frames: u32, readback_ms: f64, adapter: &str) -> String {
     let [w, h] = RECORD_SIZE;
     let mut out = String::new();
     let _ = writeln!(
@@ -111,13 +131,23 @@ pub fn record_markdown(rows: &[RecordRow], frames: u32, adapter: &str) -> String
         "`raysandbox record` at {w}x{h}, {frames} frames per run, on {adapter}: frames per second \
          of the recording, of drawing and reading back alone, and of the output's encoding \
          alone (the same frames). Each recording's time includes building its pipeline once. \
-         The output runs on its own thread, so the recording goes at about the slower of the two."
+         The output runs on its own threads and frame k is read back while frame k + 1 draws, \
+         so the recording goes at about the slower of the two, unless they share the CPU's cores (lavapipe draws on them too). Reading one frame back alone \
+         (copy, map, unpad) takes {readback_ms:.2} ms (median of 20)."
     );
     let _ = writeln!(out);
     let _ = writeln!(out, "| case | output | record fps | draw + readback fps | encode fps | bottleneck |");
     let _ = writeln!(out, "|---|---|---:|---:|---:|---|");
     for r in rows {
-        let bottleneck = if r.encode_fps < r.draw_fps { "encode" } else { "draw" };
+        // Lavapipe draws on the same cores the encoder uses: when the recording is well
+        // below both rates, the two are sharing the CPU rather than waiting on each other.
+        let bottleneck = if r.encode_fps < r.draw_fps {
+            "encode"
+        } else if r.total_fps < 0.9 * r.draw_fps {
+            "shared cores"
+        } else {
+            "draw"
+        };
         let _ = writeln!(
             out,
             "| {} | {} | {:.2} | {:.2} | {:.2} | {bottleneck} |",
@@ -133,10 +163,10 @@ mod tests {
 
     #[test]
     fn the_table_names_the_bottleneck() {
-        let row =
-            |encode_fps| RecordRow { case: "c", output: "gif", total_fps: 2.0, draw_fps: 5.0, encode_fps };
-        let table = record_markdown(&[row(3.0), row(9.0)], 10, "lavapipe");
+        let row = |total_fps, encode_fps| RecordRow { case: "c", output: "gif", total_fps, draw_fps: 5.0, encode_fps };
+        let table = record_markdown(&[row(2.0, 3.0), row(4.8, 9.0), row(3.0, 9.0)], 10, 1.5, "lavapipe");
         assert!(table.contains("| c | gif | 2.00 | 5.00 | 3.00 | encode |"), "{table}");
-        assert!(table.contains("| 9.00 | draw |"), "{table}");
+        assert!(table.contains("| 4.80 | 5.00 | 9.00 | draw |"), "{table}");
+        assert!(table.contains("| 3.00 | 5.00 | 9.00 | shared cores |"), "{table}");
     }
 }

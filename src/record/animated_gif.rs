@@ -19,15 +19,18 @@ pub struct GifOptions {
     /// Floyd–Steinberg error diffusion against the frame's palette: smooth gradients
     /// instead of bands, at some cost in file size.
     pub dither: bool,
+    /// NeuQuant's sampling factor, 1 to 30: it learns the palette from one pixel in
+    /// `speed`. 1 is the best palette and the slowest; see [`Gif::SPEED`].
+    pub speed: i32,
     /// Threads that quantise and compress frames (at least one).
     pub workers: usize,
 }
 
 impl Default for GifOptions {
-    /// No dithering; one worker a core, at most eight.
+    /// No dithering, [`Gif::SPEED`], one worker a core (at most eight).
     fn default() -> GifOptions {
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-        GifOptions { dither: false, workers: cores.min(8) }
+        GifOptions { dither: false, speed: Gif::SPEED, workers: cores.min(8) }
     }
 }
 
@@ -49,13 +52,19 @@ pub struct Gif {
 }
 
 impl Gif {
-    /// NeuQuant's sampling factor: 1 is the best palette and the slowest, 30 the
-    /// quickest; 10 is the `gif` crate's balance.
-    pub const SPEED: i32 = 10;
+    /// NeuQuant's sampling factor by default: the quickest. Learning the palette is
+    /// most of a frame's encoding; measured on a 640×360 frame of the Whitted showcase
+    /// (docs/headless.md), 30 learns in 5.7 ms against 17.6 ms at the `gif` crate's 10,
+    /// for a mean colour error of 0.0032 against 0.0026 (both under one level), and on two
+    /// cores that lavapipe shares, the encoder's time is the drawing's loss.
+    pub const SPEED: i32 = 30;
 
     /// A GIF at `path` of frames of `size`, `1 / fps` apart.
     pub fn create(path: &Path, size: [u32; 2], fps: f64, options: GifOptions) -> Result<Gif, SinkError> {
         let io = |e: &dyn std::fmt::Display| SinkError::Io(format!("{}: {e}", path.display()));
+        if !(1..=30).contains(&options.speed) {
+            return Err(io(&format!("GIF speed {}: NeuQuant's sampling factor is 1 to 30", options.speed)));
+        }
         let side = |v: u32| {
             u16::try_from(v).map_err(|_| io(&format!("{v} pixels: a GIF is at most 65,535 wide and high")))
         };
@@ -72,7 +81,7 @@ impl Gif {
                 let queue = queue.clone();
                 std::thread::Builder::new()
                     .name(format!("gif {n}"))
-                    .spawn(move || work(&queue, size, delay, options.dither))
+                    .spawn(move || work(&queue, size, delay, options))
                     .map_err(|e| io(&format!("cannot start a GIF worker: {e}")))
             })
             .collect::<Result<Vec<_>, _>>()?;
@@ -90,7 +99,7 @@ impl Gif {
 }
 
 /// A worker: frames from `queue` until it closes, each quantised and compressed.
-fn work(queue: &Mutex<mpsc::Receiver<Job>>, size: [u16; 2], delay: u16, dither: bool) {
+fn work(queue: &Mutex<mpsc::Receiver<Job>>, size: [u16; 2], delay: u16, options: GifOptions) {
     loop {
         // The lock is held only to take a job, not while working on it.
         let job = match queue.lock() {
@@ -98,7 +107,7 @@ fn work(queue: &Mutex<mpsc::Receiver<Job>>, size: [u16; 2], delay: u16, dither: 
             Err(_) => return,
         };
         let Ok(Job { mut pixels, reply }) = job else { return };
-        let mut frame = quantise(size, &mut pixels, dither);
+        let mut frame = quantise(size, &mut pixels, options.speed, options.dither);
         frame.delay = delay;
         frame.make_lzw_pre_encoded();
         // The sink may have stopped on an error; then nobody waits for the frame.
@@ -106,12 +115,13 @@ fn work(queue: &Mutex<mpsc::Receiver<Job>>, size: [u16; 2], delay: u16, dither: 
     }
 }
 
-/// An RGBA frame as a GIF frame of at most 256 colours.
-pub fn quantise(size: [u16; 2], pixels: &mut [u8], dither: bool) -> gif::Frame<'static> {
+/// An RGBA frame as a GIF frame of at most 256 colours, NeuQuant's sampling factor
+/// `speed` (1 to 30).
+pub fn quantise(size: [u16; 2], pixels: &mut [u8], speed: i32, dither: bool) -> gif::Frame<'static> {
     if !dither {
-        return gif::Frame::from_rgba_speed(size[0], size[1], pixels, Gif::SPEED);
+        return gif::Frame::from_rgba_speed(size[0], size[1], pixels, speed);
     }
-    let quant = color_quant::NeuQuant::new(Gif::SPEED, 256, pixels);
+    let quant = color_quant::NeuQuant::new(speed, 256, pixels);
     let indices = diffused(usize::from(size[0]), pixels, &quant);
     let transparent = pixels.chunks_exact(4).find(|p| p[3] == 0).map(|p| quant.index_of(p) as u8);
     gif::Frame::from_palette_pixels(size[0], size[1], indices, quant.color_map_rgb(), transparent)
@@ -222,8 +232,8 @@ mod tests {
     #[test]
     fn dithering_keeps_a_gradient_right_on_average() {
         let image = gradient(256, 128);
-        let banded = quantise([256, 128], &mut image.as_raw().clone(), false);
-        let dithered = quantise([256, 128], &mut image.as_raw().clone(), true);
+        let banded = quantise([256, 128], &mut image.as_raw().clone(), Gif::SPEED, false);
+        let dithered = quantise([256, 128], &mut image.as_raw().clone(), Gif::SPEED, true);
         let (banded, dithered) = (blurred_error(&image, &colours(&banded)), blurred_error(&image, &colours(&dithered)));
         assert!(dithered < 0.6 * banded, "dithered {dithered} against banded {banded} levels");
     }
@@ -238,7 +248,7 @@ mod tests {
             .collect();
         let write = |name: &str, workers: usize| {
             let path = dir.path().join(name);
-            let options = GifOptions { dither: true, workers };
+            let options = GifOptions { dither: true, speed: 10, workers };
             let mut sink: Box<dyn FrameSink> = Box::new(Gif::create(&path, [40, 20], 10.0, options).unwrap());
             for (k, f) in frames.iter().enumerate() {
                 sink.write(k as u32, f).unwrap();
