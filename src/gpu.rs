@@ -519,7 +519,11 @@ impl<'t> ReadBehind<'t> {
     }
 
     /// Hands the last frame to `each`.
-    pub fn finish(self, gpu: &Gpu, each: &mut impl FnMut(u32, image::RgbaImage) -> bool) -> Result<(), RenderError> {
+    pub fn finish(
+        self,
+        gpu: &Gpu,
+        each: &mut impl FnMut(u32, image::RgbaImage) -> bool,
+    ) -> Result<(), RenderError> {
         if let Some((j, last)) = self.pending {
             each(j, last.finish(gpu)?);
         }
@@ -551,12 +555,19 @@ pub fn render_sequence(
     let last = frames.max(1) - 1;
     let targets = sequence_targets(gpu, renderer, first.resolution)?;
     let mut image = None;
-    walk_sequence(gpu, renderer, &targets, frames, |k| sequence_frame(first, k), |k, target| {
-        if k == last {
-            image = Some(target.read_image(gpu, renderer)?);
-        }
-        Ok(true)
-    })?;
+    walk_sequence(
+        gpu,
+        renderer,
+        &targets,
+        frames,
+        |k| sequence_frame(first, k),
+        |k, target| {
+            if k == last {
+                image = Some(target.read_image(gpu, renderer)?);
+            }
+            Ok(true)
+        },
+    )?;
     Ok(image.expect("the last frame is drawn"))
 }
 

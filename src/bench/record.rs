@@ -14,8 +14,10 @@ use std::time::Instant;
 use image::RgbaImage;
 
 use crate::gpu::{Gpu, Offscreen};
+use crate::record::{
+    FrameSink, Gif, GifOptions, Mp4, Pipe, PngSequence, RecordError, SinkError, Timing, record,
+};
 use crate::renderer::RenderError;
-use crate::record::{FrameSink, Gif, GifOptions, Mp4, Pipe, PngSequence, RecordError, SinkError, Timing, record};
 use crate::snapshot::Setup;
 
 /// The outputs measured.
@@ -163,7 +165,13 @@ mod tests {
 
     #[test]
     fn the_table_names_the_bottleneck() {
-        let row = |total_fps, encode_fps| RecordRow { case: "c", output: "gif", total_fps, draw_fps: 5.0, encode_fps };
+        let row = |total_fps, encode_fps| RecordRow {
+            case: "c",
+            output: "gif",
+            total_fps,
+            draw_fps: 5.0,
+            encode_fps,
+        };
         let table = record_markdown(&[row(2.0, 3.0), row(4.8, 9.0), row(3.0, 9.0)], 10, 1.5, "lavapipe");
         assert!(table.contains("| c | gif | 2.00 | 5.00 | 3.00 | encode |"), "{table}");
         assert!(table.contains("| 4.80 | 5.00 | 9.00 | draw |"), "{table}");

@@ -203,7 +203,11 @@ mod tests {
 
     fn colours(frame: &gif::Frame<'_>) -> Vec<[f32; 3]> {
         let palette = frame.palette.as_ref().unwrap();
-        frame.buffer.iter().map(|&i| std::array::from_fn(|c| f32::from(palette[usize::from(i) * 3 + c]))).collect()
+        frame
+            .buffer
+            .iter()
+            .map(|&i| std::array::from_fn(|c| f32::from(palette[usize::from(i) * 3 + c])))
+            .collect()
     }
 
     /// Mean error of 8×8 block averages: what the eye sees from a distance.
@@ -232,9 +236,13 @@ mod tests {
     #[test]
     fn dithering_keeps_a_gradient_right_on_average() {
         let image = gradient(256, 128);
-        let banded = quantise([256, 128], &mut image.as_raw().clone(), Gif::SPEED, false);
-        let dithered = quantise([256, 128], &mut image.as_raw().clone(), Gif::SPEED, true);
-        let (banded, dithered) = (blurred_error(&image, &colours(&banded)), blurred_error(&image, &colours(&dithered)));
+        // NeuQuant at 10, the `gif` crate's balance (measured: 2.1 against 4.0 levels);
+        // at 30, the default, the palette itself misses more of the gradient (3.0
+        // against 5.0), which no diffusion mends.
+        let banded = quantise([256, 128], &mut image.as_raw().clone(), 10, false);
+        let dithered = quantise([256, 128], &mut image.as_raw().clone(), 10, true);
+        let (banded, dithered) =
+            (blurred_error(&image, &colours(&banded)), blurred_error(&image, &colours(&dithered)));
         assert!(dithered < 0.6 * banded, "dithered {dithered} against banded {banded} levels");
     }
 
@@ -244,7 +252,11 @@ mod tests {
     fn the_workers_write_the_same_file_as_one() {
         let dir = tempfile::tempdir().unwrap();
         let frames: Vec<RgbaImage> = (0..7u32)
-            .map(|k| RgbaImage::from_fn(40, 20, |x, y| image::Rgba([(x * 6) as u8, (y * 12) as u8, (k * 30) as u8, 255])))
+            .map(|k| {
+                RgbaImage::from_fn(40, 20, |x, y| {
+                    image::Rgba([(x * 6) as u8, (y * 12) as u8, (k * 30) as u8, 255])
+                })
+            })
             .collect();
         let write = |name: &str, workers: usize| {
             let path = dir.path().join(name);

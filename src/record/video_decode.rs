@@ -25,7 +25,8 @@ pub fn decode_mp4(path: &Path) -> Result<DecodedVideo, String> {
     let fail = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
     let file = std::fs::File::open(path).map_err(|e| fail(&e))?;
     let length = file.metadata().map_err(|e| fail(&e))?.len();
-    let mut reader = mp4::Mp4Reader::read_header(std::io::BufReader::new(file), length).map_err(|e| fail(&e))?;
+    let mut reader =
+        mp4::Mp4Reader::read_header(std::io::BufReader::new(file), length).map_err(|e| fail(&e))?;
     let (id, track) = reader
         .tracks()
         .iter()
@@ -53,7 +54,8 @@ pub fn decode_mp4(path: &Path) -> Result<DecodedVideo, String> {
         let mut units: &[u8] = &sample.bytes;
         while units.len() >= 4 {
             let n = u32::from_be_bytes([units[0], units[1], units[2], units[3]]) as usize;
-            let unit = units.get(4..4 + n).ok_or_else(|| fail(&format!("sample {sample_id} is cut short")))?;
+            let unit =
+                units.get(4..4 + n).ok_or_else(|| fail(&format!("sample {sample_id} is cut short")))?;
             stream.extend_from_slice(&[0, 0, 0, 1]);
             stream.extend_from_slice(unit);
             units = &units[4 + n..];

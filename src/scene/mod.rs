@@ -447,76 +447,9 @@ impl Scene {
     }
 }
 
-/// Writes `camera` (`from`, `to`, `up`, the lens and the film) into the scene file text `source`,
-/// keeping everything else in it (other keys, comments, layout) as it is. `file` names
-/// the source in errors. Fails, writing nothing, when `source` is not valid TOML: the
-/// user may be in the middle of editing it.
-pub fn write_view(source: &str, file: &str, camera: &Camera) -> Result<String, SceneError> {
-    let mut doc: toml_edit::DocumentMut =
-        source.parse().map_err(|error: toml_edit::TomlError| SceneError::Invalid {
-            location: Box::new(Location::from_span(file, source, error.span().unwrap_or(0..0))),
-            kind: SceneErrorKind::Parse(error.message().trim_end().to_string()),
-        })?;
-    // Seven significant digits (f32's precision, which the GPU renders with) keep the file
-    // readable after an orbit has made every coordinate irrational.
-    let round = |x: f64| format!("{x:.6e}").parse::<f64>().unwrap_or(x);
-    let vec3 = |v: DVec3| toml_edit::Value::Array(v.to_array().into_iter().map(round).collect());
-    let film = camera.film;
-    for (table, entries) in [
-        ("camera", vec![("from", vec3(camera.from)), ("to", vec3(camera.to)), ("up", vec3(camera.up))]),
-        (
-            "film",
-            vec![
-                ("width", round(film.width).into()),
-                ("height", round(film.height).into()),
-                ("distance", round(film.distance).into()),
-            ],
-        ),
-    ] {
-        let item = doc.entry(table).or_insert_with(toml_edit::table);
-        let Some(table_like) = item.as_table_like_mut() else {
-            return Err(SceneError::Invalid {
-                location: Box::new(Location::from_span(file, source, 0..0)),
-                kind: SceneErrorKind::Parse(format!("`{table}` is not a table")),
-            });
-        };
-        for (key, value) in entries {
-            set_keeping_decor(table_like, key, value);
-        }
-        if table == "camera" {
-            // The lens keys only where they say something: an aperture once there is one
-            // (or the file has the key, which must then follow the view), a focus while it
-            // is set; a `None` focus follows `to`, so a stale `focus` key is removed.
-            let lens = camera.lens;
-            if !lens.is_pinhole() || table_like.contains_key("aperture") {
-                set_keeping_decor(table_like, "aperture", round(lens.aperture).into());
-            }
-            match lens.focus {
-                Some(focus) => set_keeping_decor(table_like, "focus", round(focus).into()),
-                None => {
-                    table_like.remove("focus");
-                }
-            }
-        }
-    }
-    Ok(doc.to_string())
-}
-
-/// Replaces `table[key]` with `value`, keeping the old value's surrounding whitespace
-/// and trailing comment.
-fn set_keeping_decor(table: &mut dyn toml_edit::TableLike, key: &str, mut value: toml_edit::Value) {
-    match table.get_mut(key).and_then(toml_edit::Item::as_value_mut) {
-        Some(old) => {
-            *value.decor_mut() = old.decor().clone();
-            *old = value;
-        }
-        None => {
-            table.insert(key, toml_edit::Item::Value(value));
-        }
-    }
-}
-
 mod file;
+mod write;
+pub use write::{write_keys, write_view};
 pub mod implicit;
 mod implicit_file;
 mod mesh;

@@ -113,6 +113,12 @@ pub enum Event {
     },
     /// Something the user asked for failed (saving a PNG, saving the view).
     Failed { what: &'static str, message: String },
+    /// A camera key was added at the view: the path now has `keys`.
+    CameraKey { keys: usize, time: f64 },
+    /// The camera path started or stopped playing.
+    Path { playing: bool, keys: usize },
+    /// A recording started (it ends with `saved`, what `recording`, or `failed`).
+    Recording { path: String, frames: u32, size: [u32; 2] },
     /// The viewer is closing.
     Exit,
     /// The code editor: "opened", "closed", "compiled" (the typed text was built, or

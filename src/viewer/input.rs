@@ -19,6 +19,12 @@ pub enum Action {
     SavePng,
     /// Arm click-to-focus: the next left click on the image sets the lens's focus.
     PickFocus,
+    /// Add a camera key at the current view.
+    AddCameraKey,
+    /// Play the camera path, or stop it.
+    PlayPath,
+    /// Record the view (or cancel the recording).
+    Record,
     Time(TimeControl),
     /// Orbit by a drag of (dx, dy) physical pixels.
     Orbit(f64, f64),
@@ -60,6 +66,9 @@ pub fn key_action(event: &KeyEvent) -> Option<Action> {
         _ if letter("d") => Action::ToggleErrorView,
         _ if letter("p") => Action::SavePng,
         _ if letter("f") => Action::PickFocus,
+        _ if letter("k") => Action::AddCameraKey,
+        _ if letter("l") => Action::PlayPath,
+        _ if letter("v") => Action::Record,
         _ => return None,
     })
 }

@@ -28,6 +28,7 @@
 mod bench;
 mod bench_editor;
 mod bench_passes;
+mod camera_path;
 mod compositor;
 mod editor;
 mod error_view;
@@ -36,6 +37,8 @@ mod input;
 mod js_keys;
 mod multipass;
 mod panel;
+mod record_panel;
+mod recording;
 mod reload;
 mod running;
 mod save;

@@ -36,6 +36,20 @@ pub struct PanelActions {
     pub save_view: bool,
     /// Show or hide the code editor.
     pub toggle_editor: bool,
+    /// Add a camera key at the view; play or stop the path; forget the keys.
+    pub add_key: bool,
+    pub play_path: bool,
+    pub clear_path: bool,
+    /// Start recording (or cancel the recording running).
+    pub record: bool,
+}
+
+/// The camera path, as the panel shows it.
+pub struct PathStatus {
+    pub keys: usize,
+    /// The last key's time.
+    pub duration: f64,
+    pub playing: bool,
 }
 
 /// What the status section shows.
@@ -62,6 +76,9 @@ pub struct Status<'a> {
     pub decisions: &'a [Decision],
     /// A multipass shader's passes (one line each) and its warnings, when one runs.
     pub passes: Option<(Vec<String>, &'a [String])>,
+    pub path: PathStatus,
+    /// Frames written and to write, while a recording runs.
+    pub recording: Option<(u32, u32)>,
 }
 
 /// The colour of error text in the overlay.
@@ -151,7 +168,10 @@ fn panel_contents(
     ui.horizontal_wrapped(|ui| {
         actions.reset = ui.button("reset (R)").clicked();
         actions.save_png = ui.button("save PNG (P)").clicked();
-        actions.save_view = ui.button("save view to scene").clicked();
+        actions.save_view = ui
+            .button("save view to scene")
+            .on_hover_text("the camera, the film and the camera path")
+            .clicked();
         actions.toggle_editor = ui.button("edit shader (Ctrl+E)").clicked();
     });
     ui.separator();
@@ -190,6 +210,15 @@ fn panel_contents(
     }
     ui.separator();
     actions.time = clock_ui(ui, clock);
+    ui.separator();
+    super::record_panel::path_ui(ui, &status.path, &mut actions);
+    super::record_panel::record_ui(
+        ui,
+        &mut view.record,
+        status.recording,
+        status.path.duration,
+        &mut actions,
+    );
     ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · F: click to focus · H hides the panel");
     actions
 }
@@ -218,6 +247,8 @@ fn passes_contents(
     status_ui(ui, status);
     ui.separator();
     actions.time = clock_ui(ui, status.clock);
+    ui.separator();
+    super::record_panel::record_ui(ui, &mut view.record, status.recording, 0.0, &mut actions);
     ui.weak("keys go to the shader while it reads the keyboard (then Esc quits, F5 restarts, F12 saves)");
     actions
 }

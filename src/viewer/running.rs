@@ -19,13 +19,16 @@ use raysandbox::params::{ParamValues, ParamsLayout};
 use raysandbox::renderer::{FrameParams, Renderer};
 use raysandbox::scene::Scene;
 
+use super::camera_path::CameraPath;
 use super::compositor::{Compositor, Overlay};
 use super::error_view::{ErrorView, error_size};
 use super::events::{Event, EventLog};
+use super::recording::Recording;
 use super::script::{FrameDone, Script};
 use super::widgets::Widgets;
 mod editing;
 mod graph;
+mod path_and_record;
 mod saving;
 mod window_events;
 
@@ -86,6 +89,10 @@ pub struct Running {
     decided_for: Option<raysandbox::camera::Camera>,
     /// Values of the shader's declared parameters.
     params: Option<ParamValues>,
+    /// The camera path (the scene's keys and those added here) and whether it plays.
+    path: CameraPath,
+    /// The recording running on its worker, if one is.
+    recording: Option<Recording>,
     /// The object clicked last, and the panel's edits of materials.
     selection: Option<Selection>,
     material_edits: MaterialEdits,
@@ -161,6 +168,7 @@ impl Running {
         let (egui_ctx, egui_state) = egui_for(&window, &gpu, options.events);
         log::info!("viewer on {}", gpu.adapter_summary());
         let params = renderer.params_layout().map(ParamsLayout::defaults);
+        let path = CameraPath::of(&scene.camera_keys);
         let mut running = Running {
             compositor: Compositor::new(&gpu.device, surface.format()),
             timer: GpuTimer::new(&gpu),
@@ -185,6 +193,8 @@ impl Running {
             decided_for: None,
             error_view: ErrorView::default(),
             params,
+            path,
+            recording: None,
             selection: None,
             material_edits: MaterialEdits::default(),
             reload,
@@ -222,6 +232,13 @@ impl Running {
             return self.blocked_until;
         }
         self.blocked_until = None;
+        self.poll_recording();
+        if self.recording.is_some() {
+            // The panel's progress bar moves while the worker records.
+            let at = now + path_and_record::RECORD_PROGRESS_EVERY;
+            self.repaint_at = Some(self.repaint_at.map_or(at, |r| r.min(at)));
+        }
+        self.follow_path();
         let egui_due = self.repaint_at.is_some_and(|at| at <= now);
         if egui_due || self.script.keeps_drawing() || self.image_is_stale() {
             self.repaint_at = None;
@@ -295,6 +312,10 @@ impl Running {
             // A camera edited in the file wins; otherwise the user's view stays.
             if scene.camera != self.scene.camera {
                 self.view.set_home(scene.camera);
+            }
+            // Likewise a path edited in the file; keys added here stay otherwise.
+            if scene.camera_keys != self.scene.camera_keys {
+                self.path = CameraPath { playing: self.path.playing, ..CameraPath::of(&scene.camera_keys) };
             }
             // So do materials the file changed; the panel's other edits stay.
             let replaced = self.material_edits.reapply(&mut scene);
@@ -398,6 +419,7 @@ impl Running {
         }
         let started = Instant::now();
         self.script.before_frame(&mut self.view, &self.egui_ctx);
+        self.follow_path();
         self.update_error_view();
         let mut laps = Laps::start();
         let overlay = self.run_panel();
@@ -469,6 +491,12 @@ impl Running {
             specialisable: self.renderer.declares_override("HAS_SPHERES"),
             auto: self.scene.auto,
             decisions: &self.decisions,
+            path: panel::PathStatus {
+                keys: self.path.keys.len(),
+                duration: self.path.duration(),
+                playing: self.path.playing,
+            },
+            recording: self.recording.as_ref().map(|r| (r.done(), r.total)),
             passes: self.graph.as_ref().map(|g| {
                 (g.lines(|k| self.timer.as_ref().and_then(|t| t.pass_ms(k))), g.warnings.as_slice())
             }),
@@ -552,6 +580,18 @@ impl Running {
         }
         if actions.save_view {
             self.save_view();
+        }
+        if actions.add_key {
+            self.add_camera_key();
+        }
+        if actions.play_path {
+            self.toggle_path();
+        }
+        if actions.clear_path {
+            self.clear_path();
+        }
+        if actions.record {
+            self.record();
         }
     }
 

@@ -8,6 +8,7 @@ use anyhow::{Context as _, Result};
 use image::RgbaImage;
 
 use raysandbox::camera::Camera;
+use raysandbox::camera::keys::CameraKey;
 use raysandbox::gpu::{Gpu, render_image};
 use raysandbox::renderer::{FrameParams, Renderer};
 use raysandbox::scene::{self, DEFAULT_SCENE_SOURCE};
@@ -30,10 +31,10 @@ pub fn write_png(image: &RgbaImage) -> Result<PathBuf> {
     Ok(path)
 }
 
-/// Writes `camera`'s view and film into the scene file, re-reading it first and
-/// changing only `[camera]` and `[film]` keys; for the built-in scene, into a new
-/// `scene-N.toml`. Returns the file written.
-pub fn save_view(source: &SceneSource, camera: &Camera) -> Result<PathBuf> {
+/// Writes `camera`'s view and film, and the camera path `keys`, into the scene file,
+/// re-reading it first and changing only `[camera]`, `[film]` and `[[camera.keys]]`;
+/// for the built-in scene, into a new `scene-N.toml`. Returns the file written.
+pub fn save_view(source: &SceneSource, camera: &Camera, keys: &[CameraKey]) -> Result<PathBuf> {
     let (path, text) = match source {
         SceneSource::File(path) => {
             // Re-read: the file may have been edited since it was loaded.
@@ -46,7 +47,8 @@ pub fn save_view(source: &SceneSource, camera: &Camera) -> Result<PathBuf> {
     // A byte-order mark stays where it was, outside what TOML reads.
     let bom = text.starts_with(raysandbox::files::BOM);
     let body = text.strip_prefix(raysandbox::files::BOM).unwrap_or(&text);
-    let mut updated = scene::write_view(body, &path.display().to_string(), camera)?;
+    let name = path.display().to_string();
+    let mut updated = scene::write_keys(&scene::write_view(body, &name, camera)?, &name, keys)?;
     if bom {
         updated.insert(0, raysandbox::files::BOM);
     }
@@ -54,10 +56,12 @@ pub fn save_view(source: &SceneSource, camera: &Camera) -> Result<PathBuf> {
     Ok(path)
 }
 
-/// The first `stem-N.ext` (N = 1, 2, …) in the working directory that does not exist.
-fn free_path(stem: &str, ext: &str) -> PathBuf {
+/// The first `stem-N.ext` (N = 1, 2, …; `stem-N` for an empty `ext`, a folder) in the
+/// working directory that does not exist.
+pub(super) fn free_path(stem: &str, ext: &str) -> PathBuf {
+    let dot = if ext.is_empty() { "" } else { "." };
     (1..)
-        .map(|n| PathBuf::from(format!("{stem}-{n}.{ext}")))
+        .map(|n| PathBuf::from(format!("{stem}-{n}{dot}{ext}")))
         .find(|p| !p.exists())
         .expect("some name is free")
 }

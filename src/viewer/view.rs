@@ -2,6 +2,7 @@
 //! window, the shader clock, and [`ImageKey`], the one thing that decides whether the
 //! traced image is stale.
 
+use super::recording::RecordSettings;
 use std::time::Instant;
 
 use raysandbox::accuracy::Accuracy;
@@ -50,6 +51,8 @@ pub struct ViewState {
     pub image_area: ImageArea,
     /// Click-to-focus is armed: the next left click on the image sets the focus.
     pub picking_focus: bool,
+    /// The record control's format, length and frame rate.
+    pub record: RecordSettings,
 }
 
 /// A rectangle of the window in physical pixels.
@@ -90,6 +93,7 @@ impl ViewState {
             show_error: false,
             image_area: ImageArea::default(),
             picking_focus: false,
+            record: RecordSettings::default(),
         }
     }
 

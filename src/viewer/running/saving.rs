@@ -43,7 +43,7 @@ impl Running {
     /// Writes the camera and film into the scene file (or a new one for the built-in
     /// scene), which then becomes the scene's source.
     pub(super) fn save_view(&mut self) {
-        match save::save_view(&self.source, &self.view.camera) {
+        match save::save_view(&self.source, &self.view.camera, &self.path.keys) {
             Ok(path) => {
                 self.source = SceneSource::File(path.clone());
                 self.view.home = self.view.camera;

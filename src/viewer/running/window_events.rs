@@ -94,6 +94,9 @@ impl Running {
             Action::TogglePanel => self.view.panel_visible = !self.view.panel_visible,
             Action::ToggleErrorView => self.view.show_error = !self.view.show_error,
             Action::SavePng => self.save_png(),
+            Action::AddCameraKey => self.add_camera_key(),
+            Action::PlayPath => self.toggle_path(),
+            Action::Record => self.record(),
             Action::PickFocus => self.view.picking_focus = true,
             Action::FocusAt(x, y) => {
                 self.view.picking_focus = false;
@@ -103,9 +106,19 @@ impl Running {
             }
             Action::SelectAt(x, y) => self.select_at(x, y),
             Action::Time(control) => self.time_control(control),
-            Action::Orbit(dx, dy) => self.view.orbit_by(dx, dy),
-            Action::Pan(dx, dy) => self.view.pan_by(dx, dy),
-            Action::Dolly(lines) => self.view.dolly_by(lines),
+            // Moving the camera by hand takes it off the path.
+            Action::Orbit(dx, dy) => {
+                self.path.playing = false;
+                self.view.orbit_by(dx, dy);
+            }
+            Action::Pan(dx, dy) => {
+                self.path.playing = false;
+                self.view.pan_by(dx, dy);
+            }
+            Action::Dolly(lines) => {
+                self.path.playing = false;
+                self.view.dolly_by(lines);
+            }
         }
         // The panel shows the result (and the image, if it changed, is stale).
         self.repaint_now();
