@@ -1,5 +1,5 @@
 //! The viewer's camera path: the scene file's `[[camera.keys]]`, keys added at the
-//! current view (K), and the path played on the viewer's clock (L), the same path that
+//! current view (K), two seconds apart, and the path played on the viewer's clock (L), the same path that
 //! `raysandbox record` and `render --time` follow (src/camera/keys.rs).
 
 use raysandbox::camera::Camera;
@@ -15,24 +15,19 @@ pub struct CameraPath {
 }
 
 impl CameraPath {
-    /// Seconds between keys added at a clock that is not past the last key.
-    pub const KEY_SPACING: f64 = 1.0;
-
     /// The path of a scene's keys, not playing.
     pub fn of(keys: &[CameraKey]) -> CameraPath {
         CameraPath { keys: keys.to_vec(), playing: false }
     }
 
-    /// Adds a key with `camera` at `time`, or [`Self::KEY_SPACING`] after the last key
-    /// when `time` is not past it (the first key goes at 0 s unless the clock is later).
-    /// Returns the key's time.
-    pub fn add(&mut self, camera: Camera, time: f64) -> f64 {
-        let time = match self.keys.last() {
-            Some(last) if !(time > last.time) => last.time + Self::KEY_SPACING,
-            Some(_) => time,
-            None if time.is_finite() && time > 0.0 => time,
-            None => 0.0,
-        };
+    /// Seconds between keys added in the viewer (the scene file's times can be edited
+    /// after saving).
+    pub const KEY_SPACING: f64 = 2.0;
+
+    /// Adds a key with `camera`: the first at 0 s, each next [`Self::KEY_SPACING`] after
+    /// the last. Returns the key's time.
+    pub fn add(&mut self, camera: Camera) -> f64 {
+        let time = self.keys.last().map_or(0.0, |last| last.time + Self::KEY_SPACING);
         self.keys.push(CameraKey { time, camera });
         time
     }
@@ -71,23 +66,20 @@ mod tests {
     }
 
     #[test]
-    fn keys_go_at_the_clock_or_a_second_after_the_last() {
+    fn keys_go_two_seconds_apart_from_zero() {
         let mut path = CameraPath::default();
-        assert_eq!(path.add(camera(0.0), f64::NAN), 0.0);
-        assert_eq!(path.add(camera(1.0), 2.5), 2.5);
-        assert_eq!(path.add(camera(2.0), 1.0), 3.5, "not after the last key: a second after it");
-        assert_eq!(path.add(camera(3.0), 3.5), 4.5);
-        assert_eq!(path.duration(), 4.5);
-        assert!(path.keys.windows(2).all(|w| w[0].time < w[1].time));
-        let mut late = CameraPath::default();
-        assert_eq!(late.add(camera(0.0), 7.0), 7.0, "a first key at the clock's time");
+        assert_eq!(path.add(camera(0.0)), 0.0);
+        assert_eq!(path.add(camera(1.0)), 2.0);
+        let mut from_file = CameraPath::of(&[CameraKey { time: 0.5, camera: camera(0.0) }]);
+        assert_eq!(from_file.add(camera(1.0)), 2.5, "after the scene's last key");
+        assert_eq!(from_file.duration(), 2.5);
     }
 
     #[test]
     fn playing_follows_the_keys_and_keeps_the_windows_film() {
         let mut path = CameraPath::default();
-        path.add(camera(0.0), 0.0);
-        path.add(camera(4.0), 2.0);
+        path.add(camera(0.0));
+        path.add(camera(4.0));
         let mut view = camera(9.0);
         view.film.height = 0.3;
         assert_eq!(path.camera_at(1.0, &view), None, "not playing");

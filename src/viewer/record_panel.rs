@@ -14,7 +14,7 @@ pub fn path_ui(ui: &mut egui::Ui, path: &PathStatus, actions: &mut PanelActions)
     ui.label(summary);
     ui.horizontal_wrapped(|ui| {
         actions.add_key =
-            ui.button("add key (K)").on_hover_text("a key at the current view and clock").clicked();
+            ui.button("add key (K)").on_hover_text("a key at the current view, 2 s after the last").clicked();
         let play = if path.playing { "stop path (L)" } else { "play path (L)" };
         actions.play_path = ui.add_enabled(path.keys > 0, egui::Button::new(play)).clicked();
         actions.clear_path = ui.add_enabled(path.keys > 0, egui::Button::new("clear keys")).clicked();

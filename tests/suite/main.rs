@@ -75,6 +75,8 @@ mod viewer_glsl;
 /// Multipass shaders in the viewer: frame N against headless, the keyboard channel
 /// under xdotool, each pass reloading on its own.
 mod viewer_multipass;
+/// The viewer's camera path (K, L) and record control (V).
+mod viewer_record;
 /// The viewer against what nobody here wrote: naga's panics, kill -9 with unsaved text,
 /// the editor's keyboard and layout, a quiet start.
 mod viewer_robust;
