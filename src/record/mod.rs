@@ -211,6 +211,9 @@ impl Drawer {
         let renderer =
             Renderer::with_shader(&gpu.device, OFFSCREEN_FORMAT, &prepared.scene, Output::Shaded, shader)
                 .map_err(SetupError::from)?;
+        if let Some(bytes) = &prepared.params {
+            renderer.set_params(&gpu.queue, bytes);
+        }
         let (camera, keys) = (prepared.scene.camera, prepared.scene.camera_keys);
         Ok(Drawer::Single { renderer: Box::new(renderer), first, camera, keys })
     }

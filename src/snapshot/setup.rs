@@ -84,6 +84,9 @@ pub struct Prepared {
     pub frame: FrameParams,
     /// The knobs `auto` decided, for reports.
     pub decisions: Vec<crate::auto::Decision>,
+    /// The shader's parameter block ([`crate::params::ParamsLayout::bytes`]) for
+    /// `record`; `None`: its declared defaults.
+    pub params: Option<Vec<u8>>,
 }
 
 impl Setup {
@@ -140,7 +143,7 @@ impl Setup {
         if let Some([x, y]) = self.mouse {
             frame.press_mouse(x, y);
         }
-        Ok(Prepared { scene, shader, passes, warnings, frame, decisions })
+        Ok(Prepared { scene, shader, passes, warnings, frame, decisions, params: None })
     }
 
     /// The image size for `scene`.

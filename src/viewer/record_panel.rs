@@ -33,7 +33,12 @@ pub fn record_ui(
 ) {
     if let Some((done, total)) = recording {
         let fraction = done as f32 / total.max(1) as f32;
-        ui.add(egui::ProgressBar::new(fraction).text(format!("recording: {done} of {total} frames")));
+        let text = match done {
+            // The worker builds its own pipeline before the first frame.
+            0 => "recording: building the pipeline".to_string(),
+            _ => format!("recording: {done} of {total} frames"),
+        };
+        ui.add(egui::ProgressBar::new(fraction).text(text));
         actions.record = ui.button("cancel recording (V)").clicked();
         return;
     }

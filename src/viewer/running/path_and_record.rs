@@ -16,10 +16,13 @@ use super::Running;
 pub(super) const RECORD_PROGRESS_EVERY: Duration = Duration::from_millis(250);
 
 impl Running {
-    /// Adds a key at the current view and the clock's time (K).
+    /// Adds a key at the current view (K); the record control's length follows the path.
     pub(super) fn add_camera_key(&mut self) {
-        let time = self.path.add(self.view.camera, self.clock.seconds());
+        let time = self.path.add(self.view.camera);
         let keys = self.path.keys.len();
+        if keys > 1 {
+            self.view.record.seconds = self.path.duration();
+        }
         self.events.emit(Event::CameraKey { keys, time });
         self.message = Some((format!("camera key {keys} at {time:.2} s"), Instant::now()));
     }
@@ -84,8 +87,8 @@ impl Running {
     }
 
     /// What the recording draws: the scene as shown (knobs, edits, the view's camera or
-    /// the path from 0 s), the shader as built, at the image area's size; a multipass
-    /// shader from its files.
+    /// the path from 0 s), the shader as built with the panel's parameters, at the image
+    /// area's size; a multipass shader from its files.
     fn recording_setup(&self) -> anyhow::Result<Prepared> {
         let format = self.view.record.format;
         let [w, h] = format.frame_size(self.view.image_area.size);
@@ -102,7 +105,12 @@ impl Running {
         scene.accuracy = Accuracy { progressive: false, ..self.renderer.accuracy() };
         let frame = FrameParams::new(&scene.camera, [w, h])?;
         let shader = Some(self.renderer.base_shader().clone());
-        Ok(Prepared { scene, shader, passes: None, warnings: Vec::new(), frame, decisions: Vec::new() })
+        let params = match (self.renderer.params_layout(), &self.params) {
+            (Some(layout), Some(values)) => Some(layout.bytes(values)),
+            _ => None,
+        };
+        let (passes, warnings, decisions) = (None, Vec::new(), Vec::new());
+        Ok(Prepared { scene, shader, passes, warnings, frame, decisions, params })
     }
 
     /// Looks at the running recording: tells the user when it ends.
