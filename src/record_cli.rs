@@ -117,7 +117,15 @@ pub fn record(args: RecordArgs) -> Result<()> {
         alpha,
     };
     // Composed first: a bad scene or shader fails before any file is made.
-    let prepared = setup.prepare()?;
+    let mut prepared = setup.prepare()?;
+    if matches!(target, Target::Mp4(_)) && (width.is_none() || height.is_none()) {
+        // A side derived from the film's aspect is made even for H.264; one asked for
+        // is checked as given.
+        let derived = [width.is_none(), height.is_none()];
+        let even = |s: u32, derived: bool| if derived { (s & !1).max(2) } else { s };
+        let [w, h] = prepared.frame.resolution;
+        prepared.frame.resolution = [even(w, derived[0]), even(h, derived[1])];
+    }
     let size = prepared.frame.resolution;
     target.check_size(size).map_err(anyhow::Error::msg)?;
     if dither && !matches!(target, Target::Gif(_)) {
