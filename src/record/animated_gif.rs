@@ -216,16 +216,17 @@ mod tests {
         let mut total = 0.0;
         for by in (0..h).step_by(8) {
             for bx in (0..w).step_by(8) {
-                for c in 0..3 {
-                    let (mut want, mut seen) = (0.0, 0.0);
-                    for y in by..by + 8 {
-                        for x in bx..bx + 8 {
-                            want += f32::from(image.get_pixel(x, y).0[c]);
-                            seen += got[(y * w + x) as usize][c];
+                let (mut want, mut seen) = ([0f32; 3], [0f32; 3]);
+                for y in by..by + 8 {
+                    for x in bx..bx + 8 {
+                        let (pixel, quantised) = (image.get_pixel(x, y).0, got[(y * w + x) as usize]);
+                        for c in 0..3 {
+                            want[c] += f32::from(pixel[c]);
+                            seen[c] += quantised[c];
                         }
                     }
-                    total += (want - seen).abs() / 64.0;
                 }
+                total += want.iter().zip(seen).map(|(a, b)| (a - b).abs()).sum::<f32>() / 64.0;
             }
         }
         total / (w * h / 64 * 3) as f32

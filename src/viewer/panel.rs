@@ -2,6 +2,7 @@
 //! status) and the error overlay over the image. The panel only reports what the user
 //! asked for ([`PanelActions`]); the viewer applies it.
 
+use super::record_panel::{PathActions, PathStatus};
 use std::time::{Duration, Instant};
 
 use raysandbox::accuracy::{Accuracy, Knob, Widget};
@@ -37,19 +38,9 @@ pub struct PanelActions {
     /// Show or hide the code editor.
     pub toggle_editor: bool,
     /// Add a camera key at the view; play or stop the path; forget the keys.
-    pub add_key: bool,
-    pub play_path: bool,
-    pub clear_path: bool,
+    pub path: PathActions,
     /// Start recording (or cancel the recording running).
     pub record: bool,
-}
-
-/// The camera path, as the panel shows it.
-pub struct PathStatus {
-    pub keys: usize,
-    /// The last key's time.
-    pub duration: f64,
-    pub playing: bool,
 }
 
 /// What the status section shows.
@@ -211,14 +202,9 @@ fn panel_contents(
     ui.separator();
     actions.time = clock_ui(ui, clock);
     ui.separator();
-    super::record_panel::path_ui(ui, &status.path, &mut actions);
-    super::record_panel::record_ui(
-        ui,
-        &mut view.record,
-        status.recording,
-        status.path.duration,
-        &mut actions,
-    );
+    actions.path = super::record_panel::path_ui(ui, &status.path);
+    actions.record =
+        super::record_panel::record_ui(ui, &mut view.record, status.recording, status.path.duration);
     ui.weak("drag: orbit · right/middle drag: pan · wheel: dolly · F: click to focus · H hides the panel");
     actions
 }
@@ -248,7 +234,7 @@ fn passes_contents(
     ui.separator();
     actions.time = clock_ui(ui, status.clock);
     ui.separator();
-    super::record_panel::record_ui(ui, &mut view.record, status.recording, 0.0, &mut actions);
+    actions.record = super::record_panel::record_ui(ui, &mut view.record, status.recording, 0.0);
     ui.weak("keys go to the shader while it reads the keyboard (then Esc quits, F5 restarts, F12 saves)");
     actions
 }

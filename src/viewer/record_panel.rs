@@ -1,11 +1,27 @@
 //! The panel's camera path and record sections: keys, play, and the record control with
 //! its progress.
 
-use super::panel::{PanelActions, PathStatus};
 use super::recording::{RecordFormat, RecordSettings};
 
+/// The camera path, as the panel shows it.
+pub struct PathStatus {
+    pub keys: usize,
+    /// The last key's time.
+    pub duration: f64,
+    pub playing: bool,
+}
+
+/// What the path's buttons asked for.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PathActions {
+    pub add_key: bool,
+    pub play: bool,
+    pub clear: bool,
+}
+
 /// The camera path: how many keys and how long, add a key, play, clear.
-pub fn path_ui(ui: &mut egui::Ui, path: &PathStatus, actions: &mut PanelActions) {
+pub fn path_ui(ui: &mut egui::Ui, path: &PathStatus) -> PathActions {
+    let mut actions = PathActions::default();
     let summary = match path.keys {
         0 => "camera path: no keys".to_string(),
         1 => "camera path: 1 key".to_string(),
@@ -16,21 +32,22 @@ pub fn path_ui(ui: &mut egui::Ui, path: &PathStatus, actions: &mut PanelActions)
         actions.add_key =
             ui.button("add key (K)").on_hover_text("a key at the current view, 2 s after the last").clicked();
         let play = if path.playing { "stop path (L)" } else { "play path (L)" };
-        actions.play_path = ui.add_enabled(path.keys > 0, egui::Button::new(play)).clicked();
-        actions.clear_path = ui.add_enabled(path.keys > 0, egui::Button::new("clear keys")).clicked();
+        actions.play = ui.add_enabled(path.keys > 0, egui::Button::new(play)).clicked();
+        actions.clear = ui.add_enabled(path.keys > 0, egui::Button::new("clear keys")).clicked();
     });
+    actions
 }
 
 /// The record control: format, length and frame rate, then the button, or the progress
 /// and a cancel button while a recording runs. `path_seconds` is the camera path's
-/// length, offered as the recording's.
+/// length, offered as the recording's. True when the button (record, or cancel) was
+/// clicked.
 pub fn record_ui(
     ui: &mut egui::Ui,
     settings: &mut RecordSettings,
     recording: Option<(u32, u32)>,
     path_seconds: f64,
-    actions: &mut PanelActions,
-) {
+) -> bool {
     if let Some((done, total)) = recording {
         let fraction = done as f32 / total.max(1) as f32;
         let text = match done {
@@ -39,8 +56,7 @@ pub fn record_ui(
             _ => format!("recording: {done} of {total} frames"),
         };
         ui.add(egui::ProgressBar::new(fraction).text(text));
-        actions.record = ui.button("cancel recording (V)").clicked();
-        return;
+        return ui.button("cancel recording (V)").clicked();
     }
     ui.horizontal(|ui| {
         egui::ComboBox::from_id_salt("record format").selected_text(settings.format.label()).show_ui(
@@ -55,12 +71,14 @@ pub fn record_ui(
         ui.add(egui::DragValue::new(&mut settings.fps).range(1.0..=240.0).speed(1.0).suffix(" fps"));
     });
     ui.horizontal(|ui| {
-        actions.record = ui
+        let record = ui
             .button("record (V)")
             .on_hover_text("records the view offline from 0 s, frame by frame, into the working folder")
             .clicked();
         if path_seconds > 0.0 && ui.button("length of the path").clicked() {
             settings.seconds = path_seconds;
         }
-    });
+        record
+    })
+    .inner
 }

@@ -491,7 +491,7 @@ impl Running {
             specialisable: self.renderer.declares_override("HAS_SPHERES"),
             auto: self.scene.auto,
             decisions: &self.decisions,
-            path: panel::PathStatus {
+            path: super::record_panel::PathStatus {
                 keys: self.path.keys.len(),
                 duration: self.path.duration(),
                 playing: self.path.playing,
@@ -581,13 +581,13 @@ impl Running {
         if actions.save_view {
             self.save_view();
         }
-        if actions.add_key {
+        if actions.path.add_key {
             self.add_camera_key();
         }
-        if actions.play_path {
+        if actions.path.play {
             self.toggle_path();
         }
-        if actions.clear_path {
+        if actions.path.clear {
             self.clear_path();
         }
         if actions.record {
