@@ -194,6 +194,7 @@ enum BenchName {
     Passes,
     Shapes,
     Record,
+    Startup,
 }
 
 /// The options of `raysandbox bench`.
@@ -429,6 +430,7 @@ fn run_bench(args: BenchArgs) -> Result<()> {
         (Some(BenchName::Specialise), _) => bench_specialise(frames, report),
         (Some(BenchName::Shapes), _) => bench_shapes(frames, report),
         (Some(BenchName::Record), _) => bench_record(frames, report),
+        (Some(BenchName::Startup), _) => bench_startup(report),
         (Some(BenchName::Viewer), Some(runs)) => {
             let mut args =
                 vec![format!("--width={width}"), format!("--height={height}"), format!("--frames={frames}")];
@@ -605,6 +607,21 @@ fn bench_record(frames: usize, report: Option<PathBuf>) -> Result<()> {
     let readback_ms = bench::record::readback_ms(&gpu, 20)?;
     let markdown = bench::record::record_markdown(&rows, frames, readback_ms, &gpu.adapter_summary());
     bench::publish(report.as_deref(), "record.md", "Recording", &markdown)
+}
+
+/// `bench startup`: pipeline build times per example scene, and a whole 1080p render.
+fn bench_startup(report: Option<PathBuf>) -> Result<()> {
+    let gpu = Gpu::headless()?;
+    let rows = bench::startup::startup_bench(&gpu)?;
+    let exe = std::env::current_exe().context("cannot find this program to time a render")?;
+    let out = std::env::temp_dir().join(format!("raysandbox-startup-{}.png", std::process::id()));
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes/default.toml");
+    let (scene, out_arg) = (scene.to_string_lossy().into_owned(), out.to_string_lossy().into_owned());
+    let args = ["render", "--scene", &scene, "--width", "1920", "--height", "1080", "--out", &out_arg];
+    let render_ms = bench::startup::process_ms(&exe, &args, 3);
+    let _ = std::fs::remove_file(&out);
+    let markdown = bench::startup::startup_markdown(&rows, render_ms, &gpu.adapter_summary());
+    bench::publish(report.as_deref(), "startup.md", "Start-up", &markdown)
 }
 
 /// `bench specialise`: specialised pipelines against the generic one.

@@ -210,6 +210,19 @@ pub(crate) struct Pipeline {
     pub glsl: bool,
     /// How long it took to build: naga validation, wgpu and the driver's compile.
     pub build_time: Duration,
+    /// Where that time went.
+    pub stages: BuildStages,
+}
+
+/// Where a pipeline's build time went.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BuildStages {
+    /// Parsing and validating with naga, reflecting the parameters and constants.
+    pub naga: Duration,
+    /// Translating to SPIR-V once under the panic guard ([`check_spirv`]).
+    pub spirv_check: Duration,
+    /// wgpu: its own validation and SPIR-V, then the driver's compile of the pipeline.
+    pub wgpu: Duration,
 }
 
 /// What [`build_pipeline`] found in the shader besides the pipeline.
@@ -288,10 +301,13 @@ pub(crate) fn build_pipeline(
     let glsl = shader.dialect.is_glsl();
     let fragment_entry = if glsl { crate::glsl::ENTRY_POINT } else { "fs_main" };
     let checking = Instant::now();
+    let naga_time = checking - started;
     shader
         .guarded("translating the shader to SPIR-V", || check_spirv(&bound, fragment_entry, &constants))?
         .map_err(RenderError::Pipeline)?;
-    log::debug!("SPIR-V check in {:.1} ms", checking.elapsed().as_secs_f64() * 1e3);
+    let building = Instant::now();
+    let spirv_check = building - checking;
+    log::debug!("SPIR-V check in {:.1} ms", spirv_check.as_secs_f64() * 1e3);
     // wgpu runs the same translation again (its own options) and the driver's compile:
     // guarded too, for the panic the check above did not meet.
     crate::guard::guarded("wgpu", "building the pipeline", || {
@@ -299,8 +315,9 @@ pub(crate) fn build_pipeline(
     })
     .map_err(|error| RenderError::Shader(shader.internal(error)))?
     .map(|(pipeline, accumulating)| {
+        let stages = BuildStages { naga: naga_time, spirv_check, wgpu: building.elapsed() };
         (
-            Pipeline { pipeline, accumulating, glsl, build_time: started.elapsed() },
+            Pipeline { pipeline, accumulating, glsl, build_time: started.elapsed(), stages },
             Reflected { params, overrides },
         )
     })

@@ -118,13 +118,8 @@ pub fn record(args: RecordArgs) -> Result<()> {
     };
     // Composed first: a bad scene or shader fails before any file is made.
     let mut prepared = setup.prepare()?;
-    if matches!(target, Target::Mp4(_)) && (width.is_none() || height.is_none()) {
-        // A side derived from the film's aspect is made even for H.264; one asked for
-        // is checked as given.
-        let derived = [width.is_none(), height.is_none()];
-        let even = |s: u32, derived: bool| if derived { (s & !1).max(2) } else { s };
-        let [w, h] = prepared.frame.resolution;
-        prepared.frame.resolution = [even(w, derived[0]), even(h, derived[1])];
+    if matches!(target, Target::Mp4(_)) {
+        prepared.frame.resolution = even_where_derived(prepared.frame.resolution, [width, height]);
     }
     let size = prepared.frame.resolution;
     target.check_size(size).map_err(anyhow::Error::msg)?;
@@ -154,13 +149,7 @@ pub fn record(args: RecordArgs) -> Result<()> {
     if let Err(e) = handler {
         log::warn!("Ctrl+C will stop the recording without finishing the file: {e}");
     }
-    let bar = indicatif::ProgressBar::new(u64::from(timing.frames));
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:32} {pos}/{len} frames  {per_sec}  {elapsed} elapsed, {eta} left",
-        )
-        .expect("the template is valid"),
-    );
+    let bar = progress_bar(timing.frames);
     let recorded = raysandbox::record::record(&gpu, prepared, timing, alpha, open, &cancel, |n| {
         bar.set_position(u64::from(n));
     });
@@ -181,4 +170,23 @@ pub fn record(args: RecordArgs) -> Result<()> {
     }
     eprintln!("wrote {} frames to {what} ({w}x{h}, {fps} fps)", recorded.frames);
     Ok(())
+}
+
+/// `size` with each side that was not `asked` for (derived from the film's aspect) made
+/// even, as H.264 needs; a side asked for is checked as given.
+fn even_where_derived(size: [u32; 2], asked: [Option<u32>; 2]) -> [u32; 2] {
+    let even = |s: u32, asked: Option<u32>| if asked.is_none() { (s & !1).max(2) } else { s };
+    [even(size[0], asked[0]), even(size[1], asked[1])]
+}
+
+/// The terminal's progress bar: frames, frames per second, time spent and left.
+fn progress_bar(frames: u32) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(u64::from(frames));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:32} {pos}/{len} frames  {per_sec}  {elapsed} elapsed, {eta} left",
+        )
+        .expect("the template is valid"),
+    );
+    bar
 }

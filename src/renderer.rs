@@ -94,6 +94,8 @@ pub struct PipelineBuild {
     pub accuracy: Accuracy,
     /// How long its build took (when it was built, not when it came from the cache).
     pub build_time: Duration,
+    /// Where that time went.
+    pub stages: crate::pipeline::BuildStages,
     /// It came from the cache: nothing was compiled for it this time.
     pub cached: bool,
 }
@@ -166,6 +168,7 @@ impl Renderer {
             features: key.features,
             accuracy: key.accuracy,
             build_time: pipeline.build_time,
+            stages: pipeline.stages,
             cached: false,
         };
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -398,6 +401,7 @@ impl Renderer {
             features: key.features,
             accuracy: key.accuracy,
             build_time: pipeline.build_time,
+            stages: pipeline.stages,
             cached,
         };
     }

@@ -40,6 +40,7 @@ pub mod shape_scale;
 pub mod shapes;
 mod shared;
 pub mod specialise;
+pub mod startup;
 pub mod sweeps;
 
 pub use accuracy::{AccuracyRow, REFERENCE_SAMPLES, SAMPLE_VARIANTS, accuracy_bench, all_variants};

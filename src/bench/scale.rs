@@ -121,14 +121,16 @@ pub fn scale_markdown(rows: &[ScaleRow], adapter: &str) -> String {
     let _ = writeln!(out);
     let _ = writeln!(
         out,
-        "| triangles | BVH ms/frame | brute force ms/frame | build ms | nodes | depth | GPU bytes/triangle |"
+        "| triangles | BVH ms/frame | BVH Mrays/s (primary) | brute force ms/frame | build ms | nodes | depth | GPU bytes/triangle |"
     );
-    let _ = writeln!(out, "|---:|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(out, "|---:|---:|---:|---:|---:|---:|---:|---:|");
     for r in rows {
         let brute = r.brute_ms.map_or("—".to_string(), |ms| significant(ms, 3));
+        // One primary ray a pixel; the shadow rays come on top.
+        let mrays = f64::from(w) * f64::from(h) / (r.bvh_ms * 1e3);
         let _ = writeln!(
             out,
-            "| {} | {} | {brute} | {} | {} | {} | {:.0} |",
+            "| {} | {} | {mrays:.2} | {brute} | {} | {} | {} | {:.0} |",
             r.triangles,
             significant(r.bvh_ms, 3),
             significant(r.build_ms, 3),

@@ -118,16 +118,19 @@ struct Sample {
     gpu_wait: f64,
 }
 
-const BENCH_PHASES: [&str; 5] = [
+const BENCH_PHASES: [&str; 6] = [
     "panel hidden, tracing every frame",
     "panel shown (lean style: no shadows), tracing every frame",
     "panel shown (lean style, no anti-aliasing feathering), tracing every frame",
     "panel shown (egui default style), tracing every frame",
-    "panel shown (lean style), only the panel changes",
+    "panel shown (lean style), repainted, nothing on it changes",
+    "panel shown (lean style), its values change every frame",
 ];
 
-/// The phase in which only the panel changes (no camera change, no trace expected).
+/// The phases from which on nothing is traced: only the panel is drawn again.
 const PANEL_ONLY_PHASE: usize = 4;
+/// The phase whose panel shows a new value every frame (the draft camera's `from`).
+const PANEL_CHANGES_PHASE: usize = 5;
 
 /// Frames at the start of each phase that are not counted: they pay for style changes
 /// and warm-up.
@@ -169,7 +172,7 @@ impl ViewerBench {
         for (k, name) in BENCH_PHASES.iter().enumerate() {
             let window = median(self.samples[k].iter().map(|s| s.window));
             let (traces, [w, h]) = (self.traces[k], self.sizes[k]);
-            if k == PANEL_ONLY_PHASE {
+            if k >= PANEL_ONLY_PHASE {
                 let _ = writeln!(out, "| {name} | – | {window:.2} | – | – | {traces} |");
                 continue;
             }
@@ -180,6 +183,15 @@ impl ViewerBench {
                 self.ratio(k)
             );
         }
+        let _ = writeln!(out);
+        let _ = writeln!(
+            out,
+            "The panel's cost while the image animates: panel shown / panel hidden, each as window over \
+             offscreen, {:.2} (lean style). The panel's painting is kept in a texture and painted again \
+             only when what it shows changes; its lines that change every frame (rate, traces, clock) are \
+             refreshed four times a second.",
+            self.ratio(1) / self.ratio(0)
+        );
         let _ = writeln!(out);
         let _ = writeln!(
             out,
@@ -202,8 +214,7 @@ impl ViewerBench {
             );
         }
         // One line for scripts (`bench viewer --runs`): the ratio of each tracing phase.
-        let ratios: Vec<f64> =
-            (0..BENCH_PHASES.len()).filter(|k| *k != PANEL_ONLY_PHASE).map(|k| self.ratio(k)).collect();
+        let ratios: Vec<f64> = (0..PANEL_ONLY_PHASE).map(|k| self.ratio(k)).collect();
         let stages: Vec<[f64; 6]> = (0..BENCH_PHASES.len())
             .map(|k| {
                 let m = |f: fn(&Sample) -> f64| median(self.samples[k].iter().map(f));
@@ -238,12 +249,18 @@ impl Script for ViewerBench {
                     egui.tessellation_options_mut(|o| o.feathering = true);
                     egui.all_styles_mut(|s| *s = egui::Style::default());
                 }
-                PANEL_ONLY_PHASE => lean_style(egui),
+                PANEL_ONLY_PHASE | PANEL_CHANGES_PHASE => lean_style(egui),
                 _ => {}
             }
         }
-        if self.phase == PANEL_ONLY_PHASE {
-            // Only the panel changes: egui repaints, the camera stays.
+        if self.phase == PANEL_CHANGES_PHASE {
+            // A value on the panel changes, not the drawn camera: no trace.
+            // Quarter steps are exact in binary, so the drag value shows them as they are
+            // and does not report an edit (which would commit the draft and trace).
+            view.draft.from.x += 0.25;
+            egui.request_repaint();
+        } else if self.phase >= PANEL_ONLY_PHASE {
+            // egui repaints, nothing changes.
             egui.request_repaint();
         } else {
             // A camera move too small to see: a full trace, like a real drag.
@@ -262,7 +279,7 @@ impl Script for ViewerBench {
             self.offscreen = Some(target.expect("a target of the window's trace size"));
         }
         self.sizes[self.phase] = size;
-        let paired = (self.phase != PANEL_ONLY_PHASE).then(|| {
+        let paired = (self.phase < PANEL_ONLY_PHASE).then(|| {
             let target = self.offscreen.as_ref().expect("created above");
             let params = FrameParams::new(frame.camera, size).expect("the drawn camera is valid");
             let start = Instant::now();

@@ -4,12 +4,14 @@
 //!
 //! When the image fills the window at render scale 1 in the surface's own format, the
 //! frame is a texture copy; otherwise one render pass clears the window, blits the
-//! image into the image area's viewport and paints egui.
+//! image into the image area's viewport and puts egui's painting on top, painted again
+//! only when it changed ([`OverlayCache`]).
 
 use raysandbox::gpu::Gpu;
 use raysandbox::pipeline::DISPLAY_ENCODED_FORMAT;
 use raysandbox::renderer::{FrameParams, RenderExtras, Renderer};
 
+use super::overlay_cache::OverlayCache;
 use super::view::ImageArea;
 
 /// One trace target: the texture, and the bind groups that read it.
@@ -41,6 +43,9 @@ pub struct Compositor {
     flipping_blit_pipeline: wgpu::RenderPipeline,
     blit_layout: wgpu::BindGroupLayout,
     egui: egui_wgpu::Renderer,
+    /// egui's last painting, and the surface format it paints in.
+    overlay: OverlayCache,
+    format: wgpu::TextureFormat,
     /// egui textures to free after the next submitted frame.
     textures_to_free: Vec<egui::TextureId>,
     trace: Option<TracePair>,
@@ -100,6 +105,8 @@ impl Compositor {
             flipping_blit_pipeline,
             blit_layout,
             egui,
+            overlay: OverlayCache::new(device, format),
+            format,
             textures_to_free: Vec::new(),
             trace: None,
         }
@@ -215,6 +222,9 @@ impl Compositor {
     /// Uploads egui's new textures and schedules the freed ones. Call before a frame
     /// may be skipped, so that no upload is lost.
     pub fn update_textures(&mut self, gpu: &Gpu, mut delta: egui::TexturesDelta) {
+        if !delta.set.is_empty() || !delta.free.is_empty() {
+            self.overlay.textures_changed();
+        }
         for (id, images) in delta.set.drain() {
             for image in images {
                 self.egui.update_texture(&gpu.device, &gpu.queue, id, &image);
@@ -223,8 +233,9 @@ impl Compositor {
         self.textures_to_free.extend(delta.free.drain());
     }
 
-    /// Puts the traced image into `area` of `target` (the surface texture) and paints
-    /// the overlay on top. Returns the command buffers egui needs submitted first.
+    /// Puts the traced image into `area` of `target` (the surface texture) and the
+    /// overlay on top, painting it first if it changed. Returns the command buffers egui
+    /// needs submitted first.
     pub fn compose(
         &mut self,
         gpu: &Gpu,
@@ -232,7 +243,7 @@ impl Compositor {
         target: &wgpu::Texture,
         copy_allowed: bool,
         area: ImageArea,
-        overlay: &Overlay,
+        overlay: Overlay,
     ) -> Vec<wgpu::CommandBuffer> {
         let surface_size = [target.width(), target.height()];
         let image = self.trace.as_ref().filter(|_| !area.is_empty()).map(|p| (p, &p.targets[p.shown]));
@@ -257,9 +268,14 @@ impl Compositor {
             size_in_pixels: surface_size,
             pixels_per_point: overlay.pixels_per_point,
         };
-        let buffers =
-            self.egui.update_buffers(&gpu.device, &gpu.queue, encoder, &overlay.paint_jobs, &screen);
-        if copied && overlay.paint_jobs.is_empty() {
+        let empty = overlay.paint_jobs.is_empty();
+        let mut buffers = Vec::new();
+        if self.overlay.is_stale(&overlay.paint_jobs, &screen) {
+            let jobs = overlay.paint_jobs;
+            buffers = self.egui.update_buffers(&gpu.device, &gpu.queue, encoder, &jobs, &screen);
+            self.overlay.paint(&gpu.device, encoder, &self.egui, self.format, jobs, &screen);
+        }
+        if copied && empty {
             return buffers;
         }
         let view = target.create_view(&Default::default());
@@ -297,7 +313,7 @@ impl Compositor {
             pass.set_bind_group(0, &shown.blit, &[]);
             pass.draw(0..3, 0..1);
         }
-        self.egui.render(&mut pass, &overlay.paint_jobs, &screen);
+        self.overlay.composite(&mut pass);
         buffers
     }
 

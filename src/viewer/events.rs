@@ -45,6 +45,11 @@ pub enum Event {
         /// The camera's lens radius (0: the pinhole) and focus distance.
         aperture: f64,
         focus: f64,
+        /// Primary rays of the trace: pixels × samples.
+        rays: u64,
+        /// Millions of primary rays a second at the last GPU-timed trace (`None` without
+        /// timestamp queries, or before the first reading).
+        mrays_per_s: Option<f64>,
     },
     /// Progressive accumulation reached its last frame.
     AccumulationComplete { frames: u32 },
@@ -205,10 +210,12 @@ mod tests {
             accuracy: Accuracy::default(),
             aperture: 0.0,
             focus: 6.0,
+            rays: 8,
+            mrays_per_s: None,
         };
         assert_eq!(
             serde_json::to_string(&trace).unwrap(),
-            r#"{"event":"trace","size":[4,2],"accumulated":1,"accuracy":{"sphere":"lecture","triangle":"cramer","offset":"fixed","samples":1,"depth":5,"fresnel":"schlick","accel":"bvh","quadric":"lecture","torus":"closed","implicit":"sphere-trace","steps":128,"gradient":"fixed","epsilon":5,"omega":16},"aperture":0.0,"focus":6.0}"#
+            r#"{"event":"trace","size":[4,2],"accumulated":1,"accuracy":{"sphere":"lecture","triangle":"cramer","offset":"fixed","samples":1,"depth":5,"fresnel":"schlick","accel":"bvh","quadric":"lecture","torus":"closed","implicit":"sphere-trace","steps":128,"gradient":"fixed","epsilon":5,"omega":16},"aperture":0.0,"focus":6.0,"rays":8,"mrays_per_s":null}"#
         );
         let location = Location::from_span("a.wgsl", "\n\nfn x( {", 8..9);
         let failed =

@@ -2,6 +2,7 @@
 //! status) and the error overlay over the image. The panel only reports what the user
 //! asked for ([`PanelActions`]); the viewer applies it.
 
+use super::live_lines::LiveLines;
 use super::record_panel::{PathActions, PathStatus};
 use std::time::{Duration, Instant};
 
@@ -49,8 +50,8 @@ pub struct Status<'a> {
     /// The shader can accumulate frames (it declares the `PROGRESSIVE` knob).
     pub can_accumulate: bool,
     pub accumulated: u32,
-    pub stats: &'a Stats,
-    pub timer: Option<&'a GpuTimer>,
+    /// The frame rate, the traces and the clock, as last refreshed.
+    pub live: &'a LiveLines,
     pub gpu: &'a Gpu,
     pub message: &'a Option<(String, Instant)>,
     pub clock: &'a Clock,
@@ -200,7 +201,7 @@ fn panel_contents(
         actions.params_changed = params_ui(ui, layout, values);
     }
     ui.separator();
-    actions.time = clock_ui(ui, clock);
+    actions.time = clock_ui(ui, clock, &status.live.clock);
     ui.separator();
     actions.path = super::record_panel::path_ui(ui, &status.path);
     actions.record =
@@ -232,7 +233,7 @@ fn passes_contents(
     ui.separator();
     status_ui(ui, status);
     ui.separator();
-    actions.time = clock_ui(ui, status.clock);
+    actions.time = clock_ui(ui, status.clock, &status.live.clock);
     ui.separator();
     actions.record = super::record_panel::record_ui(ui, &mut view.record, status.recording, 0.0);
     ui.weak("keys go to the shader while it reads the keyboard (then Esc quits, F5 restarts, F12 saves)");
@@ -241,19 +242,32 @@ fn passes_contents(
 
 /// The status lines: frame rate and times, the trace, the adapter, the BVH, the
 /// pipeline, a scene loading, and the last message.
-fn status_ui(ui: &mut egui::Ui, status: &Status<'_>) {
-    let Status { stats, timer, gpu, message, .. } = *status;
-    let info = gpu.adapter.get_info();
+/// The status's lines that change with every frame, as they would read now: the rate,
+/// the traces, the clock ([`LiveLines`] shows them a few times a second). `rays` are
+/// the primary rays of a trace (pixels × samples), for the GPU's rate.
+pub fn live_lines(stats: &Stats, timer: Option<&GpuTimer>, rays: u64, clock: &Clock) -> [String; 3] {
     let gpu_ms = match timer {
-        Some(timer) => timer.ms().map_or("pending".to_string(), |ms| format!("{ms:.2} ms")),
+        Some(timer) => timer.ms().map_or("pending".to_string(), |ms| {
+            format!("{ms:.2} ms ({:.1} Mrays/s)", super::stats::mrays_per_s(rays, ms))
+        }),
         None => "n/a (no timestamp queries)".to_string(),
     };
     let fps = stats.fps().map_or("idle".to_string(), |fps| format!("{fps:.1} fps"));
-    ui.label(format!("{fps}, frame {:.2} ms CPU, last trace {gpu_ms} GPU", stats.cpu_ms));
-    ui.label(format!(
-        "trace {}x{}, {} traces in {} frames",
-        stats.trace_size[0], stats.trace_size[1], stats.traces, stats.frames
-    ));
+    [
+        format!("{fps}, frame {:.2} ms CPU, last trace {gpu_ms} GPU", stats.cpu_ms),
+        format!(
+            "trace {}x{}, {} traces in {} frames",
+            stats.trace_size[0], stats.trace_size[1], stats.traces, stats.frames
+        ),
+        format!("time {:.2} s, frame {}", clock.seconds(), clock.frame),
+    ]
+}
+
+fn status_ui(ui: &mut egui::Ui, status: &Status<'_>) {
+    let Status { live, gpu, message, .. } = *status;
+    let info = gpu.adapter.get_info();
+    ui.label(&live.rate);
+    ui.label(&live.traces);
     ui.label(format!("{} ({:?})", info.name, info.backend));
     if status.passes.is_some() {
         return message_ui(ui, message);
@@ -288,9 +302,9 @@ fn message_ui(ui: &mut egui::Ui, message: &Option<(String, Instant)>) {
 }
 
 /// The clock: its time and frame, and pause, step and reset; what was asked of it.
-fn clock_ui(ui: &mut egui::Ui, clock: &Clock) -> Option<TimeControl> {
+fn clock_ui(ui: &mut egui::Ui, clock: &Clock, line: &str) -> Option<TimeControl> {
     let mut time = None;
-    ui.label(format!("time {:.2} s, frame {}", clock.seconds(), clock.frame));
+    ui.label(line);
     ui.horizontal_wrapped(|ui| {
         let pause = if clock.running() { "pause (Space)" } else { "resume (Space)" };
         if ui.button(pause).clicked() {

@@ -23,6 +23,7 @@ use super::camera_path::CameraPath;
 use super::compositor::{Compositor, Overlay};
 use super::error_view::{ErrorView, error_size};
 use super::events::{Event, EventLog};
+use super::live_lines::LiveLines;
 use super::recording::Recording;
 use super::script::{FrameDone, Script};
 use super::widgets::Widgets;
@@ -39,7 +40,7 @@ use super::panel::{self, PanelActions, Selected, Status};
 use super::reload::{Reload, SceneSource, ShaderOrigin};
 use super::selection::{self, MaterialEdits, Selection};
 use super::site_input::SiteInput;
-use super::stats::{FrameStages, GpuTimer, Laps, Stats};
+use super::stats::{FrameStages, GpuTimer, Laps, Stats, mrays_per_s, primary_rays};
 use super::surface::{Acquired, WindowSurface};
 use super::view::{Clock, ImageArea, ImageKey, MAX_ACCUMULATED, ViewState};
 use super::{UserEvent, ViewerOptions};
@@ -93,6 +94,8 @@ pub struct Running {
     path: CameraPath,
     /// The recording running on its worker, if one is.
     recording: Option<Recording>,
+    /// The panel's lines that change every frame, as shown.
+    live: LiveLines,
     /// The object clicked last, and the panel's edits of materials.
     selection: Option<Selection>,
     material_edits: MaterialEdits,
@@ -195,6 +198,7 @@ impl Running {
             params,
             path,
             recording: None,
+            live: LiveLines::default(),
             selection: None,
             material_edits: MaterialEdits::default(),
             reload,
@@ -446,7 +450,7 @@ impl Running {
             &frame.texture,
             self.surface.takes_copies,
             self.view.image_area,
-            &overlay,
+            overlay,
         );
         buffers.push(encoder.finish());
         laps.stages.record = laps.lap();
@@ -476,12 +480,14 @@ impl Running {
         let mut image_rect = egui::Rect::NOTHING;
         let mut errors = self.reload.errors();
         errors.extend(self.graph.iter().flat_map(GraphView::errors));
+        let rays = primary_rays(self.stats.trace_size, self.renderer.accuracy().samples);
+        let [rate, traces, clock] = panel::live_lines(&self.stats, self.timer.as_ref(), rays, &self.clock);
+        let catch_up = self.live.refresh(Instant::now(), rate, traces, clock);
         let status = Status {
             accuracy: self.renderer.accuracy(),
             can_accumulate: self.can_accumulate(),
             accumulated: self.accumulated,
-            stats: &self.stats,
-            timer: self.timer.as_ref(),
+            live: &self.live,
             gpu: &self.gpu,
             message: &self.message,
             clock: &self.clock,
@@ -530,6 +536,10 @@ impl Running {
             Some(delay) if delay < Duration::from_secs(3600) => Some(Instant::now() + delay),
             _ => None,
         };
+        // The live lines are behind: draw again when they may change.
+        if let Some(at) = catch_up {
+            self.repaint_at = Some(self.repaint_at.map_or(at, |r| r.min(at)));
+        }
         let ppp = output.pixels_per_point;
         self.view.set_image_area(physical_area(image_rect, ppp, self.surface.size()));
         if actions.material_changed
@@ -744,7 +754,11 @@ impl Running {
         let accuracy = self.renderer.accuracy();
         let camera = &self.view.camera;
         let (aperture, focus) = (camera.lens.aperture, camera.focus_distance());
-        self.events.emit(Event::Trace { size, accumulated: self.accumulated, accuracy, aperture, focus });
+        let rays = primary_rays(size, accuracy.samples);
+        let rate = self.timer.as_ref().and_then(|t| t.ms()).map(|ms| mrays_per_s(rays, ms));
+        let accumulated = self.accumulated;
+        let trace = Event::Trace { size, accumulated, accuracy, aperture, focus, rays, mrays_per_s: rate };
+        self.events.emit(trace);
         if self.view.accumulate && self.can_accumulate() && self.accumulated == MAX_ACCUMULATED {
             self.events.emit(Event::AccumulationComplete { frames: MAX_ACCUMULATED });
         }

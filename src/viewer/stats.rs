@@ -230,3 +230,13 @@ impl GpuTimer {
         });
     }
 }
+
+/// Primary rays of a trace of `size` at `samples` per pixel.
+pub fn primary_rays(size: [u32; 2], samples: u32) -> u64 {
+    u64::from(size[0]) * u64::from(size[1]) * u64::from(samples)
+}
+
+/// Millions of rays a second: `rays` in `ms` milliseconds.
+pub fn mrays_per_s(rays: u64, ms: f64) -> f64 {
+    rays as f64 / (ms * 1e3)
+}
