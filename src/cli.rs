@@ -195,6 +195,7 @@ enum BenchName {
     Shapes,
     Record,
     Startup,
+    Limit,
 }
 
 /// The options of `raysandbox bench`.
@@ -431,6 +432,7 @@ fn run_bench(args: BenchArgs) -> Result<()> {
         (Some(BenchName::Shapes), _) => bench_shapes(frames, report),
         (Some(BenchName::Record), _) => bench_record(frames, report),
         (Some(BenchName::Startup), _) => bench_startup(report),
+        (Some(BenchName::Limit), _) => bench_limit(frames, report),
         (Some(BenchName::Viewer), Some(runs)) => {
             let mut args =
                 vec![format!("--width={width}"), format!("--height={height}"), format!("--frames={frames}")];
@@ -607,6 +609,25 @@ fn bench_record(frames: usize, report: Option<PathBuf>) -> Result<()> {
     let readback_ms = bench::record::readback_ms(&gpu, 20)?;
     let markdown = bench::record::record_markdown(&rows, frames, readback_ms, &gpu.adapter_summary());
     bench::publish(report.as_deref(), "record.md", "Recording", &markdown)
+}
+
+/// `bench limit`: the adapter's peak test rates and the tracer's share of them.
+fn bench_limit(frames: usize, report: Option<PathBuf>) -> Result<()> {
+    let gpu = Gpu::headless()?;
+    let frames = frames.clamp(1, 10);
+    let peak = bench::limit::peak(&gpu, frames)?;
+    let mut rows = Vec::new();
+    let builtin = raysandbox::loader::builtin();
+    let torus = raysandbox::fixtures::torus_scene(100_000);
+    for (case, mut scene) in
+        [("Whitted showcase (built-in)", builtin), ("100k-triangle torus (bench scale)", torus)]
+    {
+        // Both through the tree, so that the reference counts the walk the GPU makes.
+        scene.accuracy.accel = raysandbox::accuracy::Accel::Bvh;
+        rows.push(bench::limit::achieved(&gpu, case, &scene, frames)?);
+    }
+    let markdown = bench::limit::limit_markdown(&peak, &rows, &gpu.adapter_summary());
+    bench::publish(report.as_deref(), "limit.md", "The machine's limit", &markdown)
 }
 
 /// `bench startup`: pipeline build times per example scene, and a whole 1080p render.

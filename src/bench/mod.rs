@@ -33,6 +33,7 @@ pub mod bounces;
 pub mod convergence;
 pub mod frames;
 pub mod implicits;
+pub mod limit;
 pub mod passes;
 pub mod record;
 pub mod scale;

@@ -332,6 +332,8 @@ pub use whitted::{
 };
 use whitted::{Traced, trace};
 
+/// Counts of the walks' tests, for `bench limit`.
+pub mod counters;
 mod traversal;
 pub use traversal::{
     BOX_MISS_F32, BOX_ROBUST_F32, BOX_ROBUST_F64, MIN_DIRECTION_COMPONENT, box_entry, hits_f32,

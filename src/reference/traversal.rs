@@ -285,8 +285,12 @@ pub(crate) fn walk_any(
                     );
                     continue;
                 }
-                (true, false) | (false, true) => {
-                    index = if enters(left) { left } else { right };
+                (true, false) => {
+                    index = left;
+                    continue;
+                }
+                (false, true) => {
+                    index = right;
                     continue;
                 }
                 (false, false) => {}
@@ -332,12 +336,17 @@ fn closest_hit_bvh(frame: &Frame, bvh: &Bvh, ray: &PreparedRay, t_min: f64, t_ma
         return hit;
     }
     let (o, inv) = (ray.ray.origin, ray.inverse_direction);
+    super::counters::ray();
     walk_closest(
         |i| (bvh.nodes[i].left_or_first, bvh.nodes[i].count),
         &bvh.primitives,
         t_max,
-        |i, t| box_entry(&bvh.nodes[i].bounds, o, inv, t_min, t),
+        |i, t| {
+            super::counters::box_test();
+            box_entry(&bvh.nodes[i].bounds, o, inv, t_min, t)
+        },
         |p, _| {
+            super::counters::primitive_test();
             hit = closer_primitive(frame, ray, p, t_min, hit);
             hit.t
         },
@@ -352,11 +361,18 @@ fn occluded_bvh(frame: &Frame, bvh: &Bvh, ray: &PreparedRay, t_max: f64) -> bool
     }
     let (o, inv) = (ray.ray.origin, ray.inverse_direction);
     let none = Hit { t: t_max, kind: HitKind::None, index: 0, beta: 0.0, gamma: 0.0 };
+    super::counters::ray();
     walk_any(
         |i| (bvh.nodes[i].left_or_first, bvh.nodes[i].count),
         &bvh.primitives,
-        |i| box_entry(&bvh.nodes[i].bounds, o, inv, 0.0, t_max).is_some(),
-        |p| closer_primitive(frame, ray, p, 0.0, none).t < t_max,
+        |i| {
+            super::counters::box_test();
+            box_entry(&bvh.nodes[i].bounds, o, inv, 0.0, t_max).is_some()
+        },
+        |p| {
+            super::counters::primitive_test();
+            closer_primitive(frame, ray, p, 0.0, none).t < t_max
+        },
     )
 }
 
