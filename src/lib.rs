@@ -46,6 +46,7 @@ pub mod bvh;
 pub mod camera;
 pub mod check;
 pub mod compare;
+pub mod dead_code;
 pub mod dialect;
 pub mod error_view;
 pub mod features;

@@ -298,6 +298,23 @@ pub(crate) fn build_pipeline(
         shader_constants(&module, shader, pipeline_constants(key.output, key.accuracy, key.features))?;
     let mut bound = module;
     bind_uniforms_as_storage(&mut bound);
+    // The knobs' constants applied and the code they switch off removed, so that the
+    // driver compiles only what this pipeline runs (src/dead_code.rs). Should that fail,
+    // the module goes to wgpu whole, with its constants, as before.
+    let pruning = shader.guarded("removing the code the constants switch off", || {
+        crate::dead_code::specialised(&bound, &constants)
+    });
+    let (bound, constants) = match pruning {
+        Ok(Ok((pruned, _))) => (pruned, Vec::new()),
+        Ok(Err(error)) => {
+            log::warn!("building the whole shader: {error}");
+            (bound, constants)
+        }
+        Err(error) => {
+            log::warn!("building the whole shader: {error}");
+            (bound, constants)
+        }
+    };
     let glsl = shader.dialect.is_glsl();
     let fragment_entry = if glsl { crate::glsl::ENTRY_POINT } else { "fs_main" };
     let checking = Instant::now();
