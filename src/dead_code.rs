@@ -250,14 +250,52 @@ fn pruned(module: &Module, function: &Function, known: &Known, block: Block) -> 
             },
             other => other,
         };
+        let ends = diverges(&statement);
         out.push(statement, span);
+        if ends {
+            // What follows a break, continue, return or kill in the same block never runs
+            // (a loop that a constant bound ends at once keeps only its `break`).
+            break;
+        }
     }
     out
 }
 
+/// Whether control never passes `statement` to the one after it.
+fn diverges(statement: &Statement) -> bool {
+    match statement {
+        Statement::Break | Statement::Continue | Statement::Return { .. } | Statement::Kill => true,
+        Statement::Block(inner) => inner.last().is_some_and(diverges),
+        _ => false,
+    }
+}
+
+/// The value of a `u32` expression made of constants: a literal, a constant, and
+/// `select` on a constant condition.
+fn constant_u32(
+    module: &Module,
+    function: &Function,
+    known: &Known,
+    expression: Handle<Expression>,
+) -> Option<u32> {
+    match function.expressions[expression] {
+        Expression::Literal(Literal::U32(v)) => Some(v),
+        Expression::Constant(c) => match module.global_expressions[module.constants[c].init] {
+            Expression::Literal(Literal::U32(v)) => Some(v),
+            _ => None,
+        },
+        Expression::Select { condition, accept, reject } => {
+            let taken = if constant_bool(module, function, known, condition)? { accept } else { reject };
+            constant_u32(module, function, known, taken)
+        }
+        _ => None,
+    }
+}
+
 /// The value of a boolean expression that does not depend on anything but constants:
-/// a literal, a constant, a load of a `known` local, `!`, and `&&` or `||` where one
-/// side decides (so `false && x` is false whatever `x` is).
+/// a literal, a constant, a load of a `known` local, `!`, `&&` or `||` where one side
+/// decides (so `false && x` is false whatever `x` is), and `<` on `u32`s where the
+/// right side is a constant 0 or both are constants.
 fn constant_bool(
     module: &Module,
     function: &Function,
@@ -276,6 +314,15 @@ fn constant_bool(
             _ => None,
         },
         Expression::Unary { op: UnaryOperator::LogicalNot, expr } => value(expr).map(|b| !b),
+        // A loop over `select(0u, count, HAS_X)` things with HAS_X false: `i < 0u`.
+        Expression::Binary { op: BinaryOperator::Less, left, right } => {
+            let number = |e| constant_u32(module, function, known, e);
+            match (number(left), number(right)) {
+                (Some(a), Some(b)) => Some(a < b),
+                (_, Some(0)) => Some(false),
+                _ => None,
+            }
+        }
         Expression::Binary { op: BinaryOperator::LogicalAnd, left, right } => {
             match (value(left), value(right)) {
                 (Some(false), _) | (_, Some(false)) => Some(false),
@@ -303,6 +350,7 @@ override FAST: bool = true;
 override DEPTH: u32 = 2u;
 fn expensive(x: f32) -> f32 { return sqrt(x) * 2.0; }
 fn cheap(x: f32) -> f32 { return x; }
+fn looped(x: f32) -> f32 { return x * 0.5; }
 @fragment
 fn fs_main(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> {
     var v = p.x;
@@ -312,6 +360,10 @@ fn fs_main(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> {
         v = cheap(v);
     }
     if DEPTH > 3u || FAST { v += 1.0; }
+    let count = select(0u, u32(p.y), !FAST);
+    for (var i = 0u; i < count; i += 1u) {
+        v = looped(v);
+    }
     return vec4<f32>(v);
 }";
 
@@ -324,14 +376,15 @@ fn fs_main(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> {
     }
 
     /// With FAST, `!FAST && …` is false whatever the pixel, so `expensive` is never
-    /// called and goes; without it, the branch depends on the pixel and both stay.
+    /// called and goes, and so does `looped`, in a loop over `select(0u, …, !FAST)`
+    /// things; without FAST, both depend on the pixel and stay.
     #[test]
     fn a_branch_the_constants_switch_off_goes_with_what_only_it_calls() {
         let (fast, _) = specialised(&module(), &[("FAST", 1.0)]).unwrap();
         assert_eq!(names(&fast), ["cheap"]);
         assert!(fast.overrides.is_empty(), "the overrides became constants");
         let (slow, _) = specialised(&module(), &[("FAST", 0.0)]).unwrap();
-        assert_eq!(names(&slow), ["expensive", "cheap"]);
+        assert_eq!(names(&slow), ["expensive", "cheap", "looped"]);
     }
 
     #[test]

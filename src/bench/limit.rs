@@ -171,7 +171,7 @@ pub fn limit_markdown(peak: &Peak, rows: &[Achieved], adapter: &str) -> String {
     let _ = writeln!(out);
     let _ = writeln!(
         out,
-        "| scene | ms/frame | rays walked | box tests | primitive tests | M box tests/s | of peak | M primitive tests/s | of triangle peak |"
+        "| scene | ms/frame | rays walked | box tests | primitive tests | M box tests a second | of peak | M primitive tests a second | of triangle peak |"
     );
     let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for r in rows {

@@ -125,3 +125,35 @@ fn pipelines_are_cached_per_feature_set_and_knobs() {
     renderer.set_shader(&gpu.device, raysandbox::shader::ComposedShader::builtin()).unwrap();
     assert_eq!(renderer.cached_pipelines(), 1);
 }
+
+/// The names of the functions the driver gets for `scene`: the built-in tracer with the
+/// scene's functions, its knobs' and features' constants applied and the code they
+/// switch off removed (src/dead_code.rs), as the pipeline is built.
+fn functions_built_for(name: &str) -> Vec<String> {
+    use raysandbox::pipeline::pipeline_constants;
+    let path = crate::common::root().join("examples/scenes").join(format!("{name}.toml"));
+    let scene = raysandbox::snapshot::Setup::scene(path).prepare().expect("the scene loads").scene;
+    let shader = raysandbox::shader::ComposedShader::builtin().with_scene_functions(&scene.functions);
+    let (module, _) = shader.validate().expect("the tracer validates");
+    let constants = pipeline_constants(Output::Shaded, scene.accuracy, Features::of(&scene));
+    let (pruned, _) = raysandbox::dead_code::specialised(&module, &constants).expect("it prunes");
+    pruned.functions.iter().filter_map(|(_, f)| f.name.clone()).collect()
+}
+
+/// A pipeline for spheres only does not carry the code of triangles, shapes and
+/// implicit surfaces to the driver, which would inline it all before finding it dead
+/// (on lavapipe that was most of the build: docs/benchmarks.md, "Start-up"); a scene
+/// with shapes keeps theirs. `specialised_and_generic_pipelines_draw_the_same_image…`
+/// shows that what is left draws the same.
+#[test]
+fn code_the_scene_does_not_run_never_reaches_the_driver() {
+    let spheres = functions_built_for("spheres");
+    for gone in ["intersect_shape", "intersect_torus_closed", "intersect_triangle", "shape_surface"] {
+        assert!(!spheres.iter().any(|f| f == gone), "spheres.toml's pipeline has {gone}: {spheres:?}");
+    }
+    assert!(spheres.iter().any(|f| f == "intersect_sphere"), "{spheres:?}");
+    let shapes = functions_built_for("implicit");
+    for kept in ["intersect_shape", "intersect_implicit", "shape_surface"] {
+        assert!(shapes.iter().any(|f| f == kept), "implicit.toml's pipeline lacks {kept}: {shapes:?}");
+    }
+}
