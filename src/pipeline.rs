@@ -281,6 +281,11 @@ impl PipelineCache {
     }
 }
 
+/// Set (to anything), pipelines are built from the whole module with its constants, the
+/// dead code left in (src/dead_code.rs): for measuring what removing it buys
+/// (docs/benchmarks.md, "Start-up"). Nothing else reads it.
+pub const KEEP_DEAD_CODE_ENV: &str = "RAYSANDBOX_KEEP_DEAD_CODE";
+
 /// Builds the pipeline for `shader` and `key`: naga validation first (errors located in
 /// the user's files), then wgpu inside a validation error scope. Also reflects the
 /// shader's params and names its override constants.
@@ -300,12 +305,19 @@ pub(crate) fn build_pipeline(
     bind_uniforms_as_storage(&mut bound);
     // The knobs' constants applied and the code they switch off removed, so that the
     // driver compiles only what this pipeline runs (src/dead_code.rs). Should that fail,
-    // the module goes to wgpu whole, with its constants, as before.
+    // the module goes to wgpu whole, with its constants, as before; so it does with
+    // KEEP_DEAD_CODE_ENV set, to measure the difference.
+    let keep = std::env::var_os(KEEP_DEAD_CODE_ENV).is_some();
     let pruning = shader.guarded("removing the code the constants switch off", || {
-        crate::dead_code::specialised(&bound, &constants)
+        if keep {
+            Err("RAYSANDBOX_KEEP_DEAD_CODE is set".to_string())
+        } else {
+            crate::dead_code::specialised(&bound, &constants)
+        }
     });
     let (bound, constants) = match pruning {
         Ok(Ok((pruned, _))) => (pruned, Vec::new()),
+        Ok(Err(_)) if keep => (bound, constants),
         Ok(Err(error)) => {
             log::warn!("building the whole shader: {error}");
             (bound, constants)
