@@ -253,7 +253,7 @@ fn pruned(module: &Module, function: &Function, known: &Known, block: Block) -> 
         let ends = diverges(&statement);
         out.push(statement, span);
         if ends {
-            // What follows a break, continue, return or kill in the same block never runs
+            // What follows a break, continue or return in the same block never runs
             // (a loop that a constant bound ends at once keeps only its `break`).
             break;
         }
@@ -261,10 +261,12 @@ fn pruned(module: &Module, function: &Function, known: &Known, block: Block) -> 
     out
 }
 
-/// Whether control never passes `statement` to the one after it.
+/// Whether control never passes `statement` to the one after it. (Not `discard`: in
+/// WGSL it demotes the invocation to a helper, which goes on for its neighbours'
+/// derivatives.)
 fn diverges(statement: &Statement) -> bool {
     match statement {
-        Statement::Break | Statement::Continue | Statement::Return { .. } | Statement::Kill => true,
+        Statement::Break | Statement::Continue | Statement::Return { .. } => true,
         Statement::Block(inner) => inner.last().is_some_and(diverges),
         _ => false,
     }
@@ -385,6 +387,26 @@ fn fs_main(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> {
         assert!(fast.overrides.is_empty(), "the overrides became constants");
         let (slow, _) = specialised(&module(), &[("FAST", 0.0)]).unwrap();
         assert_eq!(names(&slow), ["expensive", "cheap", "looped"]);
+    }
+
+    /// After an `if` on a true constant that returns, the rest of the function never
+    /// runs: what only it calls goes.
+    #[test]
+    fn code_after_a_return_that_always_happens_goes() {
+        let source = "
+override EARLY: bool = true;
+fn late(x: f32) -> f32 { return x * 3.0; }
+fn shade(x: f32) -> f32 {
+    if EARLY { return x; }
+    return late(x);
+}
+@fragment
+fn fs_main(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> { return vec4<f32>(shade(p.x)); }";
+        let module = naga::front::wgsl::parse_str(source).unwrap();
+        let (early, _) = specialised(&module, &[]).unwrap();
+        assert_eq!(names(&early), ["shade"]);
+        let (late, _) = specialised(&module, &[("EARLY", 0.0)]).unwrap();
+        assert_eq!(names(&late), ["late", "shade"]);
     }
 
     #[test]
