@@ -583,6 +583,19 @@ pub fn fullscreen_pipeline_with(
     format: wgpu::TextureFormat,
     constants: &[(&str, f64)],
 ) -> wgpu::RenderPipeline {
+    fullscreen_pipeline_blended(device, label, stages, layout, format, constants, None)
+}
+
+/// [`fullscreen_pipeline_with`] blending what it draws with `blend` (`None`: replacing).
+pub fn fullscreen_pipeline_blended(
+    device: &wgpu::Device,
+    label: &str,
+    stages: Stages<'_>,
+    layout: &wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+    constants: &[(&str, f64)],
+    blend: Option<wgpu::BlendState>,
+) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
@@ -599,11 +612,7 @@ pub fn fullscreen_pipeline_with(
             module: stages.fragment,
             entry_point: Some(stages.fragment_entry),
             compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
+            targets: &[Some(wgpu::ColorTargetState { format, blend, write_mask: wgpu::ColorWrites::ALL })],
         }),
         multiview_mask: None,
         cache: None,

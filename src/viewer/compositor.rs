@@ -100,12 +100,13 @@ impl Compositor {
         let blit_pipeline = blit("blit pipeline", false);
         let flipping_blit_pipeline = blit("flipping blit pipeline", true);
         let egui = egui_wgpu::Renderer::new(device, format, egui_wgpu::RendererOptions::default());
+        let overlay = OverlayCache::new(device, format, &blit_layout);
         Compositor {
+            overlay,
             blit_pipeline,
             flipping_blit_pipeline,
             blit_layout,
             egui,
-            overlay: OverlayCache::new(device, format),
             format,
             textures_to_free: Vec::new(),
             trace: None,

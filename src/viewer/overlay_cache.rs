@@ -63,8 +63,13 @@ fn same_jobs(a: &[egui::ClippedPrimitive], b: &[egui::ClippedPrimitive]) -> bool
 }
 
 impl OverlayCache {
-    /// The blended pipeline for a window of `format`.
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> OverlayCache {
+    /// The blended pipeline for a window of `format`; `layout` is the compositor's blit
+    /// layout (one texture read with `textureLoad`), which the overlay's texture shares.
+    pub fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        layout: &wgpu::BindGroupLayout,
+    ) -> OverlayCache {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("overlay.wgsl"),
             source: wgpu::ShaderSource::Wgsl(raysandbox::builtin_shaders::text(
@@ -72,22 +77,9 @@ impl OverlayCache {
                 include_str!("../../shaders/overlay.wgsl"),
             )),
         });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("overlay layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("overlay pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
+            bind_group_layouts: &[Some(layout)],
             immediate_size: 0,
         });
         let premultiplied = wgpu::BlendComponent {
@@ -95,32 +87,16 @@ impl OverlayCache {
             dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
             operation: wgpu::BlendOperation::Add,
         };
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("overlay pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: Some(wgpu::BlendState { color: premultiplied, alpha: premultiplied }),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        OverlayCache { pipeline, layout, painted: None, textures_changed: true }
+        let pipeline = raysandbox::pipeline::fullscreen_pipeline_blended(
+            device,
+            "overlay pipeline",
+            raysandbox::pipeline::Stages::of(&module),
+            &pipeline_layout,
+            format,
+            &[],
+            Some(wgpu::BlendState { color: premultiplied, alpha: premultiplied }),
+        );
+        OverlayCache { pipeline, layout: layout.clone(), painted: None, textures_changed: true }
     }
 
     /// egui uploaded or freed a texture: the next frame paints again.
