@@ -196,6 +196,7 @@ enum BenchName {
     Record,
     Startup,
     Limit,
+    Walk,
 }
 
 /// The options of `raysandbox bench`.
@@ -209,6 +210,8 @@ struct BenchArgs {
     /// Markdown report, a CSV and a PNG plot (see --report).
     /// `scale` times tori of 1 to 1M triangles at 640x360, BVH against brute force, and
     /// writes scale.md, scale.csv and scale.png (see --report).
+    /// `walk` times the BVH walk alone on a 99k-triangle sphere filling the image and
+    /// covering a third (a section of `scale`), and writes walk.md.
     /// `specialise` times pipelines specialised for the scene against the generic one
     /// on three scenes and writes specialise.md (see --report).
     /// `auto` runs the sweeps behind the `auto` knobs' thresholds and writes auto.md.
@@ -433,6 +436,7 @@ fn run_bench(args: BenchArgs) -> Result<()> {
         (Some(BenchName::Record), _) => bench_record(frames, report),
         (Some(BenchName::Startup), _) => bench_startup(report),
         (Some(BenchName::Limit), _) => bench_limit(frames, report),
+        (Some(BenchName::Walk), _) => bench_walk(frames, report),
         (Some(BenchName::Viewer), Some(runs)) => {
             let mut args =
                 vec![format!("--width={width}"), format!("--height={height}"), format!("--frames={frames}")];
@@ -558,10 +562,12 @@ fn bench_accuracy(frames: usize, report: Option<PathBuf>) -> Result<()> {
 fn bench_scale(frames: usize, report: Option<PathBuf>) -> Result<()> {
     let gpu = Gpu::headless()?;
     let rows = bench::scale_bench(&gpu, frames.clamp(1, 10), &bench::scale::SCALE_COUNTS)?;
+    let walk = bench::walk_bench(&gpu, frames.clamp(1, 10))?;
     let shapes = bench::shape_scale_bench(&gpu, frames.clamp(1, 10), &bench::shape_scale::SHAPE_COUNTS)?;
     let markdown = format!(
-        "{}\n## Shapes\n\n{}",
+        "{}\n## The walk's targets\n\n{}\n## Shapes\n\n{}",
         bench::scale_markdown(&rows, &gpu.adapter_summary()),
+        bench::walk_markdown(&walk, &gpu.adapter_summary()),
         bench::shape_scale_markdown(&shapes, &gpu.adapter_summary())
     );
     bench::publish(report.as_deref(), "scale.md", "Growth with the triangle count", &markdown)?;
@@ -571,6 +577,19 @@ fn bench_scale(frames: usize, report: Option<PathBuf>) -> Result<()> {
         eprintln!("wrote scale.csv and scale.png to {}", dir.display());
     }
     Ok(())
+}
+
+/// `bench walk`: `bench scale`'s targets for the BVH walk alone (a 99k-triangle sphere
+/// filling the image and covering a third), quick enough to compare changes to the walk.
+fn bench_walk(frames: usize, report: Option<PathBuf>) -> Result<()> {
+    let gpu = Gpu::headless()?;
+    let rows = bench::walk_bench(&gpu, frames.clamp(1, 10))?;
+    bench::publish(
+        report.as_deref(),
+        "walk.md",
+        "The BVH walk",
+        &bench::walk_markdown(&rows, &gpu.adapter_summary()),
+    )
 }
 
 /// `bench auto`: the sweeps behind `auto`'s thresholds.
@@ -626,7 +645,12 @@ fn bench_limit(frames: usize, report: Option<PathBuf>) -> Result<()> {
         scene.accuracy.accel = raysandbox::accuracy::Accel::Bvh;
         rows.push(bench::limit::achieved(&gpu, case, &scene, frames)?);
     }
-    let markdown = bench::limit::limit_markdown(&peak, &rows, &gpu.adapter_summary());
+    let loads = bench::loads::load_rates(&gpu, frames)?;
+    let markdown = format!(
+        "{}\n## Memory\n\n{}",
+        bench::limit::limit_markdown(&peak, &rows, &gpu.adapter_summary()),
+        bench::loads::loads_markdown(&loads)
+    );
     bench::publish(report.as_deref(), "limit.md", "The machine's limit", &markdown)
 }
 

@@ -240,6 +240,65 @@ pub fn torus_scene(n: usize) -> Scene {
     scene
 }
 
+/// A radius-1 sphere at the origin tessellated along latitude and longitude: `rings`
+/// bands from pole to pole, `2 * rings` segments around, so 4 * rings * (rings - 1)
+/// triangles (a fan at each pole, two triangles a cell between). 158 rings give 99,224.
+pub fn mesh_sphere(rings: usize, material: u32) -> Vec<Triangle> {
+    let rings = rings.max(2);
+    let segments = 2 * rings;
+    let point = |ring: usize, segment: usize| {
+        let theta = std::f64::consts::PI * ring as f64 / rings as f64;
+        let phi = std::f64::consts::TAU * (segment % segments) as f64 / segments as f64;
+        DVec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
+    };
+    let mut triangles = Vec::with_capacity(4 * rings * (rings - 1));
+    for ring in 0..rings {
+        for segment in 0..segments {
+            let (a, b) = (point(ring, segment), point(ring + 1, segment));
+            let (c, d) = (point(ring + 1, segment + 1), point(ring, segment + 1));
+            // The poles' cells are triangles: a == d at the north pole, b == c at the south.
+            if ring > 0 {
+                triangles.push(Triangle { vertices: [a, c, d], normals: None, material });
+            }
+            if ring + 1 < rings {
+                triangles.push(Triangle { vertices: [a, b, c], normals: None, material });
+            }
+        }
+    }
+    triangles
+}
+
+/// The 16:9 default film's half diagonal, one unit behind the pinhole.
+fn half_diagonal(film: &Film) -> f64 {
+    0.5 * film.width.hypot(film.height) / film.distance
+}
+
+/// The BVH walk's benchmark scene (`bench scale`): [`mesh_sphere`] of `rings` rings seen
+/// head on from the distance at which it covers `coverage` of the image, one point light
+/// with shadows, the robust forms. A coverage of 1 or more fills the image (the
+/// silhouette 5% past the film's corners); below, the silhouette is a disc of that
+/// share of the film's area, which fits the 16:9 film up to 0.44.
+pub fn mesh_sphere_scene(rings: usize, coverage: f64) -> Scene {
+    let film = Film::default();
+    let radius_on_film = if coverage >= 1.0 {
+        1.05 * half_diagonal(&film)
+    } else {
+        let area = film.width * film.height / (film.distance * film.distance);
+        (coverage.max(0.0) * area / std::f64::consts::PI).sqrt().min(0.5 * film.height / film.distance)
+    };
+    // The silhouette's half angle a has tan a = radius_on_film and sin a = 1 / distance.
+    let distance = radius_on_film.hypot(1.0) / radius_on_film.max(1e-6);
+    let camera = look(DVec3::new(0.0, 0.0, distance), DVec3::ZERO, film);
+    let mut scene = test_scene(camera, Vec::new(), mesh_sphere(rings, 0));
+    scene.lights = vec![Light {
+        kind: LightKind::Point { position: DVec3::new(2.0, 4.0, 3.0) },
+        color: DVec3::ONE,
+        intensity: 25.0,
+    }];
+    scene.accuracy = Accuracy { samples: 1, ..REFERENCE_ACCURACY };
+    scene
+}
+
 /// A square field of `n` analytic tori (the shape, not triangles: [`ShapeKind::Torus`]),
 /// each turned its own way, over an endless floor, seen from above at an angle, one point
 /// light with shadows, the robust forms: how the frame time grows with the shape count,

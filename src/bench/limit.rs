@@ -70,6 +70,18 @@ fn peak_ms(gpu: &Gpu, target: &Offscreen, test: u32, coherent: bool, iterations:
         target.format(),
         &constants,
     );
+    time_fullscreen(gpu, target, &pipeline, None, frames)
+}
+
+/// The median milliseconds of `frames` draws of `pipeline`'s fullscreen triangle into
+/// `target` (after one that pays for the driver's compile), with `bind_group` at group 0.
+pub(super) fn time_fullscreen(
+    gpu: &Gpu,
+    target: &Offscreen,
+    pipeline: &wgpu::RenderPipeline,
+    bind_group: Option<&wgpu::BindGroup>,
+    frames: usize,
+) -> f64 {
     let draw = || {
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("limit") });
@@ -90,13 +102,16 @@ fn peak_ms(gpu: &Gpu, target: &Offscreen, test: u32, coherent: bool, iterations:
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&pipeline);
+            pass.set_pipeline(pipeline);
+            if let Some(group) = bind_group {
+                pass.set_bind_group(0, group, &[]);
+            }
             pass.draw(0..3, 0..1);
         }
         gpu.queue.submit([encoder.finish()]);
         let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
     };
-    draw(); // The first frame pays for the driver's compile.
+    draw();
     let mut times: Vec<f64> = (0..frames.max(1))
         .map(|_| {
             let start = Instant::now();

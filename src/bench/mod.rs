@@ -34,6 +34,7 @@ pub mod convergence;
 pub mod frames;
 pub mod implicits;
 pub mod limit;
+pub mod loads;
 pub mod passes;
 pub mod record;
 pub mod scale;
@@ -43,6 +44,7 @@ mod shared;
 pub mod specialise;
 pub mod startup;
 pub mod sweeps;
+pub mod walk;
 
 pub use accuracy::{AccuracyRow, REFERENCE_SAMPLES, SAMPLE_VARIANTS, accuracy_bench, all_variants};
 pub use accuracy_report::{accuracy_csv, accuracy_markdown, accuracy_plot, accuracy_targets};
@@ -57,6 +59,7 @@ pub use shape_scale::{ShapeScaleRow, shape_scale_bench, shape_scale_markdown};
 pub use shapes::{shape_bench, shape_variants, shapes_markdown};
 pub use shared::{publish, write_report};
 pub use specialise::{SpecialiseRow, specialise_bench, specialise_markdown};
+pub use walk::{WalkRow, walk_bench, walk_markdown};
 
 /// `x` with `digits` significant figures, for report tables: rates that span orders of
 /// magnitude (0.0412 and 27.7 Mrays/s) keep their precision, where a fixed number of
