@@ -43,6 +43,21 @@ fn intersect_sphere(ray: Ray, sphere: Sphere, t_min: f32, t_max: f32) -> f32 {
     return intersect_sphere_lecture(ray, sphere, t_min, t_max);
 }
 
+// The discriminant the form SPHERE_FORM selects decides a hit by (for the ray
+// inspector, shaders/inspect.wgsl): the lecture's b^2 - 4ac, or the stable form's
+// r^2 - |f_perpendicular|^2. Positive for a hit.
+fn sphere_discriminant(ray: Ray, sphere: Sphere) -> f32 {
+    let f = ray.origin - sphere.center;
+    let a = dot(ray.direction, ray.direction);
+    if SPHERE_FORM == SPHERE_STABLE {
+        let perpendicular = f + (-dot(f, ray.direction) / a) * ray.direction;
+        return sphere.radius * sphere.radius - dot(perpendicular, perpendicular);
+    }
+    let b = 2.0 * dot(ray.direction, f);
+    let c = dot(f, f) - sphere.radius * sphere.radius;
+    return b * b - 4.0 * a * c;
+}
+
 // The lecture's ray-sphere intersection: (d.d) t^2 + 2 d.f t + (f.f - r^2) = 0 with
 // f = o - c, solved with the quadratic formula. A tangent ray (discriminant 0) is a miss.
 // Loses all precision when |f| >> r: b^2 and 4ac cancel.
@@ -276,6 +291,7 @@ fn closest_hit_brute(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
     // A kind the scene has none of is not in the pipeline (HAS_*, docs/design.md §10).
     let sphere_count = select(0u, frame.sphere_count, HAS_SPHERES);
     let triangle_count = select(0u, frame.triangle_count, HAS_TRIANGLES);
+    inspect_count(0u, sphere_count + triangle_count);
     for (var i = 0u; i < sphere_count; i += 1u) {
         let t = intersect_sphere(plain, spheres[i], t_min, hit.t);
         if t < hit.t {
@@ -297,11 +313,13 @@ fn occluded_brute(ray: PreparedRay, t_max: f32) -> bool {
     let sphere_count = select(0u, frame.sphere_count, HAS_SPHERES);
     let triangle_count = select(0u, frame.triangle_count, HAS_TRIANGLES);
     for (var i = 0u; i < sphere_count; i += 1u) {
+        inspect_count(0u, 1u);
         if intersect_sphere(plain, spheres[i], 0.0, t_max) < t_max {
             return true;
         }
     }
     for (var i = 0u; i < triangle_count; i += 1u) {
+        inspect_count(0u, 1u);
         if intersect_triangle(ray, triangles[i], 0.0, t_max).x < t_max {
             return true;
         }
@@ -369,6 +387,7 @@ fn bvh_is_empty() -> bool {
 // that the lanes of a SIMD group run the primitive tests together.
 fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
     var hit = Hit(t_max, HIT_NONE, 0u, 0.0, 0.0);
+    inspect_count(select(1u, 0u, bvh_is_empty()), 0u);
     if bvh_is_empty() || box_entry(ray, bvh_nodes[0], t_min, t_max) == BOX_MISS {
         return hit;
     }
@@ -403,6 +422,7 @@ fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
             }
             let t_left = box_entry(ray, bvh_nodes[left], t_min, hit.t);
             let t_right = box_entry(ray, bvh_nodes[right], t_min, hit.t);
+            inspect_count(2u, 0u);
             if t_left != BOX_MISS && t_right != BOX_MISS {
                 let left_first = t_left <= t_right;
                 index = select(right, left, left_first);
@@ -416,6 +436,7 @@ fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
                 break;
             }
         }
+        inspect_count(0u, count);
         for (var k = first; k < first + count; k += 1u) {
             hit = closer_primitive(ray, bvh_primitives[k], t_min, hit);
         }
@@ -431,6 +452,7 @@ fn closest_hit_bvh(ray: PreparedRay, t_min: f32, t_max: f32) -> Hit {
 // Whether anything lies on the ray in (0, t_max), through the BVH: the first hit ends
 // the walk. The same walk as `closest_hit_bvh`, in no particular order.
 fn occluded_bvh(ray: PreparedRay, t_max: f32) -> bool {
+    inspect_count(select(1u, 0u, bvh_is_empty()), 0u);
     if bvh_is_empty() || box_entry(ray, bvh_nodes[0], 0.0, t_max) == BOX_MISS {
         return false;
     }
@@ -461,6 +483,7 @@ fn occluded_bvh(ray: PreparedRay, t_max: f32) -> bool {
             }
             let enter_left = box_entry(ray, bvh_nodes[left], 0.0, t_max) != BOX_MISS;
             let enter_right = box_entry(ray, bvh_nodes[right], 0.0, t_max) != BOX_MISS;
+            inspect_count(2u, 0u);
             if enter_left && enter_right {
                 index = left;
                 stack[top] = right;
@@ -472,6 +495,7 @@ fn occluded_bvh(ray: PreparedRay, t_max: f32) -> bool {
             }
         }
         for (var k = first; k < first + count; k += 1u) {
+            inspect_count(0u, 1u);
             if closer_primitive(ray, bvh_primitives[k], 0.0, none).t < t_max {
                 return true;
             }

@@ -30,6 +30,9 @@ const OUTPUT_DISTANCE: u32 = 2u;
 // 3 = white where the hit distance or the shaded colour is NaN or infinite, tested on
 // the bits, which a compiler that assumes finite floats cannot fold away.
 const OUTPUT_NON_FINITE: u32 = 3u;
+// 4 = the shaded image, and the ray inspector's log of one pixel (shaders/inspect.wgsl's
+// INSPECT).
+const OUTPUT_INSPECT: u32 = 4u;
 
 // The accuracy knobs (docs/design.md §6.5): pipeline-overridable constants, so the variant
 // not chosen is folded away when the pipeline is built and costs nothing.
@@ -141,6 +144,8 @@ struct Surface {
 #include "shapes.wgsl"
 #include "implicits.wgsl"
 #include "scene_functions.wgsl"
+// The ray inspector's log: nothing in a pipeline without INSPECT.
+#include "inspect.wgsl"
 
 // Flips `n` to the side the ray comes from: surfaces are two-sided.
 fn face_forward(n: vec3<f32>, direction: vec3<f32>) -> vec3<f32> {
@@ -279,7 +284,10 @@ fn direct_light(ray: Ray, surface: Surface, material: Material) -> vec3<f32> {
             continue;
         }
         let shadow = Ray(offset_origin(surface.position, surface.geometric_normal), to_light);
-        if occluded(shadow, distance) {
+        let record = inspect_begin(RAY_SHADOW, inspect_current, 0u, shadow, vec3<f32>(0.0));
+        let blocked = occluded(shadow, distance);
+        inspect_shadow(record, i, distance, blocked, select(radiance * cosine, vec3<f32>(0.0), blocked));
+        if blocked {
             continue;
         }
         light_sum += radiance * cosine;
@@ -350,6 +358,10 @@ struct Branch {
     ray: Ray,
     weight: vec3<f32>,
     depth: u32,
+    // For the ray inspector (shaders/inspect.wgsl): the record of the ray whose hit
+    // spawned this one, and RAY_REFLECTED or RAY_REFRACTED.
+    parent: u32,
+    kind: u32,
 }
 
 // The most bounces, and the size of the stack of deferred branches: a branch is deferred
@@ -367,7 +379,7 @@ struct Children {
     splits: bool,
 }
 
-fn children(branch: Branch, surface: Surface, material: Material) -> Children {
+fn children(branch: Branch, surface: Surface, material: Material, record: u32) -> Children {
     let ray = branch.ray;
     let weight = branch.weight * material.color;
     let depth = branch.depth + 1u;
@@ -381,15 +393,17 @@ fn children(branch: Branch, surface: Surface, material: Material) -> Children {
         refraction = refract_direction(ray.direction, n, eta);
         if !refraction.total {
             reflectance = fresnel_reflectance(-dot(ray.direction, n), refraction.cos_t, eta);
+            inspect_fresnel(record, reflectance);
         }
     }
     if !(reflectance < 1.0) {
-        return Children(Branch(reflected, weight, depth), Branch(reflected, vec3<f32>(0.0), depth), false);
+        let mirrored = Branch(reflected, weight, depth, record, RAY_REFLECTED);
+        return Children(mirrored, Branch(reflected, vec3<f32>(0.0), depth, record, RAY_REFLECTED), false);
     }
     let refracted = Ray(offset_origin(surface.position, -surface.geometric_normal), refraction.direction);
     return Children(
-        Branch(refracted, weight * (1.0 - reflectance), depth),
-        Branch(reflected, weight * reflectance, depth),
+        Branch(refracted, weight * (1.0 - reflectance), depth, record, RAY_REFRACTED),
+        Branch(reflected, weight * reflectance, depth, record, RAY_REFLECTED),
         reflectance > 0.0,
     );
 }
@@ -404,17 +418,24 @@ fn children(branch: Branch, surface: Surface, material: Material) -> Children {
 // §7.1: on lavapipe the bounce code cost the diffuse default scene 1.5x even though no
 // ray ever entered it).
 fn trace(camera: Ray) -> vec3<f32> {
+    let record = inspect_begin(RAY_CAMERA, INSPECT_NONE, 0u, camera, vec3<f32>(1.0));
     let hit = closest_hit(camera, 0.0, NO_HIT);
+    inspect_hit(record, camera, hit);
     if hit.kind == HIT_NONE {
+        inspect_contribution(record, frame.background);
         return frame.background;
     }
     let surface = surface_at(camera, hit);
+    inspect_surface(record, surface);
     let material = materials[surface.material];
+    inspect_current = record;
     let color = material.emission + direct_light(camera, surface, material);
+    inspect_contribution(record, color);
     if DEPTH == 0u || material.kind == MATERIAL_DIFFUSE {
         return color;
     }
-    return color + bounces(children(Branch(camera, vec3<f32>(1.0), 0u), surface, material));
+    let camera_branch = Branch(camera, vec3<f32>(1.0), 0u, INSPECT_NONE, RAY_CAMERA);
+    return color + bounces(children(camera_branch, surface, material, record));
 }
 
 // The colour gathered by the camera ray's children and their descendants: depth first,
@@ -448,17 +469,24 @@ fn bounces_small(first: Children) -> vec3<f32> {
     let max_branches = (2u << depth_limit) - 1u;
     for (var step = 1u; step < max_branches; step += 1u) {
         let ray = branch.ray;
+        let record = inspect_begin(branch.kind, branch.parent, branch.depth, ray, branch.weight);
         let hit = closest_hit(ray, 0.0, NO_HIT);
+        inspect_hit(record, ray, hit);
         // Whether `branch` became one of its children.
         var followed = false;
         if hit.kind == HIT_NONE {
             color += branch.weight * frame.background;
+            inspect_contribution(record, branch.weight * frame.background);
         } else {
             let surface = surface_at(ray, hit);
+            inspect_surface(record, surface);
             let material = materials[surface.material];
-            color += branch.weight * (material.emission + direct_light(ray, surface, material));
+            inspect_current = record;
+            let gathered = branch.weight * (material.emission + direct_light(ray, surface, material));
+            inspect_contribution(record, gathered);
+            color += gathered;
             if branch.depth < depth_limit && material.kind != MATERIAL_DIFFUSE {
-                let spawned = children(branch, surface, material);
+                let spawned = children(branch, surface, material, record);
                 if spawned.splits {
                     stack[pending] = spawned.deferred;
                     pending += 1u;
@@ -491,17 +519,24 @@ fn bounces_large(first: Children) -> vec3<f32> {
     let max_branches = (2u << depth_limit) - 1u;
     for (var step = 1u; step < max_branches; step += 1u) {
         let ray = branch.ray;
+        let record = inspect_begin(branch.kind, branch.parent, branch.depth, ray, branch.weight);
         let hit = closest_hit(ray, 0.0, NO_HIT);
+        inspect_hit(record, ray, hit);
         // Whether `branch` became one of its children.
         var followed = false;
         if hit.kind == HIT_NONE {
             color += branch.weight * frame.background;
+            inspect_contribution(record, branch.weight * frame.background);
         } else {
             let surface = surface_at(ray, hit);
+            inspect_surface(record, surface);
             let material = materials[surface.material];
-            color += branch.weight * (material.emission + direct_light(ray, surface, material));
+            inspect_current = record;
+            let gathered = branch.weight * (material.emission + direct_light(ray, surface, material));
+            inspect_contribution(record, gathered);
+            color += gathered;
             if branch.depth < depth_limit && material.kind != MATERIAL_DIFFUSE {
-                let spawned = children(branch, surface, material);
+                let spawned = children(branch, surface, material, record);
                 if spawned.splits {
                     stack[pending] = spawned.deferred;
                     pending += 1u;
@@ -624,6 +659,7 @@ fn main_image(pixel: vec2<f32>) -> vec4<f32> {
         // Exact: a unorm8 target stores k / 255 as the byte k.
         return unpack4x8unorm(bitcast<u32>(closest_hit(ray, 0.0, NO_HIT).t));
     }
+    inspect_pixel(pixel);
     var color = pixel_color(pixel);
     // Progressive accumulation: the running mean over the frames so far.
     if PROGRESSIVE && frame.accumulated > 0u {

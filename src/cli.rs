@@ -89,6 +89,10 @@ enum Command {
     Check(CheckArgs),
     /// Measure ms/frame and rays/s of the GPU renderer and the CPU reference.
     Bench(BenchArgs),
+    /// Print one pixel's ray tree: every ray's origin, direction, hit, t, hit point,
+    /// normals, barycentrics, discriminant, Fresnel weight, offset and colour, as the
+    /// GPU computed them in f32 beside the f64 reference.
+    Inspect(crate::inspect_cli::InspectArgs),
     /// Write a Shadertoy JSON export as files, one per tab, and a pass manifest
     /// (DIR/passes.toml) naming them and every channel. Writes nothing if any exists.
     Import(ImportArgs),
@@ -292,6 +296,7 @@ pub fn run() -> Result<()> {
         Command::Check(args) => check(args),
         Command::Bench(args) => run_bench(args),
         Command::Import(ImportArgs { json, dir }) => import(&json, &dir),
+        Command::Inspect(args) => crate::inspect_cli::inspect(args),
     }
 }
 

@@ -21,6 +21,9 @@ pub enum Output {
     Distance = 2,
     /// White where the hit distance or the shaded colour is NaN or infinite.
     NonFinite = 3,
+    /// The shaded image, and the ray inspector's log of one pixel's rays (the built-in
+    /// tracer's `INSPECT`, shaders/inspect.wgsl; src/inspect/gpu.rs reads it).
+    Inspect = 4,
 }
 
 /// Why the renderer could not do what was asked.

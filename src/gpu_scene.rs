@@ -274,6 +274,59 @@ impl GpuBvh {
     }
 }
 
+/// The most rays the ray inspector's log holds (shaders/inspect.wgsl's
+/// `INSPECT_MAX_RAYS`).
+pub const INSPECT_MAX_RAYS: usize = 256;
+
+/// Mirrors `struct InspectRay` in shaders/inspect.wgsl (the meaning of each field is
+/// there): one ray of the inspected pixel, as the GPU computed it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuInspectRay {
+    pub origin: [f32; 3],
+    pub kind: u32,
+    pub direction: [f32; 3],
+    pub parent: u32,
+    pub position: [f32; 3],
+    pub t: f32,
+    pub geometric_normal: [f32; 3],
+    pub hit_kind: u32,
+    pub shading_normal: [f32; 3],
+    pub hit_index: u32,
+    pub weight: [f32; 3],
+    pub beta: f32,
+    pub contribution: [f32; 3],
+    pub gamma: f32,
+    pub offset: [f32; 3],
+    pub discriminant: f32,
+    pub depth: u32,
+    pub fresnel: f32,
+    pub box_tests: u32,
+    pub primitive_tests: u32,
+}
+const _: () = assert!(size_of::<GpuInspectRay>() == 144);
+
+/// Mirrors the fields of `struct InspectLog` in shaders/inspect.wgsl before its rays.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuInspectHeader {
+    /// The pixel to inspect, written by the CPU.
+    pub pixel: [u32; 2],
+    /// Rays recorded.
+    pub count: u32,
+    /// Rays past [`INSPECT_MAX_RAYS`], not recorded.
+    pub dropped: u32,
+    /// The camera ray's film position in camera coordinates; w unused.
+    pub film: [f32; 4],
+    /// The inspected ray's colour; w unused.
+    pub color: [f32; 4],
+}
+const _: () = assert!(size_of::<GpuInspectHeader>() == 48);
+
+/// Bytes of the ray inspector's log buffer.
+pub const INSPECT_LOG_BYTES: usize =
+    size_of::<GpuInspectHeader>() + INSPECT_MAX_RAYS * size_of::<GpuInspectRay>();
+
 /// The largest f32 at or below `x`.
 pub fn round_down(x: f64) -> f32 {
     let f = x as f32;

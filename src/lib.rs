@@ -21,7 +21,8 @@
 //!   [`renderer::Renderer::render`]), [`gpu`] (adapters, offscreen targets, readback);
 //! - tools: [`accumulation`], [`multipass`] (Shadertoy's passes and channels on the
 //!   GPU), [`snapshot`] (headless renders and screenshot tests), [`record`] (frame
-//!   sequences offline: PNGs, GIF, a pipe), [`bench`].
+//!   sequences offline: PNGs, GIF, a pipe), [`inspect`] (one pixel's rays, GPU beside
+//!   f64), [`bench`].
 
 //! # Example
 //!
@@ -59,6 +60,7 @@ pub mod glsl_scan;
 pub mod gpu;
 pub mod gpu_scene;
 pub mod guard;
+pub mod inspect;
 pub mod keyboard;
 pub mod knob_kind;
 mod knob_table;

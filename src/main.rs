@@ -2,6 +2,7 @@
 
 mod cli;
 mod cli_values;
+mod inspect_cli;
 mod record_cli;
 mod repeat_bench;
 mod viewer;

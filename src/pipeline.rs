@@ -59,6 +59,9 @@ pub(crate) struct Layouts {
     /// The previous frame of an accumulating f32 target.
     accumulation: History,
     pub params: wgpu::BindGroupLayout,
+    /// The ray inspector's log ([`INSPECT_GROUP`]), made the first time a pipeline uses it:
+    /// a writable storage buffer in the fragment stage, which only that pipeline needs.
+    inspect: std::sync::OnceLock<wgpu::BindGroupLayout>,
 }
 
 impl Layouts {
@@ -85,7 +88,18 @@ impl Layouts {
             history: History::new(device, true),
             accumulation: History::new(device, false),
             params,
+            inspect: std::sync::OnceLock::new(),
         }
+    }
+
+    /// The layout of the ray inspector's log: one read-write storage buffer.
+    pub fn inspect(&self, device: &wgpu::Device) -> &wgpu::BindGroupLayout {
+        self.inspect.get_or_init(|| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("inspect log layout"),
+                entries: &[layout_entry(0, wgpu::BufferBindingType::Storage { read_only: false })],
+            })
+        })
     }
 
     pub fn history(&self, accumulating: bool) -> &History {
@@ -150,6 +164,20 @@ pub const ACCUMULATION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32
 /// sRGB view of the same texture, so that the window's sRGB surface gets the bytes back.
 pub const DISPLAY_ENCODED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
+/// The bind group of the ray inspector's log (shaders/inspect.wgsl's `inspect_log`).
+pub const INSPECT_GROUP: u32 = 3;
+
+/// Whether `module` still reads or writes the ray inspector's log after its dead code
+/// went: only an `Output::Inspect` pipeline of the built-in tracer does (or any of its
+/// pipelines built whole, with the dead code kept), and only its layout has
+/// [`INSPECT_GROUP`].
+pub(crate) fn uses_inspect_log(module: &naga::Module) -> bool {
+    module.global_variables.iter().any(|(_, g)| {
+        g.name.as_deref() == Some("inspect_log")
+            && g.binding.as_ref().is_some_and(|b| b.group == INSPECT_GROUP)
+    })
+}
+
 /// How the shader's `var<uniform>` blocks (`frame`, `params`) are bound: as read-only
 /// storage buffers, the shader's module rewritten to match ([`bind_uniforms_as_storage`]).
 ///
@@ -212,6 +240,8 @@ pub(crate) struct Pipeline {
     pub build_time: Duration,
     /// Where that time went.
     pub stages: BuildStages,
+    /// Its layout has the ray inspector's log at [`INSPECT_GROUP`] ([`uses_inspect_log`]).
+    pub inspect: bool,
 }
 
 /// Where a pipeline's build time went.
@@ -343,10 +373,10 @@ pub(crate) fn build_pipeline(
         build_wgpu_pipeline(device, layouts, shader, bound, key, &overrides, &constants)
     })
     .map_err(|error| RenderError::Shader(shader.internal(error)))?
-    .map(|(pipeline, accumulating)| {
+    .map(|(pipeline, accumulating, inspect)| {
         let stages = BuildStages { naga: naga_time, spirv_check, wgpu: building.elapsed() };
         (
-            Pipeline { pipeline, accumulating, glsl, build_time: started.elapsed(), stages },
+            Pipeline { pipeline, accumulating, glsl, build_time: started.elapsed(), stages, inspect },
             Reflected { params, overrides },
         )
     })
@@ -438,7 +468,8 @@ fn check_spirv(module: &naga::Module, entry: &str, constants: &[(&str, f64)]) ->
 }
 
 /// The wgpu half of [`build_pipeline`]: shader modules, layout and pipeline inside a
-/// validation error scope. Returns the pipeline and whether it accumulates.
+/// validation error scope. Returns the pipeline, whether it accumulates and whether it writes
+/// the ray inspector's log.
 fn build_wgpu_pipeline(
     device: &wgpu::Device,
     layouts: &Layouts,
@@ -447,8 +478,9 @@ fn build_wgpu_pipeline(
     key: PipelineKey,
     overrides: &[String],
     constants: &[(&str, f64)],
-) -> Result<(wgpu::RenderPipeline, bool), RenderError> {
+) -> Result<(wgpu::RenderPipeline, bool, bool), RenderError> {
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let inspect = uses_inspect_log(&bound);
     let module_label = shader.files.first().map_or("shader".to_string(), |p| p.display().to_string());
     let gpu_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(&module_label),
@@ -478,6 +510,7 @@ fn build_wgpu_pipeline(
             Some(&layouts.scene),
             Some(&layouts.history(accumulating).layout),
             Some(&layouts.params),
+            inspect.then(|| layouts.inspect(device)),
         ],
         immediate_size: 0,
     });
@@ -487,7 +520,7 @@ fn build_wgpu_pipeline(
     };
     let pipeline = fullscreen_pipeline_with(device, "raytrace pipeline", stages, &layout, format, constants);
     match pollster::block_on(scope.pop()) {
-        None => Ok((pipeline, accumulating)),
+        None => Ok((pipeline, accumulating, inspect)),
         Some(error) => Err(RenderError::Pipeline(error.to_string())),
     }
 }
@@ -639,6 +672,7 @@ mod tests {
                 Some("intersect.wgsl") => self.intersect,
                 Some("shapes.wgsl") => crate::shader::SHAPES_WGSL,
                 Some("implicits.wgsl") => crate::shader::IMPLICITS_WGSL,
+                Some("inspect.wgsl") => crate::shader::INSPECT_WGSL,
                 Some("scene_functions.wgsl") => crate::shader::SCENE_FUNCTIONS_WGSL,
                 _ => self.main,
             }

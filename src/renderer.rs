@@ -83,6 +83,34 @@ pub struct Renderer {
     cache: PipelineCache,
     /// How the current pipeline came to be.
     build: PipelineBuild,
+    /// The current pipeline writes the ray inspector's log (an [`Output::Inspect`]
+    /// pipeline of the built-in tracer): `inspect_log` is bound at its group.
+    writes_inspect_log: bool,
+    /// The ray inspector's log, made the first time a pipeline needs it.
+    inspect_log: Option<InspectLog>,
+}
+
+/// The ray inspector's log buffer and its bind group.
+struct InspectLog {
+    buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+impl InspectLog {
+    fn new(device: &wgpu::Device, layouts: &Layouts) -> InspectLog {
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("inspect log"),
+            size: crate::gpu_scene::INSPECT_LOG_BYTES as u64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("inspect log bind group"),
+            layout: layouts.inspect(device),
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+        });
+        InspectLog { buffer, bind_group }
+    }
 }
 
 /// How the current pipeline came to be, for the panel and the log.
@@ -181,6 +209,7 @@ impl Renderer {
         let bvh = scene_bvh(scene, &data, None, None);
         let scene = upload_scene(device, &layouts.scene, &frame_buffer, data, bvh)?;
         let params = params_buffer(device, &layouts.params, reflected.params);
+        let inspect_log = pipeline.inspect.then(|| InspectLog::new(device, &layouts));
         Ok(Renderer {
             pipeline: pipeline.pipeline,
             layouts,
@@ -200,6 +229,8 @@ impl Renderer {
             overrides: reflected.overrides,
             cache,
             build,
+            writes_inspect_log: pipeline.inspect,
+            inspect_log,
         })
     }
 
@@ -235,7 +266,7 @@ impl Renderer {
         self.overrides = reflected.overrides;
         self.accuracy = accuracy;
         self.features = features;
-        self.swap_in(key, pipeline, false);
+        self.swap_in(device, key, pipeline, false);
         Ok(())
     }
 
@@ -386,15 +417,25 @@ impl Renderer {
                     key.features.names().join(", ")
                 );
             }
-            self.swap_in(key, pipeline, cached);
+            self.swap_in(device, key, pipeline, cached);
         }
         self.accuracy = accuracy;
         self.features = features;
         Ok(())
     }
 
-    fn swap_in(&mut self, key: PipelineKey, pipeline: crate::pipeline::Pipeline, cached: bool) {
+    fn swap_in(
+        &mut self,
+        device: &wgpu::Device,
+        key: PipelineKey,
+        pipeline: crate::pipeline::Pipeline,
+        cached: bool,
+    ) {
+        if pipeline.inspect && self.inspect_log.is_none() {
+            self.inspect_log = Some(InspectLog::new(device, &self.layouts));
+        }
         self.pipeline = pipeline.pipeline;
+        self.writes_inspect_log = pipeline.inspect;
         self.accumulating = pipeline.accumulating;
         self.glsl = pipeline.glsl;
         self.build = PipelineBuild {
@@ -431,6 +472,13 @@ impl Renderer {
     }
 
     /// The BVH of the uploaded scene (the same `Arc` for as long as the geometry stays).
+    /// The ray inspector's log buffer ([`crate::gpu_scene::GpuInspectHeader`], then the
+    /// rays) while the pipeline writes it: an [`Output::Inspect`] renderer of the
+    /// built-in tracer.
+    pub fn inspect_log(&self) -> Option<&wgpu::Buffer> {
+        self.inspect_log.as_ref().filter(|_| self.writes_inspect_log).map(|log| &log.buffer)
+    }
+
     pub fn bvh(&self) -> &Arc<GpuBvh> {
         &self.scene.bvh
     }
@@ -481,6 +529,9 @@ impl Renderer {
         let no_history = &self.layouts.history(self.accumulating).none;
         pass.set_bind_group(1, extras.history.unwrap_or(no_history), &[]);
         pass.set_bind_group(PARAMS_GROUP, &self.params.bind_group, &[]);
+        if let Some(log) = self.inspect_log.as_ref().filter(|_| self.writes_inspect_log) {
+            pass.set_bind_group(crate::pipeline::INSPECT_GROUP, &log.bind_group, &[]);
+        }
         pass.draw(0..3, 0..1);
     }
 }

@@ -39,12 +39,16 @@ pub const IMPLICITS_WGSL: &str = include_str!("../shaders/implicits.wgsl");
 /// (src/shader/scene_functions.rs).
 pub const SCENE_FUNCTIONS_WGSL: &str = include_str!("../shaders/scene_functions.wgsl");
 
+/// The ray inspector's log, `#include`d by [`RAYTRACE_WGSL`] (src/inspect/).
+pub const INSPECT_WGSL: &str = include_str!("../shaders/inspect.wgsl");
+
 /// The files the built-in ray tracer includes, by name, embedded.
-pub const BUILTIN_INCLUDES: [(&str, &str); 4] = [
+pub const BUILTIN_INCLUDES: [(&str, &str); 5] = [
     ("intersect.wgsl", INTERSECT_WGSL),
     ("shapes.wgsl", SHAPES_WGSL),
     ("implicits.wgsl", IMPLICITS_WGSL),
     (scene_functions::STAND_IN, SCENE_FUNCTIONS_WGSL),
+    ("inspect.wgsl", INSPECT_WGSL),
 ];
 
 /// The built-in shader's files, embedded: its includes are [`BUILTIN_INCLUDES`], any

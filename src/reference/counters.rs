@@ -49,8 +49,10 @@ pub(super) fn ray() {
 
 pub(super) fn box_test() {
     count(&BOXES);
+    super::inspect_log::count_box();
 }
 
 pub(super) fn primitive_test() {
     count(&PRIMITIVES);
+    super::inspect_log::count_primitive();
 }

@@ -127,6 +127,22 @@ struct Frame<'a> {
 }
 
 impl<'a> Frame<'a> {
+    /// The frame of an image of `scene` from `frame`'s camera, through `bvh`.
+    fn new(scene: &'a Scene, frame: &FrameParams, bvh: Option<&'a Bvh>) -> Frame<'a> {
+        Frame {
+            accuracy: scene.accuracy,
+            basis: frame.basis,
+            film: frame.film,
+            aperture: frame.lens.aperture,
+            // As `FrameUniforms` sends an unresolved focus.
+            focus: frame.lens.focus.unwrap_or(1.0),
+            resolution: frame.resolution,
+            scene,
+            bvh,
+            implicits: implicits::Implicits::of(scene),
+        }
+    }
+
     /// A frame for single rays into `scene`, by brute force (no image, no tree); `None`
     /// for a degenerate camera.
     fn for_rays(scene: &'a Scene) -> Option<Frame<'a>> {
@@ -164,18 +180,7 @@ pub fn render_progressive(
     let [width, height] = frame.resolution;
     // The same tree the GPU gets: `Bvh::build` is deterministic.
     let bvh = (scene.accuracy.accel == Accel::Bvh).then(|| Bvh::of(scene));
-    let f = Frame {
-        accuracy: scene.accuracy,
-        basis: frame.basis,
-        film: frame.film,
-        aperture: frame.lens.aperture,
-        // As `FrameUniforms` sends an unresolved focus.
-        focus: frame.lens.focus.unwrap_or(1.0),
-        resolution: frame.resolution,
-        scene,
-        bvh: bvh.as_ref(),
-        implicits: implicits::Implicits::of(scene),
-    };
+    let f = Frame::new(scene, frame, bvh.as_ref());
     let pixel_count = width as usize * height as usize;
     let mut image = ReferenceImage {
         width,
@@ -204,6 +209,30 @@ pub fn render_progressive(
         progress(&image, row);
     }
     Some(image)
+}
+
+/// The ray inspector's f64 tree of one pixel: its centre ray (sample 0's lens position)
+/// traced with the log on, as shaders/inspect.wgsl's `inspect_pixel` does on the GPU.
+#[derive(Clone, Debug)]
+pub struct Inspected {
+    /// The camera ray's film position in camera coordinates (x, y, film distance).
+    pub film: DVec3,
+    /// The ray's colour.
+    pub color: DVec3,
+    pub rays: Vec<inspect_log::RayRecord>,
+}
+
+/// [`Inspected`] for `pixel` (column, row from the top) of `scene` from `frame`.
+pub fn inspect(scene: &Scene, frame: &FrameParams, pixel: [u32; 2]) -> Inspected {
+    let bvh = (scene.accuracy.accel == Accel::Bvh).then(|| Bvh::of(scene));
+    let f = Frame::new(scene, frame, bvh.as_ref());
+    let (x, y) = (f64::from(pixel[0]) + 0.5, f64::from(pixel[1]) + 0.5);
+    // `camera_ray`'s film position.
+    let (film_x, film_y) = frame.film.point(x, y, frame.resolution);
+    let film = DVec3::new(film_x, film_y, frame.film.distance);
+    let ray = sample_ray(&f, (x, y), (x, y), 0);
+    let (traced, rays) = inspect_log::recording(|| trace(&f, &ray, &mut 0));
+    Inspected { film, color: traced.color, rays }
 }
 
 /// Renders the pixels from index `first` on (row-major) into the slices, on all cores;
@@ -274,6 +303,27 @@ pub fn intersect_sphere_stable(ray: &Ray, sphere: &Sphere, t_min: f64, t_max: f6
     kernels_f64::sphere_stable(ray.origin, ray.direction, sphere.center, sphere.radius, t_min, t_max)
 }
 
+/// Twin of `sphere_discriminant` in the shader: the discriminant of `hit`'s sphere in
+/// the form the knobs select (0 for any other hit).
+fn sphere_discriminant(frame: &Frame, ray: &Ray, hit: &Hit) -> f64 {
+    let Some(sphere) = frame.scene.spheres.get(hit.index).filter(|_| hit.kind == HitKind::Sphere) else {
+        return 0.0;
+    };
+    let f = ray.origin - sphere.center;
+    let a = ray.direction.dot(ray.direction);
+    match frame.accuracy.sphere {
+        SphereForm::Stable => {
+            let perpendicular = f + (-f.dot(ray.direction) / a) * ray.direction;
+            sphere.radius * sphere.radius - perpendicular.dot(perpendicular)
+        }
+        SphereForm::Lecture => {
+            let b = 2.0 * ray.direction.dot(f);
+            let c = f.dot(f) - sphere.radius * sphere.radius;
+            b * b - 4.0 * a * c
+        }
+    }
+}
+
 /// Twin of `intersect_triangle` in the shader: `(t, beta, gamma)` by the form chosen.
 pub fn intersect_triangle(
     form: TriangleForm,
@@ -334,6 +384,7 @@ use whitted::{Traced, trace};
 
 /// Counts of the walks' tests, for `bench limit`.
 pub mod counters;
+pub mod inspect_log;
 mod traversal;
 pub use traversal::{
     BOX_MISS_F32, BOX_ROBUST_F32, BOX_ROBUST_F64, MIN_DIRECTION_COMPONENT, box_entry, hits_f32,
@@ -453,7 +504,7 @@ fn direct_light(frame: &Frame, ray: &Ray, surface: &Surface, material: &Material
     }
     let mut light_sum = frame.scene.ambient;
     let mut highlight = DVec3::ZERO;
-    for light in &frame.scene.lights {
+    for (index, light) in frame.scene.lights.iter().enumerate() {
         let (to_light, distance, radiance);
         match light.kind {
             LightKind::Point { position } => {
@@ -487,7 +538,12 @@ fn direct_light(frame: &Frame, ray: &Ray, surface: &Surface, material: &Material
             direction: to_light,
         };
         *rays += 1;
-        if occluded(frame, &shadow, distance) {
+        let record =
+            inspect_log::begin(inspect_log::RayKind::Shadow, inspect_log::current(), 0, &shadow, DVec3::ZERO);
+        let blocked = occluded(frame, &shadow, distance);
+        let reaching = if blocked { DVec3::ZERO } else { radiance * cosine };
+        inspect_log::shadow(record, index, distance, blocked, reaching);
+        if blocked {
             continue;
         }
         light_sum += radiance * cosine;

@@ -128,6 +128,9 @@ fn any_shape(frame: &Frame, ray: &Ray, shape: &crate::scene::Shape, t_min: f64, 
 
 fn closest_hit_brute(frame: &Frame, ray: &PreparedRay, t_min: f64, t_max: f64) -> Hit {
     let mut hit = Hit { t: t_max, kind: HitKind::None, index: 0, beta: 0.0, gamma: 0.0 };
+    for _ in 0..frame.scene.spheres.len() + frame.scene.triangles.len() {
+        super::inspect_log::count_primitive();
+    }
     for (i, sphere) in frame.scene.spheres.iter().enumerate() {
         let t = intersect_sphere(frame.accuracy.sphere, &ray.ray, sphere, t_min, hit.t);
         if t < hit.t {
@@ -145,11 +148,13 @@ fn closest_hit_brute(frame: &Frame, ray: &PreparedRay, t_min: f64, t_max: f64) -
 
 fn occluded_brute(frame: &Frame, ray: &PreparedRay, t_max: f64) -> bool {
     for sphere in &frame.scene.spheres {
+        super::inspect_log::count_primitive();
         if intersect_sphere(frame.accuracy.sphere, &ray.ray, sphere, 0.0, t_max) < t_max {
             return true;
         }
     }
     for triangle in &frame.scene.triangles {
+        super::inspect_log::count_primitive();
         if intersect_triangle(frame.accuracy.triangle, ray, triangle, 0.0, t_max).x < t_max {
             return true;
         }

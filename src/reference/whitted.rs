@@ -6,6 +6,7 @@
 
 use glam::DVec3;
 
+use super::inspect_log::{self, RayKind};
 use super::{Frame, Hit, HitKind, NO_HIT, Surface, closest_hit, direct_light, offset_origin, surface_at};
 use crate::accuracy::{Fresnel, MAX_DEPTH};
 use crate::camera::Ray;
@@ -67,6 +68,9 @@ struct Branch {
     ray: Ray,
     weight: DVec3,
     depth: u32,
+    /// The ray inspector's record of the ray that spawned this one, and its kind.
+    parent: Option<usize>,
+    kind: RayKind,
 }
 
 /// Twin of the shader's `Children`: what a mirror or glass hit spawns.
@@ -76,7 +80,13 @@ struct Children {
 }
 
 /// Twin of `children` in the shader.
-fn children(frame: &Frame, branch: &Branch, surface: &Surface, material: &Material) -> Children {
+fn children(
+    frame: &Frame,
+    branch: &Branch,
+    surface: &Surface,
+    material: &Material,
+    record: Option<usize>,
+) -> Children {
     let ray = branch.ray;
     let weight = branch.weight * material.color;
     let depth = branch.depth + 1;
@@ -92,8 +102,10 @@ fn children(frame: &Frame, branch: &Branch, surface: &Surface, material: &Materi
         refraction = refract_direction(ray.direction, n, eta);
         if let Some(r) = refraction {
             reflectance = fresnel_reflectance(frame.accuracy.fresnel, -ray.direction.dot(n), r.cos_t, eta);
+            inspect_log::fresnel(record, reflectance);
         }
     }
+    let parent = record;
     match refraction {
         Some(r) if reflectance < 1.0 => {
             let refracted = Ray {
@@ -101,15 +113,26 @@ fn children(frame: &Frame, branch: &Branch, surface: &Surface, material: &Materi
                 direction: r.direction,
             };
             Children {
-                next: Branch { ray: refracted, weight: weight * (1.0 - reflectance), depth },
+                next: Branch {
+                    ray: refracted,
+                    weight: weight * (1.0 - reflectance),
+                    depth,
+                    parent,
+                    kind: RayKind::Refracted,
+                },
                 deferred: (reflectance > 0.0).then_some(Branch {
                     ray: reflected,
                     weight: weight * reflectance,
                     depth,
+                    parent,
+                    kind: RayKind::Reflected,
                 }),
             }
         }
-        _ => Children { next: Branch { ray: reflected, weight, depth }, deferred: None },
+        _ => Children {
+            next: Branch { ray: reflected, weight, depth, parent, kind: RayKind::Reflected },
+            deferred: None,
+        },
     }
 }
 
@@ -123,17 +146,25 @@ pub(super) struct Traced {
 pub(super) fn trace(frame: &Frame, camera: &Ray, rays: &mut u64) -> Traced {
     let scene = frame.scene;
     *rays += 1;
+    let record = inspect_log::begin(RayKind::Camera, None, 0, camera, DVec3::ONE);
     let hit = closest_hit(frame, camera, 0.0, NO_HIT);
+    inspect_log::hit(record, &hit, || super::sphere_discriminant(frame, camera, &hit));
     if hit.kind == HitKind::None {
+        inspect_log::contribution(record, scene.background);
         return Traced { color: scene.background, hit };
     }
     let surface = surface_at(frame, camera, &hit);
+    inspect_log::surface(record, &surface);
     let material = &scene.materials[surface.material as usize];
+    inspect_log::set_current(record);
     let color = material.emission + direct_light(frame, camera, &surface, material, rays);
+    inspect_log::contribution(record, color);
     if frame.accuracy.depth == 0 || material.kind == MaterialKind::Diffuse {
         return Traced { color, hit };
     }
-    let first = children(frame, &Branch { ray: *camera, weight: DVec3::ONE, depth: 0 }, &surface, material);
+    let camera_branch =
+        Branch { ray: *camera, weight: DVec3::ONE, depth: 0, parent: None, kind: RayKind::Camera };
+    let first = children(frame, &camera_branch, &surface, material, record);
     Traced { color: color + bounces(frame, first, rays), hit }
 }
 
@@ -149,17 +180,24 @@ fn bounces(frame: &Frame, first: Children, rays: &mut u64) -> DVec3 {
     for _ in 1..max_branches {
         let ray = branch.ray;
         *rays += 1;
+        let record = inspect_log::begin(branch.kind, branch.parent, branch.depth, &ray, branch.weight);
         let hit = closest_hit(frame, &ray, 0.0, NO_HIT);
+        inspect_log::hit(record, &hit, || super::sphere_discriminant(frame, &ray, &hit));
         let mut followed = false;
         if hit.kind == HitKind::None {
             color += branch.weight * scene.background;
+            inspect_log::contribution(record, branch.weight * scene.background);
         } else {
             let surface = surface_at(frame, &ray, &hit);
+            inspect_log::surface(record, &surface);
             let material = &scene.materials[surface.material as usize];
-            color +=
+            inspect_log::set_current(record);
+            let gathered =
                 branch.weight * (material.emission + direct_light(frame, &ray, &surface, material, rays));
+            inspect_log::contribution(record, gathered);
+            color += gathered;
             if branch.depth < depth_limit && material.kind != MaterialKind::Diffuse {
-                let spawned = children(frame, &branch, &surface, material);
+                let spawned = children(frame, &branch, &surface, material, record);
                 if let Some(deferred) = spawned.deferred {
                     stack.push(deferred);
                     assert!(
@@ -264,6 +302,8 @@ mod tests {
             ray: Ray { origin: DVec3::Y, direction: DVec3::new(angle.sin(), -angle.cos(), 0.0) },
             weight: DVec3::splat(0.5),
             depth: 2,
+            parent: None,
+            kind: RayKind::Camera,
         };
         let surface = |entering| Surface {
             position: DVec3::ZERO,
@@ -276,7 +316,7 @@ mod tests {
         let reflected = |angle: f64| DVec3::new(angle.sin(), angle.cos(), 0.0);
         for (entering, eta) in [(true, 1.0 / 1.5), (false, 1.5)] {
             let angle = 0.4;
-            let split = children(&frame, &at(angle), &surface(entering), &glass);
+            let split = children(&frame, &at(angle), &surface(entering), &glass, None);
             let refracted = split.next.ray.direction;
             close(refracted.x, eta * angle.sin(), "Snell: sin t = eta sin i");
             let r = fresnel_reflectance(frame.accuracy.fresnel, angle.cos(), -refracted.y, eta);
@@ -288,12 +328,12 @@ mod tests {
             assert_eq!((split.next.depth, deferred.depth), (3, 3), "one level deeper");
         }
         // From inside at 0.9 rad: sin t = 1.5 sin 0.9 > 1.
-        let total = children(&frame, &at(0.9), &surface(false), &glass);
+        let total = children(&frame, &at(0.9), &surface(false), &glass, None);
         assert!(total.deferred.is_none(), "one branch");
         assert!((total.next.ray.direction - reflected(0.9)).length() < 1e-12, "reflected");
         assert_eq!((total.next.weight, total.next.depth), (weight, 3), "all of it");
         let mirror = Material { kind: MaterialKind::Mirror, ..Material::diffuse(tint) };
-        let whole = children(&frame, &at(0.4), &surface(true), &mirror);
+        let whole = children(&frame, &at(0.4), &surface(true), &mirror, None);
         assert!(whole.deferred.is_none() && (whole.next.ray.direction - reflected(0.4)).length() < 1e-12);
         assert_eq!((whole.next.weight, whole.next.depth), (weight, 3), "mirror");
     }

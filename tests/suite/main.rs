@@ -31,6 +31,9 @@ mod gpu_vs_reference;
 mod implicit;
 /// The scene's own implicit functions against the reference's interpretation of them.
 mod implicit_functions;
+/// The ray inspector: the GPU's tree of a pixel against f64's, Cramer's crack and the
+/// far sphere's lecture form, the debug pipeline's image, `inspect --json`.
+mod inspect;
 /// The thin-lens camera: circle of confusion, the focus plane, aperture → 0, GPU vs
 /// reference, a far camera.
 mod lens;

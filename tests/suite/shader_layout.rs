@@ -220,6 +220,7 @@ fn constants_written_in_rust_and_wgsl_agree() {
         ("OUTPUT_HIT_MASK", Output::HitMask as u32),
         ("OUTPUT_DISTANCE", Output::Distance as u32),
         ("OUTPUT_NON_FINITE", Output::NonFinite as u32),
+        ("OUTPUT_INSPECT", Output::Inspect as u32),
         ("SPHERE_LECTURE", SphereForm::Lecture as u32),
         ("SPHERE_STABLE", SphereForm::Stable as u32),
         ("TRIANGLE_CRAMER", TriangleForm::Cramer as u32),
