@@ -3,7 +3,8 @@
 //! normals, the barycentrics, the sphere form's discriminant, the Fresnel weight, the
 //! offset of the next origin, the colour it adds), as the GPU computed them in f32
 //! ([`gpu`]: the built-in tracer's debug pipeline) beside the f64 reference
-//! (src/reference/inspect_log.rs, the same rays recorded at the same points). Values
+//! (src/reference/inspect_log.rs, the same rays recorded at the same points), and the
+//! camera ray as the f32 CPU mode computes it (`reference::F32Mode`). Values
 //! that differ by more than a relative threshold are marked, and so is the first ray
 //! on which the two disagree about what is hit. [`text`] writes it for people, and
 //! serde writes it as JSON for scripts (`raysandbox inspect`).
@@ -163,7 +164,18 @@ pub fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
 }
 
-/// One pixel inspected: the GPU's column and the f64 reference's.
+/// The camera ray as the f32 CPU mode computes it: the shader's formulas in exactly
+/// rounded f32 (`reference::F32Mode`, the error view's and `bench accuracy`'s hit/miss).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct F32Camera {
+    pub direction: [f64; 3],
+    /// The closest hit distance (the tracer's NO_HIT for a miss).
+    pub t: f64,
+    pub hit: bool,
+}
+
+/// One pixel inspected: the GPU's column, the f32 CPU mode's camera ray and the f64
+/// reference's column.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Inspection {
     /// Column and row from the top.
@@ -176,6 +188,8 @@ pub struct Inspection {
     pub color_gpu: [f64; 3],
     pub color_f64: [f64; 3],
     pub gpu: Vec<RayValues>,
+    /// The camera ray in the f32 CPU mode.
+    pub f32_cpu: F32Camera,
     pub f64: Vec<RayValues>,
     /// Rays the GPU's log had no room for.
     pub dropped: u32,
@@ -198,6 +212,12 @@ impl Inspection {
         let widen = |v: [f32; 4]| [v[0], v[1], v[2]].map(f64::from);
         let gpu_rays: Vec<RayValues> = on_gpu.rays.iter().filter_map(RayValues::from_gpu).collect();
         let f64_rays: Vec<RayValues> = reference.rays.iter().map(RayValues::new).collect();
+        let (direction, t) = crate::reference::F32Mode::new(scene, frame).camera_hit(pixel[0], pixel[1]);
+        let f32_cpu = F32Camera {
+            direction: direction.as_dvec3().to_array(),
+            t: f64::from(t),
+            hit: t < crate::reference::kernels_f32::NO_HIT,
+        };
         Ok(Inspection {
             pixel,
             resolution: frame.resolution,
@@ -207,6 +227,7 @@ impl Inspection {
             color_f64: reference.color.to_array(),
             first_disagreement: first_disagreement(&gpu_rays, &f64_rays),
             gpu: gpu_rays,
+            f32_cpu,
             f64: f64_rays,
             dropped: on_gpu.header.dropped,
             threshold: DIFFERENCE_THRESHOLD,

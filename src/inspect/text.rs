@@ -82,6 +82,17 @@ pub fn inspection_text(inspection: &Inspection) -> String {
                 "tests", a.box_tests, a.primitive_tests, b.box_tests, b.primitive_tests
             );
         }
+        if k == 0 {
+            let f32_cpu = &inspection.f32_cpu;
+            let hit = if f32_cpu.hit { "a hit" } else { "a miss" };
+            let _ = writeln!(
+                out,
+                "  {:<17}{hit}, t {}, direction {}",
+                "f32 CPU mode",
+                number(f32_cpu.t),
+                values(&f32_cpu.direction)
+            );
+        }
         if inspection.first_disagreement == Some(k) {
             let _ = writeln!(out, "  ^ the first ray where the GPU and f64 disagree on what is hit");
         }

@@ -387,7 +387,7 @@ pub mod counters;
 pub mod inspect_log;
 mod traversal;
 pub use traversal::{
-    BOX_MISS_F32, BOX_ROBUST_F32, BOX_ROBUST_F64, MIN_DIRECTION_COMPONENT, box_entry, hits_f32,
+    BOX_MISS_F32, BOX_ROBUST_F32, BOX_ROBUST_F64, F32Mode, MIN_DIRECTION_COMPONENT, box_entry, hits_f32,
 };
 use traversal::{closest_hit, occluded};
 

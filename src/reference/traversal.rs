@@ -390,95 +390,142 @@ fn occluded_bvh(frame: &Frame, bvh: &Bvh, ray: &PreparedRay, t_max: f64) -> bool
 /// hit distances (`kernels_f32::NO_HIT` for a miss), row-major.
 pub fn hits_f32(scene: &Scene, frame: &FrameParams) -> (Vec<bool>, Vec<f32>) {
     let [width, height] = frame.resolution;
-    let b = &frame.basis;
-    let (eye, u, v, w) = (b.e.as_vec3(), b.u.as_vec3(), b.v.as_vec3(), b.w.as_vec3());
-    let (film_width, film_height, distance) =
-        (frame.film.width as f32, frame.film.height as f32, frame.film.distance as f32);
-    let (res_x, res_y) = (width as f32, height as f32);
-    let spheres: Vec<(Vec3, f32)> =
-        scene.spheres.iter().map(|s| (s.center.as_vec3(), s.radius as f32)).collect();
-    let triangles: Vec<[Vec3; 3]> = scene.triangles.iter().map(|t| t.vertices.map(|p| p.as_vec3())).collect();
-    let accuracy = scene.accuracy;
-    let shapes = &scene.shapes;
-    let implicits = super::implicits::Implicits::of(scene);
-    let bvh = (accuracy.accel == Accel::Bvh)
-        .then(|| GpuBvh::from_bvh(&Bvh::of(scene), &GpuSceneData::from_scene(scene), &scene.shapes))
-        .filter(|bvh| !bvh.nodes.is_empty());
+    let mode = F32Mode::new(scene, frame);
     let mut hit = Vec::with_capacity((width * height) as usize);
     let mut t_out = Vec::with_capacity((width * height) as usize);
     for j in 0..height {
         for i in 0..width {
-            // camera_ray in the prelude, in f32.
-            let x = film_width * (0.5 - (i as f32 + 0.5) / res_x);
-            let y = film_height * ((j as f32 + 0.5) / res_y - 0.5);
-            let d = -(x * u + y * v + distance * w).normalize();
-            let shear = kernels_f32::shear(d);
-            let shape = |i: usize, t: f32| -> f32 {
-                let shape = &shapes[i];
-                t.min(match shape.kind {
-                    crate::scene::ShapeKind::Implicit { .. } => {
-                        super::implicits::intersect_implicit_f32(&implicits, &accuracy, shape, eye, d, t)
-                    }
-                    _ => super::shapes::intersect_shape_f32(&accuracy, eye, d, shape, t),
-                })
-            };
-            let intersect = |p: u32, t: f32| -> f32 {
-                if p & SHAPE_BIT != 0 {
-                    return shape((p & !SHAPE_BIT) as usize, t);
-                }
-                if p & TRIANGLE_BIT != 0 {
-                    let [a, b, c] = triangles[(p & !TRIANGLE_BIT) as usize];
-                    let (s, _, _) = match accuracy.triangle {
-                        TriangleForm::Cramer => kernels_f32::triangle_cramer(eye, d, a, b, c, 0.0, t),
-                        TriangleForm::MollerTrumbore => {
-                            kernels_f32::triangle_moller_trumbore(eye, d, a, b, c, 0.0, t)
-                        }
-                        TriangleForm::Watertight => {
-                            kernels_f32::triangle_watertight_sheared(eye, &shear, a, b, c, 0.0, t)
-                        }
-                    };
-                    return t.min(s);
-                }
-                let (center, radius) = spheres[p as usize];
-                let s = match accuracy.sphere {
-                    SphereForm::Lecture => kernels_f32::sphere_lecture(eye, d, center, radius, 0.0, t),
-                    SphereForm::Stable => kernels_f32::sphere_stable(eye, d, center, radius, 0.0, t),
-                };
-                t.min(s)
-            };
-            let t = match &bvh {
-                Some(bvh) => {
-                    let safe = d.to_array().map(|c| {
-                        let tiny = MIN_DIRECTION_COMPONENT as f32;
-                        if c.abs() < tiny { if c >= 0.0 { tiny } else { -tiny } } else { c }
-                    });
-                    let inv = 1.0 / Vec3::from(safe);
-                    walk_closest(
-                        |k| (bvh.nodes[k].left_or_first, bvh.nodes[k].count),
-                        &bvh.primitives,
-                        kernels_f32::NO_HIT,
-                        |k, t| {
-                            Some(box_entry_f32(&bvh.nodes[k], eye, inv, 0.0, t))
-                                .filter(|&e| e != BOX_MISS_F32)
-                        },
-                        intersect,
-                    )
-                }
-                None => {
-                    let spheres = (0..spheres.len() as u32).map(|i| i);
-                    let triangles = (0..triangles.len() as u32).map(|i| i | TRIANGLE_BIT);
-                    spheres.chain(triangles).fold(kernels_f32::NO_HIT, |t, p| intersect(p, t))
-                }
-            };
-            let t = match &bvh {
-                Some(bvh) => bvh.free_shapes.iter().fold(t, |t, &i| shape(i as usize, t)),
-                None => (0..shapes.len()).fold(t, |t, i| shape(i, t)),
-            };
+            let (_, t) = mode.camera_hit(i, j);
             hit.push(t < kernels_f32::NO_HIT);
             t_out.push(t);
         }
     }
     (hit, t_out)
+}
+
+/// The f32 CPU mode of one scene and frame ([`hits_f32`]), ready to trace camera rays.
+pub struct F32Mode<'a> {
+    eye: Vec3,
+    basis: [Vec3; 3],
+    film: [f32; 3],
+    resolution: [f32; 2],
+    spheres: Vec<(Vec3, f32)>,
+    triangles: Vec<[Vec3; 3]>,
+    accuracy: crate::accuracy::Accuracy,
+    shapes: &'a [crate::scene::Shape],
+    implicits: super::implicits::Implicits<'a>,
+    bvh: Option<GpuBvh>,
+}
+
+impl<'a> F32Mode<'a> {
+    pub fn new(scene: &'a Scene, frame: &FrameParams) -> F32Mode<'a> {
+        let b = &frame.basis;
+        let accuracy = scene.accuracy;
+        F32Mode {
+            eye: b.e.as_vec3(),
+            basis: [b.u.as_vec3(), b.v.as_vec3(), b.w.as_vec3()],
+            film: [frame.film.width as f32, frame.film.height as f32, frame.film.distance as f32],
+            resolution: frame.resolution.map(|r| r as f32),
+            spheres: scene.spheres.iter().map(|s| (s.center.as_vec3(), s.radius as f32)).collect(),
+            triangles: scene.triangles.iter().map(|t| t.vertices.map(|p| p.as_vec3())).collect(),
+            accuracy,
+            shapes: &scene.shapes,
+            implicits: super::implicits::Implicits::of(scene),
+            bvh: (accuracy.accel == Accel::Bvh)
+                .then(|| GpuBvh::from_bvh(&Bvh::of(scene), &GpuSceneData::from_scene(scene), &scene.shapes))
+                .filter(|bvh| !bvh.nodes.is_empty()),
+        }
+    }
+
+    /// The camera ray's direction through the centre of pixel (i, j) (`camera_ray` in
+    /// the prelude, in f32; it starts at the eye) and its closest hit distance
+    /// (`kernels_f32::NO_HIT` for a miss).
+    pub fn camera_hit(&self, i: u32, j: u32) -> (Vec3, f32) {
+        let [u, v, w] = self.basis;
+        let [film_width, film_height, distance] = self.film;
+        let [res_x, res_y] = self.resolution;
+        let x = film_width * (0.5 - (i as f32 + 0.5) / res_x);
+        let y = film_height * ((j as f32 + 0.5) / res_y - 0.5);
+        let d = -(x * u + y * v + distance * w).normalize();
+        (d, self.closest(d))
+    }
+
+    /// The closest hit distance along `d` from the eye.
+    fn closest(&self, d: Vec3) -> f32 {
+        let t = match &self.bvh {
+            Some(bvh) => {
+                let safe = d.to_array().map(|c| {
+                    let tiny = MIN_DIRECTION_COMPONENT as f32;
+                    if c.abs() < tiny { if c >= 0.0 { tiny } else { -tiny } } else { c }
+                });
+                let inv = 1.0 / Vec3::from(safe);
+                let shear = kernels_f32::shear(d);
+                walk_closest(
+                    |k| (bvh.nodes[k].left_or_first, bvh.nodes[k].count),
+                    &bvh.primitives,
+                    kernels_f32::NO_HIT,
+                    |k, t| {
+                        Some(box_entry_f32(&bvh.nodes[k], self.eye, inv, 0.0, t))
+                            .filter(|&e| e != BOX_MISS_F32)
+                    },
+                    |p, t| self.intersect(d, &shear, p, t),
+                )
+            }
+            None => {
+                let shear = kernels_f32::shear(d);
+                let spheres = (0..self.spheres.len() as u32).map(|i| i);
+                let triangles = (0..self.triangles.len() as u32).map(|i| i | TRIANGLE_BIT);
+                spheres.chain(triangles).fold(kernels_f32::NO_HIT, |t, p| self.intersect(d, &shear, p, t))
+            }
+        };
+        match &self.bvh {
+            Some(bvh) => bvh.free_shapes.iter().fold(t, |t, &i| self.shape(d, i as usize, t)),
+            None => (0..self.shapes.len()).fold(t, |t, i| self.shape(d, i, t)),
+        }
+    }
+
+    /// Shape `i`'s hit along `d` if it is closer than `t`, else `t`.
+    fn shape(&self, d: Vec3, i: usize, t: f32) -> f32 {
+        let shape = &self.shapes[i];
+        t.min(match shape.kind {
+            crate::scene::ShapeKind::Implicit { .. } => super::implicits::intersect_implicit_f32(
+                &self.implicits,
+                &self.accuracy,
+                shape,
+                self.eye,
+                d,
+                t,
+            ),
+            _ => super::shapes::intersect_shape_f32(&self.accuracy, self.eye, d, shape, t),
+        })
+    }
+
+    /// Primitive reference `p`'s hit along `d` if it is closer than `t`, else `t`.
+    fn intersect(&self, d: Vec3, shear: &kernels_f32::Shear, p: u32, t: f32) -> f32 {
+        let eye = self.eye;
+        if p & SHAPE_BIT != 0 {
+            return self.shape(d, (p & !SHAPE_BIT) as usize, t);
+        }
+        if p & TRIANGLE_BIT != 0 {
+            let [a, b, c] = self.triangles[(p & !TRIANGLE_BIT) as usize];
+            let (s, _, _) = match self.accuracy.triangle {
+                TriangleForm::Cramer => kernels_f32::triangle_cramer(eye, d, a, b, c, 0.0, t),
+                TriangleForm::MollerTrumbore => {
+                    kernels_f32::triangle_moller_trumbore(eye, d, a, b, c, 0.0, t)
+                }
+                TriangleForm::Watertight => {
+                    kernels_f32::triangle_watertight_sheared(eye, shear, a, b, c, 0.0, t)
+                }
+            };
+            return t.min(s);
+        }
+        let (center, radius) = self.spheres[p as usize];
+        let s = match self.accuracy.sphere {
+            SphereForm::Lecture => kernels_f32::sphere_lecture(eye, d, center, radius, 0.0, t),
+            SphereForm::Stable => kernels_f32::sphere_stable(eye, d, center, radius, 0.0, t),
+        };
+        t.min(s)
+    }
 }
 
 #[cfg(test)]

@@ -124,6 +124,12 @@ pub enum Event {
     Path { playing: bool, keys: usize },
     /// A recording started (it ends with `saved`, what `recording`, or `failed`).
     Recording { path: String, frames: u32, size: [u32; 2] },
+    /// Inspect mode went on or off (I, or the panel).
+    InspectMode { on: bool },
+    /// A click in inspect mode inspected `pixel` of the image (`size`, physical pixels):
+    /// its rays on the GPU and in f64, and the first on which they disagree about what is
+    /// hit (docs/inspector.md).
+    Inspected { pixel: [u32; 2], size: [u32; 2], rays: usize, first_disagreement: Option<usize> },
     /// The viewer is closing.
     Exit,
     /// The code editor: "opened", "closed", "compiled" (the typed text was built, or

@@ -25,6 +25,9 @@ pub enum Action {
     PlayPath,
     /// Record the view (or cancel the recording).
     Record,
+    /// Turn the ray inspector's mode on or off: clicks inspect pixels instead of
+    /// selecting objects.
+    ToggleInspect,
     Time(TimeControl),
     /// Orbit by a drag of (dx, dy) physical pixels.
     Orbit(f64, f64),
@@ -69,6 +72,7 @@ pub fn key_action(event: &KeyEvent) -> Option<Action> {
         _ if letter("k") => Action::AddCameraKey,
         _ if letter("l") => Action::PlayPath,
         _ if letter("v") => Action::Record,
+        _ if letter("i") => Action::ToggleInspect,
         _ => return None,
     })
 }

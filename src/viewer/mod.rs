@@ -34,6 +34,7 @@ mod editor;
 mod error_view;
 mod events;
 mod input;
+mod inspector;
 mod js_keys;
 mod live_lines;
 mod multipass;

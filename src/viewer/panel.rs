@@ -42,6 +42,8 @@ pub struct PanelActions {
     pub path: PathActions,
     /// Start recording (or cancel the recording running).
     pub record: bool,
+    /// Turn the ray inspector's mode on or off.
+    pub toggle_inspect: bool,
 }
 
 /// What the status section shows.
@@ -165,6 +167,10 @@ fn panel_contents(
             .on_hover_text("the camera, the film and the camera path")
             .clicked();
         actions.toggle_editor = ui.button("edit shader (Ctrl+E)").clicked();
+        actions.toggle_inspect = ui
+            .button("inspect a pixel (I)")
+            .on_hover_text("then click the image: its rays, the GPU's f32 beside f64")
+            .clicked();
     });
     ui.separator();
     status_ui(ui, status);

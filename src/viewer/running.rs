@@ -35,6 +35,7 @@ mod window_events;
 
 use super::editor::Editor;
 use super::input::Pointer;
+use super::inspector::Inspector;
 use super::multipass::GraphView;
 use super::panel::{self, PanelActions, Selected, Status};
 use super::reload::{Reload, SceneSource, ShaderOrigin};
@@ -98,6 +99,8 @@ pub struct Running {
     live: LiveLines,
     /// The object clicked last, and the panel's edits of materials.
     selection: Option<Selection>,
+    /// The ray inspector: its mode and the pixels inspected.
+    inspector: Inspector,
     material_edits: MaterialEdits,
     reload: Reload,
     stats: Stats,
@@ -200,6 +203,7 @@ impl Running {
             recording: None,
             live: LiveLines::default(),
             selection: None,
+            inspector: Inspector::default(),
             material_edits: MaterialEdits::default(),
             reload,
             stats: Stats::default(),
@@ -524,6 +528,11 @@ impl Running {
             });
             (actions, image_rect) = panel::side_panel(ui, &mut self.view, params, selected, &status);
             self.error_view.paint(ui.ctx(), image_rect);
+            let was_on = self.inspector.on;
+            self.inspector.ui(ui.ctx(), image_rect);
+            if was_on && !self.inspector.on {
+                self.events.emit(Event::InspectMode { on: false });
+            }
             if !errors.is_empty() {
                 panel::error_overlay(ui.ctx(), image_rect, &errors);
             }
@@ -603,6 +612,9 @@ impl Running {
         if actions.record {
             self.record();
         }
+        if actions.toggle_inspect {
+            self.toggle_inspect();
+        }
     }
 
     /// Material `index` edited in the panel: live on the GPU without a rebuild, and kept
@@ -626,6 +638,40 @@ impl Running {
             material: material.map(selection::material_label),
             kind: material.map(|m| m.kind.name()),
         });
+    }
+
+    /// Inspect mode on or off.
+    fn toggle_inspect(&mut self) {
+        self.inspector.on = !self.inspector.on;
+        self.events.emit(Event::InspectMode { on: self.inspector.on });
+    }
+
+    /// Inspects the pixel at (x, y) of the image area (docs/inspector.md): the built-in
+    /// tracer's debug pipeline draws the view and reads back its rays, beside f64's.
+    fn inspect_at(&mut self, x: f64, y: f64) {
+        if self.graph.is_some() || !self.renderer.declares_override("INSPECT") {
+            self.tell_failure("inspect", "the ray inspector needs the built-in ray tracer".to_string());
+            return;
+        }
+        let size = self.view.image_area.size;
+        let pixel = [
+            (x.max(0.0) as u32).min(size[0].saturating_sub(1)),
+            (y.max(0.0) as u32).min(size[1].saturating_sub(1)),
+        ];
+        let scene = raysandbox::scene::Scene { accuracy: self.renderer.accuracy(), ..self.scene.clone() };
+        let keep = self.site.shift;
+        match self.inspector.inspect(&self.gpu, &scene, self.view.camera, size, pixel, keep) {
+            Ok(inspection) => {
+                let event = Event::Inspected {
+                    pixel,
+                    size,
+                    rays: inspection.gpu.len(),
+                    first_disagreement: inspection.first_disagreement,
+                };
+                self.events.emit(event);
+            }
+            Err(error) => self.tell_failure("inspect", error),
+        }
     }
 
     /// Keeps the error view on the image drawn now: a new image starts the reference.

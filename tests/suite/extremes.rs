@@ -609,7 +609,8 @@ fn f32_cpu_mode_reproduces_the_gpus_f32_behaviour() {
 fn the_non_finite_flag_fires_on_nan_and_inf() {
     let gpu = require_gpu!();
     let source = raysandbox::shader::RAYTRACE_WGSL;
-    let miss = "    if hit.kind == HIT_NONE {\n        return frame.background;\n    }";
+    let miss = "    if hit.kind == HIT_NONE {\n        inspect_contribution(record, frame.background);\n        \
+                return frame.background;\n    }";
     assert!(source.contains(miss), "the built-in trace's miss has moved: update this test");
     let poison =
         "bitcast<f32>(0x7fc00000u | frame.frame_index), bitcast<f32>(0x7f800000u | frame.frame_index)";

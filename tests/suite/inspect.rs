@@ -82,6 +82,18 @@ fn the_gpus_tree_is_the_f64_tree_on_the_showcase_and_meshes() {
                 );
                 assert!(offset < 1e-5, "{name} {pixel:?}: offsets differ by {offset:e}");
                 deepest = deepest.max(inspection.gpu.iter().map(|r| r.depth).max().unwrap_or(0));
+                // The f32 CPU mode's camera ray: the GPU's hit or miss, and its t and
+                // direction to within a few f32 ulps (lavapipe rounds as the CPU does
+                // but may order or fuse operations otherwise).
+                let (camera, f32_cpu) = (&inspection.gpu[0], &inspection.f32_cpu);
+                assert_eq!(f32_cpu.hit, camera.hit != "nothing", "{name} {pixel:?}");
+                assert!(
+                    relative_difference(&f32_cpu.direction, &camera.direction) < 1e-6,
+                    "{name} {pixel:?}"
+                );
+                if f32_cpu.hit {
+                    assert!(relative_difference(&[f32_cpu.t], &[camera.t]) < 1e-5, "{name} {pixel:?}");
+                }
             }
         }
         if name == "whitted" {
@@ -132,6 +144,8 @@ fn cramers_crack_is_the_first_disagreement_at_its_pixel() {
     let mut hits = [inspection.gpu[0].hit.as_str(), inspection.f64[0].hit.as_str()];
     hits.sort();
     assert!(hits[0] == "nothing" && hits[1].starts_with("triangle"), "{hits:?}");
+    // The f32 CPU mode meets the same crack or hit as the GPU: the disagreement is f32's.
+    assert_eq!(inspection.f32_cpu.hit, inspection.gpu[0].hit != "nothing", "{pixel:?}");
     let watertight = with(&cramer, Accuracy { triangle: TriangleForm::Watertight, ..Accuracy::default() });
     assert_eq!(inspect(gpu, &watertight, resolution, pixel).first_disagreement, None);
 }
@@ -202,6 +216,8 @@ fn inspect_json_holds_the_closed_form() {
         assert_eq!(camera["discriminant"], 4.0, "{column}");
         assert_eq!(camera["direction"], serde_json::json!([0.0, 0.0, -1.0]), "{column}");
     }
+    assert_eq!(json["f32_cpu"]["t"], 4.0);
+    assert_eq!(json["f32_cpu"]["hit"], true);
     for film in ["film_gpu", "film_f64"] {
         assert_eq!(json[film], serde_json::json!([0.0, 0.0, 1.0]), "{film}");
     }

@@ -75,6 +75,8 @@ mod viewer_editor;
 mod viewer_edits;
 /// GLSL shaders in the viewer: orientation, reload, GLSL Sandbox's surface, iMouse.
 mod viewer_glsl;
+/// The viewer's ray inspector: I, a click, the window and the rays drawn.
+mod viewer_inspect;
 /// Multipass shaders in the viewer: frame N against headless, the keyboard channel
 /// under xdotool, each pass reloading on its own.
 mod viewer_multipass;

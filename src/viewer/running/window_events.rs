@@ -104,7 +104,9 @@ impl Running {
                     self.message = Some(("no surface there to focus on".to_string(), Instant::now()));
                 }
             }
+            Action::SelectAt(x, y) if self.inspector.on => self.inspect_at(x, y),
             Action::SelectAt(x, y) => self.select_at(x, y),
+            Action::ToggleInspect => self.toggle_inspect(),
             Action::Time(control) => self.time_control(control),
             // Moving the camera by hand takes it off the path.
             Action::Orbit(dx, dy) => {
