@@ -230,14 +230,20 @@ pub fn torus(n: usize, material: u32) -> Vec<Triangle> {
 /// forms.
 pub fn torus_scene(n: usize) -> Scene {
     let camera = look(DVec3::new(0.0, 3.1, 4.0), DVec3::new(0.0, -0.15, 0.0), Film::default());
-    let mut scene = test_scene(camera, Vec::new(), torus(n, 0));
-    scene.lights = vec![Light {
-        kind: LightKind::Point { position: DVec3::new(2.0, 4.0, 3.0) },
-        color: DVec3::ONE,
-        intensity: 25.0,
-    }];
-    scene.accuracy = Accuracy { samples: 1, ..REFERENCE_ACCURACY };
-    scene
+    mesh_benchmark(test_scene(camera, Vec::new(), torus(n, 0)))
+}
+
+/// A benchmark mesh's lighting and knobs: one point light with shadows, the robust forms.
+fn mesh_benchmark(scene: Scene) -> Scene {
+    Scene {
+        lights: vec![Light {
+            kind: LightKind::Point { position: DVec3::new(2.0, 4.0, 3.0) },
+            color: DVec3::ONE,
+            intensity: 25.0,
+        }],
+        accuracy: Accuracy { samples: 1, ..REFERENCE_ACCURACY },
+        ..scene
+    }
 }
 
 /// A radius-1 sphere at the origin tessellated along latitude and longitude: `rings`
@@ -289,14 +295,7 @@ pub fn mesh_sphere_scene(rings: usize, coverage: f64) -> Scene {
     // The silhouette's half angle a has tan a = radius_on_film and sin a = 1 / distance.
     let distance = radius_on_film.hypot(1.0) / radius_on_film.max(1e-6);
     let camera = look(DVec3::new(0.0, 0.0, distance), DVec3::ZERO, film);
-    let mut scene = test_scene(camera, Vec::new(), mesh_sphere(rings, 0));
-    scene.lights = vec![Light {
-        kind: LightKind::Point { position: DVec3::new(2.0, 4.0, 3.0) },
-        color: DVec3::ONE,
-        intensity: 25.0,
-    }];
-    scene.accuracy = Accuracy { samples: 1, ..REFERENCE_ACCURACY };
-    scene
+    mesh_benchmark(test_scene(camera, Vec::new(), mesh_sphere(rings, 0)))
 }
 
 /// A square field of `n` analytic tori (the shape, not triangles: [`ShapeKind::Torus`]),

@@ -458,16 +458,7 @@ impl PendingRead<'_> {
         let PendingRead { texture, readback, padded_row_bytes, bottom_up, submission } = self;
         let (width, height) = (texture.width(), texture.height());
         let slice = readback.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            let _ = sender.send(result);
-        });
-        let wait = wgpu::PollType::Wait { submission_index: Some(submission), timeout: None };
-        gpu.device.poll(wait).map_err(|e| RenderError::Readback(e.to_string()))?;
-        receiver
-            .recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        map_for_reading(gpu, &slice, submission)?;
 
         let row_bytes = (width * 4) as usize;
         let mut pixels = Vec::with_capacity(row_bytes * height as usize);
@@ -490,6 +481,24 @@ impl PendingRead<'_> {
         }
         Ok(image)
     }
+}
+
+/// Maps `slice` of a MAP_READ buffer once `submission` (the copy into it) is done.
+pub fn map_for_reading(
+    gpu: &Gpu,
+    slice: &wgpu::BufferSlice<'_>,
+    submission: wgpu::SubmissionIndex,
+) -> Result<(), RenderError> {
+    let (sender, receiver) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |result| {
+        let _ = sender.send(result);
+    });
+    let wait = wgpu::PollType::Wait { submission_index: Some(submission), timeout: None };
+    gpu.device.poll(wait).map_err(|e| RenderError::Readback(e.to_string()))?;
+    receiver
+        .recv()
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .map_err(|e| RenderError::Readback(e.to_string()))
 }
 
 /// The frames of a sequence read back one frame behind the drawing, so that frame k's

@@ -66,16 +66,7 @@ fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError>
     encoder.copy_buffer_to_buffer(buffer, 0, &readback, 0, size);
     let submission = gpu.queue.submit([encoder.finish()]);
     let slice = readback.slice(..);
-    let (sender, receiver) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |result| {
-        let _ = sender.send(result);
-    });
-    let wait = wgpu::PollType::Wait { submission_index: Some(submission), timeout: None };
-    gpu.device.poll(wait).map_err(|e| RenderError::Readback(e.to_string()))?;
-    receiver
-        .recv()
-        .map_err(|e| RenderError::Readback(e.to_string()))?
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    crate::gpu::map_for_reading(gpu, &slice, submission)?;
     let bytes = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?.to_vec();
     readback.unmap();
     Ok(bytes)
