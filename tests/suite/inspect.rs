@@ -56,50 +56,77 @@ fn largest_differences(inspection: &Inspection) -> (f64, f64) {
 #[test]
 fn the_gpus_tree_is_the_f64_tree_on_the_showcase_and_meshes() {
     let gpu = require_gpu!();
-    for name in ["whitted", "meshes"] {
-        let scene = example_scene(name);
-        let resolution = resolution_for(&scene, 64);
-        let mut deepest = 0;
-        for j in 0..4 {
-            for i in 0..5 {
-                let pixel = [resolution[0] * (2 * i + 1) / 10, resolution[1] * (2 * j + 1) / 8];
-                let inspection = inspect(gpu, &scene, resolution, pixel);
-                assert_eq!(inspection.first_disagreement, None, "{name} {pixel:?}: the trees part");
-                assert_eq!(inspection.gpu.len(), inspection.f64.len());
-                assert!(!inspection.gpu.is_empty() && inspection.dropped == 0);
-                let (relative, mut offset) = largest_differences(&inspection);
-                if scene.accuracy.offset == raysandbox::accuracy::OffsetMethod::ScaleAware {
-                    offset = 0.0;
-                }
-                eprintln!(
-                    "{name} {pixel:?}: {} rays, {relative:.2e} relative, offsets {offset:.1e}",
-                    inspection.gpu.len()
-                );
-                assert!(
-                    relative < 1e-3,
-                    "{name} {pixel:?}: {relative:e}\n{}",
-                    raysandbox::inspect::text::inspection_text(&inspection)
-                );
-                assert!(offset < 1e-5, "{name} {pixel:?}: offsets differ by {offset:e}");
-                deepest = deepest.max(inspection.gpu.iter().map(|r| r.depth).max().unwrap_or(0));
-                // The f32 CPU mode's camera ray: the GPU's hit or miss, and its t and
-                // direction to within a few f32 ulps (lavapipe rounds as the CPU does
-                // but may order or fuse operations otherwise).
-                let (camera, f32_cpu) = (&inspection.gpu[0], &inspection.f32_cpu);
-                assert_eq!(f32_cpu.hit, camera.hit != "nothing", "{name} {pixel:?}");
-                assert!(
-                    relative_difference(&f32_cpu.direction, &camera.direction) < 1e-6,
-                    "{name} {pixel:?}"
-                );
-                if f32_cpu.hit {
-                    assert!(relative_difference(&[f32_cpu.t], &[camera.t]) < 1e-5, "{name} {pixel:?}");
-                }
+    let deepest = check_trees(gpu, "whitted", &example_scene("whitted"), [5, 4], 1e-3);
+    assert!(deepest >= 2, "the grid never met a bounce: {deepest}");
+    check_trees(gpu, "meshes", &example_scene("meshes"), [5, 4], 1e-3);
+}
+
+/// The same on the thin lens (focus.toml: sample 0's lens position, 64 samples a
+/// pixel), the planes, quadrics, tori and implicit function of implicit.toml, and the
+/// showcase with the lecture's knobs (its sphere formula, Cramer's rule, the fixed
+/// offset) and the exact Fresnel equations. implicit.toml is held to 1e-2: its glass
+/// ellipsoid reflects rays inside at grazing angles, where a normal's f32 error of 1e-4
+/// turns into 1.1e-3 three bounces on (measured at pixel 32,9).
+#[test]
+fn the_gpus_tree_is_the_f64_tree_through_the_lens_shapes_and_every_knob() {
+    let gpu = require_gpu!();
+    check_trees(gpu, "focus", &example_scene("focus"), [3, 2], 1e-3);
+    check_trees(gpu, "implicit", &example_scene("implicit"), [3, 2], 1e-2);
+    let textbook = Accuracy {
+        sphere: SphereForm::Lecture,
+        triangle: TriangleForm::Cramer,
+        offset: raysandbox::accuracy::OffsetMethod::Fixed,
+        fresnel: raysandbox::accuracy::Fresnel::Exact,
+        ..example_scene("whitted").accuracy
+    };
+    check_trees(gpu, "whitted, textbook knobs", &with(&example_scene("whitted"), textbook), [3, 3], 1e-3);
+}
+
+/// Inspects a `grid` of pixels of `scene` at 64 pixels wide and holds each tree to
+/// f64's, every quantity within `bound` relative (the offsets as above); returns the
+/// deepest bounce met.
+fn check_trees(gpu: &Gpu, name: &str, scene: &Scene, [columns, rows]: [u32; 2], bound: f64) -> u32 {
+    let resolution = resolution_for(scene, 64);
+    let mut deepest = 0;
+    for j in 0..rows {
+        for i in 0..columns {
+            let pixel =
+                [resolution[0] * (2 * i + 1) / (2 * columns), resolution[1] * (2 * j + 1) / (2 * rows)];
+            let inspection = inspect(gpu, scene, resolution, pixel);
+            assert_eq!(inspection.first_disagreement, None, "{name} {pixel:?}: the trees part");
+            assert_eq!(inspection.gpu.len(), inspection.f64.len());
+            assert!(!inspection.gpu.is_empty() && inspection.dropped == 0);
+            let (relative, mut offset) = largest_differences(&inspection);
+            if scene.accuracy.offset == raysandbox::accuracy::OffsetMethod::ScaleAware {
+                offset = 0.0;
+            }
+            eprintln!(
+                "{name} {pixel:?}: {} rays, {relative:.2e} relative, offsets {offset:.1e}",
+                inspection.gpu.len()
+            );
+            assert!(
+                relative < bound,
+                "{name} {pixel:?}: {relative:e}\n{}",
+                raysandbox::inspect::text::inspection_text(&inspection)
+            );
+            assert!(offset < 1e-5, "{name} {pixel:?}: offsets differ by {offset:e}");
+            deepest = deepest.max(inspection.gpu.iter().map(|r| r.depth).max().unwrap_or(0));
+            // The f32 CPU mode's camera ray (the pinhole's: not through a lens): the
+            // GPU's hit or miss, and its t and direction to within a few f32 ulps
+            // (lavapipe rounds as the CPU does but may order or fuse operations
+            // otherwise).
+            if scene.camera.lens.aperture > 0.0 {
+                continue;
+            }
+            let (camera, f32_cpu) = (&inspection.gpu[0], &inspection.f32_cpu);
+            assert_eq!(f32_cpu.hit, camera.hit != "nothing", "{name} {pixel:?}");
+            assert!(relative_difference(&f32_cpu.direction, &camera.direction) < 1e-6, "{name} {pixel:?}");
+            if f32_cpu.hit {
+                assert!(relative_difference(&[f32_cpu.t], &[camera.t]) < 1e-5, "{name} {pixel:?}");
             }
         }
-        if name == "whitted" {
-            assert!(deepest >= 2, "the grid never met a bounce: {deepest}");
-        }
     }
+    deepest
 }
 
 /// The debug pipeline draws the image the normal one does, byte for byte: inspecting
