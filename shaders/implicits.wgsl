@@ -77,11 +77,14 @@ fn implicit_sphere_traced(ray: Ray, shape: Shape, t0: f32, t1: f32) -> f32 {
         }
         if radius < 0.0 {
             // Crossed: the bound was too small (or none was given).
-            return implicit_refined(ray, function, last_t, side * last_radius * lipschitz, t, side * value);
+            let root = implicit_refined(ray, function, last_t, side * last_radius * lipschitz, t, side * value);
+            inspect_implicit(root, i + 1u + u32(inspect_bracket.z), inspect_bracket.x, inspect_bracket.y);
+            return root;
         }
         let close = IMPLICIT_EPSILON * (t + size);
         if radius < close {
             if i > 0u {
+                inspect_implicit(t, i + 1u, last_t, t);
                 return t;
             }
             // The ray starts on the surface (a shadow ray): step off it.
@@ -113,7 +116,9 @@ fn implicit_bracketed(ray: Ray, shape: Shape, t0: f32, t1: f32) -> f32 {
         let b = t0 + f32(i) * dt;
         let fb = implicit_value(function, ray.origin + b * ray.direction);
         if (fa < 0.0) != (fb < 0.0) {
-            return implicit_refined(ray, function, a, fa, b, fb);
+            let root = implicit_refined(ray, function, a, fa, b, fb);
+            inspect_implicit(root, i + 1u + u32(inspect_bracket.z), inspect_bracket.x, inspect_bracket.y);
+            return root;
         }
         a = b;
         fa = fb;
@@ -131,7 +136,9 @@ fn implicit_refined(ray: Ray, function: u32, a_in: f32, fa_in: f32, b_in: f32, f
     var b = b_in;
     var fb = fb_in;
     var kept = 0;
+    var halvings = 0u;
     for (var i = 0u; i < IMPLICIT_REFINE; i += 1u) {
+        halvings = i;
         var m = 0.5 * (a + b);
         if IMPLICIT_METHOD == IMPLICIT_REGULA_FALSI && fb != fa {
             m = b - fb * (b - a) / (fb - fa);
@@ -159,7 +166,9 @@ fn implicit_refined(ray: Ray, function: u32, a_in: f32, fa_in: f32, b_in: f32, f
             }
             kept = 1;
         }
+        halvings = i + 1u;
     }
+    inspect_refined(a, b, halvings);
     return a;
 }
 

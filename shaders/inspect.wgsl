@@ -53,6 +53,11 @@ struct InspectRay {
     fresnel: f32,
     box_tests: u32,
     primitive_tests: u32,
+    // An implicit surface's hit (implicit_found 1): the root finder's last interval
+    // and the function evaluations it took (shaders/implicits.wgsl).
+    implicit_interval: vec2<f32>,
+    implicit_steps: u32,
+    implicit_found: u32,
 }
 
 // Keep in sync with `GpuInspectLog` in src/inspect/gpu.rs.
@@ -77,6 +82,12 @@ var<private> inspect_boxes: u32 = 0u;
 var<private> inspect_primitives: u32 = 0u;
 // The ray whose shading is in progress: the parent of its shadow rays.
 var<private> inspect_current: u32 = INSPECT_NONE;
+// The nearest implicit root the ray in progress found, its root finder's last interval
+// and evaluations; and the last bracket `implicit_refined` ended with.
+var<private> inspect_implicit_t: f32 = NO_HIT;
+var<private> inspect_implicit_interval: vec2<f32> = vec2<f32>(0.0);
+var<private> inspect_implicit_steps: u32 = 0u;
+var<private> inspect_bracket: vec3<f32> = vec3<f32>(0.0);
 
 // Starts the record of a ray; returns its index, or INSPECT_NONE.
 fn inspect_begin(kind: u32, parent: u32, depth: u32, ray: Ray, weight: vec3<f32>) -> u32 {
@@ -109,7 +120,25 @@ fn inspect_begin(kind: u32, parent: u32, depth: u32, ray: Ray, weight: vec3<f32>
     inspect_log.rays[i] = record;
     inspect_boxes = 0u;
     inspect_primitives = 0u;
+    inspect_implicit_t = NO_HIT;
     return i;
+}
+
+// An implicit surface's root finder returned `t` after `steps` evaluations, its last
+// interval (a, b): kept when it is the nearest root of the ray so far.
+fn inspect_implicit(t: f32, steps: u32, a: f32, b: f32) {
+    if INSPECT && inspecting && t < inspect_implicit_t {
+        inspect_implicit_t = t;
+        inspect_implicit_interval = vec2<f32>(a, b);
+        inspect_implicit_steps = steps;
+    }
+}
+
+// `implicit_refined` ended with the bracket (a, b) after `steps` halvings.
+fn inspect_refined(a: f32, b: f32, steps: u32) {
+    if INSPECT && inspecting {
+        inspect_bracket = vec3<f32>(a, b, f32(steps));
+    }
 }
 
 // The closest hit of ray `i` and the tests its walk made.
@@ -126,6 +155,11 @@ fn inspect_hit(i: u32, ray: Ray, hit: Hit) {
     inspect_log.rays[i].primitive_tests = inspect_primitives;
     if HAS_SPHERES && hit.kind == HIT_SPHERE {
         inspect_log.rays[i].discriminant = sphere_discriminant(ray, spheres[hit.index]);
+    }
+    if HAS_IMPLICITS && hit.kind == HIT_SHAPE && hit.t == inspect_implicit_t {
+        inspect_log.rays[i].implicit_interval = inspect_implicit_interval;
+        inspect_log.rays[i].implicit_steps = inspect_implicit_steps;
+        inspect_log.rays[i].implicit_found = 1u;
     }
 }
 

@@ -303,8 +303,11 @@ pub struct GpuInspectRay {
     pub fresnel: f32,
     pub box_tests: u32,
     pub primitive_tests: u32,
+    pub implicit_interval: [f32; 2],
+    pub implicit_steps: u32,
+    pub implicit_found: u32,
 }
-const _: () = assert!(size_of::<GpuInspectRay>() == 144);
+const _: () = assert!(size_of::<GpuInspectRay>() == 160);
 
 /// Mirrors the fields of `struct InspectLog` in shaders/inspect.wgsl before its rays.
 #[repr(C)]

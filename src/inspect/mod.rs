@@ -60,6 +60,20 @@ pub struct RayValues {
     /// Ray-box and ray-primitive tests of its walk.
     pub box_tests: u64,
     pub primitive_tests: u64,
+    /// An implicit surface's hit: how its root finder got there (the GPU's column only:
+    /// the reference finds its roots its own way, to f64's precision).
+    pub implicit: Option<ImplicitSearch>,
+}
+
+/// How the root finder of an implicit surface (the IMPLICIT_METHOD knob,
+/// shaders/implicits.wgsl) found the hit.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct ImplicitSearch {
+    /// Function evaluations: sphere tracing's steps or the bracketing samples, and the
+    /// refinement's halvings.
+    pub steps: u32,
+    /// The last interval: the last two points of sphere tracing, or the refined bracket.
+    pub interval: [f64; 2],
 }
 
 /// The hit's name in [`RayValues::hit`].
@@ -98,6 +112,7 @@ impl RayValues {
             contribution: v(r.contribution),
             box_tests: r.box_tests,
             primitive_tests: r.primitive_tests,
+            implicit: None,
         }
     }
 
@@ -130,7 +145,11 @@ impl RayValues {
             box_tests: u64::from(r.box_tests),
             primitive_tests: u64::from(r.primitive_tests),
         };
-        Some(RayValues::new(&record))
+        let implicit = (r.implicit_found == 1).then(|| ImplicitSearch {
+            steps: r.implicit_steps,
+            interval: r.implicit_interval.map(f64::from),
+        });
+        Some(RayValues { implicit, ..RayValues::new(&record) })
     }
 
     /// The quantities compared between the columns, by name: each one's numbers.

@@ -75,6 +75,15 @@ pub fn inspection_text(inspection: &Inspection) -> String {
             let mark = if differing.contains(&name) { "*" } else { " " };
             let _ = writeln!(out, "{mark} {name:<17}{}   {other}", values(&mine));
         }
+        if let Some(search) = gpu.and_then(|r| r.implicit) {
+            let _ = writeln!(
+                out,
+                "  {:<17}{} evaluations, last interval {}   —",
+                "root finder",
+                search.steps,
+                values(&search.interval)
+            );
+        }
         if let (Some(a), Some(b)) = (gpu, reference) {
             let _ = writeln!(
                 out,

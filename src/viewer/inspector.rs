@@ -168,6 +168,12 @@ fn ray_grid(
             ui.label(other);
             ui.end_row();
         }
+        if let Some(search) = ray.implicit {
+            ui.label("root finder");
+            ui.label(format!("{} evaluations, last interval {}", search.steps, values(&search.interval)));
+            ui.label("—");
+            ui.end_row();
+        }
         ui.label("tests");
         ui.label(format!("{} boxes, {} primitives", ray.box_tests, ray.primitive_tests));
         ui.label(

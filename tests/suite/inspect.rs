@@ -20,6 +20,10 @@ fn inspect(gpu: &Gpu, scene: &Scene, resolution: [u32; 2], pixel: [u32; 2]) -> I
     Inspection::of(gpu, scene, &frame, pixel).unwrap_or_else(|e| panic!("{e}"))
 }
 
+fn on_lavapipe(gpu: &Gpu) -> bool {
+    gpu.adapter.get_info().name.contains("llvmpipe")
+}
+
 fn with(scene: &Scene, accuracy: Accuracy) -> Scene {
     Scene { accuracy, ..scene.clone() }
 }
@@ -171,8 +175,11 @@ fn cramers_crack_is_the_first_disagreement_at_its_pixel() {
     let mut hits = [inspection.gpu[0].hit.as_str(), inspection.f64[0].hit.as_str()];
     hits.sort();
     assert!(hits[0] == "nothing" && hits[1].starts_with("triangle"), "{hits:?}");
-    // The f32 CPU mode meets the same crack or hit as the GPU: the disagreement is f32's.
-    assert_eq!(inspection.f32_cpu.hit, inspection.gpu[0].hit != "nothing", "{pixel:?}");
+    // The f32 CPU mode meets the same crack or hit as the GPU: the disagreement is f32's
+    // (on lavapipe, whose f32 rounds as the CPU's; another driver may fuse operations).
+    if on_lavapipe(gpu) {
+        assert_eq!(inspection.f32_cpu.hit, inspection.gpu[0].hit != "nothing", "{pixel:?}");
+    }
     let watertight = with(&cramer, Accuracy { triangle: TriangleForm::Watertight, ..Accuracy::default() });
     assert_eq!(inspect(gpu, &watertight, resolution, pixel).first_disagreement, None);
 }
@@ -195,6 +202,13 @@ fn the_far_spheres_lecture_form_disagrees_where_the_mask_does() {
     assert_eq!(inspection.first_disagreement, Some(0), "{pixel:?}");
     let (on_gpu, in_f64) = (&inspection.gpu[0], &inspection.f64[0]);
     assert_ne!(on_gpu.hit, in_f64.hit);
+    if on_lavapipe(gpu) {
+        assert_eq!(
+            inspection.f32_cpu.hit,
+            on_gpu.hit != "nothing",
+            "the f32 CPU mode meets what the GPU met"
+        );
+    }
     let discriminant = on_gpu.discriminant.or(in_f64.discriminant).expect("one column hit the sphere");
     assert!(discriminant > 0.0, "the column that hits has a positive discriminant: {discriminant}");
     let stable = with(&lecture, Accuracy { sphere: SphereForm::Stable, ..Accuracy::default() });
@@ -249,4 +263,53 @@ fn inspect_json_holds_the_closed_form() {
         assert_eq!(json[film], serde_json::json!([0.0, 0.0, 1.0]), "{film}");
     }
     assert_eq!(json["first_disagreement"], serde_json::Value::Null);
+}
+
+/// Where `p` lands on the image `[w, h]` of `scene`'s camera (the inverse of
+/// `camera_ray`).
+fn pixel_of(scene: &Scene, p: glam::DVec3, [w, h]: [u32; 2]) -> [u32; 2] {
+    let b = scene.camera.basis().unwrap();
+    let film = scene.camera.film;
+    let d = p - b.e;
+    let depth = -d.dot(b.w);
+    let (x, y) = (d.dot(b.u) * film.distance / depth, d.dot(b.v) * film.distance / depth);
+    [((0.5 + x / film.width) * f64::from(w)) as u32, ((0.5 - y / film.height) * f64::from(h)) as u32]
+}
+
+/// A camera ray that hits implicit.toml's own distance function carries how the GPU's
+/// root finder found it, traced or bracketed: at least two evaluations, and a last
+/// interval that holds the hit and is narrow beside it (sphere tracing's last two
+/// points, the refined bracket). The f64 column and the rays that hit anything else
+/// carry none.
+#[test]
+fn an_implicit_hit_shows_its_root_finders_evaluations_and_last_interval() {
+    use raysandbox::accuracy::ImplicitMethod;
+    use raysandbox::scene::ShapeKind;
+    let gpu = require_gpu!();
+    let scene = example_scene("implicit");
+    let resolution = resolution_for(&scene, 64);
+    let index = scene.shapes.iter().position(|s| matches!(s.kind, ShapeKind::Implicit { .. })).unwrap();
+    let pixel = pixel_of(&scene, scene.shapes[index].center, resolution);
+    let name = format!("shape {index}");
+    // Sphere tracing and bracketing: the two ways the methods end (their debug pipelines
+    // take lavapipe 10-20 s each to compile cold, so not all four).
+    for method in [ImplicitMethod::SphereTrace, ImplicitMethod::Bisection] {
+        let variant = with(&scene, Accuracy { implicit: method, ..scene.accuracy });
+        let inspection = inspect(gpu, &variant, resolution, pixel);
+        let camera = &inspection.gpu[0];
+        assert_eq!(camera.hit, name, "{method:?}: the implicit's centre {pixel:?} shows another shape");
+        let search = camera.implicit.unwrap_or_else(|| panic!("{method:?}: no root finder's record"));
+        let [a, b] = search.interval;
+        eprintln!("{method:?}: {} evaluations, ({a}, {b}), t {}", search.steps, camera.t);
+        assert!(search.steps >= 2, "{method:?}: {search:?}");
+        assert!(a <= camera.t && camera.t <= b && b - a < 1e-3 * b, "{method:?}: {search:?}, t {}", camera.t);
+        assert!(inspection.f64[0].implicit.is_none());
+        for ray in inspection.gpu.iter().filter(|r| r.hit != name) {
+            assert!(
+                ray.implicit.is_none(),
+                "{method:?}: a ray that hit {} has a root finder's record",
+                ray.hit
+            );
+        }
+    }
 }
