@@ -19,11 +19,27 @@ pub struct GpuInspected {
     pub image: image::RgbaImage,
 }
 
+/// The debug pipeline's renderer for `scene` ([`Output::Inspect`]): keep it to inspect
+/// more pixels of the same scene and knobs without building it again.
+pub fn inspect_renderer(gpu: &Gpu, scene: &Scene) -> Result<Renderer, RenderError> {
+    Renderer::new(&gpu.device, OFFSCREEN_FORMAT, scene, Output::Inspect)
+}
+
 /// Draws `scene` from `frame` with the debug pipeline and reads back `pixel`'s rays
 /// (column, row from the top). An error where the pixel is outside the image.
 pub fn gpu_inspect(
     gpu: &Gpu,
     scene: &Scene,
+    frame: &FrameParams,
+    pixel: [u32; 2],
+) -> Result<GpuInspected, RenderError> {
+    gpu_inspect_with(gpu, &inspect_renderer(gpu, scene)?, frame, pixel)
+}
+
+/// [`gpu_inspect`] with a debug renderer made by [`inspect_renderer`].
+pub fn gpu_inspect_with(
+    gpu: &Gpu,
+    renderer: &Renderer,
     frame: &FrameParams,
     pixel: [u32; 2],
 ) -> Result<GpuInspected, RenderError> {
@@ -34,14 +50,13 @@ pub fn gpu_inspect(
             pixel[0], pixel[1]
         )));
     }
-    let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, scene, Output::Inspect)?;
     let log = renderer.inspect_log().ok_or_else(|| {
         RenderError::Pipeline("the debug pipeline has no inspect log: its dead code kept it out".to_string())
     })?;
     let header = GpuInspectHeader { pixel, ..Default::default() };
     gpu.queue.write_buffer(log, 0, bytemuck::bytes_of(&header));
     let target = Offscreen::new(&gpu.device, frame.resolution)?;
-    let image = target.render_to_image(gpu, &renderer, frame)?;
+    let image = target.render_to_image(gpu, renderer, frame)?;
     let bytes = read_buffer(gpu, log)?;
     let (head, rest) = bytes.split_at(size_of::<GpuInspectHeader>());
     let header: GpuInspectHeader = bytemuck::pod_read_unaligned(head);

@@ -226,7 +226,18 @@ impl Inspection {
         frame: &FrameParams,
         pixel: [u32; 2],
     ) -> Result<Inspection, RenderError> {
-        let on_gpu = gpu::gpu_inspect(gpu, scene, frame, pixel)?;
+        Inspection::with(gpu, &gpu::inspect_renderer(gpu, scene)?, scene, frame, pixel)
+    }
+
+    /// [`Inspection::of`] with `scene`'s debug renderer ([`gpu::inspect_renderer`]).
+    pub fn with(
+        gpu: &Gpu,
+        renderer: &crate::renderer::Renderer,
+        scene: &Scene,
+        frame: &FrameParams,
+        pixel: [u32; 2],
+    ) -> Result<Inspection, RenderError> {
+        let on_gpu = gpu::gpu_inspect_with(gpu, renderer, frame, pixel)?;
         let reference = crate::reference::inspect(scene, frame, pixel);
         let widen = |v: [f32; 4]| [v[0], v[1], v[2]].map(f64::from);
         let gpu_rays: Vec<RayValues> = on_gpu.rays.iter().filter_map(RayValues::from_gpu).collect();

@@ -26,21 +26,27 @@ pub struct Inspector {
     pub draw_rays: bool,
     current: Option<Inspected>,
     previous: Option<Inspected>,
+    /// The debug pipeline's renderer, and the scene (its load count) and knobs it was
+    /// made for: a click on the same scene reuses it (building it is what an inspection
+    /// costs, up to seconds on lavapipe).
+    debug: Option<(u64, raysandbox::accuracy::Accuracy, raysandbox::renderer::Renderer)>,
 }
 
 impl Default for Inspector {
     fn default() -> Self {
-        Inspector { on: false, draw_rays: true, current: None, previous: None }
+        Inspector { on: false, draw_rays: true, current: None, previous: None, debug: None }
     }
 }
 
 impl Inspector {
-    /// Inspects `pixel` of the image `size` of `scene` seen by `camera`; with
-    /// `keep_previous` the pixel inspected before stays beside it.
+    /// Inspects `pixel` of the image `size` of `scene` (load number `generation`) seen by
+    /// `camera`; with `keep_previous` the pixel inspected before stays beside it.
+    #[allow(clippy::too_many_arguments)]
     pub fn inspect(
         &mut self,
         gpu: &Gpu,
         scene: &Scene,
+        generation: u64,
         camera: Camera,
         size: [u32; 2],
         pixel: [u32; 2],
@@ -48,7 +54,17 @@ impl Inspector {
     ) -> Result<&Inspection, String> {
         let frame = FrameParams::new(&camera, size).map_err(|e| e.to_string())?;
         let scene = Scene { camera, ..scene.clone() };
-        let inspection = Inspection::of(gpu, &scene, &frame, pixel).map_err(|e| e.to_string())?;
+        let current = (generation, scene.accuracy);
+        if !matches!(&self.debug, Some((g, a, _)) if (*g, *a) == current) {
+            self.debug = None;
+            let renderer =
+                raysandbox::inspect::gpu::inspect_renderer(gpu, &scene).map_err(|e| e.to_string())?;
+            self.debug = Some((generation, scene.accuracy, renderer));
+        }
+        let Some((_, _, renderer)) = &self.debug else {
+            return Err("the debug pipeline is missing".to_string());
+        };
+        let inspection = Inspection::with(gpu, renderer, &scene, &frame, pixel).map_err(|e| e.to_string())?;
         let previous = self.current.take();
         self.previous = if keep_previous { previous } else { None };
         Ok(&self.current.insert(Inspected { inspection, camera }).inspection)
@@ -92,7 +108,9 @@ impl Inspector {
                 }
                 if let Some(previous) = &self.previous {
                     ui.separator();
-                    tree_ui(ui, &previous.inspection, "the pixel before");
+                    egui::CollapsingHeader::new("the pixel before").default_open(true).show(ui, |ui| {
+                        tree_ui(ui, &previous.inspection, "the pixel before");
+                    });
                 }
             });
         self.on = open;

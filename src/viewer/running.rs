@@ -660,7 +660,8 @@ impl Running {
         ];
         let scene = raysandbox::scene::Scene { accuracy: self.renderer.accuracy(), ..self.scene.clone() };
         let keep = self.site.shift;
-        match self.inspector.inspect(&self.gpu, &scene, self.view.camera, size, pixel, keep) {
+        let generation = self.scene_generation;
+        match self.inspector.inspect(&self.gpu, &scene, generation, self.view.camera, size, pixel, keep) {
             Ok(inspection) => {
                 let event = Event::Inspected {
                     pixel,

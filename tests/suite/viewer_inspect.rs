@@ -25,7 +25,8 @@ fn yellow_near(image: &image::RgbaImage, x: u32, y: u32, radius: u32) -> usize {
 /// right) gives an `inspected` event
 /// for that pixel with the GPU's and f64's trees agreeing, the inspector's window
 /// (its checkbox is on screen) and the camera ray's hit point drawn where the click
-/// was (yellow there, not before); I again ends the mode, and a click selects again.
+/// was (yellow there, not before); a shift+click inspects a second pixel and keeps the
+/// first; I again ends the mode, and a click selects again.
 #[test]
 fn viewer_inspects_the_clicked_pixel() {
     if gpu().is_none() || !require_tools() {
@@ -63,6 +64,16 @@ fn viewer_inspects_the_clicked_pixel() {
     );
     assert!(yellow_near(&after, cx, cy, 6) >= 4, "no hit point drawn at the click");
     assert!(yellow_near(&before, cx, cy, 6) < 4, "the image was yellow there already");
+    // Shift+click: a second pixel, with the first kept beside it (the debug pipeline built
+    // for the first is reused).
+    let cx2 = (cx + 12).to_string();
+    let shift_click =
+        ["mousemove", "--window", &window, &cx2, &cy.to_string(), "keydown", "shift", "click", "1"];
+    x.run("xdotool", &shift_click);
+    x.run("xdotool", &["keyup", "shift"]);
+    let second = viewer.wait_for(Duration::from_secs(30), "the second inspection", is_event("inspected"));
+    assert_eq!(second["pixel"], serde_json::json!([width / 4 + 12, height / 2]), "{second}");
+    viewer.widget("the pixel before", "DisclosureTriangle", |_| true);
     let off =
         viewer.press_until(&x, "i", "inspect mode off", |e| e["event"] == "inspect_mode" && e["on"] == false);
     assert_eq!(off["on"], false);
