@@ -13,6 +13,17 @@ pub fn parse_mouse(text: &str) -> Result<[f32; 2], String> {
     }
 }
 
+/// `X,Y` as two pixel indices.
+pub fn parse_pixel(text: &str) -> Result<[u32; 2], String> {
+    let parse = |s: &str| s.trim().parse::<u32>().ok();
+    match text.split_once(',').map(|(x, y)| (parse(x), parse(y))) {
+        Some((Some(x), Some(y))) => Ok([x, y]),
+        _ => {
+            Err(format!("`{text}`: expected X,Y, the pixel's column and row from the top-left, e.g. 320,180"))
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -26,5 +37,14 @@ mod tests {
         }
         assert!(parse_mouse("12").unwrap_err().contains("expected X,Y"));
         assert!(parse_mouse("1,x").unwrap_err().contains("must be numbers"));
+    }
+
+    #[test]
+    fn pixels_are_two_indices() {
+        assert_eq!(parse_pixel("320,180"), Ok([320, 180]));
+        assert_eq!(parse_pixel(" 3 , 4 "), Ok([3, 4]));
+        for bad in ["320", "-1,2", "1.5,2", "a,b", ""] {
+            assert!(parse_pixel(bad).is_err(), "{bad}");
+        }
     }
 }

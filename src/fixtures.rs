@@ -274,7 +274,7 @@ pub fn mesh_sphere(rings: usize, material: u32) -> Vec<Triangle> {
     triangles
 }
 
-/// The 16:9 default film's half diagonal, one unit behind the pinhole.
+/// Half the film's diagonal, in units of its distance behind the pinhole.
 fn half_diagonal(film: &Film) -> f64 {
     0.5 * film.width.hypot(film.height) / film.distance
 }

@@ -15,7 +15,7 @@ pub struct InspectArgs {
     /// Scene file (TOML).
     scene: PathBuf,
     /// The pixel: column and row from the top-left, e.g. 320,180.
-    #[arg(long, value_parser = parse_pixel)]
+    #[arg(long, value_parser = crate::cli_values::parse_pixel)]
     pixel: [u32; 2],
     /// Image width in pixels [default: 640, or derived from --height and the film's aspect].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
@@ -28,17 +28,6 @@ pub struct InspectArgs {
     json: bool,
     #[command(flatten)]
     knobs: KnobArgs,
-}
-
-/// `X,Y` as two pixel indices.
-fn parse_pixel(text: &str) -> Result<[u32; 2], String> {
-    let parse = |s: &str| s.trim().parse::<u32>().ok();
-    match text.split_once(',').map(|(x, y)| (parse(x), parse(y))) {
-        Some((Some(x), Some(y))) => Ok([x, y]),
-        _ => {
-            Err(format!("`{text}`: expected X,Y, the pixel's column and row from the top-left, e.g. 320,180"))
-        }
-    }
 }
 
 /// `raysandbox inspect`.
@@ -66,18 +55,4 @@ pub fn inspect(args: InspectArgs) -> Result<()> {
         print!("{}", inspection_text(&inspection));
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn pixels_are_two_indices() {
-        assert_eq!(parse_pixel("320,180"), Ok([320, 180]));
-        assert_eq!(parse_pixel(" 3 , 4 "), Ok([3, 4]));
-        for bad in ["320", "-1,2", "1.5,2", "a,b", ""] {
-            assert!(parse_pixel(bad).is_err(), "{bad}");
-        }
-    }
 }

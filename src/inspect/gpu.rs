@@ -51,7 +51,9 @@ pub fn gpu_inspect_with(
         )));
     }
     let log = renderer.inspect_log().ok_or_else(|| {
-        RenderError::Pipeline("the debug pipeline has no inspect log: its dead code kept it out".to_string())
+        RenderError::Pipeline(
+            "this shader writes no inspect log: only the built-in ray tracer does".to_string(),
+        )
     })?;
     let header = GpuInspectHeader { pixel, ..Default::default() };
     gpu.queue.write_buffer(log, 0, bytemuck::bytes_of(&header));
