@@ -2,10 +2,12 @@
 //! blit that puts the traced image into the image area of the window, and egui's
 //! paint on top.
 //!
-//! When the image fills the window at render scale 1 in the surface's own format, the
-//! frame is a texture copy; otherwise one render pass clears the window, blits the
-//! image into the image area's viewport and puts egui's painting on top, painted again
-//! only when it changed ([`OverlayCache`]).
+//! egui's painting is kept in a texture, painted again only when it changed
+//! ([`OverlayCache`]). When the image is its area's size (render scale 1) in the
+//! surface's own format, the frame is texture copies: the image into its area, and the
+//! painting around it when egui drew nothing over the image. Otherwise one render pass
+//! clears the window, blits the image into the image area's viewport and composites the
+//! painting on top.
 
 use raysandbox::gpu::Gpu;
 use raysandbox::pipeline::DISPLAY_ENCODED_FORMAT;
@@ -247,24 +249,8 @@ impl Compositor {
         overlay: Overlay,
     ) -> Vec<wgpu::CommandBuffer> {
         let surface_size = [target.width(), target.height()];
+        let whole = ImageArea { origin: [0, 0], size: surface_size };
         let image = self.trace.as_ref().filter(|_| !area.is_empty()).map(|p| (p, &p.targets[p.shown]));
-        let copied = match image {
-            Some((pair, shown))
-                if copy_allowed
-                    && !pair.bottom_up
-                    && pair.format == target.format()
-                    && pair.size == surface_size
-                    && area == (ImageArea { origin: [0, 0], size: surface_size }) =>
-            {
-                encoder.copy_texture_to_texture(
-                    shown.texture.as_image_copy(),
-                    target.as_image_copy(),
-                    wgpu::Extent3d { width: pair.size[0], height: pair.size[1], depth_or_array_layers: 1 },
-                );
-                true
-            }
-            _ => false,
-        };
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: surface_size,
             pixels_per_point: overlay.pixels_per_point,
@@ -276,7 +262,33 @@ impl Compositor {
             buffers = self.egui.update_buffers(&gpu.device, &gpu.queue, encoder, &jobs, &screen);
             self.overlay.paint(&gpu.device, encoder, &self.egui, self.format, jobs, &screen);
         }
-        if copied && empty {
+        // The image is copied when it is its area's size in the surface's format, and
+        // the rest of the window is then the overlay's copy; what egui drew over the
+        // image (the panel's edge) is composited over the copy. A frame of the panel
+        // beside an animation so runs few fragments besides the trace's.
+        let copyable = image.filter(|(pair, _)| {
+            copy_allowed && !pair.bottom_up && pair.format == target.format() && pair.size == area.size
+        });
+        let [x, y] = area.origin;
+        let rect = [x, y, area.size[0], area.size[1]];
+        // Where the painting must be composited over the copied image.
+        let over_image = match copyable {
+            None => None,
+            Some(_) if area == whole => Some(rect),
+            Some(_) => self.overlay.copy_outside(encoder, target, rect),
+        };
+        if let (Some(_), Some((pair, shown))) = (over_image, copyable) {
+            encoder.copy_texture_to_texture(
+                shown.texture.as_image_copy(),
+                wgpu::TexelCopyTextureInfo {
+                    origin: wgpu::Origin3d { x, y, z: 0 },
+                    ..target.as_image_copy()
+                },
+                wgpu::Extent3d { width: pair.size[0], height: pair.size[1], depth_or_array_layers: 1 },
+            );
+        }
+        let copied = over_image.is_some();
+        if empty && copied || over_image.is_some_and(|[_, _, w, h]| w == 0 || h == 0) {
             return buffers;
         }
         let view = target.create_view(&Default::default());
@@ -314,7 +326,7 @@ impl Compositor {
             pass.set_bind_group(0, &shown.blit, &[]);
             pass.draw(0..3, 0..1);
         }
-        self.overlay.composite(&mut pass);
+        self.overlay.composite(&mut pass, over_image.unwrap_or([0, 0, surface_size[0], surface_size[1]]));
         buffers
     }
 
@@ -323,5 +335,94 @@ impl Compositor {
         for id in self.textures_to_free.drain(..) {
             self.egui.free_texture(&id);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use raysandbox::renderer::Output;
+
+    const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+    const WINDOW: [u32; 2] = [96, 48];
+    const PANEL: f32 = 40.0;
+
+    /// egui's painting of a side panel `PANEL` points wide and a line over the image
+    /// (as the inspector's rays are), one point a pixel.
+    fn panel(compositor: &mut Compositor, gpu: &Gpu) -> Overlay {
+        let ctx = egui::Context::default();
+        let input = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(WINDOW[0] as f32, WINDOW[1] as f32),
+            )),
+            ..Default::default()
+        };
+        let output = ctx.run_ui(input, |ui| {
+            let panel = egui::Panel::left("panel").resizable(false).default_size(PANEL);
+            panel.size_range(PANEL..=PANEL).show(ui, |ui| {
+                ui.label("panel");
+            });
+            let stroke = egui::Stroke::new(2.0, egui::Color32::from_rgba_unmultiplied(255, 255, 0, 128));
+            ui.painter().line_segment([egui::pos2(50.0, 5.0), egui::pos2(90.0, 30.0)], stroke);
+        });
+        compositor.update_textures(gpu, output.textures_delta);
+        Overlay { paint_jobs: ctx.tessellate(output.shapes, 1.0), pixels_per_point: 1.0 }
+    }
+
+    /// With copies the window shows, pixel for pixel, what the render pass shows: the
+    /// image copied into its area, the panel's painting copied around it and composited
+    /// over it where it reaches in (the line), black below the image where neither is. Only alpha
+    /// tells them apart (an opaque surface ignores it): where egui drew nothing the copy
+    /// leaves it 0 and the clear 255.
+    #[test]
+    fn copies_show_what_the_render_pass_shows() {
+        let gpu = match Gpu::headless() {
+            Ok(gpu) => gpu,
+            Err(e) if std::env::var_os("CI").is_some() => panic!("CI needs a GPU adapter: {e}"),
+            Err(_) => return,
+        };
+        let scene = raysandbox::scene::Scene::diffuse();
+        let renderer = Renderer::new(&gpu.device, FORMAT, &scene, Output::Shaded).unwrap();
+        let mut compositor = Compositor::new(&gpu.device, FORMAT);
+        let area = ImageArea { origin: [PANEL as u32, 0], size: [WINDOW[0] - PANEL as u32, WINDOW[1] - 8] };
+        compositor.ensure_targets(&gpu.device, &renderer, area.size);
+        let mut window = |copy_allowed: bool| {
+            let overlay = panel(&mut compositor, &gpu);
+            let target = gpu.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("window"),
+                size: wgpu::Extent3d { width: WINDOW[0], height: WINDOW[1], depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::COPY_DST
+                    | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            });
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            let frame = FrameParams::new(&scene.camera, area.size).unwrap();
+            compositor.trace(&gpu.queue, &mut encoder, &renderer, &frame, None);
+            let mut buffers = compositor.compose(&gpu, &mut encoder, &target, copy_allowed, area, overlay);
+            buffers.push(encoder.finish());
+            gpu.queue.submit(buffers);
+            compositor.frame_submitted();
+            raysandbox::gpu::read_texture(&gpu, &target, false).unwrap()
+        };
+        let (copied, drawn) = (window(true), window(false));
+        let mut transparent = 0;
+        for (x, y, c) in copied.enumerate_pixels() {
+            let d = drawn.get_pixel(x, y);
+            assert_eq!(c.0[..3], d.0[..3], "pixel {x},{y}");
+            transparent += usize::from(c.0[3] != d.0[3]);
+        }
+        let inside = |x: u32, y: u32| x >= area.origin[0] && y < area.size[1];
+        let panel_grey =
+            |x: u32, y: u32| !inside(x, y) && drawn.get_pixel(x, y).0[..3].iter().all(|&v| v > 0);
+        assert!(transparent > 0, "the copy path ran (egui left pixels transparent)");
+        assert!((0..WINDOW[1]).all(|y| panel_grey(1, y)), "the panel is painted");
+        let coloured = |(x, y, p): (u32, u32, &image::Rgba<u8>)| inside(x, y) && p.0[0] != p.0[2];
+        assert!(drawn.enumerate_pixels().any(coloured), "the image is there");
     }
 }

@@ -14,6 +14,7 @@ pub struct OverlayCache {
 }
 
 struct Painted {
+    texture: wgpu::Texture,
     view: wgpu::TextureView,
     bind_group: wgpu::BindGroup,
     size: [u32; 2],
@@ -45,6 +46,32 @@ fn drawn_bounds(jobs: &[egui::ClippedPrimitive], pixels_per_point: f32, size: [u
     let [x0, y0] = [px(drawn.min.x.floor(), size[0]), px(drawn.min.y.floor(), size[1])];
     let [x1, y1] = [px(drawn.max.x.ceil() + 1.0, size[0]), px(drawn.max.y.ceil() + 1.0, size[1])];
     [x0, y0, x1 - x0, y1 - y0]
+}
+
+/// The pixels two rectangles (x, y, width, height) share, as a rectangle (empty: zero
+/// width or height).
+fn intersection(a: [u32; 4], b: [u32; 4]) -> [u32; 4] {
+    let (x0, y0) = (a[0].max(b[0]), a[1].max(b[1]));
+    let (x1, y1) = ((a[0] + a[2]).min(b[0] + b[2]), (a[1] + a[3]).min(b[1] + b[3]));
+    [x0, y0, x1.saturating_sub(x0), y1.saturating_sub(y0)]
+}
+
+/// The rectangles that cover a `size` window outside `area` (x, y, width, height): the
+/// full-height strips left and right of it, the strips above and below it; the empty
+/// ones left out.
+fn outside(area: [u32; 4], size: [u32; 2]) -> Vec<[u32; 4]> {
+    let [x, y, w, h] = area;
+    let [width, height] = size;
+    let (right, bottom) = ((x + w).min(width), (y + h).min(height));
+    [
+        [0, 0, x.min(width), height],
+        [right, 0, width - right, height],
+        [x.min(width), 0, right.saturating_sub(x), y.min(height)],
+        [x.min(width), bottom, right.saturating_sub(x), height - bottom],
+    ]
+    .into_iter()
+    .filter(|r| r[2] > 0 && r[3] > 0)
+    .collect()
 }
 
 /// Whether two lists of egui's primitives draw the same.
@@ -175,7 +202,9 @@ impl OverlayCache {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
         let view = texture.create_view(&Default::default());
@@ -187,14 +216,41 @@ impl OverlayCache {
                 resource: wgpu::BindingResource::TextureView(&view),
             }],
         });
-        Painted { view, bind_group, size, pixels_per_point: 0.0, jobs: Vec::new(), bounds: [0; 4] }
+        Painted { texture, view, bind_group, size, pixels_per_point: 0.0, jobs: Vec::new(), bounds: [0; 4] }
+    }
+
+    /// Copies the last painting into `target` (the window's surface, opaque, in the
+    /// painting's format) everywhere outside `area`, and returns what of the painting lies
+    /// inside it (x, y, width, height; maybe empty), for [`OverlayCache::composite`] to
+    /// put over the image there; None, copying nothing, when there is no painting of the
+    /// target's size. Where egui drew nothing the copy is transparent black, which an
+    /// opaque surface shows as the black the window is cleared to; a premultiplied pixel
+    /// blended over black is the pixel itself: so the copy shows what clearing and
+    /// compositing would, without running a fragment for the panel's pixels.
+    pub fn copy_outside(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::Texture,
+        area: [u32; 4],
+    ) -> Option<[u32; 4]> {
+        let size = [target.width(), target.height()];
+        let painted = self.painted.as_ref().filter(|p| !p.jobs.is_empty() && p.size == size)?;
+        for [x, y, w, h] in outside(area, size) {
+            let origin = wgpu::Origin3d { x, y, z: 0 };
+            encoder.copy_texture_to_texture(
+                wgpu::TexelCopyTextureInfo { origin, ..painted.texture.as_image_copy() },
+                wgpu::TexelCopyTextureInfo { origin, ..target.as_image_copy() },
+                wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            );
+        }
+        Some(intersection(painted.bounds, area))
     }
 
     /// Puts the last painting over what `pass` drew, over the pixels egui drew into
-    /// only (nothing when it drew nothing).
-    pub fn composite(&self, pass: &mut wgpu::RenderPass<'_>) {
+    /// within `within` only (x, y, width, height; nothing when it drew nothing there).
+    pub fn composite(&self, pass: &mut wgpu::RenderPass<'_>, within: [u32; 4]) {
         let Some(painted) = self.painted.as_ref().filter(|p| !p.jobs.is_empty()) else { return };
-        let [x, y, w, h] = painted.bounds;
+        let [x, y, w, h] = intersection(painted.bounds, within);
         if w == 0 || h == 0 {
             return;
         }
@@ -231,6 +287,29 @@ mod tests {
         // Points 10..30 across and 5..30 down (the clip), at 2 pixels a point, rounded out.
         assert_eq!(drawn_bounds(&[job], 2.0, [1000, 1000]), [20, 10, 42, 52]);
         assert_eq!(drawn_bounds(&[], 2.0, [1000, 1000]), [0; 4]);
+    }
+
+    fn overlaps(a: [u32; 4], b: [u32; 4]) -> bool {
+        let [_, _, w, h] = intersection(a, b);
+        w > 0 && h > 0
+    }
+
+    #[test]
+    fn the_strips_outside_an_area_cover_the_rest_of_the_window_once() {
+        let size = [100, 60];
+        for area in [[30, 0, 70, 60], [0, 0, 70, 60], [10, 5, 50, 40], [0, 0, 100, 60], [0, 0, 0, 0]] {
+            let strips = outside(area, size);
+            for y in 0..size[1] {
+                for x in 0..size[0] {
+                    let pixel = [x, y, 1, 1];
+                    let covers = strips.iter().filter(|s| overlaps(**s, pixel)).count();
+                    let inside = overlaps(area, pixel);
+                    assert_eq!(covers, usize::from(!inside), "{area:?} at {x},{y}: {strips:?}");
+                }
+            }
+        }
+        assert_eq!(intersection([0, 0, 30, 60], [30, 0, 70, 60])[2], 0);
+        assert_eq!(intersection([0, 0, 32, 60], [30, 5, 70, 40]), [30, 5, 2, 40]);
     }
 
     #[test]

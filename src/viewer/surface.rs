@@ -15,7 +15,9 @@ pub struct WindowSurface {
     /// The format the scene is traced in when it is shown as it is: the surface's own
     /// sRGB format, so that an image the size of the window is copied, not blitted.
     pub trace_format: wgpu::TextureFormat,
-    /// The surface takes texture copies of `trace_format`.
+    /// The surface takes texture copies of `trace_format` and ignores alpha (opaque), so
+    /// that a copy of the overlay's premultiplied pixels shows what blending them over
+    /// black would (src/viewer/compositor.rs).
     pub takes_copies: bool,
 }
 
@@ -39,7 +41,9 @@ impl WindowSurface {
         // An sRGB surface, so linear colour is encoded as in the offscreen PNGs.
         let format = caps.formats.iter().copied().find(|f| f.is_srgb()).unwrap_or(caps.formats[0]);
         let trace_format = if format.is_srgb() { format } else { OFFSCREEN_FORMAT };
-        let takes_copies = trace_format == format && caps.usages.contains(wgpu::TextureUsages::COPY_DST);
+        let opaque = caps.alpha_modes.contains(&wgpu::CompositeAlphaMode::Opaque);
+        let takes_copies =
+            trace_format == format && opaque && caps.usages.contains(wgpu::TextureUsages::COPY_DST);
         let mut config = surface
             .get_default_config(&gpu.adapter, size.width.max(1), size.height.max(1))
             .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?;
@@ -48,6 +52,7 @@ impl WindowSurface {
             if vsync { wgpu::PresentMode::AutoVsync } else { wgpu::PresentMode::AutoNoVsync };
         if takes_copies {
             config.usage |= wgpu::TextureUsages::COPY_DST;
+            config.alpha_mode = wgpu::CompositeAlphaMode::Opaque;
         }
         config.desired_maximum_frame_latency = 2;
         let surface = WindowSurface { surface, config, trace_format, takes_copies };
