@@ -60,14 +60,20 @@ fn implicit_sphere_traced(ray: Ray, shape: Shape, t0: f32, t1: f32) -> f32 {
     let function = shape.bound;
     let lipschitz = select(1.0, shape.p0.w, shape.p0.w > 0.0);
     let size = length(shape.p0.xyz);
-    let side = select(-1.0, 1.0, implicit_value(function, ray.origin + t0 * ray.direction) >= 0.0);
+    // The side is the first value's sign: the function is called at one place only
+    // (each call is a copy of every scene function once the driver inlines it).
+    var side = 1.0;
     var omega = select(1.0, IMPLICIT_OMEGA, IMPLICIT_METHOD == IMPLICIT_OVER_RELAXED);
     var t = t0;
     var last_t = t0;
     var last_radius = 0.0;
     var step = 0.0;
     for (var i = 0u; i < IMPLICIT_STEPS; i += 1u) {
-        let value = side * implicit_value(function, ray.origin + t * ray.direction);
+        let raw = implicit_value(function, ray.origin + t * ray.direction);
+        if i == 0u {
+            side = select(-1.0, 1.0, raw >= 0.0);
+        }
+        let value = side * raw;
         let radius = value / lipschitz;
         if omega > 1.0 && (radius < 0.0 || radius + last_radius < step) {
             omega = 1.0;
@@ -111,11 +117,12 @@ fn implicit_bracketed(ray: Ray, shape: Shape, t0: f32, t1: f32) -> f32 {
     let function = shape.bound;
     let dt = (t1 - t0) / f32(IMPLICIT_STEPS);
     var a = t0;
-    var fa = implicit_value(function, ray.origin + a * ray.direction);
-    for (var i = 1u; i <= IMPLICIT_STEPS; i += 1u) {
-        let b = t0 + f32(i) * dt;
+    var fa = 0.0;
+    // From i = 0, the bracket's first end: the function is called at one place only.
+    for (var i = 0u; i <= IMPLICIT_STEPS; i += 1u) {
+        let b = select(t0 + f32(i) * dt, t0, i == 0u);
         let fb = implicit_value(function, ray.origin + b * ray.direction);
-        if (fa < 0.0) != (fb < 0.0) {
+        if i > 0u && (fa < 0.0) != (fb < 0.0) {
             let root = implicit_refined(ray, function, a, fa, b, fb);
             inspect_implicit(root, i + 1u + u32(inspect_bracket.z), inspect_bracket.x, inspect_bracket.y);
             return root;
@@ -180,13 +187,18 @@ fn implicit_gradient(shape: Shape, p: vec3<f32>) -> vec3<f32> {
         let a = abs(p);
         h = max(GRADIENT_BOX_STEP * length(shape.p0.xyz), GRADIENT_ULP_STEP * max(max(a.x, a.y), a.z));
     }
-    let f = shape.bound;
-    let x = vec3<f32>(h, 0.0, 0.0);
-    let y = vec3<f32>(0.0, h, 0.0);
-    let z = vec3<f32>(0.0, 0.0, h);
-    return vec3<f32>(
-        implicit_value(f, p + x) - implicit_value(f, p - x),
-        implicit_value(f, p + y) - implicit_value(f, p - y),
-        implicit_value(f, p + z) - implicit_value(f, p - z),
-    ) / (2.0 * h);
+    // The six values from one call in a loop: each call of `implicit_value` is a copy
+    // of every scene function once the driver inlines it (docs/scale.md).
+    var plus = vec3<f32>(0.0);
+    var minus = vec3<f32>(0.0);
+    for (var k = 0u; k < 6u; k += 1u) {
+        let axis = k / 2u;
+        let offset = vec3<f32>(select(0.0, h, axis == 0u), select(0.0, h, axis == 1u), select(0.0, h, axis == 2u));
+        let forward = (k & 1u) == 0u;
+        let value = implicit_value(shape.bound, select(p - offset, p + offset, forward));
+        let mask = vec3<bool>(axis == 0u, axis == 1u, axis == 2u);
+        plus = select(plus, vec3<f32>(value), mask & vec3<bool>(forward));
+        minus = select(minus, vec3<f32>(value), mask & vec3<bool>(!forward));
+    }
+    return (plus - minus) / (2.0 * h);
 }

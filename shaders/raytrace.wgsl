@@ -412,12 +412,16 @@ fn children(branch: Branch, surface: Surface, material: Material, record: u32) -
 // of reflected and refracted rays, depth first, without recursion. Every hit adds its
 // emission and direct light times its branch's weight; a mirror or glass hit continues
 // with its `children`. A branch at DEPTH bounces spawns nothing: what it would have
-// gathered is black. The camera ray is traced before, and outside, the loop over
-// bounces, and the renderer builds a scene without mirrors or glass with DEPTH = 0, so
-// that for such a scene the loop folds away when the pipeline is built (docs/design.md
-// §7.1: on lavapipe the bounce code cost the diffuse default scene 1.5x even though no
-// ray ever entered it).
+// gathered is black. The renderer builds a scene without mirrors or glass with
+// DEPTH = 0, where the camera ray is traced alone and the loop folds away when the
+// pipeline is built (docs/design.md §7.1: on lavapipe the bounce code cost the diffuse
+// default scene 1.5x even though no ray ever entered it); at DEPTH > 0 the camera ray
+// is the loop's first branch, so that the tracing and shading code is in the pipeline
+// once, not twice (§7.1: half the build, and a quarter off the showcase's frame).
 fn trace(camera: Ray) -> vec3<f32> {
+    if DEPTH > 0u {
+        return ray_tree(Branch(camera, vec3<f32>(1.0), 0u, INSPECT_NONE, RAY_CAMERA));
+    }
     let record = inspect_begin(RAY_CAMERA, INSPECT_NONE, 0u, camera, vec3<f32>(1.0));
     let hit = closest_hit(camera, 0.0, NO_HIT);
     inspect_hit(record, camera, hit);
@@ -431,16 +435,12 @@ fn trace(camera: Ray) -> vec3<f32> {
     inspect_current = record;
     let color = material.emission + direct_light(camera, surface, material);
     inspect_contribution(record, color);
-    if DEPTH == 0u || material.kind == MATERIAL_DIFFUSE {
-        return color;
-    }
-    let camera_branch = Branch(camera, vec3<f32>(1.0), 0u, INSPECT_NONE, RAY_CAMERA);
-    return color + bounces(children(camera_branch, surface, material, record));
+    return color;
 }
 
-// The colour gathered by the camera ray's children and their descendants: depth first,
-// the deferred reflections on a stack of at most DEPTH branches. At most
-// 2^(DEPTH+1) - 1 branches in all, the camera ray included.
+// The colour gathered by the camera ray and its descendants: depth first, the deferred
+// reflections on a stack of at most DEPTH branches. At most 2^(DEPTH+1) - 1 branches in
+// all, the camera ray included.
 //
 // Two copies that differ only in the size of their stack (WGSL has no generics, and a
 // function's array cannot be sized by an override): on lavapipe a stack of MAX_DEPTH
@@ -449,42 +449,41 @@ fn trace(camera: Ray) -> vec3<f32> {
 // pipeline is built. tests/suite/shader_layout.rs checks that the two bodies are the same.
 const SMALL_STACK: u32 = 5u;
 
-fn bounces(first: Children) -> vec3<f32> {
+fn ray_tree(camera: Branch) -> vec3<f32> {
     if DEPTH <= SMALL_STACK {
-        return bounces_small(first);
+        return ray_tree_small(camera);
     }
-    return bounces_large(first);
+    return ray_tree_large(camera);
 }
 
-fn bounces_small(first: Children) -> vec3<f32> {
+fn ray_tree_small(camera: Branch) -> vec3<f32> {
     var stack: array<Branch, SMALL_STACK>;
     var pending = 0u;
-    if first.splits {
-        stack[0] = first.deferred;
-        pending = 1u;
-    }
-    var branch = first.next;
+    var branch = camera;
+    // The camera ray's colour, and its descendants' (summed apart, as they were when
+    // the camera ray was traced outside the loop).
+    var head = vec3<f32>(0.0);
     var color = vec3<f32>(0.0);
     let depth_limit = min(DEPTH, MAX_DEPTH);
     let max_branches = (2u << depth_limit) - 1u;
-    for (var step = 1u; step < max_branches; step += 1u) {
+    for (var step = 0u; step < max_branches; step += 1u) {
         let ray = branch.ray;
         let record = inspect_begin(branch.kind, branch.parent, branch.depth, ray, branch.weight);
         let hit = closest_hit(ray, 0.0, NO_HIT);
         inspect_hit(record, ray, hit);
         // Whether `branch` became one of its children.
         var followed = false;
+        var gathered: vec3<f32>;
         if hit.kind == HIT_NONE {
-            color += branch.weight * frame.background;
-            inspect_contribution(record, branch.weight * frame.background);
+            gathered = branch.weight * frame.background;
+            inspect_contribution(record, gathered);
         } else {
             let surface = surface_at(ray, hit);
             inspect_surface(record, surface);
             let material = materials[surface.material];
             inspect_current = record;
-            let gathered = branch.weight * (material.emission + direct_light(ray, surface, material));
+            gathered = branch.weight * (material.emission + direct_light(ray, surface, material));
             inspect_contribution(record, gathered);
-            color += gathered;
             if branch.depth < depth_limit && material.kind != MATERIAL_DIFFUSE {
                 let spawned = children(branch, surface, material, record);
                 if spawned.splits {
@@ -495,6 +494,11 @@ fn bounces_small(first: Children) -> vec3<f32> {
                 followed = true;
             }
         }
+        if step == 0u {
+            head = gathered;
+        } else {
+            color += gathered;
+        }
         if !followed {
             if pending == 0u {
                 break;
@@ -503,38 +507,37 @@ fn bounces_small(first: Children) -> vec3<f32> {
             branch = stack[pending];
         }
     }
-    return color;
+    return head + color;
 }
 
-fn bounces_large(first: Children) -> vec3<f32> {
+fn ray_tree_large(camera: Branch) -> vec3<f32> {
     var stack: array<Branch, MAX_DEPTH>;
     var pending = 0u;
-    if first.splits {
-        stack[0] = first.deferred;
-        pending = 1u;
-    }
-    var branch = first.next;
+    var branch = camera;
+    // The camera ray's colour, and its descendants' (summed apart, as they were when
+    // the camera ray was traced outside the loop).
+    var head = vec3<f32>(0.0);
     var color = vec3<f32>(0.0);
     let depth_limit = min(DEPTH, MAX_DEPTH);
     let max_branches = (2u << depth_limit) - 1u;
-    for (var step = 1u; step < max_branches; step += 1u) {
+    for (var step = 0u; step < max_branches; step += 1u) {
         let ray = branch.ray;
         let record = inspect_begin(branch.kind, branch.parent, branch.depth, ray, branch.weight);
         let hit = closest_hit(ray, 0.0, NO_HIT);
         inspect_hit(record, ray, hit);
         // Whether `branch` became one of its children.
         var followed = false;
+        var gathered: vec3<f32>;
         if hit.kind == HIT_NONE {
-            color += branch.weight * frame.background;
-            inspect_contribution(record, branch.weight * frame.background);
+            gathered = branch.weight * frame.background;
+            inspect_contribution(record, gathered);
         } else {
             let surface = surface_at(ray, hit);
             inspect_surface(record, surface);
             let material = materials[surface.material];
             inspect_current = record;
-            let gathered = branch.weight * (material.emission + direct_light(ray, surface, material));
+            gathered = branch.weight * (material.emission + direct_light(ray, surface, material));
             inspect_contribution(record, gathered);
-            color += gathered;
             if branch.depth < depth_limit && material.kind != MATERIAL_DIFFUSE {
                 let spawned = children(branch, surface, material, record);
                 if spawned.splits {
@@ -545,6 +548,11 @@ fn bounces_large(first: Children) -> vec3<f32> {
                 followed = true;
             }
         }
+        if step == 0u {
+            head = gathered;
+        } else {
+            color += gathered;
+        }
         if !followed {
             if pending == 0u {
                 break;
@@ -553,7 +561,7 @@ fn bounces_large(first: Children) -> vec3<f32> {
             branch = stack[pending];
         }
     }
-    return color;
+    return head + color;
 }
 
 fn is_non_finite(x: f32) -> bool {

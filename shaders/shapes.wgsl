@@ -519,15 +519,21 @@ fn shape_surface(ray: Ray, hit: Hit) -> Surface {
     var position = ray.origin + hit.t * ray.direction;
     let f = position - shape.center;
     var local = vec3<f32>(dot(f, shape.axis_x), dot(f, shape.axis_y), dot(f, shape.axis_z));
-    if OFFSET_METHOD == OFFSET_SCALE_AWARE {
-        let g = shape_gradient(shape, local);
+    // The gradient at the point, and with the scale-aware offset at the point moved:
+    // one call in a loop, as every call of it is a copy of the shape's code once the
+    // driver inlines it (docs/design.md §17.6).
+    var g = vec3<f32>(0.0);
+    for (var round = 0u; round < 2u; round += 1u) {
+        g = shape_gradient(shape, local);
+        if round == 1u || OFFSET_METHOD != OFFSET_SCALE_AWARE {
+            break;
+        }
         let gg = dot(g, g);
         if gg > 0.0 {
             local -= (shape_value(shape, local) / gg) * g;
             position = shape.center + local.x * shape.axis_x + local.y * shape.axis_y + local.z * shape.axis_z;
         }
     }
-    let g = shape_gradient(shape, local);
     let gradient = g.x * shape.axis_x + g.y * shape.axis_y + g.z * shape.axis_z;
     let length_squared = dot(gradient, gradient);
     var outward = -ray.direction;

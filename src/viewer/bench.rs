@@ -187,10 +187,12 @@ impl ViewerBench {
         let _ = writeln!(
             out,
             "The panel's cost while the image animates: panel shown / panel hidden, each as window over \
-             offscreen, {:.2} (lean style). The panel's painting is kept in a texture and painted again \
-             only when what it shows changes; its lines that change every frame (rate, traces, clock) are \
-             refreshed four times a second.",
-            self.ratio(1) / self.ratio(0)
+             offscreen, {:.2} (lean style); in time, the window's frame over its offscreen render with the \
+             panel shown less that with it hidden, {:.2} ms. The panel's painting is kept in a texture and \
+             painted again only when what it shows changes; its lines that change every frame (rate, \
+             traces, clock) are refreshed four times a second.",
+            self.ratio(1) / self.ratio(0),
+            self.overhead_ms(1) - self.overhead_ms(0)
         );
         let _ = writeln!(out);
         let _ = writeln!(
@@ -231,6 +233,11 @@ impl ViewerBench {
         publish(self.report.as_deref(), "viewer.md", "The viewer's frame times", &out);
         println!();
         println!("{}", serde_json::json!({ "viewer_bench": { "ratios": ratios, "stages": stages } }));
+    }
+
+    /// The median of phase `k`'s window frame less its offscreen render, in milliseconds.
+    fn overhead_ms(&self, k: usize) -> f64 {
+        median(self.samples[k].iter().filter_map(|s| s.paired.map(|o| s.window - o)))
     }
 
     /// The median of phase `k`'s window-to-offscreen ratios.

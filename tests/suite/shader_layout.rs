@@ -361,7 +361,7 @@ fn intersection_bounds_are_only_compared() {
     );
 }
 
-/// `bounces_small` and `bounces_large` in shaders/raytrace.wgsl are one function written
+/// `ray_tree_small` and `ray_tree_large` in shaders/raytrace.wgsl are one function written
 /// twice (WGSL has no generics): apart from their names and their stack's size, the two
 /// bodies must be the same text, so that a fix in one cannot miss the other.
 #[test]
@@ -370,10 +370,10 @@ fn the_two_bounce_loops_are_the_same_but_for_their_stack() {
     let body = |name: &str| -> String {
         let start = source.find(&format!("fn {name}(")).unwrap_or_else(|| panic!("no fn {name}"));
         let end = source[start..].find("\n}\n").map(|e| start + e).expect("function end");
-        source[start..end].replacen(name, "bounces_N", 1)
+        source[start..end].replacen(name, "ray_tree_N", 1)
     };
-    let small = body("bounces_small").replace("array<Branch, SMALL_STACK>", "array<Branch, SIZE>");
-    let large = body("bounces_large").replace("array<Branch, MAX_DEPTH>", "array<Branch, SIZE>");
+    let small = body("ray_tree_small").replace("array<Branch, SMALL_STACK>", "array<Branch, SIZE>");
+    let large = body("ray_tree_large").replace("array<Branch, MAX_DEPTH>", "array<Branch, SIZE>");
     assert!(small.contains("array<Branch, SIZE>") && small.lines().count() > 20, "{small}");
     assert_eq!(small, large);
 }

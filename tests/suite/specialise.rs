@@ -130,6 +130,11 @@ fn pipelines_are_cached_per_feature_set_and_knobs() {
 /// scene's functions, its knobs' and features' constants applied and the code they
 /// switch off removed (src/dead_code.rs), as the pipeline is built.
 fn functions_built_for(name: &str) -> Vec<String> {
+    module_built_for(name).functions.iter().filter_map(|(_, f)| f.name.clone()).collect()
+}
+
+/// The module of example scene `name`'s pipeline, as the driver gets it.
+fn module_built_for(name: &str) -> naga::Module {
     use raysandbox::pipeline::pipeline_constants;
     let path = crate::common::root().join("examples/scenes").join(format!("{name}.toml"));
     let scene = raysandbox::snapshot::Setup::scene(path).prepare().expect("the scene loads").scene;
@@ -137,7 +142,61 @@ fn functions_built_for(name: &str) -> Vec<String> {
     let (module, _) = shader.validate().expect("the tracer validates");
     let constants = pipeline_constants(Output::Shaded, scene.accuracy, Features::of(&scene));
     let (pruned, _) = raysandbox::dead_code::specialised(&module, &constants).expect("it prunes");
-    pruned.functions.iter().filter_map(|(_, f)| f.name.clone()).collect()
+    pruned
+}
+
+/// How many copies of function `name` the entry points hold once every call is inlined,
+/// as lavapipe does: the sum over its call sites of their callers' copies.
+fn inlined_copies(module: &naga::Module, name: &str) -> usize {
+    fn calls(block: &naga::Block, out: &mut Vec<naga::Handle<naga::Function>>) {
+        for statement in block.iter() {
+            match statement {
+                naga::Statement::Call { function, .. } => out.push(*function),
+                naga::Statement::Block(b) => calls(b, out),
+                naga::Statement::If { accept, reject, .. } => {
+                    calls(accept, out);
+                    calls(reject, out);
+                }
+                naga::Statement::Switch { cases, .. } => cases.iter().for_each(|c| calls(&c.body, out)),
+                naga::Statement::Loop { body, continuing, .. } => {
+                    calls(body, out);
+                    calls(continuing, out);
+                }
+                _ => {}
+            }
+        }
+    }
+    fn copies_in(module: &naga::Module, body: &naga::Block, name: &str) -> usize {
+        let mut sites = Vec::new();
+        calls(body, &mut sites);
+        sites
+            .iter()
+            .map(|&f| {
+                let callee = &module.functions[f];
+                usize::from(callee.name.as_deref() == Some(name)) + copies_in(module, &callee.body, name)
+            })
+            .sum()
+    }
+    module.entry_points.iter().map(|e| copies_in(module, &e.function.body, name)).sum()
+}
+
+/// lavapipe inlines every call, so a function called at two places is compiled twice:
+/// the showcase's pipeline holds the tracing and shading code once (the camera ray is
+/// the ray tree's first branch, docs/design.md §7.1), and the implicit showcase's holds
+/// the scene's functions once in each root finder's two copies (the closest hit's and
+/// the shadow ray's) and in their refinement, once in the gradient and once in the
+/// scale-aware offset's Newton step (§17.6): 6 copies, where they were 38. The builds
+/// took half as long again and twice as long.
+#[test]
+fn the_tracer_is_inlined_once_and_the_scene_functions_few_times() {
+    let whitted = module_built_for("whitted");
+    for once in ["closest_hit", "direct_light", "surface_at", "occluded"] {
+        assert_eq!(inlined_copies(&whitted, once), 1, "whitted.toml's pipeline: {once}");
+    }
+    let implicit = module_built_for("implicit");
+    assert_eq!(inlined_copies(&implicit, "intersect_implicit"), 2, "closest hit and shadow ray");
+    assert_eq!(inlined_copies(&implicit, "shape_gradient"), 1, "the normal, and the Newton step's");
+    assert_eq!(inlined_copies(&implicit, "implicit_value"), 6, "implicit.toml's pipeline");
 }
 
 /// A pipeline for spheres only does not carry the code of triangles, shapes and
