@@ -268,9 +268,11 @@ impl GpuBvh {
         self.primitives.iter().chain(&self.free_shapes).copied().collect()
     }
 
-    /// Bytes the tree takes on the GPU.
+    /// Bytes the tree takes on the GPU: its nodes and the primitive list it uploads
+    /// ([`GpuBvh::gpu_primitives`], the free shapes included).
     pub fn bytes(&self) -> usize {
-        self.nodes.len() * size_of::<GpuBvhNode>() + self.primitives.len() * size_of::<u32>()
+        self.nodes.len() * size_of::<GpuBvhNode>()
+            + (self.primitives.len() + self.free_shapes.len()) * size_of::<u32>()
     }
 }
 
@@ -559,5 +561,26 @@ impl GpuSceneData {
             free_shape_first: bvh.map_or(0, |t| t.primitives.len() as u32),
             free_shape_count: bvh.map_or(0, |t| t.free_shapes.len() as u32),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tree's size counts what is uploaded: every node (32 bytes) and every word of
+    /// the primitive list, the free shapes' too.
+    #[test]
+    fn a_trees_bytes_are_what_it_uploads() {
+        let bvh = GpuBvh {
+            nodes: vec![GpuBvhNode::zeroed(); 3],
+            primitives: vec![0, 1, 2],
+            free_shapes: vec![7, 8],
+            depth: 1,
+            build_time: std::time::Duration::ZERO,
+        };
+        assert_eq!(size_of::<GpuBvhNode>(), 32);
+        assert_eq!(bvh.bytes(), 3 * 32 + bvh.gpu_primitives().len() * 4);
+        assert_eq!(bvh.bytes(), 3 * 32 + 5 * 4);
     }
 }
