@@ -188,7 +188,7 @@ fn implicit_gradient(shape: Shape, p: vec3<f32>) -> vec3<f32> {
         h = max(GRADIENT_BOX_STEP * length(shape.p0.xyz), GRADIENT_ULP_STEP * max(max(a.x, a.y), a.z));
     }
     // The six values from one call in a loop: each call of `implicit_value` is a copy
-    // of every scene function once the driver inlines it (docs/scale.md).
+    // of every scene function once the driver inlines it (docs/design.md §17.6).
     var plus = vec3<f32>(0.0);
     var minus = vec3<f32>(0.0);
     for (var k = 0u; k < 6u; k += 1u) {

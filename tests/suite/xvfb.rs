@@ -41,7 +41,10 @@ pub fn require_tools() -> bool {
     false
 }
 
-/// An X server on a free display, killed when dropped.
+/// An X server on a free display, killed when dropped. `-noreset`: by default Xvfb
+/// resets itself when its last client leaves (a test's viewer killed or quitting), and
+/// a client connecting during the reset is refused ("Can't open display"): the likely
+/// cause of a test's last xdotool call failing that way once under CI.
 pub struct Xvfb {
     _server: Killed,
     /// ":N".
@@ -51,7 +54,7 @@ pub struct Xvfb {
 impl Xvfb {
     pub fn start() -> Xvfb {
         let mut child = Command::new("Xvfb")
-            .args(["-displayfd", "1", "-screen", "0", "1400x800x24", "-nolisten", "tcp"])
+            .args(["-displayfd", "1", "-screen", "0", "1400x800x24", "-nolisten", "tcp", "-noreset"])
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
