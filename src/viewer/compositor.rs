@@ -288,7 +288,7 @@ impl Compositor {
             );
         }
         let copied = over_image.is_some();
-        if empty && copied || over_image.is_some_and(|[_, _, w, h]| w == 0 || h == 0) {
+        if (empty && copied) || over_image.is_some_and(|[_, _, w, h]| w == 0 || h == 0) {
             return buffers;
         }
         let view = target.create_view(&Default::default());

@@ -59,7 +59,7 @@ fn intersection(a: [u32; 4], b: [u32; 4]) -> [u32; 4] {
 /// The rectangles that cover a `size` window outside `area` (x, y, width, height): the
 /// full-height strips left and right of it, the strips above and below it; the empty
 /// ones left out.
-fn outside(area: [u32; 4], size: [u32; 2]) -> Vec<[u32; 4]> {
+fn outside(area: [u32; 4], size: [u32; 2]) -> impl Iterator<Item = [u32; 4]> {
     let [x, y, w, h] = area;
     let [width, height] = size;
     let (right, bottom) = ((x + w).min(width), (y + h).min(height));
@@ -71,7 +71,6 @@ fn outside(area: [u32; 4], size: [u32; 2]) -> Vec<[u32; 4]> {
     ]
     .into_iter()
     .filter(|r| r[2] > 0 && r[3] > 0)
-    .collect()
 }
 
 /// Whether two lists of egui's primitives draw the same.
@@ -298,7 +297,7 @@ mod tests {
     fn the_strips_outside_an_area_cover_the_rest_of_the_window_once() {
         let size = [100, 60];
         for area in [[30, 0, 70, 60], [0, 0, 70, 60], [10, 5, 50, 40], [0, 0, 100, 60], [0, 0, 0, 0]] {
-            let strips = outside(area, size);
+            let strips: Vec<[u32; 4]> = outside(area, size).collect();
             for y in 0..size[1] {
                 for x in 0..size[0] {
                     let pixel = [x, y, 1, 1];

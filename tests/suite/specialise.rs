@@ -185,8 +185,8 @@ fn inlined_copies(module: &naga::Module, name: &str) -> usize {
 /// the ray tree's first branch, docs/design.md §7.1), and the implicit showcase's holds
 /// the scene's functions once in each root finder's two copies (the closest hit's and
 /// the shadow ray's) and in their refinement, once in the gradient and once in the
-/// scale-aware offset's Newton step (§17.6): 6 copies, where they were 38. The builds
-/// took half as long again and twice as long.
+/// scale-aware offset's Newton step (§17.6): 6 copies, where they were 38. Before, the
+/// showcase's build took half as long again and the implicit showcase's twice as long.
 #[test]
 fn the_tracer_is_inlined_once_and_the_scene_functions_few_times() {
     let whitted = module_built_for("whitted");
